@@ -1,0 +1,56 @@
+//! The crate's error type: bad input, named by file, line and field.
+//!
+//! Every user-facing refusal is an [`Error`] whose message names the
+//! offending file, where in it (line, field), what was found and what is
+//! allowed. The binary maps every `Error` to exit status 2.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A refusal of user input, or an I/O failure on a named file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Error {
+    /// The file (or `<command line>`) the problem is in.
+    pub file: PathBuf,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// The field or column, where known.
+    pub field: Option<String>,
+    /// What was found and what is allowed.
+    pub message: String,
+}
+
+impl Error {
+    pub fn new(file: impl AsRef<Path>, message: impl Into<String>) -> Self {
+        Error { file: file.as_ref().to_path_buf(), line: None, field: None, message: message.into() }
+    }
+    pub fn at_line(mut self, line: usize) -> Self {
+        self.line = Some(line);
+        self
+    }
+    pub fn in_field(mut self, field: impl Into<String>) -> Self {
+        self.field = Some(field.into());
+        self
+    }
+    /// An I/O error on `file`.
+    pub fn io(file: impl AsRef<Path>, e: &std::io::Error) -> Self {
+        Error::new(file, e.to_string())
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if let Some(field) = &self.field {
+            write!(f, ": field `{field}`")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for Error {}
+
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,171 @@
+//! The 15-state loosely-coupled INS/GNSS Kalman filter epoch, ECEF,
+//! closed-loop. Groves' `LC_KF_Epoch` (groves-model.md §8): transition
+//! (14.50), system noise (14.82), propagation (3.46), measurement matrix
+//! (14.115), gain and update (3.21), (3.24), (3.25), correction (14.7-14.9).
+//!
+//! States, in Groves' order: attitude error (ECEF), velocity error (ECEF),
+//! position error (ECEF), accelerometer bias, gyro bias (body). Errors are
+//! INS minus truth.
+#![allow(non_snake_case)]
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+use crate::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
+use crate::frames::skew;
+use crate::gnss::GnssFix;
+use crate::nav::NavState;
+
+/// State offsets (Groves' order).
+pub const ATT: usize = 0;
+pub const VEL: usize = 3;
+pub const POS: usize = 6;
+pub const BA: usize = 9;
+pub const BG: usize = 12;
+/// Number of states.
+pub const N_STATES: usize = 15;
+
+pub type Mat15 = SMatrix<f64, 15, 15>;
+pub type Vec15 = SVector<f64, 15>;
+type Mat6x15 = SMatrix<f64, 6, 15>;
+type Mat15x6 = SMatrix<f64, 15, 6>;
+type Mat6 = SMatrix<f64, 6, 6>;
+
+/// Filter tuning, SI. Names follow Groves' `LC_KF_config`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KfConfig {
+    /// Initial attitude uncertainty per axis (rad).
+    pub init_att_unc: f64,
+    /// Initial velocity uncertainty per axis (m/s).
+    pub init_vel_unc: f64,
+    /// Initial position uncertainty per axis (m).
+    pub init_pos_unc: f64,
+    /// Initial accelerometer-bias uncertainty (m/s^2).
+    pub init_b_a_unc: f64,
+    /// Initial gyro-bias uncertainty (rad/s).
+    pub init_b_g_unc: f64,
+    /// Gyro noise PSD (rad^2/s).
+    pub gyro_noise_psd: f64,
+    /// Accelerometer noise PSD (m^2/s^3).
+    pub accel_noise_psd: f64,
+    /// Accelerometer bias random-walk PSD (m^2/s^5).
+    pub accel_bias_psd: f64,
+    /// Gyro bias random-walk PSD (rad^2/s^3).
+    pub gyro_bias_psd: f64,
+    /// Position measurement SD (m).
+    pub pos_meas_sd: f64,
+    /// Velocity measurement SD (m/s).
+    pub vel_meas_sd: f64,
+}
+
+/// Running estimates of the IMU biases, body axes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImuBias {
+    pub b_a: Vector3<f64>,
+    pub b_g: Vector3<f64>,
+}
+
+/// Initial error covariance P0: diagonal, no correlations (Groves'
+/// `Initialize_LC_P_matrix`).
+pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
+    let mut p = Mat15::zeros();
+    for i in 0..3 {
+        p[(ATT + i, ATT + i)] = config.init_att_unc.powi(2);
+        p[(VEL + i, VEL + i)] = config.init_vel_unc.powi(2);
+        p[(POS + i, POS + i)] = config.init_pos_unc.powi(2);
+        p[(BA + i, BA + i)] = config.init_b_a_unc.powi(2);
+        p[(BG + i, BG + i)] = config.init_b_g_unc.powi(2);
+    }
+    p
+}
+
+/// Why an epoch could not be processed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KfError {
+    /// The innovation covariance H P H' + R is not invertible.
+    SingularInnovation,
+}
+
+/// One filter epoch: propagate P over `tau_s`, update with the GNSS fix,
+/// correct the navigation solution and accumulate the bias estimates.
+/// `meas_f_ib_b` is the single current (bias-corrected) IMU sample and
+/// `est_l_b_old` the latitude from the previous IMU epoch, as the reference.
+pub fn lc_kf_epoch(
+    gnss: &GnssFix,
+    tau_s: f64,
+    nav: &mut NavState,
+    bias: &mut ImuBias,
+    p: &mut Mat15,
+    meas_f_ib_b: &Vector3<f64>,
+    est_l_b_old: f64,
+    config: &KfConfig,
+) -> Result<(), KfError> {
+    let Omega_ie = skew(&omega_ie_e());
+    let c_b_e = nav.c_b_e;
+    let r = nav.r_eb_e;
+
+    // 1. Transition matrix, first order. Groves (14.50)
+    let mut Phi = Mat15::identity();
+    let i3 = Matrix3::identity();
+    Phi.fixed_view_mut::<3, 3>(ATT, ATT).copy_from(&(i3 - Omega_ie * tau_s));
+    Phi.fixed_view_mut::<3, 3>(ATT, BG).copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(VEL, ATT)
+        .copy_from(&(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
+    Phi.fixed_view_mut::<3, 3>(VEL, VEL).copy_from(&(i3 - 2.0 * Omega_ie * tau_s));
+    let geocentric = geocentric_radius(est_l_b_old);
+    // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+    let grav_block = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
+    Phi.fixed_view_mut::<3, 3>(VEL, POS).copy_from(&grav_block);
+    Phi.fixed_view_mut::<3, 3>(VEL, BA).copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&(i3 * tau_s));
+
+    // 2. System noise. Groves (14.82)
+    let mut q_diag = Vec15::zeros();
+    for i in 0..3 {
+        q_diag[ATT + i] = config.gyro_noise_psd * tau_s;
+        q_diag[VEL + i] = config.accel_noise_psd * tau_s;
+        q_diag[BA + i] = config.accel_bias_psd * tau_s;
+        q_diag[BG + i] = config.gyro_bias_psd * tau_s;
+    }
+
+    // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
+    let mut p_half = *p;
+    for i in 0..N_STATES {
+        p_half[(i, i)] += 0.5 * q_diag[i];
+    }
+    let mut p_prop = Phi * p_half * Phi.transpose();
+    for i in 0..N_STATES {
+        p_prop[(i, i)] += 0.5 * q_diag[i];
+    }
+
+    // 5. Measurement matrix. Groves (14.115)
+    let mut H = Mat6x15::zeros();
+    H.fixed_view_mut::<3, 3>(0, POS).copy_from(&(-i3));
+    H.fixed_view_mut::<3, 3>(3, VEL).copy_from(&(-i3));
+    // 6. Measurement noise
+    let mut R = Mat6::zeros();
+    for i in 0..3 {
+        R[(i, i)] = config.pos_meas_sd.powi(2);
+        R[(3 + i, 3 + i)] = config.vel_meas_sd.powi(2);
+    }
+    // 7. Gain. Groves (3.21)
+    let pht: Mat15x6 = p_prop * H.transpose();
+    let s = H * pht + R;
+    let s_inv = s.try_inverse().ok_or(KfError::SingularInnovation)?;
+    let K = pht * s_inv;
+    // 8. Innovation. Groves (14.102), zero lever arm.
+    let mut delta_z = SVector::<f64, 6>::zeros();
+    delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
+    delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
+    // 9-10. Update. Groves (3.24), (3.25)
+    let x = K * delta_z;
+    *p = (Mat15::identity() - K * H) * p_prop;
+
+    // Closed-loop correction. Groves (14.7)-(14.9)
+    let dpsi = x.fixed_rows::<3>(ATT).into_owned();
+    nav.c_b_e = (i3 - skew(&dpsi)) * c_b_e;
+    nav.v_eb_e -= x.fixed_rows::<3>(VEL);
+    nav.r_eb_e -= x.fixed_rows::<3>(POS);
+    bias.b_a += x.fixed_rows::<3>(BA);
+    bias.b_g += x.fixed_rows::<3>(BG);
+    Ok(())
+}

@@ -1,0 +1,76 @@
+//! Truth kinematics: the mean specific force and angular rate over an IMU
+//! interval that carry one truth epoch to the next. Groves' `Kinematics_ECEF`
+//! (groves-model.md §4), built as the exact inverse of the navigation
+//! equations in [`crate::nav`].
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::earth::{OMEGA_IE, gravity_ecef, omega_ie_e};
+use crate::frames::skew;
+
+/// Earth rotation over an interval `tau`: C_Earth = C_I^e(t+tau) C_e^I(t). Groves (2.145).
+#[inline]
+pub fn c_earth(alpha_ie: f64) -> Matrix3<f64> {
+    let (s, c) = alpha_ie.sin_cos();
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Mean body-to-ECEF matrix over an interval with attitude increment
+/// `alpha_ib_b` and Earth rotation angle `alpha_ie`. Groves (5.84), (5.85).
+#[inline]
+pub fn ave_c_b_e(old_c_b_e: &Matrix3<f64>, alpha_ib_b: &Vector3<f64>, alpha_ie: f64) -> Matrix3<f64> {
+    let mag_alpha = alpha_ib_b.norm();
+    let earth = 0.5 * skew(&Vector3::new(0.0, 0.0, alpha_ie)) * old_c_b_e;
+    if mag_alpha > 1e-8 {
+        let a = skew(alpha_ib_b);
+        let m2 = mag_alpha * mag_alpha;
+        let bracket = Matrix3::identity()
+            + (1.0 - mag_alpha.cos()) / m2 * a
+            + (1.0 - mag_alpha.sin() / mag_alpha) / m2 * (a * a);
+        old_c_b_e * bracket - earth
+    } else {
+        old_c_b_e - earth
+    }
+}
+
+/// True mean specific force `f_ib_b` and angular rate `omega_ib_b` over
+/// `tau_i` from two successive truth epochs (ECEF). Returns zeros if
+/// `tau_i <= 0`. Groves' `Kinematics_ECEF`: (2.145), (5.36), (5.81), (5.84).
+pub fn kinematics_ecef(
+    tau_i: f64,
+    c_b_e: &Matrix3<f64>,
+    old_c_b_e: &Matrix3<f64>,
+    v_eb_e: &Vector3<f64>,
+    old_v_eb_e: &Vector3<f64>,
+    old_r_eb_e: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    if tau_i <= 0.0 {
+        return (Vector3::zeros(), Vector3::zeros());
+    }
+    let alpha_ie = OMEGA_IE * tau_i;
+    // Groves (2.145): attitude change relative to inertial axes.
+    let c_old_new = c_b_e.transpose() * c_earth(alpha_ie) * old_c_b_e;
+    let mut alpha_ib_b = 0.5
+        * Vector3::new(
+            c_old_new[(1, 2)] - c_old_new[(2, 1)],
+            c_old_new[(2, 0)] - c_old_new[(0, 2)],
+            c_old_new[(0, 1)] - c_old_new[(1, 0)],
+        );
+    // Exact-angle rescaling. Octave returns a complex acos (real part 0) when
+    // roundoff pushes the argument past 1: equivalent to "no scaling" here.
+    let cos_arg = 0.5 * (c_old_new.trace() - 1.0);
+    if cos_arg <= 1.0 {
+        let theta = cos_arg.max(-1.0).acos();
+        if theta > 2e-5 {
+            alpha_ib_b *= theta / theta.sin();
+        }
+    }
+    let omega_ib_b = alpha_ib_b / tau_i;
+    // Groves (5.36) inverted: gravity at the old position, Coriolis from the old velocity.
+    let f_ib_e = (v_eb_e - old_v_eb_e) / tau_i - gravity_ecef(old_r_eb_e)
+        + 2.0 * skew(&omega_ie_e()) * old_v_eb_e;
+    // Groves (5.81): f_ib_b = inv(ave_C_b_e) f_ib_e; ave_C_b_e is not orthogonal.
+    let ave = ave_c_b_e(old_c_b_e, &alpha_ib_b, alpha_ie);
+    let f_ib_b = ave.lu().solve(&f_ib_e).unwrap_or_else(Vector3::zeros);
+    (f_ib_b, omega_ib_b)
+}

@@ -1,0 +1,28 @@
+//! imucheck: can a basic INS/GNSS Kalman filter calibrate this MEMS IMU
+//! in-run, or what must be pre-calibrated first?
+//!
+//! The simulation follows P. D. Groves, *Principles of GNSS, Inertial, and
+//! Multisensor Integrated Navigation Systems*, 2nd ed. (2013), and his
+//! MATLAB reference code, step for step; the method is that of Martin,
+//! Groves & Newman, "In-run calibration limits of inertial sensors",
+//! NAVIGATION 63(2), 2016 (see `../shared/method.md`).
+//!
+//! Conventions: SI units inside (rad, m, s); quantities named in Groves'
+//! notation (`c_b_e` body-to-ECEF, `v_eb_e` velocity of b w.r.t. e resolved
+//! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
+//! truth**.
+
+pub mod earth;
+pub mod error;
+pub mod fmt;
+pub mod frames;
+pub mod gnss;
+pub mod imu;
+pub mod kf;
+pub mod kinematics;
+pub mod nav;
+pub mod profile;
+pub mod run;
+pub mod truth;
+
+pub use error::{Error, Result};

@@ -1,0 +1,169 @@
+//! Truth profiles in Groves' CSV format: reading (validated), writing.
+//!
+//! Format (groves-model.md §9): no header, comma-separated, 10 columns:
+//! time (s), latitude (deg), longitude (deg), height (m), v_N, v_E, v_D
+//! (m/s), roll, pitch, yaw (deg, body w.r.t. NED). Degrees convert with
+//! Groves' truncated constant both ways, so files round-trip and match the
+//! oracle. Inside the crate a [`Profile`] is SI (rad).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+use crate::earth::DEG_TO_RAD_GROVES;
+use crate::error::{Error, Result};
+use crate::fmt::fmt_g;
+
+/// One truth epoch: curvilinear position, NED velocity, Euler attitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileRow {
+    pub t: f64,
+    pub lat: f64,
+    pub lon: f64,
+    pub h: f64,
+    pub v_eb_n: Vector3<f64>,
+    /// Roll, pitch, yaw of body w.r.t. NED (rad).
+    pub eul_nb: Vector3<f64>,
+}
+
+/// A truth trajectory sampled at the IMU rate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profile {
+    pub rows: Vec<ProfileRow>,
+}
+
+const COLUMNS: [&str; 10] = ["time", "latitude", "longitude", "height", "v_N", "v_E", "v_D", "roll", "pitch", "yaw"];
+
+/// Largest file read as a profile (a 1 h profile at 100 Hz is ~40 MB).
+const MAX_PROFILE_BYTES: u64 = 256 * 1024 * 1024;
+
+impl Profile {
+    /// Read and validate a Groves CSV profile.
+    pub fn read_csv(path: &Path) -> Result<Profile> {
+        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
+        if meta.len() > MAX_PROFILE_BYTES {
+            return Err(Error::new(path, format!("file is {} bytes; profiles are limited to {MAX_PROFILE_BYTES}", meta.len())));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
+        Profile::parse_csv(&text, path)
+    }
+
+    /// Parse Groves CSV text; `path` names the source in errors.
+    pub fn parse_csv(text: &str, path: &Path) -> Result<Profile> {
+        let mut rows = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let line_no = i + 1;
+            let line = line.trim_end_matches('\r');
+            if line.trim().is_empty() {
+                continue;
+            }
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() != 10 {
+                return Err(Error::new(path, format!(
+                    "found {} columns; a Groves profile has exactly 10 (time, lat, lon, h, v_N, v_E, v_D, roll, pitch, yaw)",
+                    fields.len()
+                ))
+                .at_line(line_no));
+            }
+            let mut v = [0.0; 10];
+            for (c, f) in fields.iter().enumerate() {
+                let x: f64 = f.trim().parse().map_err(|_| {
+                    Error::new(path, format!("`{}` is not a number", f.trim())).at_line(line_no).in_field(COLUMNS[c])
+                })?;
+                if !x.is_finite() {
+                    return Err(Error::new(path, format!("`{}` is not finite", f.trim()))
+                        .at_line(line_no)
+                        .in_field(COLUMNS[c]));
+                }
+                v[c] = x;
+            }
+            if let Some(prev) = rows.last().map(|r: &ProfileRow| r.t)
+                && v[0] <= prev
+            {
+                return Err(Error::new(path, format!("time {} does not increase (previous row {prev}); times must be strictly increasing", v[0]))
+                    .at_line(line_no)
+                    .in_field("time"));
+            }
+            if v[1].abs() > 90.0 {
+                return Err(Error::new(path, format!("latitude {} deg is outside [-90, 90]", v[1]))
+                    .at_line(line_no)
+                    .in_field("latitude"));
+            }
+            rows.push(ProfileRow {
+                t: v[0],
+                lat: v[1] * DEG_TO_RAD_GROVES,
+                lon: v[2] * DEG_TO_RAD_GROVES,
+                h: v[3],
+                v_eb_n: Vector3::new(v[4], v[5], v[6]),
+                eul_nb: Vector3::new(v[7] * DEG_TO_RAD_GROVES, v[8] * DEG_TO_RAD_GROVES, v[9] * DEG_TO_RAD_GROVES),
+            });
+        }
+        if rows.len() < 2 {
+            return Err(Error::new(path, format!("found {} data rows; a profile needs at least 2", rows.len())));
+        }
+        Ok(Profile { rows })
+    }
+
+    /// Groves CSV text (degrees, full precision, LF line ends).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::with_capacity(self.rows.len() * 160);
+        for r in &self.rows {
+            let vals = [
+                r.t,
+                r.lat / DEG_TO_RAD_GROVES,
+                r.lon / DEG_TO_RAD_GROVES,
+                r.h,
+                r.v_eb_n.x,
+                r.v_eb_n.y,
+                r.v_eb_n.z,
+                r.eul_nb.x / DEG_TO_RAD_GROVES,
+                r.eul_nb.y / DEG_TO_RAD_GROVES,
+                r.eul_nb.z / DEG_TO_RAD_GROVES,
+            ];
+            for (i, v) in vals.iter().enumerate() {
+                if i > 0 {
+                    s.push(',');
+                }
+                let _ = write!(s, "{}", fmt_g(*v));
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Duration (s).
+    pub fn duration(&self) -> f64 {
+        self.rows.last().map_or(0.0, |l| l.t - self.rows[0].t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trip_is_exact_to_roundoff() {
+        let text = "0,50.425,-3.5958333,50,0,10,0,0,0,90.00000001\r\n0.01,50.425,-3.595831893,50,0,9.999262536,0,0,0,90.00000001\r\n";
+        let p = Profile::parse_csv(text, Path::new("x.csv")).unwrap();
+        let q = Profile::parse_csv(&p.to_csv(), Path::new("y.csv")).unwrap();
+        for (a, b) in p.rows.iter().zip(&q.rows) {
+            assert!((a.lat - b.lat).abs() < 1e-15 && (a.eul_nb - b.eul_nb).norm() < 1e-15);
+            assert_eq!(a.v_eb_n, b.v_eb_n);
+        }
+    }
+
+    #[test]
+    fn refusals_name_the_line_and_column() {
+        let p = Path::new("bad.csv");
+        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,3,4,5,6,7,8\n", p).unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(e.message.contains("9 columns"), "{e}");
+        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,abc,4,5,6,7,8,9\n", p).unwrap_err();
+        assert_eq!((e.line, e.field.as_deref()), (Some(2), Some("height")));
+        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0,1,2,3,4,5,6,7,8,9\n", p).unwrap_err();
+        assert!(e.message.contains("strictly increasing"), "{e}");
+        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n1,1,2,3,NaN,5,6,7,8,9\n", p).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("v_N"));
+    }
+}

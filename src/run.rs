@@ -1,0 +1,186 @@
+//! The run drivers: one IMU flown along a truth trajectory, either
+//! unaided (Groves' `Inertial_navigation_ECEF`) or integrated with GNSS in
+//! the loosely-coupled filter (Groves' `Loosely_coupled_INS_GNSS`),
+//! with the book's timing (groves-model.md §8.6).
+//!
+//! What a run produces is handed to an [`Observer`] as it happens, so
+//! trace files, Monte Carlo statistics and tests each take what they need
+//! without the driver storing anything. A run whose numbers blow up, or
+//! whose GNSS solution fails, ends with [`RunOutcome::Diverged`]: a result,
+//! never a panic.
+
+use nalgebra::Vector3;
+use rand::Rng;
+
+use crate::earth::radii_of_curvature;
+use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
+use crate::gnss::{
+    GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, generate_gnss_measurements, gnss_ls_position_velocity,
+    initialize_gnss_biases, satellite_positions_and_velocities,
+};
+use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
+use crate::kf::{ImuBias, KfConfig, Mat15, initialize_p_matrix, lc_kf_epoch};
+use crate::nav::{NavState, nav_equations_ecef};
+use crate::truth::{Truth, TruthEpoch};
+
+/// Initialization errors (Groves' `initialization_errors`), NED, SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InitErrors {
+    /// Position error (m), INS mode only: LC starts from the GNSS fix.
+    pub delta_r_eb_n: Vector3<f64>,
+    /// Velocity error (m/s), INS mode only.
+    pub delta_v_eb_n: Vector3<f64>,
+    /// Attitude error, NED Euler angles (rad).
+    pub delta_eul_nb_n: Vector3<f64>,
+}
+
+/// Everything one filter epoch (or the initial state at t = 0) exposes.
+#[derive(Clone, Copy, Debug)]
+pub struct KfEpoch<'a> {
+    /// Truth epoch index (0 for the initial state).
+    pub k: usize,
+    pub nav: &'a NavState,
+    pub bias: &'a ImuBias,
+    pub p: &'a Mat15,
+    pub fix: &'a GnssFix,
+    pub truth: &'a TruthEpoch,
+}
+
+/// Receives a run's results as they are produced. Every method has an
+/// empty default.
+pub trait Observer {
+    /// The solution at t = 0. In INS mode `init` carries the initialization
+    /// errors, which the reference records instead of computing them.
+    fn initial(&mut self, _nav: &NavState, _truth: &TruthEpoch, _init: Option<&InitErrors>) {}
+    /// The solution after IMU epoch `k` (after any filter correction).
+    fn imu_epoch(&mut self, _k: usize, _nav: &NavState, _truth: &TruthEpoch) {}
+    /// The filter state at t = 0 (`k == 0`) and after every filter update.
+    fn kf_epoch(&mut self, _e: &KfEpoch<'_>) {}
+}
+
+/// An observer that records nothing.
+impl Observer for () {}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunOutcome {
+    /// Reached the end of the profile.
+    Completed,
+    /// The numbers blew up or the GNSS solution failed at time `t`.
+    Diverged { t: f64, reason: String },
+}
+
+/// Unaided INS run along `truth`. Groves' `Inertial_navigation_ECEF`.
+pub fn run_ins<R: Rng + ?Sized>(
+    truth: &Truth,
+    imu: &ImuErrors,
+    init: &InitErrors,
+    rng: &mut R,
+    obs: &mut impl Observer,
+) -> RunOutcome {
+    let e0 = &truth.epochs[0];
+    // Groves' Initialize_NED: R_N, R_E at the true latitude.
+    let (r_n, r_e) = radii_of_curvature(e0.ned.lat);
+    let lat = e0.ned.lat + init.delta_r_eb_n.x / (r_n + e0.ned.h);
+    let lon = e0.ned.lon + init.delta_r_eb_n.y / ((r_e + e0.ned.h) * e0.ned.lat.cos());
+    let h = e0.ned.h - init.delta_r_eb_n.z;
+    let v_eb_n = e0.ned.v_eb_n + init.delta_v_eb_n;
+    // Groves (5.109), (5.111): C_b_n,est = Euler_to_CTM(-delta) C_b_n,true
+    let c_b_n = euler_to_ctm(&-init.delta_eul_nb_n) * e0.ned.c_b_n;
+    let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(lat, lon, h, &v_eb_n, &c_b_n);
+    let mut nav = NavState { r_eb_e, v_eb_e, c_b_e };
+    obs.initial(&nav, e0, Some(init));
+    let mut res = QuantResiduals::default();
+    for k in 1..truth.len() {
+        let (z_a, z_g) = draw_imu_noise(rng);
+        let meas = imu_model(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], imu, &z_a, &z_g, &mut res);
+        nav = nav_equations_ecef(truth.tau_i[k], &nav, &meas.f_ib_b, &meas.omega_ib_b);
+        if !nav_is_finite(&nav) {
+            return RunOutcome::Diverged { t: truth.epochs[k].t, reason: "navigation solution is not finite".into() };
+        }
+        obs.imu_epoch(k, &nav, &truth.epochs[k]);
+    }
+    RunOutcome::Completed
+}
+
+fn nav_is_finite(nav: &NavState) -> bool {
+    nav.r_eb_e.iter().chain(nav.v_eb_e.iter()).chain(nav.c_b_e.iter()).all(|v| v.is_finite())
+}
+
+/// Configuration of one loosely-coupled run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LcConfig {
+    pub imu: ImuErrors,
+    pub init: InitErrors,
+    pub gnss: GnssConfig,
+    pub kf: KfConfig,
+}
+
+/// Loosely-coupled INS/GNSS run along `truth`. Groves'
+/// `Loosely_coupled_INS_GNSS`: covariance propagated only at GNSS epochs,
+/// `>=` epoch test, the KF fed this epoch's corrected f_ib_b and the
+/// previous epoch's latitude.
+pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
+    let gnss = &cfg.gnss;
+    let e0 = &truth.epochs[0];
+    let mut meas = [GnssMeasurement::default(); MAX_SATS];
+
+    // t = 0: satellites, range biases, measurements and the first fix
+    // from the configured prediction (Groves: the Earth's centre).
+    let sats = satellite_positions_and_velocities(e0.t, gnss);
+    let biases = initialize_gnss_biases(&sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, gnss, rng);
+    let n = generate_gnss_measurements(
+        e0.t, &sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, &e0.nav.v_eb_e, &biases, gnss, rng, &mut meas,
+    );
+    let mut fix = match gnss_ls_position_velocity(&meas, n, &gnss.init_est_r_ea_e, &Vector3::zeros()) {
+        Ok(f) => f,
+        Err(e) => return RunOutcome::Diverged { t: e0.t, reason: format!("initial GNSS fix: {e}") },
+    };
+    // INS position and velocity from the fix; attitude = truth perturbed (5.109), (5.111),
+    // resolved with the fix's latitude and longitude.
+    let est0 = ecef_to_ned(&fix.r_ea_e, &fix.v_ea_e, &nalgebra::Matrix3::identity());
+    let c_b_n = euler_to_ctm(&-cfg.init.delta_eul_nb_n) * e0.ned.c_b_n;
+    let (_, _, c_b_e) = ned_to_ecef(est0.lat, est0.lon, est0.h, &est0.v_eb_n, &c_b_n);
+    let mut nav = NavState { r_eb_e: fix.r_ea_e, v_eb_e: fix.v_ea_e, c_b_e };
+    let mut p = initialize_p_matrix(&cfg.kf);
+    let mut bias = ImuBias::default();
+    obs.initial(&nav, e0, None);
+    obs.kf_epoch(&KfEpoch { k: 0, nav: &nav, bias: &bias, p: &p, fix: &fix, truth: e0 });
+
+    let mut res = QuantResiduals::default();
+    let mut time_last_gnss = e0.t;
+    for k in 1..truth.len() {
+        let te = &truth.epochs[k];
+        let (z_a, z_g) = draw_imu_noise(rng);
+        let raw = imu_model(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], &cfg.imu, &z_a, &z_g, &mut res);
+        let f_ib_b = raw.f_ib_b - bias.b_a;
+        let omega_ib_b = raw.omega_ib_b - bias.b_g;
+        let prev = nav;
+        nav = nav_equations_ecef(truth.tau_i[k], &prev, &f_ib_b, &omega_ib_b);
+        if te.t - time_last_gnss >= gnss.epoch_interval {
+            let tau_s = te.t - time_last_gnss;
+            time_last_gnss = te.t;
+            let sats = satellite_positions_and_velocities(te.t, gnss);
+            let n = generate_gnss_measurements(
+                te.t, &sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon, &te.nav.v_eb_e, &biases, gnss, rng, &mut meas,
+            );
+            fix = match gnss_ls_position_velocity(&meas, n, &fix.r_ea_e, &fix.v_ea_e) {
+                Ok(f) => f,
+                Err(e) => return RunOutcome::Diverged { t: te.t, reason: format!("GNSS fix: {e}") },
+            };
+            // The reference's est_L_b: latitude of the previous epoch's solution.
+            let (est_l_b, _, _) = ecef_to_llh(&prev.r_eb_e);
+            if lc_kf_epoch(&fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, &cfg.kf).is_err()
+                || !p.iter().all(|v| v.is_finite())
+            {
+                return RunOutcome::Diverged { t: te.t, reason: "filter covariance is not finite".into() };
+            }
+            obs.kf_epoch(&KfEpoch { k, nav: &nav, bias: &bias, p: &p, fix: &fix, truth: te });
+        }
+        if !nav_is_finite(&nav) {
+            return RunOutcome::Diverged { t: te.t, reason: "navigation solution is not finite".into() };
+        }
+        obs.imu_epoch(k, &nav, te);
+    }
+    RunOutcome::Completed
+}

@@ -1,0 +1,71 @@
+//! The truth trajectory in the form the simulation consumes: every epoch
+//! in NED and ECEF, and the true IMU kinematics of every interval.
+//!
+//! Computed once per profile and shared read-only by every run (nothing
+//! here depends on the IMU or the random draws).
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::frames::{NedSolution, euler_to_ctm, ned_to_ecef};
+use crate::kinematics::kinematics_ecef;
+use crate::nav::NavState;
+use crate::profile::Profile;
+
+/// One truth epoch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TruthEpoch {
+    pub t: f64,
+    pub ned: NedSolution,
+    pub nav: NavState,
+}
+
+/// Precomputed truth: epochs and, for every k >= 1, the interval
+/// tau_i = t_k - t_{k-1} with the true mean f_ib_b and omega_ib_b over it
+/// (index 0 holds zeros).
+#[derive(Clone, Debug)]
+pub struct Truth {
+    pub epochs: Vec<TruthEpoch>,
+    pub tau_i: Vec<f64>,
+    pub f_ib_b: Vec<Vector3<f64>>,
+    pub omega_ib_b: Vec<Vector3<f64>>,
+}
+
+impl Truth {
+    /// Convert every profile row to ECEF and derive the kinematics
+    /// (Groves' `Kinematics_ECEF`).
+    pub fn from_profile(profile: &Profile) -> Truth {
+        let n = profile.rows.len();
+        let mut epochs = Vec::with_capacity(n);
+        for row in &profile.rows {
+            // Groves (2.22): C_b_n = Euler_to_CTM(eul)'
+            let c_b_n: Matrix3<f64> = euler_to_ctm(&row.eul_nb).transpose();
+            let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(row.lat, row.lon, row.h, &row.v_eb_n, &c_b_n);
+            epochs.push(TruthEpoch {
+                t: row.t,
+                ned: NedSolution { lat: row.lat, lon: row.lon, h: row.h, v_eb_n: row.v_eb_n, c_b_n },
+                nav: NavState { r_eb_e, v_eb_e, c_b_e },
+            });
+        }
+        let mut tau_i = vec![0.0; n];
+        let mut f_ib_b = vec![Vector3::zeros(); n];
+        let mut omega_ib_b = vec![Vector3::zeros(); n];
+        for k in 1..n {
+            let (old, new) = (&epochs[k - 1].nav, &epochs[k].nav);
+            tau_i[k] = epochs[k].t - epochs[k - 1].t;
+            let (f, w) = kinematics_ecef(tau_i[k], &new.c_b_e, &old.c_b_e, &new.v_eb_e, &old.v_eb_e, &old.r_eb_e);
+            f_ib_b[k] = f;
+            omega_ib_b[k] = w;
+        }
+        Truth { epochs, tau_i, f_ib_b, omega_ib_b }
+    }
+
+    /// Number of epochs.
+    pub fn len(&self) -> usize {
+        self.epochs.len()
+    }
+
+    /// True if there are no epochs.
+    pub fn is_empty(&self) -> bool {
+        self.epochs.is_empty()
+    }
+}
