@@ -12,6 +12,8 @@
 //! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
 //! truth**.
 
+pub mod cli;
+pub mod dynamics;
 pub mod earth;
 pub mod error;
 pub mod fmt;
@@ -20,9 +22,13 @@ pub mod gnss;
 pub mod imu;
 pub mod kf;
 pub mod kinematics;
+pub mod motion;
 pub mod nav;
 pub mod profile;
 pub mod run;
+pub mod scenario;
+pub mod trace;
 pub mod truth;
+pub mod yaml;
 
 pub use error::{Error, Result};

@@ -1,0 +1,132 @@
+//! Command-line interface: clap structs ("low" arguments) and the
+//! commands that turn them into validated runs.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::dynamics::MotionStats;
+use crate::error::{Error, Result};
+use crate::motion;
+use crate::profile::Profile;
+use crate::run::RunOutcome;
+use crate::scenario::{ProfileSource, Scenario};
+use crate::truth::Truth;
+
+/// imucheck: can a basic INS/GNSS Kalman filter calibrate this IMU in-run?
+#[derive(Parser, Debug)]
+#[command(name = "imucheck", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Export a built-in truth profile in Groves' CSV format and print its statistics.
+    Profile {
+        /// Which scenario.
+        #[arg(value_enum)]
+        scenario: BuiltIn,
+        /// Write the profile to this CSV file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print duration, speed range, k_f and k_w.
+        #[arg(long)]
+        stats: bool,
+    },
+    /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
+    Trace {
+        /// Scenario file (YAML, SI units, Groves' configuration names).
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// The built-in truth scenarios.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum BuiltIn {
+    Car,
+    Quadcopter,
+}
+
+impl BuiltIn {
+    pub fn name(self) -> &'static str {
+        match self {
+            BuiltIn::Car => "car",
+            BuiltIn::Quadcopter => "quadcopter",
+        }
+    }
+}
+
+/// Load a profile: a built-in scenario by name, or a Groves CSV file.
+pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
+    match source {
+        ProfileSource::BuiltIn(name) => motion::builtin(name)
+            .map(|m| m.render())
+            .ok_or_else(|| Error::new("<profile>", format!("unknown built-in profile `{name}`; allowed: car, quadcopter"))),
+        ProfileSource::File(p) => Profile::read_csv(p),
+    }
+}
+
+/// Exit status of a command that ran: 0 ok / pass, 1 fail.
+pub type Status = i32;
+
+/// Run the parsed command line.
+pub fn run(cli: Cli) -> Result<Status> {
+    match cli.command {
+        Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
+        Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
+    }
+}
+
+fn cmd_profile(which: BuiltIn, out: Option<&Path>, stats: bool) -> Result<Status> {
+    let profile = load_profile(&ProfileSource::BuiltIn(which.name().into()))?;
+    if let Some(path) = out {
+        std::fs::write(path, profile.to_csv()).map_err(|e| Error::io(path, &e))?;
+        eprintln!("wrote {} ({} epochs)", path.display(), profile.rows.len());
+    }
+    if stats || out.is_none() {
+        let s = MotionStats::of(&Truth::from_profile(&profile));
+        println!("profile    {}", which.name());
+        println!("duration   {:.2} s ({} epochs at 100 Hz)", s.duration, profile.rows.len());
+        println!("speed      {:.2} to {:.2} m/s", s.speed_min, s.speed_max);
+        let (a, w) = (s.k_f_axes, s.k_w_axes);
+        println!("k_f        {:.4} m/s^2  (x {:.4}, y {:.4}, z {:.4})", s.k_f, a.x, a.y, a.z);
+        println!("k_w        {:.6} rad/s  (x {:.6}, y {:.6}, z {:.6})", s.k_w, w.x, w.y, w.z);
+    }
+    Ok(0)
+}
+
+fn cmd_trace(scenario_path: &Path, out: &Path) -> Result<Status> {
+    let scenario = Scenario::read(scenario_path)?;
+    let profile = load_profile(&scenario.profile).map_err(|mut e| {
+        if e.file == Path::new("<profile>") {
+            e.file = scenario_path.to_path_buf();
+            e.field = Some("profile".into());
+        }
+        e
+    })?;
+    let truth = Truth::from_profile(&profile);
+    let summary = crate::trace::write_trace(&scenario, &truth, out)?;
+    let d = summary.final_delta_r_eb_n;
+    match summary.outcome {
+        RunOutcome::Completed => {
+            println!(
+                "trace: {} epochs written to {}; final position error N {:.6} E {:.6} D {:.6} m",
+                summary.epochs,
+                out.display(),
+                d.x,
+                d.y,
+                d.z
+            );
+            Ok(0)
+        }
+        RunOutcome::Diverged { t, reason } => {
+            println!("trace: run diverged at t = {t} s ({reason}); {} epochs written to {}", summary.epochs, out.display());
+            Ok(1)
+        }
+    }
+}
