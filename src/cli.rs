@@ -64,9 +64,14 @@ impl BuiltIn {
 /// Load a profile: a built-in scenario by name, or a Groves CSV file.
 pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
     match source {
-        ProfileSource::BuiltIn(name) => motion::builtin(name)
-            .map(|m| m.render())
-            .ok_or_else(|| Error::new("<profile>", format!("unknown built-in profile `{name}`; allowed: car, quadcopter"))),
+        ProfileSource::BuiltIn(name) => {
+            motion::builtin(name).map(|m| m.render()).ok_or_else(|| {
+                Error::new(
+                    "<profile>",
+                    format!("unknown built-in profile `{name}`; allowed: car, quadcopter"),
+                )
+            })
+        }
         ProfileSource::File(p) => Profile::read_csv(p),
     }
 }
@@ -77,7 +82,11 @@ pub type Status = i32;
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<Status> {
     match cli.command {
-        Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
+        Command::Profile {
+            scenario,
+            out,
+            stats,
+        } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
     }
 }
@@ -91,11 +100,21 @@ fn cmd_profile(which: BuiltIn, out: Option<&Path>, stats: bool) -> Result<Status
     if stats || out.is_none() {
         let s = MotionStats::of(&Truth::from_profile(&profile));
         println!("profile    {}", which.name());
-        println!("duration   {:.2} s ({} epochs at 100 Hz)", s.duration, profile.rows.len());
+        println!(
+            "duration   {:.2} s ({} epochs at 100 Hz)",
+            s.duration,
+            profile.rows.len()
+        );
         println!("speed      {:.2} to {:.2} m/s", s.speed_min, s.speed_max);
         let (a, w) = (s.k_f_axes, s.k_w_axes);
-        println!("k_f        {:.4} m/s^2  (x {:.4}, y {:.4}, z {:.4})", s.k_f, a.x, a.y, a.z);
-        println!("k_w        {:.6} rad/s  (x {:.6}, y {:.6}, z {:.6})", s.k_w, w.x, w.y, w.z);
+        println!(
+            "k_f        {:.4} m/s^2  (x {:.4}, y {:.4}, z {:.4})",
+            s.k_f, a.x, a.y, a.z
+        );
+        println!(
+            "k_w        {:.6} rad/s  (x {:.6}, y {:.6}, z {:.6})",
+            s.k_w, w.x, w.y, w.z
+        );
     }
     Ok(0)
 }
@@ -125,7 +144,11 @@ fn cmd_trace(scenario_path: &Path, out: &Path) -> Result<Status> {
             Ok(0)
         }
         RunOutcome::Diverged { t, reason } => {
-            println!("trace: run diverged at t = {t} s ({reason}); {} epochs written to {}", summary.epochs, out.display());
+            println!(
+                "trace: run diverged at t = {t} s ({reason}); {} epochs written to {}",
+                summary.epochs,
+                out.display()
+            );
             Ok(1)
         }
     }

@@ -38,7 +38,11 @@ pub struct MotionStats {
 pub fn movmean(x: &[f64], w: usize) -> Vec<f64> {
     let n = x.len();
     let w = w.max(1);
-    let (kb, kf) = if w % 2 == 1 { ((w - 1) / 2, (w - 1) / 2) } else { (w / 2, w / 2 - 1) };
+    let (kb, kf) = if w % 2 == 1 {
+        ((w - 1) / 2, (w - 1) / 2)
+    } else {
+        (w / 2, w / 2 - 1)
+    };
     let mut prefix = vec![0.0; n + 1];
     for i in 0..n {
         prefix[i + 1] = prefix[i] + x[i];
@@ -75,7 +79,9 @@ impl MotionStats {
         let w1 = (T_U / dt).round() as usize;
         let w2 = (10.0 * T_U / dt).round() as usize;
         let speeds = truth.epochs.iter().map(|e| e.ned.v_eb_n.norm());
-        let (speed_min, speed_max) = speeds.fold((f64::INFINITY, 0.0f64), |(lo, hi), s| (lo.min(s), hi.max(s)));
+        let (speed_min, speed_max) = speeds.fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+            (lo.min(s), hi.max(s))
+        });
         let k_f_axes = k_stat(f, w1, w2);
         let k_w_axes = k_stat(w, w1, w2);
         MotionStats {

@@ -22,7 +22,12 @@ pub struct Error {
 
 impl Error {
     pub fn new(file: impl AsRef<Path>, message: impl Into<String>) -> Self {
-        Error { file: file.as_ref().to_path_buf(), line: None, field: None, message: message.into() }
+        Error {
+            file: file.as_ref().to_path_buf(),
+            line: None,
+            field: None,
+            message: message.into(),
+        }
     }
     pub fn at_line(mut self, line: usize) -> Self {
         self.line = Some(line);

@@ -5,10 +5,20 @@
 /// Format `x` with the shortest digits that round-trip, `%g` style.
 pub fn fmt_g(x: f64) -> String {
     if x == 0.0 {
-        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
+        return if x.is_sign_negative() {
+            "-0".into()
+        } else {
+            "0".into()
+        };
     }
     if !x.is_finite() {
-        return if x.is_nan() { "NaN".into() } else if x > 0.0 { "Inf".into() } else { "-Inf".into() };
+        return if x.is_nan() {
+            "NaN".into()
+        } else if x > 0.0 {
+            "Inf".into()
+        } else {
+            "-Inf".into()
+        };
     }
     let e = format!("{x:e}"); // shortest round-trip mantissa, e.g. "4.6861481352739149e-6"
     let (mant, exp) = e.split_once('e').unwrap_or((&e, "0"));
@@ -27,10 +37,18 @@ mod tests {
 
     #[test]
     fn round_trips_and_layout() {
-        for &x in &[4.6861481352739149e-06, 0.1, 1e-7, -3.5e20, 123456.789, 6378137.0, 2.0f64.sqrt()] {
+        for &x in &[
+            4.686148135273915e-06,
+            0.1,
+            1e-7,
+            -3.5e20,
+            123456.789,
+            6378137.0,
+            2.0f64.sqrt(),
+        ] {
             assert_eq!(fmt_g(x).parse::<f64>().unwrap(), x);
         }
-        assert_eq!(fmt_g(4.6861481352739149e-06), "4.686148135273915e-06");
+        assert_eq!(fmt_g(4.686148135273915e-06), "4.686148135273915e-06");
         assert_eq!(fmt_g(0.5), "0.5");
         assert_eq!(fmt_g(-0.0), "-0");
     }

@@ -89,6 +89,8 @@ pub enum KfError {
 /// correct the navigation solution and accumulate the bias estimates.
 /// `meas_f_ib_b` is the single current (bias-corrected) IMU sample and
 /// `est_l_b_old` the latitude from the previous IMU epoch, as the reference.
+/// The argument list mirrors Groves' `LC_KF_Epoch` one for one.
+#[allow(clippy::too_many_arguments)]
 pub fn lc_kf_epoch(
     gnss: &GnssFix,
     tau_s: f64,
@@ -106,17 +108,22 @@ pub fn lc_kf_epoch(
     // 1. Transition matrix, first order. Groves (14.50)
     let mut Phi = Mat15::identity();
     let i3 = Matrix3::identity();
-    Phi.fixed_view_mut::<3, 3>(ATT, ATT).copy_from(&(i3 - Omega_ie * tau_s));
-    Phi.fixed_view_mut::<3, 3>(ATT, BG).copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(ATT, ATT)
+        .copy_from(&(i3 - Omega_ie * tau_s));
+    Phi.fixed_view_mut::<3, 3>(ATT, BG)
+        .copy_from(&(c_b_e * tau_s));
     Phi.fixed_view_mut::<3, 3>(VEL, ATT)
         .copy_from(&(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
-    Phi.fixed_view_mut::<3, 3>(VEL, VEL).copy_from(&(i3 - 2.0 * Omega_ie * tau_s));
+    Phi.fixed_view_mut::<3, 3>(VEL, VEL)
+        .copy_from(&(i3 - 2.0 * Omega_ie * tau_s));
     let geocentric = geocentric_radius(est_l_b_old);
     // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
     let grav_block = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
     Phi.fixed_view_mut::<3, 3>(VEL, POS).copy_from(&grav_block);
-    Phi.fixed_view_mut::<3, 3>(VEL, BA).copy_from(&(c_b_e * tau_s));
-    Phi.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&(i3 * tau_s));
+    Phi.fixed_view_mut::<3, 3>(VEL, BA)
+        .copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(POS, VEL)
+        .copy_from(&(i3 * tau_s));
 
     // 2. System noise. Groves (14.82)
     let mut q_diag = Vec15::zeros();
@@ -154,8 +161,12 @@ pub fn lc_kf_epoch(
     let K = pht * s_inv;
     // 8. Innovation. Groves (14.102), zero lever arm.
     let mut delta_z = SVector::<f64, 6>::zeros();
-    delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
-    delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
+    delta_z
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&(gnss.r_ea_e - nav.r_eb_e));
+    delta_z
+        .fixed_rows_mut::<3>(3)
+        .copy_from(&(gnss.v_ea_e - nav.v_eb_e));
     // 9-10. Update. Groves (3.24), (3.25)
     let x = K * delta_z;
     *p = (Mat15::identity() - K * H) * p_prop;

@@ -18,7 +18,11 @@ pub fn c_earth(alpha_ie: f64) -> Matrix3<f64> {
 /// Mean body-to-ECEF matrix over an interval with attitude increment
 /// `alpha_ib_b` and Earth rotation angle `alpha_ie`. Groves (5.84), (5.85).
 #[inline]
-pub fn ave_c_b_e(old_c_b_e: &Matrix3<f64>, alpha_ib_b: &Vector3<f64>, alpha_ie: f64) -> Matrix3<f64> {
+pub fn ave_c_b_e(
+    old_c_b_e: &Matrix3<f64>,
+    alpha_ib_b: &Vector3<f64>,
+    alpha_ie: f64,
+) -> Matrix3<f64> {
     let mag_alpha = alpha_ib_b.norm();
     let earth = 0.5 * skew(&Vector3::new(0.0, 0.0, alpha_ie)) * old_c_b_e;
     if mag_alpha > 1e-8 {

@@ -35,15 +35,33 @@ pub struct Segment {
 impl Segment {
     /// Constant motion for `duration` seconds.
     pub const fn hold(duration: f64) -> Segment {
-        Segment { duration, d_speed: 0.0, d_heading: 0.0, d_climb: 0.0, ramp: 0.0 }
+        Segment {
+            duration,
+            d_speed: 0.0,
+            d_heading: 0.0,
+            d_climb: 0.0,
+            ramp: 0.0,
+        }
     }
     /// Change speed by `d_speed` over `duration`.
     pub const fn speed(duration: f64, d_speed: f64, ramp: f64) -> Segment {
-        Segment { duration, d_speed, d_heading: 0.0, d_climb: 0.0, ramp }
+        Segment {
+            duration,
+            d_speed,
+            d_heading: 0.0,
+            d_climb: 0.0,
+            ramp,
+        }
     }
     /// Turn by `d_heading_deg` degrees over `duration`.
     pub fn turn(duration: f64, d_heading_deg: f64, ramp: f64) -> Segment {
-        Segment { duration, d_speed: 0.0, d_heading: d_heading_deg * DEG_TO_RAD, d_climb: 0.0, ramp }
+        Segment {
+            duration,
+            d_speed: 0.0,
+            d_heading: d_heading_deg * DEG_TO_RAD,
+            d_climb: 0.0,
+            ramp,
+        }
     }
     /// The same segment with a climb-rate change added.
     pub const fn climbing(mut self, d_climb: f64) -> Segment {
@@ -84,7 +102,13 @@ pub struct MotionSpec {
 /// Integral over [0, t] of the unit-height trapezoid with raised-cosine
 /// ramps of length `tau` on a segment of length `dur`.
 fn shape_integral(t: f64, dur: f64, tau: f64) -> f64 {
-    let ramp = |s: f64| if tau > 0.0 { 0.5 * s - tau / (2.0 * PI) * (PI * s / tau).sin() } else { 0.0 };
+    let ramp = |s: f64| {
+        if tau > 0.0 {
+            0.5 * s - tau / (2.0 * PI) * (PI * s / tau).sin()
+        } else {
+            0.0
+        }
+    };
     let t = t.clamp(0.0, dur);
     if t <= tau {
         ramp(t)
@@ -126,7 +150,14 @@ impl MotionSpec {
     }
 
     fn state(&self, t: f64) -> State {
-        let mut st = State { speed: self.speed, heading: self.heading, climb: self.climb, accel: 0.0, heading_rate: 0.0, climb_accel: 0.0 };
+        let mut st = State {
+            speed: self.speed,
+            heading: self.heading,
+            climb: self.climb,
+            accel: 0.0,
+            heading_rate: 0.0,
+            climb_accel: 0.0,
+        };
         let mut t0 = 0.0;
         for seg in &self.segments {
             let tau = seg.ramp.min(0.5 * seg.duration);
@@ -178,7 +209,14 @@ impl MotionSpec {
                 -st.climb_accel,
             );
             let eul_nb = self.attitude(&st, &v_eb_n, &a_n);
-            rows.push(ProfileRow { t, lat, lon, h, v_eb_n, eul_nb });
+            rows.push(ProfileRow {
+                t,
+                lat,
+                lon,
+                h,
+                v_eb_n,
+                eul_nb,
+            });
         }
         Profile { rows }
     }
@@ -190,7 +228,11 @@ impl MotionSpec {
             Vehicle::Multirotor { drag } => {
                 // Thrust per unit mass T = a - g + drag v (NED, g down).
                 let g = 9.81;
-                let thrust = Vector3::new(a_n.x + drag * v_eb_n.x, a_n.y + drag * v_eb_n.y, a_n.z - g + drag * v_eb_n.z);
+                let thrust = Vector3::new(
+                    a_n.x + drag * v_eb_n.x,
+                    a_n.y + drag * v_eb_n.y,
+                    a_n.z - g + drag * v_eb_n.z,
+                );
                 let u = -thrust / thrust.norm(); // body z axis in NED
                 let (sin_psi, cos_psi) = st.heading.sin_cos();
                 let u_f = u.x * cos_psi + u.y * sin_psi;

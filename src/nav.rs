@@ -45,5 +45,9 @@ pub fn nav_equations_ecef(
         + tau_i * (f_ib_e + gravity_ecef(&old.r_eb_e) - 2.0 * skew(&omega_ie_e()) * old.v_eb_e);
     // Groves (5.38): trapezoidal position update.
     let r_eb_e = old.r_eb_e + (v_eb_e + old.v_eb_e) * 0.5 * tau_i;
-    NavState { r_eb_e, v_eb_e, c_b_e }
+    NavState {
+        r_eb_e,
+        v_eb_e,
+        c_b_e,
+    }
 }

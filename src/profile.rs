@@ -33,7 +33,18 @@ pub struct Profile {
     pub rows: Vec<ProfileRow>,
 }
 
-const COLUMNS: [&str; 10] = ["time", "latitude", "longitude", "height", "v_N", "v_E", "v_D", "roll", "pitch", "yaw"];
+const COLUMNS: [&str; 10] = [
+    "time",
+    "latitude",
+    "longitude",
+    "height",
+    "v_N",
+    "v_E",
+    "v_D",
+    "roll",
+    "pitch",
+    "yaw",
+];
 
 /// Largest file read as a profile (a 1 h profile at 100 Hz is ~40 MB).
 const MAX_PROFILE_BYTES: u64 = 256 * 1024 * 1024;
@@ -43,7 +54,13 @@ impl Profile {
     pub fn read_csv(path: &Path) -> Result<Profile> {
         let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
         if meta.len() > MAX_PROFILE_BYTES {
-            return Err(Error::new(path, format!("file is {} bytes; profiles are limited to {MAX_PROFILE_BYTES}", meta.len())));
+            return Err(Error::new(
+                path,
+                format!(
+                    "file is {} bytes; profiles are limited to {MAX_PROFILE_BYTES}",
+                    meta.len()
+                ),
+            ));
         }
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
         Profile::parse_csv(&text, path)
@@ -69,7 +86,9 @@ impl Profile {
             let mut v = [0.0; 10];
             for (c, f) in fields.iter().enumerate() {
                 let x: f64 = f.trim().parse().map_err(|_| {
-                    Error::new(path, format!("`{}` is not a number", f.trim())).at_line(line_no).in_field(COLUMNS[c])
+                    Error::new(path, format!("`{}` is not a number", f.trim()))
+                        .at_line(line_no)
+                        .in_field(COLUMNS[c])
                 })?;
                 if !x.is_finite() {
                     return Err(Error::new(path, format!("`{}` is not finite", f.trim()))
@@ -86,9 +105,12 @@ impl Profile {
                     .in_field("time"));
             }
             if v[1].abs() > 90.0 {
-                return Err(Error::new(path, format!("latitude {} deg is outside [-90, 90]", v[1]))
-                    .at_line(line_no)
-                    .in_field("latitude"));
+                return Err(Error::new(
+                    path,
+                    format!("latitude {} deg is outside [-90, 90]", v[1]),
+                )
+                .at_line(line_no)
+                .in_field("latitude"));
             }
             rows.push(ProfileRow {
                 t: v[0],
@@ -96,11 +118,18 @@ impl Profile {
                 lon: v[2] * DEG_TO_RAD_GROVES,
                 h: v[3],
                 v_eb_n: Vector3::new(v[4], v[5], v[6]),
-                eul_nb: Vector3::new(v[7] * DEG_TO_RAD_GROVES, v[8] * DEG_TO_RAD_GROVES, v[9] * DEG_TO_RAD_GROVES),
+                eul_nb: Vector3::new(
+                    v[7] * DEG_TO_RAD_GROVES,
+                    v[8] * DEG_TO_RAD_GROVES,
+                    v[9] * DEG_TO_RAD_GROVES,
+                ),
             });
         }
         if rows.len() < 2 {
-            return Err(Error::new(path, format!("found {} data rows; a profile needs at least 2", rows.len())));
+            return Err(Error::new(
+                path,
+                format!("found {} data rows; a profile needs at least 2", rows.len()),
+            ));
         }
         Ok(Profile { rows })
     }
@@ -159,7 +188,8 @@ mod tests {
         let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,3,4,5,6,7,8\n", p).unwrap_err();
         assert_eq!(e.line, Some(2));
         assert!(e.message.contains("9 columns"), "{e}");
-        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,abc,4,5,6,7,8,9\n", p).unwrap_err();
+        let e =
+            Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,abc,4,5,6,7,8,9\n", p).unwrap_err();
         assert_eq!((e.line, e.field.as_deref()), (Some(2), Some("height")));
         let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0,1,2,3,4,5,6,7,8,9\n", p).unwrap_err();
         assert!(e.message.contains("strictly increasing"), "{e}");

@@ -15,8 +15,8 @@ use rand::Rng;
 use crate::earth::radii_of_curvature;
 use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::gnss::{
-    GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, generate_gnss_measurements, gnss_ls_position_velocity,
-    initialize_gnss_biases, satellite_positions_and_velocities,
+    GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, generate_gnss_measurements,
+    gnss_ls_position_velocity, initialize_gnss_biases, satellite_positions_and_velocities,
 };
 use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::kf::{ImuBias, KfConfig, Mat15, initialize_p_matrix, lc_kf_epoch};
@@ -88,23 +88,79 @@ pub fn run_ins<R: Rng + ?Sized>(
     // Groves (5.109), (5.111): C_b_n,est = Euler_to_CTM(-delta) C_b_n,true
     let c_b_n = euler_to_ctm(&-init.delta_eul_nb_n) * e0.ned.c_b_n;
     let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(lat, lon, h, &v_eb_n, &c_b_n);
-    let mut nav = NavState { r_eb_e, v_eb_e, c_b_e };
+    let mut nav = NavState {
+        r_eb_e,
+        v_eb_e,
+        c_b_e,
+    };
     obs.initial(&nav, e0, Some(init));
     let mut res = QuantResiduals::default();
     for k in 1..truth.len() {
         let (z_a, z_g) = draw_imu_noise(rng);
-        let meas = imu_model(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], imu, &z_a, &z_g, &mut res);
+        let meas = imu_model(
+            truth.tau_i[k],
+            &truth.f_ib_b[k],
+            &truth.omega_ib_b[k],
+            imu,
+            &z_a,
+            &z_g,
+            &mut res,
+        );
         nav = nav_equations_ecef(truth.tau_i[k], &nav, &meas.f_ib_b, &meas.omega_ib_b);
-        if !nav_is_finite(&nav) {
-            return RunOutcome::Diverged { t: truth.epochs[k].t, reason: "navigation solution is not finite".into() };
+        if let Some(reason) = nav_blown_up(&nav) {
+            return RunOutcome::Diverged {
+                t: truth.epochs[k].t,
+                reason: reason.into(),
+            };
         }
         obs.imu_epoch(k, &nav, &truth.epochs[k]);
     }
     RunOutcome::Completed
 }
 
-fn nav_is_finite(nav: &NavState) -> bool {
-    nav.r_eb_e.iter().chain(nav.v_eb_e.iter()).chain(nav.c_b_e.iter()).all(|v| v.is_finite())
+/// P must stay a covariance: finite, symmetric (to roundoff growth of
+/// the reference's non-Joseph update) and positive definite.
+pub fn check_covariance(p: &Mat15) -> Result<(), String> {
+    if !p.iter().all(|v| v.is_finite()) {
+        return Err("filter covariance is not finite".into());
+    }
+    for i in 0..15 {
+        if p[(i, i)] <= 0.0 {
+            return Err(format!("filter variance of state {i} is not positive"));
+        }
+        for j in 0..i {
+            let scale = (p[(i, i)] * p[(j, j)]).sqrt();
+            if (p[(i, j)] - p[(j, i)]).abs() > 1e-6 * scale {
+                return Err(format!("filter covariance lost symmetry at ({i}, {j})"));
+            }
+        }
+    }
+    if (0.5 * (p + p.transpose())).cholesky().is_none() {
+        return Err("filter covariance is not positive definite".into());
+    }
+    Ok(())
+}
+
+/// Beyond these the navigation equations are meaningless: a solution
+/// 100,000 km from the Earth's centre or moving at 1,000 km/s has blown up.
+const MAX_RANGE_M: f64 = 1e8;
+const MAX_SPEED_MPS: f64 = 1e6;
+
+/// Why a navigation solution counts as blown up, if it does.
+fn nav_blown_up(nav: &NavState) -> Option<&'static str> {
+    if !nav
+        .r_eb_e
+        .iter()
+        .chain(nav.v_eb_e.iter())
+        .chain(nav.c_b_e.iter())
+        .all(|v| v.is_finite())
+    {
+        Some("navigation solution is not finite")
+    } else if nav.r_eb_e.norm() > MAX_RANGE_M || nav.v_eb_e.norm() > MAX_SPEED_MPS {
+        Some("navigation solution blew up (|r| > 1e8 m or |v| > 1e6 m/s)")
+    } else {
+        None
+    }
 }
 
 /// Configuration of one loosely-coupled run.
@@ -120,7 +176,12 @@ pub struct LcConfig {
 /// `Loosely_coupled_INS_GNSS`: covariance propagated only at GNSS epochs,
 /// `>=` epoch test, the KF fed this epoch's corrected f_ib_b and the
 /// previous epoch's latitude.
-pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
+pub fn run_lc<R: Rng + ?Sized>(
+    truth: &Truth,
+    cfg: &LcConfig,
+    rng: &mut R,
+    obs: &mut impl Observer,
+) -> RunOutcome {
     let gnss = &cfg.gnss;
     let e0 = &truth.epochs[0];
     let mut meas = [GnssMeasurement::default(); MAX_SATS];
@@ -130,29 +191,63 @@ pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: 
     let sats = satellite_positions_and_velocities(e0.t, gnss);
     let biases = initialize_gnss_biases(&sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, gnss, rng);
     let n = generate_gnss_measurements(
-        e0.t, &sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, &e0.nav.v_eb_e, &biases, gnss, rng, &mut meas,
+        e0.t,
+        &sats,
+        &e0.nav.r_eb_e,
+        e0.ned.lat,
+        e0.ned.lon,
+        &e0.nav.v_eb_e,
+        &biases,
+        gnss,
+        rng,
+        &mut meas,
     );
-    let mut fix = match gnss_ls_position_velocity(&meas, n, &gnss.init_est_r_ea_e, &Vector3::zeros()) {
-        Ok(f) => f,
-        Err(e) => return RunOutcome::Diverged { t: e0.t, reason: format!("initial GNSS fix: {e}") },
-    };
+    let mut fix =
+        match gnss_ls_position_velocity(&meas, n, &gnss.init_est_r_ea_e, &Vector3::zeros()) {
+            Ok(f) => f,
+            Err(e) => {
+                return RunOutcome::Diverged {
+                    t: e0.t,
+                    reason: format!("initial GNSS fix: {e}"),
+                };
+            }
+        };
     // INS position and velocity from the fix; attitude = truth perturbed (5.109), (5.111),
     // resolved with the fix's latitude and longitude.
     let est0 = ecef_to_ned(&fix.r_ea_e, &fix.v_ea_e, &nalgebra::Matrix3::identity());
     let c_b_n = euler_to_ctm(&-cfg.init.delta_eul_nb_n) * e0.ned.c_b_n;
     let (_, _, c_b_e) = ned_to_ecef(est0.lat, est0.lon, est0.h, &est0.v_eb_n, &c_b_n);
-    let mut nav = NavState { r_eb_e: fix.r_ea_e, v_eb_e: fix.v_ea_e, c_b_e };
+    let mut nav = NavState {
+        r_eb_e: fix.r_ea_e,
+        v_eb_e: fix.v_ea_e,
+        c_b_e,
+    };
     let mut p = initialize_p_matrix(&cfg.kf);
     let mut bias = ImuBias::default();
     obs.initial(&nav, e0, None);
-    obs.kf_epoch(&KfEpoch { k: 0, nav: &nav, bias: &bias, p: &p, fix: &fix, truth: e0 });
+    obs.kf_epoch(&KfEpoch {
+        k: 0,
+        nav: &nav,
+        bias: &bias,
+        p: &p,
+        fix: &fix,
+        truth: e0,
+    });
 
     let mut res = QuantResiduals::default();
     let mut time_last_gnss = e0.t;
     for k in 1..truth.len() {
         let te = &truth.epochs[k];
         let (z_a, z_g) = draw_imu_noise(rng);
-        let raw = imu_model(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], &cfg.imu, &z_a, &z_g, &mut res);
+        let raw = imu_model(
+            truth.tau_i[k],
+            &truth.f_ib_b[k],
+            &truth.omega_ib_b[k],
+            &cfg.imu,
+            &z_a,
+            &z_g,
+            &mut res,
+        );
         let f_ib_b = raw.f_ib_b - bias.b_a;
         let omega_ib_b = raw.omega_ib_b - bias.b_g;
         let prev = nav;
@@ -162,23 +257,55 @@ pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: 
             time_last_gnss = te.t;
             let sats = satellite_positions_and_velocities(te.t, gnss);
             let n = generate_gnss_measurements(
-                te.t, &sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon, &te.nav.v_eb_e, &biases, gnss, rng, &mut meas,
+                te.t,
+                &sats,
+                &te.nav.r_eb_e,
+                te.ned.lat,
+                te.ned.lon,
+                &te.nav.v_eb_e,
+                &biases,
+                gnss,
+                rng,
+                &mut meas,
             );
             fix = match gnss_ls_position_velocity(&meas, n, &fix.r_ea_e, &fix.v_ea_e) {
                 Ok(f) => f,
-                Err(e) => return RunOutcome::Diverged { t: te.t, reason: format!("GNSS fix: {e}") },
+                Err(e) => {
+                    return RunOutcome::Diverged {
+                        t: te.t,
+                        reason: format!("GNSS fix: {e}"),
+                    };
+                }
             };
             // The reference's est_L_b: latitude of the previous epoch's solution.
             let (est_l_b, _, _) = ecef_to_llh(&prev.r_eb_e);
-            if lc_kf_epoch(&fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, &cfg.kf).is_err()
-                || !p.iter().all(|v| v.is_finite())
+            if lc_kf_epoch(
+                &fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, &cfg.kf,
+            )
+            .is_err()
             {
-                return RunOutcome::Diverged { t: te.t, reason: "filter covariance is not finite".into() };
+                return RunOutcome::Diverged {
+                    t: te.t,
+                    reason: "innovation covariance is singular".into(),
+                };
             }
-            obs.kf_epoch(&KfEpoch { k, nav: &nav, bias: &bias, p: &p, fix: &fix, truth: te });
+            if let Err(reason) = check_covariance(&p) {
+                return RunOutcome::Diverged { t: te.t, reason };
+            }
+            obs.kf_epoch(&KfEpoch {
+                k,
+                nav: &nav,
+                bias: &bias,
+                p: &p,
+                fix: &fix,
+                truth: te,
+            });
         }
-        if !nav_is_finite(&nav) {
-            return RunOutcome::Diverged { t: te.t, reason: "navigation solution is not finite".into() };
+        if let Some(reason) = nav_blown_up(&nav) {
+            return RunOutcome::Diverged {
+                t: te.t,
+                reason: reason.into(),
+            };
         }
         obs.imu_epoch(k, &nav, te);
     }

@@ -16,8 +16,10 @@ use crate::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, run_ins, r
 use crate::scenario::{Mode, Scenario};
 use crate::truth::{Truth, TruthEpoch};
 
-const ERRORS_HEADER: &str = "time_s,dr_N_m,dr_E_m,dr_D_m,dv_N_mps,dv_E_mps,dv_D_mps,datt_N_rad,datt_E_rad,datt_D_rad";
-const PROFILE_HEADER: &str = "time_s,lat_rad,lon_rad,h_m,vN_mps,vE_mps,vD_mps,roll_rad,pitch_rad,yaw_rad";
+const ERRORS_HEADER: &str =
+    "time_s,dr_N_m,dr_E_m,dr_D_m,dv_N_mps,dv_E_mps,dv_D_mps,datt_N_rad,datt_E_rad,datt_D_rad";
+const PROFILE_HEADER: &str =
+    "time_s,lat_rad,lon_rad,h_m,vN_mps,vE_mps,vD_mps,roll_rad,pitch_rad,yaw_rad";
 const BIAS_HEADER: &str = "time_s,ba_x_mps2,ba_y_mps2,ba_z_mps2,bg_x_radps,bg_y_radps,bg_z_radps";
 const SD_HEADER: &str = "time_s,sd_att_x_rad,sd_att_y_rad,sd_att_z_rad,sd_v_x_mps,sd_v_y_mps,sd_v_z_mps,sd_r_x_m,sd_r_y_m,sd_r_z_m,sd_ba_x_mps2,sd_ba_y_mps2,sd_ba_z_mps2,sd_bg_x_radps,sd_bg_y_radps,sd_bg_z_radps";
 const CLOCK_HEADER: &str = "time_s,clock_offset_m,clock_drift_mps";
@@ -50,10 +52,20 @@ impl TraceRecorder {
             None => errors_ned(&est, &truth.ned),
         };
         self.last_delta_r_eb_n = dr;
-        row(&mut self.errors, truth.t, dr.iter().chain(dv.iter()).chain(datt.iter()).copied());
+        row(
+            &mut self.errors,
+            truth.t,
+            dr.iter().chain(dv.iter()).chain(datt.iter()).copied(),
+        );
         let eul = ctm_to_euler(&est.c_b_n.transpose());
         let p = [est.lat, est.lon, est.h];
-        row(&mut self.profile, truth.t, p.into_iter().chain(est.v_eb_n.iter().copied()).chain(eul.iter().copied()));
+        row(
+            &mut self.profile,
+            truth.t,
+            p.into_iter()
+                .chain(est.v_eb_n.iter().copied())
+                .chain(eul.iter().copied()),
+        );
     }
 }
 
@@ -66,7 +78,11 @@ impl Observer for TraceRecorder {
     }
     fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
         let t = e.truth.t;
-        row(&mut self.bias, t, e.bias.b_a.iter().chain(e.bias.b_g.iter()).copied());
+        row(
+            &mut self.bias,
+            t,
+            e.bias.b_a.iter().chain(e.bias.b_g.iter()).copied(),
+        );
         row(&mut self.kf_sd, t, (0..15).map(|i| e.p[(i, i)].sqrt()));
         row(&mut self.clock, t, e.fix.clock);
     }
@@ -87,7 +103,12 @@ pub fn write_trace(scenario: &Scenario, truth: &Truth, dir: &Path) -> Result<Tra
     let outcome = match scenario.mode {
         Mode::Ins => run_ins(truth, &scenario.imu, &scenario.init, &mut rng, &mut rec),
         Mode::Lc => {
-            let cfg = LcConfig { imu: scenario.imu, init: scenario.init, gnss: scenario.gnss, kf: scenario.kf };
+            let cfg = LcConfig {
+                imu: scenario.imu,
+                init: scenario.init,
+                gnss: scenario.gnss,
+                kf: scenario.kf,
+            };
             run_lc(truth, &cfg, &mut rng, &mut rec)
         }
     };
@@ -103,5 +124,9 @@ pub fn write_trace(scenario: &Scenario, truth: &Truth, dir: &Path) -> Result<Tra
         write("kf_sd.csv", SD_HEADER, &rec.kf_sd)?;
         write("clock.csv", CLOCK_HEADER, &rec.clock)?;
     }
-    Ok(TraceSummary { outcome, epochs: rec.errors.lines().count(), final_delta_r_eb_n: rec.last_delta_r_eb_n })
+    Ok(TraceSummary {
+        outcome,
+        epochs: rec.errors.lines().count(),
+        final_delta_r_eb_n: rec.last_delta_r_eb_n,
+    })
 }

@@ -42,8 +42,18 @@ impl Truth {
             let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(row.lat, row.lon, row.h, &row.v_eb_n, &c_b_n);
             epochs.push(TruthEpoch {
                 t: row.t,
-                ned: NedSolution { lat: row.lat, lon: row.lon, h: row.h, v_eb_n: row.v_eb_n, c_b_n },
-                nav: NavState { r_eb_e, v_eb_e, c_b_e },
+                ned: NedSolution {
+                    lat: row.lat,
+                    lon: row.lon,
+                    h: row.h,
+                    v_eb_n: row.v_eb_n,
+                    c_b_n,
+                },
+                nav: NavState {
+                    r_eb_e,
+                    v_eb_e,
+                    c_b_e,
+                },
             });
         }
         let mut tau_i = vec![0.0; n];
@@ -52,11 +62,23 @@ impl Truth {
         for k in 1..n {
             let (old, new) = (&epochs[k - 1].nav, &epochs[k].nav);
             tau_i[k] = epochs[k].t - epochs[k - 1].t;
-            let (f, w) = kinematics_ecef(tau_i[k], &new.c_b_e, &old.c_b_e, &new.v_eb_e, &old.v_eb_e, &old.r_eb_e);
+            let (f, w) = kinematics_ecef(
+                tau_i[k],
+                &new.c_b_e,
+                &old.c_b_e,
+                &new.v_eb_e,
+                &old.v_eb_e,
+                &old.r_eb_e,
+            );
             f_ib_b[k] = f;
             omega_ib_b[k] = w;
         }
-        Truth { epochs, tau_i, f_ib_b, omega_ib_b }
+        Truth {
+            epochs,
+            tau_i,
+            f_ib_b,
+            omega_ib_b,
+        }
     }
 
     /// Number of epochs.

@@ -47,12 +47,17 @@ fn elevation(c_e_n: &Matrix3<f64>, u_as_e: &Vector3<f64>) -> f64 {
 
 /// Elevation of every satellite from a user at `r_ea_e`, latitude `lat`,
 /// longitude `lon`.
-pub fn elevations(sats: &SatelliteStates, r_ea_e: &Vector3<f64>, lat: f64, lon: f64) -> [f64; MAX_SATS] {
+pub fn elevations(
+    sats: &SatelliteStates,
+    r_ea_e: &Vector3<f64>,
+    lat: f64,
+    lon: f64,
+) -> [f64; MAX_SATS] {
     let c = c_e_n(lat, lon);
     let mut el = [0.0; MAX_SATS];
-    for j in 0..sats.n {
-        let delta_r = sats.r_es_e[j] - r_ea_e;
-        el[j] = elevation(&c, &(delta_r / delta_r.norm()));
+    for (e, r_s) in el.iter_mut().zip(&sats.r_es_e[..sats.n]) {
+        let delta_r = r_s - r_ea_e;
+        *e = elevation(&c, &(delta_r / delta_r.norm()));
     }
     el
 }
@@ -80,12 +85,12 @@ pub fn initialize_gnss_biases<R: Rng + ?Sized>(
 ) -> [f64; MAX_SATS] {
     let el = elevations(sats, r_ea_e, lat, lon);
     let mut bias = [0.0; MAX_SATS];
-    for j in 0..sats.n {
-        let (s_iono, s_trop) = iono_trop_sd(el[j], config);
+    for (b, e) in bias.iter_mut().zip(&el[..sats.n]) {
+        let (s_iono, s_trop) = iono_trop_sd(*e, config);
         let z1: f64 = StandardNormal.sample(rng);
         let z2: f64 = StandardNormal.sample(rng);
         let z3: f64 = StandardNormal.sample(rng);
-        bias[j] = config.sis_err_sd * z1 + s_iono * z2 + s_trop * z3;
+        *b = config.sis_err_sd * z1 + s_iono * z2 + s_trop * z3;
     }
     bias
 }
@@ -109,9 +114,11 @@ pub fn generate_gnss_measurements<R: Rng + ?Sized>(
     let c = c_e_n(lat, lon);
     let omega_ie = skew(&omega_ie_e());
     let mut n = 0;
-    for j in 0..sats.n {
-        let r_s = sats.r_es_e[j];
-        let v_s = sats.v_es_e[j];
+    for (j, (&r_s, &v_s)) in sats.r_es_e[..sats.n]
+        .iter()
+        .zip(&sats.v_es_e[..sats.n])
+        .enumerate()
+    {
         let delta_r = r_s - r_ea_e;
         let approx_range = delta_r.norm();
         let u_as_e = delta_r / approx_range;
@@ -136,7 +143,9 @@ pub fn generate_gnss_measurements<R: Rng + ?Sized>(
                 + config.rx_clock_offset
                 + config.rx_clock_drift * t
                 + config.code_track_err_sd * z_code,
-            pseudo_range_rate: range_rate + config.rx_clock_drift + config.rate_track_err_sd * z_rate,
+            pseudo_range_rate: range_rate
+                + config.rx_clock_drift
+                + config.rate_track_err_sd * z_rate,
             r_es_e: r_s,
             v_es_e: v_s,
         };

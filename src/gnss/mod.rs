@@ -8,7 +8,9 @@ pub mod measurements;
 
 pub use constellation::{SatelliteStates, satellite_positions_and_velocities};
 pub use least_squares::{GnssFix, LsError, gnss_ls_position_velocity};
-pub use measurements::{GnssMeasurement, RangeRateLos, generate_gnss_measurements, initialize_gnss_biases};
+pub use measurements::{
+    GnssMeasurement, RangeRateLos, generate_gnss_measurements, initialize_gnss_biases,
+};
 
 use crate::earth::DEG_TO_RAD;
 

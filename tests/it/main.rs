@@ -1,4 +1,10 @@
 //! imucheck's integration tests: one binary, one module per concern.
+// Oracle values are quoted to the 17 digits the oracle prints.
+#![allow(clippy::excessive_precision)]
 
+mod cli;
+mod invariants;
 mod oracle;
+mod oracle_trace;
 mod oracle_units;
+mod profiles;

@@ -1,0 +1,70 @@
+//! Benchmarks of the simulation core (`cargo bench`). Timing lives here,
+//! never in tests.
+
+use imucheck::gnss::GnssConfig;
+use imucheck::imu::ImuErrors;
+use imucheck::run::{InitErrors, LcConfig, run_ins, run_lc};
+use imucheck::scenario::demo3_kf_config;
+use imucheck::truth::Truth;
+use nalgebra::{Matrix3, Vector3};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rand_xoshiro::rand_core::SeedableRng;
+
+fn main() {
+    divan::main();
+}
+
+fn tactical() -> ImuErrors {
+    let ug = 9.80665e-6;
+    let dph = imucheck::earth::DEG_TO_RAD / 3600.0;
+    ImuErrors {
+        b_a: Vector3::new(900.0, -1300.0, 800.0) * ug,
+        b_g: Vector3::new(-9.0, 13.0, -8.0) * dph,
+        m_a: Matrix3::new(500., -300., 200., -150., -600., 250., -250., 100., 450.) * 1e-6,
+        m_g: Matrix3::new(400., -300., 250., 0., -300., -150., 0., 0., -350.) * 1e-6,
+        g_g: Matrix3::new(0.9, -1.1, -0.6, -0.5, 1.9, -1.6, 0.3, 1.1, -1.3) * (dph / 9.80665),
+        accel_noise_root_psd: 100.0 * ug,
+        gyro_noise_root_psd: 0.01 * imucheck::earth::DEG_TO_RAD / 60.0,
+        accel_quant_level: 1e-2,
+        gyro_quant_level: 2e-4,
+    }
+}
+
+/// One loosely-coupled run along the 175 s car profile (17,500 IMU
+/// epochs, 350 filter epochs), truth precomputed.
+#[divan::bench]
+fn lc_run_car(bencher: divan::Bencher) {
+    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let cfg = LcConfig {
+        imu: tactical(),
+        init: InitErrors {
+            delta_eul_nb_n: Vector3::new(-0.05, 0.04, 1.0) * imucheck::earth::DEG_TO_RAD,
+            ..Default::default()
+        },
+        gnss: GnssConfig::groves_demo(),
+        kf: demo3_kf_config(),
+    };
+    let mut seed = 0;
+    bencher.bench_local(|| {
+        seed += 1;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        run_lc(&truth, &cfg, &mut rng, &mut ())
+    });
+}
+
+/// Unaided INS along the car profile.
+#[divan::bench]
+fn ins_run_car(bencher: divan::Bencher) {
+    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let imu = tactical();
+    bencher.bench_local(|| {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        run_ins(&truth, &imu, &InitErrors::default(), &mut rng, &mut ())
+    });
+}
+
+/// Truth preparation: render the car profile and derive its kinematics.
+#[divan::bench]
+fn truth_car() -> Truth {
+    Truth::from_profile(&imucheck::motion::car().render())
+}
