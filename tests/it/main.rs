@@ -5,6 +5,7 @@
 mod cli;
 mod invariants;
 mod oracle;
+mod oracle_stochastic;
 mod oracle_trace;
 mod oracle_units;
 mod profiles;
