@@ -65,8 +65,8 @@ fn demo3_monte_carlo_rms_matches_oracle() {
             run_lc(&truth, &cfg, &mut rng, &mut f),
             RunOutcome::Completed
         );
-        for i in 0..9 {
-            sum_sq[i] += f.0[i] * f.0[i];
+        for (s, e) in sum_sq.iter_mut().zip(f.0) {
+            *s += e * e;
         }
     }
     let oracle = read_csv("stochastic/mc30_demo3_profile1_rms_1s.csv");
