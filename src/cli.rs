@@ -64,14 +64,12 @@ impl BuiltIn {
 /// Load a profile: a built-in scenario by name, or a Groves CSV file.
 pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
     match source {
-        ProfileSource::BuiltIn(name) => {
-            motion::builtin(name).map(|m| m.render()).ok_or_else(|| {
-                Error::new(
-                    "<profile>",
-                    format!("unknown built-in profile `{name}`; allowed: car, quadcopter"),
-                )
-            })
-        }
+        ProfileSource::BuiltIn(name) => motion::builtin(name).map(|m| m.render()).ok_or_else(|| {
+            Error::new(
+                "<profile>",
+                format!("unknown built-in profile `{name}`; allowed: car, quadcopter"),
+            )
+        }),
         ProfileSource::File(p) => Profile::read_csv(p),
     }
 }
@@ -82,11 +80,7 @@ pub type Status = i32;
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<Status> {
     match cli.command {
-        Command::Profile {
-            scenario,
-            out,
-            stats,
-        } => cmd_profile(scenario, out.as_deref(), stats),
+        Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
     }
 }

@@ -79,9 +79,7 @@ impl MotionStats {
         let w1 = (T_U / dt).round() as usize;
         let w2 = (10.0 * T_U / dt).round() as usize;
         let speeds = truth.epochs.iter().map(|e| e.ned.v_eb_n.norm());
-        let (speed_min, speed_max) = speeds.fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
-            (lo.min(s), hi.max(s))
-        });
+        let (speed_min, speed_max) = speeds.fold((f64::INFINITY, 0.0f64), |(lo, hi), s| (lo.min(s), hi.max(s)));
         let k_f_axes = k_stat(f, w1, w2);
         let k_w_axes = k_stat(w, w1, w2);
         MotionStats {

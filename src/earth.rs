@@ -87,11 +87,7 @@ mod tests {
         let r_p = R_0 * (1.0 - E2).sqrt();
         let g_pole = gravity_ecef(&Vector3::new(0.0, 0.0, r_p));
         assert!((g_eq.norm() - 9.780_325_3).abs() < 2e-4, "{}", g_eq.norm());
-        assert!(
-            (g_pole.norm() - 9.832_184_9).abs() < 2e-4,
-            "{}",
-            g_pole.norm()
-        );
+        assert!((g_pole.norm() - 9.832_184_9).abs() < 2e-4, "{}", g_pole.norm());
         assert_eq!(gravity_ecef(&Vector3::zeros()), Vector3::zeros());
     }
 

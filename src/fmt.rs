@@ -5,11 +5,7 @@
 /// Format `x` with the shortest digits that round-trip, `%g` style.
 pub fn fmt_g(x: f64) -> String {
     if x == 0.0 {
-        return if x.is_sign_negative() {
-            "-0".into()
-        } else {
-            "0".into()
-        };
+        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
     }
     if !x.is_finite() {
         return if x.is_nan() {

@@ -131,11 +131,7 @@ pub struct NedSolution {
 }
 
 /// Groves' `ECEF_to_NED`: position (2.113), velocity and attitude (2.73, 2.15).
-pub fn ecef_to_ned(
-    r_eb_e: &Vector3<f64>,
-    v_eb_e: &Vector3<f64>,
-    c_b_e: &Matrix3<f64>,
-) -> NedSolution {
+pub fn ecef_to_ned(r_eb_e: &Vector3<f64>, v_eb_e: &Vector3<f64>, c_b_e: &Matrix3<f64>) -> NedSolution {
     let (lat, lon, h) = ecef_to_llh(r_eb_e);
     let c_e_n = c_e_n(lat, lon);
     NedSolution {
@@ -151,10 +147,7 @@ pub fn ecef_to_ned(
 /// Groves' `Calculate_errors_NED`: position (2.119) evaluated with true
 /// latitude and height, velocity, and attitude as minus the Euler angles of
 /// `c_b_n_est * c_b_n_true'` (5.109, 5.111).
-pub fn errors_ned(
-    est: &NedSolution,
-    truth: &NedSolution,
-) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+pub fn errors_ned(est: &NedSolution, truth: &NedSolution) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let (r_n, r_e) = radii_of_curvature(truth.lat);
     let delta_r_eb_n = Vector3::new(
         (est.lat - truth.lat) * (r_n + truth.h),
@@ -173,20 +166,11 @@ pub fn errors_ned(
 /// `c_est * c_true'` (valid for any angle below pi).
 pub fn attitude_error_vector(c_est: &Matrix3<f64>, c_true: &Matrix3<f64>) -> Vector3<f64> {
     let d = c_est * c_true.transpose();
-    let v = 0.5
-        * Vector3::new(
-            d[(2, 1)] - d[(1, 2)],
-            d[(0, 2)] - d[(2, 0)],
-            d[(1, 0)] - d[(0, 1)],
-        );
+    let v = 0.5 * Vector3::new(d[(2, 1)] - d[(1, 2)], d[(0, 2)] - d[(2, 0)], d[(1, 0)] - d[(0, 1)]);
     let cos_theta = (0.5 * (d.trace() - 1.0)).clamp(-1.0, 1.0);
     let theta = cos_theta.acos();
     let s = v.norm();
-    if s < 1e-12 || theta < 1e-9 {
-        v
-    } else {
-        v * (theta / s)
-    }
+    if s < 1e-12 || theta < 1e-9 { v } else { v * (theta / s) }
 }
 
 #[cfg(test)]

@@ -68,10 +68,7 @@ pub fn draw_imu_noise<R: Rng + ?Sized>(rng: &mut R) -> (Vector3<f64>, Vector3<f6
     for v in &mut z {
         *v = StandardNormal.sample(rng);
     }
-    (
-        Vector3::new(z[0], z[1], z[2]),
-        Vector3::new(z[3], z[4], z[5]),
-    )
+    (Vector3::new(z[0], z[1], z[2]), Vector3::new(z[3], z[4], z[5]))
 }
 
 /// Simulated IMU output for true mean `f_ib_b`, `omega_ib_b` over `tau_i`,
@@ -98,10 +95,7 @@ pub fn imu_model(
     // Groves (4.16)
     let f_u = errors.b_a + (Matrix3::identity() + errors.m_a) * true_f_ib_b + n_a;
     // Groves (4.17)
-    let w_u = errors.b_g
-        + (Matrix3::identity() + errors.m_g) * true_omega_ib_b
-        + errors.g_g * true_f_ib_b
-        + n_g;
+    let w_u = errors.b_g + (Matrix3::identity() + errors.m_g) * true_omega_ib_b + errors.g_g * true_f_ib_b + n_g;
     ImuSample {
         f_ib_b: quantize(&f_u, &mut residuals.accel, errors.accel_quant_level),
         omega_ib_b: quantize(&w_u, &mut residuals.gyro, errors.gyro_quant_level),

@@ -108,10 +108,8 @@ pub fn lc_kf_epoch(
     // 1. Transition matrix, first order. Groves (14.50)
     let mut Phi = Mat15::identity();
     let i3 = Matrix3::identity();
-    Phi.fixed_view_mut::<3, 3>(ATT, ATT)
-        .copy_from(&(i3 - Omega_ie * tau_s));
-    Phi.fixed_view_mut::<3, 3>(ATT, BG)
-        .copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(ATT, ATT).copy_from(&(i3 - Omega_ie * tau_s));
+    Phi.fixed_view_mut::<3, 3>(ATT, BG).copy_from(&(c_b_e * tau_s));
     Phi.fixed_view_mut::<3, 3>(VEL, ATT)
         .copy_from(&(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
     Phi.fixed_view_mut::<3, 3>(VEL, VEL)
@@ -120,10 +118,8 @@ pub fn lc_kf_epoch(
     // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
     let grav_block = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
     Phi.fixed_view_mut::<3, 3>(VEL, POS).copy_from(&grav_block);
-    Phi.fixed_view_mut::<3, 3>(VEL, BA)
-        .copy_from(&(c_b_e * tau_s));
-    Phi.fixed_view_mut::<3, 3>(POS, VEL)
-        .copy_from(&(i3 * tau_s));
+    Phi.fixed_view_mut::<3, 3>(VEL, BA).copy_from(&(c_b_e * tau_s));
+    Phi.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&(i3 * tau_s));
 
     // 2. System noise. Groves (14.82)
     let mut q_diag = Vec15::zeros();
@@ -161,12 +157,8 @@ pub fn lc_kf_epoch(
     let K = pht * s_inv;
     // 8. Innovation. Groves (14.102), zero lever arm.
     let mut delta_z = SVector::<f64, 6>::zeros();
-    delta_z
-        .fixed_rows_mut::<3>(0)
-        .copy_from(&(gnss.r_ea_e - nav.r_eb_e));
-    delta_z
-        .fixed_rows_mut::<3>(3)
-        .copy_from(&(gnss.v_ea_e - nav.v_eb_e));
+    delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
+    delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
     // 9-10. Update. Groves (3.24), (3.25)
     let x = K * delta_z;
     *p = (Mat15::identity() - K * H) * p_prop;

@@ -18,19 +18,14 @@ pub fn c_earth(alpha_ie: f64) -> Matrix3<f64> {
 /// Mean body-to-ECEF matrix over an interval with attitude increment
 /// `alpha_ib_b` and Earth rotation angle `alpha_ie`. Groves (5.84), (5.85).
 #[inline]
-pub fn ave_c_b_e(
-    old_c_b_e: &Matrix3<f64>,
-    alpha_ib_b: &Vector3<f64>,
-    alpha_ie: f64,
-) -> Matrix3<f64> {
+pub fn ave_c_b_e(old_c_b_e: &Matrix3<f64>, alpha_ib_b: &Vector3<f64>, alpha_ie: f64) -> Matrix3<f64> {
     let mag_alpha = alpha_ib_b.norm();
     let earth = 0.5 * skew(&Vector3::new(0.0, 0.0, alpha_ie)) * old_c_b_e;
     if mag_alpha > 1e-8 {
         let a = skew(alpha_ib_b);
         let m2 = mag_alpha * mag_alpha;
-        let bracket = Matrix3::identity()
-            + (1.0 - mag_alpha.cos()) / m2 * a
-            + (1.0 - mag_alpha.sin() / mag_alpha) / m2 * (a * a);
+        let bracket =
+            Matrix3::identity() + (1.0 - mag_alpha.cos()) / m2 * a + (1.0 - mag_alpha.sin() / mag_alpha) / m2 * (a * a);
         old_c_b_e * bracket - earth
     } else {
         old_c_b_e - earth
@@ -71,8 +66,7 @@ pub fn kinematics_ecef(
     }
     let omega_ib_b = alpha_ib_b / tau_i;
     // Groves (5.36) inverted: gravity at the old position, Coriolis from the old velocity.
-    let f_ib_e = (v_eb_e - old_v_eb_e) / tau_i - gravity_ecef(old_r_eb_e)
-        + 2.0 * skew(&omega_ie_e()) * old_v_eb_e;
+    let f_ib_e = (v_eb_e - old_v_eb_e) / tau_i - gravity_ecef(old_r_eb_e) + 2.0 * skew(&omega_ie_e()) * old_v_eb_e;
     // Groves (5.81): f_ib_b = inv(ave_C_b_e) f_ib_e; ave_C_b_e is not orthogonal.
     let ave = ave_c_b_e(old_c_b_e, &alpha_ib_b, alpha_ie);
     let f_ib_b = ave.lu().solve(&f_ib_e).unwrap_or_else(Vector3::zeros);

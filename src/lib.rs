@@ -29,6 +29,7 @@ pub mod run;
 pub mod scenario;
 pub mod trace;
 pub mod truth;
+pub mod units;
 pub mod yaml;
 
 pub use error::{Error, Result};

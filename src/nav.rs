@@ -18,12 +18,7 @@ pub struct NavState {
 
 /// Advance `old` over `tau_i` with the (bias-corrected) mean specific force
 /// `f_ib_b` and angular rate `omega_ib_b`, both held over the interval.
-pub fn nav_equations_ecef(
-    tau_i: f64,
-    old: &NavState,
-    f_ib_b: &Vector3<f64>,
-    omega_ib_b: &Vector3<f64>,
-) -> NavState {
+pub fn nav_equations_ecef(tau_i: f64, old: &NavState, f_ib_b: &Vector3<f64>, omega_ib_b: &Vector3<f64>) -> NavState {
     let alpha_ie = OMEGA_IE * tau_i;
     let alpha_ib_b = omega_ib_b * tau_i;
     let mag_alpha = alpha_ib_b.norm();
@@ -41,13 +36,8 @@ pub fn nav_equations_ecef(
     // Groves (5.84), (5.85): specific force frame transformation.
     let f_ib_e = ave_c_b_e(&old.c_b_e, &alpha_ib_b, alpha_ie) * f_ib_b;
     // Groves (5.36): velocity, gravity at the old position, Coriolis from the old velocity.
-    let v_eb_e = old.v_eb_e
-        + tau_i * (f_ib_e + gravity_ecef(&old.r_eb_e) - 2.0 * skew(&omega_ie_e()) * old.v_eb_e);
+    let v_eb_e = old.v_eb_e + tau_i * (f_ib_e + gravity_ecef(&old.r_eb_e) - 2.0 * skew(&omega_ie_e()) * old.v_eb_e);
     // Groves (5.38): trapezoidal position update.
     let r_eb_e = old.r_eb_e + (v_eb_e + old.v_eb_e) * 0.5 * tau_i;
-    NavState {
-        r_eb_e,
-        v_eb_e,
-        c_b_e,
-    }
+    NavState { r_eb_e, v_eb_e, c_b_e }
 }

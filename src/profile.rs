@@ -100,17 +100,20 @@ impl Profile {
             if let Some(prev) = rows.last().map(|r: &ProfileRow| r.t)
                 && v[0] <= prev
             {
-                return Err(Error::new(path, format!("time {} does not increase (previous row {prev}); times must be strictly increasing", v[0]))
-                    .at_line(line_no)
-                    .in_field("time"));
-            }
-            if v[1].abs() > 90.0 {
                 return Err(Error::new(
                     path,
-                    format!("latitude {} deg is outside [-90, 90]", v[1]),
+                    format!(
+                        "time {} does not increase (previous row {prev}); times must be strictly increasing",
+                        v[0]
+                    ),
                 )
                 .at_line(line_no)
-                .in_field("latitude"));
+                .in_field("time"));
+            }
+            if v[1].abs() > 90.0 {
+                return Err(Error::new(path, format!("latitude {} deg is outside [-90, 90]", v[1]))
+                    .at_line(line_no)
+                    .in_field("latitude"));
             }
             rows.push(ProfileRow {
                 t: v[0],
@@ -188,8 +191,7 @@ mod tests {
         let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,3,4,5,6,7,8\n", p).unwrap_err();
         assert_eq!(e.line, Some(2));
         assert!(e.message.contains("9 columns"), "{e}");
-        let e =
-            Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,abc,4,5,6,7,8,9\n", p).unwrap_err();
+        let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0.01,1,2,abc,4,5,6,7,8,9\n", p).unwrap_err();
         assert_eq!((e.line, e.field.as_deref()), (Some(2), Some("height")));
         let e = Profile::parse_csv("0,1,2,3,4,5,6,7,8,9\n0,1,2,3,4,5,6,7,8,9\n", p).unwrap_err();
         assert!(e.message.contains("strictly increasing"), "{e}");

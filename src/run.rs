@@ -14,10 +14,7 @@ use rand::Rng;
 
 use crate::earth::radii_of_curvature;
 use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
-use crate::gnss::{
-    GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, generate_gnss_measurements,
-    gnss_ls_position_velocity, initialize_gnss_biases, satellite_positions_and_velocities,
-};
+use crate::gnss::{GnssConfig, GnssFix, GnssSource, SimulatedGnss};
 use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::kf::{ImuBias, KfConfig, Mat15, initialize_p_matrix, lc_kf_epoch};
 use crate::nav::{NavState, nav_equations_ecef};
@@ -88,11 +85,7 @@ pub fn run_ins<R: Rng + ?Sized>(
     // Groves (5.109), (5.111): C_b_n,est = Euler_to_CTM(-delta) C_b_n,true
     let c_b_n = euler_to_ctm(&-init.delta_eul_nb_n) * e0.ned.c_b_n;
     let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(lat, lon, h, &v_eb_n, &c_b_n);
-    let mut nav = NavState {
-        r_eb_e,
-        v_eb_e,
-        c_b_e,
-    };
+    let mut nav = NavState { r_eb_e, v_eb_e, c_b_e };
     obs.initial(&nav, e0, Some(init));
     let mut res = QuantResiduals::default();
     for k in 1..truth.len() {
@@ -172,57 +165,55 @@ pub struct LcConfig {
     pub kf: KfConfig,
 }
 
-/// Loosely-coupled INS/GNSS run along `truth`. Groves'
-/// `Loosely_coupled_INS_GNSS`: covariance propagated only at GNSS epochs,
-/// `>=` epoch test, the KF fed this epoch's corrected f_ib_b and the
-/// previous epoch's latitude.
-pub fn run_lc<R: Rng + ?Sized>(
+/// Loosely-coupled INS/GNSS run along `truth` with Groves' full GNSS
+/// chain (generator and iterated least squares). Groves'
+/// `Loosely_coupled_INS_GNSS`.
+pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
+    let mut gnss = SimulatedGnss::new(cfg.gnss);
+    run_lc_with(
+        truth,
+        &cfg.imu,
+        &cfg.init,
+        &cfg.kf,
+        cfg.gnss.epoch_interval,
+        &mut gnss,
+        rng,
+        obs,
+    )
+}
+
+/// The loosely-coupled driver with any source of GNSS fixes: covariance
+/// propagated only at GNSS epochs, `>=` epoch test, the KF fed this
+/// epoch's corrected f_ib_b and the previous epoch's latitude
+/// (groves-model.md §8.6).
+#[allow(clippy::too_many_arguments)]
+pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
     truth: &Truth,
-    cfg: &LcConfig,
+    imu: &ImuErrors,
+    init: &InitErrors,
+    kf: &KfConfig,
+    epoch_interval: f64,
+    gnss: &mut G,
     rng: &mut R,
     obs: &mut impl Observer,
 ) -> RunOutcome {
-    let gnss = &cfg.gnss;
     let e0 = &truth.epochs[0];
-    let mut meas = [GnssMeasurement::default(); MAX_SATS];
-
-    // t = 0: satellites, range biases, measurements and the first fix
-    // from the configured prediction (Groves: the Earth's centre).
-    let sats = satellite_positions_and_velocities(e0.t, gnss);
-    let biases = initialize_gnss_biases(&sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, gnss, rng);
-    let n = generate_gnss_measurements(
-        e0.t,
-        &sats,
-        &e0.nav.r_eb_e,
-        e0.ned.lat,
-        e0.ned.lon,
-        &e0.nav.v_eb_e,
-        &biases,
-        gnss,
-        rng,
-        &mut meas,
-    );
-    let mut fix =
-        match gnss_ls_position_velocity(&meas, n, &gnss.init_est_r_ea_e, &Vector3::zeros()) {
-            Ok(f) => f,
-            Err(e) => {
-                return RunOutcome::Diverged {
-                    t: e0.t,
-                    reason: format!("initial GNSS fix: {e}"),
-                };
-            }
-        };
+    // t = 0: the first fix (Groves: from the Earth's centre).
+    let mut fix = match gnss.initial_fix(truth, rng) {
+        Ok(f) => f,
+        Err(reason) => return RunOutcome::Diverged { t: e0.t, reason },
+    };
     // INS position and velocity from the fix; attitude = truth perturbed (5.109), (5.111),
     // resolved with the fix's latitude and longitude.
     let est0 = ecef_to_ned(&fix.r_ea_e, &fix.v_ea_e, &nalgebra::Matrix3::identity());
-    let c_b_n = euler_to_ctm(&-cfg.init.delta_eul_nb_n) * e0.ned.c_b_n;
+    let c_b_n = euler_to_ctm(&-init.delta_eul_nb_n) * e0.ned.c_b_n;
     let (_, _, c_b_e) = ned_to_ecef(est0.lat, est0.lon, est0.h, &est0.v_eb_n, &c_b_n);
     let mut nav = NavState {
         r_eb_e: fix.r_ea_e,
         v_eb_e: fix.v_ea_e,
         c_b_e,
     };
-    let mut p = initialize_p_matrix(&cfg.kf);
+    let mut p = initialize_p_matrix(kf);
     let mut bias = ImuBias::default();
     obs.initial(&nav, e0, None);
     obs.kf_epoch(&KfEpoch {
@@ -243,7 +234,7 @@ pub fn run_lc<R: Rng + ?Sized>(
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
-            &cfg.imu,
+            imu,
             &z_a,
             &z_g,
             &mut res,
@@ -252,38 +243,16 @@ pub fn run_lc<R: Rng + ?Sized>(
         let omega_ib_b = raw.omega_ib_b - bias.b_g;
         let prev = nav;
         nav = nav_equations_ecef(truth.tau_i[k], &prev, &f_ib_b, &omega_ib_b);
-        if te.t - time_last_gnss >= gnss.epoch_interval {
+        if te.t - time_last_gnss >= epoch_interval {
             let tau_s = te.t - time_last_gnss;
             time_last_gnss = te.t;
-            let sats = satellite_positions_and_velocities(te.t, gnss);
-            let n = generate_gnss_measurements(
-                te.t,
-                &sats,
-                &te.nav.r_eb_e,
-                te.ned.lat,
-                te.ned.lon,
-                &te.nav.v_eb_e,
-                &biases,
-                gnss,
-                rng,
-                &mut meas,
-            );
-            fix = match gnss_ls_position_velocity(&meas, n, &fix.r_ea_e, &fix.v_ea_e) {
+            fix = match gnss.fix(truth, k, &fix, rng) {
                 Ok(f) => f,
-                Err(e) => {
-                    return RunOutcome::Diverged {
-                        t: te.t,
-                        reason: format!("GNSS fix: {e}"),
-                    };
-                }
+                Err(reason) => return RunOutcome::Diverged { t: te.t, reason },
             };
             // The reference's est_L_b: latitude of the previous epoch's solution.
             let (est_l_b, _, _) = ecef_to_llh(&prev.r_eb_e);
-            if lc_kf_epoch(
-                &fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, &cfg.kf,
-            )
-            .is_err()
-            {
+            if lc_kf_epoch(&fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, kf).is_err() {
                 return RunOutcome::Diverged {
                     t: te.t,
                     reason: "innovation covariance is singular".into(),

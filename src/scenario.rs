@@ -163,10 +163,7 @@ impl Check<'_> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(
-                Error::new(self.path, format!("found {v}; a finite number is required"))
-                    .in_field(field),
-            )
+            Err(Error::new(self.path, format!("found {v}; a finite number is required")).in_field(field))
         }
     }
     fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
@@ -185,12 +182,7 @@ impl Check<'_> {
             Err(Error::new(self.path, format!("found {v}; must be > 0")).in_field(field))
         }
     }
-    fn vec3(
-        &self,
-        field: &str,
-        v: Option<[f64; 3]>,
-        default: Vector3<f64>,
-    ) -> Result<Vector3<f64>> {
+    fn vec3(&self, field: &str, v: Option<[f64; 3]>, default: Vector3<f64>) -> Result<Vector3<f64>> {
         match v {
             None => Ok(default),
             Some(a) => {
@@ -239,10 +231,7 @@ impl Scenario {
             p => {
                 let p = PathBuf::from(p);
                 let resolved = if p.is_relative() && !p.exists() {
-                    path.parent()
-                        .map(|d| d.join(&p))
-                        .filter(|q| q.exists())
-                        .unwrap_or(p)
+                    path.parent().map(|d| d.join(&p)).filter(|q| q.exists()).unwrap_or(p)
                 } else {
                     p
                 };
@@ -256,50 +245,28 @@ impl Scenario {
             m_a: c.mat3("imu.M_a", i.m_a)?,
             m_g: c.mat3("imu.M_g", i.m_g)?,
             g_g: c.mat3("imu.G_g", i.g_g)?,
-            accel_noise_root_psd: c.non_negative(
-                "imu.accel_noise_root_psd",
-                i.accel_noise_root_psd.unwrap_or(0.0),
-            )?,
-            gyro_noise_root_psd: c.non_negative(
-                "imu.gyro_noise_root_psd",
-                i.gyro_noise_root_psd.unwrap_or(0.0),
-            )?,
-            accel_quant_level: c
-                .non_negative("imu.accel_quant_level", i.accel_quant_level.unwrap_or(0.0))?,
-            gyro_quant_level: c
-                .non_negative("imu.gyro_quant_level", i.gyro_quant_level.unwrap_or(0.0))?,
+            accel_noise_root_psd: c.non_negative("imu.accel_noise_root_psd", i.accel_noise_root_psd.unwrap_or(0.0))?,
+            gyro_noise_root_psd: c.non_negative("imu.gyro_noise_root_psd", i.gyro_noise_root_psd.unwrap_or(0.0))?,
+            accel_quant_level: c.non_negative("imu.accel_quant_level", i.accel_quant_level.unwrap_or(0.0))?,
+            gyro_quant_level: c.non_negative("imu.gyro_quant_level", i.gyro_quant_level.unwrap_or(0.0))?,
         };
         let init = InitErrors {
             delta_r_eb_n: c.vec3("init.delta_r_eb_n", raw.init.delta_r_eb_n, Vector3::zeros())?,
             delta_v_eb_n: c.vec3("init.delta_v_eb_n", raw.init.delta_v_eb_n, Vector3::zeros())?,
-            delta_eul_nb_n: c.vec3(
-                "init.delta_eul_nb_n",
-                raw.init.delta_eul_nb_n,
-                Vector3::zeros(),
-            )?,
+            delta_eul_nb_n: c.vec3("init.delta_eul_nb_n", raw.init.delta_eul_nb_n, Vector3::zeros())?,
         };
         let d = GnssConfig::groves_demo();
         let g = &raw.gnss;
         let no_sat = g.no_sat.map_or(d.no_sat, |n| n as usize);
         if !(4..=MAX_SATS).contains(&no_sat) {
-            return Err(
-                Error::new(path, format!("found {no_sat}; allowed 4 to {MAX_SATS}"))
-                    .in_field("gnss.no_sat"),
-            );
+            return Err(Error::new(path, format!("found {no_sat}; allowed 4 to {MAX_SATS}")).in_field("gnss.no_sat"));
         }
         let deg = |field: &str, v: Option<f64>, dflt: f64| -> Result<f64> {
             v.map_or(Ok(dflt), |x| c.finite(field, x).map(|x| x * DEG_TO_RAD))
         };
         let gnss = GnssConfig {
-            epoch_interval: c.positive(
-                "gnss.epoch_interval",
-                g.epoch_interval.unwrap_or(d.epoch_interval),
-            )?,
-            init_est_r_ea_e: c.vec3(
-                "gnss.init_est_r_ea_e",
-                g.init_est_r_ea_e,
-                d.init_est_r_ea_e,
-            )?,
+            epoch_interval: c.positive("gnss.epoch_interval", g.epoch_interval.unwrap_or(d.epoch_interval))?,
+            init_est_r_ea_e: c.vec3("gnss.init_est_r_ea_e", g.init_est_r_ea_e, d.init_est_r_ea_e)?,
             no_sat,
             r_os: c.positive("gnss.r_os", g.r_os.unwrap_or(d.r_os))?,
             inclination: deg("gnss.inclination_deg", g.inclination_deg, d.inclination)?,
@@ -308,10 +275,7 @@ impl Scenario {
                 g.const_delta_lambda_deg,
                 d.const_delta_lambda,
             )?,
-            const_delta_t: c.finite(
-                "gnss.const_delta_t",
-                g.const_delta_t.unwrap_or(d.const_delta_t),
-            )?,
+            const_delta_t: c.finite("gnss.const_delta_t", g.const_delta_t.unwrap_or(d.const_delta_t))?,
             mask_angle: deg("gnss.mask_angle_deg", g.mask_angle_deg, d.mask_angle)?,
             sis_err_sd: c.non_negative("gnss.sis_err_sd", g.sis_err_sd.unwrap_or(d.sis_err_sd))?,
             zenith_iono_err_sd: c.non_negative(
@@ -330,14 +294,8 @@ impl Scenario {
                 "gnss.rate_track_err_sd",
                 g.rate_track_err_sd.unwrap_or(d.rate_track_err_sd),
             )?,
-            rx_clock_offset: c.finite(
-                "gnss.rx_clock_offset",
-                g.rx_clock_offset.unwrap_or(d.rx_clock_offset),
-            )?,
-            rx_clock_drift: c.finite(
-                "gnss.rx_clock_drift",
-                g.rx_clock_drift.unwrap_or(d.rx_clock_drift),
-            )?,
+            rx_clock_offset: c.finite("gnss.rx_clock_offset", g.rx_clock_offset.unwrap_or(d.rx_clock_offset))?,
+            rx_clock_drift: c.finite("gnss.rx_clock_drift", g.rx_clock_drift.unwrap_or(d.rx_clock_drift))?,
             range_rate_los: match g.range_rate_los {
                 None | Some(RawLos::Unrotated) => RangeRateLos::Unrotated,
                 Some(RawLos::Rotated) => RangeRateLos::Rotated,
@@ -346,32 +304,15 @@ impl Scenario {
         let dk = demo3_kf_config();
         let k = &raw.kf;
         let kf = KfConfig {
-            init_att_unc: c
-                .positive("kf.init_att_unc", k.init_att_unc.unwrap_or(dk.init_att_unc))?,
-            init_vel_unc: c
-                .positive("kf.init_vel_unc", k.init_vel_unc.unwrap_or(dk.init_vel_unc))?,
-            init_pos_unc: c
-                .positive("kf.init_pos_unc", k.init_pos_unc.unwrap_or(dk.init_pos_unc))?,
-            init_b_a_unc: c
-                .positive("kf.init_b_a_unc", k.init_b_a_unc.unwrap_or(dk.init_b_a_unc))?,
-            init_b_g_unc: c
-                .positive("kf.init_b_g_unc", k.init_b_g_unc.unwrap_or(dk.init_b_g_unc))?,
-            gyro_noise_psd: c.non_negative(
-                "kf.gyro_noise_psd",
-                k.gyro_noise_psd.unwrap_or(dk.gyro_noise_psd),
-            )?,
-            accel_noise_psd: c.non_negative(
-                "kf.accel_noise_psd",
-                k.accel_noise_psd.unwrap_or(dk.accel_noise_psd),
-            )?,
-            accel_bias_psd: c.non_negative(
-                "kf.accel_bias_psd",
-                k.accel_bias_psd.unwrap_or(dk.accel_bias_psd),
-            )?,
-            gyro_bias_psd: c.non_negative(
-                "kf.gyro_bias_psd",
-                k.gyro_bias_psd.unwrap_or(dk.gyro_bias_psd),
-            )?,
+            init_att_unc: c.positive("kf.init_att_unc", k.init_att_unc.unwrap_or(dk.init_att_unc))?,
+            init_vel_unc: c.positive("kf.init_vel_unc", k.init_vel_unc.unwrap_or(dk.init_vel_unc))?,
+            init_pos_unc: c.positive("kf.init_pos_unc", k.init_pos_unc.unwrap_or(dk.init_pos_unc))?,
+            init_b_a_unc: c.positive("kf.init_b_a_unc", k.init_b_a_unc.unwrap_or(dk.init_b_a_unc))?,
+            init_b_g_unc: c.positive("kf.init_b_g_unc", k.init_b_g_unc.unwrap_or(dk.init_b_g_unc))?,
+            gyro_noise_psd: c.non_negative("kf.gyro_noise_psd", k.gyro_noise_psd.unwrap_or(dk.gyro_noise_psd))?,
+            accel_noise_psd: c.non_negative("kf.accel_noise_psd", k.accel_noise_psd.unwrap_or(dk.accel_noise_psd))?,
+            accel_bias_psd: c.non_negative("kf.accel_bias_psd", k.accel_bias_psd.unwrap_or(dk.accel_bias_psd))?,
+            gyro_bias_psd: c.non_negative("kf.gyro_bias_psd", k.gyro_bias_psd.unwrap_or(dk.gyro_bias_psd))?,
             pos_meas_sd: c.positive("kf.pos_meas_sd", k.pos_meas_sd.unwrap_or(dk.pos_meas_sd))?,
             vel_meas_sd: c.positive("kf.vel_meas_sd", k.vel_meas_sd.unwrap_or(dk.vel_meas_sd))?,
         };

@@ -16,10 +16,8 @@ use crate::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, run_ins, r
 use crate::scenario::{Mode, Scenario};
 use crate::truth::{Truth, TruthEpoch};
 
-const ERRORS_HEADER: &str =
-    "time_s,dr_N_m,dr_E_m,dr_D_m,dv_N_mps,dv_E_mps,dv_D_mps,datt_N_rad,datt_E_rad,datt_D_rad";
-const PROFILE_HEADER: &str =
-    "time_s,lat_rad,lon_rad,h_m,vN_mps,vE_mps,vD_mps,roll_rad,pitch_rad,yaw_rad";
+const ERRORS_HEADER: &str = "time_s,dr_N_m,dr_E_m,dr_D_m,dv_N_mps,dv_E_mps,dv_D_mps,datt_N_rad,datt_E_rad,datt_D_rad";
+const PROFILE_HEADER: &str = "time_s,lat_rad,lon_rad,h_m,vN_mps,vE_mps,vD_mps,roll_rad,pitch_rad,yaw_rad";
 const BIAS_HEADER: &str = "time_s,ba_x_mps2,ba_y_mps2,ba_z_mps2,bg_x_radps,bg_y_radps,bg_z_radps";
 const SD_HEADER: &str = "time_s,sd_att_x_rad,sd_att_y_rad,sd_att_z_rad,sd_v_x_mps,sd_v_y_mps,sd_v_z_mps,sd_r_x_m,sd_r_y_m,sd_r_z_m,sd_ba_x_mps2,sd_ba_y_mps2,sd_ba_z_mps2,sd_bg_x_radps,sd_bg_y_radps,sd_bg_z_radps";
 const CLOCK_HEADER: &str = "time_s,clock_offset_m,clock_drift_mps";
@@ -78,11 +76,7 @@ impl Observer for TraceRecorder {
     }
     fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
         let t = e.truth.t;
-        row(
-            &mut self.bias,
-            t,
-            e.bias.b_a.iter().chain(e.bias.b_g.iter()).copied(),
-        );
+        row(&mut self.bias, t, e.bias.b_a.iter().chain(e.bias.b_g.iter()).copied());
         row(&mut self.kf_sd, t, (0..15).map(|i| e.p[(i, i)].sqrt()));
         row(&mut self.clock, t, e.fix.clock);
     }

@@ -49,11 +49,7 @@ impl Truth {
                     v_eb_n: row.v_eb_n,
                     c_b_n,
                 },
-                nav: NavState {
-                    r_eb_e,
-                    v_eb_e,
-                    c_b_e,
-                },
+                nav: NavState { r_eb_e, v_eb_e, c_b_e },
             });
         }
         let mut tau_i = vec![0.0; n];
@@ -62,14 +58,7 @@ impl Truth {
         for k in 1..n {
             let (old, new) = (&epochs[k - 1].nav, &epochs[k].nav);
             tau_i[k] = epochs[k].t - epochs[k - 1].t;
-            let (f, w) = kinematics_ecef(
-                tau_i[k],
-                &new.c_b_e,
-                &old.c_b_e,
-                &new.v_eb_e,
-                &old.v_eb_e,
-                &old.r_eb_e,
-            );
+            let (f, w) = kinematics_ecef(tau_i[k], &new.c_b_e, &old.c_b_e, &new.v_eb_e, &old.v_eb_e, &old.r_eb_e);
             f_ib_b[k] = f;
             omega_ib_b[k] = w;
         }

@@ -32,8 +32,7 @@ pub fn satellite_positions_and_velocities(t: f64, config: &GnssConfig) -> Satell
         let (sin_u, cos_u) = u_os_o.sin_cos();
         let r_os_o = [config.r_os * cos_u, config.r_os * sin_u];
         // Groves (8.16): longitude of the ascending node; six planes.
-        let omega = std::f64::consts::PI * (j % 6) as f64 / 3.0 + config.const_delta_lambda
-            - OMEGA_IE * time;
+        let omega = std::f64::consts::PI * (j % 6) as f64 / 3.0 + config.const_delta_lambda - OMEGA_IE * time;
         let (sin_o, cos_o) = omega.sin_cos();
         // Groves (8.19)
         let r = Vector3::new(
@@ -42,10 +41,7 @@ pub fn satellite_positions_and_velocities(t: f64, config: &GnssConfig) -> Satell
             r_os_o[1] * sin_i,
         );
         // Groves (8.25), (8.26)
-        let v_os_o = [
-            -config.r_os * omega_is * sin_u,
-            config.r_os * omega_is * cos_u,
-        ];
+        let v_os_o = [-config.r_os * omega_is * sin_u, config.r_os * omega_is * cos_u];
         let v = Vector3::new(
             v_os_o[0] * cos_o - v_os_o[1] * cos_i * sin_o + OMEGA_IE * r.y,
             v_os_o[0] * sin_o + v_os_o[1] * cos_i * cos_o - OMEGA_IE * r.x,

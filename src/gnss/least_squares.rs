@@ -41,20 +41,13 @@ impl std::fmt::Display for LsError {
                 write!(f, "only {n} satellites above the mask (need 4)")
             }
             LsError::Singular => write!(f, "singular least-squares geometry"),
-            LsError::NotConverged => write!(
-                f,
-                "least squares did not converge in {MAX_ITERATIONS} iterations"
-            ),
+            LsError::NotConverged => write!(f, "least squares did not converge in {MAX_ITERATIONS} iterations"),
         }
     }
 }
 
 /// One Gauss-Newton step x += inv(H'H) H' dz over `n` rows.
-fn ls_step(
-    h: &SMatrix<f64, MAX_SATS, 4>,
-    dz: &SMatrix<f64, MAX_SATS, 1>,
-    n: usize,
-) -> Result<Vector4<f64>, LsError> {
+fn ls_step(h: &SMatrix<f64, MAX_SATS, 4>, dz: &SMatrix<f64, MAX_SATS, 1>, n: usize) -> Result<Vector4<f64>, LsError> {
     let mut hth = Matrix4::zeros();
     let mut htz = Vector4::zeros();
     for j in 0..n {
@@ -87,12 +80,7 @@ pub fn gnss_ls_position_velocity(
     let mut dz = SMatrix::<f64, MAX_SATS, 1>::zeros();
 
     // Position and clock offset: Groves (9.35)/(9.141), (9.143).
-    let mut x_pred = Vector4::new(
-        predicted_r_ea_e.x,
-        predicted_r_ea_e.y,
-        predicted_r_ea_e.z,
-        0.0,
-    );
+    let mut x_pred = Vector4::new(predicted_r_ea_e.x, predicted_r_ea_e.y, predicted_r_ea_e.z, 0.0);
     let mut converged = false;
     for _ in 0..MAX_ITERATIONS {
         let r = x_pred.fixed_rows::<3>(0).into_owned();
@@ -121,12 +109,7 @@ pub fn gnss_ls_position_velocity(
     let clock_offset = x_pred[3];
 
     // Velocity and clock drift: Groves (9.144), rotated LOS.
-    let mut x_pred = Vector4::new(
-        predicted_v_ea_e.x,
-        predicted_v_ea_e.y,
-        predicted_v_ea_e.z,
-        0.0,
-    );
+    let mut x_pred = Vector4::new(predicted_v_ea_e.x, predicted_v_ea_e.y, predicted_v_ea_e.z, 0.0);
     converged = false;
     for _ in 0..MAX_ITERATIONS {
         let v = x_pred.fixed_rows::<3>(0).into_owned();
@@ -135,9 +118,8 @@ pub fn gnss_ls_position_velocity(
             let c_e_i = sagnac_matrix(approx_range);
             let delta_r = c_e_i * meas[j].r_es_e - r_ea_e;
             let u_as_e = delta_r / delta_r.norm();
-            let range_rate = u_as_e.dot(
-                &(c_e_i * (meas[j].v_es_e + omega_ie * meas[j].r_es_e) - (v + omega_ie * r_ea_e)),
-            );
+            let range_rate =
+                u_as_e.dot(&(c_e_i * (meas[j].v_es_e + omega_ie * meas[j].r_es_e) - (v + omega_ie * r_ea_e)));
             dz[j] = meas[j].pseudo_range_rate - (range_rate + x_pred[3]);
             h[(j, 0)] = -u_as_e.x;
             h[(j, 1)] = -u_as_e.y;

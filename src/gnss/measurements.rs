@@ -47,12 +47,7 @@ fn elevation(c_e_n: &Matrix3<f64>, u_as_e: &Vector3<f64>) -> f64 {
 
 /// Elevation of every satellite from a user at `r_ea_e`, latitude `lat`,
 /// longitude `lon`.
-pub fn elevations(
-    sats: &SatelliteStates,
-    r_ea_e: &Vector3<f64>,
-    lat: f64,
-    lon: f64,
-) -> [f64; MAX_SATS] {
+pub fn elevations(sats: &SatelliteStates, r_ea_e: &Vector3<f64>, lat: f64, lon: f64) -> [f64; MAX_SATS] {
     let c = c_e_n(lat, lon);
     let mut el = [0.0; MAX_SATS];
     for (e, r_s) in el.iter_mut().zip(&sats.r_es_e[..sats.n]) {
@@ -114,11 +109,7 @@ pub fn generate_gnss_measurements<R: Rng + ?Sized>(
     let c = c_e_n(lat, lon);
     let omega_ie = skew(&omega_ie_e());
     let mut n = 0;
-    for (j, (&r_s, &v_s)) in sats.r_es_e[..sats.n]
-        .iter()
-        .zip(&sats.v_es_e[..sats.n])
-        .enumerate()
-    {
+    for (j, (&r_s, &v_s)) in sats.r_es_e[..sats.n].iter().zip(&sats.v_es_e[..sats.n]).enumerate() {
         let delta_r = r_s - r_ea_e;
         let approx_range = delta_r.norm();
         let u_as_e = delta_r / approx_range;
@@ -143,9 +134,7 @@ pub fn generate_gnss_measurements<R: Rng + ?Sized>(
                 + config.rx_clock_offset
                 + config.rx_clock_drift * t
                 + config.code_track_err_sd * z_code,
-            pseudo_range_rate: range_rate
-                + config.rx_clock_drift
-                + config.rate_track_err_sd * z_rate,
+            pseudo_range_rate: range_rate + config.rx_clock_drift + config.rate_track_err_sd * z_rate,
             r_es_e: r_s,
             v_es_e: v_s,
         };

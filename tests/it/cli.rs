@@ -44,8 +44,7 @@ fn assert_refused(out: &Output, file: &Path, needles: &[&str]) {
     }
 }
 
-const GOOD_ROWS: &str =
-    "0,50,0,10,0,0,0,0,0,0\n0.01,50,0,10,0,0,0,0,0,0\n0.02,50,0,10,0,0,0,0,0,0\n";
+const GOOD_ROWS: &str = "0,50,0,10,0,0,0,0,0,0\n0.01,50,0,10,0,0,0,0,0,0\n0.02,50,0,10,0,0,0,0,0,0\n";
 
 fn scenario_for(profile: &Path, extra: &str) -> String {
     format!(
@@ -87,12 +86,7 @@ fn malformed_profiles_are_refused_with_file_and_line() {
     for (name, text, needles) in cases {
         let csv = write(name, text);
         let sc = write(&format!("{name}.yaml"), &scenario_for(&csv, ""));
-        let out = imucheck(&[
-            "trace",
-            sc.to_str().unwrap(),
-            "--out",
-            tmp("bad_out").to_str().unwrap(),
-        ]);
+        let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
         assert_refused(&out, &csv, needles);
     }
 }
@@ -157,51 +151,26 @@ fn malformed_scenarios_are_refused_with_file_and_line_or_field() {
             format!("profile: {p}\nmode: lc\nimu: {{}}\ngnss:\n  no_sat: 2\n"),
             vec!["gnss.no_sat", "4 to 64"],
         ),
-        (
-            "not_yaml.yaml",
-            "profile: [unclosed\n".to_string(),
-            vec![":"],
-        ),
+        ("not_yaml.yaml", "profile: [unclosed\n".to_string(), vec![":"]),
     ];
     for (name, text, needles) in &cases {
         let sc = write(name, text);
-        let out = imucheck(&[
-            "trace",
-            sc.to_str().unwrap(),
-            "--out",
-            tmp("bad_out").to_str().unwrap(),
-        ]);
+        let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
         assert_refused(&out, &sc, needles);
     }
     // A missing scenario file and a missing profile are named too.
     let out = imucheck(&["trace", "/nonexistent/s.yaml", "--out", "x"]);
     assert_refused(&out, Path::new("/nonexistent/s.yaml"), &[]);
-    let sc = write(
-        "noprofile.yaml",
-        "profile: /nonexistent/p.csv\nmode: ins\nimu: {}\n",
-    );
-    let out = imucheck(&[
-        "trace",
-        sc.to_str().unwrap(),
-        "--out",
-        tmp("bad_out").to_str().unwrap(),
-    ]);
+    let sc = write("noprofile.yaml", "profile: /nonexistent/p.csv\nmode: ins\nimu: {}\n");
+    let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
     assert_refused(&out, Path::new("/nonexistent/p.csv"), &[]);
 }
 
 #[test]
 fn oversized_yaml_is_refused_quickly() {
-    let big = format!(
-        "profile: car\nmode: ins\nimu: {{}}\n#{}\n",
-        "x".repeat(1_100_000)
-    );
+    let big = format!("profile: car\nmode: ins\nimu: {{}}\n#{}\n", "x".repeat(1_100_000));
     let sc = write("big.yaml", &big);
-    let out = imucheck(&[
-        "trace",
-        sc.to_str().unwrap(),
-        "--out",
-        tmp("bad_out").to_str().unwrap(),
-    ]);
+    let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
     assert_refused(&out, &sc, &["limited to"]);
 }
 
@@ -217,18 +186,8 @@ fn trace_writes_the_oracle_file_set() {
     let yaml = crate::oracle_trace::case_yaml("c");
     let sc = write("case_c.yaml", &yaml);
     let dir = tmp("case_c_out");
-    let out = imucheck(&[
-        "trace",
-        sc.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     for (f, rows) in [
         ("errors.csv", 6001),
         ("profile.csv", 6001),
@@ -239,8 +198,7 @@ fn trace_writes_the_oracle_file_set() {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
         let ours = text.lines().next().unwrap().to_string();
         let prefix = "lc_c_profile1_deterministic";
-        let theirs =
-            std::fs::read_to_string(crate::oracle::path(&format!("{prefix}_{}", f))).unwrap();
+        let theirs = std::fs::read_to_string(crate::oracle::path(&format!("{prefix}_{}", f))).unwrap();
         assert_eq!(ours, theirs.lines().next().unwrap(), "{f} header");
         assert_eq!(text.lines().count() - 1, rows, "{f} rows");
     }

@@ -4,9 +4,7 @@ use imucheck::frames::attitude_error_vector;
 use imucheck::imu::ImuErrors;
 use imucheck::motion::{Segment, Vehicle};
 use imucheck::nav::NavState;
-use imucheck::run::{
-    InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, check_covariance, run_ins, run_lc,
-};
+use imucheck::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, check_covariance, run_ins, run_lc};
 use imucheck::scenario::demo3_kf_config;
 use imucheck::truth::{Truth, TruthEpoch};
 use nalgebra::{Matrix3, Vector3};
@@ -75,11 +73,7 @@ fn attitude_stays_orthonormal_over_18000_steps() {
     let truth = Truth::from_profile(&m.render());
     assert_eq!(truth.len() - 1, 18_000);
     let obs = ins(&truth, &tactical_t());
-    assert!(
-        obs.orthonormality < 1e-9,
-        "|C C' - I| reached {:e}",
-        obs.orthonormality
-    );
+    assert!(obs.orthonormality < 1e-9, "|C C' - I| reached {:e}", obs.orthonormality);
 }
 
 #[test]
@@ -133,11 +127,7 @@ fn accel_bias_at_rest_gives_half_b_t_squared() {
     let c_e_n = imucheck::frames::c_e_n(te.ned.lat, te.ned.lon);
     let dr_n = c_e_n * (nav.r_eb_e - te.nav.r_eb_e);
     let expect = 0.5 * b * t * t;
-    assert!(
-        (dr_n.x - expect).abs() / expect < 1e-3,
-        "dr_N {} vs {expect}",
-        dr_n.x
-    );
+    assert!((dr_n.x - expect).abs() / expect < 1e-3, "dr_N {} vs {expect}", dr_n.x);
     assert!(dr_n.y.abs() < 0.01 * expect, "east error {}", dr_n.y);
 }
 

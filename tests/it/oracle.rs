@@ -32,19 +32,10 @@ pub fn read_csv(rel: &str) -> Csv {
     let p = path(rel);
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
+    let header = lines.next().unwrap().split(',').map(|s| s.trim().to_string()).collect();
     let rows = lines
         .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            l.split(',')
-                .map(|s| s.trim().parse::<f64>().unwrap())
-                .collect()
-        })
+        .map(|l| l.split(',').map(|s| s.trim().parse::<f64>().unwrap()).collect())
         .collect();
     Csv { header, rows }
 }
@@ -62,10 +53,7 @@ pub fn kf_calls(rel: &str) -> Vec<std::collections::HashMap<String, Vec<f64>>> {
             calls.push(std::collections::HashMap::new());
         } else if let Some((lhs, rhs)) = line.split_once(" = ") {
             let name = lhs.split_whitespace().next().unwrap().to_string();
-            let vals = rhs
-                .split_whitespace()
-                .map(|s| s.parse::<f64>().unwrap())
-                .collect();
+            let vals = rhs.split_whitespace().map(|s| s.parse::<f64>().unwrap()).collect();
             calls.last_mut().unwrap().insert(name, vals);
         }
     }

@@ -61,10 +61,7 @@ fn demo3_monte_carlo_rms_matches_oracle() {
     for seed in 0..runs {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(1000 + seed);
         let mut f = Final::default();
-        assert_eq!(
-            run_lc(&truth, &cfg, &mut rng, &mut f),
-            RunOutcome::Completed
-        );
+        assert_eq!(run_lc(&truth, &cfg, &mut rng, &mut f), RunOutcome::Completed);
         for (s, e) in sum_sq.iter_mut().zip(f.0) {
             *s += e * e;
         }

@@ -60,9 +60,17 @@ pub fn case_yaml(case: &str) -> String {
         _ => IMU_T.to_string(),
     };
     let (mode, tail) = match case {
-        "c" => ("lc", format!("init:\n  delta_eul_nb_n: [-0.00087266462600000009, 0.00069813170080000001, 0.01745329252]\n{GNSS_KF}")),
+        "c" => (
+            "lc",
+            format!(
+                "init:\n  delta_eul_nb_n: [-0.00087266462600000009, 0.00069813170080000001, 0.01745329252]\n{GNSS_KF}"
+            ),
+        ),
         "c0" => ("lc", format!("init:\n  delta_eul_nb_n: [0, 0, 0]\n{GNSS_KF}")),
-        _ => ("ins", "init:\n  delta_r_eb_n: [0, 0, 0]\n  delta_v_eb_n: [0, 0, 0]\n  delta_eul_nb_n: [0, 0, 0]\n".to_string()),
+        _ => (
+            "ins",
+            "init:\n  delta_r_eb_n: [0, 0, 0]\n  delta_v_eb_n: [0, 0, 0]\n  delta_eul_nb_n: [0, 0, 0]\n".to_string(),
+        ),
     };
     format!(
         "profile: {}\nmode: {mode}\nseed: 1\nimu:\n{imu}{tail}",
@@ -88,12 +96,7 @@ fn out_dir(case: &str) -> PathBuf {
 fn read_abs(p: &Path) -> Csv {
     let text = std::fs::read_to_string(p).unwrap();
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
     let rows = lines
         .map(|l| l.split(',').map(|s| s.parse().unwrap()).collect())
         .collect();
@@ -102,18 +105,9 @@ fn read_abs(p: &Path) -> Csv {
 
 /// Compare column `c` of two files: max |diff| and whether each row is
 /// within abs + rel*|oracle|.
-fn compare(
-    ours: &Csv,
-    theirs: &Csv,
-    file: &str,
-    tol: impl Fn(usize) -> (f64, f64),
-) -> Vec<(String, f64)> {
+fn compare(ours: &Csv, theirs: &Csv, file: &str, tol: impl Fn(usize) -> (f64, f64)) -> Vec<(String, f64)> {
     assert_eq!(ours.header, theirs.header, "{file}: headers differ");
-    assert_eq!(
-        ours.rows.len(),
-        theirs.rows.len(),
-        "{file}: row counts differ"
-    );
+    assert_eq!(ours.rows.len(), theirs.rows.len(), "{file}: row counts differ");
     let mut worst = Vec::new();
     for c in 0..theirs.header.len() {
         let (abs, rel) = tol(c);

@@ -22,20 +22,11 @@ use crate::oracle::{assert_close, kf_calls, profile, read_csv};
 pub fn tactical_t() -> ImuErrors {
     let d2r = 0.01745329252;
     ImuErrors {
-        b_a: Vector3::new(
-            0.0088259849999999997,
-            -0.012748645000000001,
-            0.0078453200000000011,
-        ),
-        b_g: Vector3::new(
-            -4.3633231300000001e-05,
-            6.3025778544444449e-05,
-            -3.878509448888889e-05,
-        ),
+        b_a: Vector3::new(0.0088259849999999997, -0.012748645000000001, 0.0078453200000000011),
+        b_g: Vector3::new(-4.3633231300000001e-05, 6.3025778544444449e-05, -3.878509448888889e-05),
         m_a: Matrix3::new(500., -300., 200., -150., -600., 250., -250., 100., 450.) * 1e-6,
         m_g: Matrix3::new(400., -300., 250., 0., -300., -150., 0., 0., -350.) * 1e-6,
-        g_g: Matrix3::new(0.9, -1.1, -0.6, -0.5, 1.9, -1.6, 0.3, 1.1, -1.3)
-            * (d2r / (3600.0 * 9.80665)),
+        g_g: Matrix3::new(0.9, -1.1, -0.6, -0.5, 1.9, -1.6, 0.3, 1.1, -1.3) * (d2r / (3600.0 * 9.80665)),
         ..Default::default()
     }
 }
@@ -68,13 +59,7 @@ fn ned_ecef_round_trip_matches_oracle() {
     let csv = read_csv("units/ned_ecef_profile1_samples.csv");
     for row in &csv.rows {
         let c_b_n = euler_to_ctm(&Vector3::new(row[7], row[8], row[9])).transpose();
-        let (r, v, c) = ned_to_ecef(
-            row[1],
-            row[2],
-            row[3],
-            &Vector3::new(row[4], row[5], row[6]),
-            &c_b_n,
-        );
+        let (r, v, c) = ned_to_ecef(row[1], row[2], row[3], &Vector3::new(row[4], row[5], row[6]), &c_b_n);
         for i in 0..3 {
             assert_close(r[i], row[10 + i], 1e-8, 0.0, "r_eb_e");
             assert_close(v[i], row[13 + i], 1e-12, 1e-14, "v_eb_e");
@@ -128,11 +113,7 @@ fn satellites_elevations_and_error_sds_match_oracle() {
     let cfg = GnssConfig::groves_demo();
     for row in &csv.rows {
         let t = row[0];
-        let k = truth
-            .epochs
-            .iter()
-            .position(|e| (e.t - t).abs() < 1e-9)
-            .unwrap();
+        let k = truth.epochs.iter().position(|e| (e.t - t).abs() < 1e-9).unwrap();
         let te = &truth.epochs[k];
         let sats = satellite_positions_and_velocities(t, &cfg);
         let j = row[1] as usize - 1;
@@ -142,28 +123,15 @@ fn satellites_elevations_and_error_sds_match_oracle() {
         }
         let el = elevations(&sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon)[j];
         assert_close(el, row[8], 1e-13, 0.0, "elevation");
-        assert_eq!(
-            el >= cfg.mask_angle,
-            row[9] == 1.0,
-            "visibility of sat {}",
-            j + 1
-        );
+        assert_eq!(el >= cfg.mask_angle, row[9] == 1.0, "visibility of sat {}", j + 1);
         let (s_iono, s_trop) = iono_trop_sd(el, &cfg);
         assert_close(s_iono, row[10], 1e-12, 0.0, "iono SD");
         assert_close(s_trop, row[11], 1e-12, 0.0, "trop SD");
     }
 }
 
-fn measurements_at(
-    t: f64,
-    truth: &Truth,
-    cfg: &GnssConfig,
-) -> ([GnssMeasurement; MAX_SATS], usize) {
-    let k = truth
-        .epochs
-        .iter()
-        .position(|e| (e.t - t).abs() < 1e-9)
-        .unwrap();
+fn measurements_at(t: f64, truth: &Truth, cfg: &GnssConfig) -> ([GnssMeasurement; MAX_SATS], usize) {
+    let k = truth.epochs.iter().position(|e| (e.t - t).abs() < 1e-9).unwrap();
     let te = &truth.epochs[k];
     let sats = satellite_positions_and_velocities(t, cfg);
     let mut out = [GnssMeasurement::default(); MAX_SATS];
@@ -208,8 +176,7 @@ fn least_squares_matches_oracle() {
     for row in &csv.rows {
         let (meas, n) = measurements_at(row[0], &truth, &cfg);
         assert_eq!(n as f64, row[1]);
-        let fix =
-            gnss_ls_position_velocity(&meas, n, &Vector3::zeros(), &Vector3::zeros()).unwrap();
+        let fix = gnss_ls_position_velocity(&meas, n, &Vector3::zeros(), &Vector3::zeros()).unwrap();
         for i in 0..3 {
             assert_close(fix.r_ea_e[i], row[2 + i], 1e-7, 0.0, "LS r");
             assert_close(fix.v_ea_e[i], row[5 + i], 1e-9, 0.0, "LS v");
@@ -245,10 +212,7 @@ pub fn demo3_kf() -> KfConfig {
 
 #[test]
 fn first_three_filter_epochs_match_oracle() {
-    for case in [
-        "lc_c_profile1_deterministic",
-        "lc_c0_profile1_deterministic_zero_init",
-    ] {
+    for case in ["lc_c_profile1_deterministic", "lc_c0_profile1_deterministic_zero_init"] {
         let calls = kf_calls(&format!("{case}_first3_kf_epochs.txt"));
         assert_eq!(calls.len(), 3);
         for (i, c) in calls.iter().enumerate() {

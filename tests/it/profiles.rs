@@ -44,18 +44,11 @@ fn car_follows_profile_2_and_matches_the_published_statistics() {
     for (a, b) in car.rows.iter().zip(&p2.rows) {
         worst_v = worst_v.max((a.v_eb_n - b.v_eb_n).norm());
     }
-    assert!(
-        worst_v < 0.3,
-        "velocity departs from Profile_2 by {worst_v} m/s"
-    );
+    assert!(worst_v < 0.3, "velocity departs from Profile_2 by {worst_v} m/s");
     let end = (car.rows.last().unwrap(), p2.rows.last().unwrap());
     let dist = imucheck::frames::llh_to_ecef(end.0.lat, end.0.lon, end.0.h)
         - imucheck::frames::llh_to_ecef(end.1.lat, end.1.lon, end.1.h);
-    assert!(
-        dist.norm() < 5.0,
-        "car ends {} m from Profile_2's end",
-        dist.norm()
-    );
+    assert!(dist.norm() < 5.0, "car ends {} m from Profile_2's end", dist.norm());
 }
 
 #[test]
@@ -65,33 +58,16 @@ fn quadcopter_matches_the_published_statistics() {
     within(s.k_f, 0.2302, 0.30, "quadcopter k_f");
     within(s.k_w, 0.042038, 0.30, "quadcopter k_w");
     assert_eq!(q.rows.len(), 12_001);
-    let horiz = q
-        .rows
-        .iter()
-        .map(|r| r.v_eb_n.xy().norm())
-        .fold(0.0, f64::max);
+    let horiz = q.rows.iter().map(|r| r.v_eb_n.xy().norm()).fold(0.0, f64::max);
     assert!((horiz - 10.0).abs() < 1e-6, "top horizontal speed {horiz}");
     // Pitch tied to speed (nose down in forward flight), banked turns.
-    let max_roll = q
-        .rows
-        .iter()
-        .map(|r| r.eul_nb.x.abs())
-        .fold(0.0, f64::max)
-        .to_degrees();
-    let min_pitch = q
-        .rows
-        .iter()
-        .map(|r| r.eul_nb.y)
-        .fold(0.0, f64::min)
-        .to_degrees();
+    let max_roll = q.rows.iter().map(|r| r.eul_nb.x.abs()).fold(0.0, f64::max).to_degrees();
+    let min_pitch = q.rows.iter().map(|r| r.eul_nb.y).fold(0.0, f64::min).to_degrees();
     assert!(max_roll > 15.0, "max bank {max_roll} deg");
     assert!(min_pitch < -15.0, "most nose-down pitch {min_pitch} deg");
     let climb = q.rows.iter().map(|r| -r.v_eb_n.z).fold(0.0, f64::max);
     let sink = q.rows.iter().map(|r| r.v_eb_n.z).fold(0.0, f64::max);
-    assert!(
-        climb > 1.0 && sink > 1.0,
-        "climbs {climb} and descents {sink} m/s"
-    );
+    assert!(climb > 1.0 && sink > 1.0, "climbs {climb} and descents {sink} m/s");
 }
 
 /// Largest second difference over largest first difference, per axis.
@@ -119,11 +95,7 @@ fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
     for m in [imucheck::motion::car(), imucheck::motion::quadcopter()] {
         let t = Truth::from_profile(&m.render());
         let (rf, rw) = (roughness(&t.f_ib_b[1..]), roughness(&t.omega_ib_b[1..]));
-        assert!(
-            rf < 0.6 && rw < 0.6,
-            "{}: roughness f {rf}, omega {rw}",
-            m.name
-        );
+        assert!(rf < 0.6 && rw < 0.6, "{}: roughness f {rf}, omega {rw}", m.name);
     }
     // Groves' own Profile_2 (velocities rounded to 1 mm/s) fails the same
     // test: the check can tell.
@@ -135,15 +107,11 @@ fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
 #[test]
 fn exported_profile_reads_back_identically() {
     let q = imucheck::motion::quadcopter().render();
-    let back =
-        imucheck::profile::Profile::parse_csv(&q.to_csv(), std::path::Path::new("q.csv")).unwrap();
+    let back = imucheck::profile::Profile::parse_csv(&q.to_csv(), std::path::Path::new("q.csv")).unwrap();
     assert_eq!(back.rows.len(), q.rows.len());
     for (a, b) in q.rows.iter().zip(&back.rows) {
         assert!(
-            (a.lat - b.lat).abs() < 1e-15
-                && (a.eul_nb - b.eul_nb).amax() < 1e-15
-                && a.v_eb_n == b.v_eb_n
-                && a.t == b.t
+            (a.lat - b.lat).abs() < 1e-15 && (a.eul_nb - b.eul_nb).amax() < 1e-15 && a.v_eb_n == b.v_eb_n && a.t == b.t
         );
     }
 }
