@@ -39,10 +39,10 @@ pub struct KfConfig {
     pub init_vel_unc: f64,
     /// Initial position uncertainty per axis (m).
     pub init_pos_unc: f64,
-    /// Initial accelerometer-bias uncertainty (m/s^2).
-    pub init_b_a_unc: f64,
-    /// Initial gyro-bias uncertainty (rad/s).
-    pub init_b_g_unc: f64,
+    /// Initial accelerometer-bias uncertainty per body axis (m/s^2).
+    pub init_b_a_unc: Vector3<f64>,
+    /// Initial gyro-bias uncertainty per body axis (rad/s).
+    pub init_b_g_unc: Vector3<f64>,
     /// Gyro noise PSD (rad^2/s).
     pub gyro_noise_psd: f64,
     /// Accelerometer noise PSD (m^2/s^3).
@@ -72,8 +72,8 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
         p[(ATT + i, ATT + i)] = config.init_att_unc.powi(2);
         p[(VEL + i, VEL + i)] = config.init_vel_unc.powi(2);
         p[(POS + i, POS + i)] = config.init_pos_unc.powi(2);
-        p[(BA + i, BA + i)] = config.init_b_a_unc.powi(2);
-        p[(BG + i, BG + i)] = config.init_b_g_unc.powi(2);
+        p[(BA + i, BA + i)] = config.init_b_a_unc[i].powi(2);
+        p[(BG + i, BG + i)] = config.init_b_g_unc[i].powi(2);
     }
     p
 }

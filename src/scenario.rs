@@ -143,8 +143,8 @@ pub fn demo3_kf_config() -> KfConfig {
         init_att_unc: DEG_TO_RAD,
         init_vel_unc: 0.1,
         init_pos_unc: 10.0,
-        init_b_a_unc: 1000.0 * ug,
-        init_b_g_unc: 10.0 * d2r / 3600.0,
+        init_b_a_unc: Vector3::repeat(1000.0 * ug),
+        init_b_g_unc: Vector3::repeat(10.0 * d2r / 3600.0),
         gyro_noise_psd: (0.02 * d2r / 60.0f64).powi(2),
         accel_noise_psd: (200.0 * ug).powi(2),
         accel_bias_psd: 1.0e-7,
@@ -307,8 +307,12 @@ impl Scenario {
             init_att_unc: c.positive("kf.init_att_unc", k.init_att_unc.unwrap_or(dk.init_att_unc))?,
             init_vel_unc: c.positive("kf.init_vel_unc", k.init_vel_unc.unwrap_or(dk.init_vel_unc))?,
             init_pos_unc: c.positive("kf.init_pos_unc", k.init_pos_unc.unwrap_or(dk.init_pos_unc))?,
-            init_b_a_unc: c.positive("kf.init_b_a_unc", k.init_b_a_unc.unwrap_or(dk.init_b_a_unc))?,
-            init_b_g_unc: c.positive("kf.init_b_g_unc", k.init_b_g_unc.unwrap_or(dk.init_b_g_unc))?,
+            init_b_a_unc: k.init_b_a_unc.map_or(Ok(dk.init_b_a_unc), |v| {
+                c.positive("kf.init_b_a_unc", v).map(Vector3::repeat)
+            })?,
+            init_b_g_unc: k.init_b_g_unc.map_or(Ok(dk.init_b_g_unc), |v| {
+                c.positive("kf.init_b_g_unc", v).map(Vector3::repeat)
+            })?,
             gyro_noise_psd: c.non_negative("kf.gyro_noise_psd", k.gyro_noise_psd.unwrap_or(dk.gyro_noise_psd))?,
             accel_noise_psd: c.non_negative("kf.accel_noise_psd", k.accel_noise_psd.unwrap_or(dk.accel_noise_psd))?,
             accel_bias_psd: c.non_negative("kf.accel_bias_psd", k.accel_bias_psd.unwrap_or(dk.accel_bias_psd))?,

@@ -211,6 +211,11 @@ impl GnssGeometry {
         self.epochs.is_empty()
     }
 
+    /// Truth epoch index of each GNSS epoch (t = 0 first).
+    pub fn epoch_indices(&self) -> impl Iterator<Item = usize> + '_ {
+        self.epochs.iter().map(|e| e.k)
+    }
+
     /// Satellites used at each epoch.
     pub fn visible(&self) -> impl Iterator<Item = usize> + '_ {
         self.epochs.iter().map(|e| e.g.len())

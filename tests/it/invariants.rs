@@ -156,8 +156,8 @@ fn covariance_stays_symmetric_positive_definite_through_a_consumer_car_run() {
     let truth = Truth::from_profile(&imucheck::motion::car().render());
     let ug = 9.80665e-6;
     let kf = imucheck::kf::KfConfig {
-        init_b_a_unc: 20000.0 * ug,
-        init_b_g_unc: 300.0 * imucheck::earth::DEG_TO_RAD / 3600.0,
+        init_b_a_unc: Vector3::repeat(20000.0 * ug),
+        init_b_g_unc: Vector3::repeat(300.0 * imucheck::earth::DEG_TO_RAD / 3600.0),
         accel_noise_psd: (2000.0 * ug).powi(2),
         gyro_noise_psd: (2.0 * imucheck::earth::DEG_TO_RAD / 60.0).powi(2),
         ..demo3_kf_config()

@@ -3,7 +3,9 @@
 #![allow(clippy::excessive_precision)]
 
 mod cli;
+mod gnss_linear;
 mod invariants;
+mod mc_reference;
 mod oracle;
 mod oracle_stochastic;
 mod oracle_trace;

@@ -1,0 +1,290 @@
+//! The Monte Carlo engine: N runs of random IMU errors at one point,
+//! scored by the consistency test of method.md §2.
+//!
+//! Everything that does not depend on the run is prepared once per profile
+//! ([`PreparedProfile`]: truth kinematics, motion statistics, GNSS
+//! geometry). Runs execute in parallel (rayon); each run's random stream is
+//! Xoshiro256++ seeded from (seed, run index) alone, its systematic errors
+//! are drawn first, and results are aggregated in run order, so the same
+//! seed gives bit-identical results at any thread count and run i sees the
+//! same underlying normal variates at every point (common random numbers).
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use crate::dynamics::MotionStats;
+use crate::error::{Error, Result};
+use crate::frames::attitude_error_vector;
+use crate::gnss::{GnssConfig, GnssGeometry, LinearizedGnss, RangeRateLos};
+use crate::kf::{BA, BG, N_STATES, POS, VEL};
+use crate::point::{BiasPsds, ErrorSds, ErrorVariates, tune};
+use crate::profile::Profile;
+use crate::run::{KfEpoch, Observer, RunOutcome, run_lc_with};
+use crate::score::{StateScore, score_states, worst};
+use crate::truth::Truth;
+
+/// GNSS of method.md §1: tracking noise only (1 m, 0.02 m/s), no range
+/// biases, exact (rotated) line of sight, 2 Hz, Groves' constellation.
+pub fn gnss_config() -> GnssConfig {
+    GnssConfig {
+        sis_err_sd: 0.0,
+        zenith_iono_err_sd: 0.0,
+        zenith_trop_err_sd: 0.0,
+        code_track_err_sd: 1.0,
+        rate_track_err_sd: 0.02,
+        range_rate_los: RangeRateLos::Rotated,
+        ..GnssConfig::groves_demo()
+    }
+}
+
+/// A truth profile with everything the runs share.
+pub struct PreparedProfile {
+    pub name: String,
+    pub truth: Truth,
+    pub stats: MotionStats,
+    pub gnss: GnssConfig,
+    pub geometry: GnssGeometry,
+}
+
+impl PreparedProfile {
+    /// Prepare `profile` (named `name` in reports and errors).
+    pub fn new(name: &str, profile: &Profile) -> Result<PreparedProfile> {
+        let truth = Truth::from_profile(profile);
+        let stats = MotionStats::of(&truth);
+        let gnss = gnss_config();
+        let geometry = GnssGeometry::new(&truth, &gnss).map_err(|e| Error::new(name, e))?;
+        if geometry.len() < 2 {
+            return Err(Error::new(
+                name,
+                "the profile is shorter than one filter interval (0.5 s)",
+            ));
+        }
+        Ok(PreparedProfile {
+            name: name.to_string(),
+            truth,
+            stats,
+            gnss,
+            geometry,
+        })
+    }
+
+    /// Filter epochs after t = 0.
+    pub fn filter_epochs(&self) -> usize {
+        self.geometry.len() - 1
+    }
+}
+
+/// One point to simulate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointSpec {
+    pub sds: ErrorSds,
+    pub psds: BiasPsds,
+    pub runs: usize,
+    pub seed: u64,
+}
+
+/// SplitMix64 finalizer (Steele, Lea & Flood 2014): decorrelates keys.
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The random stream of run `run` under `seed`: Xoshiro256++, seeded from
+/// SplitMix64(SplitMix64(seed) + run).
+pub fn run_rng(seed: u64, run: u64) -> rand_xoshiro::Xoshiro256PlusPlus {
+    use rand_xoshiro::rand_core::SeedableRng;
+    rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(splitmix64(splitmix64(seed).wrapping_add(run)))
+}
+
+/// Attitude errors at or beyond this angle count as a blown-up run
+/// (method.md §2: "attitude error past pi").
+pub const DIVERGED_ATTITUDE: f64 = 0.99 * std::f64::consts::PI;
+
+/// What one run leaves for the statistics: the 15 errors (estimate minus
+/// truth, in the frames of P) and filter sigmas at every filter epoch.
+#[derive(Clone, Debug, Default)]
+pub struct RunRecord {
+    pub errors: Vec<[f64; N_STATES]>,
+    pub sigmas: Vec<[f64; N_STATES]>,
+    /// Why and when the run blew up, if it did.
+    pub diverged: Option<(f64, String)>,
+}
+
+struct Recorder {
+    rec: RunRecord,
+    b_a_eff: Vector3<f64>,
+    b_g_eff: Vector3<f64>,
+}
+
+impl Observer for Recorder {
+    fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
+        if e.k == 0 {
+            return;
+        }
+        let psi = attitude_error_vector(&e.nav.c_b_e, &e.truth.nav.c_b_e);
+        if self.rec.diverged.is_none() && !(psi.norm() < DIVERGED_ATTITUDE) {
+            self.rec.diverged = Some((e.truth.t, format!("attitude error reached {:.2} rad", psi.norm())));
+        }
+        let dv = e.nav.v_eb_e - e.truth.nav.v_eb_e;
+        let dr = e.nav.r_eb_e - e.truth.nav.r_eb_e;
+        let dba = e.bias.b_a - self.b_a_eff;
+        let dbg = e.bias.b_g - self.b_g_eff;
+        let mut err = [0.0; N_STATES];
+        for i in 0..3 {
+            err[i] = psi[i];
+            err[VEL + i] = dv[i];
+            err[POS + i] = dr[i];
+            err[BA + i] = dba[i];
+            err[BG + i] = dbg[i];
+        }
+        let sig = std::array::from_fn(|i| e.p[(i, i)].sqrt());
+        self.rec.errors.push(err);
+        self.rec.sigmas.push(sig);
+    }
+}
+
+/// Simulate run `run` of a point.
+pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
+    let mut rng = run_rng(spec.seed, run as u64);
+    let variates = ErrorVariates::draw(&mut rng);
+    let (imu, init) = variates.scale(&spec.sds);
+    let kf = tune(&spec.sds, &prep.stats, &spec.psds);
+    // method.md §2: the truth of a bias state is the effective bias.
+    let b_a_eff = imu.b_a + imu.m_a * prep.stats.f_mean;
+    let b_g_eff = imu.b_g + imu.m_g * prep.stats.w_mean + imu.g_g * prep.stats.f_mean;
+    let k = prep.filter_epochs();
+    let mut obs = Recorder {
+        rec: RunRecord {
+            errors: Vec::with_capacity(k),
+            sigmas: Vec::with_capacity(k),
+            diverged: None,
+        },
+        b_a_eff,
+        b_g_eff,
+    };
+    let mut gnss = LinearizedGnss::new(&prep.geometry);
+    let outcome = run_lc_with(
+        &prep.truth,
+        &imu,
+        &init,
+        &kf,
+        prep.gnss.epoch_interval,
+        &mut gnss,
+        &mut rng,
+        &mut obs,
+    );
+    if let RunOutcome::Diverged { t, reason } = outcome {
+        obs.rec.diverged.get_or_insert((t, reason));
+    }
+    if obs.rec.diverged.is_none()
+        && obs
+            .rec
+            .errors
+            .iter()
+            .flatten()
+            .chain(obs.rec.sigmas.iter().flatten())
+            .any(|v| !v.is_finite())
+    {
+        obs.rec.diverged = Some((f64::NAN, "non-finite error or sigma".into()));
+    }
+    obs.rec
+}
+
+/// The result of one point.
+#[derive(Clone, Debug)]
+pub struct PointResult {
+    pub profile: String,
+    pub runs: usize,
+    pub seed: u64,
+    pub pass: bool,
+    /// The worst state's score (infinite if no run completed).
+    pub score: f64,
+    pub worst: StateScore,
+    pub states: [StateScore; N_STATES],
+    pub diverged_runs: usize,
+    /// Filter epoch times (s), after t = 0.
+    pub times: Vec<f64>,
+    /// RMSE over completed runs, per epoch and state.
+    pub rmse: Vec<[f64; N_STATES]>,
+    /// Mean filter sigma over completed runs, per epoch and state.
+    pub sigma: Vec<[f64; N_STATES]>,
+    /// The first few completed runs' errors, for plots.
+    pub sample_runs: Vec<Vec<[f64; N_STATES]>>,
+    pub psds: BiasPsds,
+}
+
+/// How many runs' individual errors a result keeps for plotting.
+pub const SAMPLE_RUNS: usize = 5;
+
+/// Run and score one point.
+pub fn run_point(prep: &PreparedProfile, spec: &PointSpec) -> PointResult {
+    let records: Vec<RunRecord> = (0..spec.runs)
+        .into_par_iter()
+        .map(|i| simulate_run(prep, spec, i))
+        .collect();
+    aggregate(prep, spec, &records)
+}
+
+/// Aggregate runs in run order (bit-identical at any thread count).
+pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]) -> PointResult {
+    let k = prep.filter_epochs();
+    let mut sum_sq = vec![[0.0; N_STATES]; k];
+    let mut sum_sigma = vec![[0.0; N_STATES]; k];
+    let mut completed = 0usize;
+    let mut diverged_runs = 0usize;
+    let mut sample_runs = Vec::new();
+    for r in records {
+        if r.diverged.is_some() || r.errors.len() != k {
+            diverged_runs += 1;
+            continue;
+        }
+        completed += 1;
+        for (e, s2) in r.errors.iter().zip(sum_sq.iter_mut()) {
+            for i in 0..N_STATES {
+                s2[i] += e[i] * e[i];
+            }
+        }
+        for (s, ss) in r.sigmas.iter().zip(sum_sigma.iter_mut()) {
+            for i in 0..N_STATES {
+                ss[i] += s[i];
+            }
+        }
+        if sample_runs.len() < SAMPLE_RUNS {
+            sample_runs.push(r.errors.clone());
+        }
+    }
+    let n = completed.max(1) as f64;
+    let rmse: Vec<[f64; N_STATES]> = sum_sq.iter().map(|s| s.map(|v| (v / n).sqrt())).collect();
+    let sigma: Vec<[f64; N_STATES]> = sum_sigma.iter().map(|s| s.map(|v| v / n)).collect();
+    let mut states = score_states(&rmse, &sigma);
+    if completed == 0 {
+        for s in &mut states {
+            s.score = f64::INFINITY;
+            s.exceed_fraction = 1.0;
+        }
+    }
+    let w = worst(&states);
+    let times = prep
+        .geometry
+        .epoch_indices()
+        .skip(1)
+        .map(|i| prep.truth.epochs[i].t)
+        .collect();
+    PointResult {
+        profile: prep.name.clone(),
+        runs: spec.runs,
+        seed: spec.seed,
+        pass: diverged_runs == 0 && w.score <= crate::score::THRESHOLD,
+        score: w.score,
+        worst: w,
+        states,
+        diverged_runs,
+        times,
+        rmse,
+        sigma,
+        sample_runs,
+        psds: spec.psds,
+    }
+}

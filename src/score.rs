@@ -1,0 +1,123 @@
+//! The failure criterion of method.md §2: per state, RMSE over runs
+//! against the mean filter sigma at every filter epoch; a point fails when
+//! the worst state's RMSE exceeds 2 sigma at more than 5 % of the epochs.
+//! Its continuous form, the rank-ceil(0.95 K) order statistic of
+//! RMSE/sigma, is the score: score <= 2 exactly when the point passes.
+
+use crate::kf::N_STATES;
+
+/// State names, Groves' order (interface.md).
+pub const STATE_NAMES: [&str; N_STATES] = [
+    "att_x", "att_y", "att_z", "vel_x", "vel_y", "vel_z", "pos_x", "pos_y", "pos_z", "ba_x", "ba_y", "ba_z", "bg_x",
+    "bg_y", "bg_z",
+];
+
+/// The pass threshold on RMSE / sigma.
+pub const THRESHOLD: f64 = 2.0;
+/// The largest fraction of epochs allowed above the threshold.
+pub const MAX_EXCEED: f64 = 0.05;
+
+/// One state's verdict material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateScore {
+    pub name: &'static str,
+    /// The rank-ceil(0.95 K) order statistic of RMSE/sigma.
+    pub score: f64,
+    /// Fraction of epochs with RMSE > 2 sigma.
+    pub exceed_fraction: f64,
+}
+
+/// RMSE/sigma, with a zero or non-finite sigma (or RMSE) counted as
+/// infinitely inconsistent.
+#[inline]
+pub fn ratio(rmse: f64, sigma: f64) -> f64 {
+    let r = rmse / sigma;
+    if r.is_nan() || sigma <= 0.0 { f64::INFINITY } else { r }
+}
+
+/// The order statistic of rank ceil(0.95 K) (1-based, ascending, no
+/// interpolation) of `values`; sorts them. NaN never occurs here (see
+/// [`ratio`]).
+pub fn order_statistic_95(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return f64::INFINITY;
+    }
+    values.sort_by(|a, b| a.total_cmp(b));
+    let k = values.len();
+    // ceil(0.95 K) computed in integers: (95 K + 99) / 100.
+    let rank = (95 * k).div_ceil(100);
+    values[rank.max(1) - 1]
+}
+
+/// Score every state from per-epoch RMSE and mean sigma (K epochs x 15).
+pub fn score_states(rmse: &[[f64; N_STATES]], sigma: &[[f64; N_STATES]]) -> [StateScore; N_STATES] {
+    let k = rmse.len();
+    std::array::from_fn(|i| {
+        let mut ratios: Vec<f64> = rmse.iter().zip(sigma).map(|(r, s)| ratio(r[i], s[i])).collect();
+        let exceed = ratios.iter().filter(|&&r| r > THRESHOLD).count();
+        StateScore {
+            name: STATE_NAMES[i],
+            score: order_statistic_95(&mut ratios),
+            exceed_fraction: if k == 0 { 1.0 } else { exceed as f64 / k as f64 },
+        }
+    })
+}
+
+/// The worst state: largest score (first in Groves' order on ties).
+pub fn worst(states: &[StateScore; N_STATES]) -> StateScore {
+    let mut w = states[0];
+    for s in &states[1..] {
+        if s.score > w.score {
+            w = *s;
+        }
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn order_statistic_rank() {
+        // K = 20: rank 19. K = 350: rank 333 (332.5 rounded up). K = 1: rank 1.
+        let mut v: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(order_statistic_95(&mut v), 19.0);
+        let mut v: Vec<f64> = (1..=350).rev().map(f64::from).collect();
+        assert_eq!(order_statistic_95(&mut v), 333.0);
+        assert_eq!(order_statistic_95(&mut [7.0]), 7.0);
+        let mut v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(order_statistic_95(&mut v), 95.0);
+    }
+
+    #[test]
+    fn score_and_exceed_fraction_agree_on_the_verdict() {
+        // Synthetic RMSE/sigma series with known answers: state i has
+        // exactly n_i epochs of K = 350 at ratio 3, the rest at ratio 1.
+        let k = 350;
+        let sigma = vec![[1.0; N_STATES]; k];
+        let counts = [0, 1, 10, 17, 18, 19, 20, 100, 350, 5, 0, 0, 0, 0, 0];
+        let mut rmse = vec![[1.0; N_STATES]; k];
+        for (i, &n) in counts.iter().enumerate() {
+            for row in rmse.iter_mut().take(n) {
+                row[i] = 3.0;
+            }
+        }
+        let s = score_states(&rmse, &sigma);
+        for (i, &n) in counts.iter().enumerate() {
+            assert_eq!(s[i].exceed_fraction, n as f64 / k as f64);
+            // 17 of 350 = 4.86 % passes; 18 = 5.14 % fails.
+            let pass = s[i].score <= THRESHOLD;
+            assert_eq!(pass, n <= 17, "state {i}: {n} exceedances, score {}", s[i].score);
+            assert_eq!(pass, s[i].exceed_fraction <= MAX_EXCEED);
+        }
+        assert_eq!(worst(&s).name, "pos_x");
+    }
+
+    #[test]
+    fn zero_sigma_is_inconsistent() {
+        assert_eq!(ratio(0.0, 0.0), f64::INFINITY);
+        assert_eq!(ratio(1.0, 0.0), f64::INFINITY);
+        assert_eq!(ratio(f64::NAN, 1.0), f64::INFINITY);
+    }
+}

@@ -1,0 +1,76 @@
+//! The Monte Carlo engine against `oracle/mc-reference.md`: scores of an
+//! independent implementation on Profile_2. Its random numbers differ from
+//! ours, so it states the spread to expect: about 10 % on a score, more
+//! above 5; the verdicts must agree.
+
+use imucheck::earth::{DEG_TO_RAD, G_0};
+use imucheck::montecarlo::{PointSpec, PreparedProfile, run_point};
+use imucheck::point::{ACCEL_QUANT, BiasPsds, ErrorSds, GYRO_QUANT, Level};
+use nalgebra::Vector3;
+
+use crate::oracle::profile;
+
+pub fn sds(accel_bias_mg: f64, gyro_bias_dph: f64, accel: Level, gyro: Level) -> ErrorSds {
+    ErrorSds {
+        accel_bias: Vector3::repeat(accel_bias_mg * 1e-3 * G_0),
+        gyro_bias: Vector3::repeat(gyro_bias_dph * DEG_TO_RAD / 3600.0),
+        accel_noise: 100e-6 * G_0,
+        gyro_noise: 0.01 * DEG_TO_RAD / 60.0,
+        accel_ho: accel.accel(),
+        gyro_ho: gyro.gyro(),
+        accel_quant: ACCEL_QUANT,
+        gyro_quant: GYRO_QUANT,
+    }
+}
+
+#[test]
+fn profile_2_points_match_the_independent_implementation() {
+    use Level::*;
+    let prep = PreparedProfile::new("Profile_2", &profile("Profile_2.csv")).unwrap();
+    assert_eq!(prep.filter_epochs(), 350);
+    let table: [(f64, f64, Level, Level, bool, f64, &str); 10] = [
+        (1.0, 10.0, Tactical, Tactical, true, 0.98, "bg_x"),
+        (1.0, 300.0, Tactical, Tactical, true, 0.92, "bg_z"),
+        (1.0, 1000.0, Tactical, Tactical, true, 0.92, "bg_z"),
+        (1.0, 10000.0, Tactical, Tactical, false, 45.0, "att_y"),
+        (10.0, 30.0, Tactical, Tactical, true, 0.97, "ba_y"),
+        (10.0, 300.0, Tactical, Tactical, true, 0.97, "ba_y"),
+        (10.0, 30.0, Tactical, VeryHigh, false, 19.8, "ba_x"),
+        (10.0, 300.0, Tactical, VeryHigh, false, 19.8, "ba_x"),
+        (1.0, 300.0, VeryHigh, Tactical, false, 10.2, "att_y"),
+        (100.0, 300.0, VeryHigh, Tactical, false, 10.3, "att_y"),
+    ];
+    for (ab, gb, ah, gh, pass, score, worst) in table {
+        let spec = PointSpec {
+            sds: sds(ab, gb, ah, gh),
+            psds: BiasPsds::default(),
+            runs: 100,
+            seed: 1,
+        };
+        let r = run_point(&prep, &spec);
+        let what = format!("{ab} mg, {gb} deg/h, {}/{}", ah.name(), gh.name());
+        assert_eq!(
+            r.pass, pass,
+            "{what}: verdict (score {:.3} on {})",
+            r.score, r.worst.name
+        );
+        assert_eq!(r.diverged_runs, 0, "{what}");
+        // The stated spread: ~10 % on a score, more above 5. Seeds 1 and 2
+        // gave deviations up to 14 %; allow 20 % (25 % above 5).
+        let tol = if score > 5.0 { 0.25 } else { 0.20 };
+        assert!(
+            (r.score / score - 1.0).abs() <= tol,
+            "{what}: score {:.3} vs reference {score}",
+            r.score
+        );
+        // Where the reference fails, the state it names fails here too.
+        let theirs = r.states.iter().find(|s| s.name == worst).unwrap();
+        if !pass {
+            assert!(
+                theirs.score > 2.0 && (theirs.score / score - 1.0).abs() <= tol,
+                "{what}: {worst} scores {:.3}",
+                theirs.score
+            );
+        }
+    }
+}
