@@ -35,6 +35,8 @@ pub enum Command {
         #[arg(long)]
         stats: bool,
     },
+    /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
+    Simulate(crate::simulate::SimulateArgs),
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
     Trace {
         /// Scenario file (YAML, SI units, Groves' configuration names).
@@ -82,6 +84,7 @@ pub fn run(cli: Cli) -> Result<Status> {
     match cli.command {
         Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
+        Command::Simulate(args) => crate::simulate::cmd_simulate(&args),
     }
 }
 

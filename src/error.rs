@@ -37,6 +37,10 @@ impl Error {
         self.field = Some(field.into());
         self
     }
+    /// A refusal of command-line option `flag`.
+    pub fn flag(flag: &str, message: impl Into<String>) -> Self {
+        Error::new("<command line>", message).in_field(flag)
+    }
     /// An I/O error on `file`.
     pub fn io(file: impl AsRef<Path>, e: &std::io::Error) -> Self {
         Error::new(file, e.to_string())
@@ -50,7 +54,11 @@ impl fmt::Display for Error {
             write!(f, ":{line}")?;
         }
         if let Some(field) = &self.field {
-            write!(f, ": field `{field}`")?;
+            if field.starts_with("--") {
+                write!(f, ": option `{field}`")?;
+            } else {
+                write!(f, ": field `{field}`")?;
+            }
         }
         write!(f, ": {}", self.message)
     }
