@@ -68,3 +68,45 @@ fn ins_run_car(bencher: divan::Bencher) {
 fn truth_car() -> Truth {
     Truth::from_profile(&imucheck::motion::car().render())
 }
+
+fn tactical_point(runs: usize) -> (imucheck::montecarlo::PreparedProfile, imucheck::montecarlo::PointSpec) {
+    use imucheck::point::{ACCEL_QUANT, BiasPsds, ErrorSds, GYRO_QUANT, Level};
+    let prep = imucheck::montecarlo::PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
+    let sds = ErrorSds {
+        accel_bias: Vector3::repeat(1e-3 * 9.80665),
+        gyro_bias: Vector3::repeat(10.0 * imucheck::earth::DEG_TO_RAD / 3600.0),
+        accel_noise: 100e-6 * 9.80665,
+        gyro_noise: 0.01 * imucheck::earth::DEG_TO_RAD / 60.0,
+        accel_ho: Level::Tactical.accel(),
+        gyro_ho: Level::Tactical.gyro(),
+        accel_quant: ACCEL_QUANT,
+        gyro_quant: GYRO_QUANT,
+    };
+    (
+        prep,
+        imucheck::montecarlo::PointSpec {
+            sds,
+            psds: BiasPsds::default(),
+            runs,
+            seed: 1,
+        },
+    )
+}
+
+/// One Monte Carlo run of the car point (draws, LC run, error recording).
+#[divan::bench]
+fn mc_run_car(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(1);
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i += 1;
+        imucheck::montecarlo::simulate_run(&prep, &spec, i)
+    });
+}
+
+/// A whole 100-run car point, on rayon's default pool (all cores).
+#[divan::bench(sample_count = 20)]
+fn mc_point_car_100(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(100);
+    bencher.bench_local(|| imucheck::montecarlo::run_point(&prep, &spec));
+}

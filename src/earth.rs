@@ -37,20 +37,23 @@ pub fn omega_ie_e() -> Vector3<f64> {
 
 /// Acceleration due to gravity (gravitation plus centrifugal), resolved in
 /// ECEF, at ECEF position `r_eb_e`. Groves (2.142) and (2.133).
+#[inline]
 pub fn gravity_ecef(r_eb_e: &Vector3<f64>) -> Vector3<f64> {
     let mag_r = r_eb_e.norm();
     if mag_r == 0.0 {
         return Vector3::zeros();
     }
     // Groves (2.142): gravitational acceleration with the J2 term.
-    let z_scale = 5.0 * (r_eb_e.z / mag_r).powi(2);
-    let k = 1.5 * J_2 * (R_0 / mag_r).powi(2);
+    let inv_r = 1.0 / mag_r;
+    let inv_r2 = inv_r * inv_r;
+    let z_scale = 5.0 * (r_eb_e.z * r_eb_e.z) * inv_r2;
+    let k = 1.5 * J_2 * (R_0 * R_0) * inv_r2;
     let term = Vector3::new(
         (1.0 - z_scale) * r_eb_e.x,
         (1.0 - z_scale) * r_eb_e.y,
         (3.0 - z_scale) * r_eb_e.z,
     );
-    let gamma = -MU / mag_r.powi(3) * (r_eb_e + k * term);
+    let gamma = (-MU * inv_r2 * inv_r) * (r_eb_e + k * term);
     // Groves (2.133): add the centrifugal acceleration.
     Vector3::new(
         gamma.x + OMEGA_IE * OMEGA_IE * r_eb_e.x,

@@ -44,14 +44,27 @@ pub struct QuantResiduals {
     pub gyro: Vector3<f64>,
 }
 
-/// MATLAB `round`: halves away from zero (Rust's `f64::round` does the same).
+/// MATLAB `round` (halves away from zero, as `f64::round`) without a libm
+/// call: truncation by integer conversion, exact for |x| < 2^52.
+#[inline]
+fn matlab_round(x: f64) -> f64 {
+    let a = x.abs();
+    if a >= 4_503_599_627_370_496.0 || a.is_nan() {
+        return x; // already an integer (or NaN)
+    }
+    let t = (a as i64) as f64;
+    let r = if a - t >= 0.5 { t + 1.0 } else { t };
+    r.copysign(x)
+}
+
 #[inline]
 fn quantize(x_u: &Vector3<f64>, res: &mut Vector3<f64>, q: f64) -> Vector3<f64> {
     if q > 0.0 {
         let mut out = Vector3::zeros();
         for i in 0..3 {
-            out[i] = q * ((x_u[i] + res[i]) / q).round();
-            res[i] = x_u[i] + res[i] - out[i];
+            let x = x_u[i] + res[i];
+            out[i] = q * matlab_round(x / q);
+            res[i] = x - out[i];
         }
         out
     } else {
@@ -74,6 +87,7 @@ pub fn draw_imu_noise<R: Rng + ?Sized>(rng: &mut R) -> (Vector3<f64>, Vector3<f6
 /// Simulated IMU output for true mean `f_ib_b`, `omega_ib_b` over `tau_i`,
 /// given unit-normal draws `z_a`, `z_g` for the noise. Groves (4.16), (4.17);
 /// G_g multiplies the *true* specific force.
+#[inline]
 pub fn imu_model(
     tau_i: f64,
     true_f_ib_b: &Vector3<f64>,
@@ -92,10 +106,10 @@ pub fn imu_model(
     } else {
         (Vector3::zeros(), Vector3::zeros())
     };
-    // Groves (4.16)
-    let f_u = errors.b_a + (Matrix3::identity() + errors.m_a) * true_f_ib_b + n_a;
-    // Groves (4.17)
-    let w_u = errors.b_g + (Matrix3::identity() + errors.m_g) * true_omega_ib_b + errors.g_g * true_f_ib_b + n_g;
+    // Groves (4.16): b_a + (I + M_a) f + n_a
+    let f_u = errors.b_a + (true_f_ib_b + errors.m_a * true_f_ib_b) + n_a;
+    // Groves (4.17): b_g + (I + M_g) omega + G_g f + n_g
+    let w_u = errors.b_g + (true_omega_ib_b + errors.m_g * true_omega_ib_b) + errors.g_g * true_f_ib_b + n_g;
     ImuSample {
         f_ib_b: quantize(&f_u, &mut residuals.accel, errors.accel_quant_level),
         omega_ib_b: quantize(&w_u, &mut residuals.gyro, errors.gyro_quant_level),
@@ -125,7 +139,21 @@ mod tests {
 
     #[test]
     fn matlab_round_is_half_away_from_zero() {
-        assert_eq!((2.5f64).round(), 3.0);
-        assert_eq!((-2.5f64).round(), -3.0);
+        for x in [
+            2.5,
+            -2.5,
+            0.5,
+            -0.5,
+            0.49999999999999994,
+            1.4999999,
+            -7.5000001,
+            3.0,
+            0.0,
+            -0.0,
+            1e17,
+            -4.5e15 + 0.5,
+        ] {
+            assert_eq!(matlab_round(x).to_bits(), x.round().to_bits(), "{x}");
+        }
     }
 }

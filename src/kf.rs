@@ -8,6 +8,8 @@
 //! INS minus truth.
 #![allow(non_snake_case)]
 
+use std::ops::AddAssign;
+
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use crate::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
@@ -26,7 +28,6 @@ pub const N_STATES: usize = 15;
 
 pub type Mat15 = SMatrix<f64, 15, 15>;
 pub type Vec15 = SVector<f64, 15>;
-type Mat6x15 = SMatrix<f64, 6, 15>;
 type Mat15x6 = SMatrix<f64, 15, 6>;
 type Mat6 = SMatrix<f64, 6, 6>;
 
@@ -101,25 +102,21 @@ pub fn lc_kf_epoch(
     est_l_b_old: f64,
     config: &KfConfig,
 ) -> Result<(), KfError> {
-    let Omega_ie = skew(&omega_ie_e());
     let c_b_e = nav.c_b_e;
     let r = nav.r_eb_e;
-
-    // 1. Transition matrix, first order. Groves (14.50)
-    let mut Phi = Mat15::identity();
     let i3 = Matrix3::identity();
-    Phi.fixed_view_mut::<3, 3>(ATT, ATT).copy_from(&(i3 - Omega_ie * tau_s));
-    Phi.fixed_view_mut::<3, 3>(ATT, BG).copy_from(&(c_b_e * tau_s));
-    Phi.fixed_view_mut::<3, 3>(VEL, ATT)
-        .copy_from(&(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
-    Phi.fixed_view_mut::<3, 3>(VEL, VEL)
-        .copy_from(&(i3 - 2.0 * Omega_ie * tau_s));
+
+    // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
+    // D non-zero only in the blocks below; P is propagated block by block.
+    let Omega_ie = skew(&omega_ie_e());
+    let D_aa = -Omega_ie * tau_s;
+    let D_ag = c_b_e * tau_s;
+    let D_va = -tau_s * skew(&(c_b_e * meas_f_ib_b));
+    let D_vv = -2.0 * Omega_ie * tau_s;
     let geocentric = geocentric_radius(est_l_b_old);
     // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-    let grav_block = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
-    Phi.fixed_view_mut::<3, 3>(VEL, POS).copy_from(&grav_block);
-    Phi.fixed_view_mut::<3, 3>(VEL, BA).copy_from(&(c_b_e * tau_s));
-    Phi.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&(i3 * tau_s));
+    let D_vp = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
+    let D_vb = c_b_e * tau_s;
 
     // 2. System noise. Groves (14.82)
     let mut q_diag = Vec15::zeros();
@@ -131,37 +128,71 @@ pub fn lc_kf_epoch(
     }
 
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
-    let mut p_half = *p;
+    // P- = Phi (P+ + Q/2) Phi' + Q/2, as A = Phi (P+ + Q/2), then A Phi'.
+    let mut m = *p;
     for i in 0..N_STATES {
-        p_half[(i, i)] += 0.5 * q_diag[i];
+        m[(i, i)] += 0.5 * q_diag[i];
     }
-    let mut p_prop = Phi * p_half * Phi.transpose();
+    // Rows: A = M + D M.
+    let mut a_m = m;
+    {
+        let m_att = m.fixed_rows::<3>(ATT);
+        let m_vel = m.fixed_rows::<3>(VEL);
+        let m_pos = m.fixed_rows::<3>(POS);
+        let m_ba = m.fixed_rows::<3>(BA);
+        let m_bg = m.fixed_rows::<3>(BG);
+        a_m.fixed_rows_mut::<3>(ATT).add_assign(&(D_aa * m_att + D_ag * m_bg));
+        a_m.fixed_rows_mut::<3>(VEL)
+            .add_assign(&(D_va * m_att + D_vv * m_vel + D_vp * m_pos + D_vb * m_ba));
+        a_m.fixed_rows_mut::<3>(POS).add_assign(&(m_vel * tau_s));
+    }
+    // Columns: P- = A + A D'.
+    let mut p_prop = a_m;
+    {
+        let a_att = a_m.fixed_columns::<3>(ATT);
+        let a_vel = a_m.fixed_columns::<3>(VEL);
+        let a_pos = a_m.fixed_columns::<3>(POS);
+        let a_ba = a_m.fixed_columns::<3>(BA);
+        let a_bg = a_m.fixed_columns::<3>(BG);
+        p_prop
+            .fixed_columns_mut::<3>(ATT)
+            .add_assign(&(a_att * D_aa.transpose() + a_bg * D_ag.transpose()));
+        p_prop.fixed_columns_mut::<3>(VEL).add_assign(
+            &(a_att * D_va.transpose() + a_vel * D_vv.transpose() + a_pos * D_vp.transpose() + a_ba * D_vb.transpose()),
+        );
+        p_prop.fixed_columns_mut::<3>(POS).add_assign(&(a_vel * tau_s));
+    }
     for i in 0..N_STATES {
         p_prop[(i, i)] += 0.5 * q_diag[i];
     }
 
-    // 5. Measurement matrix. Groves (14.115)
-    let mut H = Mat6x15::zeros();
-    H.fixed_view_mut::<3, 3>(0, POS).copy_from(&(-i3));
-    H.fixed_view_mut::<3, 3>(3, VEL).copy_from(&(-i3));
-    // 6. Measurement noise
-    let mut R = Mat6::zeros();
+    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115), so P- H' = -W with
+    // W = [P-(:, pos) P-(:, vel)] and H P- H' = W(sel, :).
+    let mut W = Mat15x6::zeros();
+    W.fixed_columns_mut::<3>(0).copy_from(&p_prop.fixed_columns::<3>(POS));
+    W.fixed_columns_mut::<3>(3).copy_from(&p_prop.fixed_columns::<3>(VEL));
+    let mut s = Mat6::zeros();
+    s.fixed_rows_mut::<3>(0).copy_from(&W.fixed_rows::<3>(POS));
+    s.fixed_rows_mut::<3>(3).copy_from(&W.fixed_rows::<3>(VEL));
     for i in 0..3 {
-        R[(i, i)] = config.pos_meas_sd.powi(2);
-        R[(3 + i, 3 + i)] = config.vel_meas_sd.powi(2);
+        s[(i, i)] += config.pos_meas_sd.powi(2);
+        s[(3 + i, 3 + i)] += config.vel_meas_sd.powi(2);
     }
-    // 7. Gain. Groves (3.21)
-    let pht: Mat15x6 = p_prop * H.transpose();
-    let s = H * pht + R;
+    // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
     let s_inv = s.try_inverse().ok_or(KfError::SingularInnovation)?;
-    let K = pht * s_inv;
+    let K: Mat15x6 = -(W * s_inv);
     // 8. Innovation. Groves (14.102), zero lever arm.
     let mut delta_z = SVector::<f64, 6>::zeros();
     delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
     delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
-    // 9-10. Update. Groves (3.24), (3.25)
+    // 9-10. Update. Groves (3.24), (3.25): P+ = (I - K H) P- = P- + K V with
+    // V = [P-(pos, :); P-(vel, :)] (= -H P-; rows, as the reference, which
+    // does not assume P- symmetric).
     let x = K * delta_z;
-    *p = (Mat15::identity() - K * H) * p_prop;
+    let mut V = SMatrix::<f64, 6, 15>::zeros();
+    V.fixed_rows_mut::<3>(0).copy_from(&p_prop.fixed_rows::<3>(POS));
+    V.fixed_rows_mut::<3>(3).copy_from(&p_prop.fixed_rows::<3>(VEL));
+    *p = p_prop + K * V;
 
     // Closed-loop correction. Groves (14.7)-(14.9)
     let dpsi = x.fixed_rows::<3>(ATT).into_owned();

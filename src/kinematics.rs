@@ -11,8 +11,44 @@ use crate::frames::skew;
 /// Earth rotation over an interval `tau`: C_Earth = C_I^e(t+tau) C_e^I(t). Groves (2.145).
 #[inline]
 pub fn c_earth(alpha_ie: f64) -> Matrix3<f64> {
-    let (s, c) = alpha_ie.sin_cos();
+    // For IMU intervals alpha_ie ~ 7e-7 rad: the series is exact in double.
+    let (s, c) = if alpha_ie.abs() < 1e-3 {
+        let a2 = alpha_ie * alpha_ie;
+        (
+            alpha_ie * (1.0 - a2 * (1.0 / 6.0) * (1.0 - a2 * (1.0 / 20.0))),
+            1.0 - a2 * 0.5 * (1.0 - a2 * (1.0 / 12.0)),
+        )
+    } else {
+        alpha_ie.sin_cos()
+    };
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// The attitude-increment coefficients of Groves (5.73) and (5.84) for a
+/// rotation of angle m = sqrt(`m2`): (sin m / m, (1 - cos m) / m^2,
+/// (1 - sin m / m) / m^2). Below m = 0.02 rad (every IMU interval of the
+/// shipped profiles) the Taylor series to m^8 is exact in double and avoids
+/// the cancellation of the closed forms.
+#[inline]
+pub fn rotation_coefficients(m2: f64) -> (f64, f64, f64) {
+    if m2 < 4e-4 {
+        // Horner forms of the Maclaurin series; reciprocals are compile-time constants.
+        const K1: [f64; 5] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
+        const K2: [f64; 5] = [0.5, -1.0 / 24.0, 1.0 / 720.0, -1.0 / 40_320.0, 1.0 / 3_628_800.0];
+        const K3: [f64; 5] = [
+            1.0 / 6.0,
+            -1.0 / 120.0,
+            1.0 / 5040.0,
+            -1.0 / 362_880.0,
+            1.0 / 39_916_800.0,
+        ];
+        let h = |k: &[f64; 5]| k[0] + m2 * (k[1] + m2 * (k[2] + m2 * (k[3] + m2 * k[4])));
+        (h(&K1), h(&K2), h(&K3))
+    } else {
+        let m = m2.sqrt();
+        let (s, c) = m.sin_cos();
+        (s / m, (1.0 - c) / m2, (1.0 - s / m) / m2)
+    }
 }
 
 /// Mean body-to-ECEF matrix over an interval with attitude increment

@@ -111,9 +111,11 @@ pub fn run_ins<R: Rng + ?Sized>(
     RunOutcome::Completed
 }
 
-/// P must stay a covariance: finite, symmetric (to roundoff growth of
-/// the reference's non-Joseph update) and positive definite.
-pub fn check_covariance(p: &Mat15) -> Result<(), String> {
+/// P must stay a covariance: finite, symmetric (to the roundoff growth of
+/// the reference's non-Joseph update), every 2x2 principal minor positive
+/// (|P_ij| < sqrt(P_ii P_jj)), and, where `full`, positive definite
+/// (Cholesky of the symmetric part).
+pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
     if !p.iter().all(|v| v.is_finite()) {
         return Err("filter covariance is not finite".into());
     }
@@ -122,17 +124,33 @@ pub fn check_covariance(p: &Mat15) -> Result<(), String> {
             return Err(format!("filter variance of state {i} is not positive"));
         }
         for j in 0..i {
-            let scale = (p[(i, i)] * p[(j, j)]).sqrt();
-            if (p[(i, j)] - p[(j, i)]).abs() > 1e-6 * scale {
+            // Squared forms of |P_ij - P_ji| > 1e-6 s and |P_ij| >= s, s = sqrt(P_ii P_jj).
+            let s2 = p[(i, i)] * p[(j, j)];
+            let asym = p[(i, j)] - p[(j, i)];
+            if asym * asym > 1e-12 * s2 {
                 return Err(format!("filter covariance lost symmetry at ({i}, {j})"));
+            }
+            if p[(i, j)] * p[(i, j)] >= s2 {
+                return Err(format!(
+                    "filter covariance is not positive definite (correlation of states {i}, {j} >= 1)"
+                ));
             }
         }
     }
-    if (0.5 * (p + p.transpose())).cholesky().is_none() {
+    if full && (0.5 * (p + p.transpose())).cholesky().is_none() {
         return Err("filter covariance is not positive definite".into());
     }
     Ok(())
 }
+
+/// The full check of [`check_covariance_with`].
+pub fn check_covariance(p: &Mat15) -> Result<(), String> {
+    check_covariance_with(p, true)
+}
+
+/// The driver runs the full positive-definiteness check every this many
+/// filter epochs (and at the last); the cheap checks run at every epoch.
+const FULL_CHECK_EVERY: usize = 16;
 
 /// Beyond these the navigation equations are meaningless: a solution
 /// 100,000 km from the Earth's centre or moving at 1,000 km/s has blown up.
@@ -227,6 +245,7 @@ pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
 
     let mut res = QuantResiduals::default();
     let mut time_last_gnss = e0.t;
+    let mut kf_epochs = 0usize;
     for k in 1..truth.len() {
         let te = &truth.epochs[k];
         let (z_a, z_g) = draw_imu_noise(rng);
@@ -258,8 +277,15 @@ pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
                     reason: "innovation covariance is singular".into(),
                 };
             }
-            if let Err(reason) = check_covariance(&p) {
+            kf_epochs += 1;
+            if let Err(reason) = check_covariance_with(&p, kf_epochs % FULL_CHECK_EVERY == 0 || k + 1 == truth.len()) {
                 return RunOutcome::Diverged { t: te.t, reason };
+            }
+            if let Some(reason) = nav_blown_up(&nav) {
+                return RunOutcome::Diverged {
+                    t: te.t,
+                    reason: reason.into(),
+                };
             }
             obs.kf_epoch(&KfEpoch {
                 k,
@@ -270,7 +296,11 @@ pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
                 truth: te,
             });
         }
-        if let Some(reason) = nav_blown_up(&nav) {
+        // Blow-ups are caught at filter epochs (above) and here at the end:
+        // a non-finite solution stays non-finite until the next check.
+        if k + 1 == truth.len()
+            && let Some(reason) = nav_blown_up(&nav)
+        {
             return RunOutcome::Diverged {
                 t: te.t,
                 reason: reason.into(),

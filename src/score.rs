@@ -111,7 +111,8 @@ mod tests {
             assert_eq!(pass, n <= 17, "state {i}: {n} exceedances, score {}", s[i].score);
             assert_eq!(pass, s[i].exceed_fraction <= MAX_EXCEED);
         }
-        assert_eq!(worst(&s).name, "pos_x");
+        // States 4..=8 all score 3 (>= 18 exceedances); ties go to the first.
+        assert_eq!(worst(&s).name, "vel_y");
     }
 
     #[test]

@@ -210,7 +210,7 @@ fn a_blown_up_run_is_a_result_not_a_panic() {
         match outcome {
             RunOutcome::Diverged { t, reason } => {
                 assert!(t <= 0.5, "diverged late, at {t}");
-                assert!(reason.contains("navigation solution"), "{reason}");
+                assert!(reason.contains("not finite") || reason.contains("blew up"), "{reason}");
             }
             RunOutcome::Completed => panic!("a 1e300 m/s^2 bias cannot complete"),
         }
