@@ -61,5 +61,22 @@ fn main() {
         "nav equations: {:.1} ns/epoch",
         t.elapsed().as_nanos() as f64 / (reps * n) as f64
     );
+    let t = Instant::now();
+    for _ in 0..reps {
+        let mut nav = imucheck::lanes::NavLanes::<4>::from_states(&[truth.epochs[0].nav; 4]);
+        for k in 1..n {
+            let f = std::array::from_fn(|i| [truth.f_ib_b[k][i]; 4]);
+            let w = std::array::from_fn(|i| [truth.omega_ib_b[k][i]; 4]);
+            imucheck::lanes::nav_equations_lanes(truth.tau_i[k], &mut nav, &f, &w);
+        }
+        acc += nav.r[0][0];
+    }
+    println!(
+        "nav equations, 4 lanes: {:.1} ns/epoch/run",
+        t.elapsed().as_nanos() as f64 / (4 * reps * n) as f64
+    );
     println!("{acc}");
 }
+
+#[allow(dead_code)]
+fn lanes_timing() {}

@@ -23,9 +23,17 @@ fn main() {
         seed: 1,
     };
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(300);
+    let lanes = std::env::args().nth(2).is_some_and(|s| s == "lanes");
     let mut acc = 0.0;
-    for i in 0..n {
-        acc += simulate_run(&prep, &spec, i).errors.len() as f64;
+    if lanes {
+        for g in 0..n / 4 {
+            let r = imucheck::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l));
+            acc += r.iter().map(|x| x.errors.len() as f64).sum::<f64>();
+        }
+    } else {
+        for i in 0..n {
+            acc += simulate_run(&prep, &spec, i).errors.len() as f64;
+        }
     }
     println!("{acc}");
 }

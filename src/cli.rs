@@ -36,7 +36,7 @@ pub enum Command {
         stats: bool,
     },
     /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
-    Simulate(crate::simulate::SimulateArgs),
+    Simulate(Box<crate::simulate::SimulateArgs>),
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
     Trace {
         /// Scenario file (YAML, SI units, Groves' configuration names).

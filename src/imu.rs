@@ -53,17 +53,22 @@ fn matlab_round(x: f64) -> f64 {
         return x; // already an integer (or NaN)
     }
     let t = (a as i64) as f64;
-    let r = if a - t >= 0.5 { t + 1.0 } else { t };
-    r.copysign(x)
+    // Branch-free (the fraction is data, a branch on it mispredicts half the time).
+    let up = f64::from(u8::from(a - t >= 0.5));
+    (t + up).copysign(x)
 }
 
 #[inline]
 fn quantize(x_u: &Vector3<f64>, res: &mut Vector3<f64>, q: f64) -> Vector3<f64> {
     if q > 0.0 {
+        // DEVIATION from Groves' IMU_model: x * (1/q) instead of x / q (one
+        // division, not three). The two differ only when x/q lies within an
+        // ulp of a half-integer (probability ~1e-16 a sample).
+        let inv_q = 1.0 / q;
         let mut out = Vector3::zeros();
         for i in 0..3 {
             let x = x_u[i] + res[i];
-            out[i] = q * matlab_round(x / q);
+            out[i] = q * matlab_round(x * inv_q);
             res[i] = x - out[i];
         }
         out
@@ -98,10 +103,10 @@ pub fn imu_model(
     residuals: &mut QuantResiduals,
 ) -> ImuSample {
     let (n_a, n_g) = if tau_i > 0.0 {
-        let s = tau_i.sqrt();
+        let inv_s = 1.0 / tau_i.sqrt();
         (
-            z_a * (errors.accel_noise_root_psd / s),
-            z_g * (errors.gyro_noise_root_psd / s),
+            z_a * (errors.accel_noise_root_psd * inv_s),
+            z_g * (errors.gyro_noise_root_psd * inv_s),
         )
     } else {
         (Vector3::zeros(), Vector3::zeros())

@@ -8,8 +8,6 @@
 //! INS minus truth.
 #![allow(non_snake_case)]
 
-use std::ops::AddAssign;
-
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use crate::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
@@ -79,11 +77,40 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
     p
 }
 
+/// The non-identity blocks of Phi - I (Groves (14.50)).
+struct Transition {
+    aa: Matrix3<f64>,
+    ag: Matrix3<f64>,
+    va: Matrix3<f64>,
+    vv: Matrix3<f64>,
+    vp: Matrix3<f64>,
+    vb: Matrix3<f64>,
+    tau_s: f64,
+}
+
+impl Transition {
+    /// x <- Phi x for one 15-vector (a column).
+    #[inline]
+    fn apply(&self, x: &mut [f64]) {
+        let v3 = |o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
+        let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
+        let d_att = self.aa * att + self.ag * bg;
+        let d_vel = self.va * att + self.vv * vel + self.vp * pos + self.vb * ba;
+        for i in 0..3 {
+            x[ATT + i] += d_att[i];
+            x[VEL + i] += d_vel[i];
+            x[POS + i] += self.tau_s * vel[i];
+        }
+    }
+}
+
 /// Why an epoch could not be processed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KfError {
-    /// The innovation covariance H P H' + R is not invertible.
+    /// The innovation covariance H P H' + R is not positive definite.
     SingularInnovation,
+    /// The propagated covariance is not finite.
+    NonFinite,
 }
 
 /// One filter epoch: propagate P over `tau_s`, update with the GNSS fix,
@@ -107,19 +134,21 @@ pub fn lc_kf_epoch(
     let i3 = Matrix3::identity();
 
     // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
-    // D non-zero only in the blocks below; P is propagated block by block.
+    // D non-zero only in these blocks; P is propagated block by block.
     let Omega_ie = skew(&omega_ie_e());
-    let D_aa = -Omega_ie * tau_s;
-    let D_ag = c_b_e * tau_s;
-    let D_va = -tau_s * skew(&(c_b_e * meas_f_ib_b));
-    let D_vv = -2.0 * Omega_ie * tau_s;
-    let geocentric = geocentric_radius(est_l_b_old);
-    // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-    let D_vp = (-tau_s * 2.0 * gravity_ecef(&r) / geocentric) * r.transpose() / r.norm();
-    let D_vb = c_b_e * tau_s;
+    let d = Transition {
+        aa: -Omega_ie * tau_s,
+        ag: c_b_e * tau_s,
+        va: -tau_s * skew(&(c_b_e * meas_f_ib_b)),
+        vv: -2.0 * Omega_ie * tau_s,
+        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+        vp: (-tau_s * 2.0 * gravity_ecef(&r) / geocentric_radius(est_l_b_old)) * r.transpose() / r.norm(),
+        vb: c_b_e * tau_s,
+        tau_s,
+    };
 
     // 2. System noise. Groves (14.82)
-    let mut q_diag = Vec15::zeros();
+    let mut q_diag = [0.0; N_STATES];
     for i in 0..3 {
         q_diag[ATT + i] = config.gyro_noise_psd * tau_s;
         q_diag[VEL + i] = config.accel_noise_psd * tau_s;
@@ -128,71 +157,90 @@ pub fn lc_kf_epoch(
     }
 
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
-    // P- = Phi (P+ + Q/2) Phi' + Q/2, as A = Phi (P+ + Q/2), then A Phi'.
-    let mut m = *p;
+    // P- = Phi (P+ + Q/2) Phi' + Q/2, computed as A = Phi M (M = P+ + Q/2,
+    // D applied to each column), then Phi A' = (A Phi')' (D applied to each
+    // row of A), so P- comes out as the transpose of the reference's
+    // product: the same matrix up to the roundoff asymmetry the reference
+    // never removes either.
+    let mut m = [0.0; N_STATES * N_STATES];
+    m.copy_from_slice(p.as_slice());
     for i in 0..N_STATES {
-        m[(i, i)] += 0.5 * q_diag[i];
+        m[i * N_STATES + i] += 0.5 * q_diag[i];
     }
-    // Rows: A = M + D M.
-    let mut a_m = m;
-    {
-        let m_att = m.fixed_rows::<3>(ATT);
-        let m_vel = m.fixed_rows::<3>(VEL);
-        let m_pos = m.fixed_rows::<3>(POS);
-        let m_ba = m.fixed_rows::<3>(BA);
-        let m_bg = m.fixed_rows::<3>(BG);
-        a_m.fixed_rows_mut::<3>(ATT).add_assign(&(D_aa * m_att + D_ag * m_bg));
-        a_m.fixed_rows_mut::<3>(VEL)
-            .add_assign(&(D_va * m_att + D_vv * m_vel + D_vp * m_pos + D_vb * m_ba));
-        a_m.fixed_rows_mut::<3>(POS).add_assign(&(m_vel * tau_s));
+    for col in m.chunks_exact_mut(N_STATES) {
+        d.apply(col);
     }
-    // Columns: P- = A + A D'.
-    let mut p_prop = a_m;
-    {
-        let a_att = a_m.fixed_columns::<3>(ATT);
-        let a_vel = a_m.fixed_columns::<3>(VEL);
-        let a_pos = a_m.fixed_columns::<3>(POS);
-        let a_ba = a_m.fixed_columns::<3>(BA);
-        let a_bg = a_m.fixed_columns::<3>(BG);
-        p_prop
-            .fixed_columns_mut::<3>(ATT)
-            .add_assign(&(a_att * D_aa.transpose() + a_bg * D_ag.transpose()));
-        p_prop.fixed_columns_mut::<3>(VEL).add_assign(
-            &(a_att * D_va.transpose() + a_vel * D_vv.transpose() + a_pos * D_vp.transpose() + a_ba * D_vb.transpose()),
-        );
-        p_prop.fixed_columns_mut::<3>(POS).add_assign(&(a_vel * tau_s));
-    }
+    let mut a_t = [0.0; N_STATES * N_STATES];
     for i in 0..N_STATES {
-        p_prop[(i, i)] += 0.5 * q_diag[i];
+        for j in 0..N_STATES {
+            a_t[i * N_STATES + j] = m[j * N_STATES + i];
+        }
+    }
+    for col in a_t.chunks_exact_mut(N_STATES) {
+        d.apply(col);
+    }
+    // a_t now holds (A Phi')' column-major, i.e. A Phi' row-major: transpose back.
+    let mut p_prop = Mat15::zeros();
+    {
+        let ps = p_prop.as_mut_slice();
+        for i in 0..N_STATES {
+            for j in 0..N_STATES {
+                ps[j * N_STATES + i] = a_t[i * N_STATES + j];
+            }
+            ps[i * N_STATES + i] += 0.5 * q_diag[i];
+        }
     }
 
-    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115), so P- H' = -W with
-    // W = [P-(:, pos) P-(:, vel)] and H P- H' = W(sel, :).
+    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
+    // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
+    // H P- H' = W(sel, :).
+    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
     let mut W = Mat15x6::zeros();
-    W.fixed_columns_mut::<3>(0).copy_from(&p_prop.fixed_columns::<3>(POS));
-    W.fixed_columns_mut::<3>(3).copy_from(&p_prop.fixed_columns::<3>(VEL));
+    let mut V = SMatrix::<f64, 6, 15>::zeros();
+    for (c, &j) in sel.iter().enumerate() {
+        W.column_mut(c).copy_from(&p_prop.column(j));
+        V.row_mut(c).copy_from(&p_prop.row(j));
+    }
     let mut s = Mat6::zeros();
-    s.fixed_rows_mut::<3>(0).copy_from(&W.fixed_rows::<3>(POS));
-    s.fixed_rows_mut::<3>(3).copy_from(&W.fixed_rows::<3>(VEL));
+    for (c, &j) in sel.iter().enumerate() {
+        for (r, &i) in sel.iter().enumerate() {
+            s[(r, c)] = p_prop[(i, j)];
+        }
+    }
     for i in 0..3 {
         s[(i, i)] += config.pos_meas_sd.powi(2);
         s[(3 + i, 3 + i)] += config.vel_meas_sd.powi(2);
     }
     // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
-    let s_inv = s.try_inverse().ok_or(KfError::SingularInnovation)?;
+    // S is symmetric positive definite: invert through its Cholesky factor
+    // (a failure means the filter has lost positive definiteness).
+    if !s.iter().all(|v| v.is_finite()) {
+        return Err(KfError::NonFinite);
+    }
+    let s_inv = s.cholesky().ok_or(KfError::SingularInnovation)?.inverse();
     let K: Mat15x6 = -(W * s_inv);
     // 8. Innovation. Groves (14.102), zero lever arm.
     let mut delta_z = SVector::<f64, 6>::zeros();
     delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
     delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
-    // 9-10. Update. Groves (3.24), (3.25): P+ = (I - K H) P- = P- + K V with
-    // V = [P-(pos, :); P-(vel, :)] (= -H P-; rows, as the reference, which
-    // does not assume P- symmetric).
+    // 9-10. Update. Groves (3.24), (3.25): P+ = (I - K H) P- = P- + K V
     let x = K * delta_z;
-    let mut V = SMatrix::<f64, 6, 15>::zeros();
-    V.fixed_rows_mut::<3>(0).copy_from(&p_prop.fixed_rows::<3>(POS));
-    V.fixed_rows_mut::<3>(3).copy_from(&p_prop.fixed_rows::<3>(VEL));
-    *p = p_prop + K * V;
+    {
+        let ks = K.as_slice();
+        let vs = V.as_slice();
+        let ps = p_prop.as_mut_slice();
+        for j in 0..N_STATES {
+            let col = &mut ps[j * N_STATES..(j + 1) * N_STATES];
+            for c in 0..6 {
+                let v = vs[j * 6 + c];
+                let kc = &ks[c * N_STATES..(c + 1) * N_STATES];
+                for i in 0..N_STATES {
+                    col[i] += kc[i] * v;
+                }
+            }
+        }
+    }
+    *p = p_prop;
 
     // Closed-loop correction. Groves (14.7)-(14.9)
     let dpsi = x.fixed_rows::<3>(ATT).into_owned();

@@ -22,6 +22,7 @@ pub mod gnss;
 pub mod imu;
 pub mod kf;
 pub mod kinematics;
+pub mod lanes;
 pub mod montecarlo;
 pub mod motion;
 pub mod nav;

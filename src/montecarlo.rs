@@ -19,7 +19,7 @@ use crate::gnss::{GnssConfig, GnssGeometry, LinearizedGnss, RangeRateLos};
 use crate::kf::{BA, BG, N_STATES, POS, VEL};
 use crate::point::{BiasPsds, ErrorSds, ErrorVariates, tune};
 use crate::profile::Profile;
-use crate::run::{KfEpoch, Observer, RunOutcome, run_lc_with};
+use crate::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
 use crate::score::{StateScore, score_states, worst};
 use crate::truth::Truth;
 
@@ -119,13 +119,16 @@ struct Recorder {
 }
 
 impl Observer for Recorder {
+    const WANTS_IMU_EPOCHS: bool = false;
+
     fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
         if e.k == 0 {
             return;
         }
         let psi = attitude_error_vector(&e.nav.c_b_e, &e.truth.nav.c_b_e);
-        if self.rec.diverged.is_none() && !(psi.norm() < DIVERGED_ATTITUDE) {
-            self.rec.diverged = Some((e.truth.t, format!("attitude error reached {:.2} rad", psi.norm())));
+        let angle = psi.norm();
+        if self.rec.diverged.is_none() && (angle.is_nan() || angle >= DIVERGED_ATTITUDE) {
+            self.rec.diverged = Some((e.truth.t, format!("attitude error reached {angle:.2} rad")));
         }
         let dv = e.nav.v_eb_e - e.truth.nav.v_eb_e;
         let dr = e.nav.r_eb_e - e.truth.nav.r_eb_e;
@@ -147,49 +150,67 @@ impl Observer for Recorder {
 
 /// Simulate run `run` of a point.
 pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
-    let mut rng = run_rng(spec.seed, run as u64);
-    let variates = ErrorVariates::draw(&mut rng);
-    let (imu, init) = variates.scale(&spec.sds);
-    let kf = tune(&spec.sds, &prep.stats, &spec.psds);
-    // method.md §2: the truth of a bias state is the effective bias.
-    let b_a_eff = imu.b_a + imu.m_a * prep.stats.f_mean;
-    let b_g_eff = imu.b_g + imu.m_g * prep.stats.w_mean + imu.g_g * prep.stats.f_mean;
+    let [r] = simulate_runs::<1>(prep, spec, [run]);
+    r
+}
+
+/// Runs simulated together in lockstep (see [`crate::lanes`]).
+pub const LANES: usize = 4;
+
+/// Simulate runs `runs` of a point in lockstep; each lane's result is the
+/// same as [`simulate_run`]'s for that run.
+pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, runs: [usize; L]) -> [RunRecord; L] {
+    let mut rngs: [_; L] = std::array::from_fn(|l| run_rng(spec.seed, runs[l] as u64));
+    let mut imu = [crate::imu::ImuErrors::default(); L];
+    let mut init = [crate::run::InitErrors::default(); L];
+    let kf_one = tune(&spec.sds, &prep.stats, &spec.psds);
     let k = prep.filter_epochs();
-    let mut obs = Recorder {
-        rec: RunRecord {
-            errors: Vec::with_capacity(k),
-            sigmas: Vec::with_capacity(k),
-            diverged: None,
-        },
-        b_a_eff,
-        b_g_eff,
-    };
-    let mut gnss = LinearizedGnss::new(&prep.geometry);
-    let outcome = run_lc_with(
+    let mut obs: [Recorder; L] = std::array::from_fn(|l| {
+        let variates = ErrorVariates::draw(&mut rngs[l]);
+        let (i, n) = variates.scale(&spec.sds);
+        imu[l] = i;
+        init[l] = n;
+        // method.md §2: the truth of a bias state is the effective bias.
+        Recorder {
+            rec: RunRecord {
+                errors: Vec::with_capacity(k),
+                sigmas: Vec::with_capacity(k),
+                diverged: None,
+            },
+            b_a_eff: i.b_a + i.m_a * prep.stats.f_mean,
+            b_g_eff: i.b_g + i.m_g * prep.stats.w_mean + i.g_g * prep.stats.f_mean,
+        }
+    });
+    let mut gnss: [LinearizedGnss; L] = std::array::from_fn(|_| LinearizedGnss::new(&prep.geometry));
+    let outcomes = run_lc_lanes(
         &prep.truth,
         &imu,
         &init,
-        &kf,
+        &[kf_one; L],
         prep.gnss.epoch_interval,
         &mut gnss,
-        &mut rng,
+        &mut rngs,
         &mut obs,
     );
-    if let RunOutcome::Diverged { t, reason } = outcome {
-        obs.rec.diverged.get_or_insert((t, reason));
+    let mut out: [RunRecord; L] = std::array::from_fn(|_| RunRecord::default());
+    for (l, (o, outcome)) in obs.into_iter().zip(outcomes).enumerate() {
+        let mut rec = o.rec;
+        if let RunOutcome::Diverged { t, reason } = outcome {
+            rec.diverged.get_or_insert((t, reason));
+        }
+        if rec.diverged.is_none()
+            && rec
+                .errors
+                .iter()
+                .flatten()
+                .chain(rec.sigmas.iter().flatten())
+                .any(|v| !v.is_finite())
+        {
+            rec.diverged = Some((f64::NAN, "non-finite error or sigma".into()));
+        }
+        out[l] = rec;
     }
-    if obs.rec.diverged.is_none()
-        && obs
-            .rec
-            .errors
-            .iter()
-            .flatten()
-            .chain(obs.rec.sigmas.iter().flatten())
-            .any(|v| !v.is_finite())
-    {
-        obs.rec.diverged = Some((f64::NAN, "non-finite error or sigma".into()));
-    }
-    obs.rec
+    out
 }
 
 /// The result of one point.

@@ -226,7 +226,7 @@ pub fn point_svg(result: &PointResult) -> String {
         path(&rmse)
     );
     for ((tv, r), ts) in t.iter().zip(&rmse).zip(&two_sigma) {
-        if !(r <= ts) {
+        if r.is_nan() || ts.is_nan() || r > ts {
             let _ = writeln!(
                 s,
                 r##"<circle cx="{:.1}" cy="{:.1}" r="2.5" fill="#d22"/>"##,

@@ -16,7 +16,8 @@ use crate::earth::radii_of_curvature;
 use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::gnss::{GnssConfig, GnssFix, GnssSource, SimulatedGnss};
 use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
-use crate::kf::{ImuBias, KfConfig, Mat15, initialize_p_matrix, lc_kf_epoch};
+use crate::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
+use crate::lanes::{NavLanes, imu_model_lanes, nav_equations_lanes};
 use crate::nav::{NavState, nav_equations_ecef};
 use crate::truth::{Truth, TruthEpoch};
 
@@ -46,6 +47,9 @@ pub struct KfEpoch<'a> {
 /// Receives a run's results as they are produced. Every method has an
 /// empty default.
 pub trait Observer {
+    /// Whether [`Observer::imu_epoch`] wants calls (building a solution per
+    /// IMU epoch costs time the Monte Carlo engine does not spend).
+    const WANTS_IMU_EPOCHS: bool = true;
     /// The solution at t = 0. In INS mode `init` carries the initialization
     /// errors, which the reference records instead of computing them.
     fn initial(&mut self, _nav: &NavState, _truth: &TruthEpoch, _init: Option<&InitErrors>) {}
@@ -56,7 +60,22 @@ pub trait Observer {
 }
 
 /// An observer that records nothing.
-impl Observer for () {}
+impl Observer for () {
+    const WANTS_IMU_EPOCHS: bool = false;
+}
+
+impl<O: Observer> Observer for &mut O {
+    const WANTS_IMU_EPOCHS: bool = O::WANTS_IMU_EPOCHS;
+    fn initial(&mut self, nav: &NavState, truth: &TruthEpoch, init: Option<&InitErrors>) {
+        (**self).initial(nav, truth, init)
+    }
+    fn imu_epoch(&mut self, k: usize, nav: &NavState, truth: &TruthEpoch) {
+        (**self).imu_epoch(k, nav, truth)
+    }
+    fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
+        (**self).kf_epoch(e)
+    }
+}
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,21 +135,24 @@ pub fn run_ins<R: Rng + ?Sized>(
 /// (|P_ij| < sqrt(P_ii P_jj)), and, where `full`, positive definite
 /// (Cholesky of the symmetric part).
 pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
-    if !p.iter().all(|v| v.is_finite()) {
+    let ps = p.as_slice(); // column-major
+    if !ps.iter().all(|v| v.is_finite()) {
         return Err("filter covariance is not finite".into());
     }
-    for i in 0..15 {
-        if p[(i, i)] <= 0.0 {
-            return Err(format!("filter variance of state {i} is not positive"));
-        }
-        for j in 0..i {
+    let diag: [f64; 15] = std::array::from_fn(|i| ps[i * 16]);
+    if let Some(i) = diag.iter().position(|&d| d <= 0.0) {
+        return Err(format!("filter variance of state {i} is not positive"));
+    }
+    for j in 0..15 {
+        for i in (j + 1)..15 {
             // Squared forms of |P_ij - P_ji| > 1e-6 s and |P_ij| >= s, s = sqrt(P_ii P_jj).
-            let s2 = p[(i, i)] * p[(j, j)];
-            let asym = p[(i, j)] - p[(j, i)];
+            let (pij, pji) = (ps[j * 15 + i], ps[i * 15 + j]);
+            let s2 = diag[i] * diag[j];
+            let asym = pij - pji;
             if asym * asym > 1e-12 * s2 {
                 return Err(format!("filter covariance lost symmetry at ({i}, {j})"));
             }
-            if p[(i, j)] * p[(i, j)] >= s2 {
+            if pij * pij >= s2 {
                 return Err(format!(
                     "filter covariance is not positive definite (correlation of states {i}, {j} >= 1)"
                 ));
@@ -186,7 +208,7 @@ pub struct LcConfig {
 /// Loosely-coupled INS/GNSS run along `truth` with Groves' full GNSS
 /// chain (generator and iterated least squares). Groves'
 /// `Loosely_coupled_INS_GNSS`.
-pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
+pub fn run_lc<R: Rng>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
     let mut gnss = SimulatedGnss::new(cfg.gnss);
     run_lc_with(
         truth,
@@ -200,12 +222,9 @@ pub fn run_lc<R: Rng + ?Sized>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: 
     )
 }
 
-/// The loosely-coupled driver with any source of GNSS fixes: covariance
-/// propagated only at GNSS epochs, `>=` epoch test, the KF fed this
-/// epoch's corrected f_ib_b and the previous epoch's latitude
-/// (groves-model.md §8.6).
+/// The loosely-coupled driver with any source of GNSS fixes: one run.
 #[allow(clippy::too_many_arguments)]
-pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
+pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
     truth: &Truth,
     imu: &ImuErrors,
     init: &InitErrors,
@@ -213,100 +232,212 @@ pub fn run_lc_with<R: Rng + ?Sized, G: GnssSource>(
     epoch_interval: f64,
     gnss: &mut G,
     rng: &mut R,
-    obs: &mut impl Observer,
+    obs: &mut O,
 ) -> RunOutcome {
-    let e0 = &truth.epochs[0];
-    // t = 0: the first fix (Groves: from the Earth's centre).
-    let mut fix = match gnss.initial_fix(truth, rng) {
-        Ok(f) => f,
-        Err(reason) => return RunOutcome::Diverged { t: e0.t, reason },
-    };
-    // INS position and velocity from the fix; attitude = truth perturbed (5.109), (5.111),
-    // resolved with the fix's latitude and longitude.
-    let est0 = ecef_to_ned(&fix.r_ea_e, &fix.v_ea_e, &nalgebra::Matrix3::identity());
-    let c_b_n = euler_to_ctm(&-init.delta_eul_nb_n) * e0.ned.c_b_n;
-    let (_, _, c_b_e) = ned_to_ecef(est0.lat, est0.lon, est0.h, &est0.v_eb_n, &c_b_n);
-    let mut nav = NavState {
-        r_eb_e: fix.r_ea_e,
-        v_eb_e: fix.v_ea_e,
-        c_b_e,
-    };
-    let mut p = initialize_p_matrix(kf);
-    let mut bias = ImuBias::default();
-    obs.initial(&nav, e0, None);
-    obs.kf_epoch(&KfEpoch {
-        k: 0,
-        nav: &nav,
-        bias: &bias,
-        p: &p,
-        fix: &fix,
-        truth: e0,
-    });
+    let [outcome] = run_lc_lanes(
+        truth,
+        &[*imu],
+        &[*init],
+        &[*kf],
+        epoch_interval,
+        &mut [gnss],
+        &mut [rng],
+        &mut [obs],
+    );
+    outcome
+}
 
-    let mut res = QuantResiduals::default();
+/// The loosely-coupled driver for `L` independent runs in lockstep
+/// ([`crate::lanes`]): covariance propagated only at GNSS epochs, `>=`
+/// epoch test, the KF fed this epoch's corrected f_ib_b and the previous
+/// epoch's latitude (groves-model.md §8.6). Lane l consumes its own random
+/// stream exactly as a single run would.
+#[allow(clippy::too_many_arguments)]
+pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
+    truth: &Truth,
+    imu: &[ImuErrors; L],
+    init: &[InitErrors; L],
+    kf: &[KfConfig; L],
+    epoch_interval: f64,
+    gnss: &mut [G; L],
+    rngs: &mut [R; L],
+    obs: &mut [O; L],
+) -> [RunOutcome; L] {
+    let e0 = &truth.epochs[0];
+    let mut outcome: [RunOutcome; L] = std::array::from_fn(|_| RunOutcome::Completed);
+    let mut alive = [true; L];
+    let mut fix = [GnssFix {
+        r_ea_e: Vector3::zeros(),
+        v_ea_e: Vector3::zeros(),
+        clock: [0.0; 2],
+    }; L];
+    let mut states = [NavState {
+        r_eb_e: Vector3::zeros(),
+        v_eb_e: Vector3::zeros(),
+        c_b_e: nalgebra::Matrix3::identity(),
+    }; L];
+    let mut p: [Mat15; L] = std::array::from_fn(|l| initialize_p_matrix(&kf[l]));
+    let mut bias = [ImuBias::default(); L];
+    for l in 0..L {
+        // t = 0: the first fix (Groves: from the Earth's centre).
+        match gnss[l].initial_fix(truth, &mut rngs[l]) {
+            Ok(f) => fix[l] = f,
+            Err(reason) => {
+                outcome[l] = RunOutcome::Diverged { t: e0.t, reason };
+                alive[l] = false;
+                continue;
+            }
+        }
+        // INS position and velocity from the fix; attitude = truth perturbed (5.109), (5.111),
+        // resolved with the fix's latitude and longitude.
+        let est0 = ecef_to_ned(&fix[l].r_ea_e, &fix[l].v_ea_e, &nalgebra::Matrix3::identity());
+        let c_b_n = euler_to_ctm(&-init[l].delta_eul_nb_n) * e0.ned.c_b_n;
+        let (_, _, c_b_e) = ned_to_ecef(est0.lat, est0.lon, est0.h, &est0.v_eb_n, &c_b_n);
+        states[l] = NavState {
+            r_eb_e: fix[l].r_ea_e,
+            v_eb_e: fix[l].v_ea_e,
+            c_b_e,
+        };
+        obs[l].initial(&states[l], e0, None);
+        obs[l].kf_epoch(&KfEpoch {
+            k: 0,
+            nav: &states[l],
+            bias: &bias[l],
+            p: &p[l],
+            fix: &fix[l],
+            truth: e0,
+        });
+    }
+    let mut nav = NavLanes::from_states(&states);
+    let mut res = [QuantResiduals::default(); L];
+    let mut z = [[0.0; 6]; L];
     let mut time_last_gnss = e0.t;
     let mut kf_epochs = 0usize;
     for k in 1..truth.len() {
         let te = &truth.epochs[k];
-        let (z_a, z_g) = draw_imu_noise(rng);
-        let raw = imu_model(
+        for l in 0..L {
+            if alive[l] {
+                let (z_a, z_g) = draw_imu_noise(&mut rngs[l]);
+                z[l] = [z_a.x, z_a.y, z_a.z, z_g.x, z_g.y, z_g.z];
+            }
+        }
+        let raw = imu_model_lanes(
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
             imu,
-            &z_a,
-            &z_g,
+            &z,
             &mut res,
         );
-        let f_ib_b = raw.f_ib_b - bias.b_a;
-        let omega_ib_b = raw.omega_ib_b - bias.b_g;
-        let prev = nav;
-        nav = nav_equations_ecef(truth.tau_i[k], &prev, &f_ib_b, &omega_ib_b);
-        if te.t - time_last_gnss >= epoch_interval {
+        let mut f_ib_b = [[0.0; L]; 3];
+        let mut omega_ib_b = [[0.0; L]; 3];
+        for l in 0..L {
+            for i in 0..3 {
+                f_ib_b[i][l] = raw[l].f_ib_b[i] - bias[l].b_a[i];
+                omega_ib_b[i][l] = raw[l].omega_ib_b[i] - bias[l].b_g[i];
+            }
+        }
+        let kf_now = te.t - time_last_gnss >= epoch_interval;
+        let prev_r = nav.r;
+        nav_equations_lanes(truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
+        if kf_now {
             let tau_s = te.t - time_last_gnss;
             time_last_gnss = te.t;
-            fix = match gnss.fix(truth, k, &fix, rng) {
-                Ok(f) => f,
-                Err(reason) => return RunOutcome::Diverged { t: te.t, reason },
-            };
-            // The reference's est_L_b: latitude of the previous epoch's solution.
-            let (est_l_b, _, _) = ecef_to_llh(&prev.r_eb_e);
-            if lc_kf_epoch(&fix, tau_s, &mut nav, &mut bias, &mut p, &f_ib_b, est_l_b, kf).is_err() {
-                return RunOutcome::Diverged {
-                    t: te.t,
-                    reason: "innovation covariance is singular".into(),
-                };
-            }
             kf_epochs += 1;
-            if let Err(reason) = check_covariance_with(&p, kf_epochs % FULL_CHECK_EVERY == 0 || k + 1 == truth.len()) {
-                return RunOutcome::Diverged { t: te.t, reason };
+            let full = kf_epochs.is_multiple_of(FULL_CHECK_EVERY) || k + 1 == truth.len();
+            for l in 0..L {
+                if !alive[l] {
+                    continue;
+                }
+                let f_l = Vector3::new(f_ib_b[0][l], f_ib_b[1][l], f_ib_b[2][l]);
+                let step = kf_step(
+                    truth,
+                    k,
+                    tau_s,
+                    &mut nav,
+                    l,
+                    &prev_r,
+                    &f_l,
+                    &mut fix[l],
+                    &mut bias[l],
+                    &mut p[l],
+                    &kf[l],
+                    full,
+                    &mut gnss[l],
+                    &mut rngs[l],
+                );
+                match step {
+                    Ok(state) => obs[l].kf_epoch(&KfEpoch {
+                        k,
+                        nav: &state,
+                        bias: &bias[l],
+                        p: &p[l],
+                        fix: &fix[l],
+                        truth: te,
+                    }),
+                    Err(reason) => {
+                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
+                        alive[l] = false;
+                    }
+                }
             }
-            if let Some(reason) = nav_blown_up(&nav) {
-                return RunOutcome::Diverged {
-                    t: te.t,
-                    reason: reason.into(),
-                };
+        }
+        for l in 0..L {
+            if !alive[l] {
+                continue;
             }
-            obs.kf_epoch(&KfEpoch {
-                k,
-                nav: &nav,
-                bias: &bias,
-                p: &p,
-                fix: &fix,
-                truth: te,
-            });
+            // Blow-ups are caught at filter epochs (in kf_step) and here at
+            // the end: a non-finite solution stays non-finite until then.
+            if O::WANTS_IMU_EPOCHS || k + 1 == truth.len() {
+                let state = nav.get(l);
+                if k + 1 == truth.len()
+                    && let Some(reason) = nav_blown_up(&state)
+                {
+                    outcome[l] = RunOutcome::Diverged {
+                        t: te.t,
+                        reason: reason.into(),
+                    };
+                    alive[l] = false;
+                    continue;
+                }
+                obs[l].imu_epoch(k, &state, te);
+            }
         }
-        // Blow-ups are caught at filter epochs (above) and here at the end:
-        // a non-finite solution stays non-finite until the next check.
-        if k + 1 == truth.len()
-            && let Some(reason) = nav_blown_up(&nav)
-        {
-            return RunOutcome::Diverged {
-                t: te.t,
-                reason: reason.into(),
-            };
-        }
-        obs.imu_epoch(k, &nav, te);
     }
-    RunOutcome::Completed
+    outcome
+}
+
+/// One lane's filter epoch: GNSS fix, Kalman update, covariance and
+/// blow-up checks. Returns the corrected solution.
+#[allow(clippy::too_many_arguments)]
+fn kf_step<R: Rng, G: GnssSource, const L: usize>(
+    truth: &Truth,
+    k: usize,
+    tau_s: f64,
+    nav: &mut NavLanes<L>,
+    l: usize,
+    prev_r: &[[f64; L]; 3],
+    f_ib_b: &Vector3<f64>,
+    fix: &mut GnssFix,
+    bias: &mut ImuBias,
+    p: &mut Mat15,
+    kf: &KfConfig,
+    full_check: bool,
+    gnss: &mut G,
+    rng: &mut R,
+) -> Result<NavState, String> {
+    *fix = gnss.fix(truth, k, fix, rng)?;
+    // The reference's est_L_b: latitude of the previous epoch's solution.
+    let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
+    let mut state = nav.get(l);
+    lc_kf_epoch(fix, tau_s, &mut state, bias, p, f_ib_b, est_l_b, kf).map_err(|e| match e {
+        KfError::NonFinite => "filter covariance is not finite".to_string(),
+        KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
+    })?;
+    check_covariance_with(p, full_check)?;
+    if let Some(reason) = nav_blown_up(&state) {
+        return Err(reason.into());
+    }
+    nav.set(l, &state);
+    Ok(state)
 }

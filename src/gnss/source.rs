@@ -36,6 +36,21 @@ pub trait GnssSource {
     -> Result<GnssFix, String>;
 }
 
+impl<G: GnssSource> GnssSource for &mut G {
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
+        (**self).initial_fix(truth, rng)
+    }
+    fn fix<R: Rng + ?Sized>(
+        &mut self,
+        truth: &Truth,
+        k: usize,
+        prev: &GnssFix,
+        rng: &mut R,
+    ) -> Result<GnssFix, String> {
+        (**self).fix(truth, k, prev, rng)
+    }
+}
+
 /// Groves' full chain (groves-model.md §7).
 pub struct SimulatedGnss {
     config: GnssConfig,
