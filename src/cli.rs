@@ -15,7 +15,7 @@ use crate::truth::Truth;
 
 /// imucheck: can a basic INS/GNSS Kalman filter calibrate this IMU in-run?
 #[derive(Parser, Debug)]
-#[command(name = "imucheck", version, about, long_about = None)]
+#[command(name = "imucheck", version, about, long_about = None, args_override_self = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

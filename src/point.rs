@@ -218,7 +218,7 @@ fn normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 }
 
 impl ErrorVariates {
-    /// 42 draws: b_a, b_g, M_a, M_g, G_g (each column-major), attitude.
+    /// 36 draws: b_a, b_g, M_a, M_g, G_g (each column-major), attitude.
     pub fn draw<R: Rng + ?Sized>(rng: &mut R) -> Self {
         let v3 = |r: &mut R| Vector3::new(normal(r), normal(r), normal(r));
         let m3 = |r: &mut R| Matrix3::from_fn(|_, _| normal(r));

@@ -224,3 +224,157 @@ fn profile_export_round_trips_and_reports_statistics() {
     assert_eq!(p.rows.len(), 17_501);
     assert_eq!(p.duration(), 175.0);
 }
+
+const TACTICAL: [&str; 12] = [
+    "--accel-bias",
+    "1 mg",
+    "--gyro-bias",
+    "10 deg/h",
+    "--accel-noise",
+    "100 ug/rtHz",
+    "--gyro-noise",
+    "0.01 deg/rth",
+    "--accel-ho",
+    "tactical",
+    "--gyro-ho",
+    "tactical",
+];
+
+fn simulate(extra: &[&str], threads: Option<&str>) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_imucheck"));
+    cmd.arg("simulate").args(TACTICAL).args(extra);
+    if let Some(t) = threads {
+        cmd.env("RAYON_NUM_THREADS", t);
+    }
+    cmd.output().unwrap()
+}
+
+fn json_without_timing(out: &Output) -> String {
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines()
+        .filter(|l| !l.contains("\"elapsed_s\""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn simulate_json_is_identical_at_any_thread_count() {
+    let a = simulate(&["--runs", "12", "--format", "json", "--seed", "3"], Some("1"));
+    let b = simulate(&["--runs", "12", "--format", "json", "--seed", "3"], Some("2"));
+    assert_eq!(a.status.code(), b.status.code());
+    assert_eq!(json_without_timing(&a), json_without_timing(&b));
+    let c = simulate(&["--runs", "12", "--format", "json", "--seed", "4"], Some("2"));
+    assert_ne!(json_without_timing(&a), json_without_timing(&c), "the seed must matter");
+}
+
+#[test]
+fn simulate_json_follows_the_interface() {
+    let out = simulate(&["--runs", "20", "--format", "json"], None);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "profile",
+        "runs",
+        "seed",
+        "pass",
+        "score",
+        "worst_state",
+        "exceed_fraction",
+        "states",
+        "diverged_runs",
+        "elapsed_s",
+        "filter",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["profile"], "car");
+    assert_eq!(v["runs"], 20);
+    assert_eq!(v["pass"], true);
+    assert_eq!(v["filter"]["accel_bias_psd"], 1e-7);
+    assert_eq!(v["filter"]["gyro_bias_psd"], 2e-12);
+    let states = v["states"].as_array().unwrap();
+    assert_eq!(states.len(), 15);
+    assert_eq!(states[0]["name"], "att_x");
+    assert_eq!(states[14]["name"], "bg_z");
+    // score is the worst state's; pass iff score <= 2 iff exceed_fraction <= 0.05.
+    let max = states.iter().map(|s| s["score"].as_f64().unwrap()).fold(0.0, f64::max);
+    assert_eq!(v["score"].as_f64().unwrap(), max);
+}
+
+#[test]
+fn simulate_exit_status_is_the_verdict() {
+    let fail = simulate(&["--runs", "8", "--gyro-bias", "20 deg/s"], None);
+    assert_eq!(fail.status.code(), Some(1), "{}", String::from_utf8_lossy(&fail.stdout));
+    assert!(String::from_utf8_lossy(&fail.stdout).starts_with("FAIL"));
+    let plot = tmp("point.svg");
+    let pass = simulate(
+        &[
+            "--runs",
+            "8",
+            "--profile",
+            "quadcopter",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(pass.status.code(), Some(0), "{}", String::from_utf8_lossy(&pass.stdout));
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("RMSE over runs") && svg.trim_end().ends_with("</svg>"));
+}
+
+#[test]
+fn simulate_accepts_a_groves_csv_profile() {
+    let p = crate::oracle::path("profiles/Profile_1.csv");
+    let out = simulate(
+        &["--runs", "4", "--profile", p.to_str().unwrap(), "--format", "json"],
+        None,
+    );
+    assert!(
+        out.status.code().unwrap() < 2,
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["profile"], p.to_str().unwrap());
+}
+
+#[test]
+fn simulate_refuses_bad_values_naming_the_option() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--accel-bias", "1 deg/s"], "--accel-bias", "angular rate"),
+        (&["--gyro-bias", "-10 deg/h"], "--gyro-bias", "negative"),
+        (&["--accel-noise", "NaN ug/rtHz"], "--accel-noise", "not a number"),
+        (&["--gyro-noise", "0.01"], "--gyro-noise", "no unit"),
+        (&["--runs", "0"], "--runs", "1 to"),
+        (&["--runs", "ten"], "--runs", "whole number"),
+        (&["--accel-ho", "extreme"], "--accel-ho", "not a level"),
+        (&["--accel-sf", "1 %"], "--accel-ho", "not both"),
+        (&["--accel-bias-psd", "-1"], "--accel-bias-psd", ">= 0"),
+        (&["--gyro-bias-psd", "1e-12 m^2/s^5"], "--gyro-bias-psd", "not a number"),
+        (&["--profile", "/nonexistent/x.csv"], "/nonexistent/x.csv", ""),
+    ];
+    for (extra, needle, why) in cases {
+        let out = simulate(extra, None);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(
+            err.contains(needle) && err.contains(why) && !err.contains("panicked"),
+            "{extra:?}: {err}"
+        );
+    }
+    // A missing parameter is named.
+    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .args(["simulate", "--gyro-bias", "1 deg/h"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("--accel") && err.contains("required"), "{err}");
+}
+
+#[test]
+fn clap_definition_is_consistent() {
+    use clap::CommandFactory;
+    imucheck::cli::Cli::command().debug_assert();
+}

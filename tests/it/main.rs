@@ -6,6 +6,7 @@ mod cli;
 mod gnss_linear;
 mod invariants;
 mod mc_reference;
+mod montecarlo;
 mod oracle;
 mod oracle_stochastic;
 mod oracle_trace;

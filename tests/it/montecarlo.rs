@@ -1,0 +1,145 @@
+//! The Monte Carlo engine: verdicts with known answers, reproducibility,
+//! common random numbers, and the statistics of the error draws.
+
+use imucheck::earth::{DEG_TO_RAD, G_0};
+use imucheck::montecarlo::{LANES, PointSpec, PreparedProfile, run_point, run_rng, simulate_run, simulate_runs};
+use imucheck::point::{BiasPsds, ErrorVariates, Level};
+use nalgebra::Vector3;
+
+use crate::mc_reference::sds;
+
+fn prepared(name: &str) -> PreparedProfile {
+    let m = imucheck::motion::builtin(name).unwrap();
+    PreparedProfile::new(name, &m.render()).unwrap()
+}
+
+fn spec(accel_bias_mg: f64, gyro_bias_dph: f64, runs: usize, seed: u64) -> PointSpec {
+    PointSpec {
+        sds: sds(accel_bias_mg, gyro_bias_dph, Level::Tactical, Level::Tactical),
+        psds: BiasPsds::default(),
+        runs,
+        seed,
+    }
+}
+
+#[test]
+fn a_consistent_filter_scores_well_under_2_on_both_profiles() {
+    for name in ["car", "quadcopter"] {
+        let r = run_point(&prepared(name), &spec(1.0, 10.0, 100, 1));
+        assert!(
+            r.pass && r.score < 1.5,
+            "{name}: tactical point scored {:.3} on {}",
+            r.score,
+            r.worst.name
+        );
+        assert_eq!(r.diverged_runs, 0);
+    }
+}
+
+#[test]
+fn a_20_deg_per_s_gyro_bias_fails_on_both_profiles() {
+    for name in ["car", "quadcopter"] {
+        let r = run_point(&prepared(name), &spec(1.0, 20.0 * 3600.0, 100, 1));
+        assert!(
+            !r.pass && r.score > 5.0,
+            "{name}: 20 deg/s scored {:.3} on {}",
+            r.score,
+            r.worst.name
+        );
+    }
+}
+
+#[test]
+fn lanes_give_each_run_exactly_its_single_run_numbers() {
+    let prep = prepared("car");
+    let s = spec(10.0, 300.0, 8, 5);
+    let runs: [usize; LANES] = std::array::from_fn(|l| 3 + 2 * l);
+    let grouped = simulate_runs::<LANES>(&prep, &s, runs);
+    for (l, g) in grouped.iter().enumerate() {
+        let single = simulate_run(&prep, &s, runs[l]);
+        assert_eq!(g.errors, single.errors, "run {}", runs[l]);
+        assert_eq!(g.sigmas, single.sigmas, "run {}", runs[l]);
+    }
+}
+
+#[test]
+fn seeds_matter_and_repeat() {
+    let prep = prepared("car");
+    let a = run_point(&prep, &spec(1.0, 10.0, 10, 1));
+    let b = run_point(&prep, &spec(1.0, 10.0, 10, 1));
+    let c = run_point(&prep, &spec(1.0, 10.0, 10, 2));
+    assert_eq!(a.rmse, b.rmse);
+    assert_eq!(a.score, b.score);
+    assert_ne!(a.rmse, c.rmse);
+    assert_ne!(a.score, c.score);
+}
+
+#[test]
+fn common_random_numbers_make_the_score_smooth_between_points() {
+    // Run i draws the same variates at every point, so a 1 % change of one
+    // SD moves the score by about 1 % or less, while another seed (fresh
+    // variates) moves it by its sampling spread.
+    let prep = prepared("car");
+    let base = run_point(&prep, &spec(10.0, 300.0, 50, 1)).score;
+    let nudged = run_point(&prep, &spec(10.0, 303.0, 50, 1)).score;
+    let reseeded = run_point(&prep, &spec(10.0, 300.0, 50, 2)).score;
+    eprintln!("CRN: base {base:.4}, +1 % gyro bias {nudged:.4}, other seed {reseeded:.4}");
+    assert!((nudged / base - 1.0).abs() < 0.01, "{base} -> {nudged}");
+    assert!((reseeded / base - 1.0).abs() > (nudged / base - 1.0).abs());
+    let v1 = ErrorVariates::draw(&mut run_rng(1, 7));
+    let v2 = ErrorVariates::draw(&mut run_rng(1, 7));
+    assert_eq!(v1, v2);
+}
+
+/// Sample SD of n draws of a N(0, s^2) variable lies within
+/// s (1 +- 4.5 / sqrt(2 n)) except with probability ~7e-6 (two-sided
+/// 4.5-sigma of the asymptotically normal sample SD); the sample mean
+/// within +- 4.5 s / sqrt(n) likewise. With the 72 checks below the
+/// family false-alarm probability is below 5e-4.
+#[test]
+fn error_draws_have_the_requested_sds() {
+    let n = 4000;
+    let s = sds(2.0, 50.0, Level::High, Level::Medium);
+    let mut sum = [[0.0f64; 2]; 36];
+    for run in 0..n {
+        let v = ErrorVariates::draw(&mut run_rng(99, run));
+        let (imu, init) = v.scale(&s);
+        let mut vals = Vec::with_capacity(36);
+        vals.extend(imu.b_a.iter().zip(s.accel_bias.iter()).map(|(x, sd)| x / sd));
+        vals.extend(imu.b_g.iter().zip(s.gyro_bias.iter()).map(|(x, sd)| x / sd));
+        for (m, sf, cross) in [
+            (&imu.m_a, s.accel_ho.scale_factor, s.accel_ho.cross_axis),
+            (&imu.m_g, s.gyro_ho.scale_factor, s.gyro_ho.cross_axis),
+        ] {
+            for i in 0..3 {
+                for j in 0..3 {
+                    vals.push(m[(i, j)] / if i == j { sf } else { cross });
+                }
+            }
+        }
+        vals.extend(imu.g_g.iter().map(|x| x / s.gyro_ho.g_sensitivity));
+        vals.extend(init.delta_eul_nb_n.iter().map(|x| x / (0.5 * DEG_TO_RAD)));
+        for (acc, x) in sum.iter_mut().zip(&vals) {
+            acc[0] += x;
+            acc[1] += x * x;
+        }
+    }
+    let nf = n as f64;
+    for (i, [s1, s2]) in sum.iter().enumerate() {
+        let mean = s1 / nf;
+        let sd = (s2 / nf - mean * mean).sqrt();
+        assert!(mean.abs() < 4.5 / nf.sqrt(), "variate {i}: mean {mean}");
+        assert!((sd - 1.0).abs() < 4.5 / (2.0 * nf).sqrt(), "variate {i}: SD ratio {sd}");
+    }
+}
+
+#[test]
+fn an_array_divides_every_sd_by_sqrt_n() {
+    let s = sds(1.0, 10.0, Level::Low, Level::Low);
+    let a = s.array(16);
+    assert!((a.accel_bias.x * 4.0 - s.accel_bias.x).abs() < 1e-18);
+    assert!((a.gyro_noise * 4.0 - s.gyro_noise).abs() < 1e-18);
+    assert!((a.gyro_ho.g_sensitivity * 4.0 - s.gyro_ho.g_sensitivity).abs() < 1e-20);
+    assert_eq!(a.accel_quant, s.accel_quant, "quantization is a level, not an SD");
+    let _ = (G_0, Vector3::<f64>::zeros());
+}
