@@ -23,7 +23,15 @@ fn main() {
         seed: 1,
     };
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(300);
-    let lanes = std::env::args().nth(2).is_some_and(|s| s == "lanes");
+    let mode = std::env::args().nth(2).unwrap_or_default();
+    if mode == "point" {
+        let spec = PointSpec { runs: n, ..spec };
+        let t = std::time::Instant::now();
+        let r = imucheck::montecarlo::run_point(&prep, &spec);
+        println!("run_point: {:.1} ms, score {}", t.elapsed().as_secs_f64() * 1e3, r.score);
+        return;
+    }
+    let lanes = mode == "lanes";
     let mut acc = 0.0;
     if lanes {
         for g in 0..n / 4 {

@@ -47,7 +47,7 @@ pub struct QuantResiduals {
 /// MATLAB `round` (halves away from zero, as `f64::round`) without a libm
 /// call: truncation by integer conversion, exact for |x| < 2^52.
 #[inline]
-fn matlab_round(x: f64) -> f64 {
+pub fn matlab_round(x: f64) -> f64 {
     let a = x.abs();
     if a >= 4_503_599_627_370_496.0 || a.is_nan() {
         return x; // already an integer (or NaN)

@@ -12,7 +12,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::earth::{J_2, MU, OMEGA_IE, R_0};
-use crate::imu::{ImuErrors, ImuSample, QuantResiduals, imu_model};
+use crate::imu::ImuErrors;
 use crate::kinematics::rotation_coefficients;
 use crate::nav::NavState;
 
@@ -155,36 +155,136 @@ pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f:
     }
 }
 
-/// Groves' `IMU_model` for `L` runs sharing the truth (`true_f_ib_b`,
-/// `true_omega_ib_b`) with per-lane errors and unit-normal draws.
+/// Per-lane IMU errors in structure-of-arrays form, with the constants
+/// of [`crate::imu::imu_model`] precomputed.
+#[derive(Clone, Copy, Debug)]
+pub struct ImuLanes<const L: usize> {
+    b_a: [[f64; L]; 3],
+    b_g: [[f64; L]; 3],
+    /// M_a, M_g, G_g row-major.
+    m_a: [[f64; L]; 9],
+    m_g: [[f64; L]; 9],
+    g_g: [[f64; L]; 9],
+    accel_noise: [f64; L],
+    gyro_noise: [f64; L],
+    accel_q: [f64; L],
+    gyro_q: [f64; L],
+    /// Quantization residuals carried between samples, accelerometer then gyro.
+    res: [[f64; L]; 6],
+}
+
+impl<const L: usize> ImuLanes<L> {
+    pub fn new(errors: &[ImuErrors; L]) -> Self {
+        let v = |f: &dyn Fn(&ImuErrors) -> Vector3<f64>| -> [[f64; L]; 3] {
+            std::array::from_fn(|i| std::array::from_fn(|l| f(&errors[l])[i]))
+        };
+        let m = |f: &dyn Fn(&ImuErrors) -> Matrix3<f64>| -> [[f64; L]; 9] {
+            std::array::from_fn(|k| std::array::from_fn(|l| f(&errors[l])[(k / 3, k % 3)]))
+        };
+        ImuLanes {
+            b_a: v(&|e| e.b_a),
+            b_g: v(&|e| e.b_g),
+            m_a: m(&|e| e.m_a),
+            m_g: m(&|e| e.m_g),
+            g_g: m(&|e| e.g_g),
+            accel_noise: std::array::from_fn(|l| errors[l].accel_noise_root_psd),
+            gyro_noise: std::array::from_fn(|l| errors[l].gyro_noise_root_psd),
+            accel_q: std::array::from_fn(|l| errors[l].accel_quant_level),
+            gyro_q: std::array::from_fn(|l| errors[l].gyro_quant_level),
+            res: [[0.0; L]; 6],
+        }
+    }
+
+    /// Groves' `IMU_model` ((4.16), (4.17)) for every lane: the shared true
+    /// `f_ib_b`, `omega_ib_b` over `tau_i`, per-lane unit normals `z`
+    /// (accelerometer x, y, z, gyro x, y, z). Writes the outputs (specific
+    /// force, angular rate) into `f`, `w`. Same operations as the scalar
+    /// model, including its reciprocal-of-q quantization.
+    #[inline]
+    pub fn sample(
+        &mut self,
+        tau_i: f64,
+        true_f_ib_b: &Vector3<f64>,
+        true_omega_ib_b: &Vector3<f64>,
+        z: &[[f64; L]; 6],
+        f: &mut [[f64; L]; 3],
+        w: &mut [[f64; L]; 3],
+    ) {
+        let inv_s = if tau_i > 0.0 { 1.0 / tau_i.sqrt() } else { 0.0 };
+        let (tf, tw) = (true_f_ib_b, true_omega_ib_b);
+        for l in 0..L {
+            let (sa, sg) = (self.accel_noise[l] * inv_s, self.gyro_noise[l] * inv_s);
+            for i in 0..3 {
+                let ma = self.m_a[3 * i][l] * tf.x + self.m_a[3 * i + 1][l] * tf.y + self.m_a[3 * i + 2][l] * tf.z;
+                let mg = self.m_g[3 * i][l] * tw.x + self.m_g[3 * i + 1][l] * tw.y + self.m_g[3 * i + 2][l] * tw.z;
+                let gg = self.g_g[3 * i][l] * tf.x + self.g_g[3 * i + 1][l] * tf.y + self.g_g[3 * i + 2][l] * tf.z;
+                f[i][l] = self.b_a[i][l] + (tf[i] + ma) + z[i][l] * sa;
+                w[i][l] = self.b_g[i][l] + (tw[i] + mg) + gg + z[3 + i][l] * sg;
+            }
+            for (i, q) in [(0, self.accel_q[l]), (1, self.accel_q[l]), (2, self.accel_q[l])] {
+                f[i][l] = quantize_one(f[i][l], &mut self.res[i][l], q);
+            }
+            for i in 0..3 {
+                w[i][l] = quantize_one(w[i][l], &mut self.res[3 + i][l], self.gyro_q[l]);
+            }
+        }
+    }
+}
+
+/// One quantized output with its carried residual (as `imu::quantize`).
 #[inline]
-pub fn imu_model_lanes<const L: usize>(
-    tau_i: f64,
-    true_f_ib_b: &Vector3<f64>,
-    true_omega_ib_b: &Vector3<f64>,
-    errors: &[ImuErrors; L],
-    z: &[[f64; 6]; L],
-    residuals: &mut [QuantResiduals; L],
-) -> [ImuSample; L] {
-    std::array::from_fn(|l| {
-        let z_a = Vector3::new(z[l][0], z[l][1], z[l][2]);
-        let z_g = Vector3::new(z[l][3], z[l][4], z[l][5]);
-        imu_model(
-            tau_i,
-            true_f_ib_b,
-            true_omega_ib_b,
-            &errors[l],
-            &z_a,
-            &z_g,
-            &mut residuals[l],
-        )
-    })
+fn quantize_one(x_u: f64, res: &mut f64, q: f64) -> f64 {
+    if q > 0.0 {
+        let x = x_u + *res;
+        let out = q * crate::imu::matlab_round(x * (1.0 / q));
+        *res = x - out;
+        out
+    } else {
+        *res = 0.0;
+        x_u
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::nav::nav_equations_ecef;
+
+    #[test]
+    fn imu_lanes_match_the_scalar_imu_model() {
+        use crate::imu::{QuantResiduals, imu_model};
+        let mk = |k: f64| ImuErrors {
+            b_a: Vector3::new(0.01, -0.02, 0.03) * k,
+            b_g: Vector3::new(1e-4, 2e-4, -3e-4) * k,
+            m_a: Matrix3::from_fn(|i, j| 1e-3 * (1.0 + i as f64 - 2.0 * j as f64) * k),
+            m_g: Matrix3::from_fn(|i, j| 2e-3 * (1.0 - i as f64 + j as f64) * k),
+            g_g: Matrix3::from_fn(|i, j| 1e-6 * (i as f64 + 0.5 * j as f64) * k),
+            accel_noise_root_psd: 1e-3 * k,
+            gyro_noise_root_psd: 1e-5 * k,
+            accel_quant_level: 0.01,
+            gyro_quant_level: 2e-4,
+        };
+        let errs = [mk(1.0), mk(-2.0)];
+        let mut lanes = ImuLanes::new(&errs);
+        let mut res = [QuantResiduals::default(); 2];
+        for k in 0..500 {
+            let t = k as f64 * 0.01;
+            let tf = Vector3::new(t.sin(), 0.3 * t.cos(), -9.8 + 0.1 * t);
+            let tw = Vector3::new(0.1 * t.cos(), -0.05, 0.2 * (2.0 * t).sin());
+            let z: [[f64; 2]; 6] = std::array::from_fn(|i| [((k * 7 + i) as f64).sin(), ((k * 3 + i) as f64).cos()]);
+            let (mut f, mut w) = ([[0.0; 2]; 3], [[0.0; 2]; 3]);
+            lanes.sample(0.01, &tf, &tw, &z, &mut f, &mut w);
+            for l in 0..2 {
+                let za = Vector3::new(z[0][l], z[1][l], z[2][l]);
+                let zg = Vector3::new(z[3][l], z[4][l], z[5][l]);
+                let s = imu_model(0.01, &tf, &tw, &errs[l], &za, &zg, &mut res[l]);
+                for i in 0..3 {
+                    assert_eq!(f[i][l], s.f_ib_b[i], "k {k} lane {l}");
+                    assert_eq!(w[i][l], s.omega_ib_b[i], "k {k} lane {l}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn lanes_match_the_scalar_navigation_equations() {

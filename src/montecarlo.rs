@@ -241,10 +241,14 @@ pub const SAMPLE_RUNS: usize = 5;
 
 /// Run and score one point.
 pub fn run_point(prep: &PreparedProfile, spec: &PointSpec) -> PointResult {
-    let records: Vec<RunRecord> = (0..spec.runs)
+    // Groups of LANES runs in lockstep, the remainder singly; lanes are
+    // independent, so the grouping does not change any run's numbers.
+    let groups = spec.runs / LANES;
+    let mut records: Vec<RunRecord> = (0..groups)
         .into_par_iter()
-        .map(|i| simulate_run(prep, spec, i))
+        .flat_map_iter(|g| simulate_runs::<LANES>(prep, spec, std::array::from_fn(|l| g * LANES + l)))
         .collect();
+    records.extend((groups * LANES..spec.runs).map(|i| simulate_run(prep, spec, i)));
     aggregate(prep, spec, &records)
 }
 

@@ -17,7 +17,7 @@ use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::gnss::{GnssConfig, GnssFix, GnssSource, SimulatedGnss};
 use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
-use crate::lanes::{NavLanes, imu_model_lanes, nav_equations_lanes};
+use crate::lanes::{ImuLanes, NavLanes, nav_equations_lanes};
 use crate::nav::{NavState, nav_equations_ecef};
 use crate::truth::{Truth, TruthEpoch};
 
@@ -309,32 +309,28 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         });
     }
     let mut nav = NavLanes::from_states(&states);
-    let mut res = [QuantResiduals::default(); L];
-    let mut z = [[0.0; 6]; L];
+    let mut imu_lanes = ImuLanes::new(imu);
+    let mut z = [[0.0; L]; 6];
     let mut time_last_gnss = e0.t;
     let mut kf_epochs = 0usize;
+    let mut f_ib_b = [[0.0; L]; 3];
+    let mut omega_ib_b = [[0.0; L]; 3];
     for k in 1..truth.len() {
         let te = &truth.epochs[k];
         for l in 0..L {
             if alive[l] {
                 let (z_a, z_g) = draw_imu_noise(&mut rngs[l]);
-                z[l] = [z_a.x, z_a.y, z_a.z, z_g.x, z_g.y, z_g.z];
+                for i in 0..3 {
+                    z[i][l] = z_a[i];
+                    z[3 + i][l] = z_g[i];
+                }
             }
         }
-        let raw = imu_model_lanes(
-            truth.tau_i[k],
-            &truth.f_ib_b[k],
-            &truth.omega_ib_b[k],
-            imu,
-            &z,
-            &mut res,
-        );
-        let mut f_ib_b = [[0.0; L]; 3];
-        let mut omega_ib_b = [[0.0; L]; 3];
+        imu_lanes.sample(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], &z, &mut f_ib_b, &mut omega_ib_b);
         for l in 0..L {
             for i in 0..3 {
-                f_ib_b[i][l] = raw[l].f_ib_b[i] - bias[l].b_a[i];
-                omega_ib_b[i][l] = raw[l].omega_ib_b[i] - bias[l].b_g[i];
+                f_ib_b[i][l] -= bias[l].b_a[i];
+                omega_ib_b[i][l] -= bias[l].b_g[i];
             }
         }
         let kf_now = te.t - time_last_gnss >= epoch_interval;
