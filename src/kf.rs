@@ -157,38 +157,38 @@ pub fn lc_kf_epoch(
     }
 
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
-    // P- = Phi (P+ + Q/2) Phi' + Q/2, computed as A = Phi M (M = P+ + Q/2,
-    // D applied to each column), then Phi A' = (A Phi')' (D applied to each
-    // row of A), so P- comes out as the transpose of the reference's
-    // product: the same matrix up to the roundoff asymmetry the reference
-    // never removes either.
-    let mut m = [0.0; N_STATES * N_STATES];
-    m.copy_from_slice(p.as_slice());
+    // P- = Phi (P+ + Q/2) Phi' + Q/2: A = Phi M (M = P+ + Q/2) column by
+    // column, then A Phi' = A + A D' as combinations of A's columns.
+    let mut p_prop = *p;
     for i in 0..N_STATES {
-        m[i * N_STATES + i] += 0.5 * q_diag[i];
+        p_prop[(i, i)] += 0.5 * q_diag[i];
     }
-    for col in m.chunks_exact_mut(N_STATES) {
+    let ps = p_prop.as_mut_slice();
+    for col in ps.chunks_exact_mut(N_STATES) {
         d.apply(col);
     }
-    let mut a_t = [0.0; N_STATES * N_STATES];
-    for i in 0..N_STATES {
-        for j in 0..N_STATES {
-            a_t[i * N_STATES + j] = m[j * N_STATES + i];
-        }
-    }
-    for col in a_t.chunks_exact_mut(N_STATES) {
-        d.apply(col);
-    }
-    // a_t now holds (A Phi')' column-major, i.e. A Phi' row-major: transpose back.
-    let mut p_prop = Mat15::zeros();
-    {
-        let ps = p_prop.as_mut_slice();
+    let a = *p_prop.as_slice().first_chunk::<{ N_STATES * N_STATES }>().expect("15 x 15");
+    let ps = p_prop.as_mut_slice();
+    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks.
+    let mut axpy = |dst: usize, src: usize, c: f64| {
+        let (d0, s0) = (dst * N_STATES, src * N_STATES);
         for i in 0..N_STATES {
-            for j in 0..N_STATES {
-                ps[j * N_STATES + i] = a_t[i * N_STATES + j];
-            }
-            ps[i * N_STATES + i] += 0.5 * q_diag[i];
+            ps[d0 + i] += c * a[s0 + i];
         }
+    };
+    for j in 0..3 {
+        for k in 0..3 {
+            axpy(ATT + j, ATT + k, d.aa[(j, k)]);
+            axpy(ATT + j, BG + k, d.ag[(j, k)]);
+            axpy(VEL + j, ATT + k, d.va[(j, k)]);
+            axpy(VEL + j, VEL + k, d.vv[(j, k)]);
+            axpy(VEL + j, POS + k, d.vp[(j, k)]);
+            axpy(VEL + j, BA + k, d.vb[(j, k)]);
+        }
+        axpy(POS + j, VEL + j, d.tau_s);
+    }
+    for i in 0..N_STATES {
+        p_prop[(i, i)] += 0.5 * q_diag[i];
     }
 
     // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
