@@ -110,3 +110,41 @@ fn mc_point_car_100(bencher: divan::Bencher) {
     let (prep, spec) = tactical_point(100);
     bencher.bench_local(|| imucheck::montecarlo::run_point(&prep, &spec));
 }
+
+/// One filter epoch (propagation, update, correction) on a state taken
+/// from the middle of a car run.
+#[divan::bench]
+fn kf_epoch(bencher: divan::Bencher) {
+    use imucheck::run::{KfEpoch, Observer};
+    struct Grab(
+        Option<(
+            imucheck::nav::NavState,
+            imucheck::kf::ImuBias,
+            imucheck::kf::Mat15,
+            imucheck::gnss::GnssFix,
+        )>,
+    );
+    impl Observer for Grab {
+        fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
+            if e.k == 10_000 {
+                self.0 = Some((*e.nav, *e.bias, *e.p, *e.fix));
+            }
+        }
+    }
+    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let cfg = LcConfig {
+        imu: tactical(),
+        init: InitErrors::default(),
+        gnss: GnssConfig::groves_demo(),
+        kf: demo3_kf_config(),
+    };
+    let mut grab = Grab(None);
+    run_lc(&truth, &cfg, &mut Xoshiro256PlusPlus::seed_from_u64(1), &mut grab);
+    let (nav, bias, p, fix) = grab.0.unwrap();
+    let f = Vector3::new(0.1, -0.2, -9.8);
+    bencher.bench_local(|| {
+        let (mut n, mut b, mut pp) = (nav, bias, p);
+        imucheck::kf::lc_kf_epoch(&fix, 0.5, &mut n, &mut b, &mut pp, &f, 0.88, &cfg.kf).unwrap();
+        pp
+    });
+}

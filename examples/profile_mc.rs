@@ -28,7 +28,11 @@ fn main() {
         let spec = PointSpec { runs: n, ..spec };
         let t = std::time::Instant::now();
         let r = imucheck::montecarlo::run_point(&prep, &spec);
-        println!("run_point: {:.1} ms, score {}", t.elapsed().as_secs_f64() * 1e3, r.score);
+        println!(
+            "run_point: {:.1} ms, score {}",
+            t.elapsed().as_secs_f64() * 1e3,
+            r.score
+        );
         return;
     }
     let lanes = mode == "lanes";

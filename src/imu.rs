@@ -45,16 +45,18 @@ pub struct QuantResiduals {
 }
 
 /// MATLAB `round` (halves away from zero, as `f64::round`) without a libm
-/// call: truncation by integer conversion, exact for |x| < 2^52.
+/// call or an integer conversion, so that it vectorizes: floor via the
+/// 2^52 rounding trick (exact for |x| < 2^52), then half up.
 #[inline]
 pub fn matlab_round(x: f64) -> f64 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
     let a = x.abs();
-    if a >= 4_503_599_627_370_496.0 || a.is_nan() {
+    if a.is_nan() || a >= TWO_52 {
         return x; // already an integer (or NaN)
     }
-    let t = (a as i64) as f64;
-    // Branch-free (the fraction is data, a branch on it mispredicts half the time).
-    let up = f64::from(u8::from(a - t >= 0.5));
+    let r = (a + TWO_52) - TWO_52; // a rounded to nearest, exactly
+    let t = if r > a { r - 1.0 } else { r }; // floor(a)
+    let up = if a - t >= 0.5 { 1.0 } else { 0.0 };
     (t + up).copysign(x)
 }
 

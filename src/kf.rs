@@ -77,6 +77,64 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
     p
 }
 
+/// Inverse of a symmetric positive-definite 6 x 6 matrix through its
+/// Cholesky factor (None if it is not positive definite).
+fn inverse_spd6(s: &Mat6) -> Option<Mat6> {
+    let mut l = [[0.0f64; 6]; 6];
+    for j in 0..6 {
+        let mut d = s[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let ljj = d.sqrt();
+        l[j][j] = ljj;
+        for i in (j + 1)..6 {
+            let mut v = s[(i, j)];
+            for k in 0..j {
+                v -= l[i][k] * l[j][k];
+            }
+            l[i][j] = v / ljj;
+        }
+    }
+    // inv(L) by forward substitution, then inv(S) = inv(L)' inv(L).
+    let mut li = [[0.0f64; 6]; 6];
+    for j in 0..6 {
+        li[j][j] = 1.0 / l[j][j];
+        for i in (j + 1)..6 {
+            let mut v = 0.0;
+            for k in j..i {
+                v -= l[i][k] * li[k][j];
+            }
+            li[i][j] = v / l[i][i];
+        }
+    }
+    let mut out = Mat6::zeros();
+    for i in 0..6 {
+        for j in 0..=i {
+            let mut v = 0.0;
+            for k in i..6 {
+                v += li[k][i] * li[k][j];
+            }
+            out[(i, j)] = v;
+            out[(j, i)] = v;
+        }
+    }
+    Some(out)
+}
+
+/// Column `dst` of the column-major 15 x 15 `ps` += c * column `src` of `a`.
+#[inline(always)]
+fn axpy_column(ps: &mut [f64], a: &[f64; N_STATES * N_STATES], dst: usize, src: usize, c: f64) {
+    let d = &mut ps[dst * N_STATES..(dst + 1) * N_STATES];
+    let s = &a[src * N_STATES..(src + 1) * N_STATES];
+    for (x, y) in d.iter_mut().zip(s) {
+        *x += c * y;
+    }
+}
+
 /// The non-identity blocks of Phi - I (Groves (14.50)).
 struct Transition {
     aa: Matrix3<f64>,
@@ -167,15 +225,13 @@ pub fn lc_kf_epoch(
     for col in ps.chunks_exact_mut(N_STATES) {
         d.apply(col);
     }
-    let a = *p_prop.as_slice().first_chunk::<{ N_STATES * N_STATES }>().expect("15 x 15");
+    let a = *p_prop
+        .as_slice()
+        .first_chunk::<{ N_STATES * N_STATES }>()
+        .expect("15 x 15");
     let ps = p_prop.as_mut_slice();
     // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks.
-    let mut axpy = |dst: usize, src: usize, c: f64| {
-        let (d0, s0) = (dst * N_STATES, src * N_STATES);
-        for i in 0..N_STATES {
-            ps[d0 + i] += c * a[s0 + i];
-        }
-    };
+    let mut axpy = |dst: usize, src: usize, c: f64| axpy_column(ps, &a, dst, src, c);
     for j in 0..3 {
         for k in 0..3 {
             axpy(ATT + j, ATT + k, d.aa[(j, k)]);
@@ -217,8 +273,19 @@ pub fn lc_kf_epoch(
     if !s.iter().all(|v| v.is_finite()) {
         return Err(KfError::NonFinite);
     }
-    let s_inv = s.cholesky().ok_or(KfError::SingularInnovation)?.inverse();
-    let K: Mat15x6 = -(W * s_inv);
+    let s_inv = inverse_spd6(&s).ok_or(KfError::SingularInnovation)?;
+    let mut K = Mat15x6::zeros();
+    {
+        // K = -W S^-1, column by column: K(:, c) = -sum_r W(:, r) S^-1(r, c).
+        let (ws, ks, si) = (W.as_slice(), K.as_mut_slice(), s_inv.as_slice());
+        for (kc, sc) in ks.chunks_exact_mut(N_STATES).zip(si.chunks_exact(6)) {
+            for (wr, &coef) in ws.chunks_exact(N_STATES).zip(sc) {
+                for (k, w) in kc.iter_mut().zip(wr) {
+                    *k -= w * coef;
+                }
+            }
+        }
+    }
     // 8. Innovation. Groves (14.102), zero lever arm.
     let mut delta_z = SVector::<f64, 6>::zeros();
     delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
@@ -229,13 +296,10 @@ pub fn lc_kf_epoch(
         let ks = K.as_slice();
         let vs = V.as_slice();
         let ps = p_prop.as_mut_slice();
-        for j in 0..N_STATES {
-            let col = &mut ps[j * N_STATES..(j + 1) * N_STATES];
-            for c in 0..6 {
-                let v = vs[j * 6 + c];
-                let kc = &ks[c * N_STATES..(c + 1) * N_STATES];
-                for i in 0..N_STATES {
-                    col[i] += kc[i] * v;
+        for (col, vj) in ps.chunks_exact_mut(N_STATES).zip(vs.chunks_exact(6)) {
+            for (kc, &v) in ks.chunks_exact(N_STATES).zip(vj) {
+                for (x, k) in col.iter_mut().zip(kc) {
+                    *x += k * v;
                 }
             }
         }
@@ -250,4 +314,20 @@ pub fn lc_kf_epoch(
     bias.b_a += x.fixed_rows::<3>(BA);
     bias.b_g += x.fixed_rows::<3>(BG);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spd6_inverse_is_an_inverse_and_refuses_indefinite() {
+        let a = Mat6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
+        let s = a * a.transpose() + Mat6::identity() * 0.5;
+        let inv = inverse_spd6(&s).unwrap();
+        assert!((s * inv - Mat6::identity()).amax() < 1e-12);
+        let mut bad = s;
+        bad[(3, 3)] = -1.0;
+        assert!(inverse_spd6(&bad).is_none());
+    }
 }

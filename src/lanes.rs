@@ -221,11 +221,9 @@ impl<const L: usize> ImuLanes<L> {
                 f[i][l] = self.b_a[i][l] + (tf[i] + ma) + z[i][l] * sa;
                 w[i][l] = self.b_g[i][l] + (tw[i] + mg) + gg + z[3 + i][l] * sg;
             }
-            for (i, q) in [(0, self.accel_q[l]), (1, self.accel_q[l]), (2, self.accel_q[l])] {
-                f[i][l] = quantize_one(f[i][l], &mut self.res[i][l], q);
-            }
-            for i in 0..3 {
-                w[i][l] = quantize_one(w[i][l], &mut self.res[3 + i][l], self.gyro_q[l]);
+            for (i, (fi, wi)) in f.iter_mut().zip(w.iter_mut()).enumerate() {
+                fi[l] = quantize_one(fi[l], &mut self.res[i][l], self.accel_q[l]);
+                wi[l] = quantize_one(wi[l], &mut self.res[3 + i][l], self.gyro_q[l]);
             }
         }
     }

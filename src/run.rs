@@ -326,7 +326,14 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 }
             }
         }
-        imu_lanes.sample(truth.tau_i[k], &truth.f_ib_b[k], &truth.omega_ib_b[k], &z, &mut f_ib_b, &mut omega_ib_b);
+        imu_lanes.sample(
+            truth.tau_i[k],
+            &truth.f_ib_b[k],
+            &truth.omega_ib_b[k],
+            &z,
+            &mut f_ib_b,
+            &mut omega_ib_b,
+        );
         for l in 0..L {
             for i in 0..3 {
                 f_ib_b[i][l] -= bias[l].b_a[i];
