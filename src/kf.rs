@@ -79,6 +79,7 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
 
 /// Inverse of a symmetric positive-definite 6 x 6 matrix through its
 /// Cholesky factor (None if it is not positive definite).
+#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
 fn inverse_spd6(s: &Mat6) -> Option<Mat6> {
     let mut l = [[0.0f64; 6]; 6];
     for j in 0..6 {

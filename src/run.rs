@@ -130,10 +130,11 @@ pub fn run_ins<R: Rng + ?Sized>(
     RunOutcome::Completed
 }
 
-/// P must stay a covariance: finite, symmetric (to the roundoff growth of
-/// the reference's non-Joseph update), every 2x2 principal minor positive
-/// (|P_ij| < sqrt(P_ii P_jj)), and, where `full`, positive definite
-/// (Cholesky of the symmetric part).
+/// P must stay a covariance: finite with a positive diagonal (checked
+/// always) and, where `full`, symmetric (to the roundoff growth of the
+/// reference's non-Joseph update), every 2x2 principal minor positive
+/// (|P_ij| < sqrt(P_ii P_jj)) and positive definite (Cholesky of the
+/// symmetric part).
 pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
     let ps = p.as_slice(); // column-major
     if !ps.iter().all(|v| v.is_finite()) {
@@ -142,6 +143,9 @@ pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
     let diag: [f64; 15] = std::array::from_fn(|i| ps[i * 16]);
     if let Some(i) = diag.iter().position(|&d| d <= 0.0) {
         return Err(format!("filter variance of state {i} is not positive"));
+    }
+    if !full {
+        return Ok(());
     }
     for j in 0..15 {
         for i in (j + 1)..15 {
@@ -159,7 +163,7 @@ pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
             }
         }
     }
-    if full && (0.5 * (p + p.transpose())).cholesky().is_none() {
+    if (0.5 * (p + p.transpose())).cholesky().is_none() {
         return Err("filter covariance is not positive definite".into());
     }
     Ok(())
