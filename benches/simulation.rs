@@ -148,3 +148,15 @@ fn kf_epoch(bencher: divan::Bencher) {
         pp
     });
 }
+
+/// Four Monte Carlo runs of the car point in lockstep on one thread (the
+/// engine's unit of work): the per-run cost is this time / 4.
+#[divan::bench]
+fn mc_runs_car_4_lanes(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(4);
+    let mut g = 0;
+    bencher.bench_local(|| {
+        g += 1;
+        imucheck::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l))
+    });
+}

@@ -58,10 +58,51 @@ impl<const L: usize> NavLanes<L> {
     }
 }
 
+/// Whether this CPU runs the AVX2 copies of the lane kernels (checked once).
+#[inline]
+pub fn use_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2"))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`nav_equations_lanes`], in a copy compiled for AVX2 when `avx2` (the
+/// caller has checked [`use_avx2`]). Rust neither fuses nor reorders
+/// floating-point operations, so both copies give bit-identical results;
+/// the AVX2 one handles four lanes per instruction instead of two.
+#[inline]
+pub fn nav_equations_lanes_dispatch<const L: usize>(
+    avx2: bool,
+    tau_i: f64,
+    nav: &mut NavLanes<L>,
+    f: &[[f64; L]; 3],
+    w: &[[f64; L]; 3],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2 {
+        // SAFETY: `avx2` is true only when the CPU has AVX2 (use_avx2).
+        return unsafe { nav_equations_lanes_avx2(tau_i, nav, f, w) };
+    }
+    let _ = avx2;
+    nav_equations_lanes(tau_i, nav, f, w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn nav_equations_lanes_avx2<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f: &[[f64; L]; 3], w: &[[f64; L]; 3]) {
+    nav_equations_lanes(tau_i, nav, f, w)
+}
+
 /// Groves' `Nav_equations_ECEF` for `L` runs over the same interval
 /// `tau_i`, with per-lane specific force `f` and angular rate `w` (body,
 /// bias-corrected).
-#[inline]
+#[inline(always)]
 pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f: &[[f64; L]; 3], w: &[[f64; L]; 3]) {
     let alpha_ie = OMEGA_IE * tau_i;
     let ce = crate::kinematics::c_earth(alpha_ie);
@@ -199,8 +240,45 @@ impl<const L: usize> ImuLanes<L> {
     /// `f_ib_b`, `omega_ib_b` over `tau_i`, per-lane unit normals `z`
     /// (accelerometer x, y, z, gyro x, y, z). Writes the outputs (specific
     /// force, angular rate) into `f`, `w`. Same operations as the scalar
-    /// model, including its reciprocal-of-q quantization.
+    /// model, including its reciprocal-of-q quantization. `avx2` as in
+    /// [`nav_equations_lanes_dispatch`].
     #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_dispatch(
+        &mut self,
+        avx2: bool,
+        tau_i: f64,
+        true_f_ib_b: &Vector3<f64>,
+        true_omega_ib_b: &Vector3<f64>,
+        z: &[[f64; L]; 6],
+        f: &mut [[f64; L]; 3],
+        w: &mut [[f64; L]; 3],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2 {
+            // SAFETY: `avx2` is true only when the CPU has AVX2 (use_avx2).
+            return unsafe { self.sample_avx2(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w) };
+        }
+        let _ = avx2;
+        self.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sample_avx2(
+        &mut self,
+        tau_i: f64,
+        true_f_ib_b: &Vector3<f64>,
+        true_omega_ib_b: &Vector3<f64>,
+        z: &[[f64; L]; 6],
+        f: &mut [[f64; L]; 3],
+        w: &mut [[f64; L]; 3],
+    ) {
+        self.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
+    }
+
+    /// The portable kernel of [`ImuLanes::sample_dispatch`].
+    #[inline(always)]
     pub fn sample(
         &mut self,
         tau_i: f64,
@@ -282,6 +360,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn avx2_and_portable_kernels_are_bit_identical() {
+        if !use_avx2() {
+            return; // nothing to compare on this CPU
+        }
+        let c = crate::frames::euler_to_ctm(&Vector3::new(0.3, -0.1, 1.0)).transpose();
+        let s0 = NavState {
+            r_eb_e: Vector3::new(4_022_036.9, -120.0, 4_933_552.4),
+            v_eb_e: Vector3::new(1.0, 20.0, -0.3),
+            c_b_e: crate::frames::c_e_n(0.89, 0.0).transpose() * c,
+        };
+        let mut a = NavLanes::<4>::from_states(&[s0; 4]);
+        let mut b = a;
+        let f: [[f64; 4]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|l| 0.1 * (i + l) as f64 - 9.8 * f64::from(i == 2)));
+        let w: [[f64; 4]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|l| 0.01 * (i as f64 - l as f64) + 0.7 * f64::from(l == 3)));
+        for _ in 0..2000 {
+            nav_equations_lanes_dispatch(true, 0.01, &mut a, &f, &w);
+            nav_equations_lanes_dispatch(false, 0.01, &mut b, &f, &w);
+        }
+        assert_eq!(a.r, b.r);
+        assert_eq!(a.v, b.v);
+        assert_eq!(a.c, b.c);
     }
 
     #[test]

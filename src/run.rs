@@ -17,7 +17,7 @@ use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::gnss::{GnssConfig, GnssFix, GnssSource, SimulatedGnss};
 use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
-use crate::lanes::{ImuLanes, NavLanes, nav_equations_lanes};
+use crate::lanes::{ImuLanes, NavLanes, nav_equations_lanes_dispatch, use_avx2};
 use crate::nav::{NavState, nav_equations_ecef};
 use crate::truth::{Truth, TruthEpoch};
 
@@ -314,6 +314,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     }
     let mut nav = NavLanes::from_states(&states);
     let mut imu_lanes = ImuLanes::new(imu);
+    let avx2 = L > 1 && use_avx2();
     let mut z = [[0.0; L]; 6];
     let mut time_last_gnss = e0.t;
     let mut kf_epochs = 0usize;
@@ -330,7 +331,8 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 }
             }
         }
-        imu_lanes.sample(
+        imu_lanes.sample_dispatch(
+            avx2,
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
@@ -346,7 +348,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         }
         let kf_now = te.t - time_last_gnss >= epoch_interval;
         let prev_r = nav.r;
-        nav_equations_lanes(truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
+        nav_equations_lanes_dispatch(avx2, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
         if kf_now {
             let tau_s = te.t - time_last_gnss;
             time_last_gnss = te.t;
