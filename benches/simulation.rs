@@ -70,18 +70,17 @@ fn truth_car() -> Truth {
 }
 
 fn tactical_point(runs: usize) -> (imucheck::montecarlo::PreparedProfile, imucheck::montecarlo::PointSpec) {
-    use imucheck::point::{ACCEL_QUANT, BiasPsds, ErrorSds, GYRO_QUANT, Level};
+    use imucheck::point::{BiasPsds, ErrorSds, Level};
     let prep = imucheck::montecarlo::PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
-    let sds = ErrorSds {
-        accel_bias: Vector3::repeat(1e-3 * 9.80665),
-        gyro_bias: Vector3::repeat(10.0 * imucheck::earth::DEG_TO_RAD / 3600.0),
-        accel_noise: 100e-6 * 9.80665,
-        gyro_noise: 0.01 * imucheck::earth::DEG_TO_RAD / 60.0,
-        accel_ho: Level::Tactical.accel(),
-        gyro_ho: Level::Tactical.gyro(),
-        accel_quant: ACCEL_QUANT,
-        gyro_quant: GYRO_QUANT,
-    };
+    let d2r = imucheck::earth::DEG_TO_RAD;
+    let sds = ErrorSds::from_levels(
+        1e-3 * 9.80665,
+        10.0 * d2r / 3600.0,
+        100e-6 * 9.80665,
+        0.01 * d2r / 60.0,
+        Level::Tactical,
+        Level::Tactical,
+    );
     (
         prep,
         imucheck::montecarlo::PointSpec {

@@ -1,21 +1,19 @@
 //! Profiling harness (not a benchmark): 300 Monte Carlo runs of a tactical
 //! car point on one thread, for `perf record` / callgrind.
 use imucheck::montecarlo::{PointSpec, PreparedProfile, simulate_run};
-use imucheck::point::{ACCEL_QUANT, BiasPsds, ErrorSds, GYRO_QUANT, Level};
-use nalgebra::Vector3;
+use imucheck::point::{BiasPsds, ErrorSds, Level};
 
 fn main() {
     let prep = PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
-    let sds = ErrorSds {
-        accel_bias: Vector3::repeat(1e-3 * 9.80665),
-        gyro_bias: Vector3::repeat(10.0 * imucheck::earth::DEG_TO_RAD / 3600.0),
-        accel_noise: 100e-6 * 9.80665,
-        gyro_noise: 0.01 * imucheck::earth::DEG_TO_RAD / 60.0,
-        accel_ho: Level::Tactical.accel(),
-        gyro_ho: Level::Tactical.gyro(),
-        accel_quant: ACCEL_QUANT,
-        gyro_quant: GYRO_QUANT,
-    };
+    let d2r = imucheck::earth::DEG_TO_RAD;
+    let sds = ErrorSds::from_levels(
+        1e-3 * 9.80665,
+        10.0 * d2r / 3600.0,
+        100e-6 * 9.80665,
+        0.01 * d2r / 60.0,
+        Level::Tactical,
+        Level::Tactical,
+    );
     let spec = PointSpec {
         sds,
         psds: BiasPsds::default(),

@@ -118,6 +118,28 @@ pub struct ErrorSds {
 }
 
 impl ErrorSds {
+    /// A point of method.md §3's search space: isotropic biases and noise,
+    /// higher-order errors by level, the fixed quantization levels.
+    pub fn from_levels(
+        accel_bias: f64,
+        gyro_bias: f64,
+        accel_noise: f64,
+        gyro_noise: f64,
+        accel: Level,
+        gyro: Level,
+    ) -> ErrorSds {
+        ErrorSds {
+            accel_bias: Vector3::repeat(accel_bias),
+            gyro_bias: Vector3::repeat(gyro_bias),
+            accel_noise,
+            gyro_noise,
+            accel_ho: accel.accel(),
+            gyro_ho: gyro.gyro(),
+            accel_quant: ACCEL_QUANT,
+            gyro_quant: GYRO_QUANT,
+        }
+    }
+
     /// Every systematic-error SD and noise root-PSD divided by sqrt(n):
     /// an array of n independent triads, averaged (method.md §4).
     pub fn array(&self, n: u32) -> ErrorSds {

@@ -63,6 +63,32 @@ fn ls_step(h: &SMatrix<f64, MAX_SATS, 4>, dz: &SMatrix<f64, MAX_SATS, 1>, n: usi
     }
 }
 
+/// Gauss-Newton from `x0` until |dx| <= 1e-4 (the last update kept), at
+/// most [`MAX_ITERATIONS`] times. `row(x, j)` gives measurement j's
+/// residual z - h(x) and its row of H = dh/dx.
+fn iterate(
+    x0: Vector4<f64>,
+    n: usize,
+    mut row: impl FnMut(&Vector4<f64>, usize) -> (f64, Vector4<f64>),
+) -> Result<Vector4<f64>, LsError> {
+    let mut h = SMatrix::<f64, MAX_SATS, 4>::zeros();
+    let mut dz = SMatrix::<f64, MAX_SATS, 1>::zeros();
+    let mut x = x0;
+    for _ in 0..MAX_ITERATIONS {
+        for j in 0..n {
+            let (resid, h_row) = row(&x, j);
+            dz[j] = resid;
+            h.set_row(j, &h_row.transpose());
+        }
+        let dx = ls_step(&h, &dz, n)?;
+        x += dx;
+        if dx.norm() <= TOLERANCE {
+            return Ok(x);
+        }
+    }
+    Err(LsError::NotConverged)
+}
+
 /// Solve for position+clock offset, then velocity+clock drift, from the
 /// first `n` measurements, starting from the predictions (the clock terms
 /// restart from 0 each epoch, as in the reference).
@@ -76,69 +102,36 @@ pub fn gnss_ls_position_velocity(
         return Err(LsError::TooFewSatellites(n));
     }
     let omega_ie = skew(&omega_ie_e());
-    let mut h = SMatrix::<f64, MAX_SATS, 4>::zeros();
-    let mut dz = SMatrix::<f64, MAX_SATS, 1>::zeros();
 
     // Position and clock offset: Groves (9.35)/(9.141), (9.143).
-    let mut x_pred = Vector4::new(predicted_r_ea_e.x, predicted_r_ea_e.y, predicted_r_ea_e.z, 0.0);
-    let mut converged = false;
-    for _ in 0..MAX_ITERATIONS {
-        let r = x_pred.fixed_rows::<3>(0).into_owned();
-        for j in 0..n {
-            let approx_range = (meas[j].r_es_e - r).norm();
-            let delta_r = sagnac_matrix(approx_range) * meas[j].r_es_e - r;
-            let range = delta_r.norm();
-            dz[j] = meas[j].pseudo_range - (range + x_pred[3]);
-            let u = -delta_r / range;
-            h[(j, 0)] = u.x;
-            h[(j, 1)] = u.y;
-            h[(j, 2)] = u.z;
-            h[(j, 3)] = 1.0;
-        }
-        let dx = ls_step(&h, &dz, n)?;
-        x_pred += dx;
-        if dx.norm() <= TOLERANCE {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return Err(LsError::NotConverged);
-    }
-    let r_ea_e = x_pred.fixed_rows::<3>(0).into_owned();
-    let clock_offset = x_pred[3];
+    let x0 = Vector4::new(predicted_r_ea_e.x, predicted_r_ea_e.y, predicted_r_ea_e.z, 0.0);
+    let x_r = iterate(x0, n, |x, j| {
+        let r = x.xyz();
+        let approx_range = (meas[j].r_es_e - r).norm();
+        let delta_r = sagnac_matrix(approx_range) * meas[j].r_es_e - r;
+        let range = delta_r.norm();
+        let u = -delta_r / range;
+        (meas[j].pseudo_range - (range + x[3]), Vector4::new(u.x, u.y, u.z, 1.0))
+    })?;
+    let r_ea_e = x_r.xyz();
 
     // Velocity and clock drift: Groves (9.144), rotated LOS.
-    let mut x_pred = Vector4::new(predicted_v_ea_e.x, predicted_v_ea_e.y, predicted_v_ea_e.z, 0.0);
-    converged = false;
-    for _ in 0..MAX_ITERATIONS {
-        let v = x_pred.fixed_rows::<3>(0).into_owned();
-        for j in 0..n {
-            let approx_range = (meas[j].r_es_e - r_ea_e).norm();
-            let c_e_i = sagnac_matrix(approx_range);
-            let delta_r = c_e_i * meas[j].r_es_e - r_ea_e;
-            let u_as_e = delta_r / delta_r.norm();
-            let range_rate =
-                u_as_e.dot(&(c_e_i * (meas[j].v_es_e + omega_ie * meas[j].r_es_e) - (v + omega_ie * r_ea_e)));
-            dz[j] = meas[j].pseudo_range_rate - (range_rate + x_pred[3]);
-            h[(j, 0)] = -u_as_e.x;
-            h[(j, 1)] = -u_as_e.y;
-            h[(j, 2)] = -u_as_e.z;
-            h[(j, 3)] = 1.0;
-        }
-        let dx = ls_step(&h, &dz, n)?;
-        x_pred += dx;
-        if dx.norm() <= TOLERANCE {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return Err(LsError::NotConverged);
-    }
+    let x0 = Vector4::new(predicted_v_ea_e.x, predicted_v_ea_e.y, predicted_v_ea_e.z, 0.0);
+    let x_v = iterate(x0, n, |x, j| {
+        let approx_range = (meas[j].r_es_e - r_ea_e).norm();
+        let c_e_i = sagnac_matrix(approx_range);
+        let delta_r = c_e_i * meas[j].r_es_e - r_ea_e;
+        let u_as_e = delta_r / delta_r.norm();
+        let range_rate =
+            u_as_e.dot(&(c_e_i * (meas[j].v_es_e + omega_ie * meas[j].r_es_e) - (x.xyz() + omega_ie * r_ea_e)));
+        (
+            meas[j].pseudo_range_rate - (range_rate + x[3]),
+            Vector4::new(-u_as_e.x, -u_as_e.y, -u_as_e.z, 1.0),
+        )
+    })?;
     Ok(GnssFix {
         r_ea_e,
-        v_ea_e: x_pred.fixed_rows::<3>(0).into_owned(),
-        clock: [clock_offset, x_pred[3]],
+        v_ea_e: x_v.xyz(),
+        clock: [x_r[3], x_v[3]],
     })
 }

@@ -5,22 +5,19 @@
 
 use imucheck::earth::{DEG_TO_RAD, G_0};
 use imucheck::montecarlo::{PointSpec, PreparedProfile, run_point};
-use imucheck::point::{ACCEL_QUANT, BiasPsds, ErrorSds, GYRO_QUANT, Level};
-use nalgebra::Vector3;
+use imucheck::point::{BiasPsds, ErrorSds, Level};
 
 use crate::oracle::profile;
 
 pub fn sds(accel_bias_mg: f64, gyro_bias_dph: f64, accel: Level, gyro: Level) -> ErrorSds {
-    ErrorSds {
-        accel_bias: Vector3::repeat(accel_bias_mg * 1e-3 * G_0),
-        gyro_bias: Vector3::repeat(gyro_bias_dph * DEG_TO_RAD / 3600.0),
-        accel_noise: 100e-6 * G_0,
-        gyro_noise: 0.01 * DEG_TO_RAD / 60.0,
-        accel_ho: accel.accel(),
-        gyro_ho: gyro.gyro(),
-        accel_quant: ACCEL_QUANT,
-        gyro_quant: GYRO_QUANT,
-    }
+    ErrorSds::from_levels(
+        accel_bias_mg * 1e-3 * G_0,
+        gyro_bias_dph * DEG_TO_RAD / 3600.0,
+        100e-6 * G_0,
+        0.01 * DEG_TO_RAD / 60.0,
+        accel,
+        gyro,
+    )
 }
 
 #[test]
