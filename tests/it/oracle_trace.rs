@@ -212,6 +212,20 @@ fn print_report(case: &str, report: &[(String, String, f64)]) {
     for (file, (col, d)) in worst {
         eprintln!("oracle case {case}: {file}: largest deviation {d:.3e} in {col}");
     }
+    // Per quantity in the errors file: position, velocity, attitude.
+    let group = |prefix: &str| {
+        report
+            .iter()
+            .filter(|(f, c, _)| f == "errors.csv" && c.starts_with(prefix))
+            .map(|r| r.2)
+            .fold(0.0, f64::max)
+    };
+    eprintln!(
+        "oracle case {case}: errors.csv: position {:.2e} m, velocity {:.2e} m/s, attitude {:.2e} rad",
+        group("dr_"),
+        group("dv_"),
+        group("datt_")
+    );
 }
 
 #[test]
