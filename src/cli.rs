@@ -35,6 +35,14 @@ pub enum Command {
         #[arg(long)]
         stats: bool,
     },
+    /// Judge datasheets (the default command): verdicts, advice, reports; exit 0 all pass, 1 any fails.
+    Check(Box<crate::check::CheckArgs>),
+    /// Print shell completions.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
     /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
     Simulate(Box<crate::simulate::SimulateArgs>),
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
@@ -76,6 +84,21 @@ pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
     }
 }
 
+/// The arguments with `check` inserted when no subcommand is named, so
+/// that `imucheck FILE.yaml` means `imucheck check FILE.yaml`.
+pub fn with_default_command(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    const COMMANDS: [&str; 6] = ["profile", "trace", "simulate", "check", "completions", "help"];
+    const TOP_FLAGS: [&str; 4] = ["-h", "--help", "-V", "--version"];
+    match args.get(1).and_then(|a| a.to_str()) {
+        Some(first) if !COMMANDS.contains(&first) && !TOP_FLAGS.contains(&first) => {
+            let mut v = args;
+            v.insert(1, "check".into());
+            v
+        }
+        _ => args,
+    }
+}
+
 /// Exit status of a command that ran: 0 ok / pass, 1 fail.
 pub type Status = i32;
 
@@ -85,6 +108,12 @@ pub fn run(cli: Cli) -> Result<Status> {
         Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
         Command::Simulate(args) => crate::simulate::cmd_simulate(&args),
+        Command::Check(args) => crate::check::cmd_check(&args),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            clap_complete::generate(shell, &mut Cli::command(), "imucheck", &mut std::io::stdout());
+            Ok(0)
+        }
     }
 }
 

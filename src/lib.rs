@@ -12,7 +12,10 @@
 //! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
 //! truth**.
 
+pub mod advisor;
+pub mod check;
 pub mod cli;
+pub mod datasheet;
 pub mod dynamics;
 pub mod earth;
 pub mod error;

@@ -141,7 +141,11 @@ impl ErrorSds {
     }
 
     /// Every systematic-error SD and noise root-PSD divided by sqrt(n):
-    /// an array of n independent triads, averaged (method.md §4).
+    /// an array of n independent triads, averaged (method.md §4). The
+    /// quantization level is divided by sqrt(n) too: the average of n
+    /// independently quantized outputs has sqrt(n) times smaller rounding
+    /// error, which acts as noise (without this, quantization the filter is
+    /// not tuned for would dominate large arrays).
     pub fn array(&self, n: u32) -> ErrorSds {
         let k = 1.0 / f64::from(n).sqrt();
         ErrorSds {
@@ -158,7 +162,8 @@ impl ErrorSds {
                 cross_axis: self.gyro_ho.cross_axis * k,
                 g_sensitivity: self.gyro_ho.g_sensitivity * k,
             },
-            ..*self
+            accel_quant: self.accel_quant * k,
+            gyro_quant: self.gyro_quant * k,
         }
     }
 }

@@ -2,6 +2,7 @@
 // Oracle values are quoted to the 17 digits the oracle prints.
 #![allow(clippy::excessive_precision)]
 
+mod advisor;
 mod cli;
 mod gnss_linear;
 mod invariants;

@@ -140,6 +140,9 @@ fn an_array_divides_every_sd_by_sqrt_n() {
     assert!((a.accel_bias.x * 4.0 - s.accel_bias.x).abs() < 1e-18);
     assert!((a.gyro_noise * 4.0 - s.gyro_noise).abs() < 1e-18);
     assert!((a.gyro_ho.g_sensitivity * 4.0 - s.gyro_ho.g_sensitivity).abs() < 1e-20);
-    assert_eq!(a.accel_quant, s.accel_quant, "quantization is a level, not an SD");
+    assert!(
+        (a.accel_quant * 4.0 - s.accel_quant).abs() < 1e-18,
+        "averaged quantization error shrinks like noise"
+    );
     let _ = (G_0, Vector3::<f64>::zeros());
 }

@@ -1,0 +1,236 @@
+//! The advisor: shipped datasheets, the broken-datasheet corpus, report
+//! formats, exit status, and the advice's limits at the pass/fail edge.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, limit_factor};
+use imucheck::datasheet::Datasheet;
+use imucheck::earth::{DEG_TO_RAD, G_0};
+use imucheck::montecarlo::PreparedProfile;
+use imucheck::point::BiasPsds;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn shipped() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("datasheets"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_shipped_datasheet_loads_with_its_source() {
+    let files = shipped();
+    assert!(
+        files.len() >= 10,
+        "tactical, the paper's three files (four sensors) and six more"
+    );
+    for f in &files {
+        let d = Datasheet::read(f).unwrap_or_else(|e| panic!("{e}"));
+        assert!(d.source.len() > 20, "{}: source too thin", f.display());
+        assert!(
+            d.sds.accel_bias.min() > 0.0
+                && d.sds.gyro_bias.min() > 0.0
+                && d.sds.accel_noise > 0.0
+                && d.sds.gyro_noise > 0.0
+        );
+    }
+    // Spot values against the paper's figures (method.md §4), in SI.
+    let m = Datasheet::read(&root().join("datasheets/mpu9150.yaml")).unwrap();
+    assert_eq!(m.sds.accel_bias.z, 1.47);
+    assert!((m.sds.gyro_bias.x - 20.0 * DEG_TO_RAD).abs() < 1e-15);
+    assert!((m.sds.gyro_ho.g_sensitivity - 0.1 * DEG_TO_RAD / G_0).abs() < 1e-18);
+    assert_eq!(
+        m.assumptions.len(),
+        1,
+        "the MPU-9150 datasheet gives no accelerometer cross-axis figure"
+    );
+    let x = Datasheet::read(&root().join("datasheets/xsens-mti-g.yaml")).unwrap();
+    assert!(
+        (x.sds.accel_ho.cross_axis - (0.1 * DEG_TO_RAD).sin()).abs() < 1e-15,
+        "alignment angle by its sine"
+    );
+}
+
+#[test]
+fn sigma_divides_plus_minus_figures_but_not_noise() {
+    let text = "name: X\nsource: test source of figures\nsigma: 3\naccelerometer:\n  bias: 3 mg\n  noise: 100 ug/rtHz\n  scale_factor: 0.3 %\ngyroscope:\n  bias: 30 deg/h\n  noise: 0.01 deg/rth\n";
+    let d = Datasheet::parse(text, Path::new("x.yaml")).unwrap();
+    assert!((d.sds.accel_bias.x - 1e-3 * G_0).abs() < 1e-15);
+    assert!((d.sds.accel_ho.scale_factor - 1e-3).abs() < 1e-15);
+    assert!((d.sds.accel_noise - 100e-6 * G_0).abs() < 1e-15);
+    assert_eq!(d.assumptions.len(), 4);
+}
+
+#[test]
+fn broken_datasheets_are_refused_with_file_and_exit_2() {
+    let dir = root().join("tests/data/broken");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert!(files.len() >= 20, "corpus of at least 20");
+    // And one over the 1 MB limit, made here.
+    let big = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("too_big.yaml");
+    std::fs::write(&big, format!("name: X\n#{}\n", "x".repeat(1_100_000))).unwrap();
+    files.push(big);
+    for f in &files {
+        let t = std::time::Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .arg(f)
+            .args(["--runs", "2"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}: {err}", f.display());
+        assert!(
+            err.contains(&*f.display().to_string()),
+            "{}: message does not name the file: {err}",
+            f.display()
+        );
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(t.elapsed().as_secs() < 5, "{} took {:?}", f.display(), t.elapsed());
+    }
+}
+
+fn judge(runs: usize) -> MonteCarloJudge {
+    let prep = PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
+    MonteCarloJudge {
+        prepared: vec![prep],
+        runs,
+        seed: 1,
+        psds: BiasPsds::default(),
+        on_point: None,
+    }
+}
+
+#[test]
+fn the_advised_limit_is_the_pass_fail_edge() {
+    // A tactical sensor with a 2 deg/s gyro bias fails on the gyro bias alone.
+    let j = judge(100);
+    let profiles = j.profiles();
+    let mut s = crate::mc_reference::sds(
+        1.0,
+        7200.0,
+        imucheck::point::Level::Tactical,
+        imucheck::point::Level::Tactical,
+    );
+    s.gyro_bias *= 1.0;
+    assert!(!j.judge("car", &s).pass);
+    let k = limit_factor(&j, &profiles, &s, Parameter::GyroBias, false).expect("gyro bias alone suffices");
+    let at = Parameter::GyroBias.scaled(&s, k);
+    let above = Parameter::GyroBias.scaled(&s, k * RESOLUTION);
+    assert!(j.judge("car", &at).pass, "the limit itself passes");
+    assert!(!j.judge("car", &above).pass, "10 % above the limit fails");
+    // Another parameter cannot rescue it.
+    assert_eq!(limit_factor(&j, &profiles, &s, Parameter::AccelNoise, false), None);
+}
+
+fn check(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn report_formats_and_exit_status() {
+    let common = [
+        "datasheets/hg1700.yaml",
+        "datasheets/mpu9150.yaml",
+        "--profile",
+        "car",
+        "--runs",
+        "30",
+    ];
+    let json = check(&[&common[..], &["--format", "json"]].concat());
+    assert_eq!(
+        json.status.code(),
+        Some(1),
+        "the MPU-9150 fails: {}",
+        String::from_utf8_lossy(&json.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let sensors = v["sensors"].as_array().unwrap();
+    assert_eq!(sensors.len(), 2);
+    assert_eq!(sensors[0]["name"], "Honeywell HG1700");
+    assert_eq!(sensors[0]["verdict"], "pass");
+    assert_eq!(sensors[1]["verdict"], "fail");
+    for s in sensors {
+        for key in ["name", "file", "array", "verdict", "results", "advice", "array_needed"] {
+            assert!(s.get(key).is_some(), "{key}");
+        }
+        assert_eq!(s["results"][0]["method"], "monte-carlo");
+        assert_eq!(s["advice"].as_array().unwrap().len(), 6);
+        for a in s["advice"].as_array().unwrap() {
+            let p = a["parameter"].as_str().unwrap();
+            assert!(
+                [
+                    "gyro_bias",
+                    "accel_bias",
+                    "accel_higher_order",
+                    "gyro_higher_order",
+                    "gyro_noise",
+                    "accel_noise"
+                ]
+                .contains(&p)
+            );
+        }
+    }
+    assert_eq!(v["filter"]["gyro_bias_psd"], 2e-12);
+    let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
+    assert!(
+        md.contains("| sensor | array | profile | verdict | score | limiting state |")
+            && md.contains("## InvenSense MPU-9150")
+    );
+    assert!(md.contains("Assumptions:") && md.contains("depends on this assumption"));
+    let yaml = check(&[&common[..], &["--format", "yaml"]].concat());
+    let y: serde_json::Value = serde_saphyr::from_slice(&yaml.stdout).unwrap();
+    assert_eq!(y["sensors"][1]["verdict"], "fail");
+    let table = String::from_utf8(check(&[&common[..], &["--format", "table"]].concat()).stdout).unwrap();
+    assert!(table.contains("Honeywell HG1700") && table.contains("PASS") && table.contains("FAIL"));
+    // A passing sensor alone exits 0; `check` may be named or not.
+    assert_eq!(
+        check(&["check", "datasheets/hg1700.yaml", "--profile", "car", "--runs", "30"])
+            .status
+            .code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn arrays_are_judged_side_by_side() {
+    let out = check(&[
+        "datasheets/icm42688p.yaml",
+        "--array",
+        "1,4",
+        "--profile",
+        "car",
+        "--runs",
+        "20",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let arrays: Vec<u64> = v["sensors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["array"].as_u64().unwrap())
+        .collect();
+    assert_eq!(arrays, vec![1, 4]);
+    let bad = check(&["datasheets/icm42688p.yaml", "--array", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--array"));
+}
+
+#[test]
+fn completions_are_printed() {
+    let out = check(&["completions", "bash"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("imucheck"));
+}
