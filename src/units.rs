@@ -280,6 +280,33 @@ mod tests {
     }
 
     #[test]
+    fn equivalent_spellings_round_trip_to_the_same_si_value() {
+        use Dimension::*;
+        let same = |a: &str, b: &str, d: Dimension| {
+            let (x, y) = (q(a, d), q(b, d));
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(y.abs()), "{a} = {x} but {b} = {y}");
+        };
+        same("1 deg/s", "3600 deg/h", AngularRate);
+        same("1 dps", "1000 mdps", AngularRate);
+        same("1 rad/s", "57.29577951308232 deg/s", AngularRate);
+        same("1 g", "1000 mg", Acceleration);
+        same("1 mg", "1000 ug", Acceleration);
+        same("1 mg", "0.00980665 m/s^2", Acceleration);
+        same("60 deg/h/rtHz", "1 deg/rth", RateNoise); // 1 deg/sqrt(h) = 60 deg/h/sqrt(Hz)
+        same("1 deg/rth", "0.016666666666666666 deg/s/rtHz", RateNoise);
+        same("1 m/s/rth", "0.016666666666666666 m/s^2/rtHz", AccelNoise);
+        same("1 mg/rtHz", "1000 ug/rtHz", AccelNoise);
+        same("1 %", "10000 ppm", Ratio);
+        same("1 deg/s/g", "3600 deg/h/g", GSensitivity);
+        // Every value printed in SI with its SI unit parses back to itself.
+        for (d, unit) in [(Acceleration, "m/s^2"), (AccelNoise, "m/s^2/rtHz"), (AngularRate, "rad/s"), (RateNoise, "rad/s/rtHz"), (GSensitivity, "rad/s/(m/s^2)")] {
+            let v = q("0.0123 mg", Acceleration) * 7.7;
+            assert_eq!(q(&format!("{v} {unit}"), d), v);
+            assert_eq!(d.display_unit(), unit);
+        }
+    }
+
+    #[test]
     fn negative_and_exponent_numbers_parse() {
         assert_eq!(q("-2.5e-3 m/s^2", Dimension::Acceleration), -2.5e-3);
         assert!((q("1E2 ppm", Dimension::Ratio) - 1e-4).abs() < 1e-18);
