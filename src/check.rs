@@ -420,7 +420,15 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         .iter()
         .map(|n| PreparedProfile::new(n, &crate::motion::builtin(n).expect("built-in").render()))
         .collect::<Result<Vec<_>>>()?;
+    // A spinner with a count: the number of points bisection needs is not
+    // known in advance. indicatif hides it when stderr is not a terminal.
     let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} Monte Carlo points ({per_sec}), {elapsed}")
+    {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar.set_message("Monte Carlo points");
     let counter = bar.clone();
     let judge = MonteCarloJudge {

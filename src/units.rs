@@ -299,7 +299,13 @@ mod tests {
         same("1 %", "10000 ppm", Ratio);
         same("1 deg/s/g", "3600 deg/h/g", GSensitivity);
         // Every value printed in SI with its SI unit parses back to itself.
-        for (d, unit) in [(Acceleration, "m/s^2"), (AccelNoise, "m/s^2/rtHz"), (AngularRate, "rad/s"), (RateNoise, "rad/s/rtHz"), (GSensitivity, "rad/s/(m/s^2)")] {
+        for (d, unit) in [
+            (Acceleration, "m/s^2"),
+            (AccelNoise, "m/s^2/rtHz"),
+            (AngularRate, "rad/s"),
+            (RateNoise, "rad/s/rtHz"),
+            (GSensitivity, "rad/s/(m/s^2)"),
+        ] {
             let v = q("0.0123 mg", Acceleration) * 7.7;
             assert_eq!(q(&format!("{v} {unit}"), d), v);
             assert_eq!(d.display_unit(), unit);
