@@ -248,15 +248,16 @@ pub fn limit_factor(
     Some(lo)
 }
 
-/// The smallest array size n <= [`MAX_ARRAY`] whose averaged SDs pass
-/// every profile (None if none does). `sds` are the single-triad SDs.
-pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<u32> {
+/// The smallest array size in (`failing`, [`MAX_ARRAY`]] whose averaged
+/// SDs pass every profile (None if none does), given that an array of
+/// `failing` fails. `sds` are the single-triad SDs.
+pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, failing: u32) -> Option<u32> {
     let ok = |n: u32| passes_all(judge, profiles, &sds.array(n));
-    if ok(1) {
-        return Some(1);
+    if failing >= MAX_ARRAY {
+        return None;
     }
-    let mut lo = 1u32; // fails
-    let mut hi = 4u32;
+    let mut lo = failing; // fails
+    let mut hi = (failing * 4).min(MAX_ARRAY);
     loop {
         if ok(hi) {
             break;

@@ -106,16 +106,16 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     };
     let advice = advise(judge, &binding, &sds, pass);
     let needed = if pass {
-        None
+        Some(n)
     } else {
-        array_needed(judge, &profiles, &sheet.sds).filter(|&m| m > n)
+        array_needed(judge, &profiles, &sheet.sds, n)
     };
     SensorReport {
         sheet: sheet.clone(),
         array: n,
         results,
         advice,
-        array_needed: if pass { Some(n) } else { needed },
+        array_needed: needed,
     }
 }
 

@@ -68,23 +68,34 @@ impl SimulatedGnss {
     }
 }
 
-impl GnssSource for SimulatedGnss {
-    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
-        let e0 = &truth.epochs[0];
-        let sats = satellite_positions_and_velocities(e0.t, &self.config);
-        self.biases = initialize_gnss_biases(&sats, &e0.nav.r_eb_e, e0.ned.lat, e0.ned.lon, &self.config, rng);
-        let n = generate_gnss_measurements(
-            e0.t,
+impl SimulatedGnss {
+    /// Generate the measurements of truth epoch `k` (drawing the range
+    /// biases first at k = 0); returns how many.
+    fn measure<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, rng: &mut R) -> usize {
+        let te = &truth.epochs[k];
+        let sats = satellite_positions_and_velocities(te.t, &self.config);
+        if k == 0 {
+            self.biases = initialize_gnss_biases(&sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon, &self.config, rng);
+        }
+        let (r, v, lat, lon) = (&te.nav.r_eb_e, &te.nav.v_eb_e, te.ned.lat, te.ned.lon);
+        generate_gnss_measurements(
+            te.t,
             &sats,
-            &e0.nav.r_eb_e,
-            e0.ned.lat,
-            e0.ned.lon,
-            &e0.nav.v_eb_e,
+            r,
+            lat,
+            lon,
+            v,
             &self.biases,
             &self.config,
             rng,
             &mut self.meas,
-        );
+        )
+    }
+}
+
+impl GnssSource for SimulatedGnss {
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
+        let n = self.measure(truth, 0, rng);
         gnss_ls_position_velocity(&self.meas, n, &self.config.init_est_r_ea_e, &Vector3::zeros())
             .map_err(|e| format!("initial GNSS fix: {e}"))
     }
@@ -96,20 +107,7 @@ impl GnssSource for SimulatedGnss {
         prev: &GnssFix,
         rng: &mut R,
     ) -> Result<GnssFix, String> {
-        let te = &truth.epochs[k];
-        let sats = satellite_positions_and_velocities(te.t, &self.config);
-        let n = generate_gnss_measurements(
-            te.t,
-            &sats,
-            &te.nav.r_eb_e,
-            te.ned.lat,
-            te.ned.lon,
-            &te.nav.v_eb_e,
-            &self.biases,
-            &self.config,
-            rng,
-            &mut self.meas,
-        );
+        let n = self.measure(truth, k, rng);
         gnss_ls_position_velocity(&self.meas, n, &prev.r_ea_e, &prev.v_ea_e).map_err(|e| format!("GNSS fix: {e}"))
     }
 }
