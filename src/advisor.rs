@@ -315,3 +315,87 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
     out.sort_by_key(|a| (a.limit.is_none(), a.parameter.cost()));
     out
 }
+
+/// The parameters pre-calibration can reduce, cheapest remedy first.
+pub const CALIBRATABLE: [Parameter; 4] = [
+    Parameter::GyroBias,
+    Parameter::AccelBias,
+    Parameter::AccelHigherOrder,
+    Parameter::GyroHigherOrder,
+];
+
+/// One step of a combined plan: bring `parameter` from `current` to
+/// `target` (display units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanStep {
+    pub parameter: Parameter,
+    pub current: f64,
+    pub target: f64,
+    /// current / target (1 when this parameter needs no pre-calibration).
+    pub factor: f64,
+}
+
+/// `sds` with each calibratable parameter i multiplied by `k[i]`.
+fn scaled_all(sds: &ErrorSds, k: &[f64; 4]) -> ErrorSds {
+    CALIBRATABLE.iter().zip(k).fold(*sds, |s, (p, &ki)| p.scaled(&s, ki))
+}
+
+/// A combined pre-calibration plan for a sensor that no single parameter
+/// can rescue: first the common factor by which all calibratable errors
+/// (biases and higher-order) must shrink together, then, most expensive
+/// remedy first, each parameter relaxed back towards its datasheet value as
+/// far as the point still passes. None when even a 1e-4 common factor does
+/// not pass (the noise alone fails: a quieter sensor or an array is needed).
+pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
+    let ok = |k: &[f64; 4]| passes_all(judge, profiles, &scaled_all(sds, k));
+    // Common factor c: largest with ok([c; 4]), to RESOLUTION.
+    let (mut lo, mut hi) = (MIN_FACTOR, 1.0);
+    if !ok(&[lo; 4]) {
+        return None;
+    }
+    let mut probe = 0.1;
+    while probe > MIN_FACTOR {
+        if ok(&[probe; 4]) {
+            lo = probe;
+            break;
+        }
+        hi = probe;
+        probe /= 10.0;
+    }
+    while hi / lo > RESOLUTION {
+        let mid = (lo * hi).sqrt();
+        if ok(&[mid; 4]) { lo = mid } else { hi = mid }
+    }
+    let mut k = [lo; 4];
+    // Relax the expensive remedies first (rate table, then six-position).
+    for i in (0..4).rev() {
+        let (mut a, mut b) = (k[i], 1.0);
+        let mut trial = k;
+        trial[i] = 1.0;
+        if ok(&trial) {
+            k[i] = 1.0;
+            continue;
+        }
+        while b / a > RESOLUTION {
+            let mid = (a * b).sqrt();
+            trial[i] = mid;
+            if ok(&trial) { a = mid } else { b = mid }
+        }
+        k[i] = a;
+    }
+    Some(
+        CALIBRATABLE
+            .iter()
+            .zip(k)
+            .map(|(&p, ki)| {
+                let current = p.value(sds) * p.unit().1;
+                PlanStep {
+                    parameter: p,
+                    current,
+                    target: current * ki,
+                    factor: 1.0 / ki,
+                }
+            })
+            .collect(),
+    )
+}

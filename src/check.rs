@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use crate::advisor::{Advice, Judge, Judgement, MonteCarloJudge, advise, array_needed};
+use crate::advisor::{Advice, Judge, Judgement, MonteCarloJudge, PlanStep, advise, array_needed, combined_plan};
 use crate::datasheet::{Datasheet, MAX_ARRAY};
 use crate::error::{Error, Result};
 use crate::montecarlo::PreparedProfile;
@@ -79,6 +79,10 @@ pub struct SensorReport {
     pub results: Vec<(String, Judgement)>,
     pub advice: Vec<Advice>,
     pub array_needed: Option<u32>,
+    /// For a failing sensor no single parameter rescues: the combined
+    /// pre-calibration plan (None when noise alone fails it, or when a
+    /// single parameter suffices).
+    pub plan: Option<Vec<PlanStep>>,
 }
 
 impl SensorReport {
@@ -110,12 +114,19 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     } else {
         array_needed(judge, &profiles, &sheet.sds, n)
     };
+    // When no single parameter rescues a failing sensor: a combined plan.
+    let plan = if pass || advice.iter().any(|a| a.limit.is_some()) {
+        None
+    } else {
+        combined_plan(judge, &binding, &sds)
+    };
     SensorReport {
         sheet: sheet.clone(),
         array: n,
         results,
         advice,
         array_needed: needed,
+        plan,
     }
 }
 
@@ -144,6 +155,16 @@ struct JsonAdvice {
 }
 
 #[derive(Serialize)]
+struct JsonPlanStep {
+    parameter: &'static str,
+    current: f64,
+    target: f64,
+    unit: &'static str,
+    factor: f64,
+    how: &'static str,
+}
+
+#[derive(Serialize)]
 struct JsonSensor {
     name: String,
     file: String,
@@ -153,6 +174,8 @@ struct JsonSensor {
     results: Vec<JsonResult>,
     advice: Vec<JsonAdvice>,
     array_needed: Option<u32>,
+    /// When no single parameter suffices: the combined pre-calibration plan.
+    plan: Option<Vec<JsonPlanStep>>,
     sigma: f64,
     assumptions: Vec<String>,
     depends_on_assumptions: bool,
@@ -215,6 +238,18 @@ fn json_report(reports: &[SensorReport], psds: &BiasPsds) -> JsonReport {
                     })
                     .collect(),
                 array_needed: r.array_needed,
+                plan: r.plan.as_ref().map(|p| {
+                    p.iter()
+                        .map(|s| JsonPlanStep {
+                            parameter: s.parameter.name(),
+                            current: s.current,
+                            target: s.target,
+                            unit: s.parameter.unit().0,
+                            factor: s.factor,
+                            how: s.parameter.how(),
+                        })
+                        .collect()
+                }),
                 sigma: r.sheet.sigma,
                 assumptions: r.sheet.assumptions.clone(),
                 depends_on_assumptions: !r.sheet.assumptions.is_empty(),
@@ -308,6 +343,28 @@ pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
         }
         out.push_str(&a.to_string());
         out.push('\n');
+        if let Some(plan) = &r.plan {
+            out.push_str("no single parameter suffices; a combined pre-calibration that passes:\n");
+            let mut t = Table::new();
+            t.load_style(UTF8_FULL_CONDENSED);
+            t.set_header(vec!["parameter", "current", "target", "how"]);
+            for s in plan {
+                let unit = s.parameter.unit().0;
+                let how = if s.factor > 1.0 + 1e-9 {
+                    format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
+                } else {
+                    "no pre-calibration needed".into()
+                };
+                t.add_row(vec![
+                    s.parameter.name().to_string(),
+                    format!("{} {unit}", g(s.current)),
+                    format!("{} {unit}", g(s.target)),
+                    how,
+                ]);
+            }
+            out.push_str(&t.to_string());
+            out.push('\n');
+        }
         if !r.pass() {
             match r.array_needed {
                 Some(n) => out.push_str(&format!("an array of {n} such sensors (averaged) would pass\n")),
@@ -353,6 +410,23 @@ pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
         for adv in &r.advice {
             let (c, l, how) = advice_text(adv, r.pass());
             out.push_str(&format!("| {} | {c} | {l} | {how} |\n", adv.parameter.name()));
+        }
+        if let Some(plan) = &r.plan {
+            out.push_str("\nNo single parameter suffices. A combined pre-calibration that passes:\n\n| parameter | current | target | how |\n|---|---|---|---|\n");
+            for s in plan {
+                let unit = s.parameter.unit().0;
+                let how = if s.factor > 1.0 + 1e-9 {
+                    format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
+                } else {
+                    "no pre-calibration needed".into()
+                };
+                out.push_str(&format!(
+                    "| {} | {} {unit} | {} {unit} | {how} |\n",
+                    s.parameter.name(),
+                    g(s.current),
+                    g(s.target)
+                ));
+            }
         }
         if !r.pass() {
             out.push_str(&match r.array_needed {

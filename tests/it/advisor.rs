@@ -234,3 +234,27 @@ fn completions_are_printed() {
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).contains("imucheck"));
 }
+
+#[test]
+fn a_combined_plan_passes_when_no_single_parameter_does() {
+    use imucheck::advisor::{CALIBRATABLE, combined_plan};
+    let j = judge(100);
+    let profiles = j.profiles();
+    let m = Datasheet::read(&root().join("datasheets/mpu9150.yaml")).unwrap();
+    for p in CALIBRATABLE {
+        assert_eq!(
+            limit_factor(&j, &profiles, &m.sds, p, false),
+            None,
+            "{p:?} alone rescues the MPU-9150?"
+        );
+    }
+    let plan = combined_plan(&j, &profiles, &m.sds).expect("biases and higher-order errors together can");
+    let mut s = m.sds;
+    for step in &plan {
+        assert!(step.target <= step.current * (1.0 + 1e-12) && step.factor >= 1.0);
+        s = step.parameter.scaled(&s, step.target / step.current);
+    }
+    assert!(j.judge("car", &s).pass, "the plan's targets together pass");
+    // The cheapest remedy carries the most: no step is relaxed beyond its datasheet value.
+    assert!(plan.iter().any(|st| st.factor > 2.0));
+}
