@@ -290,6 +290,15 @@ fn advice_text(a: &Advice, pass: bool) -> (String, String, String) {
     }
 }
 
+/// What a plan step asks of the user.
+fn plan_how(s: &PlanStep) -> String {
+    if s.factor > 1.0 + 1e-9 {
+        format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
+    } else {
+        "no pre-calibration needed".into()
+    }
+}
+
 fn assumptions_lines(r: &SensorReport, psds: &BiasPsds) -> Vec<String> {
     let mut v = vec![format!("sigma: a '±' figure is {} SD(s)", r.sheet.sigma)];
     for a in &r.sheet.assumptions {
@@ -350,11 +359,7 @@ pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
             t.set_header(vec!["parameter", "current", "target", "how"]);
             for s in plan {
                 let unit = s.parameter.unit().0;
-                let how = if s.factor > 1.0 + 1e-9 {
-                    format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
-                } else {
-                    "no pre-calibration needed".into()
-                };
+                let how = plan_how(s);
                 t.add_row(vec![
                     s.parameter.name().to_string(),
                     format!("{} {unit}", g(s.current)),
@@ -415,11 +420,7 @@ pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
             out.push_str("\nNo single parameter suffices. A combined pre-calibration that passes:\n\n| parameter | current | target | how |\n|---|---|---|---|\n");
             for s in plan {
                 let unit = s.parameter.unit().0;
-                let how = if s.factor > 1.0 + 1e-9 {
-                    format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
-                } else {
-                    "no pre-calibration needed".into()
-                };
+                let how = plan_how(s);
                 out.push_str(&format!(
                     "| {} | {} {unit} | {} {unit} | {how} |\n",
                     s.parameter.name(),

@@ -228,11 +228,6 @@ impl GnssGeometry {
     pub fn epoch_indices(&self) -> impl Iterator<Item = usize> + '_ {
         self.epochs.iter().map(|e| e.k)
     }
-
-    /// Satellites used at each epoch.
-    pub fn visible(&self) -> impl Iterator<Item = usize> + '_ {
-        self.epochs.iter().map(|e| e.g.len())
-    }
 }
 
 /// Fixes from a [`GnssGeometry`] plus this run's tracking noise.
