@@ -1,10 +1,9 @@
 //! The Monte Carlo engine: verdicts with known answers, reproducibility,
 //! common random numbers, and the statistics of the error draws.
 
-use imucheck::earth::{DEG_TO_RAD, G_0};
+use imucheck::earth::DEG_TO_RAD;
 use imucheck::montecarlo::{LANES, PointSpec, PreparedProfile, run_point, run_rng, simulate_run, simulate_runs};
 use imucheck::point::{BiasPsds, ErrorVariates, Level};
-use nalgebra::Vector3;
 
 use crate::mc_reference::sds;
 
@@ -144,5 +143,4 @@ fn an_array_divides_every_sd_by_sqrt_n() {
         (a.accel_quant * 4.0 - s.accel_quant).abs() < 1e-18,
         "averaged quantization error shrinks like noise"
     );
-    let _ = (G_0, Vector3::<f64>::zeros());
 }
