@@ -130,6 +130,24 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     }
 }
 
+#[cfg(test)]
+mod tests {
+    use super::{g, human};
+    use crate::advisor::Parameter;
+
+    #[test]
+    fn numbers_for_people() {
+        assert_eq!(g(149.8983), "149.9");
+        assert_eq!(g(0.6796), "0.6796");
+        assert_eq!(g(20.0), "20");
+        assert_eq!(g(1.0e-5), "1.000e-5");
+        assert_eq!(human(Parameter::GyroBias, 1.0 / 3600.0), "1 deg/h");
+        assert_eq!(human(Parameter::GyroBias, 20.0), "20 deg/s");
+        assert_eq!(human(Parameter::GyroNoise, 0.01 / 60.0), "0.01 deg/rth");
+        assert_eq!(human(Parameter::GyroNoise, 0.005), "0.005 deg/s/rtHz");
+    }
+}
+
 #[derive(Serialize)]
 struct JsonResult {
     profile: String,
@@ -262,28 +280,46 @@ fn json_report(reports: &[SensorReport], psds: &BiasPsds) -> JsonReport {
     }
 }
 
+/// Four significant digits, plain where readable.
 fn g(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
-        format!("{v:.3e}")
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&mag) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - mag).max(0) as usize;
+    let t = format!("{v:.decimals$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
-        format!("{}", (v * 1e4).round() / 1e4)
+        t
+    }
+}
+
+/// A value of `param` (in its JSON display unit) for people: gyro biases
+/// below 0.1 deg/s in deg/h, gyro noise below 0.001 deg/s/rtHz in deg/rth.
+fn human(param: crate::advisor::Parameter, v: f64) -> String {
+    use crate::advisor::Parameter::*;
+    match param {
+        GyroBias if v < 0.1 => format!("{} deg/h", g(v * 3600.0)),
+        GyroNoise if v < 1e-3 => format!("{} deg/rth", g(v * 60.0)),
+        p => format!("{} {}", g(v), p.unit().0),
     }
 }
 
 fn advice_text(a: &Advice, pass: bool) -> (String, String, String) {
-    let (unit, _) = a.parameter.unit();
-    let current = format!("{} {unit}", g(a.current));
+    let current = human(a.parameter, a.current);
     match (a.limit, a.factor) {
         (Some(l), Some(f)) if pass => (
             current,
-            format!("{}{} {unit}", if a.capped { ">= " } else { "" }, g(l)),
+            format!("{}{}", if a.capped { ">= " } else { "" }, human(a.parameter, l)),
             format!("could be {:.1}x worse", 1.0 / f),
         ),
         (Some(l), Some(f)) => (
             current,
-            format!("{} {unit}", g(l)),
+            human(a.parameter, l),
             format!("reduce {f:.1}x: {}", a.parameter.how()),
         ),
         _ => (current, "none".into(), "reducing this alone does not suffice".into()),
@@ -358,13 +394,11 @@ pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
             t.load_style(UTF8_FULL_CONDENSED);
             t.set_header(vec!["parameter", "current", "target", "how"]);
             for s in plan {
-                let unit = s.parameter.unit().0;
-                let how = plan_how(s);
                 t.add_row(vec![
                     s.parameter.name().to_string(),
-                    format!("{} {unit}", g(s.current)),
-                    format!("{} {unit}", g(s.target)),
-                    how,
+                    human(s.parameter, s.current),
+                    human(s.parameter, s.target),
+                    plan_how(s),
                 ]);
             }
             out.push_str(&t.to_string());
@@ -419,13 +453,12 @@ pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
         if let Some(plan) = &r.plan {
             out.push_str("\nNo single parameter suffices. A combined pre-calibration that passes:\n\n| parameter | current | target | how |\n|---|---|---|---|\n");
             for s in plan {
-                let unit = s.parameter.unit().0;
-                let how = plan_how(s);
                 out.push_str(&format!(
-                    "| {} | {} {unit} | {} {unit} | {how} |\n",
+                    "| {} | {} | {} | {} |\n",
                     s.parameter.name(),
-                    g(s.current),
-                    g(s.target)
+                    human(s.parameter, s.current),
+                    human(s.parameter, s.target),
+                    plan_how(s)
                 ));
             }
         }
