@@ -12,7 +12,7 @@ use crate::datasheet::{Datasheet, MAX_ARRAY};
 use crate::error::{Error, Result};
 use crate::montecarlo::PreparedProfile;
 use crate::point::BiasPsds;
-use crate::simulate::parse_psd;
+use crate::simulate::parse_run_options;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum ProfileChoice {
@@ -478,26 +478,7 @@ pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
 
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
-    let runs: usize = args
-        .runs
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--runs", format!("`{}` is not a whole number", args.runs)))?;
-    if runs == 0 || runs > crate::simulate::MAX_RUNS {
-        return Err(Error::flag(
-            "--runs",
-            format!("found {runs}; allowed 1 to {}", crate::simulate::MAX_RUNS),
-        ));
-    }
-    let seed: u64 = args
-        .seed
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--seed", format!("`{}` is not a whole number >= 0", args.seed)))?;
-    let psds = BiasPsds {
-        accel: parse_psd("--accel-bias-psd", &args.accel_bias_psd, "m^2/s^5")?,
-        gyro: parse_psd("--gyro-bias-psd", &args.gyro_bias_psd, "rad^2/s^3")?,
-    };
+    let (runs, seed, psds) = parse_run_options(&args.runs, &args.seed, &args.accel_bias_psd, &args.gyro_bias_psd)?;
     let arrays: Option<Vec<u32>> = match &args.array {
         None => None,
         Some(list) => Some(

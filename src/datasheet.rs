@@ -165,6 +165,16 @@ fn explain(mut e: Error) -> Error {
     e
 }
 
+impl Ctx<'_> {
+    /// An optional figure: ratios checked below 100 %, others as given.
+    fn ratio_or_value(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<f64> {
+        match dim {
+            Dimension::Ratio | Dimension::RatioOrAngle => self.ratio(field, f, dim),
+            _ => self.single(field, f, dim),
+        }
+    }
+}
+
 impl Datasheet {
     /// Read and validate a datasheet file.
     pub fn read(path: &Path) -> Result<Datasheet> {
@@ -293,14 +303,5 @@ impl Datasheet {
             array,
             assumptions,
         })
-    }
-}
-
-impl Ctx<'_> {
-    fn ratio_or_value(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<f64> {
-        match dim {
-            Dimension::Ratio | Dimension::RatioOrAngle => self.ratio(field, f, dim),
-            _ => self.single(field, f, dim),
-        }
     }
 }

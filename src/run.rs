@@ -346,10 +346,11 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 omega_ib_b[i][l] -= bias[l].b_g[i];
             }
         }
-        let kf_now = te.t - time_last_gnss >= epoch_interval;
-        let prev_r = nav.r;
+        // The filter needs the previous epoch's position (for est_L_b) only
+        // at filter epochs: keep it only then.
+        let prev_r = (te.t - time_last_gnss >= epoch_interval).then_some(nav.r);
         nav_equations_lanes_dispatch(avx2, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
-        if kf_now {
+        if let Some(prev_r) = prev_r {
             let tau_s = te.t - time_last_gnss;
             time_last_gnss = te.t;
             kf_epochs += 1;

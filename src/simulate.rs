@@ -112,6 +112,27 @@ pub fn parse_psd(flag: &str, text: &str, si_unit: &str) -> Result<f64> {
     Ok(v)
 }
 
+/// `--runs`, `--seed` and the two bias random-walk PSD options, shared by
+/// `simulate` and `check`.
+pub fn parse_run_options(runs: &str, seed: &str, accel_psd: &str, gyro_psd: &str) -> Result<(usize, u64, BiasPsds)> {
+    let n: usize = runs
+        .trim()
+        .parse()
+        .map_err(|_| Error::flag("--runs", format!("`{runs}` is not a whole number")))?;
+    if n == 0 || n > MAX_RUNS {
+        return Err(Error::flag("--runs", format!("found {n}; allowed 1 to {MAX_RUNS}")));
+    }
+    let seed: u64 = seed
+        .trim()
+        .parse()
+        .map_err(|_| Error::flag("--seed", format!("`{seed}` is not a whole number >= 0")))?;
+    let psds = BiasPsds {
+        accel: parse_psd("--accel-bias-psd", accel_psd, "m^2/s^5")?,
+        gyro: parse_psd("--gyro-bias-psd", gyro_psd, "rad^2/s^3")?,
+    };
+    Ok((n, seed, psds))
+}
+
 fn level(flag: &str, v: &str) -> Result<Level> {
     Level::parse(v).ok_or_else(|| {
         Error::flag(
@@ -124,19 +145,7 @@ fn level(flag: &str, v: &str) -> Result<Level> {
 impl SimulateArgs {
     /// The validated point and its profile source ("high" layer, SI).
     pub fn validate(&self) -> Result<(ProfileSource, PointSpec)> {
-        let runs: usize = self
-            .runs
-            .trim()
-            .parse()
-            .map_err(|_| Error::flag("--runs", format!("`{}` is not a whole number", self.runs)))?;
-        if runs == 0 || runs > MAX_RUNS {
-            return Err(Error::flag("--runs", format!("found {runs}; allowed 1 to {MAX_RUNS}")));
-        }
-        let seed: u64 = self
-            .seed
-            .trim()
-            .parse()
-            .map_err(|_| Error::flag("--seed", format!("`{}` is not a whole number >= 0", self.seed)))?;
+        let (runs, seed, psds) = parse_run_options(&self.runs, &self.seed, &self.accel_bias_psd, &self.gyro_bias_psd)?;
         let accel_ho = match (&self.accel_ho, &self.accel_sf, &self.accel_cross) {
             (Some(l), None, None) => level("--accel-ho", l)?.accel(),
             (None, sf @ Some(_), cross @ Some(_)) => AccelHigherOrder {
@@ -210,10 +219,6 @@ impl SimulateArgs {
             gyro_ho,
             accel_quant: ACCEL_QUANT,
             gyro_quant: GYRO_QUANT,
-        };
-        let psds = BiasPsds {
-            accel: parse_psd("--accel-bias-psd", &self.accel_bias_psd, "m^2/s^5")?,
-            gyro: parse_psd("--gyro-bias-psd", &self.gyro_bias_psd, "rad^2/s^3")?,
         };
         let source = match self.profile.as_str() {
             "car" | "quadcopter" => ProfileSource::BuiltIn(self.profile.clone()),

@@ -255,6 +255,6 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
         s = step.parameter.scaled(&s, step.target / step.current);
     }
     assert!(j.judge("car", &s).pass, "the plan's targets together pass");
-    // The cheapest remedy carries the most: no step is relaxed beyond its datasheet value.
+    // A real pre-calibration is asked for, not a rounding of the datasheet.
     assert!(plan.iter().any(|st| st.factor > 2.0));
 }
