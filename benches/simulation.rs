@@ -1,11 +1,11 @@
 //! Benchmarks of the simulation core (`cargo bench`). Timing lives here,
 //! never in tests.
 
-use imucheck::gnss::GnssConfig;
-use imucheck::imu::ImuErrors;
-use imucheck::run::{InitErrors, LcConfig, run_ins, run_lc};
-use imucheck::scenario::demo3_kf_config;
-use imucheck::truth::Truth;
+use imucheck::cli::scenario::demo3_kf_config;
+use imucheck::mc::run::{InitErrors, LcConfig, run_ins, run_lc};
+use imucheck::motion::truth::Truth;
+use imucheck::sim::gnss::GnssConfig;
+use imucheck::sim::imu::ImuErrors;
 use nalgebra::{Matrix3, Vector3};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
@@ -16,7 +16,7 @@ fn main() {
 
 fn tactical() -> ImuErrors {
     let ug = 9.80665e-6;
-    let dph = imucheck::earth::DEG_TO_RAD / 3600.0;
+    let dph = imucheck::sim::earth::DEG_TO_RAD / 3600.0;
     ImuErrors {
         b_a: Vector3::new(900.0, -1300.0, 800.0) * ug,
         b_g: Vector3::new(-9.0, 13.0, -8.0) * dph,
@@ -24,7 +24,7 @@ fn tactical() -> ImuErrors {
         m_g: Matrix3::new(400., -300., 250., 0., -300., -150., 0., 0., -350.) * 1e-6,
         g_g: Matrix3::new(0.9, -1.1, -0.6, -0.5, 1.9, -1.6, 0.3, 1.1, -1.3) * (dph / 9.80665),
         accel_noise_root_psd: 100.0 * ug,
-        gyro_noise_root_psd: 0.01 * imucheck::earth::DEG_TO_RAD / 60.0,
+        gyro_noise_root_psd: 0.01 * imucheck::sim::earth::DEG_TO_RAD / 60.0,
         accel_quant_level: 1e-2,
         gyro_quant_level: 2e-4,
     }
@@ -34,11 +34,11 @@ fn tactical() -> ImuErrors {
 /// epochs, 350 filter epochs), truth precomputed.
 #[divan::bench]
 fn lc_run_car(bencher: divan::Bencher) {
-    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let truth = Truth::from_profile(&imucheck::motion::builtin::car().render());
     let cfg = LcConfig {
         imu: tactical(),
         init: InitErrors {
-            delta_eul_nb_n: Vector3::new(-0.05, 0.04, 1.0) * imucheck::earth::DEG_TO_RAD,
+            delta_eul_nb_n: Vector3::new(-0.05, 0.04, 1.0) * imucheck::sim::earth::DEG_TO_RAD,
             ..Default::default()
         },
         gnss: GnssConfig::groves_demo(),
@@ -55,7 +55,7 @@ fn lc_run_car(bencher: divan::Bencher) {
 /// Unaided INS along the car profile.
 #[divan::bench]
 fn ins_run_car(bencher: divan::Bencher) {
-    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let truth = Truth::from_profile(&imucheck::motion::builtin::car().render());
     let imu = tactical();
     bencher.bench_local(|| {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
@@ -66,13 +66,19 @@ fn ins_run_car(bencher: divan::Bencher) {
 /// Truth preparation: render the car profile and derive its kinematics.
 #[divan::bench]
 fn truth_car() -> Truth {
-    Truth::from_profile(&imucheck::motion::car().render())
+    Truth::from_profile(&imucheck::motion::builtin::car().render())
 }
 
-fn tactical_point(runs: usize) -> (imucheck::montecarlo::PreparedProfile, imucheck::montecarlo::PointSpec) {
-    use imucheck::point::{BiasPsds, ErrorSds, Level};
-    let prep = imucheck::montecarlo::PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
-    let d2r = imucheck::earth::DEG_TO_RAD;
+fn tactical_point(
+    runs: usize,
+) -> (
+    imucheck::mc::montecarlo::PreparedProfile,
+    imucheck::mc::montecarlo::PointSpec,
+) {
+    use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
+    let prep =
+        imucheck::mc::montecarlo::PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+    let d2r = imucheck::sim::earth::DEG_TO_RAD;
     let sds = ErrorSds::from_levels(
         1e-3 * 9.80665,
         10.0 * d2r / 3600.0,
@@ -83,7 +89,7 @@ fn tactical_point(runs: usize) -> (imucheck::montecarlo::PreparedProfile, imuche
     );
     (
         prep,
-        imucheck::montecarlo::PointSpec {
+        imucheck::mc::montecarlo::PointSpec {
             sds,
             psds: BiasPsds::default(),
             runs,
@@ -99,7 +105,7 @@ fn mc_run_car(bencher: divan::Bencher) {
     let mut i = 0;
     bencher.bench_local(|| {
         i += 1;
-        imucheck::montecarlo::simulate_run(&prep, &spec, i)
+        imucheck::mc::montecarlo::simulate_run(&prep, &spec, i)
     });
 }
 
@@ -107,20 +113,20 @@ fn mc_run_car(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 20)]
 fn mc_point_car_100(bencher: divan::Bencher) {
     let (prep, spec) = tactical_point(100);
-    bencher.bench_local(|| imucheck::montecarlo::run_point(&prep, &spec));
+    bencher.bench_local(|| imucheck::mc::montecarlo::run_point(&prep, &spec));
 }
 
 /// One filter epoch (propagation, update, correction) on a state taken
 /// from the middle of a car run.
 #[divan::bench]
 fn kf_epoch(bencher: divan::Bencher) {
-    use imucheck::run::{KfEpoch, Observer};
+    use imucheck::mc::run::{KfEpoch, Observer};
     struct Grab(
         Option<(
-            imucheck::nav::NavState,
-            imucheck::kf::ImuBias,
-            imucheck::kf::Mat15,
-            imucheck::gnss::GnssFix,
+            imucheck::sim::nav::NavState,
+            imucheck::sim::kf::ImuBias,
+            imucheck::sim::kf::Mat15,
+            imucheck::sim::gnss::GnssFix,
         )>,
     );
     impl Observer for Grab {
@@ -130,7 +136,7 @@ fn kf_epoch(bencher: divan::Bencher) {
             }
         }
     }
-    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let truth = Truth::from_profile(&imucheck::motion::builtin::car().render());
     let cfg = LcConfig {
         imu: tactical(),
         init: InitErrors::default(),
@@ -143,7 +149,7 @@ fn kf_epoch(bencher: divan::Bencher) {
     let f = Vector3::new(0.1, -0.2, -9.8);
     bencher.bench_local(|| {
         let (mut n, mut b, mut pp) = (nav, bias, p);
-        imucheck::kf::lc_kf_epoch(&fix, 0.5, &mut n, &mut b, &mut pp, &f, 0.88, &cfg.kf).unwrap();
+        imucheck::sim::kf::lc_kf_epoch(&fix, 0.5, &mut n, &mut b, &mut pp, &f, 0.88, &cfg.kf).unwrap();
         pp
     });
 }
@@ -156,6 +162,6 @@ fn mc_runs_car_4_lanes(bencher: divan::Bencher) {
     let mut g = 0;
     bencher.bench_local(|| {
         g += 1;
-        imucheck::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l))
+        imucheck::mc::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l))
     });
 }

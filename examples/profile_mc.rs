@@ -1,11 +1,11 @@
 //! Profiling harness (not a benchmark): 300 Monte Carlo runs of a tactical
 //! car point on one thread, for `perf record` / callgrind.
-use imucheck::montecarlo::{PointSpec, PreparedProfile, simulate_run};
-use imucheck::point::{BiasPsds, ErrorSds, Level};
+use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, simulate_run};
+use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
 
 fn main() {
-    let prep = PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
-    let d2r = imucheck::earth::DEG_TO_RAD;
+    let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+    let d2r = imucheck::sim::earth::DEG_TO_RAD;
     let sds = ErrorSds::from_levels(
         1e-3 * 9.80665,
         10.0 * d2r / 3600.0,
@@ -25,7 +25,7 @@ fn main() {
     if mode == "point" {
         let spec = PointSpec { runs: n, ..spec };
         let t = std::time::Instant::now();
-        let r = imucheck::montecarlo::run_point(&prep, &spec);
+        let r = imucheck::mc::montecarlo::run_point(&prep, &spec);
         println!(
             "run_point: {:.1} ms, score {}",
             t.elapsed().as_secs_f64() * 1e3,
@@ -37,7 +37,7 @@ fn main() {
     let mut acc = 0.0;
     if lanes {
         for g in 0..n / 4 {
-            let r = imucheck::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l));
+            let r = imucheck::mc::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l));
             acc += r.iter().map(|x| x.errors.len() as f64).sum::<f64>();
         }
     } else {

@@ -12,32 +12,16 @@
 //! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
 //! truth**.
 
+// The folders follow the data, lowest first; a folder imports only the
+// ones above it in this list (and the shared modules at the end).
 pub mod advisor;
-pub mod check;
 pub mod cli;
-pub mod datasheet;
-pub mod dynamics;
-pub mod earth;
+pub mod mc;
+pub mod motion;
+pub mod sim;
+
 pub mod error;
 pub mod fmt;
-pub mod frames;
-pub mod gnss;
-pub mod imu;
-pub mod kf;
-pub mod kinematics;
-pub mod lanes;
-pub mod montecarlo;
-pub mod motion;
-pub mod nav;
-pub mod plot;
-pub mod point;
-pub mod profile;
-pub mod run;
-pub mod scenario;
-pub mod score;
-pub mod simulate;
-pub mod trace;
-pub mod truth;
 pub mod units;
 pub mod yaml;
 

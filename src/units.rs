@@ -4,7 +4,7 @@
 
 use std::fmt;
 
-use crate::earth::{DEG_TO_RAD, G_0};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
 
 /// What a quantity measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, limit_factor};
-use imucheck::datasheet::Datasheet;
-use imucheck::earth::{DEG_TO_RAD, G_0};
-use imucheck::montecarlo::PreparedProfile;
-use imucheck::point::BiasPsds;
+use imucheck::mc::montecarlo::PreparedProfile;
+use imucheck::mc::point::BiasPsds;
+use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -97,7 +97,7 @@ fn broken_datasheets_are_refused_with_file_and_exit_2() {
 }
 
 fn judge(runs: usize) -> MonteCarloJudge {
-    let prep = PreparedProfile::new("car", &imucheck::motion::car().render()).unwrap();
+    let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
     MonteCarloJudge {
         prepared: vec![prep],
         runs,
@@ -115,8 +115,8 @@ fn the_advised_limit_is_the_pass_fail_edge() {
     let mut s = crate::mc_reference::sds(
         1.0,
         7200.0,
-        imucheck::point::Level::Tactical,
-        imucheck::point::Level::Tactical,
+        imucheck::mc::point::Level::Tactical,
+        imucheck::mc::point::Level::Tactical,
     );
     s.gyro_bias *= 1.0;
     assert!(!j.judge("car", &s).pass);

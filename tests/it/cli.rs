@@ -220,7 +220,7 @@ fn profile_export_round_trips_and_reports_statistics() {
         .parse()
         .unwrap();
     assert!((k_f - 0.1058).abs() < 0.1 * 0.1058, "{stdout}");
-    let p = imucheck::profile::Profile::read_csv(&path).unwrap();
+    let p = imucheck::motion::profile::Profile::read_csv(&path).unwrap();
     assert_eq!(p.rows.len(), 17_501);
     assert_eq!(p.duration(), 175.0);
 }

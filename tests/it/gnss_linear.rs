@@ -1,15 +1,19 @@
 //! The Monte Carlo engine's precomputed GNSS solution against the full
 //! iterated least squares, on the same random draws.
 
-use imucheck::gnss::{GnssConfig, GnssGeometry, GnssSource, LinearizedGnss, RangeRateLos, SimulatedGnss};
-use imucheck::truth::Truth;
+use imucheck::mc::gnss_source::{GnssGeometry, GnssSource, LinearizedGnss, SimulatedGnss};
+use imucheck::motion::truth::Truth;
+use imucheck::sim::gnss::{GnssConfig, RangeRateLos};
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
 
 #[test]
 fn linearized_fix_equals_iterated_least_squares() {
-    for profile in [imucheck::motion::car(), imucheck::motion::quadcopter()] {
+    for profile in [
+        imucheck::motion::builtin::car(),
+        imucheck::motion::builtin::quadcopter(),
+    ] {
         let truth = Truth::from_profile(&profile.render());
         let cfg = GnssConfig {
             sis_err_sd: 0.0,

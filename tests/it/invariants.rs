@@ -1,12 +1,12 @@
 //! Checks that need no oracle: closed forms and invariants.
 
-use imucheck::frames::attitude_error_vector;
-use imucheck::imu::ImuErrors;
-use imucheck::motion::{Segment, Vehicle};
-use imucheck::nav::NavState;
-use imucheck::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, check_covariance, run_ins, run_lc};
-use imucheck::scenario::demo3_kf_config;
-use imucheck::truth::{Truth, TruthEpoch};
+use imucheck::cli::scenario::demo3_kf_config;
+use imucheck::mc::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, check_covariance, run_ins, run_lc};
+use imucheck::motion::builtin::{Segment, Vehicle};
+use imucheck::motion::truth::{Truth, TruthEpoch};
+use imucheck::sim::frames::attitude_error_vector;
+use imucheck::sim::imu::ImuErrors;
+use imucheck::sim::nav::NavState;
 use nalgebra::{Matrix3, Vector3};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
@@ -15,7 +15,7 @@ use crate::oracle_units::tactical_t;
 
 /// A stationary, level IMU (body axes = NED, yaw 0) for `secs` seconds.
 fn stationary(secs: f64) -> Truth {
-    let mut m = imucheck::motion::car();
+    let mut m = imucheck::motion::builtin::car();
     m.speed = 0.0;
     m.heading = 0.0;
     m.segments = vec![Segment::hold(secs)];
@@ -68,7 +68,7 @@ fn error_free_imu_at_rest_stays_put_for_60_s() {
 fn attitude_stays_orthonormal_over_18000_steps() {
     // Car motion padded to 180 s with the tactical errors: 18,000 attitude
     // updates with no re-orthonormalisation (Groves (5.73) is exact).
-    let mut m = imucheck::motion::car();
+    let mut m = imucheck::motion::builtin::car();
     m.segments.push(Segment::hold(5.0));
     let truth = Truth::from_profile(&m.render());
     assert_eq!(truth.len() - 1, 18_000);
@@ -82,7 +82,7 @@ fn gyro_bias_at_rest_gives_the_closed_form_attitude_drift() {
     // solved exactly: psi_z = u_z t; psi_x + i psi_y = u (1 - e^{-i w t}) / (i w).
     let t = 60.0;
     let truth = stationary(t);
-    let b_g = Vector3::new(1.0, -2.0, 3.0) * (10.0 * imucheck::earth::DEG_TO_RAD / 3600.0);
+    let b_g = Vector3::new(1.0, -2.0, 3.0) * (10.0 * imucheck::sim::earth::DEG_TO_RAD / 3600.0);
     let obs = ins(
         &truth,
         &ImuErrors {
@@ -93,7 +93,7 @@ fn gyro_bias_at_rest_gives_the_closed_form_attitude_drift() {
     let (nav, te) = obs.last.unwrap();
     let psi = attitude_error_vector(&nav.c_b_e, &te.nav.c_b_e);
     let u = te.nav.c_b_e * b_g;
-    let w = imucheck::earth::OMEGA_IE;
+    let w = imucheck::sim::earth::OMEGA_IE;
     let (s, c) = (w * t).sin_cos();
     // (ux + i uy)(1 - cos + i sin)/(i w) = (ux + i uy)(sin - i (1 - cos)) / w
     let expect = Vector3::new(
@@ -124,7 +124,7 @@ fn accel_bias_at_rest_gives_half_b_t_squared() {
         },
     );
     let (nav, te) = obs.last.unwrap();
-    let c_e_n = imucheck::frames::c_e_n(te.ned.lat, te.ned.lon);
+    let c_e_n = imucheck::sim::frames::c_e_n(te.ned.lat, te.ned.lon);
     let dr_n = c_e_n * (nav.r_eb_e - te.nav.r_eb_e);
     let expect = 0.5 * b * t * t;
     assert!((dr_n.x - expect).abs() / expect < 1e-3, "dr_N {} vs {expect}", dr_n.x);
@@ -136,7 +136,7 @@ fn accel_bias_at_rest_gives_half_b_t_squared() {
 /// quantization on).
 fn consumer() -> ImuErrors {
     let ug = 9.80665e-6;
-    let dph = imucheck::earth::DEG_TO_RAD_GROVES / 3600.0;
+    let dph = imucheck::sim::earth::DEG_TO_RAD_GROVES / 3600.0;
     let t = tactical_t();
     ImuErrors {
         b_a: Vector3::new(9000.0, -13000.0, 8000.0) * ug,
@@ -145,7 +145,7 @@ fn consumer() -> ImuErrors {
         m_g: t.m_g * 20.0,
         g_g: t.g_g * 10.0,
         accel_noise_root_psd: 1000.0 * ug,
-        gyro_noise_root_psd: 1.0 * imucheck::earth::DEG_TO_RAD_GROVES / 60.0,
+        gyro_noise_root_psd: 1.0 * imucheck::sim::earth::DEG_TO_RAD_GROVES / 60.0,
         accel_quant_level: 1e-2,
         gyro_quant_level: 2e-4,
     }
@@ -153,22 +153,22 @@ fn consumer() -> ImuErrors {
 
 #[test]
 fn covariance_stays_symmetric_positive_definite_through_a_consumer_car_run() {
-    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let truth = Truth::from_profile(&imucheck::motion::builtin::car().render());
     let ug = 9.80665e-6;
-    let kf = imucheck::kf::KfConfig {
+    let kf = imucheck::sim::kf::KfConfig {
         init_b_a_unc: Vector3::repeat(20000.0 * ug),
-        init_b_g_unc: Vector3::repeat(300.0 * imucheck::earth::DEG_TO_RAD / 3600.0),
+        init_b_g_unc: Vector3::repeat(300.0 * imucheck::sim::earth::DEG_TO_RAD / 3600.0),
         accel_noise_psd: (2000.0 * ug).powi(2),
-        gyro_noise_psd: (2.0 * imucheck::earth::DEG_TO_RAD / 60.0).powi(2),
+        gyro_noise_psd: (2.0 * imucheck::sim::earth::DEG_TO_RAD / 60.0).powi(2),
         ..demo3_kf_config()
     };
     let cfg = LcConfig {
         imu: consumer(),
         init: InitErrors {
-            delta_eul_nb_n: Vector3::new(0.5, -0.5, 1.0) * imucheck::earth::DEG_TO_RAD,
+            delta_eul_nb_n: Vector3::new(0.5, -0.5, 1.0) * imucheck::sim::earth::DEG_TO_RAD,
             ..Default::default()
         },
-        gnss: imucheck::gnss::GnssConfig::groves_demo(),
+        gnss: imucheck::sim::gnss::GnssConfig::groves_demo(),
         kf,
     };
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
@@ -191,7 +191,7 @@ fn covariance_stays_symmetric_positive_definite_through_a_consumer_car_run() {
 fn a_blown_up_run_is_a_result_not_a_panic() {
     // An accelerometer bias of 1e300 m/s^2 overflows the velocity within one
     // step: both drivers must report divergence at the first epoch.
-    let truth = Truth::from_profile(&imucheck::motion::car().render());
+    let truth = Truth::from_profile(&imucheck::motion::builtin::car().render());
     let imu = ImuErrors {
         b_a: Vector3::new(1e300, -1e300, 1e300),
         ..Default::default()
@@ -199,7 +199,7 @@ fn a_blown_up_run_is_a_result_not_a_panic() {
     let cfg = LcConfig {
         imu,
         init: InitErrors::default(),
-        gnss: imucheck::gnss::GnssConfig::groves_demo(),
+        gnss: imucheck::sim::gnss::GnssConfig::groves_demo(),
         kf: demo3_kf_config(),
     };
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);

@@ -3,9 +3,9 @@
 //! ours, so it states the spread to expect: about 10 % on a score, more
 //! above 5; the verdicts must agree.
 
-use imucheck::earth::{DEG_TO_RAD, G_0};
-use imucheck::montecarlo::{PointSpec, PreparedProfile, run_point};
-use imucheck::point::{BiasPsds, ErrorSds, Level};
+use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
+use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 use crate::oracle::profile;
 

@@ -1,14 +1,14 @@
 //! The Monte Carlo engine: verdicts with known answers, reproducibility,
 //! common random numbers, and the statistics of the error draws.
 
-use imucheck::earth::DEG_TO_RAD;
-use imucheck::montecarlo::{LANES, PointSpec, PreparedProfile, run_point, run_rng, simulate_run, simulate_runs};
-use imucheck::point::{BiasPsds, ErrorVariates, Level};
+use imucheck::mc::montecarlo::{LANES, PointSpec, PreparedProfile, run_point, run_rng, simulate_run, simulate_runs};
+use imucheck::mc::point::{BiasPsds, ErrorVariates, Level};
+use imucheck::sim::earth::DEG_TO_RAD;
 
 use crate::mc_reference::sds;
 
 fn prepared(name: &str) -> PreparedProfile {
-    let m = imucheck::motion::builtin(name).unwrap();
+    let m = imucheck::motion::builtin::builtin(name).unwrap();
     PreparedProfile::new(name, &m.render()).unwrap()
 }
 

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use imucheck::profile::Profile;
+use imucheck::motion::profile::Profile;
 
 pub fn dir() -> PathBuf {
     let d = std::env::var_os("IMUCHECK_ORACLE")

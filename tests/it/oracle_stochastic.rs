@@ -7,13 +7,13 @@
 //! 2.6, so |log ratio| of the RMS beyond [0.63, 1.62] has a two-sided false
 //! alarm below 1e-3 per component (below 1 % for all nine together).
 
-use imucheck::frames::{ecef_to_ned, errors_ned};
-use imucheck::gnss::GnssConfig;
-use imucheck::imu::ImuErrors;
-use imucheck::nav::NavState;
-use imucheck::run::{InitErrors, LcConfig, Observer, RunOutcome, run_lc};
-use imucheck::scenario::demo3_kf_config;
-use imucheck::truth::{Truth, TruthEpoch};
+use imucheck::cli::scenario::demo3_kf_config;
+use imucheck::mc::run::{InitErrors, LcConfig, Observer, RunOutcome, run_lc};
+use imucheck::motion::truth::{Truth, TruthEpoch};
+use imucheck::sim::frames::{ecef_to_ned, errors_ned};
+use imucheck::sim::gnss::GnssConfig;
+use imucheck::sim::imu::ImuErrors;
+use imucheck::sim::nav::NavState;
 use nalgebra::Vector3;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
@@ -39,7 +39,7 @@ impl Observer for Final {
 #[test]
 fn demo3_monte_carlo_rms_matches_oracle() {
     let truth = Truth::from_profile(&profile("Profile_1.csv"));
-    let d2r = imucheck::earth::DEG_TO_RAD_GROVES;
+    let d2r = imucheck::sim::earth::DEG_TO_RAD_GROVES;
     let imu = ImuErrors {
         accel_noise_root_psd: 100.0 * 9.80665e-6,
         gyro_noise_root_psd: 0.01 * d2r / 60.0,

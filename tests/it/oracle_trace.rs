@@ -4,9 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use imucheck::scenario::Scenario;
-use imucheck::trace::write_trace;
-use imucheck::truth::Truth;
+use imucheck::cli::scenario::Scenario;
+use imucheck::cli::trace::write_trace;
+use imucheck::motion::truth::Truth;
 
 use crate::oracle::{self, Csv, read_csv};
 
@@ -156,7 +156,7 @@ fn run_case(case: &str) -> Vec<(String, String, f64)> {
     let truth = Truth::from_profile(&profile);
     let dir = out_dir(case);
     let summary = write_trace(&scenario, &truth, &dir).unwrap();
-    assert_eq!(summary.outcome, imucheck::run::RunOutcome::Completed);
+    assert_eq!(summary.outcome, imucheck::mc::run::RunOutcome::Completed);
     let prefix = oracle_prefix(case);
     let mut report = Vec::new();
     type Tolerance = Box<dyn Fn(usize) -> (f64, f64)>;

@@ -1,17 +1,17 @@
 //! Unit vectors from `oracle/units/` and the first three filter epochs:
 //! each book step alone against Groves' code.
 
-use imucheck::earth::DEG_TO_RAD;
-use imucheck::frames::{ecef_to_llh, euler_to_ctm, ned_to_ecef};
-use imucheck::gnss::measurements::{elevations, iono_trop_sd};
-use imucheck::gnss::{
+use imucheck::motion::truth::Truth;
+use imucheck::sim::earth::DEG_TO_RAD;
+use imucheck::sim::frames::{ecef_to_llh, euler_to_ctm, ned_to_ecef};
+use imucheck::sim::gnss::measurements::{elevations, iono_trop_sd};
+use imucheck::sim::gnss::{
     GnssConfig, GnssMeasurement, MAX_SATS, generate_gnss_measurements, gnss_ls_position_velocity,
     satellite_positions_and_velocities,
 };
-use imucheck::imu::{ImuErrors, QuantResiduals, imu_model};
-use imucheck::kf::{ImuBias, KfConfig, Mat15, lc_kf_epoch};
-use imucheck::nav::NavState;
-use imucheck::truth::Truth;
+use imucheck::sim::imu::{ImuErrors, QuantResiduals, imu_model};
+use imucheck::sim::kf::{ImuBias, KfConfig, Mat15, lc_kf_epoch};
+use imucheck::sim::nav::NavState;
 use nalgebra::{Matrix3, Vector3};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
@@ -47,7 +47,7 @@ pub fn gnss_errorless() -> GnssConfig {
 fn gravity_matches_oracle() {
     let csv = read_csv("units/gravity_ecef.csv");
     for row in &csv.rows {
-        let g = imucheck::earth::gravity_ecef(&Vector3::new(row[0], row[1], row[2]));
+        let g = imucheck::sim::earth::gravity_ecef(&Vector3::new(row[0], row[1], row[2]));
         for i in 0..3 {
             assert_close(g[i], row[3 + i], 1e-14, 1e-14, "gravity");
         }
@@ -216,7 +216,7 @@ fn first_three_filter_epochs_match_oracle() {
         let calls = kf_calls(&format!("{case}_first3_kf_epochs.txt"));
         assert_eq!(calls.len(), 3);
         for (i, c) in calls.iter().enumerate() {
-            let fix = imucheck::gnss::GnssFix {
+            let fix = imucheck::sim::gnss::GnssFix {
                 r_ea_e: v3(&c["GNSS_r_eb_e"]),
                 v_ea_e: v3(&c["GNSS_v_eb_e"]),
                 clock: [0.0; 2],

@@ -2,12 +2,12 @@
 //! smoothness, and the k_f / k_w computation against Profile_2's
 //! published values.
 
-use imucheck::dynamics::MotionStats;
-use imucheck::truth::Truth;
+use imucheck::motion::stats::MotionStats;
+use imucheck::motion::truth::Truth;
 
 use crate::oracle::profile;
 
-fn stats(p: &imucheck::profile::Profile) -> MotionStats {
+fn stats(p: &imucheck::motion::profile::Profile) -> MotionStats {
     MotionStats::of(&Truth::from_profile(p))
 }
 
@@ -31,7 +31,7 @@ fn profile_2_statistics_match_method_md() {
 
 #[test]
 fn car_follows_profile_2_and_matches_the_published_statistics() {
-    let car = imucheck::motion::car().render();
+    let car = imucheck::motion::builtin::car().render();
     let s = stats(&car);
     within(s.k_f, 0.1058, 0.10, "car k_f");
     within(s.k_w, 0.008228, 0.10, "car k_w");
@@ -46,14 +46,14 @@ fn car_follows_profile_2_and_matches_the_published_statistics() {
     }
     assert!(worst_v < 0.3, "velocity departs from Profile_2 by {worst_v} m/s");
     let end = (car.rows.last().unwrap(), p2.rows.last().unwrap());
-    let dist = imucheck::frames::llh_to_ecef(end.0.lat, end.0.lon, end.0.h)
-        - imucheck::frames::llh_to_ecef(end.1.lat, end.1.lon, end.1.h);
+    let dist = imucheck::sim::frames::llh_to_ecef(end.0.lat, end.0.lon, end.0.h)
+        - imucheck::sim::frames::llh_to_ecef(end.1.lat, end.1.lon, end.1.h);
     assert!(dist.norm() < 5.0, "car ends {} m from Profile_2's end", dist.norm());
 }
 
 #[test]
 fn quadcopter_matches_the_published_statistics() {
-    let q = imucheck::motion::quadcopter().render();
+    let q = imucheck::motion::builtin::quadcopter().render();
     let s = stats(&q);
     within(s.k_f, 0.2302, 0.30, "quadcopter k_f");
     within(s.k_w, 0.042038, 0.30, "quadcopter k_w");
@@ -92,7 +92,10 @@ fn roughness(series: &[nalgebra::Vector3<f64>]) -> f64 {
 
 #[test]
 fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
-    for m in [imucheck::motion::car(), imucheck::motion::quadcopter()] {
+    for m in [
+        imucheck::motion::builtin::car(),
+        imucheck::motion::builtin::quadcopter(),
+    ] {
         let t = Truth::from_profile(&m.render());
         let (rf, rw) = (roughness(&t.f_ib_b[1..]), roughness(&t.omega_ib_b[1..]));
         assert!(rf < 0.6 && rw < 0.6, "{}: roughness f {rf}, omega {rw}", m.name);
@@ -106,8 +109,8 @@ fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
 
 #[test]
 fn exported_profile_reads_back_identically() {
-    let q = imucheck::motion::quadcopter().render();
-    let back = imucheck::profile::Profile::parse_csv(&q.to_csv(), std::path::Path::new("q.csv")).unwrap();
+    let q = imucheck::motion::builtin::quadcopter().render();
+    let back = imucheck::motion::profile::Profile::parse_csv(&q.to_csv(), std::path::Path::new("q.csv")).unwrap();
     assert_eq!(back.rows.len(), q.rows.len());
     for (a, b) in q.rows.iter().zip(&back.rows) {
         assert!(

@@ -10,10 +10,10 @@ use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::cli::scenario::ProfileSource;
 use crate::error::{Error, Result};
-use crate::montecarlo::{PointResult, PointSpec, PreparedProfile, run_point};
-use crate::point::{ACCEL_QUANT, AccelHigherOrder, BiasPsds, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
-use crate::scenario::ProfileSource;
+use crate::mc::montecarlo::{PointResult, PointSpec, PreparedProfile, run_point};
+use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, BiasPsds, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
 use crate::units::{Dimension, parse_quantity};
 
 /// Output format of `simulate`.
@@ -358,7 +358,7 @@ pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
         }
     }
     if let Some(path) = &args.plot {
-        std::fs::write(path, crate::plot::point_svg(&result)).map_err(|e| Error::io(path, &e))?;
+        std::fs::write(path, crate::cli::plot::point_svg(&result)).map_err(|e| Error::io(path, &e))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(if result.pass { 0 } else { 1 })

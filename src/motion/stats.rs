@@ -8,7 +8,7 @@
 
 use nalgebra::Vector3;
 
-use crate::truth::Truth;
+use crate::motion::truth::Truth;
 
 /// Filter update interval t_u (s). method.md §1.
 pub const T_U: f64 = 0.5;

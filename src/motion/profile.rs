@@ -11,9 +11,9 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use crate::earth::DEG_TO_RAD_GROVES;
 use crate::error::{Error, Result};
 use crate::fmt::fmt_g;
+use crate::sim::earth::DEG_TO_RAD_GROVES;
 
 /// One truth epoch: curvilinear position, NED velocity, Euler attitude.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,12 +1,12 @@
 //! Truth kinematics: the mean specific force and angular rate over an IMU
 //! interval that carry one truth epoch to the next. Groves' `Kinematics_ECEF`
 //! (groves-model.md §4), built as the exact inverse of the navigation
-//! equations in [`crate::nav`].
+//! equations in [`crate::sim::nav`].
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::earth::{OMEGA_IE, gravity_ecef, omega_ie_e};
-use crate::frames::skew;
+use crate::sim::earth::{OMEGA_IE, gravity_ecef, omega_ie_e};
+use crate::sim::frames::skew;
 
 /// Earth rotation over an interval `tau`: C_Earth = C_I^e(t+tau) C_e^I(t). Groves (2.145).
 #[inline]

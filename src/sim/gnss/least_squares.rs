@@ -6,8 +6,8 @@ use nalgebra::{Matrix4, SMatrix, Vector3, Vector4};
 
 use super::measurements::sagnac_matrix;
 use super::{GnssMeasurement, MAX_SATS};
-use crate::earth::omega_ie_e;
-use crate::frames::skew;
+use crate::sim::earth::omega_ie_e;
+use crate::sim::frames::skew;
 
 /// Convergence threshold on |dx| (m, m/s), as the reference.
 const TOLERANCE: f64 = 1e-4;

@@ -12,16 +12,17 @@
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use crate::dynamics::MotionStats;
 use crate::error::{Error, Result};
-use crate::frames::attitude_error_vector;
-use crate::gnss::{GnssConfig, GnssGeometry, LinearizedGnss, RangeRateLos};
-use crate::kf::{BA, BG, N_STATES, POS, VEL};
-use crate::point::{BiasPsds, ErrorSds, ErrorVariates, tune};
-use crate::profile::Profile;
-use crate::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
-use crate::score::{StateScore, score_states, worst};
-use crate::truth::Truth;
+use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
+use crate::mc::point::{BiasPsds, ErrorSds, ErrorVariates, tune};
+use crate::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
+use crate::mc::score::{StateScore, score_states, worst};
+use crate::motion::profile::Profile;
+use crate::motion::stats::MotionStats;
+use crate::motion::truth::Truth;
+use crate::sim::frames::attitude_error_vector;
+use crate::sim::gnss::{GnssConfig, RangeRateLos};
+use crate::sim::kf::{BA, BG, N_STATES, POS, VEL};
 
 /// GNSS of method.md §1: tracking noise only (1 m, 0.02 m/s), no range
 /// biases, exact (rotated) line of sight, 2 Hz, Groves' constellation.
@@ -154,15 +155,15 @@ pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> Run
     r
 }
 
-/// Runs simulated together in lockstep (see [`crate::lanes`]).
+/// Runs simulated together in lockstep (see [`crate::sim::lanes`]).
 pub const LANES: usize = 4;
 
 /// Simulate runs `runs` of a point in lockstep; each lane's result is the
 /// same as [`simulate_run`]'s for that run.
 pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, runs: [usize; L]) -> [RunRecord; L] {
     let mut rngs: [_; L] = std::array::from_fn(|l| run_rng(spec.seed, runs[l] as u64));
-    let mut imu = [crate::imu::ImuErrors::default(); L];
-    let mut init = [crate::run::InitErrors::default(); L];
+    let mut imu = [crate::sim::imu::ImuErrors::default(); L];
+    let mut init = [crate::mc::run::InitErrors::default(); L];
     let kf_one = tune(&spec.sds, &prep.stats, &spec.psds);
     let k = prep.filter_epochs();
     let mut obs: [Recorder; L] = std::array::from_fn(|l| {
@@ -301,7 +302,7 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         profile: prep.name.clone(),
         runs: spec.runs,
         seed: spec.seed,
-        pass: diverged_runs == 0 && w.score <= crate::score::THRESHOLD,
+        pass: diverged_runs == 0 && w.score <= crate::mc::score::THRESHOLD,
         score: w.score,
         worst: w,
         states,

@@ -14,8 +14,8 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
-use crate::earth::{DEG_TO_RAD, radii_of_curvature};
-use crate::profile::{Profile, ProfileRow};
+use crate::motion::profile::{Profile, ProfileRow};
+use crate::sim::earth::{DEG_TO_RAD, radii_of_curvature};
 
 /// One motion segment.
 #[derive(Clone, Copy, Debug, PartialEq)]

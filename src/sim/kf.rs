@@ -10,10 +10,10 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-use crate::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
-use crate::frames::skew;
-use crate::gnss::GnssFix;
-use crate::nav::NavState;
+use crate::sim::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
+use crate::sim::frames::skew;
+use crate::sim::gnss::GnssFix;
+use crate::sim::nav::NavState;
 
 /// State offsets (Groves' order).
 pub const ATT: usize = 0;

@@ -19,13 +19,13 @@ use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use super::measurements::{generate_gnss_measurements, initialize_gnss_biases, sagnac_matrix};
-use super::{
+use crate::motion::truth::Truth;
+use crate::sim::earth::omega_ie_e;
+use crate::sim::frames::{c_e_n, skew};
+use crate::sim::gnss::measurements::{generate_gnss_measurements, initialize_gnss_biases, sagnac_matrix};
+use crate::sim::gnss::{
     GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, gnss_ls_position_velocity, satellite_positions_and_velocities,
 };
-use crate::earth::omega_ie_e;
-use crate::frames::{c_e_n, skew};
-use crate::truth::Truth;
 
 /// A supplier of GNSS fixes to the filter driver.
 pub trait GnssSource {

@@ -8,8 +8,8 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::{GnssConfig, MAX_SATS, SatelliteStates};
-use crate::earth::{C_LIGHT, OMEGA_IE, omega_ie_e};
-use crate::frames::{c_e_n, skew};
+use crate::sim::earth::{C_LIGHT, OMEGA_IE, omega_ie_e};
+use crate::sim::frames::{c_e_n, skew};
 
 /// Which line of sight the generator uses in the range-rate model (8.44).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,9 +4,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::earth::{OMEGA_IE, gravity_ecef};
-use crate::frames::skew;
-use crate::kinematics::{c_earth, rotation_coefficients};
+use crate::sim::earth::{OMEGA_IE, gravity_ecef};
+use crate::sim::frames::skew;
+use crate::sim::kinematics::{c_earth, rotation_coefficients};
 
 /// An ECEF navigation solution: position, velocity, body-to-ECEF attitude.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use super::{GnssConfig, MAX_SATS};
-use crate::earth::{MU, OMEGA_IE};
+use crate::sim::earth::{MU, OMEGA_IE};
 
 /// ECEF positions and velocities of every satellite at one time.
 #[derive(Clone, Copy, Debug)]

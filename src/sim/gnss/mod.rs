@@ -5,14 +5,12 @@
 pub mod constellation;
 pub mod least_squares;
 pub mod measurements;
-pub mod source;
 
 pub use constellation::{SatelliteStates, satellite_positions_and_velocities};
 pub use least_squares::{GnssFix, LsError, gnss_ls_position_velocity};
 pub use measurements::{GnssMeasurement, RangeRateLos, generate_gnss_measurements, initialize_gnss_biases};
-pub use source::{GnssGeometry, GnssSource, LinearizedGnss, SimulatedGnss};
 
-use crate::earth::DEG_TO_RAD;
+use crate::sim::earth::DEG_TO_RAD;
 
 /// Maximum satellites a constellation may have (fixed-size storage).
 pub const MAX_SATS: usize = 64;

@@ -8,9 +8,11 @@
 //! parameter with the others unchanged; common random numbers make the
 //! score smooth along such a line (tests/it/montecarlo.rs).
 
-use crate::earth::{DEG_TO_RAD, G_0};
-use crate::montecarlo::{PointSpec, PreparedProfile, run_point};
-use crate::point::{BiasPsds, ErrorSds};
+pub mod datasheet;
+
+use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use crate::mc::point::{BiasPsds, ErrorSds};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
 
 /// One verdict.
 #[derive(Clone, Debug, PartialEq)]

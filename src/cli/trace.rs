@@ -8,13 +8,13 @@ use nalgebra::Vector3;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
 
+use crate::cli::scenario::{Mode, Scenario};
 use crate::error::{Error, Result};
 use crate::fmt::fmt_g;
-use crate::frames::{ctm_to_euler, ecef_to_ned, errors_ned};
-use crate::nav::NavState;
-use crate::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, run_ins, run_lc};
-use crate::scenario::{Mode, Scenario};
-use crate::truth::{Truth, TruthEpoch};
+use crate::mc::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, run_ins, run_lc};
+use crate::motion::truth::{Truth, TruthEpoch};
+use crate::sim::frames::{ctm_to_euler, ecef_to_ned, errors_ned};
+use crate::sim::nav::NavState;
 
 const ERRORS_HEADER: &str = "time_s,dr_N_m,dr_E_m,dr_D_m,dv_N_mps,dv_E_mps,dv_D_mps,datt_N_rad,datt_E_rad,datt_D_rad";
 const PROFILE_HEADER: &str = "time_s,lat_rad,lon_rad,h_m,vN_mps,vE_mps,vD_mps,roll_rad,pitch_rad,yaw_rad";

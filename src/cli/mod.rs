@@ -1,17 +1,23 @@
 //! Command-line interface: clap structs ("low" arguments) and the
 //! commands that turn them into validated runs.
 
+pub mod check;
+pub mod plot;
+pub mod scenario;
+pub mod simulate;
+pub mod trace;
+
 use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::dynamics::MotionStats;
+use crate::cli::scenario::{ProfileSource, Scenario};
 use crate::error::{Error, Result};
-use crate::motion;
-use crate::profile::Profile;
-use crate::run::RunOutcome;
-use crate::scenario::{ProfileSource, Scenario};
-use crate::truth::Truth;
+use crate::mc::run::RunOutcome;
+use crate::motion::builtin;
+use crate::motion::profile::Profile;
+use crate::motion::stats::MotionStats;
+use crate::motion::truth::Truth;
 
 /// imucheck: can a basic INS/GNSS Kalman filter calibrate this IMU in-run?
 #[derive(Parser, Debug)]
@@ -36,7 +42,7 @@ pub enum Command {
         stats: bool,
     },
     /// Judge datasheets (the default command): verdicts, advice, reports; exit 0 all pass, 1 any fails.
-    Check(Box<crate::check::CheckArgs>),
+    Check(Box<crate::cli::check::CheckArgs>),
     /// Print shell completions.
     Completions {
         /// The shell.
@@ -44,7 +50,7 @@ pub enum Command {
         shell: clap_complete::Shell,
     },
     /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
-    Simulate(Box<crate::simulate::SimulateArgs>),
+    Simulate(Box<crate::cli::simulate::SimulateArgs>),
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
     Trace {
         /// Scenario file (YAML, SI units, Groves' configuration names).
@@ -74,7 +80,7 @@ impl BuiltIn {
 /// Load a profile: a built-in scenario by name, or a Groves CSV file.
 pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
     match source {
-        ProfileSource::BuiltIn(name) => motion::builtin(name).map(|m| m.render()).ok_or_else(|| {
+        ProfileSource::BuiltIn(name) => builtin::builtin(name).map(|m| m.render()).ok_or_else(|| {
             Error::new(
                 "<profile>",
                 format!("unknown built-in profile `{name}`; allowed: car, quadcopter"),
@@ -107,8 +113,8 @@ pub fn run(cli: Cli) -> Result<Status> {
     match cli.command {
         Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
-        Command::Simulate(args) => crate::simulate::cmd_simulate(&args),
-        Command::Check(args) => crate::check::cmd_check(&args),
+        Command::Simulate(args) => crate::cli::simulate::cmd_simulate(&args),
+        Command::Check(args) => crate::cli::check::cmd_check(&args),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "imucheck", &mut std::io::stdout());
@@ -155,7 +161,7 @@ fn cmd_trace(scenario_path: &Path, out: &Path) -> Result<Status> {
         e
     })?;
     let truth = Truth::from_profile(&profile);
-    let summary = crate::trace::write_trace(&scenario, &truth, out)?;
+    let summary = crate::cli::trace::write_trace(&scenario, &truth, out)?;
     let d = summary.final_delta_r_eb_n;
     match summary.outcome {
         RunOutcome::Completed => {

@@ -5,16 +5,16 @@
 //! other. Each lane's arithmetic is the same whatever `L` is, so results
 //! do not depend on how runs are grouped; `L = 1` is the scalar driver.
 //!
-//! The equations are those of [`crate::nav::nav_equations_ecef`] (Groves
+//! The equations are those of [`crate::sim::nav::nav_equations_ecef`] (Groves
 //! (2.145), (5.73), (5.75), (5.84), (5.85), (5.36), (5.38)) and
-//! [`crate::imu::imu_model`] ((4.16), (4.17)), written out per component.
+//! [`crate::sim::imu::imu_model`] ((4.16), (4.17)), written out per component.
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::earth::{J_2, MU, OMEGA_IE, R_0};
-use crate::imu::ImuErrors;
-use crate::kinematics::rotation_coefficients;
-use crate::nav::NavState;
+use crate::sim::earth::{J_2, MU, OMEGA_IE, R_0};
+use crate::sim::imu::ImuErrors;
+use crate::sim::kinematics::rotation_coefficients;
+use crate::sim::nav::NavState;
 
 /// `L` navigation solutions: r, v (3 x L), C_b_e row-major (9 x L).
 #[derive(Clone, Copy, Debug)]
@@ -105,7 +105,7 @@ fn nav_equations_lanes_avx2<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f
 #[inline(always)]
 pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f: &[[f64; L]; 3], w: &[[f64; L]; 3]) {
     let alpha_ie = OMEGA_IE * tau_i;
-    let ce = crate::kinematics::c_earth(alpha_ie);
+    let ce = crate::sim::kinematics::c_earth(alpha_ie);
     let (ce0, se0) = (ce[(0, 0)], ce[(0, 1)]);
     let mut m2s = [0.0; L];
     for l in 0..L {
@@ -197,7 +197,7 @@ pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f:
 }
 
 /// Per-lane IMU errors in structure-of-arrays form, with the constants
-/// of [`crate::imu::imu_model`] precomputed.
+/// of [`crate::sim::imu::imu_model`] precomputed.
 #[derive(Clone, Copy, Debug)]
 pub struct ImuLanes<const L: usize> {
     b_a: [[f64; L]; 3],
@@ -312,7 +312,7 @@ impl<const L: usize> ImuLanes<L> {
 fn quantize_one(x_u: f64, res: &mut f64, q: f64) -> f64 {
     if q > 0.0 {
         let x = x_u + *res;
-        let out = q * crate::imu::matlab_round(x * (1.0 / q));
+        let out = q * crate::sim::imu::matlab_round(x * (1.0 / q));
         *res = x - out;
         out
     } else {
@@ -324,11 +324,11 @@ fn quantize_one(x_u: f64, res: &mut f64, q: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nav::nav_equations_ecef;
+    use crate::sim::nav::nav_equations_ecef;
 
     #[test]
     fn imu_lanes_match_the_scalar_imu_model() {
-        use crate::imu::{QuantResiduals, imu_model};
+        use crate::sim::imu::{QuantResiduals, imu_model};
         let mk = |k: f64| ImuErrors {
             b_a: Vector3::new(0.01, -0.02, 0.03) * k,
             b_g: Vector3::new(1e-4, 2e-4, -3e-4) * k,
@@ -367,11 +367,11 @@ mod tests {
         if !use_avx2() {
             return; // nothing to compare on this CPU
         }
-        let c = crate::frames::euler_to_ctm(&Vector3::new(0.3, -0.1, 1.0)).transpose();
+        let c = crate::sim::frames::euler_to_ctm(&Vector3::new(0.3, -0.1, 1.0)).transpose();
         let s0 = NavState {
             r_eb_e: Vector3::new(4_022_036.9, -120.0, 4_933_552.4),
             v_eb_e: Vector3::new(1.0, 20.0, -0.3),
-            c_b_e: crate::frames::c_e_n(0.89, 0.0).transpose() * c,
+            c_b_e: crate::sim::frames::c_e_n(0.89, 0.0).transpose() * c,
         };
         let mut a = NavLanes::<4>::from_states(&[s0; 4]);
         let mut b = a;
@@ -390,11 +390,11 @@ mod tests {
 
     #[test]
     fn lanes_match_the_scalar_navigation_equations() {
-        let c = crate::frames::euler_to_ctm(&Vector3::new(0.1, -0.2, 2.0)).transpose();
+        let c = crate::sim::frames::euler_to_ctm(&Vector3::new(0.1, -0.2, 2.0)).transpose();
         let s0 = NavState {
             r_eb_e: Vector3::new(4_022_036.9, -120.0, 4_933_552.4),
             v_eb_e: Vector3::new(1.0, 20.0, -0.3),
-            c_b_e: crate::frames::c_e_n(0.89, 0.0).transpose() * c,
+            c_b_e: crate::sim::frames::c_e_n(0.89, 0.0).transpose() * c,
         };
         let cases = [
             (Vector3::new(0.1, -0.2, -9.8), Vector3::new(0.01, -0.02, 0.3)),

@@ -7,12 +7,12 @@ use clap::{Args, ValueEnum};
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
+use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
 use crate::advisor::{Advice, Judge, Judgement, MonteCarloJudge, PlanStep, advise, array_needed, combined_plan};
-use crate::datasheet::{Datasheet, MAX_ARRAY};
+use crate::cli::simulate::parse_run_options;
 use crate::error::{Error, Result};
-use crate::montecarlo::PreparedProfile;
-use crate::point::BiasPsds;
-use crate::simulate::parse_run_options;
+use crate::mc::montecarlo::PreparedProfile;
+use crate::mc::point::BiasPsds;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum ProfileChoice {
@@ -507,7 +507,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     };
     let prepared = names
         .iter()
-        .map(|n| PreparedProfile::new(n, &crate::motion::builtin(n).expect("built-in").render()))
+        .map(|n| PreparedProfile::new(n, &crate::motion::builtin::builtin(n).expect("built-in").render()))
         .collect::<Result<Vec<_>>>()?;
     // A spinner with a count: the number of points bisection needs is not
     // known in advance. indicatif hides it when stderr is not a terminal.

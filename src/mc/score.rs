@@ -4,7 +4,7 @@
 //! Its continuous form, the rank-ceil(0.95 K) order statistic of
 //! RMSE/sigma, is the score: score <= 2 exactly when the point passes.
 
-use crate::kf::N_STATES;
+use crate::sim::kf::N_STATES;
 
 /// State names, Groves' order (interface.md).
 pub const STATE_NAMES: [&str; N_STATES] = [

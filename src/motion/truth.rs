@@ -6,10 +6,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::frames::{NedSolution, euler_to_ctm, ned_to_ecef};
-use crate::kinematics::kinematics_ecef;
-use crate::nav::NavState;
-use crate::profile::Profile;
+use crate::motion::profile::Profile;
+use crate::sim::frames::{NedSolution, euler_to_ctm, ned_to_ecef};
+use crate::sim::kinematics::kinematics_ecef;
+use crate::sim::nav::NavState;
 
 /// One truth epoch.
 #[derive(Clone, Copy, Debug, PartialEq)]

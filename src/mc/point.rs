@@ -6,11 +6,11 @@ use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::dynamics::{MotionStats, T_U};
-use crate::earth::{DEG_TO_RAD, G_0};
-use crate::imu::ImuErrors;
-use crate::kf::KfConfig;
-use crate::run::InitErrors;
+use crate::mc::run::InitErrors;
+use crate::motion::stats::{MotionStats, T_U};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
+use crate::sim::imu::ImuErrors;
+use crate::sim::kf::KfConfig;
 
 /// Groves' demo bias random-walk PSDs, the default (method.md §1).
 pub const DEFAULT_ACCEL_BIAS_PSD: f64 = 1e-7;

@@ -12,12 +12,12 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 
-use crate::earth::DEG_TO_RAD;
 use crate::error::{Error, Result};
-use crate::gnss::{GnssConfig, MAX_SATS, RangeRateLos};
-use crate::imu::ImuErrors;
-use crate::kf::KfConfig;
-use crate::run::InitErrors;
+use crate::mc::run::InitErrors;
+use crate::sim::earth::DEG_TO_RAD;
+use crate::sim::gnss::{GnssConfig, MAX_SATS, RangeRateLos};
+use crate::sim::imu::ImuErrors;
+use crate::sim::kf::KfConfig;
 
 /// Where the truth comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -137,7 +137,7 @@ pub struct Scenario {
 
 /// Groves' INS_GNSS_Demo_3 filter tuning (groves-model.md §8.3, §8.7).
 pub fn demo3_kf_config() -> KfConfig {
-    let d2r = crate::earth::DEG_TO_RAD_GROVES;
+    let d2r = crate::sim::earth::DEG_TO_RAD_GROVES;
     let ug = 9.80665e-6;
     KfConfig {
         init_att_unc: DEG_TO_RAD,

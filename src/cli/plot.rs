@@ -5,8 +5,8 @@
 
 use std::fmt::Write as _;
 
-use crate::montecarlo::PointResult;
-use crate::score::THRESHOLD;
+use crate::mc::montecarlo::PointResult;
+use crate::mc::score::THRESHOLD;
 
 /// Display unit and scale of a state's errors (SI value * scale).
 fn display_unit(state: usize) -> (&'static str, f64) {
@@ -15,7 +15,7 @@ fn display_unit(state: usize) -> (&'static str, f64) {
         0..=2 => ("deg", d),
         3..=5 => ("m/s", 1.0),
         6..=8 => ("m", 1.0),
-        9..=11 => ("mg", 1e3 / crate::earth::G_0),
+        9..=11 => ("mg", 1e3 / crate::sim::earth::G_0),
         _ => ("deg/h", d * 3600.0),
     }
 }

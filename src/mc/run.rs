@@ -12,14 +12,15 @@
 use nalgebra::Vector3;
 use rand::Rng;
 
-use crate::earth::radii_of_curvature;
-use crate::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
-use crate::gnss::{GnssConfig, GnssFix, GnssSource, SimulatedGnss};
-use crate::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
-use crate::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
-use crate::lanes::{ImuLanes, NavLanes, nav_equations_lanes_dispatch, use_avx2};
-use crate::nav::{NavState, nav_equations_ecef};
-use crate::truth::{Truth, TruthEpoch};
+use crate::mc::gnss_source::{GnssSource, SimulatedGnss};
+use crate::motion::truth::{Truth, TruthEpoch};
+use crate::sim::earth::radii_of_curvature;
+use crate::sim::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
+use crate::sim::gnss::{GnssConfig, GnssFix};
+use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
+use crate::sim::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
+use crate::sim::lanes::{ImuLanes, NavLanes, nav_equations_lanes_dispatch, use_avx2};
+use crate::sim::nav::{NavState, nav_equations_ecef};
 
 /// Initialization errors (Groves' `initialization_errors`), NED, SI.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -252,7 +253,7 @@ pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
 }
 
 /// The loosely-coupled driver for `L` independent runs in lockstep
-/// ([`crate::lanes`]): covariance propagated only at GNSS epochs, `>=`
+/// ([`crate::sim::lanes`]): covariance propagated only at GNSS epochs, `>=`
 /// epoch test, the KF fed this epoch's corrected f_ib_b and the previous
 /// epoch's latitude (groves-model.md §8.6). Lane l consumes its own random
 /// stream exactly as a single run would.

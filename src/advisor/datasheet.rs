@@ -16,7 +16,7 @@ use serde::Deserialize;
 use serde_saphyr::Spanned;
 
 use crate::error::{Error, Result};
-use crate::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
+use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
 use crate::units::{Dimension, parse_quantity};
 
 /// Largest array a datasheet may declare.

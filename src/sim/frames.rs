@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::earth::{E2, R_0, radii_of_curvature};
+use crate::sim::earth::{E2, R_0, radii_of_curvature};
 
 /// Skew-symmetric matrix `[a x]`, so that `skew(a) * b = a.cross(b)`. Groves (2.50).
 #[inline]

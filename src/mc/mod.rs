@@ -1,0 +1,10 @@
+//! A Monte Carlo point: one run's driver along a truth (Groves' timing),
+//! the GNSS fixes a run receives, the point's SDs, tuning and per-run
+//! draws, the runs in lockstep and their aggregation, and the failure
+//! criterion.
+
+pub mod gnss_source;
+pub mod montecarlo;
+pub mod point;
+pub mod run;
+pub mod score;
