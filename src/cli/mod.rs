@@ -2,7 +2,9 @@
 //! commands that turn them into validated runs.
 
 pub mod check;
+pub mod options;
 pub mod plot;
+pub mod report;
 pub mod scenario;
 pub mod simulate;
 pub mod trace;
@@ -11,11 +13,10 @@ use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::cli::scenario::{ProfileSource, Scenario};
+use crate::cli::scenario::Scenario;
 use crate::error::{Error, Result};
 use crate::mc::run::RunOutcome;
-use crate::motion::builtin;
-use crate::motion::profile::Profile;
+use crate::motion::source::{ProfileSource, load_profile};
 use crate::motion::stats::MotionStats;
 use crate::motion::truth::Truth;
 
@@ -74,19 +75,6 @@ impl BuiltIn {
             BuiltIn::Car => "car",
             BuiltIn::Quadcopter => "quadcopter",
         }
-    }
-}
-
-/// Load a profile: a built-in scenario by name, or a Groves CSV file.
-pub fn load_profile(source: &ProfileSource) -> Result<Profile> {
-    match source {
-        ProfileSource::BuiltIn(name) => builtin::builtin(name).map(|m| m.render()).ok_or_else(|| {
-            Error::new(
-                "<profile>",
-                format!("unknown built-in profile `{name}`; allowed: car, quadcopter"),
-            )
-        }),
-        ProfileSource::File(p) => Profile::read_csv(p),
     }
 }
 

@@ -14,19 +14,11 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::mc::run::InitErrors;
+pub use crate::motion::source::ProfileSource;
 use crate::sim::earth::DEG_TO_RAD;
 use crate::sim::gnss::{GnssConfig, MAX_SATS, RangeRateLos};
 use crate::sim::imu::ImuErrors;
 use crate::sim::kf::KfConfig;
-
-/// Where the truth comes from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ProfileSource {
-    /// A built-in scenario (`car`, `quadcopter`).
-    BuiltIn(String),
-    /// A Groves CSV file.
-    File(PathBuf),
-}
 
 /// Aided or unaided navigation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]

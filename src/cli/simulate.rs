@@ -6,15 +6,15 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
-use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use nalgebra::Vector3;
-use serde::Serialize;
 
-use crate::cli::scenario::ProfileSource;
+use crate::cli::options::{level, parse_run_options, quantity};
+use crate::cli::report::point::{JsonPoint, table};
 use crate::error::{Error, Result};
-use crate::mc::montecarlo::{PointResult, PointSpec, PreparedProfile, run_point};
-use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, BiasPsds, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
-use crate::units::{Dimension, parse_quantity};
+use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder};
+use crate::motion::source::{ProfileSource, load_profile};
+use crate::units::Dimension;
 
 /// Output format of `simulate`.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -80,66 +80,6 @@ pub struct SimulateArgs {
     /// Also draw the worst state's RMSE, 2 sigma and a few runs to this SVG file.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-}
-
-/// Most runs one point may ask for.
-pub const MAX_RUNS: usize = 100_000;
-
-fn quantity(flag: &str, v: &Option<String>, dim: Dimension, example: &str) -> Result<f64> {
-    let text = v
-        .as_deref()
-        .ok_or_else(|| Error::flag(flag, format!("is required: {dim}, e.g. `{flag} \"{example}\"`")))?;
-    let x = parse_quantity(text, dim).map_err(|m| Error::flag(flag, m))?;
-    if x < 0.0 {
-        return Err(Error::flag(flag, format!("`{text}` is negative; an SD must be >= 0")));
-    }
-    Ok(x)
-}
-
-/// A bias random-walk PSD: a number, optionally followed by its SI unit.
-pub fn parse_psd(flag: &str, text: &str, si_unit: &str) -> Result<f64> {
-    let t = text.trim();
-    let num = t.strip_suffix(si_unit).unwrap_or(t).trim();
-    let v: f64 = num
-        .parse()
-        .map_err(|_| Error::flag(flag, format!("`{text}` is not a number (in {si_unit})")))?;
-    if !v.is_finite() || v < 0.0 {
-        return Err(Error::flag(
-            flag,
-            format!("`{text}` must be a finite number >= 0 (in {si_unit})"),
-        ));
-    }
-    Ok(v)
-}
-
-/// `--runs`, `--seed` and the two bias random-walk PSD options, shared by
-/// `simulate` and `check`.
-pub fn parse_run_options(runs: &str, seed: &str, accel_psd: &str, gyro_psd: &str) -> Result<(usize, u64, BiasPsds)> {
-    let n: usize = runs
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--runs", format!("`{runs}` is not a whole number")))?;
-    if n == 0 || n > MAX_RUNS {
-        return Err(Error::flag("--runs", format!("found {n}; allowed 1 to {MAX_RUNS}")));
-    }
-    let seed: u64 = seed
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--seed", format!("`{seed}` is not a whole number >= 0")))?;
-    let psds = BiasPsds {
-        accel: parse_psd("--accel-bias-psd", accel_psd, "m^2/s^5")?,
-        gyro: parse_psd("--gyro-bias-psd", gyro_psd, "rad^2/s^3")?,
-    };
-    Ok((n, seed, psds))
-}
-
-fn level(flag: &str, v: &str) -> Result<Level> {
-    Level::parse(v).ok_or_else(|| {
-        Error::flag(
-            flag,
-            format!("`{v}` is not a level; allowed: tactical, low, medium, high, very-high"),
-        )
-    })
 }
 
 impl SimulateArgs {
@@ -228,114 +168,10 @@ impl SimulateArgs {
     }
 }
 
-#[derive(Serialize)]
-struct JsonState {
-    name: &'static str,
-    score: Option<f64>,
-    exceed_fraction: f64,
-}
-
-#[derive(Serialize)]
-struct JsonFilter {
-    accel_bias_psd: f64,
-    gyro_bias_psd: f64,
-}
-
-/// The JSON of interface.md, "imucheck simulate".
-#[derive(Serialize)]
-pub struct JsonPoint {
-    profile: String,
-    runs: usize,
-    seed: u64,
-    pass: bool,
-    score: Option<f64>,
-    worst_state: &'static str,
-    exceed_fraction: f64,
-    states: Vec<JsonState>,
-    diverged_runs: usize,
-    elapsed_s: f64,
-    filter: JsonFilter,
-}
-
-/// Finite numbers as themselves, infinities (no run completed) as null.
-fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
-}
-
-impl JsonPoint {
-    pub fn new(r: &PointResult, elapsed_s: f64) -> Self {
-        JsonPoint {
-            profile: r.profile.clone(),
-            runs: r.runs,
-            seed: r.seed,
-            pass: r.pass,
-            score: finite(r.score),
-            worst_state: r.worst.name,
-            exceed_fraction: r.worst.exceed_fraction,
-            states: r
-                .states
-                .iter()
-                .map(|s| JsonState {
-                    name: s.name,
-                    score: finite(s.score),
-                    exceed_fraction: s.exceed_fraction,
-                })
-                .collect(),
-            diverged_runs: r.diverged_runs,
-            elapsed_s,
-            filter: JsonFilter {
-                accel_bias_psd: r.psds.accel,
-                gyro_bias_psd: r.psds.gyro,
-            },
-        }
-    }
-}
-
-/// The human-readable report of one point.
-pub fn table(r: &PointResult, elapsed_s: f64) -> String {
-    let mut out = String::new();
-    let verdict = if r.pass { "PASS" } else { "FAIL" };
-    out.push_str(&format!(
-        "{verdict}: profile {}, {} runs (seed {}), score {:.3} on {} ({:.1} % of epochs above 2 sigma), {} diverged, {:.2} s\n",
-        r.profile,
-        r.runs,
-        r.seed,
-        r.score,
-        r.worst.name,
-        100.0 * r.worst.exceed_fraction,
-        r.diverged_runs,
-        elapsed_s
-    ));
-    out.push_str(&format!(
-        "filter bias random-walk PSDs: accel {:e} m^2/s^5, gyro {:e} rad^2/s^3; pass iff score <= 2\n",
-        r.psds.accel, r.psds.gyro
-    ));
-    let mut t = Table::new();
-    t.load_style(UTF8_FULL_CONDENSED);
-    t.set_header(vec!["state", "score (95th pct RMSE/sigma)", "epochs above 2 sigma", ""]);
-    for s in &r.states {
-        let mark = if s.name == r.worst.name { "worst" } else { "" };
-        let score = if s.score.is_finite() {
-            format!("{:.3}", s.score)
-        } else {
-            "inf".into()
-        };
-        t.add_row(vec![
-            s.name.to_string(),
-            score,
-            format!("{:.1} %", 100.0 * s.exceed_fraction),
-            mark.to_string(),
-        ]);
-    }
-    out.push_str(&t.to_string());
-    out.push('\n');
-    out
-}
-
 /// Run `simulate`: print the result; exit status 0 pass, 1 fail.
 pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
     let (source, spec) = args.validate()?;
-    let profile = crate::cli::load_profile(&source).map_err(|mut e| {
+    let profile = load_profile(&source).map_err(|mut e| {
         if e.file == std::path::Path::new("<profile>") {
             e = Error::flag("--profile", e.message);
         }

@@ -5,5 +5,6 @@
 
 pub mod builtin;
 pub mod profile;
+pub mod source;
 pub mod stats;
 pub mod truth;

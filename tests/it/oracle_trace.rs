@@ -152,7 +152,7 @@ fn profile_tol(c: usize) -> (f64, f64) {
 fn run_case(case: &str) -> Vec<(String, String, f64)> {
     let yaml = case_yaml(case);
     let scenario = Scenario::parse(&yaml, Path::new(&format!("{case}.yaml"))).unwrap();
-    let profile = imucheck::cli::load_profile(&scenario.profile).unwrap();
+    let profile = imucheck::motion::source::load_profile(&scenario.profile).unwrap();
     let truth = Truth::from_profile(&profile);
     let dir = out_dir(case);
     let summary = write_trace(&scenario, &truth, &dir).unwrap();

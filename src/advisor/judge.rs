@@ -1,0 +1,64 @@
+//! Verdicts on one point: the [`Judge`] trait and its fresh Monte Carlo
+//! implementation. The precomputed boundary table will implement the same
+//! trait, so the searches in [`super::search`] work on either.
+
+use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use crate::mc::point::{BiasPsds, ErrorSds};
+
+/// One verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Judgement {
+    pub pass: bool,
+    pub score: f64,
+    pub worst_state: &'static str,
+    pub diverged_runs: usize,
+    /// "monte-carlo" or "table".
+    pub method: &'static str,
+}
+
+/// Something that can judge a point on a named profile.
+pub trait Judge: Sync {
+    /// The profiles it knows, in report order.
+    fn profiles(&self) -> Vec<String>;
+    /// The verdict at `sds` on `profile`.
+    fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement;
+}
+
+/// Verdicts from a fresh Monte Carlo of `runs` runs.
+pub struct MonteCarloJudge {
+    pub prepared: Vec<PreparedProfile>,
+    pub runs: usize,
+    pub seed: u64,
+    pub psds: BiasPsds,
+    /// Called after every point (for progress reporting).
+    pub on_point: Option<Box<dyn Fn() + Sync>>,
+}
+
+impl Judge for MonteCarloJudge {
+    fn profiles(&self) -> Vec<String> {
+        self.prepared.iter().map(|p| p.name.clone()).collect()
+    }
+
+    fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        let prep = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
+        let r = run_point(
+            prep,
+            &PointSpec {
+                sds: *sds,
+                psds: self.psds,
+                runs: self.runs,
+                seed: self.seed,
+            },
+        );
+        if let Some(f) = &self.on_point {
+            f();
+        }
+        Judgement {
+            pass: r.pass,
+            score: r.score,
+            worst_state: r.worst.name,
+            diverged_runs: r.diverged_runs,
+            method: "monte-carlo",
+        }
+    }
+}

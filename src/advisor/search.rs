@@ -1,0 +1,338 @@
+//! What to pre-calibrate and by how much: the largest passing value of one
+//! parameter with the others unchanged (log-space bisection to 10 %), the
+//! smallest array that passes, and the combined plan when no single
+//! parameter suffices (method.md §4, §5).
+
+use super::judge::Judge;
+use crate::mc::point::ErrorSds;
+use crate::sim::earth::{DEG_TO_RAD, G_0};
+
+/// The parameters advice is given for (interface.md), in remedy order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parameter {
+    GyroBias,
+    AccelBias,
+    AccelHigherOrder,
+    GyroHigherOrder,
+    GyroNoise,
+    AccelNoise,
+}
+
+impl Parameter {
+    pub const ALL: [Parameter; 6] = [
+        Parameter::GyroBias,
+        Parameter::AccelBias,
+        Parameter::AccelHigherOrder,
+        Parameter::GyroHigherOrder,
+        Parameter::GyroNoise,
+        Parameter::AccelNoise,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameter::GyroBias => "gyro_bias",
+            Parameter::AccelBias => "accel_bias",
+            Parameter::AccelHigherOrder => "accel_higher_order",
+            Parameter::GyroHigherOrder => "gyro_higher_order",
+            Parameter::GyroNoise => "gyro_noise",
+            Parameter::AccelNoise => "accel_noise",
+        }
+    }
+
+    /// Display unit and SI-to-display factor.
+    pub fn unit(self) -> (&'static str, f64) {
+        match self {
+            Parameter::GyroBias => ("deg/s", 1.0 / DEG_TO_RAD),
+            Parameter::AccelBias => ("mg", 1e3 / G_0),
+            Parameter::AccelHigherOrder | Parameter::GyroHigherOrder => ("%", 100.0),
+            Parameter::GyroNoise => ("deg/s/rtHz", 1.0 / DEG_TO_RAD),
+            Parameter::AccelNoise => ("ug/rtHz", 1e6 / G_0),
+        }
+    }
+
+    /// The parameter's current value (SI): the largest axis for biases,
+    /// the larger of scale factor and cross-axis for higher-order errors.
+    pub fn value(self, s: &ErrorSds) -> f64 {
+        match self {
+            Parameter::GyroBias => s.gyro_bias.max(),
+            Parameter::AccelBias => s.accel_bias.max(),
+            Parameter::AccelHigherOrder => s.accel_ho.scale_factor.max(s.accel_ho.cross_axis),
+            Parameter::GyroHigherOrder => s.gyro_ho.scale_factor.max(s.gyro_ho.cross_axis),
+            Parameter::GyroNoise => s.gyro_noise,
+            Parameter::AccelNoise => s.accel_noise,
+        }
+    }
+
+    /// `s` with this parameter multiplied by `k` (higher-order errors move
+    /// together: scale factor, cross-axis and, for gyros, g-sensitivity).
+    pub fn scaled(self, s: &ErrorSds, k: f64) -> ErrorSds {
+        let mut o = *s;
+        match self {
+            Parameter::GyroBias => o.gyro_bias *= k,
+            Parameter::AccelBias => o.accel_bias *= k,
+            Parameter::AccelHigherOrder => {
+                o.accel_ho.scale_factor *= k;
+                o.accel_ho.cross_axis *= k;
+            }
+            Parameter::GyroHigherOrder => {
+                o.gyro_ho.scale_factor *= k;
+                o.gyro_ho.cross_axis *= k;
+                o.gyro_ho.g_sensitivity *= k;
+            }
+            Parameter::GyroNoise => o.gyro_noise *= k,
+            Parameter::AccelNoise => o.accel_noise *= k,
+        }
+        o
+    }
+
+    /// How a user reduces it (method.md §5), cheapest first.
+    pub fn how(self) -> &'static str {
+        match self {
+            Parameter::GyroBias => {
+                "static test: the IMU lying still observes the gyro biases (the easiest pre-calibration)"
+            }
+            Parameter::AccelBias => {
+                "six static orientations of a cuboid case: accelerometer biases (and scale factors)"
+            }
+            Parameter::AccelHigherOrder => {
+                "six static orientations of a cuboid case: accelerometer scale factors; cross-axis needs a fixture with known alignment"
+            }
+            Parameter::GyroHigherOrder => {
+                "rotations about given axes in a given order, or a rate table: gyro scale factors and cross-coupling; six static orientations give the g-dependent errors"
+            }
+            Parameter::GyroNoise => {
+                "noise cannot be calibrated out: choose a quieter gyro or average an array of sensors"
+            }
+            Parameter::AccelNoise => {
+                "noise cannot be calibrated out: choose a quieter accelerometer or average an array of sensors"
+            }
+        }
+    }
+
+    /// Relative cost of the remedy (lower is cheaper).
+    pub fn cost(self) -> u8 {
+        match self {
+            Parameter::GyroBias => 0,
+            Parameter::AccelBias => 1,
+            Parameter::AccelHigherOrder => 2,
+            Parameter::GyroHigherOrder => 3,
+            Parameter::GyroNoise | Parameter::AccelNoise => 9,
+        }
+    }
+}
+
+/// Resolution of the limits: bisection stops when hi/lo <= this.
+pub const RESOLUTION: f64 = 1.1;
+/// How far down a limit is sought (factor 1e-4 of the current value).
+pub const MIN_FACTOR: f64 = 1e-4;
+/// How far up a margin is sought (factor 1e3).
+pub const MAX_MARGIN: f64 = 1e3;
+/// The largest array considered (interface.md: null if none up to 1024).
+pub const MAX_ARRAY: u32 = 1024;
+
+/// Passes on every profile?
+pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
+    profiles.iter().all(|p| judge.judge(p, sds).pass)
+}
+
+/// The largest multiplier k of `param` (others unchanged) for which the
+/// point passes every profile in `profiles`, to [`RESOLUTION`]: below 1 for
+/// a failing point (None if even [`MIN_FACTOR`] fails), above 1 for a
+/// passing one (capped at [`MAX_MARGIN`]).
+pub fn limit_factor(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    passes_now: bool,
+) -> Option<f64> {
+    let ok = |k: f64| passes_all(judge, profiles, &param.scaled(sds, k));
+    let (mut lo, mut hi) = if passes_now {
+        // Grow until it fails.
+        let mut k = 1.0;
+        loop {
+            let next = k * 10.0;
+            if next > MAX_MARGIN {
+                return Some(MAX_MARGIN);
+            }
+            if !ok(next) {
+                break (k, next);
+            }
+            k = next;
+        }
+    } else {
+        // Shrink until it passes.
+        let mut k = 1.0;
+        loop {
+            let next = k / 10.0;
+            if next < MIN_FACTOR {
+                return None;
+            }
+            if ok(next) {
+                break (next, k);
+            }
+            k = next;
+        }
+    };
+    while hi / lo > RESOLUTION {
+        let mid = (lo * hi).sqrt();
+        if ok(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+/// The smallest array size in (`failing`, [`MAX_ARRAY`]] whose averaged
+/// SDs pass every profile (None if none does), given that an array of
+/// `failing` fails. `sds` are the single-triad SDs.
+pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, failing: u32) -> Option<u32> {
+    let ok = |n: u32| passes_all(judge, profiles, &sds.array(n));
+    if failing >= MAX_ARRAY {
+        return None;
+    }
+    let mut lo = failing; // fails
+    let mut hi = (failing * 4).min(MAX_ARRAY);
+    loop {
+        if ok(hi) {
+            break;
+        }
+        lo = hi;
+        if hi == MAX_ARRAY {
+            return None;
+        }
+        hi = (hi * 4).min(MAX_ARRAY);
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// One line of advice.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Advice {
+    pub parameter: Parameter,
+    /// Current value and limit in the parameter's display unit; `limit`
+    /// None when reducing this parameter alone (to 1e-4 of it) does not pass.
+    pub current: f64,
+    pub limit: Option<f64>,
+    /// current / limit (> 1: reduce by this factor; < 1: margin).
+    pub factor: Option<f64>,
+    /// Whether the limit is a lower bound (margin search capped).
+    pub capped: bool,
+}
+
+/// Advice for every parameter: limits for a failing sensor (ordered: those
+/// that suffice alone first, cheapest remedy first), margins for a passing
+/// one.
+pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now: bool) -> Vec<Advice> {
+    let mut out: Vec<Advice> = Parameter::ALL
+        .iter()
+        .map(|&p| {
+            let (_, to_display) = p.unit();
+            let current = p.value(sds) * to_display;
+            let k = limit_factor(judge, profiles, sds, p, passes_now);
+            Advice {
+                parameter: p,
+                current,
+                limit: k.map(|k| current * k),
+                factor: k.map(|k| 1.0 / k),
+                capped: k == Some(MAX_MARGIN),
+            }
+        })
+        .collect();
+    out.sort_by_key(|a| (a.limit.is_none(), a.parameter.cost()));
+    out
+}
+
+/// The parameters pre-calibration can reduce, cheapest remedy first.
+pub const CALIBRATABLE: [Parameter; 4] = [
+    Parameter::GyroBias,
+    Parameter::AccelBias,
+    Parameter::AccelHigherOrder,
+    Parameter::GyroHigherOrder,
+];
+
+/// One step of a combined plan: bring `parameter` from `current` to
+/// `target` (display units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanStep {
+    pub parameter: Parameter,
+    pub current: f64,
+    pub target: f64,
+    /// current / target (1 when this parameter needs no pre-calibration).
+    pub factor: f64,
+}
+
+/// `sds` with each calibratable parameter i multiplied by `k[i]`.
+fn scaled_all(sds: &ErrorSds, k: &[f64; 4]) -> ErrorSds {
+    CALIBRATABLE.iter().zip(k).fold(*sds, |s, (p, &ki)| p.scaled(&s, ki))
+}
+
+/// A combined pre-calibration plan for a sensor that no single parameter
+/// can rescue: first the common factor by which all calibratable errors
+/// (biases and higher-order) must shrink together, then, most expensive
+/// remedy first, each parameter relaxed back towards its datasheet value as
+/// far as the point still passes. None when even a 1e-4 common factor does
+/// not pass (the noise alone fails: a quieter sensor or an array is needed).
+pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
+    let ok = |k: &[f64; 4]| passes_all(judge, profiles, &scaled_all(sds, k));
+    // Common factor c: largest with ok([c; 4]), to RESOLUTION.
+    let (mut lo, mut hi) = (MIN_FACTOR, 1.0);
+    if !ok(&[lo; 4]) {
+        return None;
+    }
+    let mut probe = 0.1;
+    while probe > MIN_FACTOR {
+        if ok(&[probe; 4]) {
+            lo = probe;
+            break;
+        }
+        hi = probe;
+        probe /= 10.0;
+    }
+    while hi / lo > RESOLUTION {
+        let mid = (lo * hi).sqrt();
+        if ok(&[mid; 4]) { lo = mid } else { hi = mid }
+    }
+    let mut k = [lo; 4];
+    // Relax the expensive remedies first (rate table, then six-position).
+    for i in (0..4).rev() {
+        let (mut a, mut b) = (k[i], 1.0);
+        let mut trial = k;
+        trial[i] = 1.0;
+        if ok(&trial) {
+            k[i] = 1.0;
+            continue;
+        }
+        while b / a > RESOLUTION {
+            let mid = (a * b).sqrt();
+            trial[i] = mid;
+            if ok(&trial) { a = mid } else { b = mid }
+        }
+        k[i] = a;
+    }
+    Some(
+        CALIBRATABLE
+            .iter()
+            .zip(k)
+            .map(|(&p, ki)| {
+                let current = p.value(sds) * p.unit().1;
+                PlanStep {
+                    parameter: p,
+                    current,
+                    target: current * ki,
+                    factor: 1.0 / ki,
+                }
+            })
+            .collect(),
+    )
+}

@@ -1,0 +1,107 @@
+//! The report of `imucheck simulate`: one point as a table or as the JSON
+//! of interface.md.
+
+use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
+use serde::Serialize;
+
+use super::finite;
+use crate::mc::montecarlo::PointResult;
+
+#[derive(Serialize)]
+struct JsonState {
+    name: &'static str,
+    score: Option<f64>,
+    exceed_fraction: f64,
+}
+
+#[derive(Serialize)]
+struct JsonFilter {
+    accel_bias_psd: f64,
+    gyro_bias_psd: f64,
+}
+
+/// The JSON of interface.md, "imucheck simulate".
+#[derive(Serialize)]
+pub struct JsonPoint {
+    profile: String,
+    runs: usize,
+    seed: u64,
+    pass: bool,
+    score: Option<f64>,
+    worst_state: &'static str,
+    exceed_fraction: f64,
+    states: Vec<JsonState>,
+    diverged_runs: usize,
+    elapsed_s: f64,
+    filter: JsonFilter,
+}
+
+impl JsonPoint {
+    pub fn new(r: &PointResult, elapsed_s: f64) -> Self {
+        JsonPoint {
+            profile: r.profile.clone(),
+            runs: r.runs,
+            seed: r.seed,
+            pass: r.pass,
+            score: finite(r.score),
+            worst_state: r.worst.name,
+            exceed_fraction: r.worst.exceed_fraction,
+            states: r
+                .states
+                .iter()
+                .map(|s| JsonState {
+                    name: s.name,
+                    score: finite(s.score),
+                    exceed_fraction: s.exceed_fraction,
+                })
+                .collect(),
+            diverged_runs: r.diverged_runs,
+            elapsed_s,
+            filter: JsonFilter {
+                accel_bias_psd: r.psds.accel,
+                gyro_bias_psd: r.psds.gyro,
+            },
+        }
+    }
+}
+
+/// The human-readable report of one point.
+pub fn table(r: &PointResult, elapsed_s: f64) -> String {
+    let mut out = String::new();
+    let verdict = if r.pass { "PASS" } else { "FAIL" };
+    out.push_str(&format!(
+        "{verdict}: profile {}, {} runs (seed {}), score {:.3} on {} ({:.1} % of epochs above 2 sigma), {} diverged, {:.2} s\n",
+        r.profile,
+        r.runs,
+        r.seed,
+        r.score,
+        r.worst.name,
+        100.0 * r.worst.exceed_fraction,
+        r.diverged_runs,
+        elapsed_s
+    ));
+    out.push_str(&format!(
+        "filter bias random-walk PSDs: accel {:e} m^2/s^5, gyro {:e} rad^2/s^3; pass iff score <= 2\n",
+        r.psds.accel, r.psds.gyro
+    ));
+    let mut t = Table::new();
+    t.load_style(UTF8_FULL_CONDENSED);
+    t.set_header(vec!["state", "score (95th pct RMSE/sigma)", "epochs above 2 sigma", ""]);
+    for s in &r.states {
+        let mark = if s.name == r.worst.name { "worst" } else { "" };
+        let score = if s.score.is_finite() {
+            format!("{:.3}", s.score)
+        } else {
+            "inf".into()
+        };
+        t.add_row(vec![
+            s.name.to_string(),
+            score,
+            format!("{:.1} %", 100.0 * s.exceed_fraction),
+            mark.to_string(),
+        ]);
+    }
+    out.push_str(&t.to_string());
+    out.push('\n');
+    out
+}
