@@ -75,7 +75,7 @@ fn tactical_point(
     imucheck::mc::montecarlo::PreparedProfile,
     imucheck::mc::montecarlo::PointSpec,
 ) {
-    use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
+    use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
     let prep =
         imucheck::mc::montecarlo::PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
     let d2r = imucheck::sim::earth::DEG_TO_RAD;
@@ -91,7 +91,7 @@ fn tactical_point(
         prep,
         imucheck::mc::montecarlo::PointSpec {
             sds,
-            psds: BiasPsds::default(),
+            tuning: BiasPsdTuning::default(),
             runs,
             seed: 1,
         },

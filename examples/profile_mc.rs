@@ -1,7 +1,7 @@
 //! Profiling harness (not a benchmark): 300 Monte Carlo runs of a tactical
 //! car point on one thread, for `perf record` / callgrind.
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, simulate_run};
-use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
+use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 
 fn main() {
     let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
@@ -16,7 +16,7 @@ fn main() {
     );
     let spec = PointSpec {
         sds,
-        psds: BiasPsds::default(),
+        tuning: BiasPsdTuning::default(),
         runs: 1,
         seed: 1,
     };

@@ -23,6 +23,8 @@ pub enum Dimension {
     RatioOrAngle,
     /// Gyro g-sensitivity, rad/s per m/s^2 = rad s / m.
     GSensitivity,
+    /// A duration, s.
+    Duration,
 }
 
 impl Dimension {
@@ -40,6 +42,7 @@ impl Dimension {
             Dimension::Ratio => "%, ppm",
             Dimension::RatioOrAngle => "%, ppm, or an alignment angle in deg, °, mrad, rad (converted by its sine)",
             Dimension::GSensitivity => "deg/s/g, °/s/g, dps/g, deg/h/g, °/h/g, rad/s/g, rad/s/(m/s^2)",
+            Dimension::Duration => "s, ms, min, h",
         }
     }
 
@@ -52,6 +55,7 @@ impl Dimension {
             Dimension::RateNoise => "rad/s/rtHz",
             Dimension::Ratio | Dimension::RatioOrAngle => "1",
             Dimension::GSensitivity => "rad/s/(m/s^2)",
+            Dimension::Duration => "s",
         }
     }
 }
@@ -66,6 +70,7 @@ impl fmt::Display for Dimension {
             Dimension::Ratio => "a ratio",
             Dimension::RatioOrAngle => "a ratio or alignment angle",
             Dimension::GSensitivity => "a gyro g-sensitivity",
+            Dimension::Duration => "a duration",
         };
         f.write_str(s)
     }
@@ -145,23 +150,28 @@ fn factor(dim: Dimension, u: &str) -> Option<(f64, bool)> {
         (Dimension::GSensitivity, "deg/h/g") => dph / G_0,
         (Dimension::GSensitivity, "rad/s/g") => 1.0 / G_0,
         (Dimension::GSensitivity, "rad/s/(m/s^2)" | "rad.s/m" | "rads/m") => 1.0,
+        (Dimension::Duration, "s" | "sec") => 1.0,
+        (Dimension::Duration, "ms") => 1e-3,
+        (Dimension::Duration, "min") => 60.0,
+        (Dimension::Duration, "h" | "hr") => 3600.0,
         _ => return None,
     };
     Some((f, false))
 }
 
 /// Every dimension, to name the one a misplaced unit belongs to.
-const ALL: [Dimension; 6] = [
+const ALL: [Dimension; 7] = [
     Dimension::Acceleration,
     Dimension::AccelNoise,
     Dimension::AngularRate,
     Dimension::RateNoise,
     Dimension::RatioOrAngle,
     Dimension::GSensitivity,
+    Dimension::Duration,
 ];
 
 /// Split `text` into its leading number and the unit after it.
-fn split_number(text: &str) -> Option<(f64, &str)> {
+pub fn split_number(text: &str) -> Option<(f64, &str)> {
     let t = text.trim();
     let end = t
         .char_indices()
@@ -257,6 +267,10 @@ mod tests {
             ("0.1 °/s/g", GSensitivity, 0.1 * d2r / 9.80665),
             ("1 deg/h/g", GSensitivity, d2r / 3600.0 / 9.80665),
             ("2e-7 rad/s/(m/s^2)", GSensitivity, 2e-7),
+            ("1000 s", Duration, 1000.0),
+            ("500 ms", Duration, 0.5),
+            ("2 min", Duration, 120.0),
+            ("0.5 h", Duration, 1800.0),
         ] {
             let got = q(s, d);
             assert!((got - si).abs() <= 1e-12 * si.abs(), "{s}: {got} vs {si}");

@@ -4,6 +4,7 @@
 use super::datasheet::Datasheet;
 use super::judge::{Judge, Judgement};
 use super::search::{Advice, PlanStep, advise, array_needed, combined_plan};
+use crate::mc::point::ErrorSds;
 
 /// One sensor (or array) judged on every profile asked for.
 #[derive(Clone, Debug)]
@@ -20,6 +21,11 @@ pub struct SensorReport {
 }
 
 impl SensorReport {
+    /// The SDs judged: the datasheet's, divided for the array.
+    pub fn sds(&self) -> ErrorSds {
+        self.sheet.sds.array(self.array)
+    }
+
     pub fn pass(&self) -> bool {
         self.results.iter().all(|(_, j)| j.pass)
     }

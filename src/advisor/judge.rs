@@ -3,7 +3,7 @@
 //! trait, so the searches in [`super::search`] work on either.
 
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
-use crate::mc::point::{BiasPsds, ErrorSds};
+use crate::mc::point::{BiasPsdTuning, ErrorSds};
 
 /// One verdict.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,7 +29,8 @@ pub struct MonteCarloJudge {
     pub prepared: Vec<PreparedProfile>,
     pub runs: usize,
     pub seed: u64,
-    pub psds: BiasPsds,
+    /// How the bias random-walk PSDs follow from each point's SDs.
+    pub tuning: BiasPsdTuning,
     /// Called after every point (for progress reporting).
     pub on_point: Option<Box<dyn Fn() + Sync>>,
 }
@@ -45,7 +46,7 @@ impl Judge for MonteCarloJudge {
             prep,
             &PointSpec {
                 sds: *sds,
-                psds: self.psds,
+                tuning: self.tuning,
                 runs: self.runs,
                 seed: self.seed,
             },

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
 use crate::advisor::{MonteCarloJudge, SensorReport, evaluate};
-use crate::cli::options::parse_run_options;
+use crate::cli::options::RunOptions;
 use crate::cli::report::check::{json_report, markdown_report, table_report};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::PreparedProfile;
@@ -53,26 +53,16 @@ pub struct CheckArgs {
     /// Where verdicts come from.
     #[arg(long, value_enum, default_value = "auto")]
     pub mode: JudgeMode,
-    /// Monte Carlo runs per point.
-    #[arg(long, default_value = "100")]
-    pub runs: String,
-    /// Seed of the run streams.
-    #[arg(long, default_value = "1")]
-    pub seed: String,
+    #[command(flatten)]
+    pub run: RunOptions,
     /// Report format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: ReportFormat,
-    /// The filter's accelerometer bias random-walk PSD (m^2/s^5).
-    #[arg(long, default_value = "1e-7", allow_hyphen_values = true)]
-    pub accel_bias_psd: String,
-    /// The filter's gyro bias random-walk PSD (rad^2/s^3).
-    #[arg(long, default_value = "2e-12", allow_hyphen_values = true)]
-    pub gyro_bias_psd: String,
 }
 
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
-    let (runs, seed, psds) = parse_run_options(&args.runs, &args.seed, &args.accel_bias_psd, &args.gyro_bias_psd)?;
+    let (runs, seed, tuning) = args.run.validate()?;
     let arrays: Option<Vec<u32>> = match &args.array {
         None => None,
         Some(list) => Some(
@@ -118,7 +108,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         prepared,
         runs,
         seed,
-        psds,
+        tuning,
         on_point: Some(Box::new(move || counter.inc(1))),
     };
     let mut reports = Vec::new();
@@ -131,15 +121,15 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     }
     bar.finish_and_clear();
     match args.format {
-        ReportFormat::Table => print!("{}", table_report(&reports, &psds)),
-        ReportFormat::Markdown => print!("{}", markdown_report(&reports, &psds)),
+        ReportFormat::Table => print!("{}", table_report(&reports, &tuning)),
+        ReportFormat::Markdown => print!("{}", markdown_report(&reports, &tuning)),
         ReportFormat::Json => {
-            let text = serde_json::to_string_pretty(&json_report(&reports, &psds))
+            let text = serde_json::to_string_pretty(&json_report(&reports, &tuning))
                 .map_err(|e| Error::new("<stdout>", e.to_string()))?;
             println!("{text}");
         }
         ReportFormat::Yaml => {
-            let text = serde_saphyr::to_string(&json_report(&reports, &psds))
+            let text = serde_saphyr::to_string(&json_report(&reports, &tuning))
                 .map_err(|e| Error::new("<stdout>", e.to_string()))?;
             print!("{text}");
         }

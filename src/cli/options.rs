@@ -1,9 +1,11 @@
 //! Parsing of the options `simulate` and `check` share, and of quantities
 //! typed on the command line ("low" strings to "high" SI values).
 
+use clap::Args;
+
 use crate::error::{Error, Result};
-use crate::mc::point::{BiasPsds, Level};
-use crate::units::{Dimension, parse_quantity};
+use crate::mc::point::{BiasPsdTuning, Level};
+use crate::units::{Dimension, parse_quantity, split_number};
 
 /// Most runs one point may ask for.
 pub const MAX_RUNS: usize = 100_000;
@@ -19,41 +21,86 @@ pub fn quantity(flag: &str, v: &Option<String>, dim: Dimension, example: &str) -
     Ok(x)
 }
 
-/// A bias random-walk PSD: a number, optionally followed by its SI unit.
+/// A fixed bias random-walk PSD: a finite number > 0, optionally followed
+/// by its SI unit (no other unit is accepted: these PSDs have no datasheet
+/// spelling).
 pub fn parse_psd(flag: &str, text: &str, si_unit: &str) -> Result<f64> {
-    let t = text.trim();
-    let num = t.strip_suffix(si_unit).unwrap_or(t).trim();
-    let v: f64 = num
-        .parse()
-        .map_err(|_| Error::flag(flag, format!("`{text}` is not a number (in {si_unit})")))?;
-    if !v.is_finite() || v < 0.0 {
+    let (v, unit) = split_number(text).ok_or_else(|| {
+        Error::flag(
+            flag,
+            format!("`{text}` is not a number; give the PSD in {si_unit}, e.g. `{flag} 1e-7`"),
+        )
+    })?;
+    let canon = |u: &str| u.chars().filter(|c| !c.is_whitespace()).collect::<String>();
+    if !unit.is_empty() && canon(unit) != si_unit {
         return Err(Error::flag(
             flag,
-            format!("`{text}` must be a finite number >= 0 (in {si_unit})"),
+            format!("`{text}` has unit `{unit}`; allowed: {si_unit} (or a bare number in {si_unit})"),
+        ));
+    }
+    if !v.is_finite() || v <= 0.0 {
+        return Err(Error::flag(
+            flag,
+            format!("found {v}; allowed a finite number > 0 (in {si_unit})"),
         ));
     }
     Ok(v)
 }
 
-/// `--runs`, `--seed` and the two bias random-walk PSD options, shared by
-/// `simulate` and `check`.
-pub fn parse_run_options(runs: &str, seed: &str, accel_psd: &str, gyro_psd: &str) -> Result<(usize, u64, BiasPsds)> {
-    let n: usize = runs
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--runs", format!("`{runs}` is not a whole number")))?;
-    if n == 0 || n > MAX_RUNS {
-        return Err(Error::flag("--runs", format!("found {n}; allowed 1 to {MAX_RUNS}")));
+/// Monte Carlo and filter-tuning options shared by `simulate` and `check`
+/// ("low": strings as typed).
+#[derive(Args, Debug, Clone)]
+pub struct RunOptions {
+    /// Monte Carlo runs per point.
+    #[arg(long, default_value = "100")]
+    pub runs: String,
+    /// Seed of the run streams.
+    #[arg(long, default_value = "1")]
+    pub seed: String,
+    /// T_b of the filter's bias random-walk PSDs, per axis (bias SD)^2 / T_b (docs: method.md §1).
+    #[arg(long, default_value = "1000 s", allow_hyphen_values = true)]
+    pub bias_psd_time: String,
+    /// Fix the filter's accelerometer bias random-walk PSD (m^2/s^5) instead of the rule.
+    #[arg(long, allow_hyphen_values = true)]
+    pub accel_bias_psd: Option<String>,
+    /// Fix the filter's gyro bias random-walk PSD (rad^2/s^3) instead of the rule.
+    #[arg(long, allow_hyphen_values = true)]
+    pub gyro_bias_psd: Option<String>,
+}
+
+impl RunOptions {
+    /// Runs, seed and the bias-PSD tuning, validated ("high", SI).
+    pub fn validate(&self) -> Result<(usize, u64, BiasPsdTuning)> {
+        let n: usize = self
+            .runs
+            .trim()
+            .parse()
+            .map_err(|_| Error::flag("--runs", format!("`{}` is not a whole number", self.runs)))?;
+        if n == 0 || n > MAX_RUNS {
+            return Err(Error::flag("--runs", format!("found {n}; allowed 1 to {MAX_RUNS}")));
+        }
+        let seed: u64 = self
+            .seed
+            .trim()
+            .parse()
+            .map_err(|_| Error::flag("--seed", format!("`{}` is not a whole number >= 0", self.seed)))?;
+        let time =
+            parse_quantity(&self.bias_psd_time, Dimension::Duration).map_err(|m| Error::flag("--bias-psd-time", m))?;
+        if time <= 0.0 {
+            return Err(Error::flag(
+                "--bias-psd-time",
+                format!("`{}` must be a duration > 0", self.bias_psd_time),
+            ));
+        }
+        let fixed =
+            |flag: &str, v: &Option<String>, unit: &str| v.as_deref().map(|t| parse_psd(flag, t, unit)).transpose();
+        let tuning = BiasPsdTuning {
+            time,
+            accel: fixed("--accel-bias-psd", &self.accel_bias_psd, "m^2/s^5")?,
+            gyro: fixed("--gyro-bias-psd", &self.gyro_bias_psd, "rad^2/s^3")?,
+        };
+        Ok((n, seed, tuning))
     }
-    let seed: u64 = seed
-        .trim()
-        .parse()
-        .map_err(|_| Error::flag("--seed", format!("`{seed}` is not a whole number >= 0")))?;
-    let psds = BiasPsds {
-        accel: parse_psd("--accel-bias-psd", accel_psd, "m^2/s^5")?,
-        gyro: parse_psd("--gyro-bias-psd", gyro_psd, "rad^2/s^3")?,
-    };
-    Ok((n, seed, psds))
 }
 
 pub fn level(flag: &str, v: &str) -> Result<Level> {

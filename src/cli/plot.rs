@@ -5,6 +5,7 @@
 
 use std::fmt::Write as _;
 
+use crate::cli::report::psd_values_text;
 use crate::mc::montecarlo::PointResult;
 use crate::mc::score::THRESHOLD;
 
@@ -131,8 +132,11 @@ pub fn point_svg(result: &PointResult) -> String {
     );
     let _ = writeln!(
         s,
-        r##"<text x="{left}" y="44" fill="#555">{} runs, seed {}, {} diverged; filter bias PSDs {:e} m²/s⁵, {:e} rad²/s³</text>"##,
-        result.runs, result.seed, result.diverged_runs, result.psds.accel, result.psds.gyro
+        r##"<text x="{left}" y="44" fill="#555">{} runs, seed {}, {} diverged; filter bias PSDs {}</text>"##,
+        result.runs,
+        result.seed,
+        result.diverged_runs,
+        esc(&psd_values_text(&result.psds))
     );
     // Axes and grid.
     let _ = writeln!(

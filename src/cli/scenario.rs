@@ -13,6 +13,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::mc::point::{DEMO_ACCEL_BIAS_PSD, DEMO_GYRO_BIAS_PSD};
 use crate::mc::run::InitErrors;
 pub use crate::motion::source::ProfileSource;
 use crate::sim::earth::DEG_TO_RAD;
@@ -139,8 +140,8 @@ pub fn demo3_kf_config() -> KfConfig {
         init_b_g_unc: Vector3::repeat(10.0 * d2r / 3600.0),
         gyro_noise_psd: (0.02 * d2r / 60.0f64).powi(2),
         accel_noise_psd: (200.0 * ug).powi(2),
-        accel_bias_psd: 1.0e-7,
-        gyro_bias_psd: 2.0e-12,
+        accel_bias_psd: Vector3::repeat(DEMO_ACCEL_BIAS_PSD),
+        gyro_bias_psd: Vector3::repeat(DEMO_GYRO_BIAS_PSD),
         pos_meas_sd: 2.5,
         vel_meas_sd: 0.1,
     }
@@ -307,8 +308,14 @@ impl Scenario {
             })?,
             gyro_noise_psd: c.non_negative("kf.gyro_noise_psd", k.gyro_noise_psd.unwrap_or(dk.gyro_noise_psd))?,
             accel_noise_psd: c.non_negative("kf.accel_noise_psd", k.accel_noise_psd.unwrap_or(dk.accel_noise_psd))?,
-            accel_bias_psd: c.non_negative("kf.accel_bias_psd", k.accel_bias_psd.unwrap_or(dk.accel_bias_psd))?,
-            gyro_bias_psd: c.non_negative("kf.gyro_bias_psd", k.gyro_bias_psd.unwrap_or(dk.gyro_bias_psd))?,
+            accel_bias_psd: match k.accel_bias_psd {
+                Some(v) => Vector3::repeat(c.non_negative("kf.accel_bias_psd", v)?),
+                None => dk.accel_bias_psd,
+            },
+            gyro_bias_psd: match k.gyro_bias_psd {
+                Some(v) => Vector3::repeat(c.non_negative("kf.gyro_bias_psd", v)?),
+                None => dk.gyro_bias_psd,
+            },
             pos_meas_sd: c.positive("kf.pos_meas_sd", k.pos_meas_sd.unwrap_or(dk.pos_meas_sd))?,
             vel_meas_sd: c.positive("kf.vel_meas_sd", k.vel_meas_sd.unwrap_or(dk.vel_meas_sd))?,
         };

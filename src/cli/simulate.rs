@@ -8,7 +8,7 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 
-use crate::cli::options::{level, parse_run_options, quantity};
+use crate::cli::options::{RunOptions, level, quantity};
 use crate::cli::report::point::{JsonPoint, table};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
@@ -29,12 +29,8 @@ pub struct SimulateArgs {
     /// Truth motion: car, quadcopter, or a Groves CSV profile.
     #[arg(long, default_value = "car")]
     pub profile: String,
-    /// Monte Carlo runs.
-    #[arg(long, default_value = "100")]
-    pub runs: String,
-    /// Seed of the run streams.
-    #[arg(long, default_value = "1")]
-    pub seed: String,
+    #[command(flatten)]
+    pub run: RunOptions,
     /// Accelerometer bias SD, e.g. `1 mg`.
     #[arg(long, allow_hyphen_values = true)]
     pub accel_bias: Option<String>,
@@ -68,12 +64,6 @@ pub struct SimulateArgs {
     /// Gyro g-dependent bias SD, e.g. `1 deg/h/g`.
     #[arg(long, allow_hyphen_values = true)]
     pub gyro_g: Option<String>,
-    /// The filter's accelerometer bias random-walk PSD (m^2/s^5).
-    #[arg(long, default_value = "1e-7", allow_hyphen_values = true)]
-    pub accel_bias_psd: String,
-    /// The filter's gyro bias random-walk PSD (rad^2/s^3).
-    #[arg(long, default_value = "2e-12", allow_hyphen_values = true)]
-    pub gyro_bias_psd: String,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: SimFormat,
@@ -85,7 +75,7 @@ pub struct SimulateArgs {
 impl SimulateArgs {
     /// The validated point and its profile source ("high" layer, SI).
     pub fn validate(&self) -> Result<(ProfileSource, PointSpec)> {
-        let (runs, seed, psds) = parse_run_options(&self.runs, &self.seed, &self.accel_bias_psd, &self.gyro_bias_psd)?;
+        let (runs, seed, tuning) = self.run.validate()?;
         let accel_ho = match (&self.accel_ho, &self.accel_sf, &self.accel_cross) {
             (Some(l), None, None) => level("--accel-ho", l)?.accel(),
             (None, sf @ Some(_), cross @ Some(_)) => AccelHigherOrder {
@@ -164,7 +154,15 @@ impl SimulateArgs {
             "car" | "quadcopter" => ProfileSource::BuiltIn(self.profile.clone()),
             p => ProfileSource::File(PathBuf::from(p)),
         };
-        Ok((source, PointSpec { sds, psds, runs, seed }))
+        Ok((
+            source,
+            PointSpec {
+                sds,
+                tuning,
+                runs,
+                seed,
+            },
+        ))
     }
 }
 

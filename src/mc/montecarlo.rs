@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
-use crate::mc::point::{BiasPsds, ErrorSds, ErrorVariates, tune};
+use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds, ErrorVariates, tune};
 use crate::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
 use crate::mc::score::{StateScore, score_states, worst};
 use crate::motion::profile::Profile;
@@ -79,7 +79,8 @@ impl PreparedProfile {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointSpec {
     pub sds: ErrorSds,
-    pub psds: BiasPsds,
+    /// How the bias random-walk PSDs follow from `sds`.
+    pub tuning: BiasPsdTuning,
     pub runs: usize,
     pub seed: u64,
 }
@@ -164,7 +165,7 @@ pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, r
     let mut rngs: [_; L] = std::array::from_fn(|l| run_rng(spec.seed, runs[l] as u64));
     let mut imu = [crate::sim::imu::ImuErrors::default(); L];
     let mut init = [crate::mc::run::InitErrors::default(); L];
-    let kf_one = tune(&spec.sds, &prep.stats, &spec.psds);
+    let kf_one = tune(&spec.sds, &prep.stats, &spec.tuning);
     let k = prep.filter_epochs();
     let mut obs: [Recorder; L] = std::array::from_fn(|l| {
         let variates = ErrorVariates::draw(&mut rngs[l]);
@@ -234,6 +235,8 @@ pub struct PointResult {
     pub sigma: Vec<[f64; N_STATES]>,
     /// The first few completed runs' errors, for plots.
     pub sample_runs: Vec<Vec<[f64; N_STATES]>>,
+    /// The rule the PSDs came from, and the values it gave at this point.
+    pub tuning: BiasPsdTuning,
     pub psds: BiasPsds,
 }
 
@@ -311,6 +314,7 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         rmse,
         sigma,
         sample_runs,
-        psds: spec.psds,
+        tuning: spec.tuning,
+        psds: spec.tuning.psds(&spec.sds),
     }
 }

@@ -12,9 +12,13 @@ use crate::sim::earth::{DEG_TO_RAD, G_0};
 use crate::sim::imu::ImuErrors;
 use crate::sim::kf::KfConfig;
 
-/// Groves' demo bias random-walk PSDs, the default (method.md §1).
-pub const DEFAULT_ACCEL_BIAS_PSD: f64 = 1e-7;
-pub const DEFAULT_GYRO_BIAS_PSD: f64 = 2e-12;
+/// T_b of the bias random-walk rule S_b = SD_b^2 / T_b, the default
+/// (method.md §1).
+pub const DEFAULT_BIAS_PSD_TIME: f64 = 1000.0;
+/// Groves' demo bias random-walk PSDs (INS_GNSS_Demo_3): the rule at his
+/// tactical IMU, and the fixed values of `oracle/mc-reference.md`.
+pub const DEMO_ACCEL_BIAS_PSD: f64 = 1e-7;
+pub const DEMO_GYRO_BIAS_PSD: f64 = 2e-12;
 /// Accelerometer and gyro quantization levels (method.md §1).
 pub const ACCEL_QUANT: f64 = 0.01;
 pub const GYRO_QUANT: f64 = 0.0002;
@@ -168,22 +172,79 @@ impl ErrorSds {
     }
 }
 
-/// The filter's bias random-walk PSDs (method.md §1: user-settable).
+/// How the filter's bias random-walk PSDs are chosen (method.md §1): per
+/// axis S_b = SD_b^2 / T_b from the point's own bias SDs, unless a sensor's
+/// PSD is fixed. A designer who knows the bias SDs tunes this way; Groves'
+/// demo values are the rule at his tactical IMU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BiasPsdTuning {
+    /// T_b (s), > 0.
+    pub time: f64,
+    /// A fixed accelerometer PSD (m^2/s^5) instead of the rule.
+    pub accel: Option<f64>,
+    /// A fixed gyro PSD (rad^2/s^3) instead of the rule.
+    pub gyro: Option<f64>,
+}
+
+impl Default for BiasPsdTuning {
+    fn default() -> Self {
+        BiasPsdTuning {
+            time: DEFAULT_BIAS_PSD_TIME,
+            accel: None,
+            gyro: None,
+        }
+    }
+}
+
+impl BiasPsdTuning {
+    /// Both PSDs fixed (as Groves' demos and `oracle/mc-reference.md`).
+    pub fn fixed(accel: f64, gyro: f64) -> Self {
+        BiasPsdTuning {
+            accel: Some(accel),
+            gyro: Some(gyro),
+            ..Default::default()
+        }
+    }
+
+    /// Groves' demo values, fixed.
+    pub fn demo() -> Self {
+        Self::fixed(DEMO_ACCEL_BIAS_PSD, DEMO_GYRO_BIAS_PSD)
+    }
+
+    /// The PSDs at the point `sds`, per body axis. method.md §1
+    pub fn psds(&self, sds: &ErrorSds) -> BiasPsds {
+        let rule = |sd: &Vector3<f64>| sd.map(|s| s * s / self.time);
+        BiasPsds {
+            accel: self.accel.map_or_else(|| rule(&sds.accel_bias), Vector3::repeat),
+            gyro: self.gyro.map_or_else(|| rule(&sds.gyro_bias), Vector3::repeat),
+        }
+    }
+
+    /// Whether any sensor's PSD follows the rule (so T_b matters).
+    pub fn uses_rule(&self) -> bool {
+        self.accel.is_none() || self.gyro.is_none()
+    }
+
+    /// The rule in words, as the reports state it: `sd^2/T`, `fixed`, or
+    /// which sensor is fixed.
+    pub fn rule_name(&self) -> &'static str {
+        match (self.accel.is_some(), self.gyro.is_some()) {
+            (false, false) => "sd^2/T",
+            (true, true) => "fixed",
+            (true, false) => "accel fixed, gyro sd^2/T",
+            (false, true) => "accel sd^2/T, gyro fixed",
+        }
+    }
+}
+
+/// The filter's bias random-walk PSDs actually used at one point, per body
+/// axis, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BiasPsds {
     /// m^2/s^5.
-    pub accel: f64,
+    pub accel: Vector3<f64>,
     /// rad^2/s^3.
-    pub gyro: f64,
-}
-
-impl Default for BiasPsds {
-    fn default() -> Self {
-        BiasPsds {
-            accel: DEFAULT_ACCEL_BIAS_PSD,
-            gyro: DEFAULT_GYRO_BIAS_PSD,
-        }
-    }
+    pub gyro: Vector3<f64>,
 }
 
 fn rss(a: f64, b: f64) -> f64 {
@@ -192,7 +253,8 @@ fn rss(a: f64, b: f64) -> f64 {
 
 /// The filter tuned from the SDs and the profile's k_f, k_w (method.md §1
 /// "Tuning"). Per-axis bias SDs give per-axis initial bias uncertainties.
-pub fn tune(sds: &ErrorSds, stats: &MotionStats, psds: &BiasPsds) -> KfConfig {
+pub fn tune(sds: &ErrorSds, stats: &MotionStats, tuning: &BiasPsdTuning) -> KfConfig {
+    let psds = tuning.psds(sds);
     let (b_a0, b_g0) = initial_bias_sds(sds);
     let a = &sds.accel_ho;
     let g = &sds.gyro_ho;

@@ -46,10 +46,10 @@ pub struct KfConfig {
     pub gyro_noise_psd: f64,
     /// Accelerometer noise PSD (m^2/s^3).
     pub accel_noise_psd: f64,
-    /// Accelerometer bias random-walk PSD (m^2/s^5).
-    pub accel_bias_psd: f64,
-    /// Gyro bias random-walk PSD (rad^2/s^3).
-    pub gyro_bias_psd: f64,
+    /// Accelerometer bias random-walk PSD per body axis (m^2/s^5).
+    pub accel_bias_psd: Vector3<f64>,
+    /// Gyro bias random-walk PSD per body axis (rad^2/s^3).
+    pub gyro_bias_psd: Vector3<f64>,
     /// Position measurement SD (m).
     pub pos_meas_sd: f64,
     /// Velocity measurement SD (m/s).
@@ -211,8 +211,8 @@ pub fn lc_kf_epoch(
     for i in 0..3 {
         q_diag[ATT + i] = config.gyro_noise_psd * tau_s;
         q_diag[VEL + i] = config.accel_noise_psd * tau_s;
-        q_diag[BA + i] = config.accel_bias_psd * tau_s;
-        q_diag[BG + i] = config.gyro_bias_psd * tau_s;
+        q_diag[BA + i] = config.accel_bias_psd[i] * tau_s;
+        q_diag[BG + i] = config.gyro_bias_psd[i] * tau_s;
     }
 
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)

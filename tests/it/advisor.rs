@@ -7,7 +7,7 @@ use std::process::Command;
 use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, limit_factor};
 use imucheck::mc::montecarlo::PreparedProfile;
-use imucheck::mc::point::BiasPsds;
+use imucheck::mc::point::{BiasPsdTuning, Level};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 fn root() -> PathBuf {
@@ -50,6 +50,19 @@ fn every_shipped_datasheet_loads_with_its_source() {
         1,
         "the MPU-9150 datasheet gives no accelerometer cross-axis figure"
     );
+    // tactical.yaml is the study's tactical level (method.md §3), the
+    // reference point of the published boundary (issue 7).
+    let tac = Datasheet::read(&root().join("datasheets/tactical.yaml")).unwrap();
+    let (la, lg) = (Level::Tactical.accel(), Level::Tactical.gyro());
+    let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+    assert!(rel(tac.sds.accel_ho.scale_factor, la.scale_factor) && rel(tac.sds.accel_ho.cross_axis, la.cross_axis));
+    assert!(
+        rel(tac.sds.gyro_ho.scale_factor, lg.scale_factor)
+            && rel(tac.sds.gyro_ho.cross_axis, lg.cross_axis)
+            && rel(tac.sds.gyro_ho.g_sensitivity, lg.g_sensitivity)
+    );
+    assert!(rel(tac.sds.accel_bias.x, 1e-3 * G_0) && rel(tac.sds.gyro_bias.x, 10.0 * DEG_TO_RAD / 3600.0));
+    assert!(tac.assumptions.is_empty());
     let x = Datasheet::read(&root().join("datasheets/xsens-mti-g.yaml")).unwrap();
     assert!(
         (x.sds.accel_ho.cross_axis - (0.1 * DEG_TO_RAD).sin()).abs() < 1e-15,
@@ -102,7 +115,7 @@ fn judge(runs: usize) -> MonteCarloJudge {
         prepared: vec![prep],
         runs,
         seed: 1,
-        psds: BiasPsds::default(),
+        tuning: BiasPsdTuning::default(),
         on_point: None,
     }
 }
@@ -112,12 +125,7 @@ fn the_advised_limit_is_the_pass_fail_edge() {
     // A tactical sensor with a 2 deg/s gyro bias fails on the gyro bias alone.
     let j = judge(100);
     let profiles = j.profiles();
-    let mut s = crate::mc_reference::sds(
-        1.0,
-        7200.0,
-        imucheck::mc::point::Level::Tactical,
-        imucheck::mc::point::Level::Tactical,
-    );
+    let mut s = crate::mc_reference::sds(1.0, 7200.0, Level::Tactical, Level::Tactical);
     s.gyro_bias *= 1.0;
     assert!(!j.judge("car", &s).pass);
     let k = limit_factor(&j, &profiles, &s, Parameter::GyroBias, false).expect("gyro bias alone suffices");
@@ -181,7 +189,8 @@ fn report_formats_and_exit_status() {
             );
         }
     }
-    assert_eq!(v["filter"]["gyro_bias_psd"], 2e-12);
+    assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
+    assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
     let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
     assert!(
         md.contains("| sensor | array | profile | verdict | score | limiting state |")

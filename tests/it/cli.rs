@@ -290,8 +290,9 @@ fn simulate_json_follows_the_interface() {
     assert_eq!(v["profile"], "car");
     assert_eq!(v["runs"], 20);
     assert_eq!(v["pass"], true);
-    assert_eq!(v["filter"]["accel_bias_psd"], 1e-7);
-    assert_eq!(v["filter"]["gyro_bias_psd"], 2e-12);
+    assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
+    assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
+    assert_eq!(v["filter"]["accel_bias_psd"].as_array().unwrap().len(), 3);
     let states = v["states"].as_array().unwrap();
     assert_eq!(states.len(), 15);
     assert_eq!(states[0]["name"], "att_x");
@@ -350,8 +351,12 @@ fn simulate_refuses_bad_values_naming_the_option() {
         (&["--runs", "ten"], "--runs", "whole number"),
         (&["--accel-ho", "extreme"], "--accel-ho", "not a level"),
         (&["--accel-sf", "1 %"], "--accel-ho", "not both"),
-        (&["--accel-bias-psd", "-1"], "--accel-bias-psd", ">= 0"),
-        (&["--gyro-bias-psd", "1e-12 m^2/s^5"], "--gyro-bias-psd", "not a number"),
+        (&["--accel-bias-psd", "-1"], "--accel-bias-psd", "> 0"),
+        (
+            &["--gyro-bias-psd", "1e-12 m^2/s^5"],
+            "--gyro-bias-psd",
+            "allowed: rad^2/s^3",
+        ),
         (&["--profile", "/nonexistent/x.csv"], "/nonexistent/x.csv", ""),
     ];
     for (extra, needle, why) in cases {

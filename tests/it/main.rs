@@ -3,6 +3,7 @@
 #![allow(clippy::excessive_precision)]
 
 mod advisor;
+mod bias_psd;
 mod cli;
 mod gnss_linear;
 mod invariants;

@@ -4,7 +4,7 @@
 //! above 5; the verdicts must agree.
 
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
-use imucheck::mc::point::{BiasPsds, ErrorSds, Level};
+use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 use crate::oracle::profile;
@@ -40,7 +40,7 @@ fn profile_2_points_match_the_independent_implementation() {
     for (ab, gb, ah, gh, pass, score, worst) in table {
         let spec = PointSpec {
             sds: sds(ab, gb, ah, gh),
-            psds: BiasPsds::default(),
+            tuning: BiasPsdTuning::demo(),
             runs: 100,
             seed: 1,
         };

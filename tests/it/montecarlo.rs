@@ -2,7 +2,7 @@
 //! common random numbers, and the statistics of the error draws.
 
 use imucheck::mc::montecarlo::{LANES, PointSpec, PreparedProfile, run_point, run_rng, simulate_run, simulate_runs};
-use imucheck::mc::point::{BiasPsds, ErrorVariates, Level};
+use imucheck::mc::point::{BiasPsdTuning, ErrorVariates, Level};
 use imucheck::sim::earth::DEG_TO_RAD;
 
 use crate::mc_reference::sds;
@@ -15,7 +15,7 @@ fn prepared(name: &str) -> PreparedProfile {
 fn spec(accel_bias_mg: f64, gyro_bias_dph: f64, runs: usize, seed: u64) -> PointSpec {
     PointSpec {
         sds: sds(accel_bias_mg, gyro_bias_dph, Level::Tactical, Level::Tactical),
-        psds: BiasPsds::default(),
+        tuning: BiasPsdTuning::default(),
         runs,
         seed,
     }

@@ -203,8 +203,8 @@ pub fn demo3_kf() -> KfConfig {
         init_b_g_unc: Vector3::repeat(4.8481368111111111e-05),
         gyro_noise_psd: 3.3846379976520888e-11,
         accel_noise_psd: 3.8468153689000013e-06,
-        accel_bias_psd: 1.0e-7,
-        gyro_bias_psd: 2.0e-12,
+        accel_bias_psd: Vector3::repeat(1.0e-7),
+        gyro_bias_psd: Vector3::repeat(2.0e-12),
         pos_meas_sd: 2.5,
         vel_meas_sd: 0.1,
     }

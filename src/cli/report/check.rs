@@ -5,10 +5,10 @@
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{finite, g, verdict};
+use super::{JsonFilter, finite, g, psd_rule_text, psd_values_text, verdict};
 use crate::advisor::datasheet::MAX_ARRAY;
 use crate::advisor::{Advice, Parameter, PlanStep, SensorReport};
-use crate::mc::point::BiasPsds;
+use crate::mc::point::BiasPsdTuning;
 
 #[derive(Serialize)]
 struct JsonResult {
@@ -59,21 +59,29 @@ struct JsonSensor {
     sigma: f64,
     assumptions: Vec<String>,
     depends_on_assumptions: bool,
+    /// The bias random-walk PSDs at this sensor's (or array's) point.
+    filter: JsonFilter,
 }
 
+/// The tuning rule of the whole report; the values at each sensor's point
+/// are in that sensor's `filter`.
 #[derive(Serialize)]
-struct JsonFilter {
-    accel_bias_psd: f64,
-    gyro_bias_psd: f64,
+struct JsonTuning {
+    bias_psd_rule: &'static str,
+    bias_psd_time_s: Option<f64>,
+    /// A fixed accelerometer PSD (m^2/s^5), null where the rule applies.
+    accel_bias_psd_fixed: Option<f64>,
+    /// A fixed gyro PSD (rad^2/s^3), null where the rule applies.
+    gyro_bias_psd_fixed: Option<f64>,
 }
 
 #[derive(Serialize)]
 pub struct JsonReport {
     sensors: Vec<JsonSensor>,
-    filter: JsonFilter,
+    filter: JsonTuning,
 }
 
-pub fn json_report(reports: &[SensorReport], psds: &BiasPsds) -> JsonReport {
+pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonReport {
     JsonReport {
         sensors: reports
             .iter()
@@ -125,11 +133,14 @@ pub fn json_report(reports: &[SensorReport], psds: &BiasPsds) -> JsonReport {
                 sigma: r.sheet.sigma,
                 assumptions: r.sheet.assumptions.clone(),
                 depends_on_assumptions: !r.sheet.assumptions.is_empty(),
+                filter: JsonFilter::new(tuning, &tuning.psds(&r.sds())),
             })
             .collect(),
-        filter: JsonFilter {
-            accel_bias_psd: psds.accel,
-            gyro_bias_psd: psds.gyro,
+        filter: JsonTuning {
+            bias_psd_rule: tuning.rule_name(),
+            bias_psd_time_s: tuning.uses_rule().then_some(tuning.time),
+            accel_bias_psd_fixed: tuning.accel,
+            gyro_bias_psd_fixed: tuning.gyro,
         },
     }
 }
@@ -171,20 +182,21 @@ fn plan_how(s: &PlanStep) -> String {
     }
 }
 
-fn assumptions_lines(r: &SensorReport, psds: &BiasPsds) -> Vec<String> {
+fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
     let mut v = vec![format!("sigma: a '±' figure is {} SD(s)", r.sheet.sigma)];
     for a in &r.sheet.assumptions {
         v.push(format!("{a}; the verdict depends on this assumption"));
     }
     v.push(format!(
-        "filter bias random-walk PSDs: accel {:e} m^2/s^5, gyro {:e} rad^2/s^3",
-        psds.accel, psds.gyro
+        "filter bias random-walk PSDs: {} ({})",
+        psd_values_text(&tuning.psds(&r.sds())),
+        psd_rule_text(tuning)
     ));
     v
 }
 
 /// The terminal report.
-pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
+pub fn table_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String {
     let mut out = String::new();
     let mut t = Table::new();
     t.load_style(UTF8_FULL_CONDENSED);
@@ -246,7 +258,7 @@ pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
                 None => out.push_str(&format!("no array up to {MAX_ARRAY} sensors passes\n")),
             }
         }
-        for line in assumptions_lines(r, psds) {
+        for line in assumptions_lines(r, tuning) {
             out.push_str(&format!("  assumption: {line}\n"));
         }
     }
@@ -254,7 +266,7 @@ pub fn table_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
 }
 
 /// The design-review report (Markdown).
-pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
+pub fn markdown_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String {
     let mut out = String::from("# imucheck: in-run calibration verdicts\n\n");
     out.push_str("Method: Martin, Groves & Newman, NAVIGATION 63(2) 2016, on Groves' loosely-coupled INS/GNSS filter; a point passes when the worst state's RMSE stays within 2 sigma of the filter at 95 % of filter epochs (score <= 2).\n\n");
     out.push_str("| sensor | array | profile | verdict | score | limiting state |\n|---|---|---|---|---|---|\n");
@@ -305,7 +317,7 @@ pub fn markdown_report(reports: &[SensorReport], psds: &BiasPsds) -> String {
             });
         }
         out.push_str("\nAssumptions:\n");
-        for line in assumptions_lines(r, psds) {
+        for line in assumptions_lines(r, tuning) {
             out.push_str(&format!("- {line}\n"));
         }
     }

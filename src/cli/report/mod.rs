@@ -5,6 +5,10 @@
 pub mod check;
 pub mod point;
 
+use serde::Serialize;
+
+use crate::mc::point::{BiasPsdTuning, BiasPsds};
+
 pub fn verdict(pass: bool) -> &'static str {
     if pass { "pass" } else { "fail" }
 }
@@ -29,4 +33,52 @@ pub fn g(v: f64) -> String {
     } else {
         t
     }
+}
+
+/// The filter's bias random-walk tuning at one point (interface.md,
+/// `simulate` JSON `filter`): the rule and the per-axis values used, SI.
+#[derive(Serialize)]
+pub struct JsonFilter {
+    /// `sd^2/T`, `fixed`, or which sensor is fixed.
+    pub bias_psd_rule: &'static str,
+    /// T_b (s) where the rule applies to either sensor, else null.
+    pub bias_psd_time_s: Option<f64>,
+    /// m^2/s^5, body x, y, z.
+    pub accel_bias_psd: [f64; 3],
+    /// rad^2/s^3, body x, y, z.
+    pub gyro_bias_psd: [f64; 3],
+}
+
+impl JsonFilter {
+    pub fn new(tuning: &BiasPsdTuning, psds: &BiasPsds) -> Self {
+        JsonFilter {
+            bias_psd_rule: tuning.rule_name(),
+            bias_psd_time_s: tuning.uses_rule().then_some(tuning.time),
+            accel_bias_psd: psds.accel.into(),
+            gyro_bias_psd: psds.gyro.into(),
+        }
+    }
+}
+
+/// The rule in words, e.g. "per axis (bias SD)^2 / T_b, T_b = 1000 s".
+pub fn psd_rule_text(tuning: &BiasPsdTuning) -> String {
+    let rule = format!("(bias SD)^2 / T_b per axis, T_b = {} s", g(tuning.time));
+    match (tuning.accel, tuning.gyro) {
+        (None, None) => rule,
+        (Some(a), Some(w)) => format!("fixed: accel {a:e} m^2/s^5, gyro {w:e} rad^2/s^3"),
+        (Some(a), None) => format!("accel fixed at {a:e} m^2/s^5; gyro {rule}"),
+        (None, Some(w)) => format!("gyro fixed at {w:e} rad^2/s^3; accel {rule}"),
+    }
+}
+
+/// The per-axis values used, e.g. "accel [9.6e-8, 9.6e-8, 9.6e-8] m^2/s^5, gyro [...] rad^2/s^3".
+pub fn psd_values_text(psds: &BiasPsds) -> String {
+    let v = |x: &nalgebra::Vector3<f64>| {
+        if x.x == x.y && x.y == x.z {
+            format!("{:.4e}", x.x)
+        } else {
+            format!("[{:.4e}, {:.4e}, {:.4e}]", x.x, x.y, x.z)
+        }
+    };
+    format!("accel {} m^2/s^5, gyro {} rad^2/s^3", v(&psds.accel), v(&psds.gyro))
 }

@@ -4,7 +4,7 @@
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::finite;
+use super::{JsonFilter, finite, psd_rule_text, psd_values_text};
 use crate::mc::montecarlo::PointResult;
 
 #[derive(Serialize)]
@@ -12,12 +12,6 @@ struct JsonState {
     name: &'static str,
     score: Option<f64>,
     exceed_fraction: f64,
-}
-
-#[derive(Serialize)]
-struct JsonFilter {
-    accel_bias_psd: f64,
-    gyro_bias_psd: f64,
 }
 
 /// The JSON of interface.md, "imucheck simulate".
@@ -57,10 +51,7 @@ impl JsonPoint {
                 .collect(),
             diverged_runs: r.diverged_runs,
             elapsed_s,
-            filter: JsonFilter {
-                accel_bias_psd: r.psds.accel,
-                gyro_bias_psd: r.psds.gyro,
-            },
+            filter: JsonFilter::new(&r.tuning, &r.psds),
         }
     }
 }
@@ -81,8 +72,9 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
         elapsed_s
     ));
     out.push_str(&format!(
-        "filter bias random-walk PSDs: accel {:e} m^2/s^5, gyro {:e} rad^2/s^3; pass iff score <= 2\n",
-        r.psds.accel, r.psds.gyro
+        "filter bias random-walk PSDs: {} ({}); pass iff score <= 2\n",
+        psd_values_text(&r.psds),
+        psd_rule_text(&r.tuning)
     ));
     let mut t = Table::new();
     t.load_style(UTF8_FULL_CONDENSED);

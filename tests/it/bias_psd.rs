@@ -1,0 +1,254 @@
+//! Issue 7: the filter's bias random-walk PSDs follow the bias SDs, per
+//! axis S_b = SD_b^2 / T_b (docs: method.md §1), unless fixed per sensor.
+//! Checked against the closed form of the rule and against the published
+//! trend it exists to reproduce (the gyro-bias limit rises with the
+//! accelerometer bias).
+
+use std::process::{Command, Output};
+
+use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, limit_factor};
+use imucheck::mc::montecarlo::PreparedProfile;
+use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
+
+const G_0: f64 = 9.80665;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn imucheck(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A 4-run car point at 3 mg, 30 deg/h, tactical higher-order errors.
+fn simulate_json(extra: &[&str]) -> serde_json::Value {
+    let base = [
+        "simulate",
+        "--runs",
+        "4",
+        "--accel-bias",
+        "3 mg",
+        "--gyro-bias",
+        "30 deg/h",
+        "--accel-noise",
+        "100 ug/rtHz",
+        "--gyro-noise",
+        "0.01 deg/rth",
+        "--accel-ho",
+        "tactical",
+        "--gyro-ho",
+        "tactical",
+        "--format",
+        "json",
+    ];
+    let out = imucheck(&[&base[..], extra].concat());
+    assert!(
+        out.status.code().unwrap() < 2,
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn axes(v: &serde_json::Value) -> [f64; 3] {
+    let a = v.as_array().expect("three axes");
+    assert_eq!(a.len(), 3);
+    [0, 1, 2].map(|i| a[i].as_f64().unwrap())
+}
+
+#[track_caller]
+fn assert_rel(got: f64, want: f64, tol: f64) {
+    assert!((got - want).abs() <= tol * want.abs(), "{got} vs {want}");
+}
+
+#[test]
+fn simulate_reports_per_axis_psds_equal_to_sd_squared_over_t() {
+    let v = simulate_json(&[]);
+    let f = &v["filter"];
+    assert_eq!(f["bias_psd_rule"], "sd^2/T");
+    assert_eq!(f["bias_psd_time_s"], 1000.0);
+    let (sd_a, sd_g) = (3e-3 * G_0, 30.0 * DEG / 3600.0);
+    for a in axes(&f["accel_bias_psd"]) {
+        assert_rel(a, sd_a * sd_a / 1000.0, 1e-12);
+    }
+    for g in axes(&f["gyro_bias_psd"]) {
+        assert_rel(g, sd_g * sd_g / 1000.0, 1e-12);
+    }
+    // Half the time constant doubles both.
+    let h = simulate_json(&["--bias-psd-time", "500 s"]);
+    assert_eq!(h["filter"]["bias_psd_time_s"], 500.0);
+    for (x, y) in axes(&h["filter"]["accel_bias_psd"])
+        .iter()
+        .zip(axes(&f["accel_bias_psd"]))
+    {
+        assert_rel(*x, 2.0 * y, 1e-12);
+    }
+    for (x, y) in axes(&h["filter"]["gyro_bias_psd"])
+        .iter()
+        .zip(axes(&f["gyro_bias_psd"]))
+    {
+        assert_rel(*x, 2.0 * y, 1e-12);
+    }
+    // A duration in other units means the same.
+    let m = simulate_json(&["--bias-psd-time", "8.333333333333334 min"]);
+    assert_rel(m["filter"]["bias_psd_time_s"].as_f64().unwrap(), 500.0, 1e-12);
+}
+
+#[test]
+fn a_fixed_psd_overrides_only_its_sensor() {
+    let rule = simulate_json(&[]);
+    let a = simulate_json(&["--accel-bias-psd", "1e-7"]);
+    assert_eq!(a["filter"]["bias_psd_rule"], "accel fixed, gyro sd^2/T");
+    assert_eq!(axes(&a["filter"]["accel_bias_psd"]), [1e-7; 3]);
+    assert_eq!(a["filter"]["gyro_bias_psd"], rule["filter"]["gyro_bias_psd"]);
+    let g = simulate_json(&["--gyro-bias-psd", "2e-12 rad^2/s^3"]);
+    assert_eq!(g["filter"]["bias_psd_rule"], "accel sd^2/T, gyro fixed");
+    assert_eq!(axes(&g["filter"]["gyro_bias_psd"]), [2e-12; 3]);
+    assert_eq!(g["filter"]["accel_bias_psd"], rule["filter"]["accel_bias_psd"]);
+    let both = simulate_json(&["--accel-bias-psd", "1e-7", "--gyro-bias-psd", "2e-12"]);
+    assert_eq!(both["filter"]["bias_psd_rule"], "fixed");
+    assert_eq!(both["filter"]["bias_psd_time_s"], serde_json::Value::Null);
+    // The rule is in the human report too.
+    let out = imucheck(&[
+        "simulate",
+        "--runs",
+        "2",
+        "--accel-bias",
+        "3 mg",
+        "--gyro-bias",
+        "30 deg/h",
+        "--accel-noise",
+        "100 ug/rtHz",
+        "--gyro-noise",
+        "0.01 deg/rth",
+        "--accel-ho",
+        "tactical",
+        "--gyro-ho",
+        "tactical",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("(bias SD)^2 / T_b per axis, T_b = 1000 s"), "{text}");
+}
+
+#[test]
+fn check_reports_the_psds_of_each_sensor_and_array() {
+    // The MPU-9150's accelerometer bias differs per axis (0.784, 0.784,
+    // 1.47 m/s^2); an array of 4 halves every SD, so quarters the PSDs.
+    let out = imucheck(&[
+        "check",
+        "datasheets/mpu9150.yaml",
+        "--profile",
+        "car",
+        "--runs",
+        "2",
+        "--array",
+        "1,4",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
+    let sensors = v["sensors"].as_array().unwrap();
+    let sd_g = 20.0 * DEG;
+    for (s, n) in sensors.iter().zip([1.0, 4.0]) {
+        assert_eq!(s["array"], n);
+        let a = axes(&s["filter"]["accel_bias_psd"]);
+        for (got, sd) in a.iter().zip([0.784, 0.784, 1.47]) {
+            assert_rel(*got, sd * sd / n / 1000.0, 1e-12);
+        }
+        for got in axes(&s["filter"]["gyro_bias_psd"]) {
+            assert_rel(got, sd_g * sd_g / n / 1000.0, 1e-12);
+        }
+    }
+    let md = imucheck(&[
+        "check",
+        "datasheets/mpu9150.yaml",
+        "--profile",
+        "car",
+        "--runs",
+        "2",
+        "--gyro-bias-psd",
+        "2e-12",
+        "--format",
+        "markdown",
+    ]);
+    let text = String::from_utf8_lossy(&md.stdout);
+    assert!(
+        text.contains("gyro fixed at 2e-12 rad^2/s^3; accel (bias SD)^2 / T_b per axis, T_b = 1000 s"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_psd_options_are_refused_naming_the_flag() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("--bias-psd-time", "-5 s", "> 0"),
+        ("--bias-psd-time", "0 s", "> 0"),
+        ("--bias-psd-time", "1000 m", "unknown unit"),
+        (
+            "--bias-psd-time",
+            "1000 deg/s",
+            "an angular rate, but a duration is needed",
+        ),
+        ("--bias-psd-time", "NaN s", "not a number"),
+        ("--bias-psd-time", "1000", "no unit"),
+        ("--accel-bias-psd", "-1e-7", "> 0"),
+        ("--accel-bias-psd", "0", "> 0"),
+        ("--accel-bias-psd", "NaN", "not a number"),
+        ("--accel-bias-psd", "1e-7 rad^2/s^3", "allowed: m^2/s^5"),
+        ("--gyro-bias-psd", "0 rad^2/s^3", "> 0"),
+        ("--gyro-bias-psd", "inf", "not a number"),
+        ("--gyro-bias-psd", "2e-12 deg/h", "allowed: rad^2/s^3"),
+    ];
+    for (flag, value, why) in cases {
+        for cmd in [
+            vec!["simulate", "--accel-bias", "1 mg", flag, value],
+            vec!["check", "datasheets/tactical.yaml", flag, value],
+        ] {
+            let out = imucheck(&cmd);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{cmd:?}: {err}");
+            assert!(
+                err.contains(flag) && err.contains(why) && !err.contains("panicked"),
+                "{cmd:?}: {err}"
+            );
+        }
+    }
+}
+
+/// The largest passing gyro-bias SD (rad/s) on the car at tactical
+/// higher-order errors, 100 ug/rtHz and 0.01 deg/rth, to 10 %.
+fn gyro_bias_limit(judge: &MonteCarloJudge, accel_bias: f64) -> f64 {
+    let start = 1000.0 * DEG / 3600.0;
+    let s = ErrorSds::from_levels(
+        accel_bias,
+        start,
+        100e-6 * G_0,
+        0.01 * DEG / 60.0,
+        Level::Tactical,
+        Level::Tactical,
+    );
+    let pass = judge.judge("car", &s).pass;
+    start * limit_factor(judge, &judge.profiles(), &s, Parameter::GyroBias, pass).expect("a limit")
+}
+
+#[test]
+fn the_gyro_bias_limit_rises_with_accel_bias_under_the_rule_only() {
+    // The published study: the tolerable gyro bias rises by more than 3x
+    // from 1 to 100 mg. Measured here (seed 1): 2550 -> 8660 deg/h with the
+    // rule, 2370 -> 1910 deg/h with Groves' demo PSDs held fixed.
+    let judge = |tuning| MonteCarloJudge {
+        prepared: vec![PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap()],
+        runs: 100,
+        seed: 1,
+        tuning,
+        on_point: None,
+    };
+    let rule = judge(BiasPsdTuning::default());
+    let (lo, hi) = (gyro_bias_limit(&rule, 1e-3 * G_0), gyro_bias_limit(&rule, 0.1 * G_0));
+    assert!(hi >= 2.0 * lo, "rule: {lo} -> {hi} rad/s");
+    let demo = judge(BiasPsdTuning::demo());
+    let (dlo, dhi) = (gyro_bias_limit(&demo, 1e-3 * G_0), gyro_bias_limit(&demo, 0.1 * G_0));
+    assert!(dhi < 2.0 * dlo, "fixed demo PSDs: {dlo} -> {dhi} rad/s");
+}
