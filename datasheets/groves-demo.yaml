@@ -1,7 +1,11 @@
-# A tactical-grade IMU with the error magnitudes of Groves' demos
-# (INS_GNSS_Demo_3; groves-model.md §5): the reference point that a basic
-# filter calibrates comfortably.
-name: Tactical-grade reference IMU (Groves demo values)
+# The error magnitudes of Groves' demos (INS_GNSS_Demo_3; groves-model.md
+# §5): about 1 mg, 10 deg/h, and 0.05 % scale factor and cross-axis on both
+# sensors. Its gyro scale factor and cross-axis (0.05 %) are above the
+# study's tactical level (0.03 %, 0.02 %), and that alone puts it at the
+# pass/fail edge of a basic filter (score about 2 on both profiles): a
+# marginal verdict worth seeing, not a reference point. The study's own
+# tactical level is datasheets/tactical.yaml.
+name: Groves demo IMU (INS_GNSS_Demo_3 magnitudes)
 source: "Groves, Principles of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed., MATLAB INS_GNSS_Demo_3 (groves-model.md §5): ~1 mg, ~10 deg/h, 100 ug/rtHz, 0.01 deg/rth, 0.05 % SF and cross-axis, 1 deg/h/g"
 sigma: 1
 accelerometer:
