@@ -55,8 +55,10 @@ fn car_follows_profile_2_and_matches_the_published_statistics() {
 fn quadcopter_matches_the_published_statistics() {
     let q = imucheck::motion::builtin::quadcopter().render();
     let s = stats(&q);
-    within(s.k_f, 0.2302, 0.30, "quadcopter k_f");
-    within(s.k_w, 0.042038, 0.30, "quadcopter k_w");
+    // Issue 7: both within 10 % of the published figures (0.2319 and
+    // 0.04298 measured, +0.7 % and +2.2 %).
+    within(s.k_f, 0.2302, 0.10, "quadcopter k_f");
+    within(s.k_w, 0.042038, 0.10, "quadcopter k_w");
     assert_eq!(q.rows.len(), 12_001);
     let horiz = q.rows.iter().map(|r| r.v_eb_n.xy().norm()).fold(0.0, f64::max);
     assert!((horiz - 10.0).abs() < 1e-6, "top horizontal speed {horiz}");
