@@ -57,7 +57,7 @@ pub struct RunOptions {
     /// Seed of the run streams.
     #[arg(long, default_value = "1")]
     pub seed: String,
-    /// T_b of the filter's bias random-walk PSDs, per axis (bias SD)^2 / T_b (docs: method.md §1).
+    /// T_b of the filter's bias random-walk PSDs: per axis (bias SD)^2 / T_b.
     #[arg(long, default_value = "1000 s", allow_hyphen_values = true)]
     pub bias_psd_time: String,
     /// Fix the filter's accelerometer bias random-walk PSD (m^2/s^5) instead of the rule.

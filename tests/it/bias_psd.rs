@@ -20,28 +20,27 @@ fn imucheck(args: &[&str]) -> Output {
         .unwrap()
 }
 
-/// A 4-run car point at 3 mg, 30 deg/h, tactical higher-order errors.
+/// A car point at 3 mg, 30 deg/h, tactical higher-order errors (biases
+/// unlike Groves' demo values, so the rule's PSDs differ from his).
+const POINT: [&str; 13] = [
+    "simulate",
+    "--accel-bias",
+    "3 mg",
+    "--gyro-bias",
+    "30 deg/h",
+    "--accel-noise",
+    "100 ug/rtHz",
+    "--gyro-noise",
+    "0.01 deg/rth",
+    "--accel-ho",
+    "tactical",
+    "--gyro-ho",
+    "tactical",
+];
+
+/// [`POINT`] with 4 runs, as JSON.
 fn simulate_json(extra: &[&str]) -> serde_json::Value {
-    let base = [
-        "simulate",
-        "--runs",
-        "4",
-        "--accel-bias",
-        "3 mg",
-        "--gyro-bias",
-        "30 deg/h",
-        "--accel-noise",
-        "100 ug/rtHz",
-        "--gyro-noise",
-        "0.01 deg/rth",
-        "--accel-ho",
-        "tactical",
-        "--gyro-ho",
-        "tactical",
-        "--format",
-        "json",
-    ];
-    let out = imucheck(&[&base[..], extra].concat());
+    let out = imucheck(&[&POINT[..], &["--runs", "4", "--format", "json"], extra].concat());
     assert!(
         out.status.code().unwrap() < 2,
         "{}",
@@ -109,23 +108,7 @@ fn a_fixed_psd_overrides_only_its_sensor() {
     assert_eq!(both["filter"]["bias_psd_rule"], "fixed");
     assert_eq!(both["filter"]["bias_psd_time_s"], serde_json::Value::Null);
     // The rule is in the human report too.
-    let out = imucheck(&[
-        "simulate",
-        "--runs",
-        "2",
-        "--accel-bias",
-        "3 mg",
-        "--gyro-bias",
-        "30 deg/h",
-        "--accel-noise",
-        "100 ug/rtHz",
-        "--gyro-noise",
-        "0.01 deg/rth",
-        "--accel-ho",
-        "tactical",
-        "--gyro-ho",
-        "tactical",
-    ]);
+    let out = imucheck(&[&POINT[..], &["--runs", "2"]].concat());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("(bias SD)^2 / T_b per axis, T_b = 1000 s"), "{text}");
 }
