@@ -130,9 +130,10 @@ fn kf_epoch(bencher: divan::Bencher) {
         )>,
     );
     impl Observer for Grab {
+        const WANTS_COVARIANCE: bool = true;
         fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
             if e.k == 10_000 {
-                self.0 = Some((*e.nav, *e.bias, *e.p, *e.fix));
+                self.0 = Some((*e.nav, *e.bias, *e.p.expect("asked for"), *e.fix));
             }
         }
     }

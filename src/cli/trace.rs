@@ -77,7 +77,7 @@ impl Observer for TraceRecorder {
     fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
         let t = e.truth.t;
         row(&mut self.bias, t, e.bias.b_a.iter().chain(e.bias.b_g.iter()).copied());
-        row(&mut self.kf_sd, t, (0..15).map(|i| e.p[(i, i)].sqrt()));
+        row(&mut self.kf_sd, t, (0..15).map(|i| e.p_diag[i].sqrt()));
         row(&mut self.clock, t, e.fix.clock);
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod gnss_source;
 pub mod montecarlo;
+pub mod noise;
 pub mod point;
 pub mod run;
 pub mod score;

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
+use crate::mc::noise::{NormalLanes, splitmix64_mix};
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds, ErrorVariates, tune};
 use crate::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
 use crate::mc::score::{StateScore, score_states, worst};
@@ -85,19 +86,28 @@ pub struct PointSpec {
     pub seed: u64,
 }
 
-/// SplitMix64 finalizer (Steele, Lea & Flood 2014): decorrelates keys.
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+/// SplitMix64 (Steele, Lea & Flood 2014), one step: decorrelates keys.
+fn splitmix64(z: u64) -> u64 {
+    splitmix64_mix(z.wrapping_add(0x9E37_79B9_7F4A_7C15))
 }
 
-/// The random stream of run `run` under `seed`: Xoshiro256++, seeded from
-/// SplitMix64(SplitMix64(seed) + run).
+/// The key of run `run` under `seed`: SplitMix64(SplitMix64(seed) + run).
+pub fn run_key(seed: u64, run: u64) -> u64 {
+    splitmix64(splitmix64(seed).wrapping_add(run))
+}
+
+/// The random stream of run `run` under `seed` for its systematic errors
+/// and GNSS errors: Xoshiro256++ seeded from [`run_key`].
 pub fn run_rng(seed: u64, run: u64) -> rand_xoshiro::Xoshiro256PlusPlus {
     use rand_xoshiro::rand_core::SeedableRng;
-    rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(splitmix64(splitmix64(seed).wrapping_add(run)))
+    rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(run_key(seed, run))
+}
+
+/// The key of run `run`'s IMU-noise stream (Xoshiro256++ in
+/// [`crate::mc::noise`]): SplitMix64 of the run key with "noise" mixed in,
+/// so the two streams share no state.
+pub fn noise_key(seed: u64, run: u64) -> u64 {
+    splitmix64(run_key(seed, run) ^ 0x006E_6F69_7365)
 }
 
 /// Attitude errors at or beyond this angle count as a blown-up run
@@ -144,7 +154,7 @@ impl Observer for Recorder {
             err[BA + i] = dba[i];
             err[BG + i] = dbg[i];
         }
-        let sig = std::array::from_fn(|i| e.p[(i, i)].sqrt());
+        let sig = std::array::from_fn(|i| e.p_diag[i].sqrt());
         self.rec.errors.push(err);
         self.rec.sigmas.push(sig);
     }
@@ -156,8 +166,34 @@ pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> Run
     r
 }
 
-/// Runs simulated together in lockstep (see [`crate::sim::lanes`]).
-pub const LANES: usize = 4;
+/// Runs simulated together in lockstep (see [`crate::sim::lanes`]): eight,
+/// two AVX2 registers per quantity (measured a little faster than four,
+/// benches/vs_naive.sh); a remainder of four or more goes as a group of
+/// four, the rest singly. Any width gives the same per-run numbers.
+pub const LANES: usize = 8;
+
+/// The lockstep groups of `runs` runs, in run order: (first run, width).
+pub fn lane_groups(runs: usize) -> Vec<(usize, usize)> {
+    let mut groups = Vec::new();
+    let mut first = 0;
+    for width in [LANES, 4, 1] {
+        while runs - first >= width {
+            groups.push((first, width));
+            first += width;
+        }
+    }
+    groups
+}
+
+/// The runs of one lockstep group.
+pub fn simulate_group(prep: &PreparedProfile, spec: &PointSpec, (first, width): (usize, usize)) -> Vec<RunRecord> {
+    let ids = |l: usize| first + l;
+    match width {
+        LANES => simulate_runs::<LANES>(prep, spec, std::array::from_fn(ids)).into(),
+        4 => simulate_runs::<4>(prep, spec, std::array::from_fn(ids)).into(),
+        _ => (first..first + width).map(|i| simulate_run(prep, spec, i)).collect(),
+    }
+}
 
 /// Simulate runs `runs` of a point in lockstep; each lane's result is the
 /// same as [`simulate_run`]'s for that run.
@@ -184,6 +220,7 @@ pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, r
         }
     });
     let mut gnss: [LinearizedGnss; L] = std::array::from_fn(|_| LinearizedGnss::new(&prep.geometry));
+    let mut noise = NormalLanes::new(runs.map(|r| noise_key(spec.seed, r as u64)));
     let outcomes = run_lc_lanes(
         &prep.truth,
         &imu,
@@ -191,6 +228,7 @@ pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, r
         &[kf_one; L],
         prep.gnss.epoch_interval,
         &mut gnss,
+        &mut noise,
         &mut rngs,
         &mut obs,
     );
@@ -245,14 +283,12 @@ pub const SAMPLE_RUNS: usize = 5;
 
 /// Run and score one point.
 pub fn run_point(prep: &PreparedProfile, spec: &PointSpec) -> PointResult {
-    // Groups of LANES runs in lockstep, the remainder singly; lanes are
+    // Lockstep groups in parallel, collected in run order; lanes are
     // independent, so the grouping does not change any run's numbers.
-    let groups = spec.runs / LANES;
-    let mut records: Vec<RunRecord> = (0..groups)
+    let records: Vec<RunRecord> = lane_groups(spec.runs)
         .into_par_iter()
-        .flat_map_iter(|g| simulate_runs::<LANES>(prep, spec, std::array::from_fn(|l| g * LANES + l)))
+        .flat_map_iter(|g| simulate_group(prep, spec, g))
         .collect();
-    records.extend((groups * LANES..spec.runs).map(|i| simulate_run(prep, spec, i)));
     aggregate(prep, spec, &records)
 }
 

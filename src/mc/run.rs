@@ -13,13 +13,14 @@ use nalgebra::Vector3;
 use rand::Rng;
 
 use crate::mc::gnss_source::{GnssSource, SimulatedGnss};
+use crate::mc::noise::NormalLanes;
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::earth::radii_of_curvature;
 use crate::sim::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
-use crate::sim::kf::{ImuBias, KfConfig, KfError, Mat15, initialize_p_matrix, lc_kf_epoch};
-use crate::sim::lanes::{ImuLanes, NavLanes, nav_equations_lanes_dispatch, use_avx2};
+use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
+use crate::sim::lanes::{ImuLanes, NavLanes, Simd, imu_lanes_sample_dispatch, nav_equations_lanes_dispatch};
 use crate::sim::nav::{NavState, nav_equations_ecef};
 
 /// Initialization errors (Groves' `initialization_errors`), NED, SI.
@@ -40,7 +41,10 @@ pub struct KfEpoch<'a> {
     pub k: usize,
     pub nav: &'a NavState,
     pub bias: &'a ImuBias,
-    pub p: &'a Mat15,
+    /// The filter's variances, P's diagonal.
+    pub p_diag: &'a [f64; 15],
+    /// The whole P, for observers that ask ([`Observer::WANTS_COVARIANCE`]).
+    pub p: Option<&'a Mat15>,
     pub fix: &'a GnssFix,
     pub truth: &'a TruthEpoch,
 }
@@ -51,6 +55,8 @@ pub trait Observer {
     /// Whether [`Observer::imu_epoch`] wants calls (building a solution per
     /// IMU epoch costs time the Monte Carlo engine does not spend).
     const WANTS_IMU_EPOCHS: bool = true;
+    /// Whether [`KfEpoch::p`] should carry the whole covariance.
+    const WANTS_COVARIANCE: bool = false;
     /// The solution at t = 0. In INS mode `init` carries the initialization
     /// errors, which the reference records instead of computing them.
     fn initial(&mut self, _nav: &NavState, _truth: &TruthEpoch, _init: Option<&InitErrors>) {}
@@ -67,6 +73,7 @@ impl Observer for () {
 
 impl<O: Observer> Observer for &mut O {
     const WANTS_IMU_EPOCHS: bool = O::WANTS_IMU_EPOCHS;
+    const WANTS_COVARIANCE: bool = O::WANTS_COVARIANCE;
     fn initial(&mut self, nav: &NavState, truth: &TruthEpoch, init: Option<&InitErrors>) {
         (**self).initial(nav, truth, init)
     }
@@ -239,6 +246,8 @@ pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
     rng: &mut R,
     obs: &mut O,
 ) -> RunOutcome {
+    // The IMU noise stream is keyed by the run's first draw.
+    let mut noise = NormalLanes::new([rng.next_u64()]);
     let [outcome] = run_lc_lanes(
         truth,
         &[*imu],
@@ -246,6 +255,7 @@ pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
         &[*kf],
         epoch_interval,
         &mut [gnss],
+        &mut noise,
         &mut [rng],
         &mut [obs],
     );
@@ -255,8 +265,9 @@ pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
 /// The loosely-coupled driver for `L` independent runs in lockstep
 /// ([`crate::sim::lanes`]): covariance propagated only at GNSS epochs, `>=`
 /// epoch test, the KF fed this epoch's corrected f_ib_b and the previous
-/// epoch's latitude (groves-model.md §8.6). Lane l consumes its own random
-/// stream exactly as a single run would.
+/// epoch's latitude (groves-model.md §8.6). Lane l's IMU noise comes from
+/// its stream in `noise`, its GNSS errors from `rngs[l]`, exactly as a
+/// single run's would.
 #[allow(clippy::too_many_arguments)]
 pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     truth: &Truth,
@@ -265,6 +276,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     kf: &[KfConfig; L],
     epoch_interval: f64,
     gnss: &mut [G; L],
+    noise: &mut NormalLanes<L>,
     rngs: &mut [R; L],
     obs: &mut [O; L],
 ) -> [RunOutcome; L] {
@@ -281,8 +293,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         v_eb_e: Vector3::zeros(),
         c_b_e: nalgebra::Matrix3::identity(),
     }; L];
-    let mut p: [Mat15; L] = std::array::from_fn(|l| initialize_p_matrix(&kf[l]));
-    let mut bias = [ImuBias::default(); L];
+    let mut filter = KfLanes::new(kf);
     for l in 0..L {
         // t = 0: the first fix (Groves: from the Earth's centre).
         match gnss[l].initial_fix(truth, &mut rngs[l]) {
@@ -304,88 +315,84 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             c_b_e,
         };
         obs[l].initial(&states[l], e0, None);
-        obs[l].kf_epoch(&KfEpoch {
-            k: 0,
-            nav: &states[l],
-            bias: &bias[l],
-            p: &p[l],
-            fix: &fix[l],
-            truth: e0,
-        });
+        report_kf_epoch(&mut obs[l], 0, &states[l], &filter, l, &fix[l], e0);
     }
     let mut nav = NavLanes::from_states(&states);
     let mut imu_lanes = ImuLanes::new(imu);
-    let avx2 = L > 1 && use_avx2();
-    let mut z = [[0.0; L]; 6];
+    let simd = if L > 1 { Simd::detect() } else { Simd::Portable };
     let mut time_last_gnss = e0.t;
     let mut kf_epochs = 0usize;
     let mut f_ib_b = [[0.0; L]; 3];
     let mut omega_ib_b = [[0.0; L]; 3];
     for k in 1..truth.len() {
         let te = &truth.epochs[k];
-        for l in 0..L {
-            if alive[l] {
-                let (z_a, z_g) = draw_imu_noise(&mut rngs[l]);
-                for i in 0..3 {
-                    z[i][l] = z_a[i];
-                    z[3 + i][l] = z_g[i];
-                }
-            }
-        }
-        imu_lanes.sample_dispatch(
-            avx2,
+        let z = noise.epoch(simd);
+        imu_lanes_sample_dispatch(
+            simd,
+            &mut imu_lanes,
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
-            &z,
+            z,
             &mut f_ib_b,
             &mut omega_ib_b,
         );
-        for l in 0..L {
-            for i in 0..3 {
-                f_ib_b[i][l] -= bias[l].b_a[i];
-                omega_ib_b[i][l] -= bias[l].b_g[i];
+        for i in 0..3 {
+            for l in 0..L {
+                f_ib_b[i][l] -= filter.b_a[i][l];
+                omega_ib_b[i][l] -= filter.b_g[i][l];
             }
         }
         // The filter needs the previous epoch's position (for est_L_b) only
         // at filter epochs: keep it only then.
         let prev_r = (te.t - time_last_gnss >= epoch_interval).then_some(nav.r);
-        nav_equations_lanes_dispatch(avx2, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
+        nav_equations_lanes_dispatch(simd, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
         if let Some(prev_r) = prev_r {
             let tau_s = te.t - time_last_gnss;
             time_last_gnss = te.t;
             kf_epochs += 1;
             let full = kf_epochs.is_multiple_of(FULL_CHECK_EVERY) || k + 1 == truth.len();
+            let mut input = KfInput {
+                r_ea_e: [[0.0; L]; 3],
+                v_ea_e: [[0.0; L]; 3],
+                meas_f_ib_b: f_ib_b,
+                est_l_b_old: [0.0; L],
+            };
             for l in 0..L {
                 if !alive[l] {
                     continue;
                 }
-                let f_l = Vector3::new(f_ib_b[0][l], f_ib_b[1][l], f_ib_b[2][l]);
-                let step = kf_step(
-                    truth,
-                    k,
-                    tau_s,
-                    &mut nav,
-                    l,
-                    &prev_r,
-                    &f_l,
-                    &mut fix[l],
-                    &mut bias[l],
-                    &mut p[l],
-                    &kf[l],
-                    full,
-                    &mut gnss[l],
-                    &mut rngs[l],
-                );
-                match step {
-                    Ok(state) => obs[l].kf_epoch(&KfEpoch {
-                        k,
-                        nav: &state,
-                        bias: &bias[l],
-                        p: &p[l],
-                        fix: &fix[l],
-                        truth: te,
-                    }),
+                match gnss[l].fix(truth, k, &fix[l], &mut rngs[l]) {
+                    Ok(f) => fix[l] = f,
+                    Err(reason) => {
+                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
+                        alive[l] = false;
+                        continue;
+                    }
+                }
+                for i in 0..3 {
+                    input.r_ea_e[i][l] = fix[l].r_ea_e[i];
+                    input.v_ea_e[i][l] = fix[l].v_ea_e[i];
+                }
+                // The reference's est_L_b: latitude of the previous epoch's solution.
+                let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
+                input.est_l_b_old[l] = est_l_b;
+            }
+            let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
+            for l in 0..L {
+                if !alive[l] {
+                    continue;
+                }
+                let state = nav.get(l);
+                let checked = results[l]
+                    .map_err(|e| match e {
+                        KfError::NonFinite => "filter covariance is not finite".to_string(),
+                        KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
+                    })
+                    .and_then(|()| check_covariance_lane(&filter, l, full))
+                    .and_then(|()| nav_blown_up(&state).map_or(Ok(()), |r| Err(r.to_string())));
+                match checked {
+                    Ok(()) => report_kf_epoch(&mut obs[l], k, &state, &filter, l, &fix[l], te),
                     Err(reason) => {
                         outcome[l] = RunOutcome::Diverged { t: te.t, reason };
                         alive[l] = false;
@@ -397,8 +404,8 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             if !alive[l] {
                 continue;
             }
-            // Blow-ups are caught at filter epochs (in kf_step) and here at
-            // the end: a non-finite solution stays non-finite until then.
+            // Blow-ups are caught at filter epochs and here at the end: a
+            // non-finite solution stays non-finite until then.
             if O::WANTS_IMU_EPOCHS || k + 1 == truth.len() {
                 let state = nav.get(l);
                 if k + 1 == truth.len()
@@ -418,37 +425,39 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     outcome
 }
 
-/// One lane's filter epoch: GNSS fix, Kalman update, covariance and
-/// blow-up checks. Returns the corrected solution.
-#[allow(clippy::too_many_arguments)]
-fn kf_step<R: Rng, G: GnssSource, const L: usize>(
-    truth: &Truth,
+/// Hand lane `l`'s filter state to its observer.
+fn report_kf_epoch<O: Observer, const L: usize>(
+    obs: &mut O,
     k: usize,
-    tau_s: f64,
-    nav: &mut NavLanes<L>,
+    nav: &NavState,
+    filter: &KfLanes<L>,
     l: usize,
-    prev_r: &[[f64; L]; 3],
-    f_ib_b: &Vector3<f64>,
-    fix: &mut GnssFix,
-    bias: &mut ImuBias,
-    p: &mut Mat15,
-    kf: &KfConfig,
-    full_check: bool,
-    gnss: &mut G,
-    rng: &mut R,
-) -> Result<NavState, String> {
-    *fix = gnss.fix(truth, k, fix, rng)?;
-    // The reference's est_L_b: latitude of the previous epoch's solution.
-    let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
-    let mut state = nav.get(l);
-    lc_kf_epoch(fix, tau_s, &mut state, bias, p, f_ib_b, est_l_b, kf).map_err(|e| match e {
-        KfError::NonFinite => "filter covariance is not finite".to_string(),
-        KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
-    })?;
-    check_covariance_with(p, full_check)?;
-    if let Some(reason) = nav_blown_up(&state) {
-        return Err(reason.into());
+    fix: &GnssFix,
+    truth: &TruthEpoch,
+) {
+    let p = O::WANTS_COVARIANCE.then(|| filter.p(l));
+    obs.kf_epoch(&KfEpoch {
+        k,
+        nav,
+        bias: &filter.bias(l),
+        p_diag: &filter.p_diag(l),
+        p: p.as_ref(),
+        fix,
+        truth,
+    });
+}
+
+/// [`check_covariance_with`] on lane `l`: the cheap checks read the lane in
+/// place; the full one (every [`FULL_CHECK_EVERY`] epochs) copies it out.
+fn check_covariance_lane<const L: usize>(filter: &KfLanes<L>, l: usize, full: bool) -> Result<(), String> {
+    if full {
+        return check_covariance_with(&filter.p(l), true);
     }
-    nav.set(l, &state);
-    Ok(state)
+    if !filter.p.iter().all(|v| v[l].is_finite()) {
+        return Err("filter covariance is not finite".into());
+    }
+    match filter.p_diag(l).iter().position(|&d| d <= 0.0) {
+        Some(i) => Err(format!("filter variance of state {i} is not positive")),
+        None => Ok(()),
+    }
 }

@@ -8,11 +8,12 @@
 //! INS minus truth.
 #![allow(non_snake_case)]
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 use crate::sim::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
 use crate::sim::frames::skew;
 use crate::sim::gnss::GnssFix;
+use crate::sim::lanes::NavLanes;
 use crate::sim::nav::NavState;
 
 /// State offsets (Groves' order).
@@ -26,7 +27,7 @@ pub const N_STATES: usize = 15;
 
 pub type Mat15 = SMatrix<f64, 15, 15>;
 pub type Vec15 = SVector<f64, 15>;
-type Mat15x6 = SMatrix<f64, 15, 6>;
+#[cfg(test)]
 type Mat6 = SMatrix<f64, 6, 6>;
 
 /// Filter tuning, SI. Names follow Groves' `LC_KF_config`.
@@ -77,90 +78,401 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
     p
 }
 
-/// Inverse of a symmetric positive-definite 6 x 6 matrix through its
-/// Cholesky factor (None if it is not positive definite).
+/// The filter state of `L` runs in lockstep, structure of arrays (as
+/// [`crate::sim::lanes`]): P column-major (`p[i + 15 j][l]`), and the
+/// accumulated bias estimates.
+#[derive(Clone, Copy, Debug)]
+pub struct KfLanes<const L: usize> {
+    pub p: [[f64; L]; N_STATES * N_STATES],
+    pub b_a: [[f64; L]; 3],
+    pub b_g: [[f64; L]; 3],
+}
+
+impl<const L: usize> KfLanes<L> {
+    /// P0 of each lane's configuration, zero bias estimates.
+    pub fn new(configs: &[KfConfig; L]) -> Self {
+        let mut k = KfLanes {
+            p: [[0.0; L]; N_STATES * N_STATES],
+            b_a: [[0.0; L]; 3],
+            b_g: [[0.0; L]; 3],
+        };
+        for (l, c) in configs.iter().enumerate() {
+            k.set_p(l, &initialize_p_matrix(c));
+        }
+        k
+    }
+
+    /// Lane `l`'s P.
+    pub fn p(&self, l: usize) -> Mat15 {
+        Mat15::from_fn(|i, j| self.p[i + N_STATES * j][l])
+    }
+
+    pub fn set_p(&mut self, l: usize, p: &Mat15) {
+        for (v, x) in self.p.iter_mut().zip(p.as_slice()) {
+            v[l] = *x;
+        }
+    }
+
+    /// Lane `l`'s variances, P's diagonal.
+    pub fn p_diag(&self, l: usize) -> [f64; N_STATES] {
+        std::array::from_fn(|i| self.p[i * (N_STATES + 1)][l])
+    }
+
+    /// Lane `l`'s bias estimates.
+    pub fn bias(&self, l: usize) -> ImuBias {
+        ImuBias {
+            b_a: Vector3::new(self.b_a[0][l], self.b_a[1][l], self.b_a[2][l]),
+            b_g: Vector3::new(self.b_g[0][l], self.b_g[1][l], self.b_g[2][l]),
+        }
+    }
+
+    pub fn set_bias(&mut self, l: usize, b: &ImuBias) {
+        for i in 0..3 {
+            self.b_a[i][l] = b.b_a[i];
+            self.b_g[i][l] = b.b_g[i];
+        }
+    }
+}
+
+/// What one filter epoch takes besides the state, per lane: the GNSS fix,
+/// the single current (bias-corrected) specific force and the latitude of
+/// the previous IMU epoch's solution (as the reference).
+#[derive(Clone, Copy, Debug)]
+pub struct KfInput<const L: usize> {
+    pub r_ea_e: [[f64; L]; 3],
+    pub v_ea_e: [[f64; L]; 3],
+    pub meas_f_ib_b: [[f64; L]; 3],
+    pub est_l_b_old: [f64; L],
+}
+
+/// 3 x 3 blocks, row-major, one per lane.
+type Block<const L: usize> = [[f64; L]; 9];
+
+/// The sparse 15 x 15 column `x[.][l]` <- Phi x: Phi = I + D with D's
+/// non-zero blocks of Groves (14.50).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn apply_transition<const L: usize>(
+    x: &mut [[f64; L]],
+    aa: &[f64; 9],
+    vv: &[f64; 9],
+    c_tau: &Block<L>,
+    va: &Block<L>,
+    vp: &Block<L>,
+    tau_s: f64,
+) {
+    for l in 0..L {
+        let v3 = |o: usize| [x[o][l], x[o + 1][l], x[o + 2][l]];
+        let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
+        for i in 0..3 {
+            let r = 3 * i;
+            let d_att = (aa[r] * att[0] + aa[r + 1] * att[1] + aa[r + 2] * att[2])
+                + (c_tau[r][l] * bg[0] + c_tau[r + 1][l] * bg[1] + c_tau[r + 2][l] * bg[2]);
+            let d_vel = (va[r][l] * att[0] + va[r + 1][l] * att[1] + va[r + 2][l] * att[2])
+                + (vv[r] * vel[0] + vv[r + 1] * vel[1] + vv[r + 2] * vel[2])
+                + (vp[r][l] * pos[0] + vp[r + 1][l] * pos[1] + vp[r + 2][l] * pos[2])
+                + (c_tau[r][l] * ba[0] + c_tau[r + 1][l] * ba[1] + c_tau[r + 2][l] * ba[2]);
+            x[ATT + i][l] += d_att;
+            x[VEL + i][l] += d_vel;
+            x[POS + i][l] += tau_s * vel[i];
+        }
+    }
+}
+
+/// Column `dst` of `p` += c * column `src` of `a` (15 x 15, column-major).
+#[inline(always)]
+fn axpy_column<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: usize, src: usize, c: &[f64; L]) {
+    let d = &mut p[dst * N_STATES..(dst + 1) * N_STATES];
+    let s = &a[src * N_STATES..(src + 1) * N_STATES];
+    for (x, y) in d.iter_mut().zip(s) {
+        for l in 0..L {
+            x[l] += c[l] * y[l];
+        }
+    }
+}
+
+/// The inverse of each lane's symmetric positive-definite 6 x 6 `s`
+/// (column-major) through its Cholesky factor; `ok[l]` false where lane
+/// l's is not positive definite.
+#[inline(always)]
 #[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
-fn inverse_spd6(s: &Mat6) -> Option<Mat6> {
-    let mut l = [[0.0f64; 6]; 6];
+fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) -> [[f64; L]; 36] {
+    let mut lo = [[[0.0f64; L]; 6]; 6];
     for j in 0..6 {
-        let mut d = s[(j, j)];
+        let mut d = s[j + 6 * j];
         for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return None;
-        }
-        let ljj = d.sqrt();
-        l[j][j] = ljj;
-        for i in (j + 1)..6 {
-            let mut v = s[(i, j)];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k];
+            for l in 0..L {
+                d[l] -= lo[j][k][l] * lo[j][k][l];
             }
-            l[i][j] = v / ljj;
+        }
+        let mut ljj = [0.0; L];
+        for l in 0..L {
+            // A lane that is not positive definite carries on with 1 (its
+            // result is discarded), so it cannot disturb the others.
+            let good = d[l] > 0.0;
+            ok[l] &= good;
+            ljj[l] = if good { d[l].sqrt() } else { 1.0 };
+        }
+        lo[j][j] = ljj;
+        for i in (j + 1)..6 {
+            let mut v = s[i + 6 * j];
+            for k in 0..j {
+                for l in 0..L {
+                    v[l] -= lo[i][k][l] * lo[j][k][l];
+                }
+            }
+            for l in 0..L {
+                lo[i][j][l] = v[l] / ljj[l];
+            }
         }
     }
     // inv(L) by forward substitution, then inv(S) = inv(L)' inv(L).
-    let mut li = [[0.0f64; 6]; 6];
+    let mut li = [[[0.0f64; L]; 6]; 6];
     for j in 0..6 {
-        li[j][j] = 1.0 / l[j][j];
+        for l in 0..L {
+            li[j][j][l] = 1.0 / lo[j][j][l];
+        }
         for i in (j + 1)..6 {
-            let mut v = 0.0;
+            let mut v = [0.0; L];
             for k in j..i {
-                v -= l[i][k] * li[k][j];
+                for l in 0..L {
+                    v[l] -= lo[i][k][l] * li[k][j][l];
+                }
             }
-            li[i][j] = v / l[i][i];
+            for l in 0..L {
+                li[i][j][l] = v[l] / lo[i][i][l];
+            }
         }
     }
-    let mut out = Mat6::zeros();
+    let mut out = [[0.0; L]; 36];
     for i in 0..6 {
         for j in 0..=i {
-            let mut v = 0.0;
+            let mut v = [0.0; L];
             for k in i..6 {
-                v += li[k][i] * li[k][j];
+                for l in 0..L {
+                    v[l] += li[k][i][l] * li[k][j][l];
+                }
             }
-            out[(i, j)] = v;
-            out[(j, i)] = v;
+            out[i + 6 * j] = v;
+            out[j + 6 * i] = v;
         }
     }
-    Some(out)
+    out
 }
 
-/// Column `dst` of the column-major 15 x 15 `ps` += c * column `src` of `a`.
+/// One filter epoch of `L` runs in lockstep over the same `tau_s`:
+/// propagate P, update with each lane's GNSS fix, correct each lane's
+/// navigation solution (closed loop) and accumulate its bias estimates.
+/// Each lane's arithmetic is the same whatever `L` is. A lane whose
+/// innovation covariance is not finite or not positive definite gets its
+/// error and is left as it was.
 #[inline(always)]
-fn axpy_column(ps: &mut [f64], a: &[f64; N_STATES * N_STATES], dst: usize, src: usize, c: f64) {
-    let d = &mut ps[dst * N_STATES..(dst + 1) * N_STATES];
-    let s = &a[src * N_STATES..(src + 1) * N_STATES];
-    for (x, y) in d.iter_mut().zip(s) {
-        *x += c * y;
-    }
-}
-
-/// The non-identity blocks of Phi - I (Groves (14.50)).
-struct Transition {
-    aa: Matrix3<f64>,
-    ag: Matrix3<f64>,
-    va: Matrix3<f64>,
-    vv: Matrix3<f64>,
-    vp: Matrix3<f64>,
-    vb: Matrix3<f64>,
+pub fn lc_kf_epoch_lanes<const L: usize>(
     tau_s: f64,
-}
+    nav: &mut NavLanes<L>,
+    kf: &mut KfLanes<L>,
+    input: &KfInput<L>,
+    config: &[KfConfig; L],
+) -> [Result<(), KfError>; L] {
+    let c_b_e = nav.c;
 
-impl Transition {
-    /// x <- Phi x for one 15-vector (a column).
-    #[inline]
-    fn apply(&self, x: &mut [f64]) {
-        let v3 = |o: usize| Vector3::new(x[o], x[o + 1], x[o + 2]);
-        let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
-        let d_att = self.aa * att + self.ag * bg;
-        let d_vel = self.va * att + self.vv * vel + self.vp * pos + self.vb * ba;
+    // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
+    // D non-zero only in these blocks; P is propagated block by block.
+    let omega = skew(&omega_ie_e());
+    let aa: [f64; 9] = std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s);
+    let vv: [f64; 9] = std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s);
+    // C_b_e tau_s: both the attitude-gyro-bias and velocity-accel-bias blocks.
+    let c_tau: Block<L> = std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s));
+    let mut va: Block<L> = [[0.0; L]; 9];
+    let mut vp: Block<L> = [[0.0; L]; 9];
+    for l in 0..L {
+        let f = &input.meas_f_ib_b;
+        // -tau_s [C_b_e f x]
+        let cf: [f64; 3] = std::array::from_fn(|i| {
+            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
+        });
+        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
+        for k in 0..9 {
+            va[k][l] = -tau_s * sk[k];
+        }
+        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+        let g = gravity_ecef(&r);
+        let res = geocentric_radius(input.est_l_b_old[l]);
+        let norm = r.norm();
         for i in 0..3 {
-            x[ATT + i] += d_att[i];
-            x[VEL + i] += d_vel[i];
-            x[POS + i] += self.tau_s * vel[i];
+            let a = -tau_s * 2.0 * g[i] / res;
+            for j in 0..3 {
+                vp[3 * i + j][l] = a * r[j] / norm;
+            }
         }
     }
+
+    // 2. System noise. Groves (14.82)
+    let mut q_half = [[0.0; L]; N_STATES];
+    for (l, c) in config.iter().enumerate() {
+        for i in 0..3 {
+            q_half[ATT + i][l] = 0.5 * (c.gyro_noise_psd * tau_s);
+            q_half[VEL + i][l] = 0.5 * (c.accel_noise_psd * tau_s);
+            q_half[BA + i][l] = 0.5 * (c.accel_bias_psd[i] * tau_s);
+            q_half[BG + i][l] = 0.5 * (c.gyro_bias_psd[i] * tau_s);
+        }
+    }
+
+    // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
+    // P- = Phi (P+ + Q/2) Phi' + Q/2: A = Phi M (M = P+ + Q/2) column by
+    // column, then A Phi' = A + A D' as combinations of A's columns.
+    let p = &mut kf.p;
+    for i in 0..N_STATES {
+        for l in 0..L {
+            p[i * (N_STATES + 1)][l] += q_half[i][l];
+        }
+    }
+    for col in p.chunks_exact_mut(N_STATES) {
+        apply_transition(col, &aa, &vv, &c_tau, &va, &vp, tau_s);
+    }
+    let a = *p;
+    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks.
+    let bc = |v: f64| [v; L];
+    for j in 0..3 {
+        for k in 0..3 {
+            let jk = 3 * j + k;
+            axpy_column(p, &a, ATT + j, ATT + k, &bc(aa[jk]));
+            axpy_column(p, &a, ATT + j, BG + k, &c_tau[jk]);
+            axpy_column(p, &a, VEL + j, ATT + k, &va[jk]);
+            axpy_column(p, &a, VEL + j, VEL + k, &bc(vv[jk]));
+            axpy_column(p, &a, VEL + j, POS + k, &vp[jk]);
+            axpy_column(p, &a, VEL + j, BA + k, &c_tau[jk]);
+        }
+        axpy_column(p, &a, POS + j, VEL + j, &bc(tau_s));
+    }
+    for i in 0..N_STATES {
+        for l in 0..L {
+            p[i * (N_STATES + 1)][l] += q_half[i][l];
+        }
+    }
+
+    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
+    // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
+    // H P- H' + R = W(sel, :) + R.
+    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    let w: [[[f64; L]; N_STATES]; 6] = std::array::from_fn(|c| std::array::from_fn(|i| p[i + N_STATES * sel[c]]));
+    let v: [[[f64; L]; N_STATES]; 6] = std::array::from_fn(|c| std::array::from_fn(|j| p[sel[c] + N_STATES * j]));
+    let mut s = [[0.0; L]; 36];
+    for (c, wc) in w.iter().enumerate() {
+        for (r, &i) in sel.iter().enumerate() {
+            s[r + 6 * c] = wc[i];
+        }
+    }
+    for i in 0..3 {
+        for (l, cfg) in config.iter().enumerate() {
+            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
+            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
+        }
+    }
+    // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
+    // S is symmetric positive definite: invert through its Cholesky factor
+    // (a failure means the filter has lost positive definiteness).
+    let mut finite = [true; L];
+    for x in &s {
+        for l in 0..L {
+            finite[l] &= x[l].is_finite();
+        }
+    }
+    let mut spd = finite;
+    let s_inv = inverse_spd6_lanes(&s, &mut spd);
+    // K(:, c) = -sum_r W(:, r) S^-1(r, c).
+    let mut gain = [[[0.0; L]; N_STATES]; 6];
+    for (c, kc) in gain.iter_mut().enumerate() {
+        for (r, wr) in w.iter().enumerate() {
+            let coef = s_inv[r + 6 * c];
+            for (k, wi) in kc.iter_mut().zip(wr) {
+                for l in 0..L {
+                    k[l] -= wi[l] * coef[l];
+                }
+            }
+        }
+    }
+    // 8. Innovation. Groves (14.102), zero lever arm.
+    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
+        std::array::from_fn(|l| {
+            if c < 3 {
+                input.r_ea_e[c][l] - nav.r[c][l]
+            } else {
+                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
+            }
+        })
+    });
+    // 9-10. Update. Groves (3.24), (3.25): x = K dz; P+ = (I - K H) P- = P- + K V
+    let mut x = [[0.0; L]; N_STATES];
+    for (kc, dzc) in gain.iter().zip(&dz) {
+        for (xi, ki) in x.iter_mut().zip(kc) {
+            for l in 0..L {
+                xi[l] += ki[l] * dzc[l];
+            }
+        }
+    }
+    // DEVIATION from Groves (3.25): P+ is symmetric, so only its lower
+    // triangle is computed and mirrored (half the work; the reference's
+    // product differs from its own transpose by roundoff only).
+    for (j, col) in p.chunks_exact_mut(N_STATES).enumerate() {
+        for (kc, vc) in gain.iter().zip(&v) {
+            let vj = vc[j];
+            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
+                for l in 0..L {
+                    pi[l] += ki[l] * vj[l];
+                }
+            }
+        }
+    }
+    for j in 0..N_STATES {
+        for i in (j + 1)..N_STATES {
+            p[j + N_STATES * i] = p[i + N_STATES * j];
+        }
+    }
+
+    // Closed-loop correction. Groves (14.7)-(14.9); lanes whose update
+    // failed keep their navigation state and bias estimates (their P is
+    // left as computed: the run has failed).
+    let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
+    for l in 0..L {
+        if !ok[l] {
+            continue;
+        }
+        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
+        // I - [dpsi x]
+        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
+        for i in 0..3 {
+            for j in 0..3 {
+                nav.c[3 * i + j][l] =
+                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
+            }
+            nav.v[i][l] -= x[VEL + i][l];
+            nav.r[i][l] -= x[POS + i][l];
+            kf.b_a[i][l] += x[BA + i][l];
+            kf.b_g[i][l] += x[BG + i][l];
+        }
+    }
+    std::array::from_fn(|l| {
+        if !finite[l] {
+            Err(KfError::NonFinite)
+        } else if !spd[l] {
+            Err(KfError::SingularInnovation)
+        } else {
+            Ok(())
+        }
+    })
+}
+
+crate::sim::lanes::simd_copies! {
+    /// [`lc_kf_epoch_lanes`] through the copy for `simd`.
+    pub fn lc_kf_epoch_lanes_dispatch<const L: usize>(
+        tau_s: f64,
+        nav: &mut NavLanes<L>,
+        kf: &mut KfLanes<L>,
+        input: &KfInput<L>,
+        config: &[KfConfig; L],
+    ) -> [Result<(), KfError>; L] => lc_kf_epoch_lanes
 }
 
 /// Why an epoch could not be processed.
@@ -172,11 +484,9 @@ pub enum KfError {
     NonFinite,
 }
 
-/// One filter epoch: propagate P over `tau_s`, update with the GNSS fix,
-/// correct the navigation solution and accumulate the bias estimates.
-/// `meas_f_ib_b` is the single current (bias-corrected) IMU sample and
-/// `est_l_b_old` the latitude from the previous IMU epoch, as the reference.
-/// The argument list mirrors Groves' `LC_KF_Epoch` one for one.
+/// One filter epoch of one run: [`lc_kf_epoch_lanes`] with one lane. The
+/// argument list mirrors Groves' `LC_KF_Epoch` one for one; on an error
+/// nothing is changed.
 #[allow(clippy::too_many_arguments)]
 pub fn lc_kf_epoch(
     gnss: &GnssFix,
@@ -188,132 +498,21 @@ pub fn lc_kf_epoch(
     est_l_b_old: f64,
     config: &KfConfig,
 ) -> Result<(), KfError> {
-    let c_b_e = nav.c_b_e;
-    let r = nav.r_eb_e;
-    let i3 = Matrix3::identity();
-
-    // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
-    // D non-zero only in these blocks; P is propagated block by block.
-    let Omega_ie = skew(&omega_ie_e());
-    let d = Transition {
-        aa: -Omega_ie * tau_s,
-        ag: c_b_e * tau_s,
-        va: -tau_s * skew(&(c_b_e * meas_f_ib_b)),
-        vv: -2.0 * Omega_ie * tau_s,
-        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-        vp: (-tau_s * 2.0 * gravity_ecef(&r) / geocentric_radius(est_l_b_old)) * r.transpose() / r.norm(),
-        vb: c_b_e * tau_s,
-        tau_s,
+    let mut lanes = NavLanes::from_states(&[*nav]);
+    let mut kf = KfLanes::new(&[*config]);
+    kf.set_p(0, p);
+    kf.set_bias(0, bias);
+    let input = KfInput {
+        r_ea_e: gnss.r_ea_e.map(|x| [x]).into(),
+        v_ea_e: gnss.v_ea_e.map(|x| [x]).into(),
+        meas_f_ib_b: meas_f_ib_b.map(|x| [x]).into(),
+        est_l_b_old: [est_l_b_old],
     };
-
-    // 2. System noise. Groves (14.82)
-    let mut q_diag = [0.0; N_STATES];
-    for i in 0..3 {
-        q_diag[ATT + i] = config.gyro_noise_psd * tau_s;
-        q_diag[VEL + i] = config.accel_noise_psd * tau_s;
-        q_diag[BA + i] = config.accel_bias_psd[i] * tau_s;
-        q_diag[BG + i] = config.gyro_bias_psd[i] * tau_s;
-    }
-
-    // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
-    // P- = Phi (P+ + Q/2) Phi' + Q/2: A = Phi M (M = P+ + Q/2) column by
-    // column, then A Phi' = A + A D' as combinations of A's columns.
-    let mut p_prop = *p;
-    for i in 0..N_STATES {
-        p_prop[(i, i)] += 0.5 * q_diag[i];
-    }
-    let ps = p_prop.as_mut_slice();
-    for col in ps.chunks_exact_mut(N_STATES) {
-        d.apply(col);
-    }
-    let a = *p_prop
-        .as_slice()
-        .first_chunk::<{ N_STATES * N_STATES }>()
-        .expect("15 x 15");
-    let ps = p_prop.as_mut_slice();
-    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks.
-    let mut axpy = |dst: usize, src: usize, c: f64| axpy_column(ps, &a, dst, src, c);
-    for j in 0..3 {
-        for k in 0..3 {
-            axpy(ATT + j, ATT + k, d.aa[(j, k)]);
-            axpy(ATT + j, BG + k, d.ag[(j, k)]);
-            axpy(VEL + j, ATT + k, d.va[(j, k)]);
-            axpy(VEL + j, VEL + k, d.vv[(j, k)]);
-            axpy(VEL + j, POS + k, d.vp[(j, k)]);
-            axpy(VEL + j, BA + k, d.vb[(j, k)]);
-        }
-        axpy(POS + j, VEL + j, d.tau_s);
-    }
-    for i in 0..N_STATES {
-        p_prop[(i, i)] += 0.5 * q_diag[i];
-    }
-
-    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
-    // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
-    // H P- H' = W(sel, :).
-    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
-    let mut W = Mat15x6::zeros();
-    let mut V = SMatrix::<f64, 6, 15>::zeros();
-    for (c, &j) in sel.iter().enumerate() {
-        W.column_mut(c).copy_from(&p_prop.column(j));
-        V.row_mut(c).copy_from(&p_prop.row(j));
-    }
-    let mut s = Mat6::zeros();
-    for (c, &j) in sel.iter().enumerate() {
-        for (r, &i) in sel.iter().enumerate() {
-            s[(r, c)] = p_prop[(i, j)];
-        }
-    }
-    for i in 0..3 {
-        s[(i, i)] += config.pos_meas_sd.powi(2);
-        s[(3 + i, 3 + i)] += config.vel_meas_sd.powi(2);
-    }
-    // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
-    // S is symmetric positive definite: invert through its Cholesky factor
-    // (a failure means the filter has lost positive definiteness).
-    if !s.iter().all(|v| v.is_finite()) {
-        return Err(KfError::NonFinite);
-    }
-    let s_inv = inverse_spd6(&s).ok_or(KfError::SingularInnovation)?;
-    let mut K = Mat15x6::zeros();
-    {
-        // K = -W S^-1, column by column: K(:, c) = -sum_r W(:, r) S^-1(r, c).
-        let (ws, ks, si) = (W.as_slice(), K.as_mut_slice(), s_inv.as_slice());
-        for (kc, sc) in ks.chunks_exact_mut(N_STATES).zip(si.chunks_exact(6)) {
-            for (wr, &coef) in ws.chunks_exact(N_STATES).zip(sc) {
-                for (k, w) in kc.iter_mut().zip(wr) {
-                    *k -= w * coef;
-                }
-            }
-        }
-    }
-    // 8. Innovation. Groves (14.102), zero lever arm.
-    let mut delta_z = SVector::<f64, 6>::zeros();
-    delta_z.fixed_rows_mut::<3>(0).copy_from(&(gnss.r_ea_e - nav.r_eb_e));
-    delta_z.fixed_rows_mut::<3>(3).copy_from(&(gnss.v_ea_e - nav.v_eb_e));
-    // 9-10. Update. Groves (3.24), (3.25): P+ = (I - K H) P- = P- + K V
-    let x = K * delta_z;
-    {
-        let ks = K.as_slice();
-        let vs = V.as_slice();
-        let ps = p_prop.as_mut_slice();
-        for (col, vj) in ps.chunks_exact_mut(N_STATES).zip(vs.chunks_exact(6)) {
-            for (kc, &v) in ks.chunks_exact(N_STATES).zip(vj) {
-                for (x, k) in col.iter_mut().zip(kc) {
-                    *x += k * v;
-                }
-            }
-        }
-    }
-    *p = p_prop;
-
-    // Closed-loop correction. Groves (14.7)-(14.9)
-    let dpsi = x.fixed_rows::<3>(ATT).into_owned();
-    nav.c_b_e = (i3 - skew(&dpsi)) * c_b_e;
-    nav.v_eb_e -= x.fixed_rows::<3>(VEL);
-    nav.r_eb_e -= x.fixed_rows::<3>(POS);
-    bias.b_a += x.fixed_rows::<3>(BA);
-    bias.b_g += x.fixed_rows::<3>(BG);
+    let [result] = lc_kf_epoch_lanes(tau_s, &mut lanes, &mut kf, &input, &[*config]);
+    result?;
+    *nav = lanes.get(0);
+    *bias = kf.bias(0);
+    *p = kf.p(0);
     Ok(())
 }
 
@@ -325,10 +524,74 @@ mod tests {
     fn spd6_inverse_is_an_inverse_and_refuses_indefinite() {
         let a = Mat6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
         let s = a * a.transpose() + Mat6::identity() * 0.5;
-        let inv = inverse_spd6(&s).unwrap();
-        assert!((s * inv - Mat6::identity()).amax() < 1e-12);
         let mut bad = s;
         bad[(3, 3)] = -1.0;
-        assert!(inverse_spd6(&bad).is_none());
+        // Lane 0 good, lane 1 indefinite: each lane on its own.
+        let lanes: [[f64; 2]; 36] = std::array::from_fn(|k| [s.as_slice()[k], bad.as_slice()[k]]);
+        let mut ok = [true; 2];
+        let inv = inverse_spd6_lanes(&lanes, &mut ok);
+        assert_eq!(ok, [true, false]);
+        let inv0 = Mat6::from_fn(|i, j| inv[i + 6 * j][0]);
+        assert!((s * inv0 - Mat6::identity()).amax() < 1e-12);
+    }
+
+    #[test]
+    fn each_lane_of_the_filter_epoch_is_the_single_run_epoch_for_every_simd_copy() {
+        use crate::sim::lanes::Simd;
+        let config = KfConfig {
+            init_att_unc: 0.02,
+            init_vel_unc: 0.2,
+            init_pos_unc: 5.0,
+            init_b_a_unc: Vector3::new(0.01, 0.02, 0.03),
+            init_b_g_unc: Vector3::repeat(1e-4),
+            gyro_noise_psd: 1e-10,
+            accel_noise_psd: 1e-6,
+            accel_bias_psd: Vector3::new(1e-7, 2e-7, 3e-7),
+            gyro_bias_psd: Vector3::repeat(2e-12),
+            pos_meas_sd: 2.5,
+            vel_meas_sd: 0.1,
+        };
+        let c = crate::sim::frames::c_e_n(0.88, -0.06).transpose();
+        let state = |l: usize| NavState {
+            r_eb_e: Vector3::new(3_980_000.0 + 10.0 * l as f64, -250_000.0, 4_970_000.0),
+            v_eb_e: Vector3::new(1.0, 20.0 - l as f64, -0.3),
+            c_b_e: c,
+        };
+        let fix = |l: usize| GnssFix {
+            r_ea_e: state(l).r_eb_e + Vector3::new(1.0, -2.0, 0.5 * l as f64),
+            v_ea_e: state(l).v_eb_e + Vector3::new(0.01, 0.02, -0.03),
+            clock: [0.0; 2],
+        };
+        let f = |l: usize| Vector3::new(0.1 * l as f64, -0.2, -9.8);
+        // Single runs, ten epochs each.
+        let singles: Vec<(NavState, ImuBias, Mat15)> = (0..4)
+            .map(|l| {
+                let (mut n, mut b, mut p) = (state(l), ImuBias::default(), initialize_p_matrix(&config));
+                for _ in 0..10 {
+                    lc_kf_epoch(&fix(l), 0.5, &mut n, &mut b, &mut p, &f(l), 0.88, &config).unwrap();
+                }
+                (n, b, p)
+            })
+            .collect();
+        for simd in Simd::available() {
+            let mut nav = NavLanes::<4>::from_states(&std::array::from_fn(state));
+            let mut kf = KfLanes::new(&[config; 4]);
+            let fx: [GnssFix; 4] = std::array::from_fn(fix);
+            let input = KfInput {
+                r_ea_e: std::array::from_fn(|i| std::array::from_fn(|l| fx[l].r_ea_e[i])),
+                v_ea_e: std::array::from_fn(|i| std::array::from_fn(|l| fx[l].v_ea_e[i])),
+                meas_f_ib_b: std::array::from_fn(|i| std::array::from_fn(|l| f(l)[i])),
+                est_l_b_old: [0.88; 4],
+            };
+            for _ in 0..10 {
+                let r = lc_kf_epoch_lanes_dispatch(simd, 0.5, &mut nav, &mut kf, &input, &[config; 4]);
+                assert!(r.iter().all(|x| x.is_ok()));
+            }
+            for (l, (n, b, p)) in singles.iter().enumerate() {
+                assert_eq!(nav.get(l), *n, "{simd:?} lane {l}");
+                assert_eq!(kf.bias(l), *b, "{simd:?} lane {l}");
+                assert_eq!(kf.p(l), *p, "{simd:?} lane {l}");
+            }
+        }
     }
 }

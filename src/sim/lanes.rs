@@ -58,45 +58,137 @@ impl<const L: usize> NavLanes<L> {
     }
 }
 
-/// Whether this CPU runs the AVX2 copies of the lane kernels (checked once).
-#[inline]
-pub fn use_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *AVX2.get_or_init(|| std::arch::is_x86_feature_detected!("avx2"))
+/// Which compiled copy of the lane kernels runs. Rust neither fuses nor
+/// reorders floating-point operations, so every copy gives bit-identical
+/// results; the wider ones handle more lanes per instruction (two with
+/// SSE2, four with AVX2, eight with AVX-512).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Simd {
+    Portable,
+    Avx2,
+    Avx512,
+}
+
+impl Simd {
+    /// The copy to run on this CPU (checked once): AVX2 where the CPU has
+    /// it. The AVX-512 copy measured slower than the AVX2 one on this
+    /// project's Xeon VMs (benches/vs_naive.sh), so it runs only when asked
+    /// for with `IMUCHECK_SIMD=avx512`; `IMUCHECK_SIMD=portable` or `avx2`
+    /// caps the choice (for comparisons).
+    pub fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        {
+            static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
+            *LEVEL.get_or_init(|| {
+                let asked = std::env::var("IMUCHECK_SIMD").unwrap_or_default();
+                if asked == "avx512" && std::arch::is_x86_feature_detected!("avx512f") {
+                    Simd::Avx512
+                } else if asked != "portable" && std::arch::is_x86_feature_detected!("avx2") {
+                    Simd::Avx2
+                } else {
+                    Simd::Portable
+                }
+            })
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            Simd::Portable
+        }
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+
+    /// Every copy this CPU can run, narrowest first (for tests).
+    pub fn available() -> Vec<Simd> {
+        let mut v = vec![Simd::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                v.push(Simd::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                v.push(Simd::Avx512);
+            }
+        }
+        v
     }
 }
 
-/// [`nav_equations_lanes`], in a copy compiled for AVX2 when `avx2` (the
-/// caller has checked [`use_avx2`]). Rust neither fuses nor reorders
-/// floating-point operations, so both copies give bit-identical results;
-/// the AVX2 one handles four lanes per instruction instead of two.
-#[inline]
-pub fn nav_equations_lanes_dispatch<const L: usize>(
-    avx2: bool,
+/// Defines `$name`, which runs the `#[inline(always)]` kernel `$kernel`
+/// with the same arguments through a copy compiled for the instruction set
+/// a [`Simd`] names. Each copy is a function of its own with the kernel's
+/// parameters (so the compiler keeps knowing that `&mut` arguments do not
+/// alias, which vectorization needs). The caller's `Simd` comes from
+/// [`Simd::detect`] (or [`Simd::available`]), so the CPU has it.
+macro_rules! simd_copies {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident<const L: usize>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $kernel:path) => {
+        $(#[$meta])*
+        #[inline]
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name<const L: usize>(simd: $crate::sim::lanes::Simd, $($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                #[allow(clippy::too_many_arguments)]
+                fn avx2<const L: usize>($($arg: $ty),*) $(-> $ret)? {
+                    $kernel($($arg),*)
+                }
+                #[target_feature(enable = "avx512f")]
+                #[allow(clippy::too_many_arguments)]
+                fn avx512<const L: usize>($($arg: $ty),*) $(-> $ret)? {
+                    $kernel($($arg),*)
+                }
+                match simd {
+                    // SAFETY: the CPU has the instruction set (Simd::detect).
+                    $crate::sim::lanes::Simd::Avx512 => unsafe { avx512($($arg),*) },
+                    // SAFETY: as above.
+                    $crate::sim::lanes::Simd::Avx2 => unsafe { avx2($($arg),*) },
+                    $crate::sim::lanes::Simd::Portable => $kernel($($arg),*),
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                let _ = simd;
+                $kernel($($arg),*)
+            }
+        }
+    };
+}
+pub(crate) use simd_copies;
+
+simd_copies! {
+    /// [`nav_equations_lanes`] through the copy for `simd`.
+    pub fn nav_equations_lanes_dispatch<const L: usize>(
+        tau_i: f64,
+        nav: &mut NavLanes<L>,
+        f: &[[f64; L]; 3],
+        w: &[[f64; L]; 3],
+    ) => nav_equations_lanes
+}
+
+simd_copies! {
+    /// [`imu_lanes_sample`] through the copy for `simd`.
+    pub fn imu_lanes_sample_dispatch<const L: usize>(
+        imu: &mut ImuLanes<L>,
+        tau_i: f64,
+        true_f_ib_b: &Vector3<f64>,
+        true_omega_ib_b: &Vector3<f64>,
+        z: &[[f64; L]; 6],
+        f: &mut [[f64; L]; 3],
+        w: &mut [[f64; L]; 3],
+    ) => imu_lanes_sample
+}
+
+/// [`ImuLanes::sample`] as a free function, for [`simd_copies`].
+#[inline(always)]
+pub fn imu_lanes_sample<const L: usize>(
+    imu: &mut ImuLanes<L>,
     tau_i: f64,
-    nav: &mut NavLanes<L>,
-    f: &[[f64; L]; 3],
-    w: &[[f64; L]; 3],
+    true_f_ib_b: &Vector3<f64>,
+    true_omega_ib_b: &Vector3<f64>,
+    z: &[[f64; L]; 6],
+    f: &mut [[f64; L]; 3],
+    w: &mut [[f64; L]; 3],
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if avx2 {
-        // SAFETY: `avx2` is true only when the CPU has AVX2 (use_avx2).
-        return unsafe { nav_equations_lanes_avx2(tau_i, nav, f, w) };
-    }
-    let _ = avx2;
-    nav_equations_lanes(tau_i, nav, f, w)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn nav_equations_lanes_avx2<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f: &[[f64; L]; 3], w: &[[f64; L]; 3]) {
-    nav_equations_lanes(tau_i, nav, f, w)
+    imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
 }
 
 /// Groves' `Nav_equations_ECEF` for `L` runs over the same interval
@@ -240,44 +332,8 @@ impl<const L: usize> ImuLanes<L> {
     /// `f_ib_b`, `omega_ib_b` over `tau_i`, per-lane unit normals `z`
     /// (accelerometer x, y, z, gyro x, y, z). Writes the outputs (specific
     /// force, angular rate) into `f`, `w`. Same operations as the scalar
-    /// model, including its reciprocal-of-q quantization. `avx2` as in
-    /// [`nav_equations_lanes_dispatch`].
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    pub fn sample_dispatch(
-        &mut self,
-        avx2: bool,
-        tau_i: f64,
-        true_f_ib_b: &Vector3<f64>,
-        true_omega_ib_b: &Vector3<f64>,
-        z: &[[f64; L]; 6],
-        f: &mut [[f64; L]; 3],
-        w: &mut [[f64; L]; 3],
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if avx2 {
-            // SAFETY: `avx2` is true only when the CPU has AVX2 (use_avx2).
-            return unsafe { self.sample_avx2(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w) };
-        }
-        let _ = avx2;
-        self.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn sample_avx2(
-        &mut self,
-        tau_i: f64,
-        true_f_ib_b: &Vector3<f64>,
-        true_omega_ib_b: &Vector3<f64>,
-        z: &[[f64; L]; 6],
-        f: &mut [[f64; L]; 3],
-        w: &mut [[f64; L]; 3],
-    ) {
-        self.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
-    }
-
-    /// The portable kernel of [`ImuLanes::sample_dispatch`].
+    /// model, including its reciprocal-of-q quantization; the SIMD copies
+    /// are [`imu_lanes_sample_dispatch`].
     #[inline(always)]
     pub fn sample(
         &mut self,
@@ -363,29 +419,29 @@ mod tests {
     }
 
     #[test]
-    fn avx2_and_portable_kernels_are_bit_identical() {
-        if !use_avx2() {
-            return; // nothing to compare on this CPU
-        }
+    fn every_simd_copy_of_the_navigation_kernel_is_bit_identical() {
         let c = crate::sim::frames::euler_to_ctm(&Vector3::new(0.3, -0.1, 1.0)).transpose();
         let s0 = NavState {
             r_eb_e: Vector3::new(4_022_036.9, -120.0, 4_933_552.4),
             v_eb_e: Vector3::new(1.0, 20.0, -0.3),
             c_b_e: crate::sim::frames::c_e_n(0.89, 0.0).transpose() * c,
         };
-        let mut a = NavLanes::<4>::from_states(&[s0; 4]);
-        let mut b = a;
-        let f: [[f64; 4]; 3] =
+        let f: [[f64; 8]; 3] =
             std::array::from_fn(|i| std::array::from_fn(|l| 0.1 * (i + l) as f64 - 9.8 * f64::from(i == 2)));
-        let w: [[f64; 4]; 3] =
+        let w: [[f64; 8]; 3] =
             std::array::from_fn(|i| std::array::from_fn(|l| 0.01 * (i as f64 - l as f64) + 0.7 * f64::from(l == 3)));
-        for _ in 0..2000 {
-            nav_equations_lanes_dispatch(true, 0.01, &mut a, &f, &w);
-            nav_equations_lanes_dispatch(false, 0.01, &mut b, &f, &w);
+        let run = |simd: Simd| {
+            let mut a = NavLanes::<8>::from_states(&[s0; 8]);
+            for _ in 0..2000 {
+                nav_equations_lanes_dispatch(simd, 0.01, &mut a, &f, &w);
+            }
+            a
+        };
+        let portable = run(Simd::Portable);
+        for simd in Simd::available() {
+            let a = run(simd);
+            assert_eq!((a.r, a.v, a.c), (portable.r, portable.v, portable.c), "{simd:?}");
         }
-        assert_eq!(a.r, b.r);
-        assert_eq!(a.v, b.v);
-        assert_eq!(a.c, b.c);
     }
 
     #[test]

@@ -41,8 +41,9 @@ impl Observer for MaxErrors {
             .max((c * c.transpose() - Matrix3::identity()).amax());
         self.last = Some((*nav, *truth));
     }
+    const WANTS_COVARIANCE: bool = true;
     fn kf_epoch(&mut self, e: &KfEpoch<'_>) {
-        check_covariance(e.p).unwrap();
+        check_covariance(e.p.expect("asked for")).unwrap();
         self.covariances_checked += 1;
     }
 }

@@ -49,16 +49,28 @@ fn a_20_deg_per_s_gyro_bias_fails_on_both_profiles() {
 }
 
 #[test]
-fn lanes_give_each_run_exactly_its_single_run_numbers() {
+fn lane_widths_1_4_and_8_give_each_run_exactly_its_numbers() {
+    // Issue 8: the grouping of runs into lockstep lanes (and the SIMD copy
+    // each width runs: portable for one lane, AVX2 where the CPU has it
+    // for four and eight) changes no run's numbers, bit for bit.
     let prep = prepared("car");
     let s = spec(10.0, 300.0, 8, 5);
-    let runs: [usize; LANES] = std::array::from_fn(|l| 3 + 2 * l);
-    let grouped = simulate_runs::<LANES>(&prep, &s, runs);
-    for (l, g) in grouped.iter().enumerate() {
+    let runs: [usize; 8] = std::array::from_fn(|l| 3 + 2 * l);
+    let eight = simulate_runs::<8>(&prep, &s, runs);
+    let four: Vec<_> = [0, 4]
+        .into_iter()
+        .flat_map(|o| simulate_runs::<4>(&prep, &s, std::array::from_fn(|l| runs[o + l])))
+        .collect();
+    for (l, (e, f)) in eight.iter().zip(&four).enumerate() {
         let single = simulate_run(&prep, &s, runs[l]);
-        assert_eq!(g.errors, single.errors, "run {}", runs[l]);
-        assert_eq!(g.sigmas, single.sigmas, "run {}", runs[l]);
+        assert_eq!(single.errors.len(), prep.filter_epochs());
+        for (name, g) in [("8 lanes", e), ("4 lanes", f)] {
+            assert_eq!(g.errors, single.errors, "run {} in {name}", runs[l]);
+            assert_eq!(g.sigmas, single.sigmas, "run {} in {name}", runs[l]);
+            assert_eq!(g.diverged, single.diverged, "run {} in {name}", runs[l]);
+        }
     }
+    assert_eq!(LANES, 8);
 }
 
 #[test]
