@@ -89,13 +89,12 @@ pub struct NormalLanes<const L: usize> {
     next: usize,
 }
 
-/// A block of variates, the main-stream draws behind them, and per
-/// variate slot which lanes' candidates the fast path left open.
+/// A block of variates (NaN where the fast path left a candidate open)
+/// and the main-stream draws behind them.
 #[derive(Clone, Debug)]
 struct Buffer<const L: usize> {
     z: [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: [[[u64; L]; PER_EPOCH]; BLOCK],
-    open: [[[bool; L]; PER_EPOCH]; BLOCK],
 }
 
 /// Mixed into a lane's key for its repair stream.
@@ -111,7 +110,6 @@ impl<const L: usize> NormalLanes<L> {
             buf: Box::new(Buffer {
                 z: [[[0.0; L]; PER_EPOCH]; BLOCK],
                 bits: [[[0; L]; PER_EPOCH]; BLOCK],
-                open: [[[false; L]; PER_EPOCH]; BLOCK],
             }),
             next: BLOCK,
         }
@@ -123,7 +121,7 @@ impl<const L: usize> NormalLanes<L> {
     pub fn epoch(&mut self, simd: crate::sim::lanes::Simd) -> &[[f64; L]; PER_EPOCH] {
         if self.next == BLOCK {
             let buf = &mut *self.buf;
-            fill_dispatch(simd, &mut self.s, &mut buf.z, &mut buf.bits, &mut buf.open);
+            fill_dispatch(simd, &mut self.s, &mut buf.z, &mut buf.bits);
             repair(&mut self.repair, buf);
             self.next = 0;
         }
@@ -137,25 +135,30 @@ crate::sim::lanes::simd_copies! {
         s: &mut [[u64; L]; 4],
         z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
         bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
-        open: &mut [[[bool; L]; PER_EPOCH]; BLOCK],
     ) => fill
 }
 
-/// One Xoshiro256++ step on every lane.
+/// One Xoshiro256++ step on every lane, each operation across all lanes
+/// before the next, so that each becomes vector instructions.
 #[inline(always)]
 fn next_u64<const L: usize>(s: &mut [[u64; L]; 4]) -> [u64; L] {
+    let [s0, s1, s2, s3] = *s;
     let mut out = [0u64; L];
+    let (mut n0, mut n1, mut n2, mut n3) = ([0u64; L], [0u64; L], [0u64; L], [0u64; L]);
     for l in 0..L {
-        let (s0, s1, s2, s3) = (s[0][l], s[1][l], s[2][l], s[3][l]);
-        out[l] = s0.wrapping_add(s3).rotate_left(23).wrapping_add(s0);
-        let t = s1 << 17;
-        let s2 = s2 ^ s0;
-        let s3 = s3 ^ s1;
-        s[1][l] = s1 ^ s2;
-        s[0][l] = s0 ^ s3;
-        s[2][l] = s2 ^ t;
-        s[3][l] = s3.rotate_left(45);
+        let sum = s0[l].wrapping_add(s3[l]);
+        out[l] = sum.rotate_left(23).wrapping_add(s0[l]);
     }
+    for l in 0..L {
+        let t = s1[l] << 17;
+        let x2 = s2[l] ^ s0[l];
+        let x3 = s3[l] ^ s1[l];
+        n1[l] = s1[l] ^ x2;
+        n0[l] = s0[l] ^ x3;
+        n2[l] = x2 ^ t;
+        n3[l] = x3.rotate_left(45);
+    }
+    *s = [n0, n1, n2, n3];
     out
 }
 
@@ -187,26 +190,24 @@ fn open_unit(bits: u64) -> f64 {
 }
 
 /// The fast path for every lane at once: each variate's candidate from one
-/// main-stream draw, marked open where it falls outside its layer's inner
-/// rectangle.
+/// main-stream draw, NaN where it falls outside its layer's inner
+/// rectangle (left for [`repair`]).
 #[inline(always)]
 fn fill<const L: usize>(
     s: &mut [[u64; L]; 4],
     z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
-    open: &mut [[[bool; L]; PER_EPOCH]; BLOCK],
 ) {
     let t = tables();
     let mut state = *s;
-    for ((ze, be), oe) in z.iter_mut().zip(bits.iter_mut()).zip(open.iter_mut()) {
-        for ((zc, bc), oc) in ze.iter_mut().zip(be.iter_mut()).zip(oe.iter_mut()) {
+    for (ze, be) in z.iter_mut().zip(bits.iter_mut()) {
+        for (zc, bc) in ze.iter_mut().zip(be.iter_mut()) {
             let b = next_u64(&mut state);
+            *bc = b;
             for l in 0..L {
                 let [edge, inner] = t.pair[(b[l] & 0xff) as usize];
                 let x = symmetric_unit(b[l]) * edge;
-                zc[l] = x;
-                bc[l] = b[l];
-                oc[l] = x.abs() >= inner;
+                zc[l] = if x.abs() < inner { x } else { f64::NAN };
             }
         }
     }
@@ -218,11 +219,11 @@ fn fill<const L: usize>(
 #[inline]
 fn repair<const L: usize>(streams: &mut [[u64; 4]; L], buf: &mut Buffer<L>) {
     let t = tables();
-    for ((ze, be), oe) in buf.z.iter_mut().zip(&buf.bits).zip(&buf.open) {
-        for ((zc, bc), oc) in ze.iter_mut().zip(be).zip(oe) {
-            if oc.iter().any(|&o| o) {
+    for (ze, be) in buf.z.iter_mut().zip(&buf.bits) {
+        for (zc, bc) in ze.iter_mut().zip(be) {
+            if zc.iter().any(|v| v.is_nan()) {
                 for l in 0..L {
-                    if oc[l] {
+                    if zc[l].is_nan() {
                         zc[l] = slow(&mut streams[l], bc[l], t);
                     }
                 }

@@ -325,7 +325,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     let mut f_ib_b = [[0.0; L]; 3];
     let mut omega_ib_b = [[0.0; L]; 3];
     for k in 1..truth.len() {
-        let te = &truth.epochs[k];
+        let t_k = truth.t[k];
         let z = noise.epoch(simd);
         imu_lanes_sample_dispatch(
             simd,
@@ -345,11 +345,12 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         }
         // The filter needs the previous epoch's position (for est_L_b) only
         // at filter epochs: keep it only then.
-        let prev_r = (te.t - time_last_gnss >= epoch_interval).then_some(nav.r);
+        let prev_r = (t_k - time_last_gnss >= epoch_interval).then_some(nav.r);
         nav_equations_lanes_dispatch(simd, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
         if let Some(prev_r) = prev_r {
-            let tau_s = te.t - time_last_gnss;
-            time_last_gnss = te.t;
+            let te = &truth.epochs[k];
+            let tau_s = t_k - time_last_gnss;
+            time_last_gnss = t_k;
             kf_epochs += 1;
             let full = kf_epochs.is_multiple_of(FULL_CHECK_EVERY) || k + 1 == truth.len();
             let mut input = KfInput {
@@ -379,6 +380,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 input.est_l_b_old[l] = est_l_b;
             }
             let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
+            let finite = filter.finite_lanes();
             for l in 0..L {
                 if !alive[l] {
                     continue;
@@ -389,7 +391,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                         KfError::NonFinite => "filter covariance is not finite".to_string(),
                         KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
                     })
-                    .and_then(|()| check_covariance_lane(&filter, l, full))
+                    .and_then(|()| check_covariance_lane(&filter, l, finite[l], full))
                     .and_then(|()| nav_blown_up(&state).map_or(Ok(()), |r| Err(r.to_string())));
                 match checked {
                     Ok(()) => report_kf_epoch(&mut obs[l], k, &state, &filter, l, &fix[l], te),
@@ -412,13 +414,13 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                     && let Some(reason) = nav_blown_up(&state)
                 {
                     outcome[l] = RunOutcome::Diverged {
-                        t: te.t,
+                        t: t_k,
                         reason: reason.into(),
                     };
                     alive[l] = false;
                     continue;
                 }
-                obs[l].imu_epoch(k, &state, te);
+                obs[l].imu_epoch(k, &state, &truth.epochs[k]);
             }
         }
     }
@@ -447,13 +449,19 @@ fn report_kf_epoch<O: Observer, const L: usize>(
     });
 }
 
-/// [`check_covariance_with`] on lane `l`: the cheap checks read the lane in
-/// place; the full one (every [`FULL_CHECK_EVERY`] epochs) copies it out.
-fn check_covariance_lane<const L: usize>(filter: &KfLanes<L>, l: usize, full: bool) -> Result<(), String> {
+/// [`check_covariance_with`] on lane `l`, given whether its P is finite
+/// ([`KfLanes::finite_lanes`]): the cheap checks read the lane in place; the
+/// full one (every [`FULL_CHECK_EVERY`] epochs) copies it out.
+fn check_covariance_lane<const L: usize>(
+    filter: &KfLanes<L>,
+    l: usize,
+    finite: bool,
+    full: bool,
+) -> Result<(), String> {
     if full {
         return check_covariance_with(&filter.p(l), true);
     }
-    if !filter.p.iter().all(|v| v[l].is_finite()) {
+    if !finite {
         return Err("filter covariance is not finite".into());
     }
     match filter.p_diag(l).iter().position(|&d| d <= 0.0) {

@@ -25,6 +25,10 @@ pub struct TruthEpoch {
 #[derive(Clone, Debug)]
 pub struct Truth {
     pub epochs: Vec<TruthEpoch>,
+    /// The epochs' times again, side by side: the run drivers read one per
+    /// IMU epoch, and a stream of them stays in cache where the records
+    /// would not.
+    pub t: Vec<f64>,
     pub tau_i: Vec<f64>,
     pub f_ib_b: Vec<Vector3<f64>>,
     pub omega_ib_b: Vec<Vector3<f64>>,
@@ -63,6 +67,7 @@ impl Truth {
             omega_ib_b[k] = w;
         }
         Truth {
+            t: epochs.iter().map(|e| e.t).collect(),
             epochs,
             tau_i,
             f_ib_b,

@@ -118,6 +118,17 @@ impl<const L: usize> KfLanes<L> {
         std::array::from_fn(|i| self.p[i * (N_STATES + 1)][l])
     }
 
+    /// Whether each lane's P is finite everywhere (all lanes in one pass).
+    pub fn finite_lanes(&self) -> [bool; L] {
+        let mut ok = [true; L];
+        for v in &self.p {
+            for l in 0..L {
+                ok[l] &= v[l].is_finite();
+            }
+        }
+        ok
+    }
+
     /// Lane `l`'s bias estimates.
     pub fn bias(&self, l: usize) -> ImuBias {
         ImuBias {

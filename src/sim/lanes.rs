@@ -81,7 +81,11 @@ impl Simd {
             static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
             *LEVEL.get_or_init(|| {
                 let asked = std::env::var("IMUCHECK_SIMD").unwrap_or_default();
-                if asked == "avx512" && std::arch::is_x86_feature_detected!("avx512f") {
+                if asked == "avx512"
+                    && std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::arch::is_x86_feature_detected!("avx512dq")
+                {
                     Simd::Avx512
                 } else if asked != "portable" && std::arch::is_x86_feature_detected!("avx2") {
                     Simd::Avx2
@@ -104,7 +108,10 @@ impl Simd {
             if std::arch::is_x86_feature_detected!("avx2") {
                 v.push(Simd::Avx2);
             }
-            if std::arch::is_x86_feature_detected!("avx512f") {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+            {
                 v.push(Simd::Avx512);
             }
         }
@@ -131,7 +138,7 @@ macro_rules! simd_copies {
                 fn avx2<const L: usize>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
                 }
-                #[target_feature(enable = "avx512f")]
+                #[target_feature(enable = "avx512f,avx512vl,avx512dq")]
                 #[allow(clippy::too_many_arguments)]
                 fn avx512<const L: usize>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
@@ -302,6 +309,9 @@ pub struct ImuLanes<const L: usize> {
     gyro_noise: [f64; L],
     accel_q: [f64; L],
     gyro_q: [f64; L],
+    /// 1 / q, computed once (the kernel multiplies by it, as `imu::quantize`).
+    accel_inv_q: [f64; L],
+    gyro_inv_q: [f64; L],
     /// Quantization residuals carried between samples, accelerometer then gyro.
     res: [[f64; L]; 6],
 }
@@ -324,6 +334,8 @@ impl<const L: usize> ImuLanes<L> {
             gyro_noise: std::array::from_fn(|l| errors[l].gyro_noise_root_psd),
             accel_q: std::array::from_fn(|l| errors[l].accel_quant_level),
             gyro_q: std::array::from_fn(|l| errors[l].gyro_quant_level),
+            accel_inv_q: std::array::from_fn(|l| 1.0 / errors[l].accel_quant_level),
+            gyro_inv_q: std::array::from_fn(|l| 1.0 / errors[l].gyro_quant_level),
             res: [[0.0; L]; 6],
         }
     }
@@ -356,8 +368,8 @@ impl<const L: usize> ImuLanes<L> {
                 w[i][l] = self.b_g[i][l] + (tw[i] + mg) + gg + z[3 + i][l] * sg;
             }
             for (i, (fi, wi)) in f.iter_mut().zip(w.iter_mut()).enumerate() {
-                fi[l] = quantize_one(fi[l], &mut self.res[i][l], self.accel_q[l]);
-                wi[l] = quantize_one(wi[l], &mut self.res[3 + i][l], self.gyro_q[l]);
+                fi[l] = quantize_one(fi[l], &mut self.res[i][l], self.accel_q[l], self.accel_inv_q[l]);
+                wi[l] = quantize_one(wi[l], &mut self.res[3 + i][l], self.gyro_q[l], self.gyro_inv_q[l]);
             }
         }
     }
@@ -365,10 +377,10 @@ impl<const L: usize> ImuLanes<L> {
 
 /// One quantized output with its carried residual (as `imu::quantize`).
 #[inline]
-fn quantize_one(x_u: f64, res: &mut f64, q: f64) -> f64 {
+fn quantize_one(x_u: f64, res: &mut f64, q: f64, inv_q: f64) -> f64 {
     if q > 0.0 {
         let x = x_u + *res;
-        let out = q * crate::sim::imu::matlab_round(x * (1.0 / q));
+        let out = q * crate::sim::imu::matlab_round(x * inv_q);
         *res = x - out;
         out
     } else {
