@@ -155,8 +155,19 @@ fn kf_epoch(bencher: divan::Bencher) {
     });
 }
 
-/// Four Monte Carlo runs of the car point in lockstep on one thread (the
-/// engine's unit of work): the per-run cost is this time / 4.
+/// Eight Monte Carlo runs of the car point in lockstep on one thread (the
+/// engine's unit of work): the per-run cost is this time / 8.
+#[divan::bench]
+fn mc_runs_car_8_lanes(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(8);
+    let mut g = 0;
+    bencher.bench_local(|| {
+        g += 1;
+        imucheck::mc::montecarlo::simulate_runs::<8>(&prep, &spec, std::array::from_fn(|l| 8 * g + l))
+    });
+}
+
+/// Four runs in lockstep (the remainder group): per-run cost is this / 4.
 #[divan::bench]
 fn mc_runs_car_4_lanes(bencher: divan::Bencher) {
     let (prep, spec) = tactical_point(4);
@@ -164,5 +175,35 @@ fn mc_runs_car_4_lanes(bencher: divan::Bencher) {
     bencher.bench_local(|| {
         g += 1;
         imucheck::mc::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l))
+    });
+}
+
+/// One filter epoch of eight runs in lockstep (per run: this / 8), against
+/// `kf_epoch` (one run).
+#[divan::bench]
+fn kf_epoch_8_lanes(bencher: divan::Bencher) {
+    use imucheck::sim::kf::{KfInput, KfLanes, lc_kf_epoch_lanes_dispatch};
+    use imucheck::sim::lanes::{NavLanes, Simd};
+    let cfg = demo3_kf_config();
+    let c = imucheck::sim::frames::c_e_n(0.88, -0.06).transpose();
+    let state = imucheck::sim::nav::NavState {
+        r_eb_e: Vector3::new(3_980_000.0, -250_000.0, 4_970_000.0),
+        v_eb_e: Vector3::new(1.0, 20.0, -0.3),
+        c_b_e: c,
+    };
+    let nav = NavLanes::<8>::from_states(&[state; 8]);
+    let kf = KfLanes::new(&[cfg; 8]);
+    let input = KfInput {
+        r_ea_e: std::array::from_fn(|i| [state.r_eb_e[i] + 1.0; 8]),
+        v_ea_e: std::array::from_fn(|i| [state.v_eb_e[i] + 0.01; 8]),
+        meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
+        est_l_b_old: [0.88; 8],
+    };
+    let simd = Simd::detect();
+    bencher.bench_local(|| {
+        let (mut n, mut k) = (nav, kf);
+        let r = lc_kf_epoch_lanes_dispatch(simd, 0.5, &mut n, &mut k, &input, &[cfg; 8]);
+        assert!(r.iter().all(|x| x.is_ok()));
+        k
     });
 }

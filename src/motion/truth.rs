@@ -38,34 +38,45 @@ impl Truth {
     /// Convert every profile row to ECEF and derive the kinematics
     /// (Groves' `Kinematics_ECEF`).
     pub fn from_profile(profile: &Profile) -> Truth {
+        use rayon::prelude::*;
         let n = profile.rows.len();
-        let mut epochs = Vec::with_capacity(n);
-        for row in &profile.rows {
-            // Groves (2.22): C_b_n = Euler_to_CTM(eul)'
-            let c_b_n: Matrix3<f64> = euler_to_ctm(&row.eul_nb).transpose();
-            let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(row.lat, row.lon, row.h, &row.v_eb_n, &c_b_n);
-            epochs.push(TruthEpoch {
-                t: row.t,
-                ned: NedSolution {
-                    lat: row.lat,
-                    lon: row.lon,
-                    h: row.h,
-                    v_eb_n: row.v_eb_n,
-                    c_b_n,
-                },
-                nav: NavState { r_eb_e, v_eb_e, c_b_e },
-            });
-        }
-        let mut tau_i = vec![0.0; n];
-        let mut f_ib_b = vec![Vector3::zeros(); n];
-        let mut omega_ib_b = vec![Vector3::zeros(); n];
-        for k in 1..n {
-            let (old, new) = (&epochs[k - 1].nav, &epochs[k].nav);
-            tau_i[k] = epochs[k].t - epochs[k - 1].t;
-            let (f, w) = kinematics_ecef(tau_i[k], &new.c_b_e, &old.c_b_e, &new.v_eb_e, &old.v_eb_e, &old.r_eb_e);
-            f_ib_b[k] = f;
-            omega_ib_b[k] = w;
-        }
+        // Each epoch, and each pair of neighbours, on its own: computed in
+        // parallel, identical at any thread count.
+        let epochs: Vec<TruthEpoch> = profile
+            .rows
+            .par_iter()
+            .map(|row| {
+                // Groves (2.22): C_b_n = Euler_to_CTM(eul)'
+                let c_b_n: Matrix3<f64> = euler_to_ctm(&row.eul_nb).transpose();
+                let (r_eb_e, v_eb_e, c_b_e) = ned_to_ecef(row.lat, row.lon, row.h, &row.v_eb_n, &c_b_n);
+                TruthEpoch {
+                    t: row.t,
+                    ned: NedSolution {
+                        lat: row.lat,
+                        lon: row.lon,
+                        h: row.h,
+                        v_eb_n: row.v_eb_n,
+                        c_b_n,
+                    },
+                    nav: NavState { r_eb_e, v_eb_e, c_b_e },
+                }
+            })
+            .collect();
+        let kinematics: Vec<(f64, Vector3<f64>, Vector3<f64>)> = (0..n)
+            .into_par_iter()
+            .map(|k| {
+                if k == 0 {
+                    return (0.0, Vector3::zeros(), Vector3::zeros());
+                }
+                let (old, new) = (&epochs[k - 1].nav, &epochs[k].nav);
+                let tau = epochs[k].t - epochs[k - 1].t;
+                let (f, w) = kinematics_ecef(tau, &new.c_b_e, &old.c_b_e, &new.v_eb_e, &old.v_eb_e, &old.r_eb_e);
+                (tau, f, w)
+            })
+            .collect();
+        let tau_i = kinematics.iter().map(|k| k.0).collect();
+        let f_ib_b = kinematics.iter().map(|k| k.1).collect();
+        let omega_ib_b = kinematics.iter().map(|k| k.2).collect();
         Truth {
             t: epochs.iter().map(|e| e.t).collect(),
             epochs,

@@ -31,24 +31,33 @@ pub fn c_earth(alpha_ie: f64) -> Matrix3<f64> {
 /// the cancellation of the closed forms.
 #[inline]
 pub fn rotation_coefficients(m2: f64) -> (f64, f64, f64) {
-    if m2 < 4e-4 {
-        // Horner forms of the Maclaurin series; reciprocals are compile-time constants.
-        const K1: [f64; 5] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
-        const K2: [f64; 5] = [0.5, -1.0 / 24.0, 1.0 / 720.0, -1.0 / 40_320.0, 1.0 / 3_628_800.0];
-        const K3: [f64; 5] = [
-            1.0 / 6.0,
-            -1.0 / 120.0,
-            1.0 / 5040.0,
-            -1.0 / 362_880.0,
-            1.0 / 39_916_800.0,
-        ];
-        let h = |k: &[f64; 5]| k[0] + m2 * (k[1] + m2 * (k[2] + m2 * (k[3] + m2 * k[4])));
-        (h(&K1), h(&K2), h(&K3))
+    if m2 < SERIES_LIMIT {
+        rotation_series(m2)
     } else {
         let m = m2.sqrt();
         let (s, c) = m.sin_cos();
         (s / m, (1.0 - c) / m2, (1.0 - s / m) / m2)
     }
+}
+
+/// Below this m^2 (m = 0.02 rad) [`rotation_coefficients`] uses the series.
+pub const SERIES_LIMIT: f64 = 4e-4;
+
+/// The series branch of [`rotation_coefficients`].
+#[inline(always)]
+pub fn rotation_series(m2: f64) -> (f64, f64, f64) {
+    // Horner forms of the Maclaurin series; reciprocals are compile-time constants.
+    const K1: [f64; 5] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
+    const K2: [f64; 5] = [0.5, -1.0 / 24.0, 1.0 / 720.0, -1.0 / 40_320.0, 1.0 / 3_628_800.0];
+    const K3: [f64; 5] = [
+        1.0 / 6.0,
+        -1.0 / 120.0,
+        1.0 / 5040.0,
+        -1.0 / 362_880.0,
+        1.0 / 39_916_800.0,
+    ];
+    let h = |k: &[f64; 5]| k[0] + m2 * (k[1] + m2 * (k[2] + m2 * (k[3] + m2 * k[4])));
+    (h(&K1), h(&K2), h(&K3))
 }
 
 /// Mean body-to-ECEF matrix over an interval with attitude increment

@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::sim::earth::{J_2, MU, OMEGA_IE, R_0};
 use crate::sim::imu::ImuErrors;
-use crate::sim::kinematics::rotation_coefficients;
+use crate::sim::kinematics::{SERIES_LIMIT, rotation_coefficients, rotation_series};
 use crate::sim::nav::NavState;
 
 /// `L` navigation solutions: r, v (3 x L), C_b_e row-major (9 x L).
@@ -211,14 +211,25 @@ pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f:
         let (ax, ay, az) = (w[0][l] * tau_i, w[1][l] * tau_i, w[2][l] * tau_i);
         m2s[l] = ax * ax + ay * ay + az * az;
     }
-    // Series coefficients for every lane; the closed form where a lane's
+    // Series coefficients for every lane at once (as rotation_coefficients
+    // computes them); then the closed form, lane by lane, where a lane's
     // rotation exceeds the series' range (rare: > 2 rad/s at 100 Hz).
     let mut cs = [[0.0; L]; 3];
     for l in 0..L {
-        let (c1, c2, c3) = rotation_coefficients(m2s[l]);
+        let (c1, c2, c3) = rotation_series(m2s[l]);
         cs[0][l] = c1;
         cs[1][l] = c2;
         cs[2][l] = c3;
+    }
+    if m2s.iter().any(|&m2| m2 >= SERIES_LIMIT) {
+        for l in 0..L {
+            if m2s[l] >= SERIES_LIMIT {
+                let (c1, c2, c3) = rotation_coefficients(m2s[l]);
+                cs[0][l] = c1;
+                cs[1][l] = c2;
+                cs[2][l] = c3;
+            }
+        }
     }
     for l in 0..L {
         let (ax, ay, az) = (w[0][l] * tau_i, w[1][l] * tau_i, w[2][l] * tau_i);
