@@ -219,7 +219,7 @@ fn gyro_bias_limit(judge: &MonteCarloJudge, accel_bias: f64) -> f64 {
 #[test]
 fn the_gyro_bias_limit_rises_with_accel_bias_under_the_rule_only() {
     // The published study: the tolerable gyro bias rises by more than 3x
-    // from 1 to 100 mg. Measured here (seed 1): 2550 -> 8660 deg/h with the
+    // from 1 to 100 mg. Measured here (seed 1): 2370 -> 8660 deg/h with the
     // rule, 2370 -> 1910 deg/h with Groves' demo PSDs held fixed.
     let judge = |tuning| MonteCarloJudge {
         prepared: vec![PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap()],

@@ -46,6 +46,12 @@ fn profile_2_points_match_the_independent_implementation() {
         };
         let r = run_point(&prep, &spec);
         let what = format!("{ab} mg, {gb} deg/h, {}/{}", ah.name(), gh.name());
+        println!(
+            "mc-reference {what}: score {:.3} on {} vs {score} on {worst} ({:+.1} %)",
+            r.score,
+            r.worst.name,
+            100.0 * (r.score / score - 1.0)
+        );
         assert_eq!(
             r.pass, pass,
             "{what}: verdict (score {:.3} on {})",
