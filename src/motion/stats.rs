@@ -57,15 +57,20 @@ pub fn movmean(x: &[f64], w: usize) -> Vec<f64> {
 }
 
 /// mean |M(x, w1) - M(x, w2)| over samples, per body axis.
+/// The axes are independent and computed in parallel (each the same at
+/// any thread count).
 fn k_stat(series: &[Vector3<f64>], w1: usize, w2: usize) -> Vector3<f64> {
-    let mut out = Vector3::zeros();
-    for axis in 0..3 {
-        let x: Vec<f64> = series.iter().map(|v| v[axis]).collect();
-        let a = movmean(&x, w1);
-        let b = movmean(&x, w2);
-        out[axis] = a.iter().zip(&b).map(|(p, q)| (p - q).abs()).sum::<f64>() / series.len() as f64;
-    }
-    out
+    use rayon::prelude::*;
+    let axes: Vec<f64> = (0..3)
+        .into_par_iter()
+        .map(|axis| {
+            let x: Vec<f64> = series.iter().map(|v| v[axis]).collect();
+            let a = movmean(&x, w1);
+            let b = movmean(&x, w2);
+            a.iter().zip(&b).map(|(p, q)| (p - q).abs()).sum::<f64>() / series.len() as f64
+        })
+        .collect();
+    Vector3::new(axes[0], axes[1], axes[2])
 }
 
 impl MotionStats {
@@ -80,8 +85,7 @@ impl MotionStats {
         let w2 = (10.0 * T_U / dt).round() as usize;
         let speeds = truth.epochs.iter().map(|e| e.ned.v_eb_n.norm());
         let (speed_min, speed_max) = speeds.fold((f64::INFINITY, 0.0f64), |(lo, hi), s| (lo.min(s), hi.max(s)));
-        let k_f_axes = k_stat(f, w1, w2);
-        let k_w_axes = k_stat(w, w1, w2);
+        let (k_f_axes, k_w_axes) = rayon::join(|| k_stat(f, w1, w2), || k_stat(w, w1, w2));
         MotionStats {
             duration,
             speed_min,

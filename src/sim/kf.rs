@@ -190,14 +190,29 @@ fn apply_transition<const L: usize>(
     }
 }
 
-/// Column `dst` of `p` += c * column `src` of `a` (15 x 15, column-major).
+/// Rows `dst..` of column `dst` of `p` += sum over `terms` (c, src) of
+/// c * column `src` of `a` (15 x 15, column-major), in the order given,
+/// each entry accumulated once.
 #[inline(always)]
-fn axpy_column<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: usize, src: usize, c: &[f64; L]) {
-    let d = &mut p[dst * N_STATES..(dst + 1) * N_STATES];
-    let s = &a[src * N_STATES..(src + 1) * N_STATES];
-    for (x, y) in d.iter_mut().zip(s) {
-        for l in 0..L {
-            x[l] += c[l] * y[l];
+fn accumulate_columns<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: usize, terms: &[([f64; L], usize)]) {
+    for i in dst..N_STATES {
+        let mut acc = p[dst * N_STATES + i];
+        for (c, src) in terms {
+            let y = &a[src * N_STATES + i];
+            for l in 0..L {
+                acc[l] += c[l] * y[l];
+            }
+        }
+        p[dst * N_STATES + i] = acc;
+    }
+}
+
+/// Copy the lower triangle of the column-major 15 x 15 `p` onto its upper.
+#[inline(always)]
+fn mirror_lower<const L: usize>(p: &mut [[f64; L]]) {
+    for j in 0..N_STATES {
+        for i in (j + 1)..N_STATES {
+            p[j + N_STATES * i] = p[i + N_STATES * j];
         }
     }
 }
@@ -343,20 +358,27 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         apply_transition(col, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
     let a = *p;
-    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks.
+    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks, added
+    // to A's column j in one pass per entry. DEVIATION from Groves (3.46):
+    // P- is symmetric, so only its lower triangle is formed and mirrored.
     let bc = |v: f64| [v; L];
     for j in 0..3 {
+        let mut att: [([f64; L], usize); 6] = [([0.0; L], 0); 6];
+        let mut vel: [([f64; L], usize); 12] = [([0.0; L], 0); 12];
         for k in 0..3 {
             let jk = 3 * j + k;
-            axpy_column(p, &a, ATT + j, ATT + k, &bc(aa[jk]));
-            axpy_column(p, &a, ATT + j, BG + k, &c_tau[jk]);
-            axpy_column(p, &a, VEL + j, ATT + k, &va[jk]);
-            axpy_column(p, &a, VEL + j, VEL + k, &bc(vv[jk]));
-            axpy_column(p, &a, VEL + j, POS + k, &vp[jk]);
-            axpy_column(p, &a, VEL + j, BA + k, &c_tau[jk]);
+            att[2 * k] = (bc(aa[jk]), ATT + k);
+            att[2 * k + 1] = (c_tau[jk], BG + k);
+            vel[4 * k] = (va[jk], ATT + k);
+            vel[4 * k + 1] = (bc(vv[jk]), VEL + k);
+            vel[4 * k + 2] = (vp[jk], POS + k);
+            vel[4 * k + 3] = (c_tau[jk], BA + k);
         }
-        axpy_column(p, &a, POS + j, VEL + j, &bc(tau_s));
+        accumulate_columns(p, &a, ATT + j, &att);
+        accumulate_columns(p, &a, VEL + j, &vel);
+        accumulate_columns(p, &a, POS + j, &[(bc(tau_s), VEL + j)]);
     }
+    mirror_lower(p);
     for i in 0..N_STATES {
         for l in 0..L {
             p[i * (N_STATES + 1)][l] += q_half[i][l];
@@ -367,8 +389,9 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
     // H P- H' + R = W(sel, :) + R.
     let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    // P- is symmetric (mirrored above), so V = W'.
     let w: [[[f64; L]; N_STATES]; 6] = std::array::from_fn(|c| std::array::from_fn(|i| p[i + N_STATES * sel[c]]));
-    let v: [[[f64; L]; N_STATES]; 6] = std::array::from_fn(|c| std::array::from_fn(|j| p[sel[c] + N_STATES * j]));
+    let v = &w;
     let mut s = [[0.0; L]; 36];
     for (c, wc) in w.iter().enumerate() {
         for (r, &i) in sel.iter().enumerate() {
@@ -427,7 +450,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // triangle is computed and mirrored (half the work; the reference's
     // product differs from its own transpose by roundoff only).
     for (j, col) in p.chunks_exact_mut(N_STATES).enumerate() {
-        for (kc, vc) in gain.iter().zip(&v) {
+        for (kc, vc) in gain.iter().zip(v) {
             let vj = vc[j];
             for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
                 for l in 0..L {
@@ -436,11 +459,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
             }
         }
     }
-    for j in 0..N_STATES {
-        for i in (j + 1)..N_STATES {
-            p[j + N_STATES * i] = p[i + N_STATES * j];
-        }
-    }
+    mirror_lower(p);
 
     // Closed-loop correction. Groves (14.7)-(14.9); lanes whose update
     // failed keep their navigation state and bias estimates (their P is
