@@ -379,7 +379,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
                 input.est_l_b_old[l] = est_l_b;
             }
-            let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
+            let results = lc_kf_epoch_lanes_dispatch(simd.filter(), tau_s, &mut nav, &mut filter, &input, kf);
             let finite = filter.finite_lanes();
             for l in 0..L {
                 if !alive[l] {

@@ -70,18 +70,17 @@ pub enum Simd {
 }
 
 impl Simd {
-    /// The copy to run on this CPU (checked once): AVX2 where the CPU has
-    /// it. The AVX-512 copy measured slower than the AVX2 one on this
-    /// project's Xeon VMs (benches/vs_naive.sh), so it runs only when asked
-    /// for with `IMUCHECK_SIMD=avx512`; `IMUCHECK_SIMD=portable` or `avx2`
-    /// caps the choice (for comparisons).
+    /// The copy to run on this CPU (checked once): the widest it has
+    /// (AVX-512 with VL and DQ, else AVX2, else portable).
+    /// `IMUCHECK_SIMD=portable` or `avx2` caps the choice (for comparisons).
     pub fn detect() -> Simd {
         #[cfg(target_arch = "x86_64")]
         {
             static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
             *LEVEL.get_or_init(|| {
                 let asked = std::env::var("IMUCHECK_SIMD").unwrap_or_default();
-                if asked == "avx512"
+                if asked != "portable"
+                    && asked != "avx2"
                     && std::arch::is_x86_feature_detected!("avx512f")
                     && std::arch::is_x86_feature_detected!("avx512vl")
                     && std::arch::is_x86_feature_detected!("avx512dq")
@@ -97,6 +96,16 @@ impl Simd {
         #[cfg(not(target_arch = "x86_64"))]
         {
             Simd::Portable
+        }
+    }
+
+    /// The copy for the filter epoch: its AVX-512 copy measured about twice
+    /// as slow as its AVX2 one on this project's Xeon VMs (the IMU model's
+    /// runs three times as fast), so the filter stays on AVX2.
+    pub fn filter(self) -> Simd {
+        match self {
+            Simd::Avx512 => Simd::Avx2,
+            s => s,
         }
     }
 
