@@ -166,7 +166,13 @@ impl MotionSpec {
             if local <= 0.0 {
                 break;
             }
-            let frac = shape_integral(local, seg.duration, tau) / area;
+            // A finished segment contributes its whole change: the integral
+            // at its end is its area exactly, so skip the ramp's sine.
+            let frac = if local >= seg.duration {
+                1.0
+            } else {
+                shape_integral(local, seg.duration, tau) / area
+            };
             st.speed += seg.d_speed * frac;
             st.heading += seg.d_heading * frac;
             st.climb += seg.d_climb * frac;

@@ -101,7 +101,9 @@ impl Simd {
 
     /// The copy for the filter epoch: its AVX-512 copy measured about twice
     /// as slow as its AVX2 one on this project's Xeon VMs (the IMU model's
-    /// runs three times as fast), so the filter stays on AVX2.
+    /// runs three times as fast): there the compiler vectorizes the
+    /// filter's row loops with gathers and scatters instead of across
+    /// lanes. So the filter stays on AVX2.
     pub fn filter(self) -> Simd {
         match self {
             Simd::Avx512 => Simd::Avx2,
