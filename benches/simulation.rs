@@ -199,7 +199,8 @@ fn kf_epoch_8_lanes(bencher: divan::Bencher) {
         meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
         est_l_b_old: [0.88; 8],
     };
-    let simd = Simd::detect();
+    // The copy the engine runs (the filter's; see Simd::filter).
+    let simd = Simd::detect().filter();
     bencher.bench_local(|| {
         let (mut n, mut k) = (nav, kf);
         let r = lc_kf_epoch_lanes_dispatch(simd, 0.5, &mut n, &mut k, &input, &[cfg; 8]);
