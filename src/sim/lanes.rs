@@ -183,7 +183,7 @@ simd_copies! {
 }
 
 simd_copies! {
-    /// [`imu_lanes_sample`] through the copy for `simd`.
+    /// [`ImuLanes::sample`] through the copy for `simd`.
     pub fn imu_lanes_sample_dispatch<const L: usize>(
         imu: &mut ImuLanes<L>,
         tau_i: f64,
@@ -192,21 +192,7 @@ simd_copies! {
         z: &[[f64; L]; 6],
         f: &mut [[f64; L]; 3],
         w: &mut [[f64; L]; 3],
-    ) => imu_lanes_sample
-}
-
-/// [`ImuLanes::sample`] as a free function, for [`simd_copies`].
-#[inline(always)]
-pub fn imu_lanes_sample<const L: usize>(
-    imu: &mut ImuLanes<L>,
-    tau_i: f64,
-    true_f_ib_b: &Vector3<f64>,
-    true_omega_ib_b: &Vector3<f64>,
-    z: &[[f64; L]; 6],
-    f: &mut [[f64; L]; 3],
-    w: &mut [[f64; L]; 3],
-) {
-    imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w)
+    ) => ImuLanes::sample
 }
 
 /// Groves' `Nav_equations_ECEF` for `L` runs over the same interval
