@@ -49,10 +49,10 @@ fn a_20_deg_per_s_gyro_bias_fails_on_both_profiles() {
 }
 
 #[test]
-fn lane_widths_1_4_and_8_give_each_run_exactly_its_numbers() {
+fn lane_widths_1_4_8_and_16_give_each_run_exactly_its_numbers() {
     // Issue 8: the grouping of runs into lockstep lanes (and the SIMD copy
-    // each width runs: portable for one lane, AVX2 where the CPU has it
-    // for four and eight) changes no run's numbers, bit for bit.
+    // each width runs: portable for one lane, the widest the CPU has for
+    // more) changes no run's numbers, bit for bit.
     let prep = prepared("car");
     let s = spec(10.0, 300.0, 8, 5);
     let runs: [usize; 8] = std::array::from_fn(|l| 3 + 2 * l);
@@ -70,7 +70,34 @@ fn lane_widths_1_4_and_8_give_each_run_exactly_its_numbers() {
             assert_eq!(g.diverged, single.diverged, "run {} in {name}", runs[l]);
         }
     }
-    assert_eq!(LANES, 8);
+    assert_eq!(LANES, 16);
+    let sixteen = simulate_runs::<16>(
+        &prep,
+        &s,
+        std::array::from_fn(|l| if l < 8 { runs[l] } else { 100 + l }),
+    );
+    for (l, g) in sixteen.iter().take(8).enumerate() {
+        assert_eq!(g.errors, eight[l].errors, "run {} in 16 lanes", runs[l]);
+        assert_eq!(g.sigmas, eight[l].sigmas, "run {} in 16 lanes", runs[l]);
+    }
+}
+
+#[test]
+fn lane_groups_cover_every_run_once_in_order() {
+    use imucheck::mc::montecarlo::lane_groups;
+    for (runs, threads) in [(100, 1), (100, 2), (100, 8), (7, 2), (1, 1), (1000, 2), (33, 1)] {
+        let g = lane_groups(runs, threads);
+        let mut next = 0;
+        for &(first, width) in &g {
+            assert_eq!(first, next, "{runs} runs, {threads} threads: {g:?}");
+            assert!([1, 4, 8, 16].contains(&width));
+            next += width;
+        }
+        assert_eq!(next, runs);
+    }
+    // One thread: the widest groups; two: still four groups per thread.
+    assert_eq!(lane_groups(100, 1)[0].1, 16);
+    assert!(lane_groups(100, 2).len() >= 8);
 }
 
 #[test]
