@@ -114,6 +114,66 @@ pub fn kinematics_ecef(
     let f_ib_e = (v_eb_e - old_v_eb_e) / tau_i - gravity_ecef(old_r_eb_e) + 2.0 * skew(&omega_ie_e()) * old_v_eb_e;
     // Groves (5.81): f_ib_b = inv(ave_C_b_e) f_ib_e; ave_C_b_e is not orthogonal.
     let ave = ave_c_b_e(old_c_b_e, &alpha_ib_b, alpha_ie);
-    let f_ib_b = ave.lu().solve(&f_ib_e).unwrap_or_else(Vector3::zeros);
+    let f_ib_b = solve3(&ave, &f_ib_e).unwrap_or_else(Vector3::zeros);
     (f_ib_b, omega_ib_b)
+}
+
+/// Solve the 3 x 3 system `a x = b` by Gaussian elimination with partial
+/// pivoting (the LU factorization the reference's `\` uses), None if `a` is
+/// singular. Written out for 3 x 3: the generic LU was a third of the truth
+/// preparation's time.
+#[inline]
+#[allow(clippy::needless_range_loop)] // row operations read clearest as indices
+pub fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let mut m = [
+        [a[(0, 0)], a[(0, 1)], a[(0, 2)]],
+        [a[(1, 0)], a[(1, 1)], a[(1, 2)]],
+        [a[(2, 0)], a[(2, 1)], a[(2, 2)]],
+    ];
+    let mut x = [b[0], b[1], b[2]];
+    for i in 0..3 {
+        // The row with the largest |entry| in column i becomes the pivot.
+        let p = (i..3).fold(i, |best, r| if m[r][i].abs() > m[best][i].abs() { r } else { best });
+        if m[p][i] == 0.0 {
+            return None;
+        }
+        m.swap(i, p);
+        x.swap(i, p);
+        for r in (i + 1)..3 {
+            let coeff = m[r][i] / m[i][i];
+            for c in i..3 {
+                m[r][c] -= coeff * m[i][c];
+            }
+            x[r] -= coeff * x[i];
+        }
+    }
+    for i in (0..3).rev() {
+        let mut v = x[i];
+        for c in (i + 1)..3 {
+            v -= m[i][c] * x[c];
+        }
+        x[i] = v / m[i][i];
+    }
+    Some(Vector3::new(x[0], x[1], x[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve3_matches_lu_and_refuses_singular() {
+        for k in 0..50 {
+            let a = Matrix3::from_fn(|i, j| ((k * 7 + i * 3 + j * 5) % 11) as f64 - 5.0 + f64::from(i == j) * 0.1);
+            let b = Vector3::new(1.0, -2.0 + k as f64, 0.5);
+            let (Some(x), Some(y)) = (solve3(&a, &b), a.lu().solve(&b)) else {
+                continue;
+            };
+            assert!((x - y).amax() <= 1e-12 * y.amax().max(1.0), "case {k}: {x} vs {y}");
+            assert!((a * x - b).amax() < 1e-9, "case {k}");
+        }
+        let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert_eq!(solve3(&singular, &Vector3::new(1.0, 2.0, 3.0)), None, "rank 2");
+        assert_eq!(solve3(&Matrix3::zeros(), &Vector3::new(1.0, 2.0, 3.0)), None);
+    }
 }
