@@ -20,7 +20,7 @@ use crate::sim::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
-use crate::sim::lanes::{ImuLanes, NavLanes, Simd, imu_lanes_sample_dispatch, nav_equations_lanes_dispatch};
+use crate::sim::lanes::{ImuLanes, NavLanes, Simd, imu_nav_epoch_dispatch};
 use crate::sim::nav::{NavState, nav_equations_ecef};
 
 /// Initialization errors (Groves' `initialization_errors`), NED, SI.
@@ -327,26 +327,22 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     for k in 1..truth.len() {
         let t_k = truth.t[k];
         let z = noise.epoch(simd);
-        imu_lanes_sample_dispatch(
+        // The filter needs the previous epoch's position (for est_L_b) only
+        // at filter epochs: keep it only then.
+        let prev_r = (t_k - time_last_gnss >= epoch_interval).then_some(nav.r);
+        imu_nav_epoch_dispatch(
             simd,
             &mut imu_lanes,
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
             z,
+            &filter.b_a,
+            &filter.b_g,
+            &mut nav,
             &mut f_ib_b,
             &mut omega_ib_b,
         );
-        for i in 0..3 {
-            for l in 0..L {
-                f_ib_b[i][l] -= filter.b_a[i][l];
-                omega_ib_b[i][l] -= filter.b_g[i][l];
-            }
-        }
-        // The filter needs the previous epoch's position (for est_L_b) only
-        // at filter epochs: keep it only then.
-        let prev_r = (t_k - time_last_gnss >= epoch_interval).then_some(nav.r);
-        nav_equations_lanes_dispatch(simd, truth.tau_i[k], &mut nav, &f_ib_b, &omega_ib_b);
         if let Some(prev_r) = prev_r {
             let te = &truth.epochs[k];
             let tau_s = t_k - time_last_gnss;

@@ -183,16 +183,47 @@ simd_copies! {
 }
 
 simd_copies! {
-    /// [`ImuLanes::sample`] through the copy for `simd`.
-    pub fn imu_lanes_sample_dispatch<const L: usize>(
+    /// [`imu_nav_epoch`] through the copy for `simd`.
+    pub fn imu_nav_epoch_dispatch<const L: usize>(
         imu: &mut ImuLanes<L>,
         tau_i: f64,
         true_f_ib_b: &Vector3<f64>,
         true_omega_ib_b: &Vector3<f64>,
         z: &[[f64; L]; 6],
+        b_a: &[[f64; L]; 3],
+        b_g: &[[f64; L]; 3],
+        nav: &mut NavLanes<L>,
         f: &mut [[f64; L]; 3],
         w: &mut [[f64; L]; 3],
-    ) => ImuLanes::sample
+    ) => imu_nav_epoch
+}
+
+/// One IMU epoch of `L` runs in one kernel: the IMU outputs
+/// ([`ImuLanes::sample`]), less the filter's bias estimates `b_a`, `b_g`,
+/// into `f`, `w`, and the navigation equations with them
+/// ([`nav_equations_lanes`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn imu_nav_epoch<const L: usize>(
+    imu: &mut ImuLanes<L>,
+    tau_i: f64,
+    true_f_ib_b: &Vector3<f64>,
+    true_omega_ib_b: &Vector3<f64>,
+    z: &[[f64; L]; 6],
+    b_a: &[[f64; L]; 3],
+    b_g: &[[f64; L]; 3],
+    nav: &mut NavLanes<L>,
+    f: &mut [[f64; L]; 3],
+    w: &mut [[f64; L]; 3],
+) {
+    imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w);
+    for i in 0..3 {
+        for l in 0..L {
+            f[i][l] -= b_a[i][l];
+            w[i][l] -= b_g[i][l];
+        }
+    }
+    nav_equations_lanes(tau_i, nav, f, w);
 }
 
 /// Groves' `Nav_equations_ECEF` for `L` runs over the same interval
@@ -353,7 +384,7 @@ impl<const L: usize> ImuLanes<L> {
     /// (accelerometer x, y, z, gyro x, y, z). Writes the outputs (specific
     /// force, angular rate) into `f`, `w`. Same operations as the scalar
     /// model, including its reciprocal-of-q quantization; the SIMD copies
-    /// are [`imu_lanes_sample_dispatch`].
+    /// run in [`imu_nav_epoch_dispatch`].
     #[inline(always)]
     pub fn sample(
         &mut self,
