@@ -155,8 +155,19 @@ fn kf_epoch(bencher: divan::Bencher) {
     });
 }
 
-/// Eight Monte Carlo runs of the car point in lockstep on one thread (the
-/// engine's unit of work): the per-run cost is this time / 8.
+/// Sixteen Monte Carlo runs of the car point in lockstep on one thread (the
+/// engine's widest group): the per-run cost is this time / 16.
+#[divan::bench]
+fn mc_runs_car_16_lanes(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(16);
+    let mut g = 0;
+    bencher.bench_local(|| {
+        g += 1;
+        imucheck::mc::montecarlo::simulate_runs::<16>(&prep, &spec, std::array::from_fn(|l| 16 * g + l))
+    });
+}
+
+/// Eight runs in lockstep: per-run cost is this time / 8.
 #[divan::bench]
 fn mc_runs_car_8_lanes(bencher: divan::Bencher) {
     let (prep, spec) = tactical_point(8);
