@@ -291,7 +291,8 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
 /// navigation solution (closed loop) and accumulate its bias estimates.
 /// Each lane's arithmetic is the same whatever `L` is. A lane whose
 /// innovation covariance is not finite or not positive definite gets its
-/// error and is left as it was.
+/// error and keeps its navigation state and bias estimates (its P is left
+/// as computed: the run has failed).
 #[inline(always)]
 pub fn lc_kf_epoch_lanes<const L: usize>(
     tau_s: f64,
