@@ -155,37 +155,16 @@ fn kf_epoch(bencher: divan::Bencher) {
     });
 }
 
-/// Sixteen Monte Carlo runs of the car point in lockstep on one thread (the
-/// engine's widest group): the per-run cost is this time / 16.
-#[divan::bench]
-fn mc_runs_car_16_lanes(bencher: divan::Bencher) {
-    let (prep, spec) = tactical_point(16);
+/// L Monte Carlo runs of the car point in lockstep on one thread (the
+/// engine's unit of work: 16 its widest group, 8 and 4 the remainders):
+/// the per-run cost is this time / L.
+#[divan::bench(consts = [4, 8, 16])]
+fn mc_runs_car_lanes<const L: usize>(bencher: divan::Bencher) {
+    let (prep, spec) = tactical_point(L);
     let mut g = 0;
     bencher.bench_local(|| {
         g += 1;
-        imucheck::mc::montecarlo::simulate_runs::<16>(&prep, &spec, std::array::from_fn(|l| 16 * g + l))
-    });
-}
-
-/// Eight runs in lockstep: per-run cost is this time / 8.
-#[divan::bench]
-fn mc_runs_car_8_lanes(bencher: divan::Bencher) {
-    let (prep, spec) = tactical_point(8);
-    let mut g = 0;
-    bencher.bench_local(|| {
-        g += 1;
-        imucheck::mc::montecarlo::simulate_runs::<8>(&prep, &spec, std::array::from_fn(|l| 8 * g + l))
-    });
-}
-
-/// Four runs in lockstep (the remainder group): per-run cost is this / 4.
-#[divan::bench]
-fn mc_runs_car_4_lanes(bencher: divan::Bencher) {
-    let (prep, spec) = tactical_point(4);
-    let mut g = 0;
-    bencher.bench_local(|| {
-        g += 1;
-        imucheck::mc::montecarlo::simulate_runs::<4>(&prep, &spec, std::array::from_fn(|l| 4 * g + l))
+        imucheck::mc::montecarlo::simulate_runs::<L>(&prep, &spec, std::array::from_fn(|l| L * g + l))
     });
 }
 

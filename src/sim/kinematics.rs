@@ -163,6 +163,7 @@ mod tests {
 
     #[test]
     fn solve3_matches_lu_and_refuses_singular() {
+        let mut compared = 0;
         for k in 0..50 {
             let a = Matrix3::from_fn(|i, j| ((k * 7 + i * 3 + j * 5) % 11) as f64 - 5.0 + f64::from(i == j) * 0.1);
             let b = Vector3::new(1.0, -2.0 + k as f64, 0.5);
@@ -171,7 +172,9 @@ mod tests {
             };
             assert!((x - y).amax() <= 1e-12 * y.amax().max(1.0), "case {k}: {x} vs {y}");
             assert!((a * x - b).amax() < 1e-9, "case {k}");
+            compared += 1;
         }
+        assert!(compared > 40, "only {compared} regular cases compared");
         let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
         assert_eq!(solve3(&singular, &Vector3::new(1.0, 2.0, 3.0)), None, "rank 2");
         assert_eq!(solve3(&Matrix3::zeros(), &Vector3::new(1.0, 2.0, 3.0)), None);

@@ -117,22 +117,13 @@ fn a_fixed_psd_overrides_only_its_sensor() {
 fn check_reports_the_psds_of_each_sensor_and_array() {
     // The MPU-9150's accelerometer bias differs per axis (0.784, 0.784,
     // 1.47 m/s^2); an array of 4 halves every SD, so quarters the PSDs.
-    let out = imucheck(&[
-        "check",
-        "datasheets/mpu9150.yaml",
-        "--profile",
-        "car",
-        "--runs",
-        "2",
-        "--array",
-        "1,4",
-        "--format",
-        "json",
-    ]);
+    const MPU_CAR: [&str; 6] = ["check", "datasheets/mpu9150.yaml", "--profile", "car", "--runs", "2"];
+    let out = imucheck(&[&MPU_CAR[..], &["--array", "1,4", "--format", "json"]].concat());
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
     let sensors = v["sensors"].as_array().unwrap();
+    assert_eq!(sensors.len(), 2, "the sensor alone and its array of 4");
     let sd_g = 20.0 * DEG;
     for (s, n) in sensors.iter().zip([1.0, 4.0]) {
         assert_eq!(s["array"], n);
@@ -144,18 +135,7 @@ fn check_reports_the_psds_of_each_sensor_and_array() {
             assert_rel(got, sd_g * sd_g / n / 1000.0, 1e-12);
         }
     }
-    let md = imucheck(&[
-        "check",
-        "datasheets/mpu9150.yaml",
-        "--profile",
-        "car",
-        "--runs",
-        "2",
-        "--gyro-bias-psd",
-        "2e-12",
-        "--format",
-        "markdown",
-    ]);
+    let md = imucheck(&[&MPU_CAR[..], &["--gyro-bias-psd", "2e-12", "--format", "markdown"]].concat());
     let text = String::from_utf8_lossy(&md.stdout);
     assert!(
         text.contains("gyro fixed at 2e-12 rad^2/s^3; accel (bias SD)^2 / T_b per axis, T_b = 1000 s"),
