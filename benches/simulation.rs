@@ -190,7 +190,7 @@ fn kf_epoch_8_lanes(bencher: divan::Bencher) {
         est_l_b_old: [0.88; 8],
     };
     // The copy the engine runs (the filter's; see Simd::filter).
-    let simd = Simd::detect().filter();
+    let simd = Simd::detect();
     bencher.bench_local(|| {
         let (mut n, mut k) = (nav, kf);
         let r = lc_kf_epoch_lanes_dispatch(simd, 0.5, &mut n, &mut k, &input, &[cfg; 8]);

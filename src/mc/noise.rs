@@ -92,9 +92,13 @@ pub struct NormalLanes<const L: usize> {
 /// A block of variates (NaN where the fast path left a candidate open)
 /// and the main-stream draws behind them.
 #[derive(Clone, Debug)]
+#[repr(C, align(64))]
 struct Buffer<const L: usize> {
     z: [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: [[[u64; L]; PER_EPOCH]; BLOCK],
+    /// Whether any lane of the slot was left open (so [`repair`] visits
+    /// only those).
+    open: [[bool; PER_EPOCH]; BLOCK],
 }
 
 /// Mixed into a lane's key for its repair stream.
@@ -110,6 +114,7 @@ impl<const L: usize> NormalLanes<L> {
             buf: Box::new(Buffer {
                 z: [[[0.0; L]; PER_EPOCH]; BLOCK],
                 bits: [[[0; L]; PER_EPOCH]; BLOCK],
+                open: [[false; PER_EPOCH]; BLOCK],
             }),
             next: BLOCK,
         }
@@ -121,7 +126,7 @@ impl<const L: usize> NormalLanes<L> {
     pub fn epoch(&mut self, simd: crate::sim::lanes::Simd) -> &[[f64; L]; PER_EPOCH] {
         if self.next == BLOCK {
             let buf = &mut *self.buf;
-            fill_dispatch(simd, &mut self.s, &mut buf.z, &mut buf.bits);
+            fill_dispatch(simd, &mut self.s, &mut buf.z, &mut buf.bits, &mut buf.open);
             repair(&mut self.repair, buf);
             self.next = 0;
         }
@@ -135,6 +140,7 @@ crate::sim::lanes::simd_copies! {
         s: &mut [[u64; L]; 4],
         z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
         bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
+        open: &mut [[bool; PER_EPOCH]; BLOCK],
     ) => fill
 }
 
@@ -191,24 +197,29 @@ fn open_unit(bits: u64) -> f64 {
 
 /// The fast path for every lane at once: each variate's candidate from one
 /// main-stream draw, NaN where it falls outside its layer's inner
-/// rectangle (left for [`repair`]).
+/// rectangle (left for [`repair`], and the slot marked `open`).
 #[inline(always)]
 fn fill<const L: usize>(
     s: &mut [[u64; L]; 4],
     z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
+    open: &mut [[bool; PER_EPOCH]; BLOCK],
 ) {
     let t = tables();
     let mut state = *s;
-    for (ze, be) in z.iter_mut().zip(bits.iter_mut()) {
-        for (zc, bc) in ze.iter_mut().zip(be.iter_mut()) {
+    for ((ze, be), oe) in z.iter_mut().zip(bits.iter_mut()).zip(open.iter_mut()) {
+        for ((zc, bc), oc) in ze.iter_mut().zip(be.iter_mut()).zip(oe.iter_mut()) {
             let b = next_u64(&mut state);
             *bc = b;
+            let mut any_open = false;
             for l in 0..L {
                 let [edge, inner] = t.pair[(b[l] & 0xff) as usize];
                 let x = symmetric_unit(b[l]) * edge;
-                zc[l] = if x.abs() < inner { x } else { f64::NAN };
+                let inside = x.abs() < inner;
+                zc[l] = if inside { x } else { f64::NAN };
+                any_open |= !inside;
             }
+            *oc = any_open;
         }
     }
     *s = state;
@@ -219,9 +230,9 @@ fn fill<const L: usize>(
 #[inline]
 fn repair<const L: usize>(streams: &mut [[u64; 4]; L], buf: &mut Buffer<L>) {
     let t = tables();
-    for (ze, be) in buf.z.iter_mut().zip(&buf.bits) {
-        for (zc, bc) in ze.iter_mut().zip(be) {
-            if zc.iter().any(|v| v.is_nan()) {
+    for ((ze, be), oe) in buf.z.iter_mut().zip(&buf.bits).zip(&buf.open) {
+        for ((zc, bc), &open) in ze.iter_mut().zip(be).zip(oe) {
+            if open {
                 for l in 0..L {
                     if zc[l].is_nan() {
                         zc[l] = slow(&mut streams[l], bc[l], t);

@@ -20,7 +20,7 @@ use crate::sim::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
-use crate::sim::lanes::{ImuLanes, NavLanes, Simd, imu_nav_epoch_dispatch};
+use crate::sim::lanes::{Aligned, ImuLanes, NavLanes, Simd, imu_nav_epoch_dispatch};
 use crate::sim::nav::{NavState, nav_equations_ecef};
 
 /// Initialization errors (Groves' `initialization_errors`), NED, SI.
@@ -319,11 +319,11 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     }
     let mut nav = NavLanes::from_states(&states);
     let mut imu_lanes = ImuLanes::new(imu);
-    let simd = if L > 1 { Simd::detect() } else { Simd::Portable };
+    let simd = Simd::detect();
     let mut time_last_gnss = e0.t;
     let mut kf_epochs = 0usize;
-    let mut f_ib_b = [[0.0; L]; 3];
-    let mut omega_ib_b = [[0.0; L]; 3];
+    let mut f_ib_b = Aligned([[0.0; L]; 3]);
+    let mut omega_ib_b = Aligned([[0.0; L]; 3]);
     for k in 1..truth.len() {
         let t_k = truth.t[k];
         let z = noise.epoch(simd);
@@ -352,7 +352,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             let mut input = KfInput {
                 r_ea_e: [[0.0; L]; 3],
                 v_ea_e: [[0.0; L]; 3],
-                meas_f_ib_b: f_ib_b,
+                meas_f_ib_b: *f_ib_b,
                 est_l_b_old: [0.0; L],
             };
             for l in 0..L {
@@ -375,8 +375,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
                 input.est_l_b_old[l] = est_l_b;
             }
-            let results = lc_kf_epoch_lanes_dispatch(simd.filter(), tau_s, &mut nav, &mut filter, &input, kf);
-            let finite = filter.finite_lanes();
+            let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
             for l in 0..L {
                 if !alive[l] {
                     continue;
@@ -387,7 +386,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                         KfError::NonFinite => "filter covariance is not finite".to_string(),
                         KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
                     })
-                    .and_then(|()| check_covariance_lane(&filter, l, finite[l], full))
+                    .and_then(|()| check_covariance_lane(&filter, l, full))
                     .and_then(|()| nav_blown_up(&state).map_or(Ok(()), |r| Err(r.to_string())));
                 match checked {
                     Ok(()) => report_kf_epoch(&mut obs[l], k, &state, &filter, l, &fix[l], te),
@@ -445,20 +444,12 @@ fn report_kf_epoch<O: Observer, const L: usize>(
     });
 }
 
-/// [`check_covariance_with`] on lane `l`, given whether its P is finite
-/// ([`KfLanes::finite_lanes`]): the cheap checks read the lane in place; the
-/// full one (every [`FULL_CHECK_EVERY`] epochs) copies it out.
-fn check_covariance_lane<const L: usize>(
-    filter: &KfLanes<L>,
-    l: usize,
-    finite: bool,
-    full: bool,
-) -> Result<(), String> {
+/// [`check_covariance_with`] on lane `l`, whose P the filter epoch found
+/// finite: the cheap checks read the lane in place; the full one (every
+/// [`FULL_CHECK_EVERY`] epochs) copies it out.
+fn check_covariance_lane<const L: usize>(filter: &KfLanes<L>, l: usize, full: bool) -> Result<(), String> {
     if full {
         return check_covariance_with(&filter.p(l), true);
-    }
-    if !finite {
-        return Err("filter covariance is not finite".into());
     }
     match filter.p_diag(l).iter().position(|&d| d <= 0.0) {
         Some(i) => Err(format!("filter variance of state {i} is not positive")),

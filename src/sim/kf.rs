@@ -13,7 +13,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use crate::sim::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
 use crate::sim::frames::skew;
 use crate::sim::gnss::GnssFix;
-use crate::sim::lanes::NavLanes;
+use crate::sim::lanes::{Aligned, NavLanes, fma, rows_not_lanes};
 use crate::sim::nav::NavState;
 
 /// State offsets (Groves' order).
@@ -82,6 +82,7 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
 /// [`crate::sim::lanes`]): P column-major (`p[i + 15 j][l]`), and the
 /// accumulated bias estimates.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct KfLanes<const L: usize> {
     pub p: [[f64; L]; N_STATES * N_STATES],
     pub b_a: [[f64; L]; 3],
@@ -118,15 +119,18 @@ impl<const L: usize> KfLanes<L> {
         std::array::from_fn(|i| self.p[i * (N_STATES + 1)][l])
     }
 
-    /// Whether each lane's P is finite everywhere (all lanes in one pass).
+    /// Whether each lane's P is finite everywhere (all lanes in one pass,
+    /// without branches: x - x is 0 for a finite x and NaN otherwise).
+    #[inline(always)]
     pub fn finite_lanes(&self) -> [bool; L] {
-        let mut ok = [true; L];
+        let mut acc = [0.0f64; L];
         for v in &self.p {
+            rows_not_lanes();
             for l in 0..L {
-                ok[l] &= v[l].is_finite();
+                acc[l] += v[l] - v[l];
             }
         }
-        ok
+        acc.map(|a| a == 0.0)
     }
 
     /// Lane `l`'s bias estimates.
@@ -149,6 +153,7 @@ impl<const L: usize> KfLanes<L> {
 /// the single current (bias-corrected) specific force and the latitude of
 /// the previous IMU epoch's solution (as the reference).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct KfInput<const L: usize> {
     pub r_ea_e: [[f64; L]; 3],
     pub v_ea_e: [[f64; L]; 3],
@@ -177,15 +182,19 @@ fn apply_transition<const L: usize>(
         let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
         for i in 0..3 {
             let r = 3 * i;
-            let d_att = (aa[r] * att[0] + aa[r + 1] * att[1] + aa[r + 2] * att[2])
-                + (c_tau[r][l] * bg[0] + c_tau[r + 1][l] * bg[1] + c_tau[r + 2][l] * bg[2]);
-            let d_vel = (va[r][l] * att[0] + va[r + 1][l] * att[1] + va[r + 2][l] * att[2])
-                + (vv[r] * vel[0] + vv[r + 1] * vel[1] + vv[r + 2] * vel[2])
-                + (vp[r][l] * pos[0] + vp[r + 1][l] * pos[1] + vp[r + 2][l] * pos[2])
-                + (c_tau[r][l] * ba[0] + c_tau[r + 1][l] * ba[1] + c_tau[r + 2][l] * ba[2]);
+            // Row r of each block times its part of x, fused into the sum.
+            let dot = |acc: f64, m: [f64; 3], v: [f64; 3]| fma(m[0], v[0], fma(m[1], v[1], fma(m[2], v[2], acc)));
+            let lane = |b: &Block<L>| [b[r][l], b[r + 1][l], b[r + 2][l]];
+            let row = |m: &[f64; 9]| [m[r], m[r + 1], m[r + 2]];
+            let d_att = dot(dot(0.0, lane(c_tau), bg), row(aa), att);
+            let d_vel = dot(
+                dot(dot(dot(0.0, lane(c_tau), ba), lane(vp), pos), row(vv), vel),
+                lane(va),
+                att,
+            );
             x[ATT + i][l] += d_att;
             x[VEL + i][l] += d_vel;
-            x[POS + i][l] += tau_s * vel[i];
+            x[POS + i][l] = fma(tau_s, vel[i], x[POS + i][l]);
         }
     }
 }
@@ -196,11 +205,12 @@ fn apply_transition<const L: usize>(
 #[inline(always)]
 fn accumulate_columns<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: usize, terms: &[([f64; L], usize)]) {
     for i in dst..N_STATES {
+        rows_not_lanes();
         let mut acc = p[dst * N_STATES + i];
         for (c, src) in terms {
             let y = &a[src * N_STATES + i];
             for l in 0..L {
-                acc[l] += c[l] * y[l];
+                acc[l] = fma(c[l], y[l], acc[l]);
             }
         }
         p[dst * N_STATES + i] = acc;
@@ -212,6 +222,7 @@ fn accumulate_columns<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: u
 fn mirror_lower<const L: usize>(p: &mut [[f64; L]]) {
     for j in 0..N_STATES {
         for i in (j + 1)..N_STATES {
+            rows_not_lanes();
             p[j + N_STATES * i] = p[i + N_STATES * j];
         }
     }
@@ -228,7 +239,7 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
         let mut d = s[j + 6 * j];
         for k in 0..j {
             for l in 0..L {
-                d[l] -= lo[j][k][l] * lo[j][k][l];
+                d[l] = fma(-lo[j][k][l], lo[j][k][l], d[l]);
             }
         }
         let mut ljj = [0.0; L];
@@ -244,7 +255,7 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
             let mut v = s[i + 6 * j];
             for k in 0..j {
                 for l in 0..L {
-                    v[l] -= lo[i][k][l] * lo[j][k][l];
+                    v[l] = fma(-lo[i][k][l], lo[j][k][l], v[l]);
                 }
             }
             for l in 0..L {
@@ -262,7 +273,7 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
             let mut v = [0.0; L];
             for k in j..i {
                 for l in 0..L {
-                    v[l] -= lo[i][k][l] * li[k][j][l];
+                    v[l] = fma(-lo[i][k][l], li[k][j][l], v[l]);
                 }
             }
             for l in 0..L {
@@ -276,7 +287,7 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
             let mut v = [0.0; L];
             for k in i..6 {
                 for l in 0..L {
-                    v[l] += li[k][i][l] * li[k][j][l];
+                    v[l] = fma(li[k][i][l], li[k][j][l], v[l]);
                 }
             }
             out[i + 6 * j] = v;
@@ -336,7 +347,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     }
 
     // 2. System noise. Groves (14.82)
-    let mut q_half = [[0.0; L]; N_STATES];
+    let mut q_half = Aligned([[0.0; L]; N_STATES]);
     for (l, c) in config.iter().enumerate() {
         for i in 0..3 {
             q_half[ATT + i][l] = 0.5 * (c.gyro_noise_psd * tau_s);
@@ -351,6 +362,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // column, then A Phi' = A + A D' as combinations of A's columns.
     let p = &mut kf.p;
     for i in 0..N_STATES {
+        rows_not_lanes();
         for l in 0..L {
             p[i * (N_STATES + 1)][l] += q_half[i][l];
         }
@@ -358,7 +370,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     for col in p.chunks_exact_mut(N_STATES) {
         apply_transition(col, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
-    let a = *p;
+    let a = Aligned(*p);
     // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks, added
     // to A's column j in one pass per entry. DEVIATION from Groves (3.46):
     // P- is symmetric, so only its lower triangle is formed and mirrored.
@@ -375,12 +387,13 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
             vel[4 * k + 2] = (vp[jk], POS + k);
             vel[4 * k + 3] = (c_tau[jk], BA + k);
         }
-        accumulate_columns(p, &a, ATT + j, &att);
-        accumulate_columns(p, &a, VEL + j, &vel);
-        accumulate_columns(p, &a, POS + j, &[(bc(tau_s), VEL + j)]);
+        accumulate_columns(p, &*a, ATT + j, &att);
+        accumulate_columns(p, &*a, VEL + j, &vel);
+        accumulate_columns(p, &*a, POS + j, &[(bc(tau_s), VEL + j)]);
     }
     mirror_lower(p);
     for i in 0..N_STATES {
+        rows_not_lanes();
         for l in 0..L {
             p[i * (N_STATES + 1)][l] += q_half[i][l];
         }
@@ -391,9 +404,11 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // H P- H' + R = W(sel, :) + R.
     let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
     // P- is symmetric (mirrored above), so V = W'.
-    let w: [[[f64; L]; N_STATES]; 6] = std::array::from_fn(|c| std::array::from_fn(|i| p[i + N_STATES * sel[c]]));
-    let v = &w;
-    let mut s = [[0.0; L]; 36];
+    let w: Aligned<[[[f64; L]; N_STATES]; 6]> = Aligned(std::array::from_fn(|c| {
+        std::array::from_fn(|i| p[i + N_STATES * sel[c]])
+    }));
+    let v = &*w;
+    let mut s = Aligned([[0.0; L]; 36]);
     for (c, wc) in w.iter().enumerate() {
         for (r, &i) in sel.iter().enumerate() {
             s[r + 6 * c] = wc[i];
@@ -409,7 +424,8 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // S is symmetric positive definite: invert through its Cholesky factor
     // (a failure means the filter has lost positive definiteness).
     let mut finite = [true; L];
-    for x in &s {
+    for x in s.iter() {
+        rows_not_lanes();
         for l in 0..L {
             finite[l] &= x[l].is_finite();
         }
@@ -417,13 +433,14 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     let mut spd = finite;
     let s_inv = inverse_spd6_lanes(&s, &mut spd);
     // K(:, c) = -sum_r W(:, r) S^-1(r, c).
-    let mut gain = [[[0.0; L]; N_STATES]; 6];
+    let mut gain = Aligned([[[0.0; L]; N_STATES]; 6]);
     for (c, kc) in gain.iter_mut().enumerate() {
         for (r, wr) in w.iter().enumerate() {
             let coef = s_inv[r + 6 * c];
             for (k, wi) in kc.iter_mut().zip(wr) {
+                rows_not_lanes();
                 for l in 0..L {
-                    k[l] -= wi[l] * coef[l];
+                    k[l] = fma(-wi[l], coef[l], k[l]);
                 }
             }
         }
@@ -439,11 +456,12 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         })
     });
     // 9-10. Update. Groves (3.24), (3.25): x = K dz; P+ = (I - K H) P- = P- + K V
-    let mut x = [[0.0; L]; N_STATES];
+    let mut x = Aligned([[0.0; L]; N_STATES]);
     for (kc, dzc) in gain.iter().zip(&dz) {
         for (xi, ki) in x.iter_mut().zip(kc) {
+            rows_not_lanes();
             for l in 0..L {
-                xi[l] += ki[l] * dzc[l];
+                xi[l] = fma(ki[l], dzc[l], xi[l]);
             }
         }
     }
@@ -454,8 +472,9 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         for (kc, vc) in gain.iter().zip(v) {
             let vj = vc[j];
             for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
+                rows_not_lanes();
                 for l in 0..L {
-                    pi[l] += ki[l] * vj[l];
+                    pi[l] = fma(ki[l], vj[l], pi[l]);
                 }
             }
         }
@@ -484,8 +503,9 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
             kf.b_g[i][l] += x[BG + i][l];
         }
     }
+    let p_finite = kf.finite_lanes();
     std::array::from_fn(|l| {
-        if !finite[l] {
+        if !finite[l] || !p_finite[l] {
             Err(KfError::NonFinite)
         } else if !spd[l] {
             Err(KfError::SingularInnovation)
@@ -511,7 +531,7 @@ crate::sim::lanes::simd_copies! {
 pub enum KfError {
     /// The innovation covariance H P H' + R is not positive definite.
     SingularInnovation,
-    /// The propagated covariance is not finite.
+    /// The propagated covariance, or the updated one, is not finite.
     NonFinite,
 }
 

@@ -16,8 +16,44 @@ use crate::sim::imu::ImuErrors;
 use crate::sim::kinematics::{SERIES_LIMIT, rotation_coefficients, rotation_series};
 use crate::sim::nav::NavState;
 
+/// A value on a 64-byte boundary: lane arrays of 8 or 16 doubles then
+/// start on a cache line, so no vector load or store of them splits one.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+pub struct Aligned<T>(pub T);
+
+impl<T> std::ops::Deref for Aligned<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+impl<T> std::ops::DerefMut for Aligned<T> {
+    fn deref_mut(&mut self) -> &mut T {
+        &mut self.0
+    }
+}
+
+/// Called at the top of a loop over rows whose body loops over lanes:
+/// keeps the compiler from vectorizing across the rows (with gathers and
+/// scatters, which AVX-512 offers and which are far slower than the
+/// contiguous lane-wise vectors it should use). An empty assembly block
+/// that touches no memory: it costs nothing, but a loop holding one cannot
+/// be widened, while the lane loop inside it still can.
+#[inline(always)]
+pub(crate) fn rows_not_lanes() {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: an empty instruction sequence with no operands, no memory
+    // access, no stack use and no flags changed.
+    unsafe {
+        std::arch::asm!("", options(nomem, nostack, preserves_flags));
+    }
+}
+
 /// `L` navigation solutions: r, v (3 x L), C_b_e row-major (9 x L).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct NavLanes<const L: usize> {
     pub r: [[f64; L]; 3],
     pub v: [[f64; L]; 3],
@@ -60,8 +96,10 @@ impl<const L: usize> NavLanes<L> {
 
 /// Which compiled copy of the lane kernels runs. Rust neither fuses nor
 /// reorders floating-point operations, so every copy gives bit-identical
-/// results; the wider ones handle more lanes per instruction (two with
-/// SSE2, four with AVX2, eight with AVX-512).
+/// results (fused multiply-adds are spelled out with `f64::mul_add`, which
+/// the portable copy computes with a correctly rounded library call); the
+/// wider ones handle more lanes per instruction (two with SSE2, four with
+/// AVX2, eight with AVX-512).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Simd {
     Portable,
@@ -71,44 +109,19 @@ pub enum Simd {
 
 impl Simd {
     /// The copy to run on this CPU (checked once): the widest it has
-    /// (AVX-512 with VL and DQ, else AVX2, else portable).
+    /// (AVX-512 with VL and DQ, else AVX2, each with FMA, else portable).
     /// `IMUCHECK_SIMD=portable` or `avx2` caps the choice (for comparisons).
     pub fn detect() -> Simd {
-        #[cfg(target_arch = "x86_64")]
-        {
-            static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
-            *LEVEL.get_or_init(|| {
-                let asked = std::env::var("IMUCHECK_SIMD").unwrap_or_default();
-                if asked != "portable"
-                    && asked != "avx2"
-                    && std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                    && std::arch::is_x86_feature_detected!("avx512dq")
-                {
-                    Simd::Avx512
-                } else if asked != "portable" && std::arch::is_x86_feature_detected!("avx2") {
-                    Simd::Avx2
-                } else {
-                    Simd::Portable
-                }
-            })
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            Simd::Portable
-        }
-    }
-
-    /// The copy for the filter epoch: its AVX-512 copy measured about twice
-    /// as slow as its AVX2 one on this project's Xeon VMs (the IMU model's
-    /// runs three times as fast): there the compiler vectorizes the
-    /// filter's row loops with gathers and scatters instead of across
-    /// lanes. So the filter stays on AVX2.
-    pub fn filter(self) -> Simd {
-        match self {
-            Simd::Avx512 => Simd::Avx2,
-            s => s,
-        }
+        static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
+        *LEVEL.get_or_init(|| {
+            let asked = std::env::var("IMUCHECK_SIMD").unwrap_or_default();
+            let widest = Simd::available().pop().unwrap_or(Simd::Portable);
+            match asked.as_str() {
+                "portable" => Simd::Portable,
+                "avx2" if widest == Simd::Avx512 => Simd::Avx2,
+                _ => widest,
+            }
+        })
     }
 
     /// Every copy this CPU can run, narrowest first (for tests).
@@ -116,14 +129,12 @@ impl Simd {
         let mut v = vec![Simd::Portable];
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
                 v.push(Simd::Avx2);
-            }
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                v.push(Simd::Avx512);
+                if has!("avx512f") && has!("avx512vl") && has!("avx512dq") {
+                    v.push(Simd::Avx512);
+                }
             }
         }
         v
@@ -144,12 +155,12 @@ macro_rules! simd_copies {
         $vis fn $name<const L: usize>(simd: $crate::sim::lanes::Simd, $($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
-                #[target_feature(enable = "avx2")]
+                #[target_feature(enable = "avx2,fma")]
                 #[allow(clippy::too_many_arguments)]
                 fn avx2<const L: usize>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
                 }
-                #[target_feature(enable = "avx512f,avx512vl,avx512dq")]
+                #[target_feature(enable = "avx512f,avx512vl,avx512dq,fma")]
                 #[allow(clippy::too_many_arguments)]
                 fn avx512<const L: usize>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
@@ -226,108 +237,119 @@ pub fn imu_nav_epoch<const L: usize>(
     nav_equations_lanes(tau_i, nav, f, w);
 }
 
+/// `a * b + c` with one rounding (`f64::mul_add`): one instruction in the
+/// AVX2 and AVX-512 copies, a correctly rounded library call in the
+/// portable one, so every copy gives the same bits.
+#[inline(always)]
+pub(crate) fn fma(a: f64, b: f64, c: f64) -> f64 {
+    a.mul_add(b, c)
+}
+
 /// Groves' `Nav_equations_ECEF` for `L` runs over the same interval
 /// `tau_i`, with per-lane specific force `f` and angular rate `w` (body,
-/// bias-corrected).
+/// bias-corrected). Written in stages, each across all lanes, so the
+/// long-latency steps (the square root and division of the gravity model)
+/// of every lane are in flight together; products and sums are fused.
 #[inline(always)]
 pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f: &[[f64; L]; 3], w: &[[f64; L]; 3]) {
     let alpha_ie = OMEGA_IE * tau_i;
     let ce = crate::sim::kinematics::c_earth(alpha_ie);
     let (ce0, se0) = (ce[(0, 0)], ce[(0, 1)]);
-    let mut m2s = [0.0; L];
+    let half_alpha = 0.5 * alpha_ie;
+    let half_tau = 0.5 * tau_i;
+    const K_J2: f64 = 1.5 * J_2 * (R_0 * R_0);
+    const W2: f64 = OMEGA_IE * OMEGA_IE;
+    const TWO_OMEGA: f64 = 2.0 * OMEGA_IE;
+
+    // Gravity at the old position, Groves (2.142), (2.133).
+    let mut g = Aligned([[0.0; L]; 3]);
+    for l in 0..L {
+        let (rx, ry, rz) = (nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+        let rz2 = rz * rz;
+        let mag2 = fma(rx, rx, fma(ry, ry, rz2));
+        let inv_r = 1.0 / mag2.sqrt();
+        let inv_r2 = inv_r * inv_r;
+        let z_scale = 5.0 * rz2 * inv_r2;
+        let k = K_J2 * inv_r2;
+        let mu_r3 = -MU * inv_r2 * inv_r;
+        let k_xy = fma(-k, z_scale, k); // k (1 - z_scale)
+        let k_z = fma(-k, z_scale, 3.0 * k); // k (3 - z_scale)
+        g[0][l] = fma(mu_r3, fma(k_xy, rx, rx), W2 * rx);
+        g[1][l] = fma(mu_r3, fma(k_xy, ry, ry), W2 * ry);
+        g[2][l] = mu_r3 * fma(k_z, rz, rz);
+    }
+
+    // Rotation coefficients: the series for every lane at once (as
+    // rotation_coefficients computes them); then the closed form, lane by
+    // lane, where a lane's rotation exceeds the series' range (rare:
+    // > 2 rad/s at 100 Hz).
+    let mut a = Aligned([[0.0; L]; 3]);
+    let mut m2s = Aligned([0.0; L]);
+    let mut cs = Aligned([[0.0; L]; 3]);
     for l in 0..L {
         let (ax, ay, az) = (w[0][l] * tau_i, w[1][l] * tau_i, w[2][l] * tau_i);
-        m2s[l] = ax * ax + ay * ay + az * az;
-    }
-    // Series coefficients for every lane at once (as rotation_coefficients
-    // computes them); then the closed form, lane by lane, where a lane's
-    // rotation exceeds the series' range (rare: > 2 rad/s at 100 Hz).
-    let mut cs = [[0.0; L]; 3];
-    for l in 0..L {
-        let (c1, c2, c3) = rotation_series(m2s[l]);
-        cs[0][l] = c1;
-        cs[1][l] = c2;
-        cs[2][l] = c3;
+        let m2 = fma(ax, ax, fma(ay, ay, az * az));
+        (a[0][l], a[1][l], a[2][l], m2s[l]) = (ax, ay, az, m2);
+        let (c1, c2, c3) = rotation_series(m2);
+        (cs[0][l], cs[1][l], cs[2][l]) = (c1, c2, c3);
     }
     if m2s.iter().any(|&m2| m2 >= SERIES_LIMIT) {
         for l in 0..L {
             if m2s[l] >= SERIES_LIMIT {
-                let (c1, c2, c3) = rotation_coefficients(m2s[l]);
-                cs[0][l] = c1;
-                cs[1][l] = c2;
-                cs[2][l] = c3;
+                (cs[0][l], cs[1][l], cs[2][l]) = rotation_coefficients(m2s[l]);
             }
         }
     }
+
     for l in 0..L {
-        let (ax, ay, az) = (w[0][l] * tau_i, w[1][l] * tau_i, w[2][l] * tau_i);
+        let (ax, ay, az) = (a[0][l], a[1][l], a[2][l]);
         let (c1, c2, c3, m2) = (cs[0][l], cs[1][l], cs[2][l], m2s[l]);
         // Groves (5.73): C_new_old = I + c1 [a x] + c2 [a x]^2, [a x]^2 = a a' - m2 I
         let n = [
-            1.0 + c2 * (ax * ax - m2),
-            -c1 * az + c2 * (ax * ay),
-            c1 * ay + c2 * (ax * az),
-            c1 * az + c2 * (ay * ax),
-            1.0 + c2 * (ay * ay - m2),
-            -c1 * ax + c2 * (ay * az),
-            -c1 * ay + c2 * (az * ax),
-            c1 * ax + c2 * (az * ay),
-            1.0 + c2 * (az * az - m2),
+            fma(c2, fma(ax, ax, -m2), 1.0),
+            fma(c2, ax * ay, -c1 * az),
+            fma(c2, ax * az, c1 * ay),
+            fma(c2, ay * ax, c1 * az),
+            fma(c2, fma(ay, ay, -m2), 1.0),
+            fma(c2, ay * az, -c1 * ax),
+            fma(c2, az * ax, -c1 * ay),
+            fma(c2, az * ay, c1 * ax),
+            fma(c2, fma(az, az, -m2), 1.0),
         ];
-        let o = [
-            nav.c[0][l],
-            nav.c[1][l],
-            nav.c[2][l],
-            nav.c[3][l],
-            nav.c[4][l],
-            nav.c[5][l],
-            nav.c[6][l],
-            nav.c[7][l],
-            nav.c[8][l],
-        ];
+        let o: [f64; 9] = std::array::from_fn(|k| nav.c[k][l]);
         // T = C_old C_new_old
-        let mut t = [0.0; 9];
-        for i in 0..3 {
-            for j in 0..3 {
-                t[3 * i + j] = o[3 * i] * n[j] + o[3 * i + 1] * n[3 + j] + o[3 * i + 2] * n[6 + j];
-            }
-        }
+        let t: [f64; 9] = std::array::from_fn(|k| {
+            let (i, j) = (k / 3, k % 3);
+            fma(o[3 * i], n[j], fma(o[3 * i + 1], n[3 + j], o[3 * i + 2] * n[6 + j]))
+        });
         // Groves (5.75): C = C_Earth T, C_Earth = [c s 0; -s c 0; 0 0 1] (2.145)
         for j in 0..3 {
-            nav.c[j][l] = ce0 * t[j] + se0 * t[3 + j];
-            nav.c[3 + j][l] = -se0 * t[j] + ce0 * t[3 + j];
+            nav.c[j][l] = fma(ce0, t[j], se0 * t[3 + j]);
+            nav.c[3 + j][l] = fma(-se0, t[j], ce0 * t[3 + j]);
             nav.c[6 + j][l] = t[6 + j];
         }
         // Groves (5.84), (5.85): f_e = C_old (f + c2 a x f + c3 a x (a x f)) - alpha_ie/2 [z x] C_old f
         let (fx, fy, fz) = (f[0][l], f[1][l], f[2][l]);
-        let (bx, by, bz) = (ay * fz - az * fy, az * fx - ax * fz, ax * fy - ay * fx);
-        let (dx, dy, dz) = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx);
-        let (gx, gy, gz) = (fx + c2 * bx + c3 * dx, fy + c2 * by + c3 * dy, fz + c2 * bz + c3 * dz);
-        let cfx = o[0] * fx + o[1] * fy + o[2] * fz;
-        let cfy = o[3] * fx + o[4] * fy + o[5] * fz;
-        let fex = o[0] * gx + o[1] * gy + o[2] * gz + 0.5 * alpha_ie * cfy;
-        let fey = o[3] * gx + o[4] * gy + o[5] * gz - 0.5 * alpha_ie * cfx;
-        let fez = o[6] * gx + o[7] * gy + o[8] * gz;
-        // Gravity at the old position, Groves (2.142), (2.133)
-        let (rx, ry, rz) = (nav.r[0][l], nav.r[1][l], nav.r[2][l]);
-        let mag2 = rx * rx + ry * ry + rz * rz;
-        let inv_r = 1.0 / mag2.sqrt();
-        let inv_r2 = inv_r * inv_r;
-        let z_scale = 5.0 * (rz * rz) * inv_r2;
-        let k = 1.5 * J_2 * (R_0 * R_0) * inv_r2;
-        let mu_r3 = -MU * inv_r2 * inv_r;
-        let w2 = OMEGA_IE * OMEGA_IE;
-        let grx = mu_r3 * (rx + k * (1.0 - z_scale) * rx) + w2 * rx;
-        let gry = mu_r3 * (ry + k * (1.0 - z_scale) * ry) + w2 * ry;
-        let grz = mu_r3 * (rz + k * (3.0 - z_scale) * rz);
+        let (bx, by, bz) = (fma(ay, fz, -az * fy), fma(az, fx, -ax * fz), fma(ax, fy, -ay * fx));
+        let (dx, dy, dz) = (fma(ay, bz, -az * by), fma(az, bx, -ax * bz), fma(ax, by, -ay * bx));
+        let (gx, gy, gz) = (
+            fma(c3, dx, fma(c2, bx, fx)),
+            fma(c3, dy, fma(c2, by, fy)),
+            fma(c3, dz, fma(c2, bz, fz)),
+        );
+        let cfx = fma(o[0], fx, fma(o[1], fy, o[2] * fz));
+        let cfy = fma(o[3], fx, fma(o[4], fy, o[5] * fz));
+        let fex = fma(o[0], gx, fma(o[1], gy, fma(o[2], gz, half_alpha * cfy)));
+        let fey = fma(o[3], gx, fma(o[4], gy, fma(o[5], gz, -half_alpha * cfx)));
+        let fez = fma(o[6], gx, fma(o[7], gy, o[8] * gz));
         // Groves (5.36) and (5.38)
         let (vx, vy, vz) = (nav.v[0][l], nav.v[1][l], nav.v[2][l]);
-        let nvx = vx + tau_i * (fex + grx + 2.0 * OMEGA_IE * vy);
-        let nvy = vy + tau_i * (fey + gry - 2.0 * OMEGA_IE * vx);
-        let nvz = vz + tau_i * (fez + grz);
-        nav.r[0][l] = rx + (nvx + vx) * 0.5 * tau_i;
-        nav.r[1][l] = ry + (nvy + vy) * 0.5 * tau_i;
-        nav.r[2][l] = rz + (nvz + vz) * 0.5 * tau_i;
+        let nvx = fma(tau_i, fma(TWO_OMEGA, vy, fex + g[0][l]), vx);
+        let nvy = fma(tau_i, fma(-TWO_OMEGA, vx, fey + g[1][l]), vy);
+        let nvz = fma(tau_i, fez + g[2][l], vz);
+        nav.r[0][l] = fma(nvx + vx, half_tau, nav.r[0][l]);
+        nav.r[1][l] = fma(nvy + vy, half_tau, nav.r[1][l]);
+        nav.r[2][l] = fma(nvz + vz, half_tau, nav.r[2][l]);
         nav.v[0][l] = nvx;
         nav.v[1][l] = nvy;
         nav.v[2][l] = nvz;
@@ -337,6 +359,7 @@ pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f:
 /// Per-lane IMU errors in structure-of-arrays form, with the constants
 /// of [`crate::sim::imu::imu_model`] precomputed.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct ImuLanes<const L: usize> {
     b_a: [[f64; L]; 3],
     b_g: [[f64; L]; 3],
@@ -382,9 +405,9 @@ impl<const L: usize> ImuLanes<L> {
     /// Groves' `IMU_model` ((4.16), (4.17)) for every lane: the shared true
     /// `f_ib_b`, `omega_ib_b` over `tau_i`, per-lane unit normals `z`
     /// (accelerometer x, y, z, gyro x, y, z). Writes the outputs (specific
-    /// force, angular rate) into `f`, `w`. Same operations as the scalar
-    /// model, including its reciprocal-of-q quantization; the SIMD copies
-    /// run in [`imu_nav_epoch_dispatch`].
+    /// force, angular rate) into `f`, `w`. The scalar model's operations,
+    /// including its reciprocal-of-q quantization, with products and sums
+    /// fused; the SIMD copies run in [`imu_nav_epoch_dispatch`].
     #[inline(always)]
     pub fn sample(
         &mut self,
@@ -400,11 +423,12 @@ impl<const L: usize> ImuLanes<L> {
         for l in 0..L {
             let (sa, sg) = (self.accel_noise[l] * inv_s, self.gyro_noise[l] * inv_s);
             for i in 0..3 {
-                let ma = self.m_a[3 * i][l] * tf.x + self.m_a[3 * i + 1][l] * tf.y + self.m_a[3 * i + 2][l] * tf.z;
-                let mg = self.m_g[3 * i][l] * tw.x + self.m_g[3 * i + 1][l] * tw.y + self.m_g[3 * i + 2][l] * tw.z;
-                let gg = self.g_g[3 * i][l] * tf.x + self.g_g[3 * i + 1][l] * tf.y + self.g_g[3 * i + 2][l] * tf.z;
-                f[i][l] = self.b_a[i][l] + (tf[i] + ma) + z[i][l] * sa;
-                w[i][l] = self.b_g[i][l] + (tw[i] + mg) + gg + z[3 + i][l] * sg;
+                let row = |m: &[[f64; L]; 9], v: &Vector3<f64>| {
+                    fma(m[3 * i][l], v.x, fma(m[3 * i + 1][l], v.y, m[3 * i + 2][l] * v.z))
+                };
+                let (ma, mg, gg) = (row(&self.m_a, tf), row(&self.m_g, tw), row(&self.g_g, tf));
+                f[i][l] = fma(z[i][l], sa, self.b_a[i][l] + (tf[i] + ma));
+                w[i][l] = fma(z[3 + i][l], sg, self.b_g[i][l] + (tw[i] + mg) + gg);
             }
             for (i, (fi, wi)) in f.iter_mut().zip(w.iter_mut()).enumerate() {
                 fi[l] = quantize_one(fi[l], &mut self.res[i][l], self.accel_q[l], self.accel_inv_q[l]);
@@ -461,9 +485,18 @@ mod tests {
                 let za = Vector3::new(z[0][l], z[1][l], z[2][l]);
                 let zg = Vector3::new(z[3][l], z[4][l], z[5][l]);
                 let s = imu_model(0.01, &tf, &tw, &errs[l], &za, &zg, &mut res[l]);
+                // Equal up to the roundings the fused operations save (the
+                // quantized outputs, multiples of q, are equal outright
+                // unless a value lies within an ulp of a half level).
                 for i in 0..3 {
-                    assert_eq!(f[i][l], s.f_ib_b[i], "k {k} lane {l}");
-                    assert_eq!(w[i][l], s.omega_ib_b[i], "k {k} lane {l}");
+                    assert!(
+                        (f[i][l] - s.f_ib_b[i]).abs() <= 1e-14 * s.f_ib_b[i].abs().max(1.0),
+                        "k {k} lane {l}"
+                    );
+                    assert!(
+                        (w[i][l] - s.omega_ib_b[i]).abs() <= 1e-14 * s.omega_ib_b[i].abs().max(1.0),
+                        "k {k} lane {l}"
+                    );
                 }
             }
         }
