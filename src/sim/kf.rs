@@ -120,14 +120,14 @@ impl<const L: usize> KfLanes<L> {
     }
 
     /// Whether each lane's P is finite everywhere (all lanes in one pass,
-    /// without branches: x - x is 0 for a finite x and NaN otherwise).
+    /// without branches: x * 0 is 0 for a finite x and NaN otherwise).
     #[inline(always)]
     pub fn finite_lanes(&self) -> [bool; L] {
         let mut acc = [0.0f64; L];
         for v in &self.p {
             rows_not_lanes();
             for l in 0..L {
-                acc[l] += v[l] - v[l];
+                acc[l] += v[l] * 0.0;
             }
         }
         acc.map(|a| a == 0.0)
