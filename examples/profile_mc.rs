@@ -1,5 +1,7 @@
 //! Profiling harness (not a benchmark): 300 Monte Carlo runs of a tactical
-//! car point on one thread, for `perf record` / callgrind.
+//! car point on one thread, for `perf record` / callgrind
+//! (`profile_mc N [point|lanes|prepare]`; `prepare` renders and prepares
+//! the car profile N times, the fixed cost of a command).
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, simulate_run};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 
@@ -22,15 +24,28 @@ fn main() {
     };
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(300);
     let mode = std::env::args().nth(2).unwrap_or_default();
+    if mode == "prepare" {
+        // The fixed cost of a command: render the car and prepare it, n times.
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            let profile = imucheck::motion::builtin::car().render();
+            std::hint::black_box(PreparedProfile::new("car", &profile).unwrap());
+        }
+        println!("prepare: {:.2} ms each", t.elapsed().as_secs_f64() * 1e3 / n as f64);
+        return;
+    }
     if mode == "point" {
         let spec = PointSpec { runs: n, ..spec };
-        let t = std::time::Instant::now();
-        let r = imucheck::mc::montecarlo::run_point(&prep, &spec);
-        println!(
-            "run_point: {:.1} ms, score {}",
-            t.elapsed().as_secs_f64() * 1e3,
-            r.score
-        );
+        let reps: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+        for _ in 0..reps {
+            let t = std::time::Instant::now();
+            let r = imucheck::mc::montecarlo::run_point(&prep, &spec);
+            println!(
+                "run_point: {:.1} ms, score {}",
+                t.elapsed().as_secs_f64() * 1e3,
+                r.score
+            );
+        }
         return;
     }
     let lanes = mode == "lanes";

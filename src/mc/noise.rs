@@ -96,9 +96,9 @@ pub struct NormalLanes<const L: usize> {
 struct Buffer<const L: usize> {
     z: [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: [[[u64; L]; PER_EPOCH]; BLOCK],
-    /// Whether any lane of the slot was left open (so [`repair`] visits
-    /// only those).
-    open: [[bool; PER_EPOCH]; BLOCK],
+    /// Per slot, bit l set where lane l was left open (so [`repair`]
+    /// visits only those).
+    open: [[u64; PER_EPOCH]; BLOCK],
 }
 
 /// Mixed into a lane's key for its repair stream.
@@ -114,7 +114,7 @@ impl<const L: usize> NormalLanes<L> {
             buf: Box::new(Buffer {
                 z: [[[0.0; L]; PER_EPOCH]; BLOCK],
                 bits: [[[0; L]; PER_EPOCH]; BLOCK],
-                open: [[false; PER_EPOCH]; BLOCK],
+                open: [[0; PER_EPOCH]; BLOCK],
             }),
             next: BLOCK,
         }
@@ -140,7 +140,7 @@ crate::sim::lanes::simd_copies! {
         s: &mut [[u64; L]; 4],
         z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
         bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
-        open: &mut [[bool; PER_EPOCH]; BLOCK],
+        open: &mut [[u64; PER_EPOCH]; BLOCK],
     ) => fill
 }
 
@@ -203,23 +203,24 @@ fn fill<const L: usize>(
     s: &mut [[u64; L]; 4],
     z: &mut [[[f64; L]; PER_EPOCH]; BLOCK],
     bits: &mut [[[u64; L]; PER_EPOCH]; BLOCK],
-    open: &mut [[bool; PER_EPOCH]; BLOCK],
+    open: &mut [[u64; PER_EPOCH]; BLOCK],
 ) {
+    const { assert!(L <= 64, "one bit per lane in a u64") };
     let t = tables();
     let mut state = *s;
     for ((ze, be), oe) in z.iter_mut().zip(bits.iter_mut()).zip(open.iter_mut()) {
         for ((zc, bc), oc) in ze.iter_mut().zip(be.iter_mut()).zip(oe.iter_mut()) {
             let b = next_u64(&mut state);
             *bc = b;
-            let mut any_open = false;
+            let mut mask = 0u64;
             for l in 0..L {
                 let [edge, inner] = t.pair[(b[l] & 0xff) as usize];
                 let x = symmetric_unit(b[l]) * edge;
                 let inside = x.abs() < inner;
                 zc[l] = if inside { x } else { f64::NAN };
-                any_open |= !inside;
+                mask |= u64::from(!inside) << l;
             }
-            *oc = any_open;
+            *oc = mask;
         }
     }
     *s = state;
@@ -232,12 +233,11 @@ fn repair<const L: usize>(streams: &mut [[u64; 4]; L], buf: &mut Buffer<L>) {
     let t = tables();
     for ((ze, be), oe) in buf.z.iter_mut().zip(&buf.bits).zip(&buf.open) {
         for ((zc, bc), &open) in ze.iter_mut().zip(be).zip(oe) {
-            if open {
-                for l in 0..L {
-                    if zc[l].is_nan() {
-                        zc[l] = slow(&mut streams[l], bc[l], t);
-                    }
-                }
+            let mut m = open;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                zc[l] = slow(&mut streams[l], bc[l], t);
+                m &= m - 1;
             }
         }
     }

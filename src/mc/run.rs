@@ -16,7 +16,7 @@ use crate::mc::gnss_source::{GnssSource, SimulatedGnss};
 use crate::mc::noise::NormalLanes;
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::earth::radii_of_curvature;
-use crate::sim::frames::{ecef_to_llh, ecef_to_ned, euler_to_ctm, ned_to_ecef};
+use crate::sim::frames::{ecef_to_lat, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
@@ -329,7 +329,12 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         let z = noise.epoch(simd);
         // The filter needs the previous epoch's position (for est_L_b) only
         // at filter epochs: keep it only then.
-        let prev_r = (t_k - time_last_gnss >= epoch_interval).then_some(nav.r);
+        // (`then_some` would copy it at every epoch.)
+        let prev_r = if t_k - time_last_gnss >= epoch_interval {
+            Some(nav.r)
+        } else {
+            None
+        };
         imu_nav_epoch_dispatch(
             simd,
             &mut imu_lanes,
@@ -372,8 +377,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                     input.v_ea_e[i][l] = fix[l].v_ea_e[i];
                 }
                 // The reference's est_L_b: latitude of the previous epoch's solution.
-                let (est_l_b, _, _) = ecef_to_llh(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
-                input.est_l_b_old[l] = est_l_b;
+                input.est_l_b_old[l] = ecef_to_lat(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
             }
             let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
             for l in 0..L {

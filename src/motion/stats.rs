@@ -47,11 +47,18 @@ pub fn movmean(x: &[f64], w: usize) -> Vec<f64> {
     for i in 0..n {
         prefix[i + 1] = prefix[i] + x[i];
     }
+    // Full windows (all but the ends) multiply by one reciprocal.
+    let inv_w = 1.0 / (kb + kf + 1) as f64;
     (0..n)
         .map(|i| {
             let lo = i.saturating_sub(kb);
             let hi = (i + kf + 1).min(n);
-            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+            let sum = prefix[hi] - prefix[lo];
+            if hi - lo == kb + kf + 1 {
+                sum * inv_w
+            } else {
+                sum / (hi - lo) as f64
+            }
         })
         .collect()
 }

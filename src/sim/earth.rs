@@ -66,7 +66,8 @@ pub fn gravity_ecef(r_eb_e: &Vector3<f64>) -> Vector3<f64> {
 /// Groves (2.105), (2.106).
 pub fn radii_of_curvature(lat: f64) -> (f64, f64) {
     let temp = 1.0 - (ECCENTRICITY * lat.sin()).powi(2);
-    let r_n = R_0 * (1.0 - E2) / temp.powf(1.5);
+    // temp^1.5 as temp sqrt(temp) (the reference's power, without a pow call)
+    let r_n = R_0 * (1.0 - E2) / (temp * temp.sqrt());
     let r_e = R_0 / temp.sqrt();
     (r_n, r_e)
 }

@@ -80,9 +80,21 @@ pub fn ned_to_ecef(
     v_eb_n: &Vector3<f64>,
     c_b_n: &Matrix3<f64>,
 ) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
-    let r_eb_e = llh_to_ecef(lat, lon, h);
-    let c_e_n = c_e_n(lat, lon);
-    let c_n_e = c_e_n.transpose();
+    // llh_to_ecef and c_e_n, sharing the sines and cosines.
+    let (_, r_e) = radii_of_curvature(lat);
+    let (sin_lat, cos_lat) = lat.sin_cos();
+    let (sin_lon, cos_lon) = lon.sin_cos();
+    let r_eb_e = Vector3::new(
+        (r_e + h) * cos_lat * cos_lon,
+        (r_e + h) * cos_lat * sin_lon,
+        ((1.0 - E2) * r_e + h) * sin_lat,
+    );
+    #[rustfmt::skip]
+    let c_n_e = Matrix3::new(
+        -sin_lat * cos_lon, -sin_lon, -cos_lat * cos_lon,
+        -sin_lat * sin_lon, cos_lon, -cos_lat * sin_lon,
+        cos_lat, 0.0, -sin_lat,
+    );
     (r_eb_e, c_n_e * v_eb_n, c_n_e * c_b_n)
 }
 
@@ -90,6 +102,22 @@ pub fn ned_to_ecef(
 /// Groves (2.113). Not iterative; singular only at z = 0.
 pub fn ecef_to_llh(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let lon = r_eb_e.y.atan2(r_eb_e.x);
+    let (lat, beta, t_) = borkowski(r_eb_e);
+    let sign_z = matlab_sign(r_eb_e.z);
+    let sqrt_1me2 = (1.0 - E2).sqrt();
+    let h = (beta - R_0 * t_) * lat.cos() + (r_eb_e.z - sign_z * R_0 * sqrt_1me2) * lat.sin();
+    (lat, lon, h)
+}
+
+/// The latitude of [`ecef_to_llh`] alone (the same operations, without
+/// the longitude and height): the filter needs only it, at every epoch.
+pub fn ecef_to_lat(r_eb_e: &Vector3<f64>) -> f64 {
+    borkowski(r_eb_e).0
+}
+
+/// Groves (2.113) up to the latitude: (lat, beta = |r_xy|, t).
+#[inline]
+fn borkowski(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let sqrt_1me2 = (1.0 - E2).sqrt();
     let k1 = sqrt_1me2 * r_eb_e.z.abs();
     let k2 = E2 * R_0;
@@ -103,10 +131,8 @@ pub fn ecef_to_llh(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let v_ = (d_.sqrt() - q_).powf(1.0 / 3.0) - (d_.sqrt() + q_).powf(1.0 / 3.0);
     let g_ = 0.5 * ((e_ * e_ + v_).sqrt() + e_);
     let t_ = (g_ * g_ + (f_ - v_ * g_) / (2.0 * g_ - e_)).sqrt() - g_;
-    let sign_z = matlab_sign(r_eb_e.z);
-    let lat = sign_z * ((1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2)).atan();
-    let h = (beta - R_0 * t_) * lat.cos() + (r_eb_e.z - sign_z * R_0 * sqrt_1me2) * lat.sin();
-    (lat, lon, h)
+    let lat = matlab_sign(r_eb_e.z) * ((1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2)).atan();
+    (lat, beta, t_)
 }
 
 /// MATLAB `sign`: -1, 0 or 1.

@@ -164,12 +164,16 @@ pub struct KfInput<const L: usize> {
 /// 3 x 3 blocks, row-major, one per lane.
 type Block<const L: usize> = [[f64; L]; 9];
 
-/// The sparse 15 x 15 column `x[.][l]` <- Phi x: Phi = I + D with D's
-/// non-zero blocks of Groves (14.50).
+/// One 15-vector of `p` (entries `p[base + stride * o]`, o = 0..15: a
+/// column for stride 1, a row for stride 15) <- Phi times it, in place:
+/// Phi = I + D with D's non-zero blocks of Groves (14.50). Only the
+/// attitude, velocity and position entries change.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn apply_transition<const L: usize>(
-    x: &mut [[f64; L]],
+    p: &mut [[f64; L]],
+    base: usize,
+    stride: usize,
     aa: &[f64; 9],
     vv: &[f64; 9],
     c_tau: &Block<L>,
@@ -177,8 +181,9 @@ fn apply_transition<const L: usize>(
     vp: &Block<L>,
     tau_s: f64,
 ) {
+    let at = |o: usize| base + stride * o;
     for l in 0..L {
-        let v3 = |o: usize| [x[o][l], x[o + 1][l], x[o + 2][l]];
+        let v3 = |o: usize| [p[at(o)][l], p[at(o + 1)][l], p[at(o + 2)][l]];
         let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
         for i in 0..3 {
             let r = 3 * i;
@@ -192,28 +197,10 @@ fn apply_transition<const L: usize>(
                 lane(va),
                 att,
             );
-            x[ATT + i][l] += d_att;
-            x[VEL + i][l] += d_vel;
-            x[POS + i][l] = fma(tau_s, vel[i], x[POS + i][l]);
+            p[at(ATT + i)][l] += d_att;
+            p[at(VEL + i)][l] += d_vel;
+            p[at(POS + i)][l] = fma(tau_s, vel[i], p[at(POS + i)][l]);
         }
-    }
-}
-
-/// Rows `dst..` of column `dst` of `p` += sum over `terms` (c, src) of
-/// c * column `src` of `a` (15 x 15, column-major), in the order given,
-/// each entry accumulated once.
-#[inline(always)]
-fn accumulate_columns<const L: usize>(p: &mut [[f64; L]], a: &[[f64; L]], dst: usize, terms: &[([f64; L], usize)]) {
-    for i in dst..N_STATES {
-        rows_not_lanes();
-        let mut acc = p[dst * N_STATES + i];
-        for (c, src) in terms {
-            let y = &a[src * N_STATES + i];
-            for l in 0..L {
-                acc[l] = fma(c[l], y[l], acc[l]);
-            }
-        }
-        p[dst * N_STATES + i] = acc;
     }
 }
 
@@ -359,7 +346,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
 
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
     // P- = Phi (P+ + Q/2) Phi' + Q/2: A = Phi M (M = P+ + Q/2) column by
-    // column, then A Phi' = A + A D' as combinations of A's columns.
+    // column, in place.
     let p = &mut kf.p;
     for i in 0..N_STATES {
         rows_not_lanes();
@@ -367,29 +354,17 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
             p[i * (N_STATES + 1)][l] += q_half[i][l];
         }
     }
-    for col in p.chunks_exact_mut(N_STATES) {
-        apply_transition(col, &aa, &vv, &c_tau, &va, &vp, tau_s);
+    for col in 0..N_STATES {
+        rows_not_lanes();
+        apply_transition(p, N_STATES * col, 1, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
-    let a = Aligned(*p);
-    // (A D')(:, j) = sum_k A(:, k) D(j, k) over D's non-zero blocks, added
-    // to A's column j in one pass per entry. DEVIATION from Groves (3.46):
-    // P- is symmetric, so only its lower triangle is formed and mirrored.
-    let bc = |v: f64| [v; L];
-    for j in 0..3 {
-        let mut att: [([f64; L], usize); 6] = [([0.0; L], 0); 6];
-        let mut vel: [([f64; L], usize); 12] = [([0.0; L], 0); 12];
-        for k in 0..3 {
-            let jk = 3 * j + k;
-            att[2 * k] = (bc(aa[jk]), ATT + k);
-            att[2 * k + 1] = (c_tau[jk], BG + k);
-            vel[4 * k] = (va[jk], ATT + k);
-            vel[4 * k + 1] = (bc(vv[jk]), VEL + k);
-            vel[4 * k + 2] = (vp[jk], POS + k);
-            vel[4 * k + 3] = (c_tau[jk], BA + k);
-        }
-        accumulate_columns(p, &*a, ATT + j, &att);
-        accumulate_columns(p, &*a, VEL + j, &vel);
-        accumulate_columns(p, &*a, POS + j, &[(bc(tau_s), VEL + j)]);
+    // Then P- = A Phi': row i of it is Phi times row i of A (as a column),
+    // so each row is transformed in place and no copy of A is needed.
+    // DEVIATION from Groves (3.46): P- is symmetric, so its lower triangle
+    // is mirrored onto the upper (which equals it up to roundoff).
+    for row in 0..N_STATES {
+        rows_not_lanes();
+        apply_transition(p, row, N_STATES, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
     mirror_lower(p);
     for i in 0..N_STATES {
