@@ -19,7 +19,7 @@ use crate::sim::earth::radii_of_curvature;
 use crate::sim::frames::{ecef_to_lat, ecef_to_ned, euler_to_ctm, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
-use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
+use crate::sim::kf::{CHECK_PD_EVERY, ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
 use crate::sim::lanes::{Aligned, ImuLanes, NavLanes, Simd, imu_nav_epoch_dispatch};
 use crate::sim::nav::{NavState, nav_equations_ecef};
 
@@ -181,10 +181,6 @@ pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
 pub fn check_covariance(p: &Mat15) -> Result<(), String> {
     check_covariance_with(p, true)
 }
-
-/// The driver runs the full positive-definiteness check every this many
-/// filter epochs (and at the last); the cheap checks run at every epoch.
-const FULL_CHECK_EVERY: usize = 16;
 
 /// Beyond these the navigation equations are meaningless: a solution
 /// 100,000 km from the Earth's centre or moving at 1,000 km/s has blown up.
@@ -353,12 +349,12 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             let tau_s = t_k - time_last_gnss;
             time_last_gnss = t_k;
             kf_epochs += 1;
-            let full = kf_epochs.is_multiple_of(FULL_CHECK_EVERY) || k + 1 == truth.len();
             let mut input = KfInput {
                 r_ea_e: [[0.0; L]; 3],
                 v_ea_e: [[0.0; L]; 3],
                 meas_f_ib_b: *f_ib_b,
                 est_l_b_old: [0.0; L],
+                check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
             };
             for l in 0..L {
                 if !alive[l] {
@@ -389,8 +385,8 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                     .map_err(|e| match e {
                         KfError::NonFinite => "filter covariance is not finite".to_string(),
                         KfError::SingularInnovation => "innovation covariance is not positive definite".to_string(),
+                        KfError::NotPositiveDefinite => "filter covariance is not positive definite".to_string(),
                     })
-                    .and_then(|()| check_covariance_lane(&filter, l, full))
                     .and_then(|()| nav_blown_up(&state).map_or(Ok(()), |r| Err(r.to_string())));
                 match checked {
                     Ok(()) => report_kf_epoch(&mut obs[l], k, &state, &filter, l, &fix[l], te),
@@ -446,17 +442,4 @@ fn report_kf_epoch<O: Observer, const L: usize>(
         fix,
         truth,
     });
-}
-
-/// [`check_covariance_with`] on lane `l`, whose P the filter epoch found
-/// finite: the cheap checks read the lane in place; the full one (every
-/// [`FULL_CHECK_EVERY`] epochs) copies it out.
-fn check_covariance_lane<const L: usize>(filter: &KfLanes<L>, l: usize, full: bool) -> Result<(), String> {
-    if full {
-        return check_covariance_with(&filter.p(l), true);
-    }
-    match filter.p_diag(l).iter().position(|&d| d <= 0.0) {
-        Some(i) => Err(format!("filter variance of state {i} is not positive")),
-        None => Ok(()),
-    }
 }

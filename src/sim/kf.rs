@@ -159,7 +159,15 @@ pub struct KfInput<const L: usize> {
     pub v_ea_e: [[f64; L]; 3],
     pub meas_f_ib_b: [[f64; L]; 3],
     pub est_l_b_old: [f64; L],
+    /// Whether to check that the updated P is still positive definite (a
+    /// 15 x 15 Cholesky per lane, a third of the epoch's cost: the driver
+    /// asks every [`CHECK_PD_EVERY`] epochs and at the last).
+    pub check_positive_definite: bool,
 }
+
+/// How often (in filter epochs) the Monte Carlo driver checks that P is
+/// positive definite; finiteness is checked at every epoch.
+pub const CHECK_PD_EVERY: usize = 16;
 
 /// 3 x 3 blocks, row-major, one per lane.
 type Block<const L: usize> = [[f64; L]; 9];
@@ -284,13 +292,59 @@ fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) ->
     out
 }
 
+/// Whether each lane's symmetric 15 x 15 `p` (column-major) is positive
+/// definite: its Cholesky factorization succeeds with every pivot > 0
+/// (false for NaN too). All lanes at once; a failing lane carries on with
+/// pivot 1, so it cannot disturb the others.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
+fn positive_definite_lanes<const L: usize>(p: &[[f64; L]; N_STATES * N_STATES]) -> [bool; L] {
+    // Row i of the factor, packed: lo[i (i + 1) / 2 + j] for j <= i.
+    let tri = |i: usize, j: usize| i * (i + 1) / 2 + j;
+    let mut lo = Aligned([[0.0f64; L]; N_STATES * (N_STATES + 1) / 2]);
+    let mut ok = [true; L];
+    for j in 0..N_STATES {
+        let mut d = p[j + N_STATES * j];
+        for k in 0..j {
+            rows_not_lanes();
+            for l in 0..L {
+                d[l] = fma(-lo[tri(j, k)][l], lo[tri(j, k)][l], d[l]);
+            }
+        }
+        let mut inv = [0.0; L];
+        for l in 0..L {
+            let good = d[l] > 0.0;
+            ok[l] &= good;
+            let ljj = if good { d[l].sqrt() } else { 1.0 };
+            lo[tri(j, j)][l] = ljj;
+            inv[l] = 1.0 / ljj;
+        }
+        for i in (j + 1)..N_STATES {
+            rows_not_lanes();
+            let mut v = p[i + N_STATES * j];
+            for k in 0..j {
+                rows_not_lanes();
+                for l in 0..L {
+                    v[l] = fma(-lo[tri(i, k)][l], lo[tri(j, k)][l], v[l]);
+                }
+            }
+            for l in 0..L {
+                lo[tri(i, j)][l] = v[l] * inv[l];
+            }
+        }
+    }
+    ok
+}
+
 /// One filter epoch of `L` runs in lockstep over the same `tau_s`:
 /// propagate P, update with each lane's GNSS fix, correct each lane's
 /// navigation solution (closed loop) and accumulate its bias estimates.
 /// Each lane's arithmetic is the same whatever `L` is. A lane whose
 /// innovation covariance is not finite or not positive definite gets its
 /// error and keeps its navigation state and bias estimates (its P is left
-/// as computed: the run has failed).
+/// as computed: the run has failed); so does a lane whose updated P is not
+/// finite or not positive definite (after its correction; the latter is
+/// checked where `input` asks).
 #[inline(always)]
 pub fn lc_kf_epoch_lanes<const L: usize>(
     tau_s: f64,
@@ -478,12 +532,21 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
             kf.b_g[i][l] += x[BG + i][l];
         }
     }
+    // P+ must stay a covariance: finite, and positive definite (which
+    // includes a positive diagonal; it is exactly symmetric, mirrored above).
     let p_finite = kf.finite_lanes();
+    let p_pd = if input.check_positive_definite {
+        positive_definite_lanes(&kf.p)
+    } else {
+        [true; L]
+    };
     std::array::from_fn(|l| {
         if !finite[l] || !p_finite[l] {
             Err(KfError::NonFinite)
         } else if !spd[l] {
             Err(KfError::SingularInnovation)
+        } else if !p_pd[l] {
+            Err(KfError::NotPositiveDefinite)
         } else {
             Ok(())
         }
@@ -508,6 +571,8 @@ pub enum KfError {
     SingularInnovation,
     /// The propagated covariance, or the updated one, is not finite.
     NonFinite,
+    /// The updated covariance is not positive definite.
+    NotPositiveDefinite,
 }
 
 /// One filter epoch of one run: [`lc_kf_epoch_lanes`] with one lane. The
@@ -533,6 +598,7 @@ pub fn lc_kf_epoch(
         v_ea_e: gnss.v_ea_e.map(|x| [x]).into(),
         meas_f_ib_b: meas_f_ib_b.map(|x| [x]).into(),
         est_l_b_old: [est_l_b_old],
+        check_positive_definite: true,
     };
     let [result] = lc_kf_epoch_lanes(tau_s, &mut lanes, &mut kf, &input, &[*config]);
     result?;
@@ -559,6 +625,27 @@ mod tests {
         assert_eq!(ok, [true, false]);
         let inv0 = Mat6::from_fn(|i, j| inv[i + 6 * j][0]);
         assert!((s * inv0 - Mat6::identity()).amax() < 1e-12);
+    }
+
+    #[test]
+    fn positive_definiteness_agrees_with_nalgebras_cholesky_lane_by_lane() {
+        // A well-conditioned SPD matrix; one made indefinite by subtracting
+        // v v' just past the point where it stops being PD (v' inv(M) v = 1);
+        // the first with a NaN pair; the identity.
+        let a = Mat15::from_fn(|i, j| (((i * 7 + j * 3) % 11) as f64 - 5.0) / 5.0);
+        let good = a * a.transpose() + Mat15::identity() * 0.1;
+        let v = SVector::<f64, 15>::from_fn(|i, _| 1.0 + i as f64 * 0.1);
+        let lambda = (v.transpose() * good.try_inverse().unwrap() * v)[0];
+        let indefinite = good - v * v.transpose() * (1.01 / lambda);
+        let mut nan = good;
+        nan[(4, 2)] = f64::NAN;
+        nan[(2, 4)] = f64::NAN;
+        let cases = [good, indefinite, nan, Mat15::identity()];
+        let lanes: [[f64; 4]; N_STATES * N_STATES] = std::array::from_fn(|k| cases.map(|m| m.as_slice()[k]));
+        let got = positive_definite_lanes(&lanes);
+        let want = cases.map(|m| m.cholesky().is_some() && m.iter().all(|x| x.is_finite()));
+        assert_eq!(want, [true, false, false, true], "the cases are what they claim");
+        assert_eq!(got, want);
     }
 
     #[test]
@@ -608,6 +695,7 @@ mod tests {
                 v_ea_e: std::array::from_fn(|i| std::array::from_fn(|l| fx[l].v_ea_e[i])),
                 meas_f_ib_b: std::array::from_fn(|i| std::array::from_fn(|l| f(l)[i])),
                 est_l_b_old: [0.88; 4],
+                check_positive_definite: true,
             };
             for _ in 0..10 {
                 let r = lc_kf_epoch_lanes_dispatch(simd, 0.5, &mut nav, &mut kf, &input, &[config; 4]);
