@@ -187,7 +187,7 @@ fn kf_epoch_8_lanes(bencher: divan::Bencher) {
         r_ea_e: std::array::from_fn(|i| [state.r_eb_e[i] + 1.0; 8]),
         v_ea_e: std::array::from_fn(|i| [state.v_eb_e[i] + 0.01; 8]),
         meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
-        est_l_b_old: [0.88; 8],
+        est_r_es_old: [imucheck::sim::earth::geocentric_radius(0.88); 8],
         check_positive_definite: false,
     };
     // The copy the engine runs (the filter's; see Simd::filter).

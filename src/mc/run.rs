@@ -16,7 +16,7 @@ use crate::mc::gnss_source::{GnssSource, SimulatedGnss};
 use crate::mc::noise::NormalLanes;
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::earth::radii_of_curvature;
-use crate::sim::frames::{ecef_to_lat, ecef_to_ned, euler_to_ctm, ned_to_ecef};
+use crate::sim::frames::{ecef_to_ned, euler_to_ctm, geocentric_radius_below, ned_to_ecef};
 use crate::sim::gnss::{GnssConfig, GnssFix};
 use crate::sim::imu::{ImuErrors, QuantResiduals, draw_imu_noise, imu_model};
 use crate::sim::kf::{CHECK_PD_EVERY, ImuBias, KfConfig, KfError, KfInput, KfLanes, Mat15, lc_kf_epoch_lanes_dispatch};
@@ -353,7 +353,7 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 r_ea_e: [[0.0; L]; 3],
                 v_ea_e: [[0.0; L]; 3],
                 meas_f_ib_b: *f_ib_b,
-                est_l_b_old: [0.0; L],
+                est_r_es_old: [0.0; L],
                 check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
             };
             for l in 0..L {
@@ -373,7 +373,8 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                     input.v_ea_e[i][l] = fix[l].v_ea_e[i];
                 }
                 // The reference's est_L_b: latitude of the previous epoch's solution.
-                input.est_l_b_old[l] = ecef_to_lat(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
+                input.est_r_es_old[l] =
+                    geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
             }
             let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
             for l in 0..L {

@@ -102,22 +102,6 @@ pub fn ned_to_ecef(
 /// Groves (2.113). Not iterative; singular only at z = 0.
 pub fn ecef_to_llh(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let lon = r_eb_e.y.atan2(r_eb_e.x);
-    let (lat, beta, t_) = borkowski(r_eb_e);
-    let sign_z = matlab_sign(r_eb_e.z);
-    let sqrt_1me2 = (1.0 - E2).sqrt();
-    let h = (beta - R_0 * t_) * lat.cos() + (r_eb_e.z - sign_z * R_0 * sqrt_1me2) * lat.sin();
-    (lat, lon, h)
-}
-
-/// The latitude of [`ecef_to_llh`] alone (the same operations, without
-/// the longitude and height): the filter needs only it, at every epoch.
-pub fn ecef_to_lat(r_eb_e: &Vector3<f64>) -> f64 {
-    borkowski(r_eb_e).0
-}
-
-/// Groves (2.113) up to the latitude: (lat, beta = |r_xy|, t).
-#[inline]
-fn borkowski(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let sqrt_1me2 = (1.0 - E2).sqrt();
     let k1 = sqrt_1me2 * r_eb_e.z.abs();
     let k2 = E2 * R_0;
@@ -131,8 +115,35 @@ fn borkowski(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let v_ = (d_.sqrt() - q_).powf(1.0 / 3.0) - (d_.sqrt() + q_).powf(1.0 / 3.0);
     let g_ = 0.5 * ((e_ * e_ + v_).sqrt() + e_);
     let t_ = (g_ * g_ + (f_ - v_ * g_) / (2.0 * g_ - e_)).sqrt() - g_;
-    let lat = matlab_sign(r_eb_e.z) * ((1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2)).atan();
-    (lat, beta, t_)
+    let sign_z = matlab_sign(r_eb_e.z);
+    let lat = sign_z * ((1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2)).atan();
+    let h = (beta - R_0 * t_) * lat.cos() + (r_eb_e.z - sign_z * R_0 * sqrt_1me2) * lat.sin();
+    (lat, lon, h)
+}
+
+/// The geocentric radius at the surface (Groves (2.137)) at the geodetic
+/// latitude of `r_eb_e`, which the filter needs at every epoch: Borkowski's
+/// solution (2.113) up to tan(lat), then (2.137) through sin^2 = tan^2 /
+/// (1 + tan^2) and cos^2 = 1 / (1 + tan^2), with cube roots for the
+/// reference's x^(1/3): no arctangent, sine or cosine. Agrees with
+/// `geocentric_radius(ecef_to_llh(r).0)` to roundoff (tested).
+pub fn geocentric_radius_below(r_eb_e: &Vector3<f64>) -> f64 {
+    let sqrt_1me2 = (1.0 - E2).sqrt();
+    let k1 = sqrt_1me2 * r_eb_e.z.abs();
+    let k2 = E2 * R_0;
+    let beta = (r_eb_e.x * r_eb_e.x + r_eb_e.y * r_eb_e.y).sqrt();
+    let e_ = (k1 - k2) / beta;
+    let f_ = (k1 + k2) / beta;
+    let p_ = 4.0 / 3.0 * (e_ * f_ + 1.0);
+    let q_ = 2.0 * (e_ * e_ - f_ * f_);
+    let d_ = p_ * p_ * p_ + q_ * q_;
+    let v_ = (d_.sqrt() - q_).cbrt() - (d_.sqrt() + q_).cbrt();
+    let g_ = 0.5 * ((e_ * e_ + v_).sqrt() + e_);
+    let t_ = (g_ * g_ + (f_ - v_ * g_) / (2.0 * g_ - e_)).sqrt() - g_;
+    let tan_lat = (1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2);
+    let tan2 = tan_lat * tan_lat;
+    let (sin2, cos2) = (tan2 / (1.0 + tan2), 1.0 / (1.0 + tan2));
+    R_0 / (1.0 - E2 * sin2).sqrt() * (cos2 + (1.0 - E2) * (1.0 - E2) * sin2).sqrt()
 }
 
 /// MATLAB `sign`: -1, 0 or 1.
@@ -209,6 +220,22 @@ mod tests {
         let c = euler_to_ctm(&eul);
         assert!((c * c.transpose() - Matrix3::identity()).norm() < 1e-15);
         assert!((ctm_to_euler(&c) - eul).norm() < 1e-14);
+    }
+
+    #[test]
+    fn geocentric_radius_below_is_the_radius_at_the_latitude() {
+        use crate::sim::earth::geocentric_radius;
+        for &(lat, lon, h) in &[
+            (0.89, 0.0, 10.0),
+            (-0.5, 2.0, 10_000.0),
+            (1.2, -3.0, -50.0),
+            (0.01, 1.0, 300.0),
+        ] {
+            let r = llh_to_ecef(lat, lon, h);
+            let want = geocentric_radius(ecef_to_llh(&r).0);
+            let got = geocentric_radius_below(&r);
+            assert!((got - want).abs() < 1e-15 * want * 8.0, "lat {lat}: {got} vs {want}");
+        }
     }
 
     #[test]

@@ -158,7 +158,9 @@ pub struct KfInput<const L: usize> {
     pub r_ea_e: [[f64; L]; 3],
     pub v_ea_e: [[f64; L]; 3],
     pub meas_f_ib_b: [[f64; L]; 3],
-    pub est_l_b_old: [f64; L],
+    /// Geocentric radius at the surface (Groves (2.137)) at the latitude
+    /// of the previous IMU epoch's solution (the reference's est_L_b), m.
+    pub est_r_es_old: [f64; L],
     /// Whether to check that the updated P is still positive definite (a
     /// 15 x 15 Cholesky per lane, a third of the epoch's cost: the driver
     /// asks every [`CHECK_PD_EVERY`] epochs and at the last).
@@ -377,7 +379,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
         let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
         let g = gravity_ecef(&r);
-        let res = geocentric_radius(input.est_l_b_old[l]);
+        let res = input.est_r_es_old[l];
         let norm = r.norm();
         for i in 0..3 {
             let a = -tau_s * 2.0 * g[i] / res;
@@ -597,7 +599,7 @@ pub fn lc_kf_epoch(
         r_ea_e: gnss.r_ea_e.map(|x| [x]).into(),
         v_ea_e: gnss.v_ea_e.map(|x| [x]).into(),
         meas_f_ib_b: meas_f_ib_b.map(|x| [x]).into(),
-        est_l_b_old: [est_l_b_old],
+        est_r_es_old: [geocentric_radius(est_l_b_old)],
         check_positive_definite: true,
     };
     let [result] = lc_kf_epoch_lanes(tau_s, &mut lanes, &mut kf, &input, &[*config]);
@@ -694,7 +696,7 @@ mod tests {
                 r_ea_e: std::array::from_fn(|i| std::array::from_fn(|l| fx[l].r_ea_e[i])),
                 v_ea_e: std::array::from_fn(|i| std::array::from_fn(|l| fx[l].v_ea_e[i])),
                 meas_f_ib_b: std::array::from_fn(|i| std::array::from_fn(|l| f(l)[i])),
-                est_l_b_old: [0.88; 4],
+                est_r_es_old: [geocentric_radius(0.88); 4],
                 check_positive_definite: true,
             };
             for _ in 0..10 {
