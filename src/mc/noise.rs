@@ -2,8 +2,9 @@
 //! stream per run, held in structure-of-arrays form so that all lanes
 //! advance together in SIMD registers, and standard normal variates by the
 //! ziggurat method (Marsaglia & Tsang, "The ziggurat method for generating
-//! random variables", J. Stat. Software 5(8), 2000; 256 layers), whose
-//! common case (about 99 % of draws) is a table look-up and a multiply.
+//! random variables", J. Stat. Software 5(8), 2000, with 1024 layers), whose
+//! common case (99.57 % of draws; 98.5 % with their 256) is a table look-up
+//! and a multiply.
 //!
 //! A lane's variates depend only on its own two streams: every variate's
 //! candidate takes exactly one draw of the lane's main stream (so all lanes
@@ -43,19 +44,23 @@ pub fn xoshiro_state(key: u64) -> [u64; 4] {
     })
 }
 
-/// The ziggurat's tables: layer edges x_i (decreasing, x_256 = 0) and
+/// The ziggurat's tables: layer edges x_i (decreasing, x_N = 0) and
 /// f(x_i) = exp(-x_i^2 / 2).
 struct Tables {
-    x: [f64; 257],
-    f: [f64; 257],
+    x: [f64; LAYERS + 1],
+    f: [f64; LAYERS + 1],
     /// (x_i, x_{i+1}) side by side: the fast path's two look-ups in one.
-    pair: [[f64; 2]; 256],
+    pair: [[f64; 2]; LAYERS],
 }
 
-/// Right edge of the last layer for 256 layers, and the common area of
-/// each layer (Marsaglia & Tsang 2000, table for n = 256).
-const R: f64 = 3.654_152_885_361_009;
-const V: f64 = 0.004_928_673_233_99;
+/// Layers of the ziggurat: the low 10 bits of a draw pick one.
+const LAYERS: usize = 1024;
+const LAYER_MASK: u64 = LAYERS as u64 - 1;
+/// Right edge of the last layer for 1024 layers, and the common area of
+/// each layer, V = R f(R) + the tail beyond R (Marsaglia & Tsang 2000,
+/// section 2; R solved so the recurrence closes at f(0) = 1, tested).
+const R: f64 = 4.038_849_846_109_505;
+const V: f64 = 0.001_226_324_646_353_085_2;
 
 fn pdf(x: f64) -> f64 {
     (-0.5 * x * x).exp()
@@ -64,13 +69,13 @@ fn pdf(x: f64) -> f64 {
 fn tables() -> &'static Tables {
     static T: OnceLock<Tables> = OnceLock::new();
     T.get_or_init(|| {
-        let mut x = [0.0; 257];
+        let mut x = [0.0; LAYERS + 1];
         x[0] = V / pdf(R);
         x[1] = R;
-        for i in 2..256 {
+        for i in 2..LAYERS {
             x[i] = (-2.0 * (V / x[i - 1] + pdf(x[i - 1])).ln()).sqrt();
         }
-        x[256] = 0.0;
+        x[LAYERS] = 0.0;
         let f = std::array::from_fn(|i| pdf(x[i]));
         let pair = std::array::from_fn(|i| [x[i], x[i + 1]]);
         Tables { x, f, pair }
@@ -182,7 +187,7 @@ fn next_u64_one(s: &mut [u64; 4]) -> u64 {
 
 /// A uniform in [-1, 1) from the top 52 bits, by bit assembly (an f64 in
 /// [1, 2)), which vectorizes where an integer conversion would not. The
-/// layer index uses the low 8 bits, so the two are independent.
+/// layer index uses the low 10 bits, so the two are independent.
 #[inline(always)]
 fn symmetric_unit(bits: u64) -> f64 {
     let one_two = f64::from_bits((bits >> 12) | 0x3FF0_0000_0000_0000);
@@ -214,7 +219,7 @@ fn fill<const L: usize>(
             *bc = b;
             let mut mask = 0u64;
             for l in 0..L {
-                let [edge, inner] = t.pair[(b[l] & 0xff) as usize];
+                let [edge, inner] = t.pair[(b[l] & LAYER_MASK) as usize];
                 let x = symmetric_unit(b[l]) * edge;
                 let inside = x.abs() < inner;
                 zc[l] = if inside { x } else { f64::NAN };
@@ -248,7 +253,7 @@ fn repair<const L: usize>(streams: &mut [[u64; 4]; L], buf: &mut Buffer<L>) {
 /// candidate, drawing from `stream`.
 fn slow(stream: &mut [u64; 4], mut bits: u64, t: &Tables) -> f64 {
     loop {
-        let i = (bits & 0xff) as usize;
+        let i = (bits & LAYER_MASK) as usize;
         let u = symmetric_unit(bits);
         let x = u * t.x[i];
         if x.abs() < t.x[i + 1] {
@@ -300,7 +305,7 @@ mod tests {
         // Every layer has area V: x_i (f(x_{i+1}) - f(x_i)) = V, up to the
         // top one, which closes at f(0) = 1 (R and V are the pair for
         // which the recurrence closes); the base strip, x_0 f(R), is V too.
-        for i in 1..256 {
+        for i in 1..LAYERS {
             let area = t.x[i] * (t.f[i + 1] - t.f[i]);
             assert!((area - V).abs() < 1e-6 * V, "layer {i}: {area}");
         }
