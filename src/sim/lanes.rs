@@ -439,11 +439,14 @@ impl<const L: usize> ImuLanes<L> {
 }
 
 /// One quantized output with its carried residual (as `imu::quantize`).
-#[inline]
+/// `f64::round` is MATLAB's round (halves away from zero), as
+/// `imu::matlab_round`, bit for bit; in the AVX2 and AVX-512 copies it is
+/// a few vector instructions (the portable copy calls the library).
+#[inline(always)]
 fn quantize_one(x_u: f64, res: &mut f64, q: f64, inv_q: f64) -> f64 {
     if q > 0.0 {
         let x = x_u + *res;
-        let out = q * crate::sim::imu::matlab_round(x * inv_q);
+        let out = q * (x * inv_q).round();
         *res = x - out;
         out
     } else {

@@ -50,9 +50,9 @@ fn a_20_deg_per_s_gyro_bias_fails_on_both_profiles() {
 
 #[test]
 fn lane_widths_1_4_8_and_16_give_each_run_exactly_its_numbers() {
-    // Issue 8: the grouping of runs into lockstep lanes (and the SIMD copy
-    // each width runs: portable for one lane, the widest the CPU has for
-    // more) changes no run's numbers, bit for bit.
+    // Issue 8: the grouping of runs into lockstep lanes changes no run's
+    // numbers, bit for bit (every width runs the widest SIMD copy the CPU
+    // has; the next test compares the copies).
     let prep = prepared("car");
     let s = spec(10.0, 300.0, 8, 5);
     let runs: [usize; 8] = std::array::from_fn(|l| 3 + 2 * l);
@@ -79,6 +79,71 @@ fn lane_widths_1_4_8_and_16_give_each_run_exactly_its_numbers() {
     for (l, g) in sixteen.iter().take(8).enumerate() {
         assert_eq!(g.errors, eight[l].errors, "run {} in 16 lanes", runs[l]);
         assert_eq!(g.sigmas, eight[l].sigmas, "run {} in 16 lanes", runs[l]);
+    }
+}
+
+#[test]
+fn every_simd_copy_gives_the_same_bits() {
+    // Issue 8: the portable, AVX2 and AVX-512 copies of the kernels (picked
+    // at run time; IMUCHECK_SIMD caps the pick) give bit-identical results.
+    // A 68-run point on one thread (four lockstep groups of 16 and one of
+    // 4) through each copy the CPU has: the JSON reports agree byte for
+    // byte, timing aside, down to every state's score.
+    let run = |simd: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .args([
+                "simulate",
+                "--profile",
+                "car",
+                "--runs",
+                "68",
+                "--seed",
+                "3",
+                "--format",
+                "json",
+            ])
+            .args([
+                "--accel-bias",
+                "3 mg",
+                "--gyro-bias",
+                "100 deg/h",
+                "--accel-noise",
+                "200 ug/rtHz",
+            ])
+            .args([
+                "--gyro-noise",
+                "0.1 deg/rth",
+                "--accel-ho",
+                "medium",
+                "--gyro-ho",
+                "tactical",
+            ])
+            .env("RAYON_NUM_THREADS", "1")
+            .env("IMUCHECK_SIMD", simd)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        json.as_object_mut()
+            .unwrap()
+            .remove("elapsed_s")
+            .expect("a timing field");
+        json.to_string()
+    };
+    let copies = imucheck::sim::lanes::Simd::available();
+    let widest = run("");
+    assert!(widest.contains("\"states\""), "{widest}");
+    for (simd, name) in [
+        (imucheck::sim::lanes::Simd::Portable, "portable"),
+        (imucheck::sim::lanes::Simd::Avx2, "avx2"),
+    ] {
+        if copies.contains(&simd) {
+            assert_eq!(
+                run(name),
+                widest,
+                "IMUCHECK_SIMD={name} against the widest copy, {copies:?}"
+            );
+        }
     }
 }
 
