@@ -173,14 +173,15 @@ pub const LANES: usize = 16;
 
 /// The lockstep groups of `runs` runs on `threads` threads, in run order:
 /// (first run, width). The widest width (16, 8 or 4) that still gives
-/// every thread four groups to share, then narrower ones for the
-/// remainder. Any grouping gives every run the same numbers (tested), and
+/// every thread three groups to share, then narrower ones for the
+/// remainder (a 100-run point on two threads: six groups of 16 and one of
+/// 4, measured 9 % faster than twelve of 8). Any grouping gives every run the same numbers (tested), and
 /// runs are aggregated in run order, so the thread count changes nothing
 /// in the results.
 pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
     let widest = [LANES, 8, 4]
         .into_iter()
-        .find(|&w| runs / w >= 4 * threads.max(1))
+        .find(|&w| runs / w >= 3 * threads.max(1))
         .unwrap_or(4);
     let mut groups = Vec::new();
     let mut first = 0;

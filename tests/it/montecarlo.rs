@@ -160,9 +160,12 @@ fn lane_groups_cover_every_run_once_in_order() {
         }
         assert_eq!(next, runs);
     }
-    // One thread: the widest groups; two: still four groups per thread.
+    // One thread: the widest groups; two: still three groups per thread,
+    // of 16 for 100 runs, of 8 for 40.
     assert_eq!(lane_groups(100, 1)[0].1, 16);
-    assert!(lane_groups(100, 2).len() >= 8);
+    assert_eq!(lane_groups(100, 2)[0].1, 16);
+    assert!(lane_groups(100, 2).len() >= 6);
+    assert_eq!(lane_groups(40, 2)[0].1, 8);
 }
 
 #[test]
