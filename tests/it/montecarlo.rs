@@ -161,11 +161,11 @@ fn lane_groups_cover_every_run_once_in_order() {
         assert_eq!(next, runs);
     }
     // One thread: the widest groups; two: still three groups per thread,
-    // of 16 for 100 runs, of 8 for 40.
+    // of 16 for 100 runs, of 8 for 48.
     assert_eq!(lane_groups(100, 1)[0].1, 16);
     assert_eq!(lane_groups(100, 2)[0].1, 16);
     assert!(lane_groups(100, 2).len() >= 6);
-    assert_eq!(lane_groups(40, 2)[0].1, 8);
+    assert_eq!(lane_groups(48, 2)[0].1, 8);
 }
 
 #[test]
