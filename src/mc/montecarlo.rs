@@ -52,9 +52,10 @@ impl PreparedProfile {
     /// Prepare `profile` (named `name` in reports and errors).
     pub fn new(name: &str, profile: &Profile) -> Result<PreparedProfile> {
         let truth = Truth::from_profile(profile);
-        let stats = MotionStats::of(&truth);
         let gnss = gnss_config();
-        let geometry = GnssGeometry::new(&truth, &gnss).map_err(|e| Error::new(name, e))?;
+        // Independent of each other: side by side where there are threads.
+        let (stats, geometry) = rayon::join(|| MotionStats::of(&truth), || GnssGeometry::new(&truth, &gnss));
+        let geometry = geometry.map_err(|e| Error::new(name, e))?;
         if geometry.len() < 2 {
             return Err(Error::new(
                 name,

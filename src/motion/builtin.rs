@@ -188,18 +188,33 @@ impl MotionSpec {
         st
     }
 
-    /// Render the scenario as a profile sampled at `rate_hz`.
+    /// Render the scenario as a profile sampled at `rate_hz`: every row's
+    /// motion state, velocity and attitude on its own (in parallel, the
+    /// same at any thread count), then the curvilinear position integrated
+    /// along them in order.
     pub fn render(&self) -> Profile {
+        use rayon::prelude::*;
         let dt = 1.0 / self.rate_hz;
         let n = (self.duration() * self.rate_hz).round() as usize + 1;
+        let motion: Vec<(f64, Vector3<f64>, Vector3<f64>)> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let t = i as f64 / self.rate_hz;
+                let st = self.state(t);
+                let (sin_psi, cos_psi) = st.heading.sin_cos();
+                let v_eb_n = Vector3::new(st.speed * cos_psi, st.speed * sin_psi, -st.climb);
+                let a_n = Vector3::new(
+                    st.accel * cos_psi - st.speed * st.heading_rate * sin_psi,
+                    st.accel * sin_psi + st.speed * st.heading_rate * cos_psi,
+                    -st.climb_accel,
+                );
+                (t, v_eb_n, self.attitude(&st, &v_eb_n, &a_n))
+            })
+            .collect();
         let mut rows = Vec::with_capacity(n);
         let (mut lat, mut lon, mut h) = (self.lat, self.lon, self.h);
         let mut prev_v: Option<Vector3<f64>> = None;
-        for i in 0..n {
-            let t = i as f64 / self.rate_hz;
-            let st = self.state(t);
-            let (sin_psi, cos_psi) = st.heading.sin_cos();
-            let v_eb_n = Vector3::new(st.speed * cos_psi, st.speed * sin_psi, -st.climb);
+        for &(t, v_eb_n, eul_nb) in &motion {
             if let Some(pv) = prev_v {
                 // Trapezoidal integration of the curvilinear position.
                 let vm = 0.5 * (pv + v_eb_n);
@@ -209,12 +224,6 @@ impl MotionSpec {
                 lon += vm.y / ((r_e + h) * lat.cos()) * dt;
             }
             prev_v = Some(v_eb_n);
-            let a_n = Vector3::new(
-                st.accel * cos_psi - st.speed * st.heading_rate * sin_psi,
-                st.accel * sin_psi + st.speed * st.heading_rate * cos_psi,
-                -st.climb_accel,
-            );
-            let eul_nb = self.attitude(&st, &v_eb_n, &a_n);
             rows.push(ProfileRow {
                 t,
                 lat,

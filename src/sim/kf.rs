@@ -602,7 +602,14 @@ pub fn lc_kf_epoch(
         est_r_es_old: [geocentric_radius(est_l_b_old)],
         check_positive_definite: true,
     };
-    let [result] = lc_kf_epoch_lanes(tau_s, &mut lanes, &mut kf, &input, &[*config]);
+    let [result] = lc_kf_epoch_lanes_dispatch(
+        crate::sim::lanes::Simd::detect(),
+        tau_s,
+        &mut lanes,
+        &mut kf,
+        &input,
+        &[*config],
+    );
     result?;
     *nav = lanes.get(0);
     *bias = kf.bias(0);
