@@ -13,6 +13,8 @@ pub struct SensorReport {
     pub array: u32,
     pub results: Vec<(String, Judgement)>,
     pub advice: Vec<Advice>,
+    /// The smallest array of this sensor that passes every profile (the
+    /// same for every size asked; see [`evaluate_sizes`]).
     pub array_needed: Option<u32>,
     /// For a failing sensor no single parameter rescues: the combined
     /// pre-calibration plan (None when noise alone fails it, or when a
@@ -31,7 +33,29 @@ impl SensorReport {
     }
 }
 
-/// Judge `sheet` at array size `n` and work out the advice.
+/// Judge `sheet` at each array size in `sizes` (with its advice), then the
+/// smallest array that passes, searched once for the sensor from size 1
+/// up, reusing the verdicts at the sizes asked. `each` is told of every
+/// stage (for progress reporting).
+pub fn evaluate_sizes(judge: &dyn Judge, sheet: &Datasheet, sizes: &[u32], each: &dyn Fn(&str)) -> Vec<SensorReport> {
+    let mut reports: Vec<SensorReport> = sizes
+        .iter()
+        .map(|&n| {
+            each(&format!("{} (array of {n})", sheet.name));
+            evaluate(judge, sheet, n)
+        })
+        .collect();
+    each(&format!("{} (smallest passing array)", sheet.name));
+    let known: Vec<(u32, bool)> = reports.iter().map(|r| (r.array, r.pass())).collect();
+    let needed = array_needed(judge, &judge.profiles(), &sheet.sds, &known);
+    for r in &mut reports {
+        r.array_needed = needed;
+    }
+    reports
+}
+
+/// Judge `sheet` at array size `n` and work out the advice (without
+/// `array_needed`, which [`evaluate_sizes`] adds).
 pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     let profiles = judge.profiles();
     let sds = sheet.sds.array(n);
@@ -49,11 +73,6 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
             .collect()
     };
     let advice = advise(judge, &binding, &sds, pass);
-    let needed = if pass {
-        Some(n)
-    } else {
-        array_needed(judge, &profiles, &sheet.sds, n)
-    };
     // When no single parameter rescues a failing sensor: a combined plan.
     let plan = if pass || advice.iter().any(|a| a.limit.is_some()) {
         None
@@ -65,7 +84,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
         array: n,
         results,
         advice,
-        array_needed: needed,
+        array_needed: None,
         plan,
     }
 }

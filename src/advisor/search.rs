@@ -185,35 +185,47 @@ pub fn limit_factor(
     Some(lo)
 }
 
-/// The smallest array size in (`failing`, [`MAX_ARRAY`]] whose averaged
-/// SDs pass every profile (None if none does), given that an array of
-/// `failing` fails. `sds` are the single-triad SDs.
-pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, failing: u32) -> Option<u32> {
-    let ok = |n: u32| passes_all(judge, profiles, &sds.array(n));
-    if failing >= MAX_ARRAY {
-        return None;
-    }
-    let mut lo = failing; // fails
-    let mut hi = (failing * 4).min(MAX_ARRAY);
-    loop {
+/// The smallest array size in [1, [`MAX_ARRAY`]] whose averaged SDs pass
+/// every profile in `profiles` (None if none does), whatever sizes were
+/// asked (interface.md: `array_needed`). `sds` are the single-triad SDs;
+/// `known` holds sizes already judged on those profiles (size, passes),
+/// which the search reuses instead of simulating again.
+///
+/// Sizes are bracketed by factors of 4 from 1 and the bracket bisected,
+/// which finds the edge where passing is monotone in N. It need not be
+/// (a larger array shrinks the biases and with them the filter's bias
+/// random walks), so the answer is the smallest size seen passing at all,
+/// asked or searched: never a size above one that is known to pass.
+pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, known: &[(u32, bool)]) -> Option<u32> {
+    let mut seen: std::collections::BTreeMap<u32, bool> = known.iter().copied().collect();
+    let mut ok = |n: u32| {
+        *seen
+            .entry(n)
+            .or_insert_with(|| passes_all(judge, profiles, &sds.array(n)))
+    };
+    let mut lo = 0; // size 0: "fails"
+    let mut hi = 1;
+    let bracketed = loop {
         if ok(hi) {
-            break;
+            break true;
         }
         lo = hi;
         if hi == MAX_ARRAY {
-            return None;
+            break false;
         }
         hi = (hi * 4).min(MAX_ARRAY);
-    }
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if ok(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
+    };
+    if bracketed {
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if ok(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
         }
     }
-    Some(hi)
+    seen.iter().find(|&(_, &pass)| pass).map(|(&n, _)| n)
 }
 
 /// One line of advice.

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
-use crate::advisor::{MonteCarloJudge, SensorReport, evaluate};
+use crate::advisor::{MonteCarloJudge, SensorReport, evaluate_sizes};
 use crate::cli::options::RunOptions;
 use crate::cli::report::check::{json_report, markdown_report, table_report};
 use crate::error::{Error, Result};
@@ -114,10 +114,9 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let mut reports = Vec::new();
     for sheet in &sheets {
         let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-        for n in sizes {
-            bar.set_message(format!("{} (array of {n})", sheet.name));
-            reports.push(evaluate(&judge, sheet, n));
-        }
+        reports.extend(evaluate_sizes(&judge, sheet, &sizes, &|stage| {
+            bar.set_message(stage.to_string())
+        }));
     }
     bar.finish_and_clear();
     match args.format {

@@ -267,3 +267,96 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     // A real pre-calibration is asked for, not a rounding of the datasheet.
     assert!(plan.iter().any(|st| st.factor > 2.0));
 }
+
+/// A stand-in judge with a known pass/fail map: a point passes iff its
+/// largest gyro-bias SD is at most `limit`, or (to break monotonicity in
+/// the array size) equals one of `islands` to 1e-9 relative. Counts the
+/// points it is asked.
+struct GyroBiasJudge {
+    limit: f64,
+    islands: Vec<f64>,
+    asked: std::sync::atomic::AtomicUsize,
+}
+
+impl Judge for GyroBiasJudge {
+    fn profiles(&self) -> Vec<String> {
+        vec!["car".into(), "quadcopter".into()]
+    }
+    fn judge(&self, _profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        self.asked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let g = sds.gyro_bias.amax();
+        let pass = g <= self.limit || self.islands.iter().any(|&i| (g - i).abs() <= 1e-9 * i);
+        imucheck::advisor::Judgement {
+            pass,
+            score: if pass { 1.0 } else { 3.0 },
+            worst_state: "bg_z",
+            diverged_runs: 0,
+            method: "monte-carlo",
+        }
+    }
+}
+
+#[test]
+fn array_needed_is_the_smallest_passing_size_whatever_was_asked() {
+    // Issue 9: a sensor failing alone and passing as a pair reported 2, 4
+    // and 64 for `--array 1,2,4,64` (each asked size that passed reported
+    // itself). The answer is 2 for every size asked, and for none asked.
+    use imucheck::advisor::{array_needed, evaluate_sizes};
+    let sheet = Datasheet::parse(
+        &std::fs::read_to_string(root().join("datasheets/mpu9150.yaml")).unwrap(),
+        &root().join("datasheets/mpu9150.yaml"),
+    )
+    .unwrap();
+    let g1 = sheet.sds.gyro_bias.amax();
+    let judge = GyroBiasJudge {
+        limit: g1 / 2f64.sqrt() * 1.000_001,
+        islands: vec![],
+        asked: 0.into(),
+    };
+    let profiles = judge.profiles();
+    let reports = evaluate_sizes(&judge, &sheet, &[1, 2, 4, 64], &|_| {});
+    let answers: Vec<(u32, bool, Option<u32>)> = reports.iter().map(|r| (r.array, r.pass(), r.array_needed)).collect();
+    assert_eq!(
+        answers,
+        vec![
+            (1, false, Some(2)),
+            (2, true, Some(2)),
+            (4, true, Some(2)),
+            (64, true, Some(2))
+        ]
+    );
+    assert_eq!(array_needed(&judge, &profiles, &sheet.sds, &[]), Some(2));
+    assert_eq!(array_needed(&judge, &profiles, &sheet.sds, &[(64, true)]), Some(2));
+    // Edges of the range: passing alone, and no size up to 1024.
+    let alone = GyroBiasJudge { limit: g1, ..judge };
+    assert_eq!(array_needed(&alone, &profiles, &sheet.sds, &[]), Some(1));
+    let never = GyroBiasJudge {
+        limit: g1 / 1025f64.sqrt(),
+        islands: vec![],
+        asked: 0.into(),
+    };
+    assert_eq!(array_needed(&never, &profiles, &sheet.sds, &[]), None);
+    // Not monotone: 3 passes although 4 to 99 fail and 100 up pass. The
+    // search's bracket (1, 4, 16, 64, 256) finds the edge at 100; the
+    // answer is still the smallest size known to pass, here an asked one.
+    let odd = GyroBiasJudge {
+        limit: g1 / 100f64.sqrt() * 1.000_001,
+        islands: vec![g1 / 3f64.sqrt()],
+        asked: 0.into(),
+    };
+    assert_eq!(array_needed(&odd, &profiles, &sheet.sds, &[]), Some(100));
+    assert_eq!(array_needed(&odd, &profiles, &sheet.sds, &[(3, true)]), Some(3));
+    // Sizes already judged are not simulated again.
+    let before = odd.asked.load(std::sync::atomic::Ordering::Relaxed);
+    array_needed(
+        &odd,
+        &profiles,
+        &sheet.sds,
+        &[(1, false), (4, false), (16, false), (64, false), (256, true)],
+    );
+    let bisection = odd.asked.load(std::sync::atomic::Ordering::Relaxed) - before;
+    assert!(
+        bisection <= 2 * 8,
+        "{bisection} points: only the bisection of (64, 256) on two profiles"
+    );
+}
