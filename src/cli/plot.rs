@@ -124,10 +124,10 @@ pub fn point_svg(result: &PointResult) -> String {
     let verdict = if result.pass { "pass" } else { "FAIL" };
     let _ = writeln!(
         s,
-        r#"<text x="{left}" y="24" font-size="16" font-weight="bold">{} — worst state {}: score {:.2} ({verdict}), {:.1} % of epochs above 2σ</text>"#,
+        r#"<text x="{left}" y="24" font-size="16" font-weight="bold">{} — worst state {}: score {} ({verdict}), {:.1} % of epochs above 2σ</text>"#,
         esc(&result.profile),
         result.worst.name,
-        result.score,
+        esc(&crate::cli::report::score_text(result.score, result.diverged_runs)),
         100.0 * result.worst.exceed_fraction
     );
     let _ = writeln!(

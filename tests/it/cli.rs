@@ -383,3 +383,82 @@ fn clap_definition_is_consistent() {
     use clap::CommandFactory;
     imucheck::cli::Cli::command().debug_assert();
 }
+
+#[test]
+fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
+    // Issue 9: a point whose runs partly blew up reported the survivors'
+    // score next to `pass: false`, so "pass iff score <= 2" did not hold.
+    // Now `score` is null whenever a run diverged and the survivors' score
+    // is `surviving_score`; the text says "diverged".
+    let point = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--profile", "car", "--runs", "20", "--format", "json"];
+        args.extend_from_slice(extra);
+        let out = imucheck(&args);
+        // Exit 0 on pass, 1 on fail.
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let consumer = [
+        "--accel-bias",
+        "150 mg",
+        "--gyro-bias",
+        "20 deg/s",
+        "--accel-noise",
+        "400 ug/rtHz",
+    ];
+    let consumer_rest = [
+        "--gyro-noise",
+        "0.6 deg/rth",
+        "--accel-ho",
+        "very-high",
+        "--gyro-ho",
+        "very-high",
+    ];
+    let tactical = [
+        "--accel-bias",
+        "1 mg",
+        "--gyro-bias",
+        "10 deg/h",
+        "--accel-noise",
+        "100 ug/rtHz",
+    ];
+    let tactical_rest = [
+        "--gyro-noise",
+        "0.01 deg/rth",
+        "--accel-ho",
+        "tactical",
+        "--gyro-ho",
+        "tactical",
+    ];
+    let diverging = point(&[&consumer[..], &consumer_rest[..]].concat());
+    let passing = point(&[&tactical[..], &tactical_rest[..]].concat());
+    assert!(
+        diverging["diverged_runs"].as_u64().unwrap() > 0,
+        "the consumer point has diverged runs"
+    );
+    assert!(diverging["score"].is_null());
+    assert!(
+        diverging["surviving_score"].as_f64().is_some(),
+        "some runs survived: {diverging}"
+    );
+    assert_eq!(passing["diverged_runs"], 0);
+    assert_eq!(passing["score"], passing["surviving_score"]);
+    for v in [&diverging, &passing] {
+        let pass = v["pass"].as_bool().unwrap();
+        assert_eq!(pass, v["score"].as_f64().is_some_and(|s| s <= 2.0), "{v}");
+    }
+    let text = imucheck(
+        &[
+            &["simulate", "--profile", "car", "--runs", "20"][..],
+            &consumer[..],
+            &consumer_rest[..],
+        ]
+        .concat(),
+    );
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.starts_with("FAIL") && text.contains("score diverged ("), "{text}");
+}

@@ -5,7 +5,7 @@
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{JsonFilter, finite, g, psd_rule_text, psd_values_text, verdict};
+use super::{JsonFilter, finite, g, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
 use crate::advisor::datasheet::MAX_ARRAY;
 use crate::advisor::{Advice, Parameter, PlanStep, SensorReport};
 use crate::mc::point::BiasPsdTuning;
@@ -14,7 +14,10 @@ use crate::mc::point::BiasPsdTuning;
 struct JsonResult {
     profile: String,
     verdict: &'static str,
+    /// Null when any run diverged (pass iff score <= 2).
     score: Option<f64>,
+    /// The score of the runs that completed (null if none did).
+    surviving_score: Option<f64>,
     method: &'static str,
     worst_state: &'static str,
     diverged_runs: usize,
@@ -97,7 +100,8 @@ pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonRepo
                     .map(|(p, j)| JsonResult {
                         profile: p.clone(),
                         verdict: verdict(j.pass),
-                        score: finite(j.score),
+                        score: reported_score(j.score, j.diverged_runs),
+                        surviving_score: finite(j.score),
                         method: j.method,
                         worst_state: j.worst_state,
                         diverged_runs: j.diverged_runs,
@@ -208,7 +212,7 @@ pub fn table_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String 
                 r.array.to_string(),
                 p.clone(),
                 verdict(j.pass).to_uppercase(),
-                g(j.score),
+                score_text(j.score, j.diverged_runs),
                 j.worst_state.to_string(),
             ]);
         }
@@ -277,7 +281,7 @@ pub fn markdown_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> Stri
                 r.sheet.name,
                 r.array,
                 verdict(j.pass),
-                g(j.score),
+                score_text(j.score, j.diverged_runs),
                 j.worst_state
             ));
         }

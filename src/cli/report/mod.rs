@@ -17,6 +17,24 @@ pub fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
+/// The score a report states: none when any run diverged, so that "pass
+/// iff score <= 2" holds in every report (a point with diverged runs
+/// fails whatever its surviving runs score); the survivors' score is
+/// reported beside it ([`surviving_text`], JSON `surviving_score`).
+pub fn reported_score(score: f64, diverged_runs: usize) -> Option<f64> {
+    if diverged_runs > 0 { None } else { finite(score) }
+}
+
+/// The score as text: the score, or "diverged" with how many runs did and
+/// what the others scored.
+pub fn score_text(score: f64, diverged_runs: usize) -> String {
+    match (diverged_runs, finite(score)) {
+        (0, _) => g(score),
+        (d, Some(s)) => format!("diverged ({d} runs; the others {})", g(s)),
+        (d, None) => format!("diverged (all {d} runs)"),
+    }
+}
+
 /// Four significant digits, plain where readable.
 pub fn g(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {

@@ -4,7 +4,7 @@
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{JsonFilter, finite, psd_rule_text, psd_values_text};
+use super::{JsonFilter, finite, psd_rule_text, psd_values_text, reported_score, score_text};
 use crate::mc::montecarlo::PointResult;
 
 #[derive(Serialize)]
@@ -21,7 +21,10 @@ pub struct JsonPoint {
     runs: usize,
     seed: u64,
     pass: bool,
+    /// Null when any run diverged (pass iff score <= 2).
     score: Option<f64>,
+    /// The score of the runs that completed (null if none did).
+    surviving_score: Option<f64>,
     worst_state: &'static str,
     exceed_fraction: f64,
     states: Vec<JsonState>,
@@ -37,7 +40,8 @@ impl JsonPoint {
             runs: r.runs,
             seed: r.seed,
             pass: r.pass,
-            score: finite(r.score),
+            score: reported_score(r.score, r.diverged_runs),
+            surviving_score: finite(r.score),
             worst_state: r.worst.name,
             exceed_fraction: r.worst.exceed_fraction,
             states: r
@@ -61,11 +65,11 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
     let mut out = String::new();
     let verdict = if r.pass { "PASS" } else { "FAIL" };
     out.push_str(&format!(
-        "{verdict}: profile {}, {} runs (seed {}), score {:.3} on {} ({:.1} % of epochs above 2 sigma), {} diverged, {:.2} s\n",
+        "{verdict}: profile {}, {} runs (seed {}), score {} on {} ({:.1} % of epochs above 2 sigma), {} diverged, {:.2} s\n",
         r.profile,
         r.runs,
         r.seed,
-        r.score,
+        score_text(r.score, r.diverged_runs),
         r.worst.name,
         100.0 * r.worst.exceed_fraction,
         r.diverged_runs,
