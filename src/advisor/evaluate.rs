@@ -3,7 +3,7 @@
 
 use super::datasheet::Datasheet;
 use super::judge::{Judge, Judgement};
-use super::search::{Advice, PlanStep, advise, array_needed, combined_plan};
+use super::search::{Advice, CALIBRATABLE, PlanStep, advise, array_needed, combined_plan};
 use crate::mc::point::ErrorSds;
 
 /// One sensor (or array) judged on every profile asked for.
@@ -16,9 +16,9 @@ pub struct SensorReport {
     /// The smallest array of this sensor that passes every profile (the
     /// same for every size asked; see [`evaluate_sizes`]).
     pub array_needed: Option<u32>,
-    /// For a failing sensor no single parameter rescues: the combined
-    /// pre-calibration plan (None when noise alone fails it, or when a
-    /// single parameter suffices).
+    /// For a failing sensor no single calibratable parameter rescues: the
+    /// combined pre-calibration plan (None when noise alone fails it, or
+    /// when calibrating one parameter suffices).
     pub plan: Option<Vec<PlanStep>>,
 }
 
@@ -73,8 +73,13 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
             .collect()
     };
     let advice = advise(judge, &binding, &sds, pass);
-    // When no single parameter rescues a failing sensor: a combined plan.
-    let plan = if pass || advice.iter().any(|a| a.limit.is_some()) {
+    // When no single calibratable parameter rescues a failing sensor: a
+    // combined plan (a noise limit is no remedy by calibration, so it does
+    // not stand in for one).
+    let calibration_suffices = advice
+        .iter()
+        .any(|a| a.limit.is_some() && CALIBRATABLE.contains(&a.parameter));
+    let plan = if pass || calibration_suffices {
         None
     } else {
         combined_plan(judge, &binding, &sds)

@@ -360,3 +360,48 @@ fn array_needed_is_the_smallest_passing_size_whatever_was_asked() {
         "{bisection} points: only the bisection of (64, 256) on two profiles"
     );
 }
+
+/// Passes iff the gyro noise is at most `noise` or both biases are at
+/// most `bias` times the sheet's (a quieter sensor, or calibrating both
+/// biases, rescues it; neither bias alone does).
+struct NoiseOrBiasesJudge {
+    sheet: imucheck::mc::point::ErrorSds,
+}
+
+impl Judge for NoiseOrBiasesJudge {
+    fn profiles(&self) -> Vec<String> {
+        vec!["car".into()]
+    }
+    fn judge(&self, _profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        let quiet = sds.gyro_noise <= 0.5 * self.sheet.gyro_noise;
+        let calibrated = sds.gyro_bias.amax() <= 0.2 * self.sheet.gyro_bias.amax()
+            && sds.accel_bias.amax() <= 0.2 * self.sheet.accel_bias.amax();
+        let pass = quiet || calibrated;
+        imucheck::advisor::Judgement {
+            pass,
+            score: if pass { 1.0 } else { 3.0 },
+            worst_state: "bg_z",
+            diverged_runs: 0,
+            method: "monte-carlo",
+        }
+    }
+}
+
+#[test]
+fn a_noise_limit_does_not_suppress_the_calibration_plan() {
+    // Issue 9: the combined plan was left out whenever any parameter had a
+    // limit, a noise one included; only calibratable parameters count.
+    use imucheck::advisor::evaluate_sizes;
+    let path = root().join("datasheets/mpu9150.yaml");
+    let sheet = Datasheet::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let judge = NoiseOrBiasesJudge { sheet: sheet.sds };
+    let r = evaluate_sizes(&judge, &sheet, &[1], &|_| {}).remove(0);
+    assert!(!r.pass());
+    let limit = |p: Parameter| r.advice.iter().find(|a| a.parameter == p).unwrap().limit;
+    assert!(limit(Parameter::GyroNoise).is_some(), "a quieter gyro alone suffices");
+    assert!(limit(Parameter::GyroBias).is_none() && limit(Parameter::AccelBias).is_none());
+    let plan = r.plan.expect("calibrating both biases passes: a plan");
+    let factor = |p: Parameter| plan.iter().find(|s| s.parameter == p).map(|s| s.factor);
+    assert!(factor(Parameter::GyroBias).is_some_and(|f| f >= 5.0 / 1.2), "{plan:?}");
+    assert!(factor(Parameter::AccelBias).is_some_and(|f| f >= 5.0 / 1.2), "{plan:?}");
+}
