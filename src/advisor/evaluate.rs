@@ -3,7 +3,7 @@
 
 use super::datasheet::Datasheet;
 use super::judge::{Judge, Judgement};
-use super::search::{Advice, CALIBRATABLE, PlanStep, advise, array_needed, combined_plan};
+use super::search::{Advice, CALIBRATABLE, Parameter, PlanStep, advise, array_needed, combined_plan, passes_all};
 use crate::mc::point::ErrorSds;
 
 /// One sensor (or array) judged on every profile asked for.
@@ -72,7 +72,19 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
             .map(|(p, _)| p.clone())
             .collect()
     };
-    let advice = advise(judge, &binding, &sds, pass);
+    let mut advice = advise(judge, &binding, &sds, pass);
+    // The limits of a failing sensor were searched on its failing profiles
+    // only. The score need not fall as an error shrinks, so each limit is
+    // checked on every profile, and where one fails there, all are searched
+    // again on every profile.
+    let holds_everywhere = |k: f64, p: Parameter| passes_all(judge, &profiles, &p.scaled(&sds, k));
+    if binding.len() < profiles.len()
+        && advice
+            .iter()
+            .any(|a| a.factor.is_some_and(|f| !holds_everywhere(1.0 / f, a.parameter)))
+    {
+        advice = advise(judge, &profiles, &sds, pass);
+    }
     // When no single calibratable parameter rescues a failing sensor: a
     // combined plan (a noise limit is no remedy by calibration, so it does
     // not stand in for one).
@@ -82,7 +94,18 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     let plan = if pass || calibration_suffices {
         None
     } else {
-        combined_plan(judge, &binding, &sds)
+        // Searched on the failing profiles; checked on every one (and
+        // searched again on all if it fails one), as the limits.
+        let plan_point = |plan: &[PlanStep]| {
+            plan.iter()
+                .fold(sds, |s, step| step.parameter.scaled(&s, 1.0 / step.factor))
+        };
+        match combined_plan(judge, &binding, &sds) {
+            Some(plan) if binding.len() < profiles.len() && !passes_all(judge, &profiles, &plan_point(&plan)) => {
+                combined_plan(judge, &profiles, &sds)
+            }
+            plan => plan,
+        }
     };
     SensorReport {
         sheet: sheet.clone(),

@@ -405,3 +405,64 @@ fn a_noise_limit_does_not_suppress_the_calibration_plan() {
     assert!(factor(Parameter::GyroBias).is_some_and(|f| f >= 5.0 / 1.2), "{plan:?}");
     assert!(factor(Parameter::AccelBias).is_some_and(|f| f >= 5.0 / 1.2), "{plan:?}");
 }
+
+/// Two profiles: the car passes iff the gyro bias is at most half the
+/// sheet's; the quadcopter passes at the sheet's value but fails once the
+/// gyro bias falls to 0.6 of it or below (a score that worsens as an error
+/// shrinks). Every other parameter is irrelevant.
+struct NonMonotoneJudge {
+    sheet_gyro_bias: f64,
+}
+
+impl Judge for NonMonotoneJudge {
+    fn profiles(&self) -> Vec<String> {
+        vec!["car".into(), "quadcopter".into()]
+    }
+    fn judge(&self, profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        let k = sds.gyro_bias.amax() / self.sheet_gyro_bias;
+        let pass = if profile == "car" { k <= 0.5 } else { k > 0.6 };
+        imucheck::advisor::Judgement {
+            pass,
+            score: if pass { 1.0 } else { 3.0 },
+            worst_state: "bg_z",
+            diverged_runs: 0,
+            method: "monte-carlo",
+        }
+    }
+}
+
+#[test]
+fn limits_and_plans_hold_on_every_profile() {
+    // Issue 9: limits were searched on the failing profiles alone, on the
+    // assumption that shrinking an error never hurts a passing one. Here the
+    // car alone gives a gyro-bias limit of half the sheet's, at which the
+    // quadcopter fails: no gyro-bias limit holds on both, and none may be
+    // reported; nor a plan (only the gyro bias matters, and no value of it
+    // passes both).
+    use imucheck::advisor::evaluate_sizes;
+    let path = root().join("datasheets/mpu9150.yaml");
+    let sheet = Datasheet::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let judge = NonMonotoneJudge {
+        sheet_gyro_bias: sheet.sds.gyro_bias.amax(),
+    };
+    let r = evaluate_sizes(&judge, &sheet, &[1], &|_| {}).remove(0);
+    let verdicts: Vec<bool> = r.results.iter().map(|(_, j)| j.pass).collect();
+    assert_eq!(verdicts, vec![false, true], "fails the car only");
+    let car_only = limit_factor(&judge, &["car".into()], &r.sds(), Parameter::GyroBias, false);
+    assert!(
+        car_only.is_some_and(|k| (0.45..=0.5).contains(&k)),
+        "the car alone: {car_only:?}"
+    );
+    for a in &r.advice {
+        if let Some(f) = a.factor {
+            let at = a.parameter.scaled(&r.sds(), 1.0 / f);
+            assert!(
+                judge.profiles().iter().all(|p| judge.judge(p, &at).pass),
+                "{a:?} fails a profile"
+            );
+        }
+    }
+    let gyro = r.advice.iter().find(|a| a.parameter == Parameter::GyroBias).unwrap();
+    assert_eq!(gyro.limit, None, "{gyro:?}");
+    assert!(r.plan.is_none(), "{:?}", r.plan);
+}
