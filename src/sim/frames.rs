@@ -102,19 +102,8 @@ pub fn ned_to_ecef(
 /// Groves (2.113). Not iterative; singular only at z = 0.
 pub fn ecef_to_llh(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
     let lon = r_eb_e.y.atan2(r_eb_e.x);
-    let sqrt_1me2 = (1.0 - E2).sqrt();
-    let k1 = sqrt_1me2 * r_eb_e.z.abs();
-    let k2 = E2 * R_0;
-    let beta = (r_eb_e.x * r_eb_e.x + r_eb_e.y * r_eb_e.y).sqrt();
-    let e_ = (k1 - k2) / beta;
-    let f_ = (k1 + k2) / beta;
-    let p_ = 4.0 / 3.0 * (e_ * f_ + 1.0);
-    let q_ = 2.0 * (e_ * e_ - f_ * f_);
-    let d_ = p_.powi(3) + q_ * q_;
     // MATLAB's x^(1/3) is pow(x, 1/3), not cbrt: keep it for bit-level agreement.
-    let v_ = (d_.sqrt() - q_).powf(1.0 / 3.0) - (d_.sqrt() + q_).powf(1.0 / 3.0);
-    let g_ = 0.5 * ((e_ * e_ + v_).sqrt() + e_);
-    let t_ = (g_ * g_ + (f_ - v_ * g_) / (2.0 * g_ - e_)).sqrt() - g_;
+    let (beta, t_, sqrt_1me2) = borkowski(r_eb_e, |x| x.powf(1.0 / 3.0));
     let sign_z = matlab_sign(r_eb_e.z);
     let lat = sign_z * ((1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2)).atan();
     let h = (beta - R_0 * t_) * lat.cos() + (r_eb_e.z - sign_z * R_0 * sqrt_1me2) * lat.sin();
@@ -128,6 +117,17 @@ pub fn ecef_to_llh(r_eb_e: &Vector3<f64>) -> (f64, f64, f64) {
 /// reference's x^(1/3): no arctangent, sine or cosine. Agrees with
 /// `geocentric_radius(ecef_to_llh(r).0)` to roundoff (tested).
 pub fn geocentric_radius_below(r_eb_e: &Vector3<f64>) -> f64 {
+    let (_, t_, sqrt_1me2) = borkowski(r_eb_e, f64::cbrt);
+    let tan_lat = (1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2);
+    let tan2 = tan_lat * tan_lat;
+    let (sin2, cos2) = (tan2 / (1.0 + tan2), 1.0 / (1.0 + tan2));
+    R_0 / (1.0 - E2 * sin2).sqrt() * (cos2 + (1.0 - E2) * (1.0 - E2) * sin2).sqrt()
+}
+
+/// Groves (2.113) up to t (tan(lat) = (1 - t^2) / (2 t sqrt(1 - e^2))):
+/// (beta = |r_xy|, t, sqrt(1 - e^2)), with `cube_root` for x^(1/3).
+#[inline]
+fn borkowski(r_eb_e: &Vector3<f64>, cube_root: impl Fn(f64) -> f64) -> (f64, f64, f64) {
     let sqrt_1me2 = (1.0 - E2).sqrt();
     let k1 = sqrt_1me2 * r_eb_e.z.abs();
     let k2 = E2 * R_0;
@@ -136,14 +136,11 @@ pub fn geocentric_radius_below(r_eb_e: &Vector3<f64>) -> f64 {
     let f_ = (k1 + k2) / beta;
     let p_ = 4.0 / 3.0 * (e_ * f_ + 1.0);
     let q_ = 2.0 * (e_ * e_ - f_ * f_);
-    let d_ = p_ * p_ * p_ + q_ * q_;
-    let v_ = (d_.sqrt() - q_).cbrt() - (d_.sqrt() + q_).cbrt();
+    let d_ = p_.powi(3) + q_ * q_;
+    let v_ = cube_root(d_.sqrt() - q_) - cube_root(d_.sqrt() + q_);
     let g_ = 0.5 * ((e_ * e_ + v_).sqrt() + e_);
     let t_ = (g_ * g_ + (f_ - v_ * g_) / (2.0 * g_ - e_)).sqrt() - g_;
-    let tan_lat = (1.0 - t_ * t_) / (2.0 * t_ * sqrt_1me2);
-    let tan2 = tan_lat * tan_lat;
-    let (sin2, cos2) = (tan2 / (1.0 + tan2), 1.0 / (1.0 + tan2));
-    R_0 / (1.0 - E2 * sin2).sqrt() * (cos2 + (1.0 - E2) * (1.0 - E2) * sin2).sqrt()
+    (beta, t_, sqrt_1me2)
 }
 
 /// MATLAB `sign`: -1, 0 or 1.

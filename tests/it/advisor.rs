@@ -268,6 +268,17 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     assert!(plan.iter().any(|st| st.factor > 2.0));
 }
 
+/// A stand-in judge's verdict (score 1 or 3).
+fn verdict(pass: bool) -> imucheck::advisor::Judgement {
+    imucheck::advisor::Judgement {
+        pass,
+        score: if pass { 1.0 } else { 3.0 },
+        worst_state: "bg_z",
+        diverged_runs: 0,
+        method: "monte-carlo",
+    }
+}
+
 /// A stand-in judge with a known pass/fail map: a point passes iff its
 /// largest gyro-bias SD is at most `limit`, or (to break monotonicity in
 /// the array size) equals one of `islands` to 1e-9 relative. Counts the
@@ -286,13 +297,7 @@ impl Judge for GyroBiasJudge {
         self.asked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let g = sds.gyro_bias.amax();
         let pass = g <= self.limit || self.islands.iter().any(|&i| (g - i).abs() <= 1e-9 * i);
-        imucheck::advisor::Judgement {
-            pass,
-            score: if pass { 1.0 } else { 3.0 },
-            worst_state: "bg_z",
-            diverged_runs: 0,
-            method: "monte-carlo",
-        }
+        verdict(pass)
     }
 }
 
@@ -377,13 +382,7 @@ impl Judge for NoiseOrBiasesJudge {
         let calibrated = sds.gyro_bias.amax() <= 0.2 * self.sheet.gyro_bias.amax()
             && sds.accel_bias.amax() <= 0.2 * self.sheet.accel_bias.amax();
         let pass = quiet || calibrated;
-        imucheck::advisor::Judgement {
-            pass,
-            score: if pass { 1.0 } else { 3.0 },
-            worst_state: "bg_z",
-            diverged_runs: 0,
-            method: "monte-carlo",
-        }
+        verdict(pass)
     }
 }
 
@@ -421,13 +420,7 @@ impl Judge for NonMonotoneJudge {
     fn judge(&self, profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
         let k = sds.gyro_bias.amax() / self.sheet_gyro_bias;
         let pass = if profile == "car" { k <= 0.5 } else { k > 0.6 };
-        imucheck::advisor::Judgement {
-            pass,
-            score: if pass { 1.0 } else { 3.0 },
-            worst_state: "bg_z",
-            diverged_runs: 0,
-            method: "monte-carlo",
-        }
+        verdict(pass)
     }
 }
 

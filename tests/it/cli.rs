@@ -409,8 +409,6 @@ fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
         "20 deg/s",
         "--accel-noise",
         "400 ug/rtHz",
-    ];
-    let consumer_rest = [
         "--gyro-noise",
         "0.6 deg/rth",
         "--accel-ho",
@@ -418,24 +416,8 @@ fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
         "--gyro-ho",
         "very-high",
     ];
-    let tactical = [
-        "--accel-bias",
-        "1 mg",
-        "--gyro-bias",
-        "10 deg/h",
-        "--accel-noise",
-        "100 ug/rtHz",
-    ];
-    let tactical_rest = [
-        "--gyro-noise",
-        "0.01 deg/rth",
-        "--accel-ho",
-        "tactical",
-        "--gyro-ho",
-        "tactical",
-    ];
-    let diverging = point(&[&consumer[..], &consumer_rest[..]].concat());
-    let passing = point(&[&tactical[..], &tactical_rest[..]].concat());
+    let diverging = point(&consumer);
+    let passing = point(&TACTICAL);
     assert!(
         diverging["diverged_runs"].as_u64().unwrap() > 0,
         "the consumer point has diverged runs"
@@ -451,14 +433,7 @@ fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
         let pass = v["pass"].as_bool().unwrap();
         assert_eq!(pass, v["score"].as_f64().is_some_and(|s| s <= 2.0), "{v}");
     }
-    let text = imucheck(
-        &[
-            &["simulate", "--profile", "car", "--runs", "20"][..],
-            &consumer[..],
-            &consumer_rest[..],
-        ]
-        .concat(),
-    );
+    let text = imucheck(&[&["simulate", "--profile", "car", "--runs", "20"][..], &consumer[..]].concat());
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.starts_with("FAIL") && text.contains("score diverged ("), "{text}");
 }
