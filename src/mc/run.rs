@@ -372,7 +372,8 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                     input.r_ea_e[i][l] = fix[l].r_ea_e[i];
                     input.v_ea_e[i][l] = fix[l].v_ea_e[i];
                 }
-                // The reference's est_L_b: latitude of the previous epoch's solution.
+                // At the reference's est_L_b, the latitude of the previous
+                // epoch's solution: the geocentric radius the filter needs.
                 input.est_r_es_old[l] =
                     geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
             }

@@ -163,7 +163,8 @@ pub struct KfInput<const L: usize> {
     pub est_r_es_old: [f64; L],
     /// Whether to check that the updated P is still positive definite (a
     /// 15 x 15 Cholesky per lane, a third of the epoch's cost: the driver
-    /// asks every [`CHECK_PD_EVERY`] epochs and at the last).
+    /// asks every [`CHECK_PD_EVERY`] epochs and at the last); otherwise only
+    /// its diagonal is checked positive.
     pub check_positive_definite: bool,
 }
 
@@ -537,10 +538,11 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // P+ must stay a covariance: finite, and positive definite (which
     // includes a positive diagonal; it is exactly symmetric, mirrored above).
     let p_finite = kf.finite_lanes();
+    // Between the full checks, the necessary condition: a positive diagonal.
     let p_pd = if input.check_positive_definite {
         positive_definite_lanes(&kf.p)
     } else {
-        [true; L]
+        std::array::from_fn(|l| (0..N_STATES).all(|i| kf.p[i * (N_STATES + 1)][l] > 0.0))
     };
     std::array::from_fn(|l| {
         if !finite[l] || !p_finite[l] {
