@@ -3,7 +3,10 @@
 
 use super::datasheet::Datasheet;
 use super::judge::{Judge, Judgement};
-use super::search::{Advice, CALIBRATABLE, Parameter, PlanStep, advise, array_needed, combined_plan, passes_all};
+use super::search::{
+    Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, advise, array_needed, combined_plan,
+    passes_all, plan_point, worst_score,
+};
 use crate::mc::point::ErrorSds;
 
 /// One sensor (or array) judged on every profile asked for.
@@ -20,6 +23,10 @@ pub struct SensorReport {
     /// combined pre-calibration plan (None when noise alone fails it, or
     /// when calibrating one parameter suffices).
     pub plan: Option<Vec<PlanStep>>,
+    /// The worst score over every profile at the plan's point (at most
+    /// [`super::search::PLAN_SCORE`], times 1 + NEGLIGIBLE_GAIN for each of
+    /// the (at most four) negligible reductions dropped).
+    pub plan_score: Option<f64>,
 }
 
 impl SensorReport {
@@ -91,21 +98,23 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     let calibration_suffices = advice
         .iter()
         .any(|a| a.limit.is_some() && CALIBRATABLE.contains(&a.parameter));
-    let plan = if pass || calibration_suffices {
-        None
+    let (plan, plan_score) = if pass || calibration_suffices {
+        (None, None)
     } else {
-        // Searched on the failing profiles; checked on every one (and
-        // searched again on all if it fails one), as the limits.
-        let plan_point = |plan: &[PlanStep]| {
-            plan.iter()
-                .fold(sds, |s, step| step.parameter.scaled(&s, 1.0 / step.factor))
-        };
-        match combined_plan(judge, &binding, &sds) {
-            Some(plan) if binding.len() < profiles.len() && !passes_all(judge, &profiles, &plan_point(&plan)) => {
-                combined_plan(judge, &profiles, &sds)
-            }
-            plan => plan,
+        // Searched on the failing profiles; its margin checked on every one
+        // (and the plan searched again on all if one misses it), as the
+        // limits.
+        let mut plan = combined_plan(judge, &binding, &sds);
+        let mut score = plan
+            .as_ref()
+            .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
+        if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE * (1.0 + NEGLIGIBLE_GAIN).powi(4)) {
+            plan = combined_plan(judge, &profiles, &sds);
+            score = plan
+                .as_ref()
+                .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
         }
+        (plan, score)
     };
     SensorReport {
         sheet: sheet.clone(),
@@ -114,5 +123,6 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
         advice,
         array_needed: None,
         plan,
+        plan_score,
     }
 }

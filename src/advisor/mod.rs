@@ -16,6 +16,6 @@ pub mod search;
 pub use evaluate::{SensorReport, evaluate, evaluate_sizes};
 pub use judge::{Judge, Judgement, MonteCarloJudge};
 pub use search::{
-    Advice, CALIBRATABLE, Parameter, PlanStep, RESOLUTION, advise, array_needed, combined_plan, limit_factor,
-    passes_all,
+    Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, advise, array_needed,
+    combined_plan, limit_factor, passes_all, plan_point, worst_score,
 };

@@ -289,14 +289,51 @@ fn scaled_all(sds: &ErrorSds, k: &[f64; 4]) -> ErrorSds {
     CALIBRATABLE.iter().zip(k).fold(*sds, |s, (p, &ki)| p.scaled(&s, ki))
 }
 
+/// A combined plan leaves this much room below the pass line (score 2):
+/// every profile must score at most this at the plan's point, so that the
+/// plan survives another seed (scores move by a few percent between seeds
+/// at 100 runs; a plan at the edge failed on another seed about half the
+/// time).
+pub const PLAN_SCORE: f64 = 1.8;
+
+/// A reduction whose undoing raises the plan's worst score by less than
+/// this fraction is not asked for: it buys (almost) nothing.
+pub const NEGLIGIBLE_GAIN: f64 = 0.02;
+
+/// The worst score over `profiles` at `sds`: infinite as soon as one
+/// fails (diverged runs included; the other profiles are not simulated).
+pub fn worst_score(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> f64 {
+    let mut worst: f64 = 0.0;
+    for p in profiles {
+        let j = judge.judge(p, sds);
+        if !j.pass {
+            return f64::INFINITY;
+        }
+        worst = worst.max(j.score);
+    }
+    worst
+}
+
+/// The point a plan leads to: `sds` with each step's parameter divided by
+/// its factor.
+pub fn plan_point(sds: &ErrorSds, plan: &[PlanStep]) -> ErrorSds {
+    plan.iter()
+        .fold(*sds, |s, step| step.parameter.scaled(&s, 1.0 / step.factor))
+}
+
 /// A combined pre-calibration plan for a sensor that no single parameter
-/// can rescue: first the common factor by which all calibratable errors
-/// (biases and higher-order) must shrink together, then, most expensive
-/// remedy first, each parameter relaxed back towards its datasheet value as
-/// far as the point still passes. None when even a 1e-4 common factor does
-/// not pass (the noise alone fails: a quieter sensor or an array is needed).
+/// can rescue, with margin: every profile scores at most [`PLAN_SCORE`] at
+/// its point. First the common factor by which all calibratable errors
+/// (biases and higher-order) must shrink together; then each parameter
+/// relaxed back towards its datasheet value as far as the margin allows,
+/// those whose full relaxation from the common point costs least score
+/// first (they buy least); last, any reduction whose undoing raises the
+/// worst score by less than [`NEGLIGIBLE_GAIN`] is dropped (factor 1).
+/// None when even a 1e-4 common factor does not reach the margin (the
+/// noise alone fails: a quieter sensor or an array is needed).
 pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
-    let ok = |k: &[f64; 4]| passes_all(judge, profiles, &scaled_all(sds, k));
+    let score = |k: &[f64; 4]| worst_score(judge, profiles, &scaled_all(sds, k));
+    let ok = |k: &[f64; 4]| score(k) <= PLAN_SCORE;
     // Common factor c: largest with ok([c; 4]), to RESOLUTION.
     let (mut lo, mut hi) = (MIN_FACTOR, 1.0);
     if !ok(&[lo; 4]) {
@@ -316,8 +353,18 @@ pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> 
         if ok(&[mid; 4]) { lo = mid } else { hi = mid }
     }
     let mut k = [lo; 4];
-    // Relax the expensive remedies first (rate table, then six-position).
-    for i in (0..4).rev() {
+    // What undoing each reduction alone costs at the common point; the
+    // cheapest to undo is relaxed first (ties: the dearer remedy first).
+    let harm: Vec<f64> = (0..4)
+        .map(|i| {
+            let mut trial = k;
+            trial[i] = 1.0;
+            score(&trial)
+        })
+        .collect();
+    let mut order = [3, 2, 1, 0];
+    order.sort_by(|&a, &b| harm[a].total_cmp(&harm[b]));
+    for i in order {
         let (mut a, mut b) = (k[i], 1.0);
         let mut trial = k;
         trial[i] = 1.0;
@@ -331,6 +378,19 @@ pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> 
             if ok(&trial) { a = mid } else { b = mid }
         }
         k[i] = a;
+    }
+    // Reductions that do not move the score are not asked for.
+    let mut worst = score(&k);
+    for i in 0..4 {
+        if k[i] < 1.0 {
+            let mut trial = k;
+            trial[i] = 1.0;
+            let undone = score(&trial);
+            if undone <= worst * (1.0 + NEGLIGIBLE_GAIN) {
+                k = trial;
+                worst = undone;
+            }
+        }
     }
     Some(
         CALIBRATABLE

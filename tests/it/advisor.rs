@@ -266,6 +266,33 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     assert!(j.judge("car", &s).pass, "the plan's targets together pass");
     // A real pre-calibration is asked for, not a rounding of the datasheet.
     assert!(plan.iter().any(|st| st.factor > 2.0));
+    // Issue 9: with margin (a plan at the pass/fail edge failed on another
+    // seed about half the time): at most PLAN_SCORE on its seed, up to the
+    // negligible gains dropped, and passing on two other seeds.
+    use imucheck::advisor::{NEGLIGIBLE_GAIN, PLAN_SCORE, plan_point, worst_score};
+    assert_eq!(plan_point(&m.sds, &plan), s);
+    let on_seed = worst_score(&j, &profiles, &s);
+    assert!(
+        on_seed <= PLAN_SCORE * (1.0 + NEGLIGIBLE_GAIN).powi(4),
+        "plan scores {on_seed}"
+    );
+    for seed in [2, 3] {
+        let other = MonteCarloJudge { seed, ..judge(100) };
+        let score = worst_score(&other, &profiles, &s);
+        assert!(score <= 2.0, "seed {seed}: the plan scores {score}");
+    }
+    // Every reduction asked for moves the score: undoing it costs more
+    // than the negligible gain.
+    for (i, step) in plan.iter().enumerate().filter(|(_, st)| st.factor > 1.0) {
+        let mut undone = plan.clone();
+        undone[i].factor = 1.0;
+        let without = worst_score(&j, &profiles, &plan_point(&m.sds, &undone));
+        assert!(
+            without > on_seed * (1.0 + NEGLIGIBLE_GAIN),
+            "{:?} buys only {on_seed} -> {without}",
+            step.parameter
+        );
+    }
 }
 
 /// A stand-in judge's verdict (score 1 or 3).

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::{JsonFilter, finite, g, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
 use crate::advisor::datasheet::MAX_ARRAY;
-use crate::advisor::{Advice, Parameter, PlanStep, SensorReport};
+use crate::advisor::{Advice, PLAN_SCORE, Parameter, PlanStep, SensorReport};
 use crate::mc::point::BiasPsdTuning;
 
 #[derive(Serialize)]
@@ -59,6 +59,9 @@ struct JsonSensor {
     array_needed: Option<u32>,
     /// When no single parameter suffices: the combined pre-calibration plan.
     plan: Option<Vec<JsonPlanStep>>,
+    /// The worst score over every profile at the plan's point (plans keep
+    /// at most 1.8, room below the pass line of 2).
+    plan_score: Option<f64>,
     sigma: f64,
     assumptions: Vec<String>,
     depends_on_assumptions: bool,
@@ -122,6 +125,7 @@ pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonRepo
                     })
                     .collect(),
                 array_needed: r.array_needed,
+                plan_score: r.plan_score,
                 plan: r.plan.as_ref().map(|p| {
                     p.iter()
                         .map(|s| JsonPlanStep {
@@ -241,7 +245,10 @@ pub fn table_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String 
         out.push_str(&a.to_string());
         out.push('\n');
         if let Some(plan) = &r.plan {
-            out.push_str("no single parameter suffices; a combined pre-calibration that passes:\n");
+            out.push_str(&format!(
+                "no single parameter suffices; a combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}):\n",
+                r.plan_score.map_or("-".into(), g)
+            ));
             let mut t = Table::new();
             t.load_style(UTF8_FULL_CONDENSED);
             t.set_header(vec!["parameter", "current", "target", "how"]);
@@ -303,7 +310,10 @@ pub fn markdown_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> Stri
             out.push_str(&format!("| {} | {c} | {l} | {how} |\n", adv.parameter.name()));
         }
         if let Some(plan) = &r.plan {
-            out.push_str("\nNo single parameter suffices. A combined pre-calibration that passes:\n\n| parameter | current | target | how |\n|---|---|---|---|\n");
+            out.push_str(&format!(
+                "\nNo single parameter suffices. A combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}):\n\n| parameter | current | target | how |\n|---|---|---|---|\n",
+                r.plan_score.map_or("-".into(), g)
+            ));
             for s in plan {
                 out.push_str(&format!(
                     "| {} | {} | {} | {} |\n",
