@@ -68,8 +68,8 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
     let sds = sheet.sds.array(n);
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &sds))).collect();
     let pass = results.iter().all(|(_, j)| j.pass);
-    // Limits must hold on every profile; a passing profile cannot bind a
-    // failing sensor's limit, so only the failing ones are searched.
+    // Limits must hold on every profile. A failing sensor's are searched on
+    // its failing profiles first (fewer points), then checked on all.
     let binding: Vec<String> = if pass {
         profiles.clone()
     } else {
