@@ -138,12 +138,13 @@ pub fn run_ins<R: Rng + ?Sized>(
     RunOutcome::Completed
 }
 
-/// P must stay a covariance: finite with a positive diagonal (checked
-/// always) and, where `full`, symmetric (to the roundoff growth of the
-/// reference's non-Joseph update), every 2x2 principal minor positive
-/// (|P_ij| < sqrt(P_ii P_jj)) and positive definite (Cholesky of the
-/// symmetric part).
-pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
+/// P must stay a covariance: finite with a positive diagonal, symmetric
+/// (to the roundoff growth of the reference's non-Joseph update), every
+/// 2x2 principal minor positive (|P_ij| < sqrt(P_ii P_jj)) and positive
+/// definite (Cholesky of the symmetric part). The Monte Carlo driver
+/// checks the same inside the filter epoch, across lanes; this is the
+/// one-matrix form for observers and tests.
+pub fn check_covariance(p: &Mat15) -> Result<(), String> {
     let ps = p.as_slice(); // column-major
     if !ps.iter().all(|v| v.is_finite()) {
         return Err("filter covariance is not finite".into());
@@ -151,9 +152,6 @@ pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
     let diag: [f64; 15] = std::array::from_fn(|i| ps[i * 16]);
     if let Some(i) = diag.iter().position(|&d| d <= 0.0) {
         return Err(format!("filter variance of state {i} is not positive"));
-    }
-    if !full {
-        return Ok(());
     }
     for j in 0..15 {
         for i in (j + 1)..15 {
@@ -175,11 +173,6 @@ pub fn check_covariance_with(p: &Mat15, full: bool) -> Result<(), String> {
         return Err("filter covariance is not positive definite".into());
     }
     Ok(())
-}
-
-/// The full check of [`check_covariance_with`].
-pub fn check_covariance(p: &Mat15) -> Result<(), String> {
-    check_covariance_with(p, true)
 }
 
 /// Beyond these the navigation equations are meaningless: a solution
