@@ -94,7 +94,8 @@ pub struct NormalLanes<const L: usize> {
     next: usize,
 }
 
-/// A block of variates (NaN where the fast path left a candidate open)
+/// A block of variates (where the fast path left a candidate open, its
+/// slot says so in `open` until [`repair`] settles it)
 /// and the main-stream draws behind them.
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
@@ -201,8 +202,8 @@ fn open_unit(bits: u64) -> f64 {
 }
 
 /// The fast path for every lane at once: each variate's candidate from one
-/// main-stream draw, NaN where it falls outside its layer's inner
-/// rectangle (left for [`repair`], and the slot marked `open`).
+/// main-stream draw; where it falls outside its layer's inner rectangle
+/// the lane's bit in the slot's `open` mask is set (for [`repair`]).
 #[inline(always)]
 fn fill<const L: usize>(
     s: &mut [[u64; L]; 4],
@@ -222,7 +223,7 @@ fn fill<const L: usize>(
                 let [edge, inner] = t.pair[(b[l] & LAYER_MASK) as usize];
                 let x = symmetric_unit(b[l]) * edge;
                 let inside = x.abs() < inner;
-                zc[l] = if inside { x } else { f64::NAN };
+                zc[l] = x;
                 mask |= u64::from(!inside) << l;
             }
             *oc = mask;
