@@ -1,6 +1,16 @@
 //! Physical quantities as users type them: a number followed by a unit,
 //! written the way datasheets write it (`../shared/interface.md`,
 //! "Quantities with units"). Converted once, here, to SI.
+//!
+//! A unit is read as an expression, not looked up as a whole: words from
+//! [`UNITS_HELP`]'s list joined by `/`, `*`, `.`, `·` or a space, powers
+//! (`^2`, `²`, `^0.5`, `^(1/2)`) and square roots (`√`, `sqrt(...)`,
+//! `rt`/`sqrt` glued to a word: `rtHz`, `rt-hr`, `sqrtHz`). Its dimension
+//! (length, time, angle) decides what it measures, so `ft/s/√h` is a
+//! velocity random walk and `dps/(m/s^2)` a g-sensitivity without either
+//! being listed. A leading `±` (or `+/-`) is the datasheet's way of printing
+//! an SD figure and is accepted; trailing `typ`, `(typ)`, `typical` and
+//! `rms` are dropped.
 
 use std::fmt;
 
@@ -27,22 +37,27 @@ pub enum Dimension {
     Duration,
 }
 
+/// Doubled exponents of (length, time, angle): a square root halves them.
+type Dims = [i32; 3];
+
 impl Dimension {
-    /// Units accepted, as shown in messages.
+    /// Examples of accepted units, as shown in messages.
     pub fn allowed(self) -> &'static str {
         match self {
-            Dimension::Acceleration => "m/s^2, m/s², g, mg, ug, µg, micro-g",
+            Dimension::Acceleration => "e.g. m/s^2, m/s², mm/s^2, g, mg, milli-g, ug, µg, micro-g",
             Dimension::AccelNoise => {
-                "m/s^2/rtHz, m/s²/√Hz, g/rtHz, mg/rtHz, ug/rtHz, µg/√Hz, m/s/rth (velocity random walk)"
+                "e.g. m/s^2/rtHz, m/s²/√Hz, ug/rtHz, µg/√Hz, mg/sqrt(Hz), m/s/rth or ft/s/√h (velocity random walk)"
             }
-            Dimension::AngularRate => "rad/s, deg/s, °/s, º/s, dps, mdps, deg/h, °/h, deg/hr, rad/h",
+            Dimension::AngularRate => "e.g. rad/s, mrad/s, deg/s, deg/sec, °/s, dps, mdps, deg/h, °/hr, dph",
             Dimension::RateNoise => {
-                "rad/s/rtHz, deg/s/rtHz, °/s/√Hz, dps/√Hz, mdps/√Hz, deg/h/rtHz, deg/rth, deg/√h, °/√hr, rad/rth"
+                "e.g. deg/s/rtHz, dps/√Hz, dps/sqrtHz, dps/Hz^0.5, mdps/√Hz, deg/h/rtHz, or deg/rth, deg/√h, deg/rt-hr (angle random walk)"
             }
-            Dimension::Ratio => "%, ppm",
-            Dimension::RatioOrAngle => "%, ppm, or an alignment angle in deg, °, mrad, rad (converted by its sine)",
-            Dimension::GSensitivity => "deg/s/g, °/s/g, dps/g, deg/h/g, °/h/g, rad/s/g, rad/s/(m/s^2)",
-            Dimension::Duration => "s, ms, min, h",
+            Dimension::Ratio => "%, percent, ppm",
+            Dimension::RatioOrAngle => {
+                "%, percent, ppm, or an alignment angle in deg, °, mrad, rad, arcmin, arcsec (converted by its sine)"
+            }
+            Dimension::GSensitivity => "e.g. deg/s/g, °/s/g, dps/g, deg/h/g, rad/s/g, dps/(m/s^2), rad/s/(m/s^2)",
+            Dimension::Duration => "s, sec, ms, min, h, hr",
         }
     }
 
@@ -56,6 +71,18 @@ impl Dimension {
             Dimension::Ratio | Dimension::RatioOrAngle => "1",
             Dimension::GSensitivity => "rad/s/(m/s^2)",
             Dimension::Duration => "s",
+        }
+    }
+
+    fn dims(self) -> Dims {
+        match self {
+            Dimension::Acceleration => [2, -4, 0],
+            Dimension::AccelNoise => [2, -3, 0],
+            Dimension::AngularRate => [0, -2, 2],
+            Dimension::RateNoise => [0, -1, 2],
+            Dimension::Ratio | Dimension::RatioOrAngle => [0, 0, 0],
+            Dimension::GSensitivity => [-2, 2, 2],
+            Dimension::Duration => [0, 2, 0],
         }
     }
 }
@@ -76,87 +103,297 @@ impl fmt::Display for Dimension {
     }
 }
 
-/// Canonical spelling of a unit: spaces removed, lower case, Unicode and
-/// synonym forms folded (`²` -> `^2`, `µ` -> `u`, `°` -> `deg`, `√Hz` and
-/// `sqrt(Hz)` -> `rthz`, `√h`/`sqrt(hr)` -> `rth`, `dps` -> `deg/s`).
-fn canonical(unit: &str) -> String {
-    let mut u: String = unit
-        .chars()
-        .filter(|c| !c.is_whitespace())
-        .collect::<String>()
-        .to_lowercase();
-    for (from, to) in [
-        ("²", "^2"),
-        ("µ", "u"),
-        ("μ", "u"),
-        ("°", "deg"),
-        ("º", "deg"),
-        ("micro-g", "ug"),
-        ("microg", "ug"),
-        ("√hz", "rthz"),
-        ("sqrt(hz)", "rthz"),
-        ("√hr", "rth"),
-        ("√h", "rth"),
-        ("sqrt(hr)", "rth"),
-        ("sqrt(h)", "rth"),
-        ("rthr", "rth"),
-        ("mdps", "mdeg/s"),
-        ("dps", "deg/s"),
-        ("/hr", "/h"),
-        ("degs", "deg"),
-        ("degrees", "deg"),
-        ("m/s2", "m/s^2"),
-        ("m/s/s", "m/s^2"),
-    ] {
-        u = u.replace(from, to);
-    }
-    u
+/// Every accepted unit word and how words combine, for `--help` and the
+/// README (a test checks the README carries it verbatim).
+pub const UNITS_HELP: &str = "\
+Units (a number, then a unit; case and spaces do not matter):
+  length        m, mm, cm, km, ft (foot, feet)
+  time          s (sec, second), ms (msec), min (minute), h (hr, hour); Hz
+  angle         rad, mrad, urad (µrad), deg (°, º, degree), mdeg, arcmin, arcsec
+  acceleration  g, mg (milli-g), ug (µg, micro-g)
+  angular rate  dps (deg/s), mdps, dph (deg/h)
+  ratio         % (percent, pct), ppm
+Words combine with / * . · or a space; powers as ^2, ², ^-1, ^0.5, ^(1/2);
+square roots as √Hz, √(Hz), sqrt(Hz), sqrtHz, rtHz, rt-hr. So deg/s/rtHz,
+dps/Hz^0.5, deg/√hour, ft/s/√h, mm/s^2 and dps/(m/s^2) all read as meant.
+A leading ± (or +/-) and a trailing typ, (typ), typical or rms are accepted.
+Figures in LSB (counts) must first be divided by the sensitivity figure.";
+
+/// One unit word: SI factor and doubled (length, time, angle) exponents;
+/// `rt`/`sqrt` glued to a word (`rtHz`, `rt-hr`, `sqrtHz`) is its root.
+fn word(w: &str) -> Option<(f64, Dims)> {
+    base_word(w).or_else(|| {
+        let rest = w
+            .strip_prefix("sqrt")
+            .or_else(|| w.strip_prefix("rt"))
+            .map(|r| r.strip_prefix('-').unwrap_or(r))?;
+        let (f, d) = base_word(rest)?;
+        if d.iter().any(|e| e % 2 != 0) {
+            return None;
+        }
+        Some((f.sqrt(), d.map(|e| e / 2)))
+    })
 }
 
-/// SI factor of a canonical unit in a dimension, if it belongs there.
-/// Angles are returned with `angle = true`.
-fn factor(dim: Dimension, u: &str) -> Option<(f64, bool)> {
+fn base_word(w: &str) -> Option<(f64, Dims)> {
     let ug = 1e-6 * G_0;
-    let dph = DEG_TO_RAD / 3600.0;
-    let f = match (dim, u) {
-        (Dimension::Acceleration, "m/s^2") => 1.0,
-        (Dimension::Acceleration, "g") => G_0,
-        (Dimension::Acceleration, "mg") => 1e-3 * G_0,
-        (Dimension::Acceleration, "ug") => ug,
-        (Dimension::AccelNoise, "m/s^2/rthz") => 1.0,
-        (Dimension::AccelNoise, "g/rthz") => G_0,
-        (Dimension::AccelNoise, "mg/rthz") => 1e-3 * G_0,
-        (Dimension::AccelNoise, "ug/rthz") => ug,
-        // Velocity random walk: 1 m/s/sqrt(h) = 1/60 m/s/sqrt(s).
-        (Dimension::AccelNoise, "m/s/rth") => 1.0 / 60.0,
-        (Dimension::AngularRate, "rad/s") => 1.0,
-        (Dimension::AngularRate, "rad/h") => 1.0 / 3600.0,
-        (Dimension::AngularRate, "deg/s") => DEG_TO_RAD,
-        (Dimension::AngularRate, "mdeg/s") => 1e-3 * DEG_TO_RAD,
-        (Dimension::AngularRate, "deg/h") => dph,
-        (Dimension::RateNoise, "rad/s/rthz") => 1.0,
-        (Dimension::RateNoise, "deg/s/rthz") => DEG_TO_RAD,
-        (Dimension::RateNoise, "mdeg/s/rthz") => 1e-3 * DEG_TO_RAD,
-        (Dimension::RateNoise, "deg/h/rthz") => dph,
-        // Angle random walk: 1 deg/sqrt(h) = (pi/180)/60 rad/sqrt(s).
-        (Dimension::RateNoise, "deg/rth") => DEG_TO_RAD / 60.0,
-        (Dimension::RateNoise, "rad/rth") => 1.0 / 60.0,
-        (Dimension::Ratio | Dimension::RatioOrAngle, "%") => 1e-2,
-        (Dimension::Ratio | Dimension::RatioOrAngle, "ppm") => 1e-6,
-        (Dimension::RatioOrAngle, "deg") => return Some((DEG_TO_RAD, true)),
-        (Dimension::RatioOrAngle, "mrad") => return Some((1e-3, true)),
-        (Dimension::RatioOrAngle, "rad") => return Some((1.0, true)),
-        (Dimension::GSensitivity, "deg/s/g" | "deg/s/(g)") => DEG_TO_RAD / G_0,
-        (Dimension::GSensitivity, "deg/h/g") => dph / G_0,
-        (Dimension::GSensitivity, "rad/s/g") => 1.0 / G_0,
-        (Dimension::GSensitivity, "rad/s/(m/s^2)" | "rad.s/m" | "rads/m") => 1.0,
-        (Dimension::Duration, "s" | "sec") => 1.0,
-        (Dimension::Duration, "ms") => 1e-3,
-        (Dimension::Duration, "min") => 60.0,
-        (Dimension::Duration, "h" | "hr") => 3600.0,
+    let (f, d): (f64, Dims) = match w {
+        "m" | "meter" | "meters" | "metre" | "metres" => (1.0, [2, 0, 0]),
+        "mm" => (1e-3, [2, 0, 0]),
+        "cm" => (1e-2, [2, 0, 0]),
+        "km" => (1e3, [2, 0, 0]),
+        "ft" | "foot" | "feet" => (0.3048, [2, 0, 0]),
+        "s" | "sec" | "secs" | "second" | "seconds" => (1.0, [0, 2, 0]),
+        "ms" | "msec" => (1e-3, [0, 2, 0]),
+        "min" | "mins" | "minute" | "minutes" => (60.0, [0, 2, 0]),
+        "h" | "hr" | "hrs" | "hour" | "hours" => (3600.0, [0, 2, 0]),
+        "hz" => (1.0, [0, -2, 0]),
+        "rad" | "radian" | "radians" => (1.0, [0, 0, 2]),
+        "mrad" | "milliradian" | "milliradians" => (1e-3, [0, 0, 2]),
+        "urad" | "microradian" | "microradians" => (1e-6, [0, 0, 2]),
+        "deg" | "degree" | "degrees" => (DEG_TO_RAD, [0, 0, 2]),
+        "mdeg" => (1e-3 * DEG_TO_RAD, [0, 0, 2]),
+        "arcmin" => (DEG_TO_RAD / 60.0, [0, 0, 2]),
+        "arcsec" => (DEG_TO_RAD / 3600.0, [0, 0, 2]),
+        "g" => (G_0, [2, -4, 0]),
+        "mg" | "milli-g" | "millig" => (1e-3 * G_0, [2, -4, 0]),
+        "ug" | "micro-g" | "microg" => (ug, [2, -4, 0]),
+        "dps" => (DEG_TO_RAD, [0, -2, 2]),
+        "mdps" => (1e-3 * DEG_TO_RAD, [0, -2, 2]),
+        "dph" => (DEG_TO_RAD / 3600.0, [0, -2, 2]),
+        "%" | "percent" | "pct" => (1e-2, [0, 0, 0]),
+        "ppm" => (1e-6, [0, 0, 0]),
         _ => return None,
     };
-    Some((f, false))
+    Some((f, d))
+}
+
+/// A parsed unit: SI factor and dimension.
+#[derive(Clone, Copy, Debug)]
+struct Unit {
+    factor: f64,
+    dims: Dims,
+}
+
+impl Unit {
+    const ONE: Unit = Unit {
+        factor: 1.0,
+        dims: [0, 0, 0],
+    };
+    fn mul(self, o: Unit, sign: i32) -> Unit {
+        Unit {
+            factor: if sign > 0 {
+                self.factor * o.factor
+            } else {
+                self.factor / o.factor
+            },
+            dims: [0, 1, 2].map(|i| self.dims[i] + sign * o.dims[i]),
+        }
+    }
+    /// Raised to `num/den`, which must leave the doubled exponents whole.
+    fn pow(self, num: i32, den: i32) -> Option<Unit> {
+        let mut dims = [0; 3];
+        for i in 0..3 {
+            let e = self.dims[i] * num;
+            if e % den != 0 {
+                return None;
+            }
+            dims[i] = e / den;
+        }
+        Some(Unit {
+            factor: self.factor.powf(f64::from(num) / f64::from(den)),
+            dims,
+        })
+    }
+}
+
+/// Recursive-descent reader of a folded unit string.
+struct Reader<'a> {
+    s: &'a [u8],
+    i: usize,
+}
+
+impl Reader<'_> {
+    fn peek(&self) -> Option<u8> {
+        self.s.get(self.i).copied()
+    }
+    fn skip_space(&mut self) {
+        while self.peek() == Some(b' ') {
+            self.i += 1;
+        }
+    }
+    fn eat(&mut self, c: u8) -> bool {
+        self.skip_space();
+        if self.peek() == Some(c) {
+            self.i += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn is_word_char(c: u8) -> bool {
+        c.is_ascii_alphabetic() || c == b'%' || c == b'-'
+    }
+
+    /// expr := term (op term)*, op one of / * . or adjacency.
+    fn expr(&mut self) -> Result<Unit, String> {
+        let mut u = self.term()?;
+        loop {
+            self.skip_space();
+            match self.peek() {
+                Some(b'/') => {
+                    self.i += 1;
+                    u = u.mul(self.term()?, -1);
+                }
+                Some(b'*' | b'.') => {
+                    self.i += 1;
+                    u = u.mul(self.term()?, 1);
+                }
+                Some(c) if Self::is_word_char(c) || c == b'(' || c == b'~' => {
+                    u = u.mul(self.term()?, 1);
+                }
+                _ => return Ok(u),
+            }
+        }
+    }
+
+    /// term := primary (^ exponent)?
+    fn term(&mut self) -> Result<Unit, String> {
+        let base = self.primary()?;
+        if self.eat(b'^') {
+            let (num, den) = self.exponent()?;
+            return base
+                .pow(num, den)
+                .ok_or_else(|| format!("the power {num}/{den} leaves a fractional dimension"));
+        }
+        Ok(base)
+    }
+
+    /// A power: `2`, `-1`, `0.5`, `1/2`, `(1/2)`, `(-0.5)`.
+    fn exponent(&mut self) -> Result<(i32, i32), String> {
+        let paren = self.eat(b'(');
+        self.skip_space();
+        let start = self.i;
+        // Digits and a sign; a `/` only when a digit follows (`^1/2`, but
+        // `^2/rtHz` is a square, then a division).
+        while let Some(c) = self.peek() {
+            let fraction = c == b'/' && self.s.get(self.i + 1).is_some_and(u8::is_ascii_digit);
+            if c.is_ascii_digit() || c == b'.' || c == b'-' || c == b'+' || fraction {
+                self.i += 1;
+            } else {
+                break;
+            }
+        }
+        let text = std::str::from_utf8(&self.s[start..self.i]).unwrap_or("");
+        if paren && !self.eat(b')') {
+            return Err("a `(` after `^` is not closed".into());
+        }
+        let (n, d) = text.split_once('/').unwrap_or((text, "1"));
+        let n: f64 = n.parse().map_err(|_| format!("`^{text}` is not a power"))?;
+        let d: f64 = d.parse().map_err(|_| format!("`^{text}` is not a power"))?;
+        let twice = 2.0 * n / d;
+        if !twice.is_finite() || twice.fract() != 0.0 || twice.abs() > 12.0 {
+            return Err(format!(
+                "`^{text}` is not a whole or half power (allowed e.g. ^2, ^-1, ^0.5)"
+            ));
+        }
+        Ok((twice as i32, 2))
+    }
+
+    /// primary := word | ( expr ) | ~ primary (a square root) | sqrt( expr ) | rt( expr )
+    fn primary(&mut self) -> Result<Unit, String> {
+        self.skip_space();
+        if self.eat(b'(') {
+            let u = self.expr()?;
+            if !self.eat(b')') {
+                return Err("a `(` is not closed".into());
+            }
+            return Ok(u);
+        }
+        if self.eat(b'~') {
+            let u = self.primary()?;
+            return u
+                .pow(1, 2)
+                .ok_or_else(|| "a square root of this leaves a fractional dimension".into());
+        }
+        let start = self.i;
+        while let Some(c) = self.peek() {
+            if Self::is_word_char(c) {
+                self.i += 1;
+            } else {
+                break;
+            }
+        }
+        let w = std::str::from_utf8(&self.s[start..self.i]).unwrap_or("");
+        if w.is_empty() {
+            return Err(match self.peek() {
+                None => "the unit ends where a unit word was expected".into(),
+                Some(c) => format!("`{}` is not part of a unit", c as char),
+            });
+        }
+        if matches!(w, "sqrt" | "rt") && self.peek() == Some(b'(') {
+            self.i += 1;
+            let u = self.expr()?;
+            if !self.eat(b')') {
+                return Err(format!("`{w}(` is not closed"));
+            }
+            return u
+                .pow(1, 2)
+                .ok_or_else(|| "a square root of this leaves a fractional dimension".into());
+        }
+        let (factor, dims) = word(w).ok_or_else(|| format!("`{w}` is not a unit word"))?;
+        Ok(Unit { factor, dims })
+    }
+}
+
+/// Fold Unicode and spelling variants into the reader's alphabet:
+/// lower case, `µ` -> `u`, `°` -> `deg`, `²` -> `^2`, `√` -> `~`,
+/// `·`/`×` -> `*`, whitespace runs -> one space.
+fn fold(unit: &str) -> String {
+    let mut out = String::with_capacity(unit.len() + 8);
+    for c in unit.chars() {
+        match c {
+            'µ' | 'μ' => out.push('u'),
+            '°' | 'º' | '˚' => out.push_str("deg"),
+            '²' => out.push_str("^2"),
+            '³' => out.push_str("^3"),
+            '½' => out.push_str("^0.5"),
+            '√' => out.push('~'),
+            '·' | '×' | '⋅' => out.push('*'),
+            c if c.is_whitespace() => {
+                if !out.ends_with(' ') {
+                    out.push(' ')
+                }
+            }
+            c => out.extend(c.to_lowercase()),
+        }
+    }
+    out.trim().to_string()
+}
+
+/// Longest unit accepted (characters): bounds the reader's recursion.
+const MAX_UNIT_CHARS: usize = 48;
+
+fn parse_unit(unit: &str) -> Result<Unit, String> {
+    if unit.chars().count() > MAX_UNIT_CHARS {
+        return Err(format!("it is longer than {MAX_UNIT_CHARS} characters"));
+    }
+    let folded = fold(unit);
+    let mut r = Reader {
+        s: folded.as_bytes(),
+        i: 0,
+    };
+    let u = r.expr()?;
+    r.skip_space();
+    if r.i != r.s.len() {
+        let rest = String::from_utf8_lossy(&r.s[r.i..]).into_owned();
+        return Err(format!("`{}` after the unit is not understood", rest.replace('~', "√")));
+    }
+    if u.dims == [0, 0, 0] && u.factor == 1.0 && !unit.contains('%') {
+        // Hz/Hz and the like: a unit that cancels to nothing says nothing.
+        return Err("the unit cancels to a plain number".into());
+    }
+    Ok(u)
 }
 
 /// Every dimension, to name the one a misplaced unit belongs to.
@@ -170,9 +407,31 @@ const ALL: [Dimension; 7] = [
     Dimension::Duration,
 ];
 
-/// Split `text` into its leading number and the unit after it.
+fn dims_text(d: Dims) -> String {
+    let mut parts = Vec::new();
+    for (name, e) in ["m", "s", "rad"].iter().zip(d) {
+        match e {
+            0 => {}
+            2 => parts.push(name.to_string()),
+            e if e % 2 == 0 => parts.push(format!("{name}^{}", e / 2)),
+            e => parts.push(format!("{name}^{}", f64::from(e) / 2.0)),
+        }
+    }
+    if parts.is_empty() {
+        "a plain number".into()
+    } else {
+        parts.join(" ")
+    }
+}
+
+/// Split `text` into its leading number and the unit after it. A leading
+/// `±`, `+/-` or `+-` is accepted (a datasheet's SD figure) and dropped.
 pub fn split_number(text: &str) -> Option<(f64, &str)> {
     let t = text.trim();
+    let t = ["±", "+/-", "+-"]
+        .iter()
+        .find_map(|p| t.strip_prefix(p))
+        .map_or(t, str::trim_start);
     let end = t
         .char_indices()
         .take_while(|&(i, c)| {
@@ -189,29 +448,119 @@ pub fn split_number(text: &str) -> Option<(f64, &str)> {
     Some((v, t[end..].trim()))
 }
 
-/// Parse "number unit" as a quantity of dimension `dim`, in SI.
-/// Errors say what was found and what is allowed.
-pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, String> {
-    let (v, unit) =
-        split_number(text).ok_or_else(|| format!("`{text}` is not a number followed by a unit ({})", dim.allowed()))?;
-    if !v.is_finite() {
-        return Err(format!("`{text}` is not finite"));
-    }
-    if unit.is_empty() {
-        return Err(format!("`{text}` has no unit; {dim} needs one of: {}", dim.allowed()));
-    }
-    let u = canonical(unit);
-    match factor(dim, &u) {
-        Some((f, false)) => Ok(v * f),
-        Some((f, true)) => Ok((v * f).sin()),
-        None => {
-            let other = ALL.iter().find(|d| **d != dim && factor(**d, &u).is_some());
-            Err(match other {
-                Some(d) => format!("`{text}` is {d}, but {dim} is needed ({})", dim.allowed()),
-                None => format!("unknown unit `{unit}` in `{text}`; {dim} takes {}", dim.allowed()),
-            })
+/// Drop a trailing `typ`, `(typ)`, `typ.`, `typical`, `(typical)`, `rms`,
+/// `(rms)`; refuse `(max)` / `max` (not an SD figure).
+fn strip_annotation(unit: &str) -> Result<&str, String> {
+    let mut u = unit.trim();
+    loop {
+        let lower = u.to_lowercase();
+        let mut cut = None;
+        for a in ["(typ)", "(typ.)", "(typical)", "(rms)", "(1σ)", "(1 sigma)"] {
+            if lower.ends_with(a) {
+                cut = Some(a.len());
+            }
+        }
+        for a in [" typ", " typ.", " typical", " rms"] {
+            if lower.ends_with(a) {
+                cut = Some(a.len() - 1);
+            }
+        }
+        if lower.ends_with("(max)") || lower.ends_with(" max") || lower.ends_with("(min)") {
+            return Err(
+                "is a maximum or minimum, not an SD figure: give the typical value, or this bound with `sigma:` saying how many SDs it is (e.g. `sigma: 3`)"
+                    .into(),
+            );
+        }
+        match cut {
+            Some(n) => u = u[..u.len() - n].trim_end(),
+            None => return Ok(u),
         }
     }
+}
+
+/// A quantity as typed and in SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Quantity {
+    /// The value in SI (an angle for a ratio: its sine).
+    pub si: f64,
+    /// The number as typed (sign included, `±` dropped).
+    pub value: f64,
+    /// The unit as typed, annotations dropped.
+    pub unit: String,
+    /// SI per unit as typed (for an angle, radians per unit).
+    pub to_si: f64,
+    /// Whether the unit is an angle converted by its sine.
+    pub angle: bool,
+}
+
+/// Parse "number unit" as a quantity of dimension `dim`.
+/// Errors say what was found and what is allowed.
+pub fn parse(text: &str, dim: Dimension) -> Result<Quantity, String> {
+    let (value, unit) = split_number(text).ok_or_else(|| {
+        if text.trim().is_empty() {
+            format!("is empty; {dim} needs a number and a unit ({})", dim.allowed())
+        } else {
+            format!("`{text}` is not a number followed by a unit ({})", dim.allowed())
+        }
+    })?;
+    if !value.is_finite() {
+        return Err(format!("`{text}` is not finite"));
+    }
+    let unit = strip_annotation(unit).map_err(|m| format!("`{text}` {m}"))?;
+    if unit.is_empty() {
+        return Err(format!("`{text}` has no unit; {dim} needs one ({})", dim.allowed()));
+    }
+    let lower = unit.to_lowercase();
+    if lower.contains("lsb") || lower.contains("digit") || lower.contains("count") {
+        let which = match dim {
+            Dimension::Acceleration | Dimension::AccelNoise => {
+                "the accelerometer's sensitivity (LSB/g, or mg/LSB) at the full-scale range you use"
+            }
+            Dimension::AngularRate | Dimension::RateNoise | Dimension::GSensitivity => {
+                "the gyro's sensitivity (LSB/(°/s), or mdps/LSB) at the full-scale range you use"
+            }
+            _ => "the sensitivity figure of the same datasheet",
+        };
+        return Err(format!(
+            "`{text}` is in sensor counts (LSB); divide it by {which} and give the result in physical units ({})",
+            dim.allowed()
+        ));
+    }
+    let u = parse_unit(unit).map_err(|m| {
+        format!(
+            "cannot read the unit `{unit}` in `{text}`: {m}; {dim} takes {}",
+            dim.allowed()
+        )
+    })?;
+    let angle = dim == Dimension::RatioOrAngle && u.dims == [0, 0, 2];
+    if u.dims != dim.dims() && !angle {
+        let other = ALL.iter().find(|d| **d != dim && d.dims() == u.dims);
+        return Err(match other {
+            Some(d) => format!("`{text}` is {d}, but {dim} is needed ({})", dim.allowed()),
+            None => format!(
+                "`{text}` has the dimension {}, but {dim} is needed ({})",
+                dims_text(u.dims),
+                dim.allowed()
+            ),
+        });
+    }
+    let si = if angle {
+        (value * u.factor).sin()
+    } else {
+        value * u.factor
+    };
+    Ok(Quantity {
+        si,
+        value,
+        unit: unit.to_string(),
+        to_si: u.factor,
+        angle,
+    })
+}
+
+/// Parse "number unit" as a quantity of dimension `dim`, in SI.
+pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, String> {
+    parse(text, dim).map(|q| q.si)
 }
 
 #[cfg(test)]
@@ -289,8 +638,12 @@ mod tests {
         let e = parse_quantity("abc deg/s", Dimension::AngularRate).unwrap_err();
         assert!(e.contains("not a number"), "{e}");
         let e = parse_quantity("3 furlongs", Dimension::Ratio).unwrap_err();
-        assert!(e.contains("unknown unit"), "{e}");
+        assert!(e.contains("`furlongs` is not a unit word"), "{e}");
         assert!(parse_quantity("1 deg", Dimension::Ratio).is_err());
+        let e = parse_quantity("3 m/s", Dimension::Acceleration).unwrap_err();
+        assert!(e.contains("the dimension m s^-1"), "{e}");
+        let e = parse_quantity("3 Hz/Hz", Dimension::Ratio).unwrap_err();
+        assert!(e.contains("cancels"), "{e}");
     }
 
     #[test]
@@ -330,5 +683,77 @@ mod tests {
     fn negative_and_exponent_numbers_parse() {
         assert_eq!(q("-2.5e-3 m/s^2", Dimension::Acceleration), -2.5e-3);
         assert!((q("1E2 ppm", Dimension::Ratio) - 1e-4).abs() < 1e-18);
+    }
+
+    #[test]
+    fn datasheet_spellings_are_read_as_meant() {
+        // Every spelling issue 9 saw refused, and the forms around them.
+        let d2r = std::f64::consts::PI / 180.0;
+        let g0 = 9.80665;
+        use Dimension::*;
+        for (s, d, si) in [
+            ("3 deg/sec", AngularRate, 3.0 * d2r),
+            ("3 °/sec", AngularRate, 3.0 * d2r),
+            ("3 mrad/s", AngularRate, 3e-3),
+            ("3 dph", AngularRate, 3.0 * d2r / 3600.0),
+            ("0.005 dps/sqrtHz", RateNoise, 0.005 * d2r),
+            ("0.005 dps/√(Hz)", RateNoise, 0.005 * d2r),
+            ("0.005 dps/Hz^0.5", RateNoise, 0.005 * d2r),
+            ("0.005 dps/Hz^(1/2)", RateNoise, 0.005 * d2r),
+            ("0.005 dps/Hz^1/2", RateNoise, 0.005 * d2r),
+            ("0.005 °/sec/√Hz rms", RateNoise, 0.005 * d2r),
+            ("0.3 deg/rt-hr", RateNoise, 0.3 * d2r / 60.0),
+            ("0.3 deg/√hour", RateNoise, 0.3 * d2r / 60.0),
+            ("0.3 deg/hr^0.5", RateNoise, 0.3 * d2r / 60.0),
+            ("0.3 ft/s/√h", AccelNoise, 0.3 * 0.3048 / 60.0),
+            ("5 mm/s^2", Acceleration, 5e-3),
+            ("5 mm/s²", Acceleration, 5e-3),
+            ("5 m s^-2", Acceleration, 5.0),
+            ("20 milli-g", Acceleration, 20e-3 * g0),
+            ("20 mG", Acceleration, 20e-3 * g0),
+            ("0.5 percent", Ratio, 5e-3),
+            ("0.01 dps/(m/s^2)", GSensitivity, 0.01 * d2r),
+            ("0.01 rad·s/m", GSensitivity, 0.01),
+            ("0.01 rad.s/m", GSensitivity, 0.01),
+            ("0.5 dps (typ)", AngularRate, 0.5 * d2r),
+            ("0.5 dps typ", AngularRate, 0.5 * d2r),
+            ("0.5 dps typ.", AngularRate, 0.5 * d2r),
+            ("0.5 dps(typical)", AngularRate, 0.5 * d2r),
+            ("±1 %", Ratio, 0.01),
+            ("± 1 %", Ratio, 0.01),
+            ("+/-3 dps", AngularRate, 3.0 * d2r),
+            ("±0.1 deg", RatioOrAngle, (0.1 * d2r).sin()),
+            ("6 arcmin", RatioOrAngle, (0.1 * d2r).sin()),
+            ("0.1 µrad", RatioOrAngle, (1e-7f64).sin()),
+        ] {
+            let got = q(s, d);
+            assert!((got - si).abs() <= 1e-12 * si.abs(), "{s}: {got} vs {si}");
+        }
+        // The number and unit as written are kept for reports.
+        let w = parse("±0.125 deg/rth (typ)", RateNoise).unwrap();
+        assert_eq!((w.value, w.unit.as_str()), (0.125, "deg/rth"));
+        assert!((w.to_si - d2r / 60.0).abs() < 1e-18);
+    }
+
+    #[test]
+    fn counts_maxima_and_bad_powers_are_explained() {
+        let e = parse_quantity("20 LSB", Dimension::AngularRate).unwrap_err();
+        assert!(e.contains("LSB") && e.contains("gyro's sensitivity"), "{e}");
+        let e = parse_quantity("60 LSB", Dimension::Acceleration).unwrap_err();
+        assert!(e.contains("accelerometer's sensitivity"), "{e}");
+        let e = parse_quantity("3 dps (max)", Dimension::AngularRate).unwrap_err();
+        assert!(e.contains("not an SD figure") && e.contains("sigma: 3"), "{e}");
+        let e = parse_quantity("3 dps/Hz^0.3", Dimension::RateNoise).unwrap_err();
+        assert!(e.contains("half power"), "{e}");
+        let e = parse_quantity("3 deg/(s", Dimension::AngularRate).unwrap_err();
+        assert!(e.contains("not closed"), "{e}");
+        let long = format!("1 {}", "(".repeat(100_000));
+        assert!(
+            parse_quantity(&long, Dimension::AngularRate)
+                .unwrap_err()
+                .contains("longer than")
+        );
+        let roots = format!("1 deg/{}hz", "rt".repeat(20));
+        assert!(parse_quantity(&roots, Dimension::RateNoise).is_err());
     }
 }
