@@ -176,10 +176,6 @@ struct Unit {
 }
 
 impl Unit {
-    const ONE: Unit = Unit {
-        factor: 1.0,
-        dims: [0, 0, 0],
-    };
     fn mul(self, o: Unit, sign: i32) -> Unit {
         Unit {
             factor: if sign > 0 {
@@ -193,12 +189,11 @@ impl Unit {
     /// Raised to `num/den`, which must leave the doubled exponents whole.
     fn pow(self, num: i32, den: i32) -> Option<Unit> {
         let mut dims = [0; 3];
-        for i in 0..3 {
-            let e = self.dims[i] * num;
-            if e % den != 0 {
+        for (d, &e) in dims.iter_mut().zip(&self.dims) {
+            if (e * num) % den != 0 {
                 return None;
             }
-            dims[i] = e / den;
+            *d = e * num / den;
         }
         Some(Unit {
             factor: self.factor.powf(f64::from(num) / f64::from(den)),
