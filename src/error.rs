@@ -18,6 +18,9 @@ pub struct Error {
     pub field: Option<String>,
     /// What was found and what is allowed.
     pub message: String,
+    /// Further problems found in the same input, in file order (a file's
+    /// errors are reported at once, not one per run).
+    pub also: Vec<Error>,
 }
 
 impl Error {
@@ -27,7 +30,21 @@ impl Error {
             line: None,
             field: None,
             message: message.into(),
+            also: Vec::new(),
         }
+    }
+    /// All of `errors` as one (the first, then the others); None if empty.
+    pub fn all(mut errors: Vec<Error>) -> Option<Error> {
+        if errors.is_empty() {
+            return None;
+        }
+        let mut first = errors.remove(0);
+        first.also.extend(errors);
+        Some(first)
+    }
+    /// This error and every one in `also`, in order.
+    pub fn each(&self) -> impl Iterator<Item = &Error> {
+        std::iter::once(self).chain(self.also.iter())
     }
     pub fn at_line(mut self, line: usize) -> Self {
         self.line = Some(line);
@@ -47,20 +64,32 @@ impl Error {
     }
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
+impl Error {
+    /// This error alone on one line: file, line, field, message.
+    pub fn headline(&self) -> String {
+        let mut s = self.file.display().to_string();
         if let Some(line) = self.line {
-            write!(f, ":{line}")?;
+            s.push_str(&format!(":{line}"));
         }
         if let Some(field) = &self.field {
             if field.starts_with("--") {
-                write!(f, ": option `{field}`")?;
+                s.push_str(&format!(": option `{field}`"));
             } else {
-                write!(f, ": field `{field}`")?;
+                s.push_str(&format!(": field `{field}`"));
             }
         }
-        write!(f, ": {}", self.message)
+        s.push_str(&format!(": {}", self.message));
+        s
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.headline())?;
+        for e in &self.also {
+            write!(f, "\n{}", e.headline())?;
+        }
+        Ok(())
     }
 }
 

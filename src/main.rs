@@ -16,7 +16,9 @@ fn main() {
     match imucheck::cli::run(cli) {
         Ok(status) => std::process::exit(status),
         Err(e) => {
-            eprintln!("imucheck: {e}");
+            for each in e.each() {
+                eprintln!("imucheck: {}", each.headline());
+            }
             std::process::exit(2);
         }
     }

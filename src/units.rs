@@ -116,7 +116,8 @@ Units (a number, then a unit; case and spaces do not matter):
 Words combine with / * . · or a space; powers as ^2, ², ^-1, ^0.5, ^(1/2);
 square roots as √Hz, √(Hz), sqrt(Hz), sqrtHz, rtHz, rt-hr. So deg/s/rtHz,
 dps/Hz^0.5, deg/√hour, ft/s/√h, mm/s^2 and dps/(m/s^2) all read as meant.
-A leading ± (or +/-) and a trailing typ, (typ), typical or rms are accepted.
+Plurals (seconds, hours, degrees, radians, meters) are read too. A leading
+± (or +/-) and a trailing typ, (typ), typical or rms are accepted.
 Figures in LSB (counts) must first be divided by the sensitivity figure.";
 
 /// One unit word: SI factor and doubled (length, time, angle) exponents;

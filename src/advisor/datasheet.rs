@@ -5,65 +5,122 @@
 //! A '±' figure is `sigma` SDs (1 unless the datasheet says otherwise);
 //! noise densities are RMS figures and are not divided. Figures the
 //! datasheet does not give (scale factor, cross-axis, g-sensitivity) may be
-//! left out: the tactical-grade value of method.md §3 is then assumed (the
-//! most favourable), and every report says so and that the verdict depends
-//! on it (a fail stands; a pass may not).
+//! left out: they are then judged twice, at the tactical-grade value of
+//! method.md §3 (the most favourable) and at a typical value for the
+//! sensor's grade ([`Grade`]), and the report says which verdict holds
+//! where.
+//!
+//! The file is read as a tree and checked field by field, so that every
+//! problem in it is reported at once, in file order, each with its line,
+//! the field as written, what was found and how to fix it.
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
-use serde::Deserialize;
-use serde_saphyr::Spanned;
 
 use crate::error::{Error, Result};
 use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
-use crate::units::{Dimension, parse_quantity};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
+use crate::units::{Dimension, Quantity, parse};
+use crate::yaml::{Node, Spanned};
 
 /// Largest array a datasheet may declare.
 pub const MAX_ARRAY: u32 = 1024;
 
-#[derive(Deserialize, Debug, Clone)]
-#[serde(untagged)]
-enum Scalar {
-    Text(String),
-    Number(f64),
+/// The class of a sensor, which sets the typical value assumed for a
+/// figure its datasheet leaves out (the unfavourable end of the range the
+/// verdict is judged over).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grade {
+    /// Uncalibrated consumer MEMS (phone, drone, hobby parts).
+    Consumer,
+    /// Factory-calibrated MEMS IMU modules.
+    Industrial,
+    /// Tactical and navigation grade (the study's tactical level).
+    Tactical,
 }
 
-#[derive(Deserialize, Debug, Clone)]
-#[serde(untagged)]
-enum Figure {
-    One(Scalar),
-    Three(Vec<Scalar>),
+/// Gyro bias SD at or above which an undeclared grade is taken as consumer.
+pub const CONSUMER_GYRO_BIAS: f64 = 0.1 * DEG_TO_RAD;
+/// Gyro bias SD at or above which an undeclared grade is industrial.
+pub const INDUSTRIAL_GYRO_BIAS: f64 = 10.0 * DEG_TO_RAD / 3600.0;
+
+impl Grade {
+    pub fn name(self) -> &'static str {
+        match self {
+            Grade::Consumer => "consumer",
+            Grade::Industrial => "industrial",
+            Grade::Tactical => "tactical",
+        }
+    }
+
+    fn parse(s: &str) -> Option<Grade> {
+        match s.trim().to_lowercase().as_str() {
+            "consumer" => Some(Grade::Consumer),
+            "industrial" => Some(Grade::Industrial),
+            "tactical" | "navigation" => Some(Grade::Tactical),
+            _ => None,
+        }
+    }
+
+    /// The grade a gyro bias SD suggests when the file names none.
+    pub fn from_gyro_bias(sd: f64) -> Grade {
+        if sd >= CONSUMER_GYRO_BIAS {
+            Grade::Consumer
+        } else if sd >= INDUSTRIAL_GYRO_BIAS {
+            Grade::Industrial
+        } else {
+            Grade::Tactical
+        }
+    }
+
+    /// Typical higher-order figures of the grade (SI, 1 sigma), the values
+    /// a missing figure is also judged at.
+    /// - consumer: 0.5 % scale factor and 1 % cross-axis for both sensors,
+    ///   0.1 deg/s/g: the typical figures printed by the consumer parts of
+    ///   `../shared/datasheets.md` (ICM-20948 and ICM-42688-P sensitivity
+    ///   tolerance ±0.5 %, LSM6DSOX ±0.5 % to MPU-6050 ±2 % cross-axis,
+    ///   MPU-6050 family 0.1 º/s/g);
+    /// - industrial: the study's "low" level (method.md §3);
+    /// - tactical: the study's tactical level (the favourable values).
+    pub fn typical(self) -> (AccelHigherOrder, GyroHigherOrder) {
+        match self {
+            Grade::Consumer => (
+                AccelHigherOrder {
+                    scale_factor: 0.005,
+                    cross_axis: 0.01,
+                },
+                GyroHigherOrder {
+                    scale_factor: 0.005,
+                    cross_axis: 0.01,
+                    g_sensitivity: 0.1 * DEG_TO_RAD / G_0,
+                },
+            ),
+            Grade::Industrial => (Level::Low.accel(), Level::Low.gyro()),
+            Grade::Tactical => (Level::Tactical.accel(), Level::Tactical.gyro()),
+        }
+    }
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawAccel {
-    bias: Spanned<Figure>,
-    noise: Spanned<Figure>,
-    scale_factor: Option<Spanned<Figure>>,
-    cross_axis: Option<Spanned<Figure>>,
+/// How the user wrote one figure: the unit as typed and SI per unit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Written {
+    /// The datasheet field, e.g. `gyroscope.noise`.
+    pub field: &'static str,
+    pub unit: String,
+    pub to_si: f64,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGyro {
-    bias: Spanned<Figure>,
-    noise: Spanned<Figure>,
-    scale_factor: Option<Spanned<Figure>>,
-    cross_axis: Option<Spanned<Figure>>,
-    g_sensitivity: Option<Spanned<Figure>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDatasheet {
-    name: String,
-    source: String,
-    sigma: Option<Spanned<f64>>,
-    accelerometer: RawAccel,
-    gyroscope: RawGyro,
-    array: Option<Spanned<f64>>,
+/// A figure the datasheet leaves out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Missing {
+    pub field: &'static str,
+    /// The favourable value assumed (SI) and as text.
+    pub favourable: f64,
+    pub favourable_text: &'static str,
+    /// The grade's typical value (SI) and as text.
+    pub typical: f64,
+    pub typical_text: String,
 }
 
 /// A validated datasheet, SI, 1-sigma.
@@ -74,221 +131,673 @@ pub struct Datasheet {
     pub source: String,
     /// How many SDs a '±' figure is.
     pub sigma: f64,
-    /// The single-triad SDs (before any array averaging).
+    /// The single-triad SDs (before any array averaging), missing figures
+    /// at their favourable values.
     pub sds: ErrorSds,
     /// Triads averaged (1 = a single sensor).
     pub array: u32,
+    /// The sensor's grade, and whether the file named it (else inferred
+    /// from the gyro bias).
+    pub grade: Grade,
+    pub grade_given: bool,
+    /// Figures the datasheet does not give.
+    pub missing: Vec<Missing>,
     /// What was assumed where the datasheet is silent (empty if nothing).
     pub assumptions: Vec<String>,
+    /// Units as written, for reports.
+    pub written: Vec<Written>,
 }
 
-struct Ctx<'a> {
-    path: &'a Path,
-}
-
-impl Ctx<'_> {
-    fn err(&self, field: &str, line: u64, msg: impl Into<String>) -> Error {
-        let e = Error::new(self.path, msg).in_field(field);
-        if line > 0 { e.at_line(line as usize) } else { e }
+impl Datasheet {
+    /// The single-triad SDs with every missing figure at its grade's
+    /// typical value; None when nothing is missing or the typical values
+    /// are the favourable ones.
+    pub fn typical_sds(&self) -> Option<ErrorSds> {
+        let mut s = self.sds;
+        let mut differs = false;
+        for m in &self.missing {
+            differs |= m.typical != m.favourable;
+            match m.field {
+                "accelerometer.scale_factor" => s.accel_ho.scale_factor = m.typical,
+                "accelerometer.cross_axis" => s.accel_ho.cross_axis = m.typical,
+                "gyroscope.scale_factor" => s.gyro_ho.scale_factor = m.typical,
+                "gyroscope.cross_axis" => s.gyro_ho.cross_axis = m.typical,
+                "gyroscope.g_sensitivity" => s.gyro_ho.g_sensitivity = m.typical,
+                _ => {}
+            }
+        }
+        differs.then_some(s)
     }
 
-    /// One scalar figure as a non-negative finite SI value.
-    fn scalar(&self, field: &str, line: u64, s: &Scalar, dim: Dimension) -> Result<f64> {
-        let v = match s {
-            Scalar::Text(t) => parse_quantity(t, dim).map_err(|m| self.err(field, line, m))?,
-            Scalar::Number(x) => {
-                return Err(self.err(
-                    field,
-                    line,
-                    format!("found the bare number {x}; {dim} needs a unit: {}", dim.allowed()),
-                ));
+    /// The unit the user wrote `field` in.
+    pub fn written(&self, field: &str) -> Option<&Written> {
+        self.written.iter().find(|w| w.field == field)
+    }
+}
+
+/// The keys of each section: (key, required).
+const TOP: [(&str, bool); 7] = [
+    ("name", true),
+    ("source", true),
+    ("sigma", false),
+    ("grade", false),
+    ("accelerometer", true),
+    ("gyroscope", true),
+    ("array", false),
+];
+const ACCEL: [(&str, bool); 4] = [
+    ("bias", true),
+    ("noise", true),
+    ("scale_factor", false),
+    ("cross_axis", false),
+];
+const GYRO: [(&str, bool); 5] = [
+    ("bias", true),
+    ("noise", true),
+    ("scale_factor", false),
+    ("cross_axis", false),
+    ("g_sensitivity", false),
+];
+
+/// Names datasheets use for the keys (a synonym points to its key).
+const SYNONYMS: [(&str, &str); 24] = [
+    ("offset", "bias"),
+    ("zero_rate", "bias"),
+    ("zero_rate_output", "bias"),
+    ("zro", "bias"),
+    ("zero_g", "bias"),
+    ("zero_g_offset", "bias"),
+    ("bias_sd", "bias"),
+    ("noise_density", "noise"),
+    ("arw", "noise"),
+    ("vrw", "noise"),
+    ("angle_random_walk", "noise"),
+    ("velocity_random_walk", "noise"),
+    ("sensitivity", "scale_factor"),
+    ("scale", "scale_factor"),
+    ("sf", "scale_factor"),
+    ("misalignment", "cross_axis"),
+    ("cross_axis_sensitivity", "cross_axis"),
+    ("g_sens", "g_sensitivity"),
+    ("linear_acceleration_sensitivity", "g_sensitivity"),
+    ("accel", "accelerometer"),
+    ("accelerometers", "accelerometer"),
+    ("gyro", "gyroscope"),
+    ("gyros", "gyroscope"),
+    ("gyroscopes", "gyroscope"),
+];
+
+/// "did you mean" for an unknown key in a section with `keys`.
+fn suggestion(key: &str, keys: &[&str], section: &str) -> String {
+    let k = key.trim().to_lowercase().replace(['-', ' '], "_");
+    if let Some((_, to)) = SYNONYMS.iter().find(|(from, _)| *from == k)
+        && keys.contains(to)
+    {
+        return format!("; did you mean `{to}`?");
+    }
+    if keys.contains(&k.as_str()) {
+        return format!("; did you mean `{k}` (keys are lower case with underscores)?");
+    }
+    let best = keys
+        .iter()
+        .map(|c| (strsim::damerau_levenshtein(&k, c), *c))
+        .min_by_key(|&(d, _)| d);
+    if let Some((d, c)) = best
+        && d <= 2.max(c.len() / 4)
+    {
+        return format!("; did you mean `{c}`?");
+    }
+    // `gyro_noise`, `accelerometer.bias`: a section and its key run together.
+    for (sec, alias) in [("accelerometer", "accel"), ("gyroscope", "gyro")] {
+        for lead in [sec, alias] {
+            let rest = k
+                .strip_prefix(lead)
+                .and_then(|r| r.strip_prefix(['_', '.']))
+                .map(|r| SYNONYMS.iter().find(|(f, _)| *f == r).map_or(r, |(_, t)| *t));
+            let keys_of = if sec == "accelerometer" { &ACCEL[..] } else { &GYRO[..] };
+            if let Some(r) = rest
+                && keys_of.iter().any(|(x, _)| *x == r)
+            {
+                return format!("; write it as `{r}:` under `{sec}:`");
+            }
+        }
+    }
+    // A key of another section.
+    let elsewhere: Vec<&str> = [("accelerometer", &ACCEL[..]), ("gyroscope", &GYRO[..])]
+        .iter()
+        .filter(|(s, ks)| *s != section && ks.iter().any(|(x, _)| *x == k))
+        .map(|(s, _)| *s)
+        .collect();
+    if let Some(s) = elsewhere.first() {
+        return format!("; `{k}` belongs under `{s}:`");
+    }
+    format!("; allowed here: {}", keys.join(", "))
+}
+
+/// Example values for messages about a missing or malformed figure.
+fn example(field: &str) -> &'static str {
+    match field {
+        "accelerometer.bias" => "bias: 20 mg",
+        "accelerometer.noise" => "noise: 100 ug/rtHz",
+        "accelerometer.scale_factor" => "scale_factor: 0.5 %",
+        "accelerometer.cross_axis" => "cross_axis: 1 %",
+        "gyroscope.bias" => "bias: 0.5 deg/s",
+        "gyroscope.noise" => "noise: 0.005 deg/s/rtHz",
+        "gyroscope.scale_factor" => "scale_factor: 0.5 %",
+        "gyroscope.cross_axis" => "cross_axis: 1 %",
+        "gyroscope.g_sensitivity" => "g_sensitivity: 0.1 deg/s/g",
+        "name" => "name: InvenSense MPU-9150",
+        "source" => "source: \"PS-MPU-9150A-00 Rev 4.3 §6.1\"",
+        _ => "",
+    }
+}
+
+/// The checker: every problem is collected, none stops the reading.
+struct Reader<'a> {
+    path: &'a Path,
+    errors: Vec<Error>,
+    written: Vec<Written>,
+}
+
+impl Reader<'_> {
+    fn error(&mut self, field: &str, line: usize, msg: impl Into<String>) {
+        let mut e = Error::new(self.path, msg).in_field(field);
+        if line > 0 {
+            e = e.at_line(line);
+        }
+        self.errors.push(e);
+    }
+
+    /// The entries of a mapping by key, after reporting unknown and
+    /// repeated keys and missing required ones; `section` names the
+    /// section (empty at the top).
+    fn entries<'n>(
+        &mut self,
+        node: &'n Spanned,
+        key_line: usize,
+        section: &str,
+        keys: &[(&'static str, bool)],
+    ) -> Option<Vec<(&'static str, &'n Spanned)>> {
+        let prefix = |k: &str| {
+            if section.is_empty() {
+                k.to_string()
+            } else {
+                format!("{section}.{k}")
             }
         };
-        if v < 0.0 {
-            return Err(self.err(
-                field,
-                line,
+        let Node::Map(map) = &node.node else {
+            let what = if section.is_empty() { "the file" } else { section };
+            self.error(
+                if section.is_empty() { "(top level)" } else { section },
+                node.line,
                 format!(
-                    "found a negative value ({v} {}); figures are magnitudes >= 0",
-                    dim.display_unit()
+                    "found {}; {what} must be a mapping of keys ({})",
+                    node.node.kind(),
+                    keys.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
                 ),
-            ));
+            );
+            return None;
+        };
+        let names: Vec<&str> = keys.iter().map(|(k, _)| *k).collect();
+        let mut out: Vec<(&'static str, &Spanned)> = Vec::new();
+        let mut first_line: Vec<(&'static str, usize)> = Vec::new();
+        for (k, v) in map {
+            let key = k.node.text();
+            match keys.iter().find(|(name, _)| *name == key) {
+                None => {
+                    let hint = suggestion(&key, &names, section);
+                    self.error(&prefix(&key), k.line, format!("unknown key `{key}`{hint}"));
+                }
+                Some(&(name, _)) => {
+                    if let Some((_, l)) = first_line.iter().find(|(n, _)| *n == name) {
+                        let l = *l;
+                        self.error(
+                            &prefix(name),
+                            k.line,
+                            format!("`{name}` is given twice (lines {l} and {}); keep one", k.line),
+                        );
+                        continue;
+                    }
+                    first_line.push((name, k.line));
+                    out.push((name, v));
+                }
+            }
         }
-        Ok(v)
-    }
-
-    /// A figure given once (all axes) or as x, y, z.
-    fn vector(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<Vector3<f64>> {
-        let line = f.referenced.line();
-        match &f.value {
-            Figure::One(s) => Ok(Vector3::repeat(self.scalar(field, line, s, dim)?)),
-            Figure::Three(v) if v.len() == 3 => Ok(Vector3::new(
-                self.scalar(field, line, &v[0], dim)?,
-                self.scalar(field, line, &v[1], dim)?,
-                self.scalar(field, line, &v[2], dim)?,
-            )),
-            Figure::Three(v) => Err(self.err(
-                field,
-                line,
-                format!("found a list of {}; give one value or three (x, y, z)", v.len()),
-            )),
+        for (name, required) in keys {
+            if *required && !out.iter().any(|(n, _)| n == name) {
+                let field = prefix(name);
+                let ex = example(&field);
+                let under = if section.is_empty() {
+                    String::new()
+                } else {
+                    format!(" under `{section}:`")
+                };
+                let hint = if ex.is_empty() {
+                    format!("add `{name}:`{under}")
+                } else {
+                    format!("add e.g. `{ex}`{under}")
+                };
+                self.error(&field, key_line, format!("`{field}` is missing; {hint}"));
+            }
         }
+        Some(out)
     }
 
-    /// A figure that is one number for the triad (the largest axis is taken
-    /// if three are given: the method's SDs are per sensor, not per axis).
-    fn single(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<f64> {
-        Ok(self.vector(field, f, dim)?.max())
-    }
-
-    fn ratio(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<f64> {
-        let v = self.single(field, f, dim)?;
-        if v >= 1.0 {
-            return Err(self.err(
+    /// One figure: a quantity, or x, y, z (signed per-axis values are
+    /// offsets whose magnitude is the SD figure). Returns per-axis SI
+    /// magnitudes.
+    fn figure(&mut self, field: &'static str, v: &Spanned, dim: Dimension, signed: bool) -> Option<Vector3<f64>> {
+        let one = |r: &mut Self, s: &Spanned| -> Option<Quantity> {
+            match &s.node {
+                Node::Str(t) => match parse(t, dim) {
+                    Ok(q) if q.si < 0.0 && !signed => {
+                        r.error(
+                            field,
+                            s.line,
+                            format!("found `{t}`, which is negative; a noise density is an RMS figure, give its size"),
+                        );
+                        None
+                    }
+                    Ok(q) => Some(q),
+                    Err(m) => {
+                        r.error(field, s.line, m);
+                        None
+                    }
+                },
+                Node::Number(x) => {
+                    r.error(
+                        field,
+                        s.line,
+                        format!(
+                            "found the bare number {}; {dim} needs a unit ({}), e.g. `{}`",
+                            crate::fmt::fmt_g(*x),
+                            dim.allowed(),
+                            example(field)
+                        ),
+                    );
+                    None
+                }
+                other => {
+                    r.error(
+                        field,
+                        s.line,
+                        format!(
+                            "found {}; give a value with a unit, e.g. `{}`",
+                            other.kind(),
+                            example(field)
+                        ),
+                    );
+                    None
+                }
+            }
+        };
+        let qs: Vec<Quantity> = match &v.node {
+            Node::Seq(items) if items.len() == 3 => {
+                let got: Vec<Option<Quantity>> = items.iter().map(|s| one(self, s)).collect();
+                got.into_iter().collect::<Option<Vec<_>>>()?
+            }
+            Node::Seq(items) => {
+                self.error(
+                    field,
+                    v.line,
+                    format!(
+                        "found a list of {}; give one value or three (x, y, z), e.g. `{}`",
+                        items.len(),
+                        example(field)
+                    ),
+                );
+                return None;
+            }
+            _ => vec![one(self, v)?],
+        };
+        if !self.written.iter().any(|w| w.field == field)
+            && let Some(q) = qs.iter().find(|q| !q.angle)
+        {
+            self.written.push(Written {
                 field,
-                f.referenced.line(),
+                unit: q.unit.clone(),
+                to_si: q.to_si,
+            });
+        }
+        let m: Vec<f64> = qs.iter().map(|q| q.si.abs()).collect();
+        Some(if m.len() == 3 {
+            Vector3::new(m[0], m[1], m[2])
+        } else {
+            Vector3::repeat(m[0])
+        })
+    }
+
+    /// A scale factor or cross-axis figure: below 100 %.
+    fn ratio(&mut self, field: &'static str, v: &Spanned, dim: Dimension) -> Option<f64> {
+        let x = self.figure(field, v, dim, true)?.max();
+        if x >= 1.0 {
+            self.error(
+                field,
+                v.line,
                 format!(
-                    "found {:.4} %; a scale factor or cross-axis error must be below 100 %",
-                    v * 100.0
+                    "found {} %; a scale factor or cross-axis error must be below 100 %",
+                    crate::cli::report::g(x * 100.0)
                 ),
-            ));
+            );
+            return None;
         }
-        Ok(v)
+        Some(x)
+    }
+
+    fn text(&mut self, field: &str, v: &Spanned) -> Option<String> {
+        match &v.node {
+            Node::Str(s) if !s.trim().is_empty() => Some(s.clone()),
+            Node::Number(_) | Node::Bool(_) => Some(v.node.text()),
+            other => {
+                let what = if field == "name" {
+                    "name the sensor"
+                } else {
+                    "say where every figure came from (document, revision, section)"
+                };
+                let found = if matches!(other, Node::Str(_)) {
+                    "empty text"
+                } else {
+                    other.kind()
+                };
+                self.error(
+                    field,
+                    v.line,
+                    format!("found {found}; {what}, e.g. `{}`", example(field)),
+                );
+                None
+            }
+        }
+    }
+
+    /// `sigma`: a number > 0, optionally followed by `sigma`, `σ` or `SD`.
+    fn sigma(&mut self, v: &Spanned) -> Option<f64> {
+        let x = match &v.node {
+            Node::Number(x) => Some(*x),
+            Node::Str(s) => {
+                let t = s.trim().to_lowercase();
+                let t = ["sigmas", "sigma", "σ", "sds", "sd"]
+                    .iter()
+                    .find_map(|w| t.strip_suffix(w))
+                    .unwrap_or(&t)
+                    .trim()
+                    .trim_end_matches('-')
+                    .trim()
+                    .to_string();
+                t.parse::<f64>().ok()
+            }
+            _ => None,
+        };
+        match x {
+            Some(x) if x.is_finite() && x > 0.0 => Some(x),
+            _ => {
+                self.error(
+                    "sigma",
+                    v.line,
+                    format!(
+                        "found `{}`; sigma is how many SDs a '±' figure is: a number > 0, e.g. `sigma: 1` (typical values) or `sigma: 3` (3-sigma limits)",
+                        v.node.text()
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    fn array(&mut self, v: &Spanned) -> Option<u32> {
+        let x = match &v.node {
+            Node::Number(x) => Some(*x),
+            Node::Str(s) => s.trim().parse::<f64>().ok(),
+            _ => None,
+        };
+        match x {
+            Some(x) if x.fract() == 0.0 && (1.0..=f64::from(MAX_ARRAY)).contains(&x) => Some(x as u32),
+            _ => {
+                self.error(
+                    "array",
+                    v.line,
+                    format!(
+                        "found `{}`; an array is a whole number of sensor triads from 1 to {MAX_ARRAY}, e.g. `array: 4`",
+                        v.node.text()
+                    ),
+                );
+                None
+            }
+        }
     }
 }
 
-/// Say in datasheet terms what serde's untagged-enum message means.
-fn explain(mut e: Error) -> Error {
-    if e.message.contains("untagged enum Figure") || e.message.contains("untagged enum Scalar") {
-        e.message = "expected a value with a unit (e.g. `1 mg`) or a list of three (x, y, z)".into();
-    }
-    e
-}
-
-impl Ctx<'_> {
-    /// An optional figure: ratios checked below 100 %, others as given.
-    fn ratio_or_value(&self, field: &str, f: &Spanned<Figure>, dim: Dimension) -> Result<f64> {
-        match dim {
-            Dimension::Ratio | Dimension::RatioOrAngle => self.ratio(field, f, dim),
-            _ => self.single(field, f, dim),
-        }
-    }
+/// The full field name of a section key as `'static`.
+fn field_name(section: &str, key: &str) -> &'static str {
+    const FIELDS: [&str; 9] = [
+        "accelerometer.bias",
+        "accelerometer.noise",
+        "accelerometer.scale_factor",
+        "accelerometer.cross_axis",
+        "gyroscope.bias",
+        "gyroscope.noise",
+        "gyroscope.scale_factor",
+        "gyroscope.cross_axis",
+        "gyroscope.g_sensitivity",
+    ];
+    FIELDS
+        .iter()
+        .find(|f| f.split_once('.') == Some((section, key)))
+        .copied()
+        .unwrap_or("?")
 }
 
 impl Datasheet {
     /// Read and validate a datasheet file.
     pub fn read(path: &Path) -> Result<Datasheet> {
-        let raw: RawDatasheet = crate::yaml::read_yaml(path).map_err(explain)?;
-        Datasheet::from_raw(raw, path)
+        let tree = crate::yaml::read_tree(path)?;
+        Datasheet::from_tree(&tree, path)
     }
 
     /// Parse and validate datasheet text; `path` names it in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Datasheet> {
-        let raw: RawDatasheet = crate::yaml::parse_yaml(text, path).map_err(explain)?;
-        Datasheet::from_raw(raw, path)
+        let tree = crate::yaml::parse_tree(text, path)?;
+        Datasheet::from_tree(&tree, path)
     }
 
-    fn from_raw(raw: RawDatasheet, path: &Path) -> Result<Datasheet> {
-        let c = Ctx { path };
-        if raw.name.trim().is_empty() {
-            return Err(Error::new(path, "is empty; name the sensor").in_field("name"));
+    fn from_tree(tree: &Spanned, path: &Path) -> Result<Datasheet> {
+        let mut r = Reader {
+            path,
+            errors: Vec::new(),
+            written: Vec::new(),
+        };
+        let top = r.entries(tree, 1, "", &TOP).unwrap_or_default();
+        let get = |k: &str| top.iter().find(|(n, _)| *n == k).map(|(_, v)| *v);
+        // The line of a top-level key (its section's missing keys are named there).
+        let key_line = |k: &str| match &tree.node {
+            Node::Map(m) => m
+                .iter()
+                .find(|(key, _)| key.node.text() == k)
+                .map_or(0, |(key, _)| key.line),
+            _ => 0,
+        };
+        let name = get("name").and_then(|v| r.text("name", v));
+        let source = get("source").and_then(|v| r.text("source", v));
+        let sigma = get("sigma").map_or(Some(1.0), |v| r.sigma(v));
+        let array = get("array").map_or(Some(1), |v| r.array(v));
+        let grade = match get("grade") {
+            None => Some(None),
+            Some(v) => match Grade::parse(&v.node.text()) {
+                Some(g) => Some(Some(g)),
+                None => {
+                    r.error(
+                        "grade",
+                        v.line,
+                        format!(
+                            "found `{}`; allowed: consumer, industrial, tactical (it sets the typical value of a figure the datasheet leaves out)",
+                            v.node.text()
+                        ),
+                    );
+                    None
+                }
+            },
+        };
+        // Sections in file order, so their errors come out in file order.
+        let mut figures: Vec<(&'static str, Option<&Spanned>)> = Vec::new();
+        for (section, keys) in [("accelerometer", &ACCEL[..]), ("gyroscope", &GYRO[..])] {
+            let Some(node) = get(section) else { continue };
+            let entries = r.entries(node, key_line(section), section, keys).unwrap_or_default();
+            for (k, _) in keys {
+                let f = field_name(section, k);
+                figures.push((f, entries.iter().find(|(n, _)| n == k).map(|(_, v)| *v)));
+            }
         }
-        if raw.source.trim().is_empty() {
-            return Err(Error::new(
-                path,
-                "is empty; say where every figure came from (document, revision, section)",
-            )
-            .in_field("source"));
-        }
-        let sigma = match &raw.sigma {
-            None => 1.0,
-            Some(s) if s.value.is_finite() && s.value > 0.0 => s.value,
-            Some(s) => {
-                return Err(c.err(
-                    "sigma",
-                    s.referenced.line(),
-                    format!(
-                        "found {}; sigma (SDs per '±' figure) must be a finite number > 0",
-                        s.value
-                    ),
-                ));
+        let fig = |f: &str| figures.iter().find(|(n, _)| *n == f).and_then(|(_, v)| *v);
+        // Figures, each checked (missing required ones were reported above).
+        let vec_of =
+            |r: &mut Reader, f: &'static str, dim: Dimension, signed: bool| fig(f).map(|v| r.figure(f, v, dim, signed));
+        let accel_bias = vec_of(&mut r, "accelerometer.bias", Dimension::Acceleration, true);
+        let accel_noise = vec_of(&mut r, "accelerometer.noise", Dimension::AccelNoise, false);
+        let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
+        let gyro_noise = vec_of(&mut r, "gyroscope.noise", Dimension::RateNoise, false);
+        let opt = |r: &mut Reader, f: &'static str, dim: Dimension| -> Option<Option<f64>> {
+            match fig(f) {
+                None => Some(None),
+                Some(v) => match dim {
+                    Dimension::Ratio | Dimension::RatioOrAngle => r.ratio(f, v, dim).map(Some),
+                    _ => r.figure(f, v, dim, true).map(|x| Some(x.max())),
+                },
             }
         };
-        let array = match &raw.array {
-            None => 1,
-            Some(a) if a.value.fract() == 0.0 && a.value >= 1.0 && a.value <= f64::from(MAX_ARRAY) => a.value as u32,
-            Some(a) => {
-                return Err(c.err(
-                    "array",
-                    a.referenced.line(),
-                    format!(
-                        "found {}; an array is a whole number of triads from 1 to {MAX_ARRAY}",
-                        a.value
-                    ),
-                ));
-            }
+        let a_sf = opt(&mut r, "accelerometer.scale_factor", Dimension::Ratio);
+        let a_cross = opt(&mut r, "accelerometer.cross_axis", Dimension::RatioOrAngle);
+        let g_sf = opt(&mut r, "gyroscope.scale_factor", Dimension::Ratio);
+        let g_cross = opt(&mut r, "gyroscope.cross_axis", Dimension::RatioOrAngle);
+        let g_g = opt(&mut r, "gyroscope.g_sensitivity", Dimension::GSensitivity);
+        let mut errors = std::mem::take(&mut r.errors);
+        errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
+        if let Some(e) = Error::all(errors) {
+            return Err(e);
+        }
+        // No error: every value is there.
+        let (Some(name), Some(source), Some(sigma), Some(array), Some(grade)) = (name, source, sigma, array, grade)
+        else {
+            return Err(Error::new(path, "internal: a field was neither read nor refused"));
         };
-        let a = &raw.accelerometer;
-        let g = &raw.gyroscope;
-        let tactical_a = Level::Tactical.accel();
-        let tactical_g = Level::Tactical.gyro();
-        let mut assumptions = Vec::new();
-        let mut optional =
-            |name: &str, f: &Option<Spanned<Figure>>, dim: Dimension, assumed: f64, shown: &str| -> Result<f64> {
-                match f {
-                    Some(f) => Ok(c.ratio_or_value(name, f, dim)? / sigma),
+        let (
+            Some(Some(accel_bias)),
+            Some(Some(accel_noise)),
+            Some(Some(gyro_bias)),
+            Some(Some(gyro_noise)),
+            Some(a_sf),
+            Some(a_cross),
+            Some(g_sf),
+            Some(g_cross),
+            Some(g_g),
+        ) = (
+            accel_bias,
+            accel_noise,
+            gyro_bias,
+            gyro_noise,
+            a_sf,
+            a_cross,
+            g_sf,
+            g_cross,
+            g_g,
+        )
+        else {
+            return Err(Error::new(path, "internal: a figure was neither read nor refused"));
+        };
+        let gyro_bias = gyro_bias / sigma;
+        let grade_given = grade.is_some();
+        let grade = grade.unwrap_or_else(|| Grade::from_gyro_bias(gyro_bias.max()));
+        let (typ_a, typ_g) = grade.typical();
+        let (tac_a, tac_g) = (Level::Tactical.accel(), Level::Tactical.gyro());
+        let mut missing = Vec::new();
+        let pct = |x: f64| format!("{} %", crate::cli::report::g(x * 100.0));
+        let mut take =
+            |given: Option<f64>, field: &'static str, fav: f64, fav_text: &'static str, typ: f64, typ_text: String| {
+                match given {
+                    Some(x) => x / sigma,
                     None => {
-                        assumptions.push(format!(
-                            "{name} not given: assumed {shown} (tactical grade, method.md §3)"
-                        ));
-                        Ok(assumed)
+                        missing.push(Missing {
+                            field,
+                            favourable: fav,
+                            favourable_text: fav_text,
+                            typical: typ,
+                            typical_text: typ_text,
+                        });
+                        fav
                     }
                 }
             };
         let accel_ho = AccelHigherOrder {
-            scale_factor: optional(
+            scale_factor: take(
+                a_sf,
                 "accelerometer.scale_factor",
-                &a.scale_factor,
-                Dimension::Ratio,
-                tactical_a.scale_factor,
+                tac_a.scale_factor,
                 "0.06 %",
-            )?,
-            cross_axis: optional(
+                typ_a.scale_factor,
+                pct(typ_a.scale_factor),
+            ),
+            cross_axis: take(
+                a_cross,
                 "accelerometer.cross_axis",
-                &a.cross_axis,
-                Dimension::RatioOrAngle,
-                tactical_a.cross_axis,
+                tac_a.cross_axis,
                 "0.025 %",
-            )?,
+                typ_a.cross_axis,
+                pct(typ_a.cross_axis),
+            ),
+        };
+        let g_text = |x: f64| {
+            let dps_g = x / DEG_TO_RAD * G_0;
+            if dps_g < 0.01 {
+                format!("{} deg/h/g", crate::cli::report::g(dps_g * 3600.0))
+            } else {
+                format!("{} deg/s/g", crate::cli::report::g(dps_g))
+            }
         };
         let gyro_ho = GyroHigherOrder {
-            scale_factor: optional(
+            scale_factor: take(
+                g_sf,
                 "gyroscope.scale_factor",
-                &g.scale_factor,
-                Dimension::Ratio,
-                tactical_g.scale_factor,
+                tac_g.scale_factor,
                 "0.03 %",
-            )?,
-            cross_axis: optional(
+                typ_g.scale_factor,
+                pct(typ_g.scale_factor),
+            ),
+            cross_axis: take(
+                g_cross,
                 "gyroscope.cross_axis",
-                &g.cross_axis,
-                Dimension::RatioOrAngle,
-                tactical_g.cross_axis,
+                tac_g.cross_axis,
                 "0.02 %",
-            )?,
-            g_sensitivity: optional(
+                typ_g.cross_axis,
+                pct(typ_g.cross_axis),
+            ),
+            g_sensitivity: take(
+                g_g,
                 "gyroscope.g_sensitivity",
-                &g.g_sensitivity,
-                Dimension::GSensitivity,
-                tactical_g.g_sensitivity,
+                tac_g.g_sensitivity,
                 "1 deg/h/g",
-            )?,
+                typ_g.g_sensitivity,
+                g_text(typ_g.g_sensitivity),
+            ),
         };
+        let assumptions = missing
+            .iter()
+            .map(|m| {
+                if m.typical == m.favourable {
+                    format!("{} not given: assumed {} (tactical grade, method.md §3)", m.field, m.favourable_text)
+                } else {
+                    format!(
+                        "{} not given: judged at {} (tactical grade, the most favourable, method.md §3) and at {} (typical {} grade)",
+                        m.field,
+                        m.favourable_text,
+                        m.typical_text,
+                        grade.name()
+                    )
+                }
+            })
+            .collect();
         let sds = ErrorSds {
-            accel_bias: c.vector("accelerometer.bias", &a.bias, Dimension::Acceleration)? / sigma,
-            gyro_bias: c.vector("gyroscope.bias", &g.bias, Dimension::AngularRate)? / sigma,
-            accel_noise: c.single("accelerometer.noise", &a.noise, Dimension::AccelNoise)?,
-            gyro_noise: c.single("gyroscope.noise", &g.noise, Dimension::RateNoise)?,
+            accel_bias: accel_bias / sigma,
+            gyro_bias,
+            accel_noise: accel_noise.max(),
+            gyro_noise: gyro_noise.max(),
             accel_ho,
             gyro_ho,
             accel_quant: ACCEL_QUANT,
@@ -296,12 +805,16 @@ impl Datasheet {
         };
         Ok(Datasheet {
             file: path.to_path_buf(),
-            name: raw.name,
-            source: raw.source,
+            name,
+            source,
             sigma,
             sds,
             array,
+            grade,
+            grade_given,
+            missing,
             assumptions,
+            written: r.written,
         })
     }
 }

@@ -40,6 +40,7 @@ pub enum ReportFormat {
 
 /// Options of `imucheck [check]`.
 #[derive(Args, Debug, Clone)]
+#[command(after_help = crate::units::UNITS_HELP)]
 pub struct CheckArgs {
     /// Datasheet files (YAML, see datasheets/).
     #[arg(required = true)]
@@ -58,6 +59,44 @@ pub struct CheckArgs {
     /// Report format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: ReportFormat,
+}
+
+/// Read every datasheet, reporting the problems of all of them at once.
+/// A name that is no file but close to a command (`imucheck chek x.yaml`)
+/// is said to be a mistyped command.
+fn read_sheets(files: &[PathBuf]) -> Result<Vec<Datasheet>> {
+    let mut sheets = Vec::new();
+    let mut errors = Vec::new();
+    for f in files {
+        if !f.exists() {
+            let name = f.to_string_lossy();
+            let command = crate::cli::COMMANDS
+                .iter()
+                .find(|c| f.extension().is_none() && strsim::damerau_levenshtein(&name, c) <= 2);
+            errors.push(Error::new(
+                f,
+                match command {
+                    Some(c) => format!(
+                        "there is no such datasheet file, nor a command `{name}`; did you mean `imucheck {c}`? (commands: {})",
+                        crate::cli::COMMANDS.join(", ")
+                    ),
+                    None => "there is no such datasheet file (give the path of a YAML datasheet, e.g. datasheets/mpu9150.yaml)".into(),
+                },
+            ));
+            continue;
+        }
+        match Datasheet::read(f) {
+            Ok(s) => sheets.push(s),
+            Err(e) => errors.extend(e.each().map(|x| Error {
+                also: Vec::new(),
+                ..x.clone()
+            })),
+        }
+    }
+    match Error::all(errors) {
+        Some(e) => Err(e),
+        None => Ok(sheets),
+    }
 }
 
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
@@ -83,7 +122,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             "the boundary table is not built yet; use --mode fresh (or auto, which falls back to a fresh Monte Carlo)",
         ));
     }
-    let sheets: Vec<Datasheet> = args.files.iter().map(|f| Datasheet::read(f)).collect::<Result<_>>()?;
+    let sheets = read_sheets(&args.files)?;
     let names: Vec<&str> = match args.profile {
         ProfileChoice::Car => vec!["car"],
         ProfileChoice::Quadcopter => vec!["quadcopter"],

@@ -78,10 +78,12 @@ impl BuiltIn {
     }
 }
 
+/// The subcommands, for the default-command rule and "did you mean".
+pub const COMMANDS: [&str; 6] = ["profile", "trace", "simulate", "check", "completions", "help"];
+
 /// The arguments with `check` inserted when no subcommand is named, so
 /// that `imucheck FILE.yaml` means `imucheck check FILE.yaml`.
 pub fn with_default_command(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
-    const COMMANDS: [&str; 6] = ["profile", "trace", "simulate", "check", "completions", "help"];
     const TOP_FLAGS: [&str; 4] = ["-h", "--help", "-V", "--version"];
     match args.get(1).and_then(|a| a.to_str()) {
         Some(first) if !COMMANDS.contains(&first) && !TOP_FLAGS.contains(&first) => {

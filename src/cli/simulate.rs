@@ -25,6 +25,7 @@ pub enum SimFormat {
 
 /// The options of `imucheck simulate` ("low": strings as typed).
 #[derive(Args, Debug, Clone)]
+#[command(after_help = crate::units::UNITS_HELP)]
 pub struct SimulateArgs {
     /// Truth motion: car, quadcopter, or a Groves CSV profile.
     #[arg(long, default_value = "car")]

@@ -148,7 +148,7 @@ fn bad_psd_options_are_refused_naming_the_flag() {
     let cases: &[(&str, &str, &str)] = &[
         ("--bias-psd-time", "-5 s", "> 0"),
         ("--bias-psd-time", "0 s", "> 0"),
-        ("--bias-psd-time", "1000 m", "unknown unit"),
+        ("--bias-psd-time", "1000 m", "a duration is needed"),
         (
             "--bias-psd-time",
             "1000 deg/s",

@@ -5,6 +5,7 @@
 mod advisor;
 mod bias_psd;
 mod cli;
+mod datasheet_input;
 mod gnss_linear;
 mod invariants;
 mod mc_reference;
