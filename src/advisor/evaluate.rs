@@ -25,7 +25,7 @@ pub struct SensorReport {
     pub plan: Option<Vec<PlanStep>>,
     /// The worst score over every profile at the plan's point (at most
     /// [`super::search::PLAN_SCORE`], times 1 + NEGLIGIBLE_GAIN for each of
-    /// the (at most four) negligible reductions dropped).
+    /// the (at most five) negligible reductions dropped).
     pub plan_score: Option<f64>,
 }
 
@@ -108,7 +108,9 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
         let mut score = plan
             .as_ref()
             .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
-        if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE * (1.0 + NEGLIGIBLE_GAIN).powi(4)) {
+        if binding.len() < profiles.len()
+            && score.is_some_and(|s| s > PLAN_SCORE * (1.0 + NEGLIGIBLE_GAIN).powi(CALIBRATABLE.len() as i32))
+        {
             plan = combined_plan(judge, &profiles, &sds);
             score = plan
                 .as_ref()

@@ -13,16 +13,18 @@ pub enum Parameter {
     GyroBias,
     AccelBias,
     AccelHigherOrder,
+    GyroGSensitivity,
     GyroHigherOrder,
     GyroNoise,
     AccelNoise,
 }
 
 impl Parameter {
-    pub const ALL: [Parameter; 6] = [
+    pub const ALL: [Parameter; 7] = [
         Parameter::GyroBias,
         Parameter::AccelBias,
         Parameter::AccelHigherOrder,
+        Parameter::GyroGSensitivity,
         Parameter::GyroHigherOrder,
         Parameter::GyroNoise,
         Parameter::AccelNoise,
@@ -33,6 +35,7 @@ impl Parameter {
             Parameter::GyroBias => "gyro_bias",
             Parameter::AccelBias => "accel_bias",
             Parameter::AccelHigherOrder => "accel_higher_order",
+            Parameter::GyroGSensitivity => "gyro_g_sensitivity",
             Parameter::GyroHigherOrder => "gyro_higher_order",
             Parameter::GyroNoise => "gyro_noise",
             Parameter::AccelNoise => "accel_noise",
@@ -45,6 +48,7 @@ impl Parameter {
             Parameter::GyroBias => ("deg/s", 1.0 / DEG_TO_RAD),
             Parameter::AccelBias => ("mg", 1e3 / G_0),
             Parameter::AccelHigherOrder | Parameter::GyroHigherOrder => ("%", 100.0),
+            Parameter::GyroGSensitivity => ("deg/s/g", G_0 / DEG_TO_RAD),
             Parameter::GyroNoise => ("deg/s/rtHz", 1.0 / DEG_TO_RAD),
             Parameter::AccelNoise => ("ug/rtHz", 1e6 / G_0),
         }
@@ -58,13 +62,15 @@ impl Parameter {
             Parameter::AccelBias => s.accel_bias.max(),
             Parameter::AccelHigherOrder => s.accel_ho.scale_factor.max(s.accel_ho.cross_axis),
             Parameter::GyroHigherOrder => s.gyro_ho.scale_factor.max(s.gyro_ho.cross_axis),
+            Parameter::GyroGSensitivity => s.gyro_ho.g_sensitivity,
             Parameter::GyroNoise => s.gyro_noise,
             Parameter::AccelNoise => s.accel_noise,
         }
     }
 
-    /// `s` with this parameter multiplied by `k` (higher-order errors move
-    /// together: scale factor, cross-axis and, for gyros, g-sensitivity).
+    /// `s` with this parameter multiplied by `k` (a sensor's scale factor
+    /// and cross-axis move together; the gyro g-sensitivity, whose remedy
+    /// differs, on its own).
     pub fn scaled(self, s: &ErrorSds, k: f64) -> ErrorSds {
         let mut o = *s;
         match self {
@@ -77,8 +83,8 @@ impl Parameter {
             Parameter::GyroHigherOrder => {
                 o.gyro_ho.scale_factor *= k;
                 o.gyro_ho.cross_axis *= k;
-                o.gyro_ho.g_sensitivity *= k;
             }
+            Parameter::GyroGSensitivity => o.gyro_ho.g_sensitivity *= k,
             Parameter::GyroNoise => o.gyro_noise *= k,
             Parameter::AccelNoise => o.accel_noise *= k,
         }
@@ -97,8 +103,11 @@ impl Parameter {
             Parameter::AccelHigherOrder => {
                 "six static orientations of a cuboid case: accelerometer scale factors; cross-axis needs a fixture with known alignment"
             }
+            Parameter::GyroGSensitivity => {
+                "six static orientations (or a tilt test) observe the gyro's g-dependent bias: a rate offset proportional to specific force"
+            }
             Parameter::GyroHigherOrder => {
-                "rotations about given axes in a given order, or a rate table: gyro scale factors and cross-coupling; six static orientations give the g-dependent errors"
+                "rotations about given axes in a given order, or a rate table: gyro scale factors and cross-coupling"
             }
             Parameter::GyroNoise => {
                 "noise cannot be calibrated out: choose a quieter gyro or average an array of sensors"
@@ -115,7 +124,8 @@ impl Parameter {
             Parameter::GyroBias => 0,
             Parameter::AccelBias => 1,
             Parameter::AccelHigherOrder => 2,
-            Parameter::GyroHigherOrder => 3,
+            Parameter::GyroGSensitivity => 3,
+            Parameter::GyroHigherOrder => 4,
             Parameter::GyroNoise | Parameter::AccelNoise => 9,
         }
     }
@@ -240,6 +250,47 @@ pub struct Advice {
     pub factor: Option<f64>,
     /// Whether the limit is a lower bound (margin search capped).
     pub capped: bool,
+    /// For a higher-order limit of a failing sensor: which of its errors
+    /// binds ("scale factor", "cross-axis" or both), so the right fixture
+    /// is asked for.
+    pub binding: Option<&'static str>,
+}
+
+/// Which of a higher-order parameter's two errors binds at its limit
+/// (multiplier `k`): each is put back to its datasheet value in turn with
+/// the other at the limit; the one that then fails binds.
+pub fn binding_component(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    k: f64,
+) -> Option<&'static str> {
+    let at = param.scaled(sds, k);
+    let (sf_back, cross_back) = match param {
+        Parameter::AccelHigherOrder => {
+            let mut a = at;
+            a.accel_ho.scale_factor = sds.accel_ho.scale_factor;
+            let mut b = at;
+            b.accel_ho.cross_axis = sds.accel_ho.cross_axis;
+            (a, b)
+        }
+        Parameter::GyroHigherOrder => {
+            let mut a = at;
+            a.gyro_ho.scale_factor = sds.gyro_ho.scale_factor;
+            let mut b = at;
+            b.gyro_ho.cross_axis = sds.gyro_ho.cross_axis;
+            (a, b)
+        }
+        _ => return None,
+    };
+    let sf_binds = !passes_all(judge, profiles, &sf_back);
+    let cross_binds = !passes_all(judge, profiles, &cross_back);
+    match (sf_binds, cross_binds) {
+        (true, false) => Some("scale factor"),
+        (false, true) => Some("cross-axis"),
+        _ => Some("scale factor and cross-axis"),
+    }
 }
 
 /// Advice for every parameter: limits for a failing sensor (ordered: those
@@ -258,6 +309,10 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 limit: k.map(|k| current * k),
                 factor: k.map(|k| 1.0 / k),
                 capped: k == Some(MAX_MARGIN),
+                binding: match k {
+                    Some(k) if !passes_now => binding_component(judge, profiles, sds, p, k),
+                    _ => None,
+                },
             }
         })
         .collect();
@@ -266,12 +321,16 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
 }
 
 /// The parameters pre-calibration can reduce, cheapest remedy first.
-pub const CALIBRATABLE: [Parameter; 4] = [
+pub const CALIBRATABLE: [Parameter; 5] = [
     Parameter::GyroBias,
     Parameter::AccelBias,
     Parameter::AccelHigherOrder,
+    Parameter::GyroGSensitivity,
     Parameter::GyroHigherOrder,
 ];
+
+/// Number of calibratable parameters.
+const NC: usize = CALIBRATABLE.len();
 
 /// One step of a combined plan: bring `parameter` from `current` to
 /// `target` (display units).
@@ -285,7 +344,7 @@ pub struct PlanStep {
 }
 
 /// `sds` with each calibratable parameter i multiplied by `k[i]`.
-fn scaled_all(sds: &ErrorSds, k: &[f64; 4]) -> ErrorSds {
+fn scaled_all(sds: &ErrorSds, k: &[f64; NC]) -> ErrorSds {
     CALIBRATABLE.iter().zip(k).fold(*sds, |s, (p, &ki)| p.scaled(&s, ki))
 }
 
@@ -332,16 +391,16 @@ pub fn plan_point(sds: &ErrorSds, plan: &[PlanStep]) -> ErrorSds {
 /// None when even a 1e-4 common factor does not reach the margin (the
 /// noise alone fails: a quieter sensor or an array is needed).
 pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
-    let score = |k: &[f64; 4]| worst_score(judge, profiles, &scaled_all(sds, k));
-    let ok = |k: &[f64; 4]| score(k) <= PLAN_SCORE;
+    let score = |k: &[f64; NC]| worst_score(judge, profiles, &scaled_all(sds, k));
+    let ok = |k: &[f64; NC]| score(k) <= PLAN_SCORE;
     // Common factor c: largest with ok([c; 4]), to RESOLUTION.
     let (mut lo, mut hi) = (MIN_FACTOR, 1.0);
-    if !ok(&[lo; 4]) {
+    if !ok(&[lo; NC]) {
         return None;
     }
     let mut probe = 0.1;
     while probe > MIN_FACTOR {
-        if ok(&[probe; 4]) {
+        if ok(&[probe; NC]) {
             lo = probe;
             break;
         }
@@ -350,19 +409,19 @@ pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> 
     }
     while hi / lo > RESOLUTION {
         let mid = (lo * hi).sqrt();
-        if ok(&[mid; 4]) { lo = mid } else { hi = mid }
+        if ok(&[mid; NC]) { lo = mid } else { hi = mid }
     }
-    let mut k = [lo; 4];
+    let mut k = [lo; NC];
     // What undoing each reduction alone costs at the common point; the
     // cheapest to undo is relaxed first (ties: the dearer remedy first).
-    let harm: Vec<f64> = (0..4)
+    let harm: Vec<f64> = (0..NC)
         .map(|i| {
             let mut trial = k;
             trial[i] = 1.0;
             score(&trial)
         })
         .collect();
-    let mut order = [3, 2, 1, 0];
+    let mut order: [usize; NC] = std::array::from_fn(|i| NC - 1 - i);
     order.sort_by(|&a, &b| harm[a].total_cmp(&harm[b]));
     for i in order {
         let (mut a, mut b) = (k[i], 1.0);
@@ -381,7 +440,7 @@ pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> 
     }
     // Reductions that do not move the score are not asked for.
     let mut worst = score(&k);
-    for i in 0..4 {
+    for i in 0..NC {
         if k[i] < 1.0 {
             let mut trial = k;
             trial[i] = 1.0;

@@ -276,6 +276,10 @@ pub struct PointResult {
     pub pass: bool,
     /// The worst state's score (infinite if no run completed).
     pub score: f64,
+    /// Its standard error over runs (grouped jackknife,
+    /// [`crate::mc::score::score_spread`]); None when a run diverged or
+    /// there are fewer than 10 runs.
+    pub score_se: Option<f64>,
     pub worst: StateScore,
     pub states: [StateScore; N_STATES],
     pub diverged_runs: usize,
@@ -345,6 +349,13 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         }
     }
     let w = worst(&states);
+    let score_se = if diverged_runs == 0 {
+        let errors: Vec<&[[f64; N_STATES]]> = records.iter().map(|r| r.errors.as_slice()).collect();
+        let sigmas: Vec<&[[f64; N_STATES]]> = records.iter().map(|r| r.sigmas.as_slice()).collect();
+        crate::mc::score::score_spread(&errors, &sigmas, &states)
+    } else {
+        None
+    };
     let times = prep
         .geometry
         .epoch_indices()
@@ -357,6 +368,7 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         seed: spec.seed,
         pass: diverged_runs == 0 && w.score <= crate::mc::score::THRESHOLD,
         score: w.score,
+        score_se,
         worst: w,
         states,
         diverged_runs,

@@ -74,6 +74,83 @@ pub fn worst(states: &[StateScore; N_STATES]) -> StateScore {
     w
 }
 
+/// Groups of the delete-a-group jackknife behind [`score_spread`].
+pub const JACKKNIFE_GROUPS: usize = 10;
+
+/// The standard error of the point's score over runs, by a delete-a-group
+/// jackknife: the runs are cut into [`JACKKNIFE_GROUPS`] contiguous
+/// groups (by run index, so the answer does not depend on threads), the
+/// worst-state score recomputed with each group left out, and
+/// SE = sqrt((G-1)/G sum (s_g - mean)^2) (Efron & Tibshirani, *An
+/// Introduction to the Bootstrap*, 1993, §11.5). Only states whose full
+/// score is within [`SPREAD_STATES`] of the worst can become the worst
+/// when a tenth of the runs is left out, so only they are recomputed.
+///
+/// `errors[r][epoch][state]` and `sigmas[r][epoch][state]` are the
+/// completed runs in run order; `scores` their full per-state scores.
+/// None with fewer runs than groups.
+pub fn score_spread(
+    errors: &[&[[f64; N_STATES]]],
+    sigmas: &[&[[f64; N_STATES]]],
+    scores: &[StateScore; N_STATES],
+) -> Option<f64> {
+    let n = errors.len();
+    let g = JACKKNIFE_GROUPS;
+    if n < g {
+        return None;
+    }
+    let k = errors[0].len();
+    let top = worst(scores).score;
+    if !top.is_finite() {
+        return None;
+    }
+    let states: Vec<usize> = (0..N_STATES)
+        .filter(|&i| scores[i].score >= top / SPREAD_STATES)
+        .collect();
+    // Per group and candidate state: sums of squared errors and sigmas per epoch.
+    let ns = states.len();
+    let mut sq = vec![0.0; g * ns * k];
+    let mut sg = vec![0.0; g * ns * k];
+    let mut count = [0usize; JACKKNIFE_GROUPS];
+    for (r, (e, s)) in errors.iter().zip(sigmas).enumerate() {
+        let grp = r * g / n;
+        count[grp] += 1;
+        for (j, &i) in states.iter().enumerate() {
+            let base = (grp * ns + j) * k;
+            for t in 0..k {
+                sq[base + t] += e[t][i] * e[t][i];
+                sg[base + t] += s[t][i];
+            }
+        }
+    }
+    let mut ratios = vec![0.0; k];
+    let thetas: Vec<f64> = (0..g)
+        .map(|leave| {
+            let m = (n - count[leave]) as f64;
+            let mut w: f64 = 0.0;
+            for j in 0..ns {
+                for (t, r) in ratios.iter_mut().enumerate() {
+                    let (mut a, mut b) = (0.0, 0.0);
+                    for grp in (0..g).filter(|&x| x != leave) {
+                        a += sq[(grp * ns + j) * k + t];
+                        b += sg[(grp * ns + j) * k + t];
+                    }
+                    *r = ratio((a / m).sqrt(), b / m);
+                }
+                w = w.max(order_statistic_95(&mut ratios));
+            }
+            w
+        })
+        .collect();
+    let mean = thetas.iter().sum::<f64>() / g as f64;
+    let var = thetas.iter().map(|t| (t - mean).powi(2)).sum::<f64>() * (g - 1) as f64 / g as f64;
+    var.is_finite().then(|| var.sqrt())
+}
+
+/// States scoring at least the worst divided by this are recomputed by
+/// [`score_spread`].
+pub const SPREAD_STATES: f64 = 1.5;
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -251,3 +251,38 @@ fn an_array_divides_every_sd_by_sqrt_n() {
         "averaged quantization error shrinks like noise"
     );
 }
+
+#[test]
+fn the_score_spread_matches_the_scatter_over_seeds() {
+    // Issue 9 §2: the score's standard error (grouped jackknife over runs)
+    // must describe how much another seed moves it. 12 seeds of 100 runs
+    // at points near the pass line; the SD of the 12 scores against the
+    // mean jackknife SE. With 11 degrees of freedom the sample SD lies
+    // within [0.5, 2] of the true SD with probability above 99 %; the
+    // bound below is that, widened to [0.45, 2.2] for the SE's own scatter.
+    for (name, accel_mg, gyro_dph) in [
+        ("car", 10.0, 300.0),
+        ("car", 10.0, 5400.0),
+        ("quadcopter", 10.0, 6840.0),
+    ] {
+        let prep = prepared(name);
+        let (mut scores, mut ses) = (Vec::new(), Vec::new());
+        for seed in 1..=12 {
+            let r = run_point(&prep, &spec(accel_mg, gyro_dph, 100, seed));
+            assert_eq!(r.diverged_runs, 0);
+            scores.push(r.score);
+            ses.push(r.score_se.expect("100 runs, none diverged: a spread"));
+        }
+        let mean = scores.iter().sum::<f64>() / 12.0;
+        let sd = (scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / 11.0).sqrt();
+        let se = ses.iter().sum::<f64>() / 12.0;
+        eprintln!(
+            "{name}: mean score {mean:.3}, SD over seeds {sd:.4}, mean jackknife SE {se:.4}, ratio {:.2}",
+            sd / se
+        );
+        assert!(
+            (0.45..=2.2).contains(&(sd / se)),
+            "{name}: SD over seeds {sd} vs jackknife SE {se}"
+        );
+    }
+}

@@ -160,6 +160,7 @@ fn human(param: Parameter, v: f64) -> String {
     match param {
         GyroBias if v < 0.1 => format!("{} deg/h", g(v * 3600.0)),
         GyroNoise if v < 1e-3 => format!("{} deg/rth", g(v * 60.0)),
+        GyroGSensitivity if v < 0.01 => format!("{} deg/h/g", g(v * 3600.0)),
         p => format!("{} {}", g(v), p.unit().0),
     }
 }
