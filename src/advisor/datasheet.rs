@@ -153,20 +153,35 @@ impl Datasheet {
     /// typical value; None when nothing is missing or the typical values
     /// are the favourable ones.
     pub fn typical_sds(&self) -> Option<ErrorSds> {
+        self.missing
+            .iter()
+            .any(|m| m.typical != m.favourable)
+            .then(|| self.sds_with_missing(1.0))
+    }
+
+    /// The single-triad SDs with every missing figure a fraction `t` of
+    /// the way (in log space) from its favourable (0) to its typical (1)
+    /// value.
+    pub fn sds_with_missing(&self, t: f64) -> ErrorSds {
         let mut s = self.sds;
-        let mut differs = false;
         for m in &self.missing {
-            differs |= m.typical != m.favourable;
+            let v = self.missing_at(m, t);
             match m.field {
-                "accelerometer.scale_factor" => s.accel_ho.scale_factor = m.typical,
-                "accelerometer.cross_axis" => s.accel_ho.cross_axis = m.typical,
-                "gyroscope.scale_factor" => s.gyro_ho.scale_factor = m.typical,
-                "gyroscope.cross_axis" => s.gyro_ho.cross_axis = m.typical,
-                "gyroscope.g_sensitivity" => s.gyro_ho.g_sensitivity = m.typical,
+                "accelerometer.scale_factor" => s.accel_ho.scale_factor = v,
+                "accelerometer.cross_axis" => s.accel_ho.cross_axis = v,
+                "gyroscope.scale_factor" => s.gyro_ho.scale_factor = v,
+                "gyroscope.cross_axis" => s.gyro_ho.cross_axis = v,
+                "gyroscope.g_sensitivity" => s.gyro_ho.g_sensitivity = v,
                 _ => {}
             }
         }
-        differs.then_some(s)
+        s
+    }
+
+    /// A missing figure's value a fraction `t` of the way from favourable
+    /// to typical (log space).
+    pub fn missing_at(&self, m: &Missing, t: f64) -> f64 {
+        m.favourable * (m.typical / m.favourable).powf(t)
     }
 
     /// The unit the user wrote `field` in.

@@ -1,13 +1,45 @@
 //! A sensor (or array) judged on every profile, with its advice: the
 //! advisor's answer as a value, rendered by the command line's reports.
 
-use super::datasheet::Datasheet;
+use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::search::{
     Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, advise, array_needed, combined_plan,
     passes_all, plan_point, worst_score,
 };
 use crate::mc::point::ErrorSds;
+
+/// How much of the advice to work out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// Verdicts, limits, the combined plan and the smallest array.
+    Full,
+    /// Verdicts only (`--no-advice`): no searches.
+    VerdictsOnly,
+}
+
+/// The verdict at the unfavourable end of what a datasheet leaves out:
+/// every missing figure at its grade's typical value.
+#[derive(Clone, Debug)]
+pub struct TypicalOutcome {
+    pub results: Vec<(String, Judgement)>,
+    /// When the favourable assumption passes and the typical one fails:
+    /// each missing figure at the largest common step (in log space, from
+    /// favourable towards typical) that still passes every profile; the
+    /// verdict is "pass only if" they are at most these (SI).
+    pub pass_only_if: Option<Vec<(Missing, f64)>>,
+}
+
+impl TypicalOutcome {
+    pub fn pass(&self) -> bool {
+        self.results.iter().all(|(_, j)| j.pass)
+    }
+}
+
+/// Bisection steps on the favourable-to-typical span (a consumer gyro's
+/// scale factor spans 0.03 % to 0.5 %, a factor 17: five steps resolve it
+/// to 9 %, the limits' resolution).
+const TYPICAL_STEPS: usize = 5;
 
 /// One sensor (or array) judged on every profile asked for.
 #[derive(Clone, Debug)]
@@ -27,6 +59,9 @@ pub struct SensorReport {
     /// [`super::search::PLAN_SCORE`], times 1 + NEGLIGIBLE_GAIN for each of
     /// the (at most five) negligible reductions dropped).
     pub plan_score: Option<f64>,
+    /// For a datasheet that leaves figures out (and is not tactical grade):
+    /// the verdict at typical values for its grade.
+    pub typical: Option<TypicalOutcome>,
 }
 
 impl SensorReport {
@@ -44,14 +79,23 @@ impl SensorReport {
 /// smallest array that passes, searched once for the sensor from size 1
 /// up, reusing the verdicts at the sizes asked. `each` is told of every
 /// stage (for progress reporting).
-pub fn evaluate_sizes(judge: &dyn Judge, sheet: &Datasheet, sizes: &[u32], each: &dyn Fn(&str)) -> Vec<SensorReport> {
+pub fn evaluate_sizes(
+    judge: &dyn Judge,
+    sheet: &Datasheet,
+    sizes: &[u32],
+    scope: Scope,
+    each: &dyn Fn(&str),
+) -> Vec<SensorReport> {
     let mut reports: Vec<SensorReport> = sizes
         .iter()
         .map(|&n| {
             each(&format!("{} (array of {n})", sheet.name));
-            evaluate(judge, sheet, n)
+            evaluate(judge, sheet, n, scope)
         })
         .collect();
+    if scope == Scope::VerdictsOnly {
+        return reports;
+    }
     each(&format!("{} (smallest passing array)", sheet.name));
     let known: Vec<(u32, bool)> = reports.iter().map(|r| (r.array, r.pass())).collect();
     let needed = array_needed(judge, &judge.profiles(), &sheet.sds, &known);
@@ -61,13 +105,53 @@ pub fn evaluate_sizes(judge: &dyn Judge, sheet: &Datasheet, sizes: &[u32], each:
     reports
 }
 
+/// The verdict with the missing figures at their typical values, and
+/// where a pass at the favourable ones turns into a fail.
+fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, scope: Scope) -> Option<TypicalOutcome> {
+    let typical = sheet.typical_sds()?.array(n);
+    let profiles = judge.profiles();
+    let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &typical))).collect();
+    let typical_passes = results.iter().all(|(_, j)| j.pass);
+    let pass_only_if = (pass && !typical_passes && scope == Scope::Full).then(|| {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..TYPICAL_STEPS {
+            let mid = 0.5 * (lo + hi);
+            if passes_all(judge, &profiles, &sheet.sds_with_missing(mid).array(n)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        sheet
+            .missing
+            .iter()
+            .filter(|m| m.typical != m.favourable)
+            .map(|m| (m.clone(), sheet.missing_at(m, lo)))
+            .collect()
+    });
+    Some(TypicalOutcome { results, pass_only_if })
+}
+
 /// Judge `sheet` at array size `n` and work out the advice (without
 /// `array_needed`, which [`evaluate_sizes`] adds).
-pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
+pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> SensorReport {
     let profiles = judge.profiles();
     let sds = sheet.sds.array(n);
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &sds))).collect();
     let pass = results.iter().all(|(_, j)| j.pass);
+    let typical = typical_outcome(judge, sheet, n, pass, scope);
+    if scope == Scope::VerdictsOnly {
+        return SensorReport {
+            sheet: sheet.clone(),
+            array: n,
+            results,
+            advice: Vec::new(),
+            array_needed: None,
+            plan: None,
+            plan_score: None,
+            typical,
+        };
+    }
     // Limits must hold on every profile. A failing sensor's are searched on
     // its failing profiles first (fewer points), then checked on all.
     let binding: Vec<String> = if pass {
@@ -126,5 +210,6 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32) -> SensorReport {
         array_needed: None,
         plan,
         plan_score,
+        typical,
     }
 }

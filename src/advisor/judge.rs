@@ -12,8 +12,25 @@ pub struct Judgement {
     pub score: f64,
     pub worst_state: &'static str,
     pub diverged_runs: usize,
+    /// The score's standard error over runs, where known (None when a run
+    /// diverged).
+    pub spread: Option<f64>,
     /// "monte-carlo" or "table".
     pub method: &'static str,
+}
+
+impl Judgement {
+    /// A verdict another seed could turn: the pass line lies within two
+    /// standard errors of the score (about a 95 % interval), or the point
+    /// fails only by one or two diverged runs while the others pass
+    /// (another seed may have none).
+    pub fn marginal(&self) -> bool {
+        let line = crate::mc::score::THRESHOLD;
+        match self.spread {
+            Some(se) if self.diverged_runs == 0 => (self.score - line).abs() <= 2.0 * se,
+            _ => (1..=2).contains(&self.diverged_runs) && self.score <= line,
+        }
+    }
 }
 
 /// Something that can judge a point on a named profile.
@@ -59,6 +76,7 @@ impl Judge for MonteCarloJudge {
             score: r.score,
             worst_state: r.worst.name,
             diverged_runs: r.diverged_runs,
+            spread: r.score_se,
             method: "monte-carlo",
         }
     }

@@ -13,7 +13,7 @@ pub mod evaluate;
 pub mod judge;
 pub mod search;
 
-pub use evaluate::{SensorReport, evaluate, evaluate_sizes};
+pub use evaluate::{Scope, SensorReport, TypicalOutcome, evaluate, evaluate_sizes};
 pub use judge::{Judge, Judgement, MonteCarloJudge};
 pub use search::{
     Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, advise, array_needed,

@@ -42,6 +42,32 @@ impl Parameter {
         }
     }
 
+    /// The datasheet field whose unit the parameter is shown in.
+    pub fn datasheet_field(self) -> &'static str {
+        match self {
+            Parameter::GyroBias => "gyroscope.bias",
+            Parameter::AccelBias => "accelerometer.bias",
+            Parameter::AccelHigherOrder => "accelerometer.scale_factor",
+            Parameter::GyroGSensitivity => "gyroscope.g_sensitivity",
+            Parameter::GyroHigherOrder => "gyroscope.scale_factor",
+            Parameter::GyroNoise => "gyroscope.noise",
+            Parameter::AccelNoise => "accelerometer.noise",
+        }
+    }
+
+    /// In words, for reports.
+    pub fn words(self) -> &'static str {
+        match self {
+            Parameter::GyroBias => "gyro bias",
+            Parameter::AccelBias => "accelerometer bias",
+            Parameter::AccelHigherOrder => "accelerometer scale factor and cross-axis",
+            Parameter::GyroGSensitivity => "gyro g-sensitivity",
+            Parameter::GyroHigherOrder => "gyro scale factor and cross-axis",
+            Parameter::GyroNoise => "gyro noise",
+            Parameter::AccelNoise => "accelerometer noise",
+        }
+    }
+
     /// Display unit and SI-to-display factor.
     pub fn unit(self) -> (&'static str, f64) {
         match self {

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
-use crate::advisor::{MonteCarloJudge, SensorReport, evaluate_sizes};
+use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::RunOptions;
-use crate::cli::report::check::{json_report, markdown_report, table_report};
+use crate::cli::report::check::{RunInfo, json_report, markdown_report, table_report};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::PreparedProfile;
 use crate::motion::builtin;
@@ -59,6 +59,26 @@ pub struct CheckArgs {
     /// Report format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: ReportFormat,
+    /// Verdicts only: no limits, plan or array search (much faster).
+    #[arg(long)]
+    pub no_advice: bool,
+}
+
+/// Monte Carlo points a sensor's evaluation at one array size is expected
+/// to take, for the progress bar's estimate: the verdict, the verdict at
+/// typical values of missing figures, and, with advice, about seven
+/// points per parameter and profile, the binding checks and the plan.
+fn points_estimate(profiles: usize, sheet: &Datasheet, sizes: usize, scope: Scope) -> u64 {
+    let p = profiles as u64;
+    let typical = if sheet.typical_sds().is_some() { p } else { 0 };
+    let per_size = p
+        + typical
+        + match scope {
+            Scope::Full => 7 * 7 * p + 4 * p + 30,
+            Scope::VerdictsOnly => 0,
+        };
+    let array = if scope == Scope::Full { 8 * p } else { 0 };
+    per_size * sizes as u64 + array
 }
 
 /// Read every datasheet, reporting the problems of all of them at once.
@@ -132,12 +152,25 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         .iter()
         .map(|n| PreparedProfile::new(n, &builtin::builtin(n).expect("built-in").render()))
         .collect::<Result<Vec<_>>>()?;
-    // A spinner with a count: the number of points bisection needs is not
-    // known in advance. indicatif hides it when stderr is not a terminal.
-    let bar = indicatif::ProgressBar::new_spinner();
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} Monte Carlo points ({per_sec}), {elapsed}")
-    {
+    let scope = if args.no_advice {
+        Scope::VerdictsOnly
+    } else {
+        Scope::Full
+    };
+    // The number of points bisection needs is known only roughly: the bar
+    // shows an estimate (and its ETA), grown if the work runs past it.
+    // indicatif hides it when stderr is not a terminal.
+    let estimate: u64 = sheets
+        .iter()
+        .map(|s| {
+            let sizes = arrays.as_ref().map_or(1, Vec::len);
+            points_estimate(names.len(), s, sizes, scope)
+        })
+        .sum();
+    let bar = indicatif::ProgressBar::new(estimate.max(1));
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({per_sec}), {elapsed}, about {eta} left",
+    ) {
         bar.set_style(style);
     }
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
@@ -148,26 +181,47 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         runs,
         seed,
         tuning,
-        on_point: Some(Box::new(move || counter.inc(1))),
+        on_point: Some(Box::new(move || {
+            counter.inc(1);
+            if counter.length().is_some_and(|l| counter.position() >= l) {
+                counter.inc_length(counter.position() / 10 + 1);
+            }
+        })),
     };
     let mut reports = Vec::new();
     for sheet in &sheets {
         let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-        reports.extend(evaluate_sizes(&judge, sheet, &sizes, &|stage| {
+        reports.extend(evaluate_sizes(&judge, sheet, &sizes, scope, &|stage| {
             bar.set_message(stage.to_string())
         }));
     }
     bar.finish_and_clear();
+    let info = RunInfo {
+        runs,
+        seed,
+        mode: match args.mode {
+            JudgeMode::Auto => "auto",
+            JudgeMode::Table => "table",
+            JudgeMode::Fresh => "fresh",
+        },
+        method: match args.mode {
+            JudgeMode::Fresh => "fresh Monte Carlo",
+            _ => "fresh Monte Carlo (the boundary table is not built yet)",
+        },
+        profiles: names.iter().map(|n| n.to_string()).collect(),
+        tuning,
+        scope,
+    };
     match args.format {
-        ReportFormat::Table => print!("{}", table_report(&reports, &tuning)),
-        ReportFormat::Markdown => print!("{}", markdown_report(&reports, &tuning)),
+        ReportFormat::Table => print!("{}", table_report(&reports, &info)),
+        ReportFormat::Markdown => print!("{}", markdown_report(&reports, &info)),
         ReportFormat::Json => {
-            let text = serde_json::to_string_pretty(&json_report(&reports, &tuning))
+            let text = serde_json::to_string_pretty(&json_report(&reports, &info))
                 .map_err(|e| Error::new("<stdout>", e.to_string()))?;
             println!("{text}");
         }
         ReportFormat::Yaml => {
-            let text = serde_saphyr::to_string(&json_report(&reports, &tuning))
+            let text = serde_saphyr::to_string(&json_report(&reports, &info))
                 .map_err(|e| Error::new("<stdout>", e.to_string()))?;
             print!("{text}");
         }

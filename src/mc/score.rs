@@ -12,6 +12,21 @@ pub const STATE_NAMES: [&str; N_STATES] = [
     "bg_y", "bg_z",
 ];
 
+/// A state in words: what the filter estimates there (Groves' ECEF
+/// loosely-coupled filter: attitude, velocity and position errors in ECEF
+/// axes, sensor biases in body axes).
+pub fn state_words(name: &str) -> String {
+    let (kind, axis) = name.split_once('_').unwrap_or((name, ""));
+    match kind {
+        "att" => format!("attitude about ECEF {axis}"),
+        "vel" => format!("ECEF {axis} velocity"),
+        "pos" => format!("ECEF {axis} position"),
+        "ba" => format!("{axis} accelerometer bias"),
+        "bg" => format!("{axis} gyro bias"),
+        _ => name.to_string(),
+    }
+}
+
 /// The pass threshold on RMSE / sigma.
 pub const THRESHOLD: f64 = 2.0;
 /// The largest fraction of epochs allowed above the threshold.

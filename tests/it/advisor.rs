@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use imucheck::advisor::datasheet::Datasheet;
-use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, limit_factor};
+use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, Scope, limit_factor};
 use imucheck::mc::montecarlo::PreparedProfile;
 use imucheck::mc::point::{BiasPsdTuning, Level};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
@@ -173,7 +173,7 @@ fn report_formats_and_exit_status() {
             assert!(s.get(key).is_some(), "{key}");
         }
         assert_eq!(s["results"][0]["method"], "monte-carlo");
-        assert_eq!(s["advice"].as_array().unwrap().len(), 6);
+        assert_eq!(s["advice"].as_array().unwrap().len(), 7);
         for a in s["advice"].as_array().unwrap() {
             let p = a["parameter"].as_str().unwrap();
             assert!(
@@ -181,6 +181,7 @@ fn report_formats_and_exit_status() {
                     "gyro_bias",
                     "accel_bias",
                     "accel_higher_order",
+                    "gyro_g_sensitivity",
                     "gyro_higher_order",
                     "gyro_noise",
                     "accel_noise"
@@ -189,6 +190,20 @@ fn report_formats_and_exit_status() {
             );
         }
     }
+    // Issue 9 §2: every format records how its verdicts were made, so a
+    // 30-run exploration cannot pass for a 100-run verdict.
+    let run = &v["run"];
+    assert_eq!(
+        (&run["runs"], &run["seed"], &run["mode"], &run["version"]),
+        (
+            &serde_json::json!(30),
+            &serde_json::json!(1),
+            &serde_json::json!("auto"),
+            &serde_json::json!(env!("CARGO_PKG_VERSION"))
+        )
+    );
+    assert_eq!(run["profiles"], serde_json::json!(["car"]));
+    assert_eq!(run["method"], "fresh Monte Carlo (the boundary table is not built yet)");
     assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
     assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
     let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
@@ -197,11 +212,27 @@ fn report_formats_and_exit_status() {
             && md.contains("## InvenSense MPU-9150")
     );
     assert!(md.contains("Assumptions:") && md.contains("depends on this assumption"));
+    let made = format!(
+        "imucheck {}: fresh Monte Carlo (the boundary table is not built yet), 30 runs per point, seed 1, --mode auto, profiles car",
+        env!("CARGO_PKG_VERSION")
+    );
+    let tuning = "filter tuning: bias random-walk PSDs (bias SD)^2 / T_b per axis, T_b = 1000 s";
+    assert!(md.contains(&made) && md.contains(tuning), "{md}");
     let yaml = check(&[&common[..], &["--format", "yaml"]].concat());
     let y: serde_json::Value = serde_saphyr::from_slice(&yaml.stdout).unwrap();
     assert_eq!(y["sensors"][1]["verdict"], "fail");
+    assert_eq!(
+        (&y["run"]["runs"], &y["run"]["seed"]),
+        (&serde_json::json!(30), &serde_json::json!(1))
+    );
     let table = String::from_utf8(check(&[&common[..], &["--format", "table"]].concat()).stdout).unwrap();
     assert!(table.contains("Honeywell HG1700") && table.contains("PASS") && table.contains("FAIL"));
+    assert!(table.contains(&made) && table.contains(tuning) && table.contains("passes iff score <= 2"));
+    // The limiting state in words, and 1-sigma values labelled.
+    assert!(
+        table.contains("gyro bias (bg_") && table.contains("current (1σ)"),
+        "{table}"
+    );
     // A passing sensor alone exits 0; `check` may be named or not.
     assert_eq!(
         check(&["check", "datasheets/hg1700.yaml", "--profile", "car", "--runs", "30"])
@@ -302,6 +333,7 @@ fn verdict(pass: bool) -> imucheck::advisor::Judgement {
         score: if pass { 1.0 } else { 3.0 },
         worst_state: "bg_z",
         diverged_runs: 0,
+        spread: None,
         method: "monte-carlo",
     }
 }
@@ -346,7 +378,7 @@ fn array_needed_is_the_smallest_passing_size_whatever_was_asked() {
         asked: 0.into(),
     };
     let profiles = judge.profiles();
-    let reports = evaluate_sizes(&judge, &sheet, &[1, 2, 4, 64], &|_| {});
+    let reports = evaluate_sizes(&judge, &sheet, &[1, 2, 4, 64], Scope::Full, &|_| {});
     let answers: Vec<(u32, bool, Option<u32>)> = reports.iter().map(|r| (r.array, r.pass(), r.array_needed)).collect();
     assert_eq!(
         answers,
@@ -421,7 +453,7 @@ fn a_noise_limit_does_not_suppress_the_calibration_plan() {
     let path = root().join("datasheets/mpu9150.yaml");
     let sheet = Datasheet::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
     let judge = NoiseOrBiasesJudge { sheet: sheet.sds };
-    let r = evaluate_sizes(&judge, &sheet, &[1], &|_| {}).remove(0);
+    let r = evaluate_sizes(&judge, &sheet, &[1], Scope::Full, &|_| {}).remove(0);
     assert!(!r.pass());
     let limit = |p: Parameter| r.advice.iter().find(|a| a.parameter == p).unwrap().limit;
     assert!(limit(Parameter::GyroNoise).is_some(), "a quieter gyro alone suffices");
@@ -465,7 +497,7 @@ fn limits_and_plans_hold_on_every_profile() {
     let judge = NonMonotoneJudge {
         sheet_gyro_bias: sheet.sds.gyro_bias.amax(),
     };
-    let r = evaluate_sizes(&judge, &sheet, &[1], &|_| {}).remove(0);
+    let r = evaluate_sizes(&judge, &sheet, &[1], Scope::Full, &|_| {}).remove(0);
     let verdicts: Vec<bool> = r.results.iter().map(|(_, j)| j.pass).collect();
     assert_eq!(verdicts, vec![false, true], "fails the car only");
     let car_only = limit_factor(&judge, &["car".into()], &r.sds(), Parameter::GyroBias, false);

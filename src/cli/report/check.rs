@@ -1,14 +1,520 @@
 //! The reports of `imucheck check`: terminal table, Markdown for a design
 //! review, JSON and YAML (interface.md), all rendered from the advisor's
 //! [`SensorReport`] values.
+//!
+//! What a reader needs to not misread a verdict is in every format: how it
+//! was made (tool version, runs, seed, mode, profiles, filter tuning), what
+//! the score means, its spread, whether it is marginal, what was assumed
+//! and how the verdict changes at typical values of what was assumed.
+//! Limits and targets are printed to two significant digits (the searches
+//! resolve 10 %) and rounded down (towards passing); values per sensor, in
+//! the unit the datasheet used.
 
 use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{JsonFilter, finite, g, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
-use crate::advisor::datasheet::MAX_ARRAY;
-use crate::advisor::{Advice, PLAN_SCORE, Parameter, PlanStep, SensorReport};
+use super::{JsonFilter, finite, g, g3, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
+use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
+use crate::advisor::{Advice, Judgement, PLAN_SCORE, Parameter, PlanStep, Scope, SensorReport};
 use crate::mc::point::BiasPsdTuning;
+use crate::mc::score::state_words;
+
+/// How the verdicts of a report were made.
+#[derive(Clone, Debug)]
+pub struct RunInfo {
+    pub runs: usize,
+    pub seed: u64,
+    /// The `--mode` asked for.
+    pub mode: &'static str,
+    /// Where the verdicts came from, in words.
+    pub method: &'static str,
+    pub profiles: Vec<String>,
+    pub tuning: BiasPsdTuning,
+    pub scope: Scope,
+}
+
+impl RunInfo {
+    /// One paragraph for the text reports.
+    fn lines(&self) -> Vec<String> {
+        vec![
+            format!(
+                "imucheck {}: {}, {} runs per point, seed {}, --mode {}, profiles {}{}",
+                env!("CARGO_PKG_VERSION"),
+                self.method,
+                self.runs,
+                self.seed,
+                self.mode,
+                self.profiles.join(", "),
+                if self.scope == Scope::VerdictsOnly {
+                    " (verdicts only, --no-advice)"
+                } else {
+                    ""
+                }
+            ),
+            format!("filter tuning: bias random-walk PSDs {}", psd_rule_text(&self.tuning)),
+            "score: the worst state's 95th-percentile (over filter epochs) of RMSE/sigma; a point passes iff score <= 2. \
+             ± is the score's standard error over runs; a verdict is marginal when 2 lies within two of them \
+             (another seed may turn it)"
+                .into(),
+        ]
+    }
+}
+
+/// `x` rounded down to two significant digits (a limit: towards passing).
+pub fn sig2_down(x: f64) -> f64 {
+    if !x.is_finite() || x <= 0.0 {
+        return x;
+    }
+    let e = x.log10().floor() as i32 - 1;
+    let m = (x / 10f64.powi(e) * (1.0 + 1e-12)).floor();
+    format!("{m}e{e}").parse().unwrap_or(x)
+}
+
+/// `x` to two significant digits (a factor).
+pub fn sig2(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.1e}").parse().unwrap_or(x)
+}
+
+/// `x` without float noise (ten significant digits): the datasheet's own
+/// figures after unit round trips, e.g. 20.000000000000004 -> 20.
+pub fn clean(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.9e}").parse().unwrap_or(x)
+}
+
+/// A value of `param` (in its JSON display unit) in the unit the datasheet
+/// wrote it in, else in a unit for people (gyro biases below 0.1 deg/s in
+/// deg/h, gyro noise below 0.001 deg/s/rtHz in deg/rth).
+fn as_written(param: Parameter, v: f64, sheet: &Datasheet) -> (f64, String) {
+    if let Some(w) = sheet.written(param.datasheet_field()) {
+        return (v / param.unit().1 / w.to_si, w.unit.clone());
+    }
+    use Parameter::*;
+    match param {
+        GyroBias if v < 0.1 => (v * 3600.0, "deg/h".into()),
+        GyroNoise if v < 1e-3 => (v * 60.0, "deg/rth".into()),
+        GyroGSensitivity if v < 0.01 => (v * 3600.0, "deg/h/g".into()),
+        p => (v, p.unit().0.into()),
+    }
+}
+
+/// A datasheet figure for people (the number as typed).
+fn current_text(param: Parameter, v: f64, sheet: &Datasheet) -> String {
+    let (x, u) = as_written(param, v, sheet);
+    format!("{} {u}", g(clean(x)))
+}
+
+/// A limit or target for people: two significant digits, rounded down.
+fn limit_text(param: Parameter, v: f64, sheet: &Datasheet) -> String {
+    let (x, u) = as_written(param, v, sheet);
+    format!("{} {u}", g(sig2_down(x)))
+}
+
+/// Per-sensor value of an array's averaged figure.
+fn per_sensor(v: f64, array: u32) -> f64 {
+    v * f64::from(array).sqrt()
+}
+
+/// The score with its spread, or "diverged ...".
+fn score_cell(j: &Judgement) -> String {
+    match (j.diverged_runs, j.spread) {
+        (0, Some(se)) => format!("{} ± {}", g3(j.score), g(sig2(se))),
+        (0, None) => g3(j.score),
+        (d, _) => score_text(j.score, d),
+    }
+}
+
+fn verdict_cell(j: &Judgement) -> String {
+    let v = verdict(j.pass).to_uppercase();
+    if j.marginal() { format!("{v} (marginal)") } else { v }
+}
+
+fn state_cell(j: &Judgement) -> String {
+    format!("{} ({})", state_words(j.worst_state), j.worst_state)
+}
+
+/// The sensor's overall verdict in words, with what it rests on.
+fn headline(r: &SensorReport) -> String {
+    let v = verdict(r.pass()).to_uppercase();
+    let marginal = r.results.iter().any(|(_, j)| j.marginal());
+    let mut s = if marginal { format!("{v} (marginal)") } else { v };
+    if let Some(t) = &r.typical {
+        match (r.pass(), t.pass()) {
+            (true, false) => s.push_str(&format!(
+                " only if the figures the datasheet leaves out are small: it FAILS at typical {} values ({})",
+                r.sheet.grade.name(),
+                typical_scores(t)
+            )),
+            (true, true) => s.push_str(&format!(
+                " (also at typical {} values of the figures the datasheet leaves out)",
+                r.sheet.grade.name()
+            )),
+            (false, true) => s.push_str(&format!(
+                " (yet PASSES at typical {} values of the figures left out: the score is not monotone here)",
+                r.sheet.grade.name()
+            )),
+            (false, false) => {}
+        }
+    }
+    s
+}
+
+fn typical_scores(t: &crate::advisor::TypicalOutcome) -> String {
+    t.results
+        .iter()
+        .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// "pass only if" lines: each missing figure's largest passing value.
+fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
+    let Some(t) = &r.typical else { return Vec::new() };
+    let Some(edge) = &t.pass_only_if else {
+        return Vec::new();
+    };
+    edge.iter()
+        .map(|(m, v)| {
+            let shown = if m.field.ends_with("g_sensitivity") {
+                let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
+                if dps_g < 0.01 {
+                    format!("{} deg/h/g", g(sig2_down(dps_g * 3600.0)))
+                } else {
+                    format!("{} deg/s/g", g(sig2_down(dps_g)))
+                }
+            } else {
+                format!("{} %", g(sig2_down(v * 100.0)))
+            };
+            format!(
+                "{} at most {shown} (assumed {}; typical {} {})",
+                m.field,
+                m.favourable_text,
+                r.sheet.grade.name(),
+                m.typical_text
+            )
+        })
+        .collect()
+}
+
+fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
+    let sheet = &r.sheet;
+    let current = current_text(a.parameter, per_sensor(a.current, r.array), sheet);
+    match (a.limit, a.factor) {
+        (Some(l), Some(f)) if r.pass() => (
+            current,
+            format!(
+                "{}{}",
+                if a.capped { ">= " } else { "" },
+                limit_text(a.parameter, per_sensor(l, r.array), sheet)
+            ),
+            format!("could be {}x worse", g(sig2_down(1.0 / f))),
+        ),
+        (Some(l), Some(f)) => (
+            current,
+            limit_text(a.parameter, per_sensor(l, r.array), sheet),
+            format!(
+                "reduce {}x{}: {}",
+                g(sig2(f)),
+                a.binding.map_or(String::new(), |b| format!(" ({b} binds)")),
+                a.parameter.how()
+            ),
+        ),
+        _ => (current, "none".into(), "reducing this alone does not suffice".into()),
+    }
+}
+
+/// What a plan step asks of the user.
+fn plan_how(s: &PlanStep) -> String {
+    if s.factor > 1.0 + 1e-9 {
+        format!("reduce {}x: {}", g(sig2(s.factor)), s.parameter.how())
+    } else {
+        "no pre-calibration needed".into()
+    }
+}
+
+fn plan_intro(r: &SensorReport) -> String {
+    format!(
+        "No single parameter suffices; a combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
+        r.plan_score.map_or("-".into(), g3)
+    )
+}
+
+fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
+    if r.pass() || info.scope == Scope::VerdictsOnly {
+        return None;
+    }
+    Some(match r.array_needed {
+        Some(n) => format!("An array of {n} such sensors (averaged) would pass."),
+        None => format!("No array up to {MAX_ARRAY} sensors passes."),
+    })
+}
+
+fn current_header(r: &SensorReport) -> String {
+    let mut h = String::from("current (1σ");
+    if r.array > 1 {
+        h.push_str(", per sensor");
+    }
+    if r.sheet.sigma != 1.0 {
+        h.push_str(&format!(": ± figure / {}", g(r.sheet.sigma)));
+    }
+    h.push(')');
+    h
+}
+
+fn limit_header(r: &SensorReport) -> &'static str {
+    match (r.pass(), r.array > 1) {
+        (true, false) => "could be up to",
+        (true, true) => "could be up to (per sensor)",
+        (false, false) => "limit",
+        (false, true) => "limit (per sensor)",
+    }
+}
+
+fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
+    let mut v = vec![format!(
+        "sigma: a '±' figure is {} SD(s); values shown are 1 sigma",
+        g(r.sheet.sigma)
+    )];
+    if r.array > 1 {
+        v.push(format!(
+            "array of {}: every SD and noise root-PSD of the averaged output is a sensor's / sqrt({}); current values, limits and targets are per sensor",
+            r.array, r.array
+        ));
+    }
+    if !r.sheet.missing.is_empty() {
+        v.push(format!(
+            "grade: {} ({})",
+            r.sheet.grade.name(),
+            if r.sheet.grade_given {
+                "as the datasheet file says".to_string()
+            } else {
+                "from the gyro bias; set `grade:` in the file to change it".to_string()
+            }
+        ));
+    }
+    for a in &r.sheet.assumptions {
+        v.push(format!("{a}; the verdict depends on this assumption"));
+    }
+    v.push(format!(
+        "filter bias random-walk PSDs: {} ({})",
+        psd_values_text(&tuning.psds(&r.sds())),
+        psd_rule_text(tuning)
+    ));
+    v
+}
+
+/// The terminal report.
+pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
+    let mut out = String::new();
+    for l in info.lines() {
+        out.push_str(&l);
+        out.push('\n');
+    }
+    let any_typical = reports.iter().any(|r| r.typical.is_some());
+    let mut t = Table::new();
+    t.load_style(UTF8_FULL_CONDENSED);
+    let mut header = vec!["sensor", "array", "profile", "verdict", "score", "limiting state"];
+    if any_typical {
+        header.push("at typical values of the figures left out");
+    }
+    t.set_header(header);
+    for r in reports {
+        for (i, (p, j)) in r.results.iter().enumerate() {
+            let mut row = vec![
+                r.sheet.name.clone(),
+                r.array.to_string(),
+                p.clone(),
+                if r.typical.is_some() && j.pass {
+                    format!("{} (assumed figures)", verdict_cell(j))
+                } else {
+                    verdict_cell(j)
+                },
+                score_cell(j),
+                state_cell(j),
+            ];
+            if any_typical {
+                row.push(match &r.typical {
+                    Some(tp) => {
+                        let (_, tj) = &tp.results[i];
+                        format!(
+                            "{} {} ({} grade)",
+                            verdict_cell(tj),
+                            score_text(tj.score, tj.diverged_runs),
+                            r.sheet.grade.name()
+                        )
+                    }
+                    None => "-".into(),
+                });
+            }
+            t.add_row(row);
+        }
+    }
+    out.push_str(&t.to_string());
+    out.push('\n');
+    for r in reports {
+        out.push_str(&format!("\n{} (array of {}): {}\n", r.sheet.name, r.array, headline(r)));
+        let only_if = pass_only_if_lines(r);
+        if !only_if.is_empty() {
+            out.push_str("  it passes only if:\n");
+            for l in only_if {
+                out.push_str(&format!("    {l}\n"));
+            }
+        }
+        if !r.advice.is_empty() {
+            let mut a = Table::new();
+            a.load_style(UTF8_FULL_CONDENSED);
+            a.set_header(vec![
+                "parameter".to_string(),
+                current_header(r),
+                limit_header(r).to_string(),
+                "advice".to_string(),
+            ]);
+            for adv in &r.advice {
+                let (c, l, how) = advice_text(adv, r);
+                a.add_row(vec![adv.parameter.words().to_string(), c, l, how]);
+            }
+            out.push_str(&a.to_string());
+            out.push('\n');
+        }
+        if let Some(plan) = &r.plan {
+            out.push_str(&plan_intro(r));
+            out.push('\n');
+            let mut t = Table::new();
+            t.load_style(UTF8_FULL_CONDENSED);
+            t.set_header(vec![
+                "parameter".to_string(),
+                current_header(r),
+                "target".into(),
+                "how".into(),
+            ]);
+            for s in plan {
+                t.add_row(vec![
+                    s.parameter.words().to_string(),
+                    current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
+                    limit_text(s.parameter, per_sensor(s.target, r.array), &r.sheet),
+                    plan_how(s),
+                ]);
+            }
+            out.push_str(&t.to_string());
+            out.push('\n');
+        }
+        if let Some(l) = array_line(r, info) {
+            out.push_str(&l);
+            out.push('\n');
+        }
+        for line in assumptions_lines(r, &info.tuning) {
+            out.push_str(&format!("  assumption: {line}\n"));
+        }
+    }
+    out
+}
+
+/// The design-review report (Markdown).
+pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
+    let mut out = String::from("# imucheck: in-run calibration verdicts\n\n");
+    out.push_str(
+        "Method: Martin, Groves & Newman, NAVIGATION 63(2) 2016, on Groves' loosely-coupled INS/GNSS filter.\n\n",
+    );
+    for l in info.lines() {
+        out.push_str(&format!("- {l}\n"));
+    }
+    let any_typical = reports.iter().any(|r| r.typical.is_some());
+    out.push_str("\n| sensor | array | profile | verdict | score | limiting state |");
+    out.push_str(if any_typical {
+        " at typical values of the figures left out |\n|---|---|---|---|---|---|---|\n"
+    } else {
+        "\n|---|---|---|---|---|---|\n"
+    });
+    for r in reports {
+        for (i, (p, j)) in r.results.iter().enumerate() {
+            out.push_str(&format!(
+                "| {} | {} | {p} | {}{} | {} | {} |",
+                r.sheet.name,
+                r.array,
+                verdict_cell(j),
+                if r.typical.is_some() && j.pass {
+                    " (assumed figures)"
+                } else {
+                    ""
+                },
+                score_cell(j),
+                state_cell(j)
+            ));
+            if any_typical {
+                let cell = r.typical.as_ref().map_or("-".to_string(), |tp| {
+                    let (_, tj) = &tp.results[i];
+                    format!(
+                        "{} {} ({} grade)",
+                        verdict_cell(tj),
+                        score_text(tj.score, tj.diverged_runs),
+                        r.sheet.grade.name()
+                    )
+                });
+                out.push_str(&format!(" {cell} |"));
+            }
+            out.push('\n');
+        }
+    }
+    for r in reports {
+        out.push_str(&format!(
+            "\n## {} (array of {}): {}\n\n",
+            r.sheet.name,
+            r.array,
+            headline(r)
+        ));
+        out.push_str(&format!("Source: {}\n\n", r.sheet.source));
+        let only_if = pass_only_if_lines(r);
+        if !only_if.is_empty() {
+            out.push_str("It passes only if:\n\n");
+            for l in only_if {
+                out.push_str(&format!("- {l}\n"));
+            }
+            out.push('\n');
+        }
+        if !r.advice.is_empty() {
+            out.push_str(&format!(
+                "| parameter | {} | {} | advice |\n|---|---|---|---|\n",
+                current_header(r),
+                limit_header(r)
+            ));
+            for adv in &r.advice {
+                let (c, l, how) = advice_text(adv, r);
+                out.push_str(&format!("| {} | {c} | {l} | {how} |\n", adv.parameter.words()));
+            }
+        }
+        if let Some(plan) = &r.plan {
+            out.push_str(&format!(
+                "\n{}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
+                plan_intro(r),
+                current_header(r)
+            ));
+            for s in plan {
+                out.push_str(&format!(
+                    "| {} | {} | {} | {} |\n",
+                    s.parameter.words(),
+                    current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
+                    limit_text(s.parameter, per_sensor(s.target, r.array), &r.sheet),
+                    plan_how(s)
+                ));
+            }
+        }
+        if let Some(l) = array_line(r, info) {
+            out.push_str(&format!("\n{l}\n"));
+        }
+        out.push_str("\nAssumptions:\n");
+        for line in assumptions_lines(r, &info.tuning) {
+            out.push_str(&format!("- {line}\n"));
+        }
+    }
+    out
+}
+
+// ---- JSON and YAML ----
 
 #[derive(Serialize)]
 struct JsonResult {
@@ -18,22 +524,52 @@ struct JsonResult {
     score: Option<f64>,
     /// The score of the runs that completed (null if none did).
     surviving_score: Option<f64>,
+    /// The score's standard error over runs (null where unknown).
+    score_spread: Option<f64>,
+    /// Whether another seed could turn the verdict.
+    marginal: bool,
     method: &'static str,
     worst_state: &'static str,
+    worst_state_words: String,
     diverged_runs: usize,
+}
+
+impl JsonResult {
+    fn new(p: &str, j: &Judgement) -> Self {
+        JsonResult {
+            profile: p.to_string(),
+            verdict: verdict(j.pass),
+            score: reported_score(j.score, j.diverged_runs),
+            surviving_score: finite(j.score),
+            score_spread: j.spread,
+            marginal: j.marginal(),
+            method: j.method,
+            worst_state: j.worst_state,
+            worst_state_words: state_words(j.worst_state),
+            diverged_runs: j.diverged_runs,
+        }
+    }
 }
 
 #[derive(Serialize)]
 struct JsonAdvice {
     parameter: &'static str,
+    /// Per sensor, 1 sigma, in `unit`.
     current: f64,
+    /// Two significant digits, rounded down.
     limit: Option<f64>,
     unit: &'static str,
     factor: Option<f64>,
+    /// The same in the unit the datasheet used.
+    unit_as_written: String,
+    current_as_written: f64,
+    limit_as_written: Option<f64>,
     /// Whether reducing this parameter alone suffices (false: limit null).
     sufficient: bool,
     /// For a passing sensor the limit is a margin; `capped` means at least.
     capped: bool,
+    /// For a higher-order limit: which of its errors binds.
+    binding: Option<&'static str>,
     how: &'static str,
 }
 
@@ -48,13 +584,39 @@ struct JsonPlanStep {
 }
 
 #[derive(Serialize)]
+struct JsonMissing {
+    field: &'static str,
+    /// SI (a ratio, or rad/s per m/s^2).
+    assumed: f64,
+    typical: f64,
+    /// The largest value that still passes (null unless the verdict is
+    /// "pass only if").
+    pass_only_if_at_most: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct JsonTypical {
+    grade: &'static str,
+    verdict: &'static str,
+    results: Vec<JsonResult>,
+}
+
+#[derive(Serialize)]
 struct JsonSensor {
     name: String,
     file: String,
     source: String,
     array: u32,
     verdict: &'static str,
+    /// Whether another seed could turn some profile's verdict.
+    marginal: bool,
+    /// The verdict with the missing figures at typical values for the
+    /// sensor's grade (null when nothing is missing or the grade is
+    /// tactical).
+    verdict_if_typical: Option<&'static str>,
     results: Vec<JsonResult>,
+    /// Current values, limits and targets are per sensor of the array.
+    per: &'static str,
     advice: Vec<JsonAdvice>,
     array_needed: Option<u32>,
     /// When no single parameter suffices: the combined pre-calibration plan.
@@ -63,8 +625,12 @@ struct JsonSensor {
     /// at most 1.8, room below the pass line of 2).
     plan_score: Option<f64>,
     sigma: f64,
+    grade: &'static str,
+    grade_given: bool,
     assumptions: Vec<String>,
     depends_on_assumptions: bool,
+    missing: Vec<JsonMissing>,
+    typical: Option<JsonTypical>,
     /// The bias random-walk PSDs at this sensor's (or array's) point.
     filter: JsonFilter,
 }
@@ -81,14 +647,62 @@ struct JsonTuning {
     gyro_bias_psd_fixed: Option<f64>,
 }
 
+/// How the report was made.
+#[derive(Serialize)]
+struct JsonRun {
+    tool: &'static str,
+    version: &'static str,
+    mode: &'static str,
+    method: &'static str,
+    runs: usize,
+    seed: u64,
+    profiles: Vec<String>,
+    advice: bool,
+    criterion: &'static str,
+}
+
 #[derive(Serialize)]
 pub struct JsonReport {
+    run: JsonRun,
     sensors: Vec<JsonSensor>,
     filter: JsonTuning,
 }
 
-pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonReport {
+fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
+    let (_, unit_as_written) = as_written(a.parameter, 1.0, &r.sheet);
+    let to_written = |v: f64| as_written(a.parameter, v, &r.sheet).0;
+    let current = clean(per_sensor(a.current, r.array));
+    let limit = a.limit.map(|l| sig2_down(per_sensor(l, r.array)));
+    JsonAdvice {
+        parameter: a.parameter.name(),
+        current,
+        limit,
+        unit: a.parameter.unit().0,
+        factor: a.factor.map(sig2),
+        unit_as_written,
+        current_as_written: clean(to_written(per_sensor(a.current, r.array))),
+        limit_as_written: a.limit.map(|l| sig2_down(to_written(per_sensor(l, r.array)))),
+        sufficient: a.limit.is_some(),
+        capped: a.capped,
+        binding: a.binding,
+        how: a.parameter.how(),
+    }
+}
+
+pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
+    let tuning = &info.tuning;
     JsonReport {
+        run: JsonRun {
+            tool: "imucheck",
+            version: env!("CARGO_PKG_VERSION"),
+            mode: info.mode,
+            method: info.method,
+            runs: info.runs,
+            seed: info.seed,
+            profiles: info.profiles.clone(),
+            advice: info.scope == Scope::Full,
+            criterion: "pass iff score <= 2: the worst state's 95th-percentile over filter epochs of RMSE/sigma",
+        },
         sensors: reports
             .iter()
             .map(|r| JsonSensor {
@@ -97,50 +711,51 @@ pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonRepo
                 source: r.sheet.source.clone(),
                 array: r.array,
                 verdict: verdict(r.pass()),
-                results: r
-                    .results
-                    .iter()
-                    .map(|(p, j)| JsonResult {
-                        profile: p.clone(),
-                        verdict: verdict(j.pass),
-                        score: reported_score(j.score, j.diverged_runs),
-                        surviving_score: finite(j.score),
-                        method: j.method,
-                        worst_state: j.worst_state,
-                        diverged_runs: j.diverged_runs,
-                    })
-                    .collect(),
-                advice: r
-                    .advice
-                    .iter()
-                    .map(|a| JsonAdvice {
-                        parameter: a.parameter.name(),
-                        current: a.current,
-                        limit: a.limit,
-                        unit: a.parameter.unit().0,
-                        factor: a.factor,
-                        sufficient: a.limit.is_some(),
-                        capped: a.capped,
-                        how: a.parameter.how(),
-                    })
-                    .collect(),
+                marginal: r.results.iter().any(|(_, j)| j.marginal()),
+                verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.pass())),
+                results: r.results.iter().map(|(p, j)| JsonResult::new(p, j)).collect(),
+                per: "sensor",
+                advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
                 array_needed: r.array_needed,
                 plan_score: r.plan_score,
                 plan: r.plan.as_ref().map(|p| {
                     p.iter()
                         .map(|s| JsonPlanStep {
                             parameter: s.parameter.name(),
-                            current: s.current,
-                            target: s.target,
+                            current: clean(per_sensor(s.current, r.array)),
+                            target: sig2_down(per_sensor(s.target, r.array)),
                             unit: s.parameter.unit().0,
-                            factor: s.factor,
+                            factor: sig2(s.factor),
                             how: s.parameter.how(),
                         })
                         .collect()
                 }),
                 sigma: r.sheet.sigma,
+                grade: r.sheet.grade.name(),
+                grade_given: r.sheet.grade_given,
                 assumptions: r.sheet.assumptions.clone(),
                 depends_on_assumptions: !r.sheet.assumptions.is_empty(),
+                missing: r
+                    .sheet
+                    .missing
+                    .iter()
+                    .map(|m| JsonMissing {
+                        field: m.field,
+                        assumed: m.favourable,
+                        typical: m.typical,
+                        pass_only_if_at_most: r
+                            .typical
+                            .as_ref()
+                            .and_then(|t| t.pass_only_if.as_ref())
+                            .and_then(|e| e.iter().find(|(x, _)| x.field == m.field))
+                            .map(|(_, v)| *v),
+                    })
+                    .collect(),
+                typical: r.typical.as_ref().map(|t| JsonTypical {
+                    grade: r.sheet.grade.name(),
+                    verdict: verdict(t.pass()),
+                    results: t.results.iter().map(|(p, j)| JsonResult::new(p, j)).collect(),
+                }),
                 filter: JsonFilter::new(tuning, &tuning.psds(&r.sds())),
             })
             .collect(),
@@ -153,197 +768,10 @@ pub fn json_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> JsonRepo
     }
 }
 
-/// A value of `param` (in its JSON display unit) for people: gyro biases
-/// below 0.1 deg/s in deg/h, gyro noise below 0.001 deg/s/rtHz in deg/rth.
-fn human(param: Parameter, v: f64) -> String {
-    use Parameter::*;
-    match param {
-        GyroBias if v < 0.1 => format!("{} deg/h", g(v * 3600.0)),
-        GyroNoise if v < 1e-3 => format!("{} deg/rth", g(v * 60.0)),
-        GyroGSensitivity if v < 0.01 => format!("{} deg/h/g", g(v * 3600.0)),
-        p => format!("{} {}", g(v), p.unit().0),
-    }
-}
-
-fn advice_text(a: &Advice, pass: bool) -> (String, String, String) {
-    let current = human(a.parameter, a.current);
-    match (a.limit, a.factor) {
-        (Some(l), Some(f)) if pass => (
-            current,
-            format!("{}{}", if a.capped { ">= " } else { "" }, human(a.parameter, l)),
-            format!("could be {:.1}x worse", 1.0 / f),
-        ),
-        (Some(l), Some(f)) => (
-            current,
-            human(a.parameter, l),
-            format!("reduce {f:.1}x: {}", a.parameter.how()),
-        ),
-        _ => (current, "none".into(), "reducing this alone does not suffice".into()),
-    }
-}
-
-/// What a plan step asks of the user.
-fn plan_how(s: &PlanStep) -> String {
-    if s.factor > 1.0 + 1e-9 {
-        format!("reduce {:.1}x: {}", s.factor, s.parameter.how())
-    } else {
-        "no pre-calibration needed".into()
-    }
-}
-
-fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
-    let mut v = vec![format!("sigma: a '±' figure is {} SD(s)", r.sheet.sigma)];
-    for a in &r.sheet.assumptions {
-        v.push(format!("{a}; the verdict depends on this assumption"));
-    }
-    v.push(format!(
-        "filter bias random-walk PSDs: {} ({})",
-        psd_values_text(&tuning.psds(&r.sds())),
-        psd_rule_text(tuning)
-    ));
-    v
-}
-
-/// The terminal report.
-pub fn table_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String {
-    let mut out = String::new();
-    let mut t = Table::new();
-    t.load_style(UTF8_FULL_CONDENSED);
-    t.set_header(vec!["sensor", "array", "profile", "verdict", "score", "limiting state"]);
-    for r in reports {
-        for (p, j) in &r.results {
-            t.add_row(vec![
-                r.sheet.name.clone(),
-                r.array.to_string(),
-                p.clone(),
-                verdict(j.pass).to_uppercase(),
-                score_text(j.score, j.diverged_runs),
-                j.worst_state.to_string(),
-            ]);
-        }
-    }
-    out.push_str(&t.to_string());
-    out.push('\n');
-    for r in reports {
-        out.push_str(&format!(
-            "\n{} (array of {}): {}\n",
-            r.sheet.name,
-            r.array,
-            verdict(r.pass()).to_uppercase()
-        ));
-        let mut a = Table::new();
-        a.load_style(UTF8_FULL_CONDENSED);
-        a.set_header(vec![
-            "parameter",
-            "current",
-            if r.pass() { "could be up to" } else { "limit" },
-            "advice",
-        ]);
-        for adv in &r.advice {
-            let (c, l, how) = advice_text(adv, r.pass());
-            a.add_row(vec![adv.parameter.name().to_string(), c, l, how]);
-        }
-        out.push_str(&a.to_string());
-        out.push('\n');
-        if let Some(plan) = &r.plan {
-            out.push_str(&format!(
-                "no single parameter suffices; a combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}):\n",
-                r.plan_score.map_or("-".into(), g)
-            ));
-            let mut t = Table::new();
-            t.load_style(UTF8_FULL_CONDENSED);
-            t.set_header(vec!["parameter", "current", "target", "how"]);
-            for s in plan {
-                t.add_row(vec![
-                    s.parameter.name().to_string(),
-                    human(s.parameter, s.current),
-                    human(s.parameter, s.target),
-                    plan_how(s),
-                ]);
-            }
-            out.push_str(&t.to_string());
-            out.push('\n');
-        }
-        if !r.pass() {
-            match r.array_needed {
-                Some(n) => out.push_str(&format!("an array of {n} such sensors (averaged) would pass\n")),
-                None => out.push_str(&format!("no array up to {MAX_ARRAY} sensors passes\n")),
-            }
-        }
-        for line in assumptions_lines(r, tuning) {
-            out.push_str(&format!("  assumption: {line}\n"));
-        }
-    }
-    out
-}
-
-/// The design-review report (Markdown).
-pub fn markdown_report(reports: &[SensorReport], tuning: &BiasPsdTuning) -> String {
-    let mut out = String::from("# imucheck: in-run calibration verdicts\n\n");
-    out.push_str("Method: Martin, Groves & Newman, NAVIGATION 63(2) 2016, on Groves' loosely-coupled INS/GNSS filter; a point passes when the worst state's RMSE stays within 2 sigma of the filter at 95 % of filter epochs (score <= 2).\n\n");
-    out.push_str("| sensor | array | profile | verdict | score | limiting state |\n|---|---|---|---|---|---|\n");
-    for r in reports {
-        for (p, j) in &r.results {
-            out.push_str(&format!(
-                "| {} | {} | {p} | {} | {} | {} |\n",
-                r.sheet.name,
-                r.array,
-                verdict(j.pass),
-                score_text(j.score, j.diverged_runs),
-                j.worst_state
-            ));
-        }
-    }
-    for r in reports {
-        out.push_str(&format!(
-            "\n## {} (array of {}): {}\n\n",
-            r.sheet.name,
-            r.array,
-            verdict(r.pass())
-        ));
-        out.push_str(&format!("Source: {}\n\n", r.sheet.source));
-        out.push_str(&format!(
-            "| parameter | current | {} | advice |\n|---|---|---|---|\n",
-            if r.pass() { "could be up to" } else { "limit" }
-        ));
-        for adv in &r.advice {
-            let (c, l, how) = advice_text(adv, r.pass());
-            out.push_str(&format!("| {} | {c} | {l} | {how} |\n", adv.parameter.name()));
-        }
-        if let Some(plan) = &r.plan {
-            out.push_str(&format!(
-                "\nNo single parameter suffices. A combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}):\n\n| parameter | current | target | how |\n|---|---|---|---|\n",
-                r.plan_score.map_or("-".into(), g)
-            ));
-            for s in plan {
-                out.push_str(&format!(
-                    "| {} | {} | {} | {} |\n",
-                    s.parameter.name(),
-                    human(s.parameter, s.current),
-                    human(s.parameter, s.target),
-                    plan_how(s)
-                ));
-            }
-        }
-        if !r.pass() {
-            out.push_str(&match r.array_needed {
-                Some(n) => format!("\nAn array of {n} such sensors (averaged) would pass.\n"),
-                None => format!("\nNo array up to {MAX_ARRAY} sensors passes.\n"),
-            });
-        }
-        out.push_str("\nAssumptions:\n");
-        for line in assumptions_lines(r, tuning) {
-            out.push_str(&format!("- {line}\n"));
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::g;
-    use super::human;
-    use crate::advisor::Parameter;
+    use super::{clean, sig2, sig2_down};
 
     #[test]
     fn numbers_for_people() {
@@ -351,9 +779,13 @@ mod tests {
         assert_eq!(g(0.6796), "0.6796");
         assert_eq!(g(20.0), "20");
         assert_eq!(g(1.0e-5), "1.000e-5");
-        assert_eq!(human(Parameter::GyroBias, 1.0 / 3600.0), "1 deg/h");
-        assert_eq!(human(Parameter::GyroBias, 20.0), "20 deg/s");
-        assert_eq!(human(Parameter::GyroNoise, 0.01 / 60.0), "0.01 deg/rth");
-        assert_eq!(human(Parameter::GyroNoise, 0.005), "0.005 deg/s/rtHz");
+        assert_eq!(sig2_down(2.2999), 2.2);
+        assert_eq!(sig2_down(0.0019283), 0.0019);
+        assert_eq!(sig2_down(134.9), 130.0);
+        assert_eq!(sig2_down(2.0), 2.0);
+        assert_eq!(sig2(10.46), 10.0);
+        assert_eq!(sig2(1.96), 2.0);
+        assert_eq!(clean(20.000000000000004), 20.0);
+        assert_eq!(clean(0.1 + 0.2), 0.3);
     }
 }

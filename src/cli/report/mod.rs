@@ -29,10 +29,18 @@ pub fn reported_score(score: f64, diverged_runs: usize) -> Option<f64> {
 /// what the others scored.
 pub fn score_text(score: f64, diverged_runs: usize) -> String {
     match (diverged_runs, finite(score)) {
-        (0, _) => g(score),
-        (d, Some(s)) => format!("diverged ({d} runs; the others {})", g(s)),
+        (0, _) => g3(score),
+        (d, Some(s)) => format!("diverged ({d} runs; the others {})", g3(s)),
         (d, None) => format!("diverged (all {d} runs)"),
     }
+}
+
+/// Three significant digits (a score: its spread is a few percent).
+pub fn g3(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    g(format!("{v:.2e}").parse().unwrap_or(v))
 }
 
 /// Four significant digits, plain where readable.
