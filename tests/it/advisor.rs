@@ -518,3 +518,143 @@ fn limits_and_plans_hold_on_every_profile() {
     assert_eq!(gyro.limit, None, "{gyro:?}");
     assert!(r.plan.is_none(), "{:?}", r.plan);
 }
+
+/// Passes while the gyro scale factor and g-sensitivity stay small: a
+/// stand-in for a sensor whose verdict rests on figures its datasheet
+/// leaves out.
+struct HigherOrderJudge;
+
+impl Judge for HigherOrderJudge {
+    fn profiles(&self) -> Vec<String> {
+        vec!["car".into(), "quadcopter".into()]
+    }
+    fn judge(&self, _profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        verdict(sds.gyro_ho.scale_factor <= 0.002 && sds.gyro_ho.g_sensitivity <= 1e-4)
+    }
+}
+
+#[test]
+fn a_datasheet_missing_figures_reports_both_outcomes() {
+    // Issue 9 §2: the ICM-42688-P passed with five figures assumed at the
+    // tactical level and failed once typical consumer figures were given.
+    // Both outcomes are reported, and where the verdict turns.
+    use imucheck::advisor::evaluate_sizes;
+    let sheet = Datasheet::read(&root().join("datasheets/icm42688p.yaml")).unwrap();
+    assert_eq!(sheet.missing.len(), 5);
+    let r = evaluate_sizes(&HigherOrderJudge, &sheet, &[1], Scope::Full, &|_| {}).remove(0);
+    assert!(r.pass(), "at the favourable (tactical) figures it passes");
+    let t = r.typical.as_ref().expect("judged at typical consumer figures too");
+    assert!(!t.pass(), "at typical consumer figures (0.5 % scale factor) it fails");
+    let edge = t.pass_only_if.as_ref().expect("a 'pass only if'");
+    assert_eq!(edge.len(), 5);
+    // Every missing figure moved the same log-fraction t of its span; the
+    // edge passes, and the gyro scale factor is the one that binds: it is
+    // within the bisection's resolution (1/32 of the span) below 0.2 %.
+    let sf = edge.iter().find(|(m, _)| m.field == "gyroscope.scale_factor").unwrap();
+    assert!(
+        sf.1 <= 0.002 && sf.1 >= 0.002 / (0.005f64 / 0.0003).powf(1.0 / 32.0),
+        "{}",
+        sf.1
+    );
+    let mut at_edge = sheet.sds;
+    for (m, v) in edge {
+        match m.field {
+            "gyroscope.scale_factor" => at_edge.gyro_ho.scale_factor = *v,
+            "gyroscope.g_sensitivity" => at_edge.gyro_ho.g_sensitivity = *v,
+            _ => {}
+        }
+    }
+    assert!(HigherOrderJudge.judge("car", &at_edge).pass);
+    // A sensor whose file gives every figure has one outcome.
+    let full = Datasheet::read(&root().join("datasheets/tactical.yaml")).unwrap();
+    assert!(
+        evaluate_sizes(&HigherOrderJudge, &full, &[1], Scope::VerdictsOnly, &|_| {})[0]
+            .typical
+            .is_none()
+    );
+}
+
+#[test]
+fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
+    // The same, through the command line and a real Monte Carlo: the
+    // ICM-42688-P passes at the assumed figures and fails at typical
+    // consumer ones; JSON says both, the table says "only if".
+    let args = [
+        "datasheets/icm42688p.yaml",
+        "--profile",
+        "car",
+        "--runs",
+        "30",
+        "--no-advice",
+    ];
+    let out = check(&[&args[..], &["--format", "json"]].concat());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["sensors"][0];
+    assert_eq!(
+        (&s["verdict"], &s["verdict_if_typical"]),
+        (&serde_json::json!("pass"), &serde_json::json!("fail"))
+    );
+    assert_eq!(s["typical"]["grade"], "consumer");
+    assert_eq!(s["missing"].as_array().unwrap().len(), 5);
+    assert!(s["advice"].as_array().unwrap().is_empty(), "--no-advice: verdicts only");
+    let table = String::from_utf8(check(&args).stdout).unwrap();
+    assert!(
+        table.contains("PASS only if") && table.contains("FAILS at typical consumer values"),
+        "{table}"
+    );
+    assert!(table.contains("(assumed figures)"), "{table}");
+}
+
+#[test]
+fn g_sensitivity_is_advised_on_its_own_line() {
+    // Issue 9 §2: a tactical IMU with 0.1 deg/s/g failed while the report
+    // blamed the gyro scale factor. Its own line now carries the limit.
+    let text = std::fs::read_to_string(root().join("datasheets/tactical.yaml"))
+        .unwrap()
+        .replace("g_sensitivity: 1 deg/h/g", "g_sensitivity: 0.1 deg/s/g");
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tactical_g.yaml");
+    std::fs::write(&path, text).unwrap();
+    let out = check(&[
+        path.to_str().unwrap(),
+        "--profile",
+        "car",
+        "--runs",
+        "30",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["sensors"][0];
+    assert_eq!(s["verdict"], "fail");
+    let advice = s["advice"].as_array().unwrap();
+    let line = |p: &str| advice.iter().find(|a| a["parameter"] == p).unwrap();
+    let g = line("gyro_g_sensitivity");
+    assert_eq!(g["sufficient"], true, "{g}");
+    assert_eq!(g["unit_as_written"], "deg/s/g");
+    assert!(
+        g["limit_as_written"].as_f64().unwrap() < 0.1 && g["current_as_written"] == 0.1,
+        "{g}"
+    );
+    // The scale factor and cross-axis alone cannot rescue it.
+    assert_eq!(line("gyro_higher_order")["sufficient"], false);
+    // The cheapest sufficient remedies first: a static test before the g line.
+    assert_eq!(advice[0]["sufficient"], true);
+}
+
+#[test]
+fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
+    let j = |score: f64, spread: Option<f64>, diverged: usize| imucheck::advisor::Judgement {
+        pass: diverged == 0 && score <= 2.0,
+        score,
+        worst_state: "bg_z",
+        diverged_runs: diverged,
+        spread,
+        method: "monte-carlo",
+    };
+    assert!(j(1.85, Some(0.08), 0).marginal() && j(2.15, Some(0.08), 0).marginal());
+    assert!(!j(1.83, Some(0.08), 0).marginal() && !j(2.17, Some(0.08), 0).marginal());
+    assert!(!j(1.99, None, 0).marginal(), "no spread, no claim");
+    // One or two diverged runs with passing survivors: another seed may have none.
+    assert!(j(1.5, None, 1).marginal() && j(1.5, None, 2).marginal());
+    assert!(!j(1.5, None, 3).marginal() && !j(2.5, None, 1).marginal());
+}
