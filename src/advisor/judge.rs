@@ -20,16 +20,9 @@ pub struct Judgement {
 }
 
 impl Judgement {
-    /// A verdict another seed could turn: the pass line lies within two
-    /// standard errors of the score (about a 95 % interval), or the point
-    /// fails only by one or two diverged runs while the others pass
-    /// (another seed may have none).
+    /// Whether another seed could turn it ([`crate::mc::score::is_marginal`]).
     pub fn marginal(&self) -> bool {
-        let line = crate::mc::score::THRESHOLD;
-        match self.spread {
-            Some(se) if self.diverged_runs == 0 => (self.score - line).abs() <= 2.0 * se,
-            _ => (1..=2).contains(&self.diverged_runs) && self.score <= line,
-        }
+        crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs)
     }
 }
 

@@ -41,6 +41,39 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
+/// Refuse a plot path before any simulation: an `.svg` file in a folder
+/// that exists (the plot is SVG, whatever the name says).
+pub fn check_plot_path(flag: &str, path: &std::path::Path) -> crate::error::Result<()> {
+    use crate::error::Error;
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_lowercase);
+    if ext.as_deref() != Some("svg") {
+        return Err(Error::flag(
+            flag,
+            format!(
+                "`{}`: the plot is written as SVG; give a name ending in .svg",
+                path.display()
+            ),
+        ));
+    }
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        return Err(Error::flag(
+            flag,
+            format!("`{}`: the folder `{}` does not exist", path.display(), parent.display()),
+        ));
+    }
+    if path.is_dir() {
+        return Err(Error::flag(
+            flag,
+            format!("`{}` is a folder; give a file name", path.display()),
+        ));
+    }
+    Ok(())
+}
+
 /// The plot of `result`'s worst state as an SVG document.
 pub fn point_svg(result: &PointResult) -> String {
     let state = result
@@ -204,8 +237,11 @@ pub fn point_svg(result: &PointResult) -> String {
         result.worst.name,
         if log { "|, log scale" } else { "" }
     );
-    // Individual runs, then the envelopes.
-    for r in &runs {
+    // Individual runs (only when there are a few completed ones to show),
+    // then the envelopes.
+    let completed = result.runs - result.diverged_runs;
+    let show_runs = runs.len() >= 2;
+    for r in runs.iter().filter(|_| show_runs) {
         let _ = writeln!(
             s,
             r##"<path d="{}" fill="none" stroke="#9ab" stroke-width="0.8"/>"##,
@@ -239,9 +275,18 @@ pub fn point_svg(result: &PointResult) -> String {
             );
         }
     }
-    // Legend.
-    let lx = left + pw - 250.0;
-    let items = [
+    // Legend, on a white box so curves behind it do not cross the text.
+    let lx = left + pw - 300.0;
+    let runs_label = if result.diverged_runs > 0 {
+        format!(
+            "{} of the {completed} completed runs ({} diverged)",
+            runs.len(),
+            result.diverged_runs
+        )
+    } else {
+        format!("{} individual runs", runs.len())
+    };
+    let mut items = vec![
         ("#1f5fbf", "", "RMSE over runs"),
         (
             "#000",
@@ -252,8 +297,17 @@ pub fn point_svg(result: &PointResult) -> String {
                 "± 2 × mean filter σ"
             },
         ),
-        ("#9ab", "", "individual runs"),
     ];
+    if show_runs {
+        items.push(("#9ab", "", runs_label.as_str()));
+    }
+    let _ = writeln!(
+        s,
+        r##"<rect x="{}" y="{}" width="292" height="{}" fill="white" fill-opacity="0.9" stroke="#999"/>"##,
+        lx - 8.0,
+        top + 6.0,
+        18.0 * (items.len() + 1) as f64 + 8.0
+    );
     for (i, (c, dash, label)) in items.iter().enumerate() {
         let yy = top + 18.0 + 18.0 * i as f64;
         let _ = writeln!(
@@ -264,7 +318,7 @@ pub fn point_svg(result: &PointResult) -> String {
             yy + 4.0
         );
     }
-    let yy = top + 18.0 + 18.0 * 3.0;
+    let yy = top + 18.0 + 18.0 * items.len() as f64;
     let _ = writeln!(
         s,
         r##"<circle cx="{}" cy="{yy}" r="3" fill="#d22"/><text x="{}" y="{}">RMSE &gt; 2σ (failing epoch)</text>"##,

@@ -12,7 +12,7 @@ use crate::cli::options::{RunOptions, level, quantity};
 use crate::cli::report::point::{JsonPoint, table};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
-use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder};
+use crate::mc::point::{AccelHigherOrder, ErrorSds, GyroHigherOrder};
 use crate::motion::source::{ProfileSource, load_profile};
 use crate::units::Dimension;
 
@@ -32,10 +32,10 @@ pub struct SimulateArgs {
     pub profile: String,
     #[command(flatten)]
     pub run: RunOptions,
-    /// Accelerometer bias SD, e.g. `1 mg`.
+    /// Accelerometer bias SD, e.g. `1 mg`, or per axis `1 mg,1 mg,2 mg`.
     #[arg(long, allow_hyphen_values = true)]
     pub accel_bias: Option<String>,
-    /// Gyro bias SD, e.g. `10 deg/h`.
+    /// Gyro bias SD, e.g. `10 deg/h`, or per axis `[10 deg/h, 10 deg/h, 20 deg/h]`.
     #[arg(long, allow_hyphen_values = true)]
     pub gyro_bias: Option<String>,
     /// Accelerometer noise root-PSD, e.g. `100 ug/rtHz`.
@@ -65,6 +65,16 @@ pub struct SimulateArgs {
     /// Gyro g-dependent bias SD, e.g. `1 deg/h/g`.
     #[arg(long, allow_hyphen_values = true)]
     pub gyro_g: Option<String>,
+    /// Accelerometer quantization level (0 for none).
+    #[arg(long, default_value = "0.01 m/s^2", allow_hyphen_values = true)]
+    pub accel_quant: String,
+    /// Gyro quantization level (0 for none).
+    #[arg(long, default_value = "2e-4 rad/s", allow_hyphen_values = true)]
+    pub gyro_quant: String,
+    /// Average N identical triads: every SD, noise root-PSD and the
+    /// quantization levels divided by sqrt(N), as `check --array`.
+    #[arg(long, default_value = "1")]
+    pub array: String,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: SimFormat,
@@ -131,26 +141,45 @@ impl SimulateArgs {
                 ));
             }
         };
+        let quant = |flag: &str, text: &str, dim: Dimension, example: &str| {
+            if text.trim() == "0" {
+                Ok(0.0)
+            } else {
+                quantity(flag, &Some(text.to_string()), dim, example)
+            }
+        };
+        let array: u32 = match self.array.trim().parse() {
+            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => n,
+            _ => {
+                return Err(Error::flag(
+                    "--array",
+                    format!(
+                        "`{}` is not an array size; allowed whole numbers 1 to {}",
+                        self.array,
+                        crate::advisor::datasheet::MAX_ARRAY
+                    ),
+                ));
+            }
+        };
         let sds = ErrorSds {
-            accel_bias: Vector3::repeat(quantity(
-                "--accel-bias",
-                &self.accel_bias,
-                Dimension::Acceleration,
-                "1 mg",
-            )?),
-            gyro_bias: Vector3::repeat(quantity(
-                "--gyro-bias",
-                &self.gyro_bias,
-                Dimension::AngularRate,
-                "10 deg/h",
-            )?),
+            accel_bias: per_axis("--accel-bias", &self.accel_bias, Dimension::Acceleration, "1 mg")?,
+            gyro_bias: per_axis("--gyro-bias", &self.gyro_bias, Dimension::AngularRate, "10 deg/h")?,
             accel_noise: quantity("--accel-noise", &self.accel_noise, Dimension::AccelNoise, "100 ug/rtHz")?,
             gyro_noise: quantity("--gyro-noise", &self.gyro_noise, Dimension::RateNoise, "0.01 deg/rth")?,
             accel_ho,
             gyro_ho,
-            accel_quant: ACCEL_QUANT,
-            gyro_quant: GYRO_QUANT,
-        };
+            accel_quant: quant(
+                "--accel-quant",
+                &self.accel_quant,
+                Dimension::Acceleration,
+                "0.01 m/s^2",
+            )?,
+            gyro_quant: quant("--gyro-quant", &self.gyro_quant, Dimension::AngularRate, "2e-4 rad/s")?,
+        }
+        .array(array);
+        if let Some(p) = &self.plot {
+            crate::cli::plot::check_plot_path("--plot", p)?;
+        }
         let source = match self.profile.as_str() {
             "car" | "quadcopter" => ProfileSource::BuiltIn(self.profile.clone()),
             p => ProfileSource::File(PathBuf::from(p)),
@@ -164,6 +193,26 @@ impl SimulateArgs {
                 seed,
             },
         ))
+    }
+}
+
+/// A bias SD for all axes, or x, y, z (`a,b,c` or `[a, b, c]`).
+fn per_axis(flag: &str, v: &Option<String>, dim: Dimension, example: &str) -> Result<Vector3<f64>> {
+    let Some(text) = v else {
+        return quantity(flag, v, dim, example).map(Vector3::repeat);
+    };
+    let inner = text.trim().trim_start_matches('[').trim_end_matches(']');
+    let parts: Vec<&str> = inner.split(',').collect();
+    match parts.len() {
+        1 => quantity(flag, &Some(inner.to_string()), dim, example).map(Vector3::repeat),
+        3 => {
+            let q = |i: usize| quantity(flag, &Some(parts[i].trim().to_string()), dim, example);
+            Ok(Vector3::new(q(0)?, q(1)?, q(2)?))
+        }
+        n => Err(Error::flag(
+            flag,
+            format!("`{text}` has {n} values; give one, or three for x, y, z (e.g. `{example},{example},{example}`)"),
+        )),
     }
 }
 

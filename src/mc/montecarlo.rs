@@ -291,6 +291,8 @@ pub struct PointResult {
     pub sigma: Vec<[f64; N_STATES]>,
     /// The first few completed runs' errors, for plots.
     pub sample_runs: Vec<Vec<[f64; N_STATES]>>,
+    /// The error SDs simulated.
+    pub sds: ErrorSds,
     /// The rule the PSDs came from, and the values it gave at this point.
     pub tuning: BiasPsdTuning,
     pub psds: BiasPsds,
@@ -376,6 +378,7 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         rmse,
         sigma,
         sample_runs,
+        sds: spec.sds,
         tuning: spec.tuning,
         psds: spec.tuning.psds(&spec.sds),
     }

@@ -89,6 +89,17 @@ pub fn worst(states: &[StateScore; N_STATES]) -> StateScore {
     w
 }
 
+/// A verdict another seed could turn: the pass line lies within two
+/// standard errors `spread` of the score (about a 95 % interval), or the
+/// point fails only by one or two diverged runs while the others pass
+/// (another seed may have none).
+pub fn is_marginal(score: f64, spread: Option<f64>, diverged_runs: usize) -> bool {
+    match spread {
+        Some(se) if diverged_runs == 0 => (score - THRESHOLD).abs() <= 2.0 * se,
+        _ => (1..=2).contains(&diverged_runs) && score <= THRESHOLD,
+    }
+}
+
 /// Groups of the delete-a-group jackknife behind [`score_spread`].
 pub const JACKKNIFE_GROUPS: usize = 10;
 

@@ -658,3 +658,105 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
     assert!(j(1.5, None, 1).marginal() && j(1.5, None, 2).marginal());
     assert!(!j(1.5, None, 3).marginal() && !j(2.5, None, 1).marginal());
 }
+
+/// Split a command line as a POSIX shell would for single-quoted words.
+fn shell_words(cmd: &str) -> Vec<String> {
+    let (mut words, mut cur, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+    for c in cmd.chars() {
+        match c {
+            '\'' => {
+                quoted = !quoted;
+                any = true;
+            }
+            ' ' if !quoted => {
+                if any {
+                    words.push(std::mem::take(&mut cur));
+                    any = false;
+                }
+            }
+            c => {
+                cur.push(c);
+                any = true;
+            }
+        }
+    }
+    if any {
+        words.push(cur);
+    }
+    words
+}
+
+#[test]
+fn every_advisor_point_can_be_rerun_by_hand() {
+    // Issue 9 §4: `simulate` takes per-axis values and quantization levels
+    // now, and each result of `check` carries the command that re-runs it;
+    // the same bits go in, so the same score comes out, to the last bit.
+    let out = check(&[
+        "datasheets/mpu9150.yaml",
+        "--array",
+        "4",
+        "--profile",
+        "car",
+        "--runs",
+        "20",
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["sensors"][0]["results"][0];
+    let words = shell_words(r["rerun"].as_str().unwrap());
+    assert_eq!(words[0], "imucheck");
+    assert!(words.iter().any(|w| w.contains(',')), "per-axis biases: {words:?}");
+    let mut args: Vec<&str> = words[1..].iter().map(String::as_str).collect();
+    args.extend(["--format", "json"]);
+    let again = check(&args);
+    let p: serde_json::Value = serde_json::from_slice(&again.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&again.stderr)));
+    assert_eq!(p["surviving_score"], r["surviving_score"]);
+    assert_eq!(
+        (&p["diverged_runs"], &p["worst_state"]),
+        (&r["diverged_runs"], &r["worst_state"])
+    );
+    // The array divides the quantization levels too.
+    assert_eq!(p["errors"]["accel_quant"], serde_json::json!(0.005));
+}
+
+#[test]
+fn a_plot_path_is_checked_before_the_simulation() {
+    let base = [
+        "simulate",
+        "--accel-bias",
+        "1 mg",
+        "--gyro-bias",
+        "10 deg/h",
+        "--accel-noise",
+        "100 ug/rtHz",
+    ];
+    for (path, why) in [("x.png", "ending in .svg"), ("/nonexistent/x.svg", "does not exist")] {
+        let t = std::time::Instant::now();
+        let out = check(
+            &[
+                &base[..],
+                &[
+                    "--gyro-noise",
+                    "0.01 deg/rth",
+                    "--accel-ho",
+                    "tactical",
+                    "--gyro-ho",
+                    "tactical",
+                    "--plot",
+                    path,
+                ],
+            ]
+            .concat(),
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("--plot") && err.contains(why) || err.contains("ending in .svg"),
+            "{err}"
+        );
+        assert!(t.elapsed().as_secs_f64() < 1.0, "refused before simulating");
+    }
+}

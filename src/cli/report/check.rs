@@ -532,10 +532,13 @@ struct JsonResult {
     worst_state: &'static str,
     worst_state_words: String,
     diverged_runs: usize,
+    /// The `imucheck simulate` command that re-runs this point (the same
+    /// bits in, the same score out).
+    rerun: String,
 }
 
 impl JsonResult {
-    fn new(p: &str, j: &Judgement) -> Self {
+    fn new(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo) -> Self {
         JsonResult {
             profile: p.to_string(),
             verdict: verdict(j.pass),
@@ -547,6 +550,7 @@ impl JsonResult {
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
             diverged_runs: j.diverged_runs,
+            rerun: super::point::simulate_command(p, sds, info.runs, info.seed, &info.tuning),
         }
     }
 }
@@ -713,7 +717,11 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 verdict: verdict(r.pass()),
                 marginal: r.results.iter().any(|(_, j)| j.marginal()),
                 verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.pass())),
-                results: r.results.iter().map(|(p, j)| JsonResult::new(p, j)).collect(),
+                results: r
+                    .results
+                    .iter()
+                    .map(|(p, j)| JsonResult::new(p, j, &r.sds(), info))
+                    .collect(),
                 per: "sensor",
                 advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
                 array_needed: r.array_needed,
@@ -754,7 +762,14 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 typical: r.typical.as_ref().map(|t| JsonTypical {
                     grade: r.sheet.grade.name(),
                     verdict: verdict(t.pass()),
-                    results: t.results.iter().map(|(p, j)| JsonResult::new(p, j)).collect(),
+                    results: t
+                        .results
+                        .iter()
+                        .map(|(p, j)| {
+                            let typical = r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array);
+                            JsonResult::new(p, j, &typical, info)
+                        })
+                        .collect(),
                 }),
                 filter: JsonFilter::new(tuning, &tuning.psds(&r.sds())),
             })

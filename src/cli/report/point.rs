@@ -14,6 +14,96 @@ struct JsonState {
     exceed_fraction: f64,
 }
 
+/// The SDs of a point, SI (m/s^2, rad/s, m/s^1.5, rad/s^0.5, ratios,
+/// rad/s per m/s^2).
+#[derive(Serialize)]
+pub struct JsonErrors {
+    accel_bias: [f64; 3],
+    gyro_bias: [f64; 3],
+    accel_noise: f64,
+    gyro_noise: f64,
+    accel_scale_factor: f64,
+    accel_cross_axis: f64,
+    gyro_scale_factor: f64,
+    gyro_cross_axis: f64,
+    gyro_g_sensitivity: f64,
+    accel_quant: f64,
+    gyro_quant: f64,
+}
+
+impl JsonErrors {
+    pub fn new(s: &crate::mc::point::ErrorSds) -> Self {
+        JsonErrors {
+            accel_bias: s.accel_bias.into(),
+            gyro_bias: s.gyro_bias.into(),
+            accel_noise: s.accel_noise,
+            gyro_noise: s.gyro_noise,
+            accel_scale_factor: s.accel_ho.scale_factor,
+            accel_cross_axis: s.accel_ho.cross_axis,
+            gyro_scale_factor: s.gyro_ho.scale_factor,
+            gyro_cross_axis: s.gyro_ho.cross_axis,
+            gyro_g_sensitivity: s.gyro_ho.g_sensitivity,
+            accel_quant: s.accel_quant,
+            gyro_quant: s.gyro_quant,
+        }
+    }
+}
+
+/// A number `y` such that `y * factor == x` exactly (the unit parser
+/// multiplies by the unit's factor): `x / factor`, or a float a few ulps
+/// away when that division rounds the other way.
+fn exact_in(x: f64, factor: f64) -> String {
+    let y0 = x / factor;
+    let mut y = y0;
+    for _ in 0..8 {
+        let t = crate::fmt::fmt_g(y);
+        if t.parse::<f64>().is_ok_and(|v| v * factor == x) {
+            return t;
+        }
+        y = if y * factor < x { y.next_up() } else { y.next_down() };
+    }
+    crate::fmt::fmt_g(y0)
+}
+
+/// The `imucheck simulate` command that re-runs a point exactly: every SD
+/// in SI with the shortest digits that round-trip, so the same bits go in.
+pub fn simulate_command(
+    profile: &str,
+    s: &crate::mc::point::ErrorSds,
+    runs: usize,
+    seed: u64,
+    tuning: &crate::mc::point::BiasPsdTuning,
+) -> String {
+    use crate::fmt::fmt_g;
+    let v3 =
+        |v: &nalgebra::Vector3<f64>, u: &str| format!("'{} {u},{} {u},{} {u}'", fmt_g(v.x), fmt_g(v.y), fmt_g(v.z));
+    let mut c = format!(
+        "imucheck simulate --profile {profile} --runs {runs} --seed {seed} --accel-bias {} --gyro-bias {} \
+         --accel-noise '{} m/s^2/rtHz' --gyro-noise '{} rad/s/rtHz' --accel-sf '{} ppm' --accel-cross '{} ppm' \
+         --gyro-sf '{} ppm' --gyro-cross '{} ppm' --gyro-g '{} rad/s/(m/s^2)' --accel-quant '{} m/s^2' \
+         --gyro-quant '{} rad/s' --bias-psd-time '{} s'",
+        v3(&s.accel_bias, "m/s^2"),
+        v3(&s.gyro_bias, "rad/s"),
+        fmt_g(s.accel_noise),
+        fmt_g(s.gyro_noise),
+        exact_in(s.accel_ho.scale_factor, 1e-6),
+        exact_in(s.accel_ho.cross_axis, 1e-6),
+        exact_in(s.gyro_ho.scale_factor, 1e-6),
+        exact_in(s.gyro_ho.cross_axis, 1e-6),
+        fmt_g(s.gyro_ho.g_sensitivity),
+        fmt_g(s.accel_quant),
+        fmt_g(s.gyro_quant),
+        fmt_g(tuning.time),
+    );
+    if let Some(a) = tuning.accel {
+        c.push_str(&format!(" --accel-bias-psd {}", fmt_g(a)));
+    }
+    if let Some(g) = tuning.gyro {
+        c.push_str(&format!(" --gyro-bias-psd {}", fmt_g(g)));
+    }
+    c
+}
+
 /// The JSON of interface.md, "imucheck simulate".
 #[derive(Serialize)]
 pub struct JsonPoint {
@@ -25,9 +115,15 @@ pub struct JsonPoint {
     score: Option<f64>,
     /// The score of the runs that completed (null if none did).
     surviving_score: Option<f64>,
+    /// The score's standard error over runs (null where unknown).
+    score_spread: Option<f64>,
+    /// Whether another seed could turn the verdict.
+    marginal: bool,
     worst_state: &'static str,
     exceed_fraction: f64,
     states: Vec<JsonState>,
+    /// The error SDs simulated (SI, 1 sigma).
+    errors: JsonErrors,
     diverged_runs: usize,
     elapsed_s: f64,
     filter: JsonFilter,
@@ -42,8 +138,11 @@ impl JsonPoint {
             pass: r.pass,
             score: reported_score(r.score, r.diverged_runs),
             surviving_score: finite(r.score),
+            score_spread: r.score_se,
+            marginal: crate::mc::score::is_marginal(r.score, r.score_se, r.diverged_runs),
             worst_state: r.worst.name,
             exceed_fraction: r.worst.exceed_fraction,
+            errors: JsonErrors::new(&r.sds),
             states: r
                 .states
                 .iter()
