@@ -754,7 +754,7 @@ fn a_plot_path_is_checked_before_the_simulation() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(
-            err.contains("--plot") && err.contains(why) || err.contains("ending in .svg"),
+            err.contains("--plot") && err.contains(why),
             "{err}"
         );
         assert!(t.elapsed().as_secs_f64() < 1.0, "refused before simulating");
