@@ -4,8 +4,7 @@
 use clap::Parser;
 
 fn main() {
-    let args = imucheck::cli::with_default_command(std::env::args_os().collect());
-    let cli = match imucheck::cli::Cli::try_parse_from(args) {
+    let cli = match imucheck::cli::Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };

@@ -22,10 +22,24 @@ use crate::motion::truth::Truth;
 
 /// imucheck: can a basic INS/GNSS Kalman filter calibrate this IMU in-run?
 #[derive(Parser, Debug)]
-#[command(name = "imucheck", version, about, long_about = None, args_override_self = true)]
+///
+/// `imucheck FILE.yaml...` is `imucheck check FILE.yaml...`: check's
+/// options are the top level's too, so shell completions offer them there.
+#[command(
+    name = "imucheck",
+    version,
+    about,
+    long_about = None,
+    args_override_self = true,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// `check`'s arguments, when no command is named.
+    #[command(flatten)]
+    pub check: crate::cli::check::CheckArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -78,29 +92,18 @@ impl BuiltIn {
     }
 }
 
-/// The subcommands, for the default-command rule and "did you mean".
+/// The subcommands, for "did you mean".
 pub const COMMANDS: [&str; 6] = ["profile", "trace", "simulate", "check", "completions", "help"];
-
-/// The arguments with `check` inserted when no subcommand is named, so
-/// that `imucheck FILE.yaml` means `imucheck check FILE.yaml`.
-pub fn with_default_command(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
-    const TOP_FLAGS: [&str; 4] = ["-h", "--help", "-V", "--version"];
-    match args.get(1).and_then(|a| a.to_str()) {
-        Some(first) if !COMMANDS.contains(&first) && !TOP_FLAGS.contains(&first) => {
-            let mut v = args;
-            v.insert(1, "check".into());
-            v
-        }
-        _ => args,
-    }
-}
 
 /// Exit status of a command that ran: 0 ok / pass, 1 fail.
 pub type Status = i32;
 
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<Status> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return crate::cli::check::cmd_check(&cli.check);
+    };
+    match command {
         Command::Profile { scenario, out, stats } => cmd_profile(scenario, out.as_deref(), stats),
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
         Command::Simulate(args) => crate::cli::simulate::cmd_simulate(&args),

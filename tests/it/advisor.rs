@@ -272,7 +272,17 @@ fn arrays_are_judged_side_by_side() {
 fn completions_are_printed() {
     let out = check(&["completions", "bash"]);
     assert_eq!(out.status.code(), Some(0));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("imucheck"));
+    let script = String::from_utf8_lossy(&out.stdout);
+    // Issue 9 §4: `imucheck FILE.yaml --pro<TAB>` completes: the default
+    // command's options are the top level's own (its first `opts=` line).
+    let top = script.lines().find(|l| l.trim_start().starts_with("opts=\"-")).unwrap();
+    for opt in ["--profile", "--array", "--no-advice", "--format", "--runs"] {
+        assert!(top.contains(opt), "top-level completions lack {opt}: {top}");
+    }
+    assert!(
+        top.contains("simulate") && top.contains("check"),
+        "and the commands: {top}"
+    );
 }
 
 #[test]
@@ -753,10 +763,7 @@ fn a_plot_path_is_checked_before_the_simulation() {
         );
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
-        assert!(
-            err.contains("--plot") && err.contains(why),
-            "{err}"
-        );
+        assert!(err.contains("--plot") && err.contains(why), "{err}");
         assert!(t.elapsed().as_secs_f64() < 1.0, "refused before simulating");
     }
 }
