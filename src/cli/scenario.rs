@@ -223,10 +223,30 @@ impl Scenario {
             "car" | "quadcopter" => ProfileSource::BuiltIn(raw.profile.clone()),
             p => {
                 let p = PathBuf::from(p);
-                let resolved = if p.is_relative() && !p.exists() {
-                    path.parent().map(|d| d.join(&p)).filter(|q| q.exists()).unwrap_or(p)
-                } else {
+                // Tried against the working directory, then the scenario's folder.
+                let beside = path.parent().filter(|d| !d.as_os_str().is_empty()).map(|d| d.join(&p));
+                let resolved = if p.exists() {
                     p
+                } else if let Some(q) = beside.as_ref().filter(|q| p.is_relative() && q.exists()) {
+                    q.clone()
+                } else {
+                    let tried = match (&beside, p.is_relative()) {
+                        (Some(q), true) => format!(
+                            "tried `{}` (from the working directory {}) and `{}` (beside the scenario)",
+                            p.display(),
+                            std::env::current_dir().map_or("?".into(), |d| d.display().to_string()),
+                            q.display()
+                        ),
+                        _ => format!("`{}` does not exist", p.display()),
+                    };
+                    return Err(Error::new(
+                        path,
+                        format!(
+                            "the profile file `{}` is not found: {tried}; give a path relative to either, an absolute path, or a built-in profile (car, quadcopter)",
+                            p.display()
+                        ),
+                    )
+                    .in_field("profile"));
                 };
                 ProfileSource::File(resolved)
             }

@@ -164,6 +164,25 @@ fn malformed_scenarios_are_refused_with_file_and_line_or_field() {
     let sc = write("noprofile.yaml", "profile: /nonexistent/p.csv\nmode: ins\nimu: {}\n");
     let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
     assert_refused(&out, Path::new("/nonexistent/p.csv"), &[]);
+    // Issue 9 §4: a relative profile path that is in neither place names
+    // the scenario, its field and both paths tried.
+    let sc = write("relprofile.yaml", "profile: no_such_prof.csv\nmode: ins\nimu: {}\n");
+    let beside = sc.parent().unwrap().join("no_such_prof.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .args(["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert_refused(
+        &out,
+        &sc,
+        &[
+            "field `profile`",
+            "tried `no_such_prof.csv`",
+            &beside.display().to_string(),
+            "beside the scenario",
+        ],
+    );
 }
 
 #[test]
