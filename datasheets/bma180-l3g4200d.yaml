@@ -7,6 +7,7 @@
 name: Bosch BMA180 + ST L3G4200D
 source: "BMA180 and L3G4200D figures as quoted in Martin, Groves & Newman, NAVIGATION 63(2) 2016, Table 2 (method.md §4); L3G4200D bias/noise cross-checked against the I3G4250D table (datasheets.md §11, §24)"
 sigma: 1
+grade: consumer   # uncalibrated consumer MEMS: sets the typical value of any figure left out
 accelerometer:
   bias: 0.588 m/s^2
   noise: 0.00147 m/s^2/rtHz

@@ -8,6 +8,7 @@
 name: Groves demo IMU (INS_GNSS_Demo_3 magnitudes)
 source: "Groves, Principles of GNSS, Inertial, and Multisensor Integrated Navigation Systems, 2nd ed., MATLAB INS_GNSS_Demo_3 (groves-model.md §5): ~1 mg, ~10 deg/h, 100 ug/rtHz, 0.01 deg/rth, 0.05 % SF and cross-axis, 1 deg/h/g"
 sigma: 1
+grade: tactical
 accelerometer:
   bias: 1 mg
   noise: 100 ug/rtHz

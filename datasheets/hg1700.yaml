@@ -4,6 +4,7 @@
 name: Honeywell HG1700
 source: "Honeywell brochure N61-1619-000-001 via IS4S NavToolkit hg1700_model() (datasheets.md §23): all 1 sigma; scale factor not in the sheet"
 sigma: 1
+grade: tactical
 accelerometer:
   bias: 1 mg
   noise: 0.0198 m/s/rth

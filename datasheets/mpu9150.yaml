@@ -4,6 +4,7 @@
 name: InvenSense MPU-9150
 source: "PS-MPU-9150A-00 Rev 4.3 §6.1-6.2 as quoted in Martin, Groves & Newman, NAVIGATION 63(2) 2016, Table 2 (method.md §4); g-sensitivity from the MPU-6050 family table, PS-MPU-6000A-00 Rev 3.4 §6.1 (datasheets.md §1, §24)"
 sigma: 1          # InvenSense prints typical values with ±; taken as 1 sigma (datasheets.md §25)
+grade: consumer   # uncalibrated consumer MEMS: sets the typical value of any figure left out
 accelerometer:
   bias: [0.784 m/s^2, 0.784 m/s^2, 1.47 m/s^2]
   noise: 0.0039 m/s^2/rtHz

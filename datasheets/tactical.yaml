@@ -8,6 +8,7 @@
 name: Tactical-grade reference IMU (study's tactical level)
 source: "Martin, Groves & Newman, In-run calibration limits of inertial sensors, NAVIGATION 63(2), 2016: search space and higher-order level 'tactical' (method.md §3)"
 sigma: 1
+grade: tactical
 accelerometer:
   bias: 1 mg
   noise: 100 ug/rtHz

@@ -8,6 +8,7 @@
 name: Xsens MTi-G
 source: "Martin, Groves & Newman, NAVIGATION 63(2) 2016, Table 2 (method.md §4); noise options and alignment from Xsens MT0100P.N pp.9, 17 (datasheets.md §19)"
 sigma: 1
+grade: industrial   # factory-calibrated module (MT0100P.N: gain matrix, bias and temperature models per unit), not consumer MEMS despite its 1 deg/s bias
 accelerometer:
   bias: 0.02 m/s^2
   noise: 0.002 m/s^2/rtHz

@@ -31,13 +31,8 @@ fn main() {
             for tuning in [BiasPsdTuning::default(), BiasPsdTuning::demo()] {
                 let limits: Vec<String> = (1..=3)
                     .map(|seed| {
-                        let judge = MonteCarloJudge {
-                            prepared: vec![PreparedProfile::new(name, &profile).expect("a built-in profile")],
-                            runs: 100,
-                            seed,
-                            tuning,
-                            on_point: None,
-                        };
+                        let prep = PreparedProfile::new(name, &profile).expect("a built-in profile");
+                        let judge = MonteCarloJudge::new(vec![prep], 100, seed, tuning);
                         let start = 1000.0 * DEG / 3600.0;
                         let s = ErrorSds::from_levels(
                             accel_mg * 1e-3 * G_0,

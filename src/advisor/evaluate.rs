@@ -28,6 +28,9 @@ pub struct TypicalOutcome {
     /// favourable towards typical) that still passes every profile; the
     /// verdict is "pass only if" they are at most these (SI).
     pub pass_only_if: Option<Vec<(Missing, f64)>>,
+    /// The smallest array that passes every profile with the missing
+    /// figures at their typical values (set by [`evaluate_sizes`]).
+    pub array_needed: Option<u32>,
 }
 
 impl TypicalOutcome {
@@ -99,8 +102,19 @@ pub fn evaluate_sizes(
     each(&format!("{} (smallest passing array)", sheet.name));
     let known: Vec<(u32, bool)> = reports.iter().map(|r| (r.array, r.pass())).collect();
     let needed = array_needed(judge, &judge.profiles(), &sheet.sds, &known);
+    // And with the missing figures at their typical values, when known.
+    let typical_needed = sheet.typical_sds().map(|typical| {
+        let known: Vec<(u32, bool)> = reports
+            .iter()
+            .filter_map(|r| r.typical.as_ref().map(|t| (r.array, t.pass())))
+            .collect();
+        array_needed(judge, &judge.profiles(), &typical, &known)
+    });
     for r in &mut reports {
         r.array_needed = needed;
+        if let Some(t) = &mut r.typical {
+            t.array_needed = typical_needed.flatten();
+        }
     }
     reports
 }
@@ -129,7 +143,11 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
             .map(|m| (m.clone(), sheet.missing_at(m, lo)))
             .collect()
     });
-    Some(TypicalOutcome { results, pass_only_if })
+    Some(TypicalOutcome {
+        results,
+        pass_only_if,
+        array_needed: None,
+    })
 }
 
 /// Judge `sheet` at array size `n` and work out the advice (without

@@ -34,15 +34,63 @@ pub trait Judge: Sync {
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement;
 }
 
-/// Verdicts from a fresh Monte Carlo of `runs` runs.
+/// The memo key of [`MonteCarloJudge`]: the point's bits and everything
+/// else a verdict depends on (runs, seed, tuning), so a judge copied with
+/// another seed cannot answer from the first one's memory.
+type PointKey = (String, [u64; 20]);
+
+fn point_key(profile: &str, s: &ErrorSds, j: &MonteCarloJudge) -> PointKey {
+    let v = [
+        s.accel_bias.x,
+        s.accel_bias.y,
+        s.accel_bias.z,
+        s.gyro_bias.x,
+        s.gyro_bias.y,
+        s.gyro_bias.z,
+        s.accel_noise,
+        s.gyro_noise,
+        s.accel_ho.scale_factor,
+        s.accel_ho.cross_axis,
+        s.gyro_ho.scale_factor,
+        s.gyro_ho.cross_axis,
+        s.gyro_ho.g_sensitivity,
+        s.accel_quant,
+        s.gyro_quant,
+        j.tuning.time,
+        j.tuning.accel.unwrap_or(-1.0),
+        j.tuning.gyro.unwrap_or(-1.0),
+        j.runs as f64,
+        f64::from_bits(j.seed),
+    ];
+    (profile.to_string(), v.map(f64::to_bits))
+}
+
+/// Verdicts from a fresh Monte Carlo of `runs` runs. A point asked for
+/// again (the searches re-check limits and plans on every profile) is
+/// answered from memory: the same seed gives the same verdict.
 pub struct MonteCarloJudge {
     pub prepared: Vec<PreparedProfile>,
     pub runs: usize,
     pub seed: u64,
     /// How the bias random-walk PSDs follow from each point's SDs.
     pub tuning: BiasPsdTuning,
-    /// Called after every point (for progress reporting).
+    /// Called after every point simulated (for progress reporting).
     pub on_point: Option<Box<dyn Fn() + Sync>>,
+    /// Verdicts already simulated.
+    pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, Judgement>>,
+}
+
+impl MonteCarloJudge {
+    pub fn new(prepared: Vec<PreparedProfile>, runs: usize, seed: u64, tuning: BiasPsdTuning) -> Self {
+        MonteCarloJudge {
+            prepared,
+            runs,
+            seed,
+            tuning,
+            on_point: None,
+            memo: Default::default(),
+        }
+    }
 }
 
 impl Judge for MonteCarloJudge {
@@ -51,6 +99,10 @@ impl Judge for MonteCarloJudge {
     }
 
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        let key = point_key(profile, sds, self);
+        if let Some(j) = self.memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
+            return j;
+        }
         let prep = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
         let r = run_point(
             prep,
@@ -64,13 +116,17 @@ impl Judge for MonteCarloJudge {
         if let Some(f) = &self.on_point {
             f();
         }
-        Judgement {
+        let j = Judgement {
             pass: r.pass,
             score: r.score,
             worst_state: r.worst.name,
             diverged_runs: r.diverged_runs,
             spread: r.score_se,
             method: "monte-carlo",
+        };
+        if let Ok(mut m) = self.memo.lock() {
+            m.insert(key, j.clone());
         }
+        j
     }
 }

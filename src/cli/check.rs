@@ -177,16 +177,13 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     bar.set_message("Monte Carlo points");
     let counter = bar.clone();
     let judge = MonteCarloJudge {
-        prepared,
-        runs,
-        seed,
-        tuning,
         on_point: Some(Box::new(move || {
             counter.inc(1);
             if counter.length().is_some_and(|l| counter.position() >= l) {
                 counter.inc_length(counter.position() / 10 + 1);
             }
         })),
+        ..MonteCarloJudge::new(prepared, runs, seed, tuning)
     };
     let mut reports = Vec::new();
     for sheet in &sheets {

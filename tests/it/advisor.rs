@@ -111,13 +111,7 @@ fn broken_datasheets_are_refused_with_file_and_exit_2() {
 
 fn judge(runs: usize) -> MonteCarloJudge {
     let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
-    MonteCarloJudge {
-        prepared: vec![prep],
-        runs,
-        seed: 1,
-        tuning: BiasPsdTuning::default(),
-        on_point: None,
-    }
+    MonteCarloJudge::new(vec![prep], runs, 1, BiasPsdTuning::default())
 }
 
 #[test]
@@ -575,6 +569,10 @@ fn a_datasheet_missing_figures_reports_both_outcomes() {
         }
     }
     assert!(HigherOrderJudge.judge("car", &at_edge).pass);
+    // At typical values an array shrinks the scale factor by sqrt(N):
+    // 0.5 % / sqrt(N) <= 0.2 % first at N = 7 (the g-sensitivity, 0.1
+    // deg/s/g / sqrt(N) <= 1e-4 rad/s/(m/s^2), already at 4).
+    assert_eq!(t.array_needed, Some(7));
     // A sensor whose file gives every figure has one outcome.
     let full = Datasheet::read(&root().join("datasheets/tactical.yaml")).unwrap();
     assert!(

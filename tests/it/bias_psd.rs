@@ -201,12 +201,9 @@ fn the_gyro_bias_limit_rises_with_accel_bias_under_the_rule_only() {
     // The published study: the tolerable gyro bias rises by more than 3x
     // from 1 to 100 mg. Measured here (seed 1): 2370 -> 8660 deg/h with the
     // rule, 2370 -> 1910 deg/h with Groves' demo PSDs held fixed.
-    let judge = |tuning| MonteCarloJudge {
-        prepared: vec![PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap()],
-        runs: 100,
-        seed: 1,
-        tuning,
-        on_point: None,
+    let judge = |tuning| {
+        let car = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+        MonteCarloJudge::new(vec![car], 100, 1, tuning)
     };
     let rule = judge(BiasPsdTuning::default());
     let (lo, hi) = (gyro_bias_limit(&rule, 1e-3 * G_0), gyro_bias_limit(&rule, 0.1 * G_0));

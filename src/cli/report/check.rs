@@ -78,13 +78,13 @@ pub fn sig2(x: f64) -> f64 {
     format!("{x:.1e}").parse().unwrap_or(x)
 }
 
-/// `x` without float noise (ten significant digits): the datasheet's own
+/// `x` without float noise (15 significant digits): the datasheet's own
 /// figures after unit round trips, e.g. 20.000000000000004 -> 20.
 pub fn clean(x: f64) -> f64 {
     if !x.is_finite() || x == 0.0 {
         return x;
     }
-    format!("{x:.9e}").parse().unwrap_or(x)
+    format!("{x:.14e}").parse().unwrap_or(x)
 }
 
 /// A value of `param` (in its JSON display unit) in the unit the datasheet
@@ -245,13 +245,28 @@ fn plan_intro(r: &SensorReport) -> String {
 }
 
 fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
-    if r.pass() || info.scope == Scope::VerdictsOnly {
+    if info.scope == Scope::VerdictsOnly {
         return None;
     }
-    Some(match r.array_needed {
-        Some(n) => format!("An array of {n} such sensors (averaged) would pass."),
-        None => format!("No array up to {MAX_ARRAY} sensors passes."),
-    })
+    let typical = r.typical.as_ref().filter(|t| !t.pass()).map(|t| {
+        let grade = r.sheet.grade.name();
+        match t.array_needed {
+            Some(n) => format!("at typical {grade} values of the figures left out, an array of {n} would pass"),
+            None => format!("at typical {grade} values of the figures left out, no array up to {MAX_ARRAY} passes"),
+        }
+    });
+    match (r.pass(), typical) {
+        (true, None) => None,
+        (true, Some(t)) => Some(format!("{}{}.", t[..1].to_uppercase(), &t[1..])),
+        (false, t) => Some(format!(
+            "{}{}.",
+            match r.array_needed {
+                Some(n) => format!("An array of {n} such sensors (averaged) would pass"),
+                None => format!("No array up to {MAX_ARRAY} sensors passes"),
+            },
+            t.map_or(String::new(), |t| format!("; {t}"))
+        )),
+    }
 }
 
 fn current_header(r: &SensorReport) -> String {
@@ -603,6 +618,9 @@ struct JsonTypical {
     grade: &'static str,
     verdict: &'static str,
     results: Vec<JsonResult>,
+    /// The smallest array that passes at these values (null if none up
+    /// to 1024, or with --no-advice).
+    array_needed: Option<u32>,
 }
 
 #[derive(Serialize)]
@@ -762,6 +780,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 typical: r.typical.as_ref().map(|t| JsonTypical {
                     grade: r.sheet.grade.name(),
                     verdict: verdict(t.pass()),
+                    array_needed: t.array_needed,
                     results: t
                         .results
                         .iter()
@@ -771,7 +790,12 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                         })
                         .collect(),
                 }),
-                filter: JsonFilter::new(tuning, &tuning.psds(&r.sds())),
+                filter: {
+                    let mut f = JsonFilter::new(tuning, &tuning.psds(&r.sds()));
+                    f.accel_bias_psd = f.accel_bias_psd.map(clean);
+                    f.gyro_bias_psd = f.gyro_bias_psd.map(clean);
+                    f
+                },
             })
             .collect(),
         filter: JsonTuning {
