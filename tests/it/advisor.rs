@@ -197,6 +197,22 @@ fn report_formats_and_exit_status() {
         )
     );
     assert_eq!(run["profiles"], serde_json::json!(["car"]));
+    // Figures to two significant digits; a parameter the plan leaves
+    // alone keeps its datasheet value (not a rounding of it).
+    let plan = sensors[1]["plan"].as_array().expect("the MPU-9150 gets a plan");
+    for step in plan {
+        let (c, t, f) = (
+            step["current"].as_f64().unwrap(),
+            step["target"].as_f64().unwrap(),
+            step["factor"].as_f64().unwrap(),
+        );
+        if f == 1.0 {
+            assert_eq!(t, c, "{step}");
+        } else {
+            assert_eq!(format!("{t:.1e}").parse::<f64>().unwrap(), t, "two digits: {step}");
+            assert!(t < c, "{step}");
+        }
+    }
     assert_eq!(run["method"], "fresh Monte Carlo (the boundary table is not built yet)");
     assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
     assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);

@@ -228,6 +228,15 @@ fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
     }
 }
 
+/// A plan step's target: the datasheet value itself where none is asked.
+fn target_text(s: &PlanStep, r: &SensorReport) -> String {
+    if s.factor > 1.0 + 1e-9 {
+        limit_text(s.parameter, per_sensor(s.target, r.array), &r.sheet)
+    } else {
+        current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet)
+    }
+}
+
 /// What a plan step asks of the user.
 fn plan_how(s: &PlanStep) -> String {
     if s.factor > 1.0 + 1e-9 {
@@ -411,7 +420,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 t.add_row(vec![
                     s.parameter.words().to_string(),
                     current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
-                    limit_text(s.parameter, per_sensor(s.target, r.array), &r.sheet),
+                    target_text(s, r),
                     plan_how(s),
                 ]);
             }
@@ -513,7 +522,7 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
                     "| {} | {} | {} | {} |\n",
                     s.parameter.words(),
                     current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
-                    limit_text(s.parameter, per_sensor(s.target, r.array), &r.sheet),
+                    target_text(s, r),
                     plan_how(s)
                 ));
             }
@@ -749,7 +758,11 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                         .map(|s| JsonPlanStep {
                             parameter: s.parameter.name(),
                             current: clean(per_sensor(s.current, r.array)),
-                            target: sig2_down(per_sensor(s.target, r.array)),
+                            target: if s.factor > 1.0 + 1e-9 {
+                                sig2_down(per_sensor(s.target, r.array))
+                            } else {
+                                clean(per_sensor(s.current, r.array))
+                            },
                             unit: s.parameter.unit().0,
                             factor: sig2(s.factor),
                             how: s.parameter.how(),
