@@ -16,6 +16,11 @@ pub const MAX_YAML_BYTES: usize = 1024 * 1024;
 
 /// Read and deserialize a YAML file.
 pub fn read_yaml<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    parse_yaml(&read_text(path)?, path)
+}
+
+/// A YAML file's text, refused before reading when over [`MAX_YAML_BYTES`].
+fn read_text(path: &Path) -> Result<String> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
     if meta.len() > MAX_YAML_BYTES as u64 {
         return Err(Error::new(
@@ -26,12 +31,11 @@ pub fn read_yaml<T: DeserializeOwned>(path: &Path) -> Result<T> {
             ),
         ));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
-    parse_yaml(&text, path)
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))
 }
 
-/// Deserialize YAML text; `path` names the source in errors.
-pub fn parse_yaml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+/// Refuse text over [`MAX_YAML_BYTES`].
+fn check_size(text: &str, path: &Path) -> Result<()> {
     if text.len() > MAX_YAML_BYTES {
         return Err(Error::new(
             path,
@@ -41,6 +45,12 @@ pub fn parse_yaml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
             ),
         ));
     }
+    Ok(())
+}
+
+/// Deserialize YAML text; `path` names the source in errors.
+pub fn parse_yaml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+    check_size(text, path)?;
     serde_saphyr::from_str::<T>(text).map_err(|e| yaml_error(e, path))
 }
 
@@ -159,32 +169,13 @@ impl<'de> serde::Deserialize<'de> for Node {
 
 /// Read a YAML file as a [`Spanned`] tree (size-limited like [`read_yaml`]).
 pub fn read_tree(path: &Path) -> Result<Spanned> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
-    if meta.len() > MAX_YAML_BYTES as u64 {
-        return Err(Error::new(
-            path,
-            format!(
-                "file is {} bytes; YAML inputs are limited to {MAX_YAML_BYTES}",
-                meta.len()
-            ),
-        ));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
-    parse_tree(&text, path)
+    parse_tree(&read_text(path)?, path)
 }
 
 /// Parse YAML text as a [`Spanned`] tree; duplicate keys are kept (the
 /// caller names them with both lines).
 pub fn parse_tree(text: &str, path: &Path) -> Result<Spanned> {
-    if text.len() > MAX_YAML_BYTES {
-        return Err(Error::new(
-            path,
-            format!(
-                "input is {} bytes; YAML inputs are limited to {MAX_YAML_BYTES}",
-                text.len()
-            ),
-        ));
-    }
+    check_size(text, path)?;
     let options = serde_saphyr::options! {
         duplicate_keys: serde_saphyr::DuplicateKeyPolicy::PassThrough,
     };

@@ -134,6 +134,19 @@ fn verdict_cell(j: &Judgement) -> String {
     if j.marginal() { format!("{v} (marginal)") } else { v }
 }
 
+/// The verdict of result `i` with the missing figures at typical values.
+fn typical_cell(r: &SensorReport, i: usize) -> String {
+    r.typical.as_ref().map_or("-".into(), |tp| {
+        let (_, tj) = &tp.results[i];
+        format!(
+            "{} {} ({} grade)",
+            verdict_cell(tj),
+            score_text(tj.score, tj.diverged_runs),
+            r.sheet.grade.name()
+        )
+    })
+}
+
 fn state_cell(j: &Judgement) -> String {
     format!("{} ({})", state_words(j.worst_state), j.worst_state)
 }
@@ -362,18 +375,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 state_cell(j),
             ];
             if any_typical {
-                row.push(match &r.typical {
-                    Some(tp) => {
-                        let (_, tj) = &tp.results[i];
-                        format!(
-                            "{} {} ({} grade)",
-                            verdict_cell(tj),
-                            score_text(tj.score, tj.diverged_runs),
-                            r.sheet.grade.name()
-                        )
-                    }
-                    None => "-".into(),
-                });
+                row.push(typical_cell(r, i));
             }
             t.add_row(row);
         }
@@ -470,16 +472,7 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 state_cell(j)
             ));
             if any_typical {
-                let cell = r.typical.as_ref().map_or("-".to_string(), |tp| {
-                    let (_, tj) = &tp.results[i];
-                    format!(
-                        "{} {} ({} grade)",
-                        verdict_cell(tj),
-                        score_text(tj.score, tj.diverged_runs),
-                        r.sheet.grade.name()
-                    )
-                });
-                out.push_str(&format!(" {cell} |"));
+                out.push_str(&format!(" {} |", typical_cell(r, i)));
             }
             out.push('\n');
         }
