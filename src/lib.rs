@@ -15,6 +15,7 @@
 // The folders follow the data, lowest first; a folder imports only the
 // ones above it in this list (and the shared modules at the end).
 pub mod advisor;
+pub mod boundary;
 pub mod cli;
 pub mod mc;
 pub mod motion;

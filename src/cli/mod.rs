@@ -1,6 +1,7 @@
 //! Command-line interface: clap structs ("low" arguments) and the
 //! commands that turn them into validated runs.
 
+pub mod boundary;
 pub mod check;
 pub mod options;
 pub mod plot;
@@ -56,6 +57,11 @@ pub enum Command {
         #[arg(long)]
         stats: bool,
     },
+    /// The precomputed pass/fail boundary: build a profile's table, merge shards.
+    Boundary {
+        #[command(subcommand)]
+        action: crate::cli::boundary::BoundaryCommand,
+    },
     /// Judge datasheets (the default command): verdicts, advice, reports; exit 0 all pass, 1 any fails.
     Check(Box<crate::cli::check::CheckArgs>),
     /// Print shell completions.
@@ -93,7 +99,15 @@ impl BuiltIn {
 }
 
 /// The subcommands, for "did you mean".
-pub const COMMANDS: [&str; 6] = ["profile", "trace", "simulate", "check", "completions", "help"];
+pub const COMMANDS: [&str; 7] = [
+    "profile",
+    "trace",
+    "simulate",
+    "check",
+    "boundary",
+    "completions",
+    "help",
+];
 
 /// Exit status of a command that ran: 0 ok / pass, 1 fail.
 pub type Status = i32;
@@ -108,6 +122,7 @@ pub fn run(cli: Cli) -> Result<Status> {
         Command::Trace { scenario, out } => cmd_trace(&scenario, &out),
         Command::Simulate(args) => crate::cli::simulate::cmd_simulate(&args),
         Command::Check(args) => crate::cli::check::cmd_check(&args),
+        Command::Boundary { action } => crate::cli::boundary::cmd_boundary(&action),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "imucheck", &mut std::io::stdout());

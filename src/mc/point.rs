@@ -235,6 +235,17 @@ impl BiasPsdTuning {
             (false, true) => "accel sd^2/T, gyro fixed",
         }
     }
+
+    /// The rule in words, e.g. "(bias SD)^2 / T_b per axis, T_b = 1000 s".
+    pub fn rule_text(&self) -> String {
+        let rule = format!("(bias SD)^2 / T_b per axis, T_b = {} s", crate::fmt::fmt_g(self.time));
+        match (self.accel, self.gyro) {
+            (None, None) => rule,
+            (Some(a), Some(w)) => format!("fixed: accel {a:e} m^2/s^5, gyro {w:e} rad^2/s^3"),
+            (Some(a), None) => format!("accel fixed at {a:e} m^2/s^5; gyro {rule}"),
+            (None, Some(w)) => format!("gyro fixed at {w:e} rad^2/s^3; accel {rule}"),
+        }
+    }
 }
 
 /// The filter's bias random-walk PSDs actually used at one point, per body

@@ -4,6 +4,7 @@
 
 mod advisor;
 mod bias_psd;
+mod boundary;
 mod cli;
 mod datasheet_input;
 mod gnss_linear;

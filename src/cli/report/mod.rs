@@ -86,15 +86,9 @@ impl JsonFilter {
     }
 }
 
-/// The rule in words, e.g. "per axis (bias SD)^2 / T_b, T_b = 1000 s".
+/// The rule in words (see [`BiasPsdTuning::rule_text`]).
 pub fn psd_rule_text(tuning: &BiasPsdTuning) -> String {
-    let rule = format!("(bias SD)^2 / T_b per axis, T_b = {} s", g(tuning.time));
-    match (tuning.accel, tuning.gyro) {
-        (None, None) => rule,
-        (Some(a), Some(w)) => format!("fixed: accel {a:e} m^2/s^5, gyro {w:e} rad^2/s^3"),
-        (Some(a), None) => format!("accel fixed at {a:e} m^2/s^5; gyro {rule}"),
-        (None, Some(w)) => format!("gyro fixed at {w:e} rad^2/s^3; accel {rule}"),
-    }
+    tuning.rule_text()
 }
 
 /// The per-axis values used, e.g. "accel [9.6e-8, 9.6e-8, 9.6e-8] m^2/s^5, gyro [...] rad^2/s^3".

@@ -1,0 +1,145 @@
+//! Building the table: each point computed and appended as soon as it is
+//! done; resumable after a kill; shardable across processes or hosts;
+//! shards merged into the file a single build would have written.
+
+use std::path::Path;
+
+use super::table::{COLUMNS, Row, TableSpec, append_line, read_table, shard_indices};
+use crate::error::{Error, Result};
+use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+
+/// Compute one point of `spec`'s grid by a fresh Monte Carlo.
+pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize) -> Row {
+    let r = run_point(
+        prep,
+        &PointSpec {
+            sds: spec.grid.sds(index),
+            tuning: spec.tuning,
+            runs: spec.runs,
+            seed: spec.seed,
+        },
+    );
+    Row {
+        index,
+        score: r.score,
+        score_se: r.score_se,
+        exceed_fraction: r.worst.exceed_fraction,
+        worst_state: r.worst.name.to_string(),
+        diverged_runs: r.diverged_runs,
+    }
+}
+
+/// The header of a file (with its shard line, if any).
+fn header_text(spec: &TableSpec, shard: Option<(usize, usize)>) -> String {
+    let mut lines = spec.header();
+    if let Some((k, n)) = shard {
+        lines.push(format!("# shard: {k}/{n}"));
+    }
+    lines.push(COLUMNS.join("\t"));
+    lines.join("\n") + "\n"
+}
+
+/// Build (or with `resume`, continue) the table of `spec` into `out`,
+/// only the points of `shard` if given. `compute` gives a point's row;
+/// `progress(done, total)` is told after each. Returns the number of
+/// points computed by this call.
+pub fn build(
+    spec: &TableSpec,
+    out: &Path,
+    resume: bool,
+    shard: Option<(usize, usize)>,
+    compute: &dyn Fn(usize) -> Row,
+    progress: &dyn Fn(usize, usize),
+) -> Result<usize> {
+    let todo: Vec<usize> = shard_indices(spec.grid.len(), shard).collect();
+    let done = if out.exists() {
+        if !resume {
+            return Err(Error::new(
+                out,
+                "exists; give --resume to continue it, or remove it to start again",
+            ));
+        }
+        let t = read_table(out, spec)?;
+        if t.shard != shard {
+            return Err(Error::new(
+                out,
+                format!(
+                    "was built as shard {}, not {}",
+                    t.shard.map_or("none".into(), |(k, n)| format!("{k}/{n}")),
+                    shard.map_or("none".into(), |(k, n)| format!("{k}/{n}"))
+                ),
+            ));
+        }
+        for (i, r) in t.rows.iter().enumerate() {
+            if todo.get(i) != Some(&r.index) {
+                return Err(Error::new(
+                    out,
+                    format!(
+                        "row {} is point {}, where this build puts point {:?}",
+                        i + 1,
+                        r.index,
+                        todo.get(i)
+                    ),
+                ));
+            }
+        }
+        // Drop a partial last line left by a kill.
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(out)
+            .map_err(|e| Error::io(out, &e))?;
+        f.set_len(t.complete_len as u64).map_err(|e| Error::io(out, &e))?;
+        t.rows.len()
+    } else {
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            return Err(Error::new(
+                out,
+                format!("the folder `{}` does not exist", dir.display()),
+            ));
+        }
+        std::fs::write(out, header_text(spec, shard)).map_err(|e| Error::io(out, &e))?;
+        0
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(out)
+        .map_err(|e| Error::io(out, &e))?;
+    let total = todo.len();
+    for (n, &index) in todo.iter().enumerate().skip(done) {
+        let row = compute(index);
+        append_line(&mut file, &row.line(&spec.grid), out)?;
+        progress(n + 1, total);
+    }
+    Ok(total - done)
+}
+
+/// Join shard files into `out`: the same bytes a single build writes.
+/// Refuses mismatched headers, duplicate points and gaps.
+pub fn merge(spec: &TableSpec, shards: &[&Path], out: &Path) -> Result<()> {
+    let mut rows: Vec<Option<Row>> = vec![None; spec.grid.len()];
+    for &path in shards {
+        let t = read_table(path, spec)?;
+        for r in t.rows {
+            let i = r.index;
+            if rows[i].is_some() {
+                return Err(Error::new(path, format!("point {i} is in another shard too")));
+            }
+            rows[i] = Some(r);
+        }
+    }
+    if let Some(gap) = rows.iter().position(Option::is_none) {
+        let missing = rows.iter().filter(|r| r.is_none()).count();
+        return Err(Error::new(
+            out,
+            format!("the shards lack {missing} points, the first point {gap}: finish every shard (--resume) first"),
+        ));
+    }
+    let mut text = header_text(spec, None);
+    for r in rows.into_iter().flatten() {
+        text.push_str(&r.line(&spec.grid));
+        text.push('\n');
+    }
+    std::fs::write(out, text).map_err(|e| Error::io(out, &e))
+}

@@ -1,0 +1,190 @@
+//! The grid of the boundary table: the study's six-dimensional search
+//! space (method.md §3) as a subset, extended outward so that the shipped
+//! datasheets and their 4- and 64-sensor arrays fall inside.
+//!
+//! Points are numbered in a fixed order with gyro bias varying fastest
+//! (neighbours along gyro bias are consecutive rows, as the refinement
+//! along gyro bias wants), then accel bias, gyro noise, accel noise, gyro
+//! higher-order level, accel higher-order level.
+
+use crate::mc::point::{ErrorSds, Level};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
+
+/// One axis: its name (with the display unit), values in that unit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    pub name: &'static str,
+    pub values: Vec<f64>,
+}
+
+/// The six axes, in the order of [`Grid::axes`].
+pub const AXIS_NAMES: [&str; 6] = [
+    "accel_ho",
+    "gyro_ho",
+    "accel_noise_ug_rthz",
+    "gyro_noise_deg_rth",
+    "accel_bias_mg",
+    "gyro_bias_deg_h",
+];
+
+/// A product grid over the six dimensions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    /// accel_ho and gyro_ho hold level indices 0..=4 (tactical ..
+    /// very-high); the others values in their display unit.
+    pub axes: [Axis; 6],
+}
+
+/// `a * r^k` for k in `ks`, rounded to 4 significant digits so the grid
+/// reads the same in every file and on every machine.
+fn geometric(a: f64, r: f64, ks: std::ops::RangeInclusive<i32>) -> Vec<f64> {
+    ks.map(|k| {
+        let v = a * r.powi(k);
+        format!("{v:.3e}").parse().unwrap_or(v)
+    })
+    .collect()
+}
+
+impl Grid {
+    /// The shipped grid. The study's values (method.md §3) and the
+    /// extension, the least that takes in the shipped datasheets and their
+    /// 4- and 64-sensor arrays (0.125 mg, 0.125 deg/h and 3 deg/rth at the
+    /// extremes) while the build of both profiles stays near two hours:
+    /// - accel bias: the study's 7 log-spaced values 1-100 mg (ratio
+    ///   10^(1/3)), one more step up (215 mg), and 0.1 and 0.32 mg below
+    ///   (10 values);
+    /// - gyro bias: the study's 9 log-spaced values 10 deg/h - 20 deg/s
+    ///   (ratio 7200^(1/8)), and 0.1 and 1 deg/h below (11);
+    /// - accel noise: the study's 100-500 ug/rtHz in 5 linear steps (a
+    ///   lower noise is judged at 100 by the lookup's stated edge rule);
+    /// - gyro noise: the study's 5 log-spaced values 0.01-1.8 deg/rth
+    ///   (ratio 180^(1/4)) and one more step up, 6.6 deg/rth (6);
+    /// - the five higher-order levels of each sensor.
+    pub fn shipped() -> Grid {
+        Grid {
+            axes: [
+                Axis {
+                    name: AXIS_NAMES[0],
+                    values: (0..5).map(f64::from).collect(),
+                },
+                Axis {
+                    name: AXIS_NAMES[1],
+                    values: (0..5).map(f64::from).collect(),
+                },
+                Axis {
+                    name: AXIS_NAMES[2],
+                    values: vec![100.0, 200.0, 300.0, 400.0, 500.0],
+                },
+                Axis {
+                    name: AXIS_NAMES[3],
+                    values: geometric(0.01, 180f64.powf(0.25), 0..=5),
+                },
+                Axis {
+                    name: AXIS_NAMES[4],
+                    values: [vec![0.1, 0.3162], geometric(1.0, 10f64.powf(1.0 / 3.0), 0..=7)].concat(),
+                },
+                Axis {
+                    name: AXIS_NAMES[5],
+                    values: [vec![0.1, 1.0], geometric(10.0, 7200f64.powf(0.125), 0..=8)].concat(),
+                },
+            ],
+        }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The axis indices of point `index` (gyro bias fastest).
+    pub fn coords(&self, mut index: usize) -> [usize; 6] {
+        let mut c = [0; 6];
+        for i in (0..6).rev() {
+            let n = self.axes[i].values.len();
+            c[i] = index % n;
+            index /= n;
+        }
+        c
+    }
+
+    /// The index of the point at axis indices `c`.
+    pub fn index(&self, c: &[usize; 6]) -> usize {
+        c.iter()
+            .zip(&self.axes)
+            .fold(0, |acc, (&ci, a)| acc * a.values.len() + ci)
+    }
+
+    /// The point's values in display units.
+    pub fn values(&self, index: usize) -> [f64; 6] {
+        let c = self.coords(index);
+        std::array::from_fn(|i| self.axes[i].values[c[i]])
+    }
+
+    /// The point's SDs (SI): isotropic biases and noises, higher-order
+    /// errors by level, the fixed quantization levels (method.md §3).
+    pub fn sds(&self, index: usize) -> ErrorSds {
+        let v = self.values(index);
+        ErrorSds::from_levels(
+            v[4] * 1e-3 * G_0,
+            v[5] * DEG_TO_RAD / 3600.0,
+            v[2] * 1e-6 * G_0,
+            v[3] * DEG_TO_RAD / 60.0,
+            Level::ALL[v[0] as usize],
+            Level::ALL[v[1] as usize],
+        )
+    }
+
+    /// The grid as header lines (`# grid NAME: v1 v2 ...`), the form the
+    /// table files record and [`Grid::from_header`] reads back.
+    pub fn header_lines(&self) -> Vec<String> {
+        self.axes
+            .iter()
+            .map(|a| {
+                let vals: Vec<String> = a.values.iter().map(|&v| crate::fmt::fmt_g(v)).collect();
+                format!("# grid {}: {}", a.name, vals.join(" "))
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_study_grid_is_a_subset() {
+        let g = Grid::shipped();
+        let has = |axis: usize, v: f64| g.axes[axis].values.iter().any(|&x| (x - v).abs() <= 1e-3 * v);
+        // method.md §3: 7 accel biases 1-100 mg, 9 gyro biases 10 deg/h -
+        // 20 deg/s, 5 accel noises 100-500, 5 gyro noises 0.01-1.8.
+        for k in 0..7 {
+            assert!(has(4, 10f64.powf(k as f64 / 3.0)), "accel bias {k}");
+        }
+        for k in 0..9 {
+            assert!(has(5, 10.0 * 7200f64.powf(k as f64 / 8.0)), "gyro bias {k}");
+        }
+        assert!(has(5, 72000.0) && has(3, 1.8) && has(3, 0.01));
+        for v in [100.0, 200.0, 300.0, 400.0, 500.0] {
+            assert!(has(2, v));
+        }
+        assert_eq!(g.len(), 5 * 5 * 5 * 6 * 10 * 11);
+        // Each axis ascends (the lookup's interpolation needs it).
+        for a in &g.axes {
+            assert!(a.values.windows(2).all(|w| w[0] < w[1]), "{}", a.name);
+        }
+    }
+
+    #[test]
+    fn index_and_coords_are_inverse_and_gyro_bias_runs_fastest() {
+        let g = Grid::shipped();
+        for i in [0, 1, 10, 11, 999, g.len() - 1] {
+            assert_eq!(g.index(&g.coords(i)), i);
+        }
+        assert_eq!(g.coords(1)[5], 1);
+        assert_eq!(g.coords(11)[4], 1);
+    }
+}

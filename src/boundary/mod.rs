@@ -1,0 +1,32 @@
+//! The precomputed pass/fail boundary (issue 10): a grid over the study's
+//! six dimensions, each point a fresh Monte Carlo with the default runs,
+//! seed and tuning, kept as text tables in `boundary/`.
+
+pub mod build;
+pub mod grid;
+pub mod table;
+
+pub use build::{build, compute_point, merge};
+pub use grid::Grid;
+pub use table::{Row, TableSpec};
+
+/// The table's Monte Carlo: the method's default runs, seed and tuning
+/// (a table answers only for these).
+pub const TABLE_RUNS: usize = 100;
+pub const TABLE_SEED: u64 = 1;
+
+/// The spec of the shipped table for a built-in `profile`.
+pub fn table_spec(profile: &str) -> Result<TableSpec, String> {
+    if crate::motion::builtin::builtin(profile).is_none() {
+        return Err(format!(
+            "`{profile}` is not a built-in profile; allowed: car, quadcopter"
+        ));
+    }
+    Ok(TableSpec {
+        profile: profile.to_string(),
+        runs: TABLE_RUNS,
+        seed: TABLE_SEED,
+        tuning: crate::mc::point::BiasPsdTuning::default(),
+        grid: Grid::shipped(),
+    })
+}

@@ -1,0 +1,92 @@
+//! `imucheck boundary build|merge`: compute the boundary table of a
+//! profile (resumable, shardable) and join shards.
+
+use std::path::PathBuf;
+
+use clap::Subcommand;
+
+use crate::boundary::table::parse_shard;
+use crate::boundary::{build, compute_point, merge, table_spec};
+use crate::error::{Error, Result};
+use crate::mc::montecarlo::PreparedProfile;
+use crate::motion::builtin;
+
+#[derive(Subcommand, Debug)]
+pub enum BoundaryCommand {
+    /// Compute a profile's table, each point appended as soon as it is done.
+    Build {
+        /// car or quadcopter.
+        #[arg(long)]
+        profile: String,
+        /// The table file to write (boundary/PROFILE.tsv).
+        #[arg(long)]
+        out: PathBuf,
+        /// Continue an existing file (its header must match).
+        #[arg(long)]
+        resume: bool,
+        /// Compute only every N-th point from the K-th: K/N (1 <= K <= N).
+        #[arg(long)]
+        shard: Option<String>,
+    },
+    /// Join shard files into one table; refuses gaps, duplicates and mismatched headers.
+    Merge {
+        /// car or quadcopter.
+        #[arg(long)]
+        profile: String,
+        /// The merged table to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shard files.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
+}
+
+pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
+    match cmd {
+        BoundaryCommand::Build {
+            profile,
+            out,
+            resume,
+            shard,
+        } => {
+            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            let shard = shard
+                .as_deref()
+                .map(|s| {
+                    parse_shard(s)
+                        .ok_or_else(|| Error::flag("--shard", format!("`{s}` is not K/N with 1 <= K <= N (e.g. 3/8)")))
+                })
+                .transpose()?;
+            let motion = builtin::builtin(profile).expect("checked");
+            let prep = PreparedProfile::new(profile, &motion.render())?;
+            let bar = indicatif::ProgressBar::new(0);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} points ({per_sec}), {elapsed} so far, about {eta} left",
+            ) {
+                bar.set_style(style);
+            }
+            let computed = build(
+                &spec,
+                out,
+                *resume,
+                shard,
+                &|i| compute_point(&prep, &spec, i),
+                &|done, total| {
+                    bar.set_length(total as u64);
+                    bar.set_position(done as u64);
+                },
+            )?;
+            bar.finish_and_clear();
+            eprintln!("{}: {computed} points computed", out.display());
+            Ok(0)
+        }
+        BoundaryCommand::Merge { profile, out, shards } => {
+            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            let paths: Vec<&std::path::Path> = shards.iter().map(PathBuf::as_path).collect();
+            merge(&spec, &paths, out)?;
+            eprintln!("{}: merged {} shards", out.display(), shards.len());
+            Ok(0)
+        }
+    }
+}

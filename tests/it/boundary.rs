@@ -1,0 +1,239 @@
+//! The boundary table's files (issue 10): built point by point, resumed
+//! after a kill, sharded and merged, all giving the same bytes; headers
+//! that differ are refused.
+
+use std::path::{Path, PathBuf};
+
+use imucheck::boundary::grid::{AXIS_NAMES, Axis};
+use imucheck::boundary::{Grid, Row, TableSpec, build, merge};
+use imucheck::mc::point::BiasPsdTuning;
+
+/// A small grid (2 x 1 x 2 x 1 x 3 x 4 = 48 points).
+fn small() -> TableSpec {
+    let axis = |i: usize, v: &[f64]| Axis {
+        name: AXIS_NAMES[i],
+        values: v.to_vec(),
+    };
+    TableSpec {
+        profile: "car".into(),
+        runs: 100,
+        seed: 1,
+        tuning: BiasPsdTuning::default(),
+        grid: Grid {
+            axes: [
+                axis(0, &[0.0, 4.0]),
+                axis(1, &[0.0]),
+                axis(2, &[100.0, 500.0]),
+                axis(3, &[0.01]),
+                axis(4, &[1.0, 10.0, 100.0]),
+                axis(5, &[10.0, 100.0, 1000.0, 10000.0]),
+            ],
+        },
+    }
+}
+
+/// A stand-in point: a score that grows with gyro and accel bias.
+fn compute(spec: &TableSpec) -> impl Fn(usize) -> Row + '_ {
+    move |i| {
+        let v = spec.grid.values(i);
+        Row {
+            index: i,
+            score: 0.5 + v[5].log10() * 0.4 + v[4].log10() * 0.1 + v[0] * 0.01,
+            score_se: Some(0.05),
+            exceed_fraction: 0.0,
+            worst_state: "bg_z".into(),
+            diverged_runs: usize::from(v[5] > 5000.0),
+        }
+    }
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("boundary").join(name);
+    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
+fn whole(spec: &TableSpec, name: &str) -> (PathBuf, Vec<u8>) {
+    let p = tmp(name);
+    let n = build(spec, &p, false, None, &compute(spec), &|_, _| {}).unwrap();
+    assert_eq!(n, spec.grid.len());
+    let bytes = std::fs::read(&p).unwrap();
+    (p, bytes)
+}
+
+#[test]
+fn a_resumed_build_equals_an_uninterrupted_one() {
+    let spec = small();
+    let (_, want) = whole(&spec, "whole.tsv");
+    let text = String::from_utf8(want.clone()).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| !l.starts_with('#')).count(),
+        1 + 48,
+        "columns and 48 rows"
+    );
+    // Killed at 10 moments: the file cut anywhere (mid-line too), resumed.
+    let p = tmp("resumed.tsv");
+    let header_len = text.find("\n0\t").unwrap() + 1; // where the first row starts
+    for k in 0..10 {
+        let cut = header_len + (want.len() - header_len) * k / 10 + 7 * k;
+        std::fs::write(&p, &want[..cut.min(want.len())]).unwrap();
+        build(&spec, &p, true, None, &compute(&spec), &|_, _| {}).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), want, "cut at byte {cut}");
+    }
+    // Without --resume an existing file is refused.
+    let e = build(&spec, &p, false, None, &compute(&spec), &|_, _| {}).unwrap_err();
+    assert!(e.message.contains("--resume"), "{e}");
+}
+
+#[test]
+fn shards_merged_equal_a_single_build() {
+    let spec = small();
+    let (_, want) = whole(&spec, "single.tsv");
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|k| {
+            let p = tmp(&format!("shard{k}.tsv"));
+            build(&spec, &p, false, Some((k, 3)), &compute(&spec), &|_, _| {}).unwrap();
+            p
+        })
+        .collect();
+    let out = tmp("merged.tsv");
+    let refs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
+    merge(&spec, &refs, &out).unwrap();
+    assert_eq!(std::fs::read(&out).unwrap(), want);
+    // A gap (a shard left out) and a duplicate (a shard twice) are refused.
+    let e = merge(&spec, &refs[..2], &out).unwrap_err();
+    assert!(e.message.contains("lack 16 points"), "{e}");
+    let e = merge(&spec, &[refs[0], refs[1], refs[2], refs[0]], &out).unwrap_err();
+    assert!(e.message.contains("in another shard too"), "{e}");
+    // A shard resumed as another shard is refused.
+    let e = build(&spec, &shards[0], true, Some((2, 3)), &compute(&spec), &|_, _| {}).unwrap_err();
+    assert!(e.message.contains("shard 1/3, not 2/3"), "{e}");
+}
+
+#[test]
+fn a_table_made_otherwise_is_refused() {
+    let spec = small();
+    let (p, _) = whole(&spec, "other.tsv");
+    for other in [
+        TableSpec { seed: 2, ..small() },
+        TableSpec { runs: 20, ..small() },
+        TableSpec {
+            tuning: BiasPsdTuning {
+                time: 500.0,
+                ..BiasPsdTuning::default()
+            },
+            ..small()
+        },
+        TableSpec {
+            profile: "quadcopter".into(),
+            ..small()
+        },
+    ] {
+        let e = build(&other, &p, true, None, &compute(&other), &|_, _| {}).unwrap_err();
+        assert!(e.message.contains("made otherwise"), "{e}");
+    }
+    // A row whose coordinates are not its point's is refused with its line.
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replacen("\t10000\t", "\t10001\t", 1);
+    std::fs::write(&p, text).unwrap();
+    let e = build(&spec, &p, true, None, &compute(&spec), &|_, _| {}).unwrap_err();
+    assert!(e.line.is_some() && e.message.contains("gyro_bias_deg_h"), "{e}");
+}
+
+#[test]
+fn committed_points_regenerate_identically() {
+    // CI never rebuilds the table: it recomputes a handful of committed
+    // points (fresh, same seed) and checks the rows come out identical.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let prep = |name: &str| {
+        let m = imucheck::motion::builtin::builtin(name).unwrap();
+        imucheck::mc::montecarlo::PreparedProfile::new(name, &m.render()).unwrap()
+    };
+    let mut checked = 0;
+    for profile in ["car", "quadcopter"] {
+        let path = root.join(format!("boundary/{profile}.tsv"));
+        if !path.exists() {
+            continue;
+        }
+        let spec = imucheck::boundary::table_spec(profile).unwrap();
+        let t = imucheck::boundary::table::read_table(&path, &spec).unwrap();
+        let p = prep(profile);
+        // Spread over what is computed: first, last and three between.
+        let n = t.rows.len();
+        for k in [0, n / 4, n / 2, 3 * n / 4, n.saturating_sub(1)]
+            .into_iter()
+            .filter(|_| n > 0)
+        {
+            let row = &t.rows[k];
+            let fresh = imucheck::boundary::compute_point(&p, &spec, row.index);
+            assert_eq!(&fresh, row, "{profile} point {}", row.index);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "boundary/car.tsv is committed: points checked {checked}");
+}
+
+#[test]
+fn bad_build_options_are_refused_naming_them() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    for (args, needle) in [
+        (
+            vec!["boundary", "build", "--profile", "helicopter", "--out", "x.tsv"],
+            "not a built-in profile",
+        ),
+        (
+            vec![
+                "boundary",
+                "build",
+                "--profile",
+                "car",
+                "--out",
+                "x.tsv",
+                "--shard",
+                "0/3",
+            ],
+            "--shard",
+        ),
+        (
+            vec![
+                "boundary",
+                "build",
+                "--profile",
+                "car",
+                "--out",
+                "x.tsv",
+                "--shard",
+                "4/3",
+            ],
+            "1 <= K <= N",
+        ),
+        (
+            vec!["boundary", "build", "--profile", "car", "--out", "/nonexistent/x.tsv"],
+            "does not exist",
+        ),
+        (
+            vec![
+                "boundary",
+                "merge",
+                "--profile",
+                "car",
+                "--out",
+                "x.tsv",
+                "/nonexistent/a.tsv",
+            ],
+            "/nonexistent/a.tsv",
+        ),
+    ] {
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+    }
+}
