@@ -4,6 +4,7 @@
 
 pub mod build;
 pub mod grid;
+pub mod lookup;
 pub mod table;
 
 pub use build::{build, compute_point, merge};

@@ -237,3 +237,85 @@ fn bad_build_options_are_refused_naming_them() {
         assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+mod lookup {
+    use super::*;
+    use imucheck::boundary::lookup::{Confidence, Table, level_at_least, lookup};
+    use imucheck::boundary::table::parse_table;
+    use imucheck::mc::point::{ErrorSds, Level};
+    use imucheck::sim::earth::{DEG_TO_RAD, G_0};
+
+    fn table(spec: &TableSpec, name: &str, keep: impl Fn(usize) -> bool) -> Table {
+        let p = tmp(name);
+        build(spec, &p, false, None, &compute(spec), &|_, _| {}).unwrap();
+        let mut t = parse_table(&std::fs::read_to_string(&p).unwrap(), &p, spec).unwrap();
+        t.rows.retain(|r| keep(r.index));
+        Table::new(spec.clone(), t)
+    }
+
+    fn sds(accel_mg: f64, gyro_dph: f64, accel_ug: f64, level: Level) -> ErrorSds {
+        ErrorSds::from_levels(
+            accel_mg * 1e-3 * G_0,
+            gyro_dph * DEG_TO_RAD / 3600.0,
+            accel_ug * 1e-6 * G_0,
+            0.01 * DEG_TO_RAD / 60.0,
+            level,
+            Level::Tactical,
+        )
+    }
+
+    #[test]
+    fn interpolation_is_exact_for_a_score_linear_in_the_logs() {
+        // The stand-in's log(score) is not linear in log(bias), but at grid
+        // points the lookup returns the row itself, and between two points
+        // along one axis the log-linear blend of the two.
+        let spec = small();
+        let t = table(&spec, "lookup_all.tsv", |_| true);
+        let at = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
+        assert!((at.score - (0.5 + 0.8 + 0.1)).abs() < 1e-12, "{at:?}");
+        let between = lookup(&t, &sds(10.0, 10f64.powf(1.5), 100.0, Level::Tactical));
+        let (a, b) = (0.5f64 + 0.4 + 0.1, 0.5f64 + 0.8 + 0.1);
+        assert!((between.score - (a * b).sqrt()).abs() < 1e-12, "{between:?}");
+        assert_eq!(between.confidence, Confidence::Confident);
+        // Near 2: marginal; corners on both sides: marginal.
+        let edge = lookup(&t, &sds(100.0, 3000.0, 100.0, Level::Tactical));
+        assert!(matches!(edge.confidence, Confidence::Marginal(_)), "{edge:?}");
+    }
+
+    #[test]
+    fn outside_uncomputed_and_edge_rules() {
+        let spec = small();
+        let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
+        // Below the least accel noise: judged at 100 ug/rtHz (the edge rule).
+        let low = lookup(&t, &sds(10.0, 100.0, 20.0, Level::Tactical));
+        let at = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
+        assert_eq!(low.score, at.score);
+        // Above the grid: outside, marginal.
+        let out = lookup(&t, &sds(1000.0, 100.0, 100.0, Level::Tactical));
+        assert!(
+            matches!(&out.confidence, Confidence::Marginal(w) if w.contains("outside")),
+            "{out:?}"
+        );
+        // A corner not computed yet (point 0): marginal, said so.
+        let missing = lookup(&t, &sds(1.0, 10.0, 100.0, Level::Tactical));
+        assert!(
+            matches!(&missing.confidence, Confidence::Marginal(w) if w.contains("not computed")),
+            "{missing:?}"
+        );
+    }
+
+    #[test]
+    fn higher_order_figures_go_to_the_least_level_that_covers_them() {
+        let mut s = sds(1.0, 10.0, 100.0, Level::Tactical);
+        assert_eq!(level_at_least(&s, false), Some(0));
+        s.accel_ho.scale_factor = 0.004; // 0.4 %: above tactical's 0.06 %, within low's 0.5 %
+        assert_eq!(level_at_least(&s, false), Some(1));
+        s.accel_ho.cross_axis = 0.006; // above medium's 0.5 % cross-axis
+        assert_eq!(level_at_least(&s, false), Some(3));
+        s.accel_ho.scale_factor = 0.031; // above very-high's 3 %
+        assert_eq!(level_at_least(&s, false), None);
+        let mut g = sds(1.0, 10.0, 100.0, Level::Tactical);
+        g.gyro_ho.g_sensitivity = 0.1 * DEG_TO_RAD / G_0; // 360 deg/h/g > 100
+        assert_eq!(level_at_least(&g, true), None);
+    }
+}
