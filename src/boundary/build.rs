@@ -21,12 +21,22 @@ pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize) -> 
     );
     Row {
         index,
-        score: r.score,
-        score_se: r.score_se,
-        exceed_fraction: r.worst.exceed_fraction,
+        score: round_sig(r.score, 6),
+        score_se: r.score_se.map(|x| round_sig(x, 3)),
+        exceed_fraction: round_sig(r.worst.exceed_fraction, 6),
         worst_state: r.worst.name.to_string(),
         diverged_runs: r.diverged_runs,
     }
+}
+
+/// `x` to `digits` significant digits: what the table keeps (a score's
+/// standard error is a few percent; six digits keep neighbours' common
+/// random numbers visible, and the files a third of the size).
+pub fn round_sig(x: f64, digits: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.*e}", digits - 1).parse().unwrap_or(x)
 }
 
 /// The header of a file (with its shard line, if any).
