@@ -626,7 +626,7 @@ fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
         table.contains("PASS only if") && table.contains("FAILS at typical consumer values"),
         "{table}"
     );
-    assert!(table.contains("(assumed figures)"), "{table}");
+    assert!(table.contains("at assumed figures"), "{table}");
 }
 
 #[test]

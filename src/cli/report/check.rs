@@ -130,8 +130,25 @@ fn score_cell(j: &Judgement) -> String {
 }
 
 fn verdict_cell(j: &Judgement) -> String {
+    qualified(j, false)
+}
+
+/// The verdict with its qualifiers: marginal, and (`assumed`) a pass that
+/// rests on figures the datasheet leaves out.
+fn qualified(j: &Judgement, assumed: bool) -> String {
+    let mut q = Vec::new();
+    if j.marginal() {
+        q.push("marginal");
+    }
+    if assumed && j.pass {
+        q.push("at assumed figures");
+    }
     let v = verdict(j.pass).to_uppercase();
-    if j.marginal() { format!("{v} (marginal)") } else { v }
+    if q.is_empty() {
+        v
+    } else {
+        format!("{v} ({})", q.join("; "))
+    }
 }
 
 /// The verdict of result `i` with the missing figures at typical values.
@@ -366,11 +383,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 r.sheet.name.clone(),
                 r.array.to_string(),
                 p.clone(),
-                if r.typical.is_some() && j.pass {
-                    format!("{} (assumed figures)", verdict_cell(j))
-                } else {
-                    verdict_cell(j)
-                },
+                qualified(j, r.typical.is_some()),
                 score_cell(j),
                 state_cell(j),
             ];
@@ -459,15 +472,10 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
     for r in reports {
         for (i, (p, j)) in r.results.iter().enumerate() {
             out.push_str(&format!(
-                "| {} | {} | {p} | {}{} | {} | {} |",
+                "| {} | {} | {p} | {} | {} | {} |",
                 r.sheet.name,
                 r.array,
-                verdict_cell(j),
-                if r.typical.is_some() && j.pass {
-                    " (assumed figures)"
-                } else {
-                    ""
-                },
+                qualified(j, r.typical.is_some()),
                 score_cell(j),
                 state_cell(j)
             ));
