@@ -17,12 +17,96 @@ pub struct Judgement {
     pub spread: Option<f64>,
     /// "monte-carlo" or "table".
     pub method: &'static str,
+    /// A table answer the table itself calls marginal (the corners
+    /// disagree, near 2, outside the grid, ...).
+    pub table_marginal: bool,
+    /// Why the answer came from where it did, where worth saying (e.g. a
+    /// fresh Monte Carlo because the table was unsure).
+    pub note: Option<String>,
 }
 
 impl Judgement {
     /// Whether another seed could turn it ([`crate::mc::score::is_marginal`]).
     pub fn marginal(&self) -> bool {
-        crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs)
+        self.table_marginal || crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs)
+    }
+}
+
+/// Verdicts from the boundary tables, one per profile; where a table is
+/// unsure (or has no answer) the `fallback` judges instead, if there is
+/// one (`--mode auto`), else the table's own answer is given as marginal
+/// (`--mode table`).
+pub struct TableJudge<'a> {
+    pub tables: Vec<crate::boundary::lookup::Table>,
+    pub fallback: Option<&'a dyn Judge>,
+}
+
+impl Judge for TableJudge<'_> {
+    fn profiles(&self) -> Vec<String> {
+        match self.fallback {
+            Some(f) => f.profiles(),
+            None => self.tables.iter().map(|t| t.spec.profile.clone()).collect(),
+        }
+    }
+
+    fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        use crate::boundary::lookup::{Confidence, lookup};
+        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
+            return match self.fallback {
+                Some(f) => Judgement {
+                    note: Some(format!("fresh Monte Carlo: no table for {profile}")),
+                    ..f.judge(profile, sds)
+                },
+                None => unreachable_table(profile),
+            };
+        };
+        let a = lookup(table, sds);
+        let worst_state = crate::mc::score::STATE_NAMES
+            .iter()
+            .find(|n| **n == a.worst_state)
+            .copied()
+            .unwrap_or("-");
+        match (&a.confidence, self.fallback) {
+            (Confidence::Confident, _) => Judgement {
+                pass: a.pass,
+                score: a.score,
+                worst_state,
+                diverged_runs: 0,
+                spread: None,
+                method: "table",
+                table_marginal: false,
+                note: None,
+            },
+            (Confidence::Marginal(why), Some(f)) => Judgement {
+                note: Some(format!("fresh Monte Carlo: the table is unsure here ({why})")),
+                ..f.judge(profile, sds)
+            },
+            (Confidence::Marginal(why), None) => Judgement {
+                pass: a.pass,
+                score: a.score,
+                worst_state,
+                diverged_runs: 0,
+                spread: None,
+                method: "table",
+                table_marginal: true,
+                note: Some(format!("the table is unsure here: {why}")),
+            },
+        }
+    }
+}
+
+/// A table judge without a fallback is only built with a table for every
+/// profile (the command line checks); a missing one is a bug.
+fn unreachable_table(profile: &str) -> Judgement {
+    Judgement {
+        pass: false,
+        score: f64::NAN,
+        worst_state: "-",
+        diverged_runs: 0,
+        spread: None,
+        method: "table",
+        table_marginal: true,
+        note: Some(format!("no table for {profile}")),
     }
 }
 
@@ -123,6 +207,8 @@ impl Judge for MonteCarloJudge {
             diverged_runs: r.diverged_runs,
             spread: r.score_se,
             method: "monte-carlo",
+            table_marginal: false,
+            note: None,
         };
         if let Ok(mut m) = self.memo.lock() {
             m.insert(key, j.clone());

@@ -14,7 +14,7 @@ pub mod judge;
 pub mod search;
 
 pub use evaluate::{Scope, SensorReport, TypicalOutcome, evaluate, evaluate_sizes};
-pub use judge::{Judge, Judgement, MonteCarloJudge};
+pub use judge::{Judge, Judgement, MonteCarloJudge, TableJudge};
 pub use search::{
     Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, advise, array_needed,
     combined_plan, limit_factor, passes_all, plan_point, worst_score,

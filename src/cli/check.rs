@@ -62,6 +62,22 @@ pub struct CheckArgs {
     /// Verdicts only: no limits, plan or array search (much faster).
     #[arg(long)]
     pub no_advice: bool,
+    /// A boundary table to answer from (boundary/PROFILE.tsv; once per profile).
+    #[arg(long)]
+    pub table: Vec<PathBuf>,
+}
+
+/// Read a boundary table file; its header names its profile.
+fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
+    let profile = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .find_map(|l| l.strip_prefix("# profile: "))
+        .ok_or_else(|| Error::new(path, "no `# profile:` header line: not a boundary table").in_field("--table"))?;
+    let spec = crate::boundary::table_spec(profile).map_err(|m| Error::new(path, m))?;
+    let file = crate::boundary::table::parse_table(&text, path, &spec)?;
+    Ok(crate::boundary::lookup::Table::new(spec, file))
 }
 
 /// Monte Carlo points a sensor's evaluation at one array size is expected
@@ -136,11 +152,25 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
                 .collect::<Result<_>>()?,
         ),
     };
+    // The tables hold the method's defaults only (100 runs, seed 1, the
+    // default tuning): any other choice means a fresh Monte Carlo.
+    let defaults = runs == crate::boundary::TABLE_RUNS
+        && seed == crate::boundary::TABLE_SEED
+        && tuning == crate::mc::point::BiasPsdTuning::default();
+    let tables = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
     if args.mode == JudgeMode::Table {
-        return Err(Error::flag(
-            "--mode",
-            "the boundary table is not built yet; use --mode fresh (or auto, which falls back to a fresh Monte Carlo)",
-        ));
+        if !defaults {
+            return Err(Error::flag(
+                "--mode",
+                "the boundary tables hold 100 runs, seed 1 and the default tuning only; drop --runs, --seed and the PSD options, or use --mode fresh",
+            ));
+        }
+        if tables.is_empty() {
+            return Err(Error::flag(
+                "--mode",
+                "no boundary table is embedded yet: give one per profile with --table boundary/PROFILE.tsv, or use --mode auto or fresh",
+            ));
+        }
     }
     let sheets = read_sheets(&args.files)?;
     let names: Vec<&str> = match args.profile {
@@ -185,10 +215,24 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         })),
         ..MonteCarloJudge::new(prepared, runs, seed, tuning)
     };
+    if args.mode == JudgeMode::Table
+        && let Some(p) = names.iter().find(|p| !tables.iter().any(|t| t.spec.profile == **p))
+    {
+        return Err(Error::flag(
+            "--table",
+            format!("no table for the {p} profile: give --table boundary/{p}.tsv (or --profile to leave it out)"),
+        ));
+    }
+    let use_tables = defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh;
+    let table_judge = crate::advisor::TableJudge {
+        tables,
+        fallback: (args.mode == JudgeMode::Auto).then_some(&judge as &dyn crate::advisor::Judge),
+    };
+    let chosen: &dyn crate::advisor::Judge = if use_tables { &table_judge } else { &judge };
     let mut reports = Vec::new();
     for sheet in &sheets {
         let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-        reports.extend(evaluate_sizes(&judge, sheet, &sizes, scope, &|stage| {
+        reports.extend(evaluate_sizes(chosen, sheet, &sizes, scope, &|stage| {
             bar.set_message(stage.to_string())
         }));
     }
@@ -201,9 +245,14 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             JudgeMode::Table => "table",
             JudgeMode::Fresh => "fresh",
         },
-        method: match args.mode {
-            JudgeMode::Fresh => "fresh Monte Carlo",
-            _ => "fresh Monte Carlo (the boundary table is not built yet)",
+        method: match (args.mode, use_tables) {
+            (JudgeMode::Fresh, _) => "fresh Monte Carlo",
+            (JudgeMode::Table, _) => "boundary table only (unsure answers marked marginal)",
+            (JudgeMode::Auto, true) => "boundary table, with a fresh Monte Carlo where it is unsure",
+            (JudgeMode::Auto, false) if !defaults => {
+                "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)"
+            }
+            (JudgeMode::Auto, false) => "fresh Monte Carlo (the boundary table is not built yet)",
         },
         profiles: names.iter().map(|n| n.to_string()).collect(),
         tuning,

@@ -355,6 +355,8 @@ fn verdict(pass: bool) -> imucheck::advisor::Judgement {
         diverged_runs: 0,
         spread: None,
         method: "monte-carlo",
+        table_marginal: false,
+        note: None,
     }
 }
 
@@ -674,6 +676,8 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
         diverged_runs: diverged,
         spread,
         method: "monte-carlo",
+        table_marginal: false,
+        note: None,
     };
     assert!(j(1.85, Some(0.08), 0).marginal() && j(2.15, Some(0.08), 0).marginal());
     assert!(!j(1.83, Some(0.08), 0).marginal() && !j(2.17, Some(0.08), 0).marginal());

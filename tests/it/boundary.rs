@@ -319,3 +319,76 @@ mod lookup {
         assert_eq!(level_at_least(&g, true), None);
     }
 }
+
+#[test]
+fn check_answers_from_a_table_where_it_is_sure() {
+    // The committed (partial) car table: the tactical point is grid point
+    // 24 (1 mg, 10 deg/h, the least noises, tactical levels), so the table
+    // answers with that row's score; `--mode table` refuses non-default
+    // runs and a missing table; `auto` says where it fell back.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .args(args)
+            .current_dir(root)
+            .output()
+            .unwrap()
+    };
+    let spec = imucheck::boundary::table_spec("car").unwrap();
+    let t = imucheck::boundary::table::read_table(&root.join("boundary/car.tsv"), &spec).unwrap();
+    let row = t.rows.iter().find(|r| r.index == 24).expect("point 24 is computed");
+    let base = [
+        "datasheets/tactical.yaml",
+        "--profile",
+        "car",
+        "--no-advice",
+        "--format",
+        "json",
+    ];
+    let out = run(&[&base[..], &["--mode", "table", "--table", "boundary/car.tsv"]].concat());
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    let r = &v["sensors"][0]["results"][0];
+    assert_eq!(r["method"], "table");
+    assert_eq!(r["surviving_score"].as_f64(), Some(row.score));
+    assert_eq!(
+        v["run"]["method"],
+        "boundary table only (unsure answers marked marginal)"
+    );
+    for (extra, why) in [
+        (vec!["--mode", "table"], "--table boundary/PROFILE.tsv"),
+        (
+            vec!["--mode", "table", "--table", "boundary/car.tsv", "--runs", "20"],
+            "100 runs, seed 1",
+        ),
+        (
+            vec!["--mode", "table", "--table", "boundary/car.tsv", "--profile", "both"],
+            "no table for the quadcopter",
+        ),
+    ] {
+        let out = run(&[&base[..], &extra[..]].concat());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(why), "{extra:?}: {err}");
+    }
+    // Auto: the MPU-9150's 0.1 deg/s/g g-sensitivity is above the grid's
+    // very-high level, so it falls back to a fresh Monte Carlo and says why.
+    let mpu = [
+        "datasheets/mpu9150.yaml",
+        "--profile",
+        "car",
+        "--no-advice",
+        "--format",
+        "json",
+    ];
+    let out = run(&[&mpu[..], &["--table", "boundary/car.tsv"]].concat());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v["run"]["method"],
+        "boundary table, with a fresh Monte Carlo where it is unsure"
+    );
+    let r = &v["sensors"][0]["results"][0];
+    assert_eq!(r["method"], "monte-carlo");
+    let note = r["note"].as_str().unwrap_or_default();
+    assert!(note.contains("unsure") && note.contains("outside the grid"), "{r}");
+}

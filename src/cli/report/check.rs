@@ -560,6 +560,8 @@ struct JsonResult {
     /// The `imucheck simulate` command that re-runs this point (the same
     /// bits in, the same score out).
     rerun: String,
+    /// Why the verdict came from where it did, where worth saying.
+    note: Option<String>,
 }
 
 impl JsonResult {
@@ -576,6 +578,7 @@ impl JsonResult {
             worst_state_words: state_words(j.worst_state),
             diverged_runs: j.diverged_runs,
             rerun: super::point::simulate_command(p, sds, info.runs, info.seed, &info.tuning),
+            note: j.note.clone(),
         }
     }
 }
