@@ -5,6 +5,7 @@
 pub mod build;
 pub mod grid;
 pub mod lookup;
+pub mod summary;
 pub mod table;
 
 pub use build::{build, compute_point, merge};

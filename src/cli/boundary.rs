@@ -28,6 +28,15 @@ pub enum BoundaryCommand {
         #[arg(long)]
         shard: Option<String>,
     },
+    /// Coverage, pass fraction per slice, and the largest passing gyro bias per accel bias.
+    Show {
+        /// car or quadcopter.
+        #[arg(long, default_value = "car")]
+        profile: String,
+        /// The table file (default boundary/PROFILE.tsv).
+        #[arg(long)]
+        table: Option<PathBuf>,
+    },
     /// Join shard files into one table; refuses gaps, duplicates and mismatched headers.
     Merge {
         /// car or quadcopter.
@@ -81,6 +90,16 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             eprintln!("{}: {computed} points computed", out.display());
             Ok(0)
         }
+        BoundaryCommand::Show { profile, table } => {
+            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            let path = table
+                .clone()
+                .unwrap_or_else(|| PathBuf::from(format!("boundary/{profile}.tsv")));
+            let file = crate::boundary::table::read_table(&path, &spec)?;
+            let t = crate::boundary::lookup::Table::new(spec, file);
+            print!("{}", show_text(&crate::boundary::summary::summarize(&t), profile));
+            Ok(0)
+        }
         BoundaryCommand::Merge { profile, out, shards } => {
             let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
             let paths: Vec<&std::path::Path> = shards.iter().map(PathBuf::as_path).collect();
@@ -89,4 +108,43 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             Ok(0)
         }
     }
+}
+
+/// The summary for people.
+fn show_text(s: &crate::boundary::summary::Summary, profile: &str) -> String {
+    use crate::fmt::fmt_g;
+    let pct = |a: usize, b: usize| {
+        if b == 0 {
+            "-".to_string()
+        } else {
+            format!("{:.1} %", 100.0 * a as f64 / b as f64)
+        }
+    };
+    let mut out = format!(
+        "{profile}: {} of {} points computed ({}); {} pass, {} with diverged runs\n",
+        s.computed,
+        s.total,
+        pct(s.computed, s.total),
+        pct(s.passing, s.computed),
+        pct(s.diverged, s.computed)
+    );
+    for sl in &s.slices {
+        let cells: Vec<String> = sl
+            .values
+            .iter()
+            .map(|(v, n, p)| format!("{} {}", fmt_g(*v), pct(*p, *n)))
+            .collect();
+        out.push_str(&format!("pass fraction by {}: {}\n", sl.axis, cells.join(", ")));
+    }
+    out.push_str(
+        "largest passing gyro bias (deg/h) per accel bias (mg), tactical higher-order errors, least noises:\n",
+    );
+    for (a, g) in &s.headline {
+        out.push_str(&format!(
+            "  {} mg: {}\n",
+            fmt_g(*a),
+            g.map_or("none passes, or not all computed yet".into(), fmt_g)
+        ));
+    }
+    out
 }

@@ -392,3 +392,25 @@ fn check_answers_from_a_table_where_it_is_sure() {
     let note = r["note"].as_str().unwrap_or_default();
     assert!(note.contains("unsure") && note.contains("outside the grid"), "{r}");
 }
+
+#[test]
+fn the_summary_counts_and_finds_the_largest_passing_gyro_bias() {
+    // The stand-in passes while 0.5 + 0.4 lg(gyro bias) + 0.1 lg(accel
+    // bias) <= 2 and the gyro bias is at most 5000 deg/h: 1000 deg/h is the
+    // largest passing grid value at every accel bias (1, 10, 100 mg).
+    use imucheck::boundary::lookup::Table;
+    use imucheck::boundary::summary::summarize;
+    let spec = small();
+    let (p, _) = whole(&spec, "summary.tsv");
+    let t = Table::new(spec.clone(), imucheck::boundary::table::read_table(&p, &spec).unwrap());
+    let s = summarize(&t);
+    assert_eq!((s.computed, s.total), (48, 48));
+    assert_eq!(s.diverged, 12, "gyro bias 10000 deg/h diverges: a quarter");
+    assert_eq!(
+        s.headline,
+        vec![(1.0, Some(1000.0)), (10.0, Some(1000.0)), (100.0, Some(1000.0))]
+    );
+    // By gyro bias: 10, 100 and 1000 deg/h pass everywhere, 10000 nowhere.
+    let by_gyro: Vec<(usize, usize)> = s.slices[5].values.iter().map(|&(_, n, p)| (n, p)).collect();
+    assert_eq!(by_gyro, vec![(12, 12), (12, 12), (12, 12), (12, 0)]);
+}
