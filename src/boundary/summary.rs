@@ -57,9 +57,9 @@ pub fn summarize(t: &Table) -> Summary {
             let best = rows.and_then(|rows| {
                 rows.iter()
                     .zip(&g.axes[5].values)
-                    .filter(|(r, _)| r.pass())
+                    .rev()
+                    .find(|(r, _)| r.pass())
                     .map(|(_, &v)| v)
-                    .last()
             });
             (g.axes[4].values[ia], best)
         })
