@@ -56,7 +56,8 @@ impl Grid {
     /// - gyro bias: the study's 9 log-spaced values 10 deg/h - 20 deg/s
     ///   (ratio 7200^(1/8)), and 0.1 and 1 deg/h below (11);
     /// - accel noise: the study's 100-500 ug/rtHz in 5 linear steps (a
-    ///   lower noise is judged at 100 by the lookup's stated edge rule);
+    ///   lower noise, as the quieter parts and most arrays have, is outside:
+    ///   see the lookup);
     /// - gyro noise: the study's 5 log-spaced values 0.01-1.8 deg/rth
     ///   (ratio 180^(1/4)) and one more step up, 6.6 deg/rth (6);
     /// - the five higher-order levels of each sensor.

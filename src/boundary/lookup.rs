@@ -9,9 +9,10 @@
 //!   sensor takes the least level whose every figure (scale factor,
 //!   cross-axis, g-sensitivity) is at least the sensor's; above the
 //!   very-high level it is outside the grid;
-//! - accelerometer noise below the grid's least (100 ug/rtHz) is judged at
-//!   the least (the edge rule: less noise never fails a point that passes
-//!   at 100 ug/rtHz, checked against fresh Monte Carlo);
+//! - accelerometer noise below the grid's least (100 ug/rtHz) is outside
+//!   the grid: less noise is not safe to round up to 100, since in the car
+//!   table 110 of 12,540 point pairs pass at 200 ug/rtHz but fail at 100
+//!   (7 the other way): a larger noise makes the filter more cautious;
 //! - the score is interpolated multilinearly in log(score) over the four
 //!   continuous axes (16 corners), levels fixed;
 //! - the answer is marginal where the corners disagree, where the score
@@ -105,11 +106,10 @@ fn bracket(values: &[f64], x: f64) -> Option<(usize, f64)> {
 }
 
 /// The sensor's coordinates in the grid's display units:
-/// (accel noise, gyro noise, accel bias, gyro bias), the edge rule applied.
-fn place(grid: &Grid, s: &ErrorSds) -> [f64; 4] {
-    let accel_noise = (s.accel_noise / (1e-6 * G_0)).max(grid.axes[2].values[0]);
+/// (accel noise, gyro noise, accel bias, gyro bias).
+fn place(s: &ErrorSds) -> [f64; 4] {
     [
-        accel_noise,
+        s.accel_noise / (1e-6 * G_0),
         s.gyro_noise / (DEG_TO_RAD / 60.0),
         s.accel_bias.max() / (1e-3 * G_0),
         s.gyro_bias.max() / (DEG_TO_RAD / 3600.0),
@@ -128,7 +128,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     let (Some(la), Some(lg)) = (level_at_least(s, false), level_at_least(s, true)) else {
         return outside("higher-order errors above the very-high level: outside the grid".into());
     };
-    let x = place(grid, s);
+    let x = place(s);
     let mut br = [(0usize, 0.0f64); 4];
     for (k, axis) in (2..6).enumerate() {
         match bracket(&grid.axes[axis].values, x[k]) {

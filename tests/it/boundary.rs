@@ -286,10 +286,13 @@ mod lookup {
     fn outside_uncomputed_and_edge_rules() {
         let spec = small();
         let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
-        // Below the least accel noise: judged at 100 ug/rtHz (the edge rule).
+        // Below the least accel noise: outside (less noise is not safe to
+        // round up: a larger noise makes the filter more cautious).
         let low = lookup(&t, &sds(10.0, 100.0, 20.0, Level::Tactical));
-        let at = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
-        assert_eq!(low.score, at.score);
+        assert!(
+            matches!(&low.confidence, Confidence::Marginal(w) if w.contains("accel_noise")),
+            "{low:?}"
+        );
         // Above the grid: outside, marginal.
         let out = lookup(&t, &sds(1000.0, 100.0, 100.0, Level::Tactical));
         assert!(
