@@ -19,7 +19,6 @@
 //!   lies within [`MARGINAL_BAND`] of 2, where a corner diverged or is not
 //!   computed yet, or where the point is outside the grid.
 
-use super::grid::Grid;
 use super::table::{Row, TableFile, TableSpec};
 use crate::mc::point::{ErrorSds, Level};
 use crate::mc::score::THRESHOLD;
