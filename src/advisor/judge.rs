@@ -66,31 +66,23 @@ impl Judge for TableJudge<'_> {
             .find(|n| **n == a.worst_state)
             .copied()
             .unwrap_or("-");
+        let from_table = |note: Option<String>| Judgement {
+            pass: a.pass,
+            score: a.score,
+            worst_state,
+            diverged_runs: 0,
+            spread: None,
+            method: "table",
+            table_marginal: note.is_some(),
+            note,
+        };
         match (&a.confidence, self.fallback) {
-            (Confidence::Confident, _) => Judgement {
-                pass: a.pass,
-                score: a.score,
-                worst_state,
-                diverged_runs: 0,
-                spread: None,
-                method: "table",
-                table_marginal: false,
-                note: None,
-            },
+            (Confidence::Confident, _) => from_table(None),
             (Confidence::Marginal(why), Some(f)) => Judgement {
                 note: Some(format!("fresh Monte Carlo: the table is unsure here ({why})")),
                 ..f.judge(profile, sds)
             },
-            (Confidence::Marginal(why), None) => Judgement {
-                pass: a.pass,
-                score: a.score,
-                worst_state,
-                diverged_runs: 0,
-                spread: None,
-                method: "table",
-                table_marginal: true,
-                note: Some(format!("the table is unsure here: {why}")),
-            },
+            (Confidence::Marginal(why), None) => from_table(Some(format!("the table is unsure here: {why}"))),
         }
     }
 }
