@@ -213,7 +213,11 @@ fn report_formats_and_exit_status() {
             assert!(t < c, "{step}");
         }
     }
-    assert_eq!(run["method"], "fresh Monte Carlo (the boundary table is not built yet)");
+    // 30 runs: not what the tables hold, and the report says so.
+    assert_eq!(
+        run["method"],
+        "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)"
+    );
     assert_eq!(v["filter"]["bias_psd_rule"], "sd^2/T");
     assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
     let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
@@ -223,7 +227,7 @@ fn report_formats_and_exit_status() {
     );
     assert!(md.contains("Assumptions:") && md.contains("depends on this assumption"));
     let made = format!(
-        "imucheck {}: fresh Monte Carlo (the boundary table is not built yet), 30 runs per point, seed 1, --mode auto, profiles car",
+        "imucheck {}: fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only), 30 runs per point, seed 1, --mode auto, profiles car",
         env!("CARGO_PKG_VERSION")
     );
     let tuning = "filter tuning: bias random-walk PSDs (bias SD)^2 / T_b per axis, T_b = 1000 s";
