@@ -292,24 +292,19 @@ pub fn binding_component(
     param: Parameter,
     k: f64,
 ) -> Option<&'static str> {
+    // The (scale factor, cross-axis) pair of a higher-order parameter.
+    fn pair(s: &mut ErrorSds, p: Parameter) -> Option<(&mut f64, &mut f64)> {
+        match p {
+            Parameter::AccelHigherOrder => Some((&mut s.accel_ho.scale_factor, &mut s.accel_ho.cross_axis)),
+            Parameter::GyroHigherOrder => Some((&mut s.gyro_ho.scale_factor, &mut s.gyro_ho.cross_axis)),
+            _ => None,
+        }
+    }
+    let (sf0, cross0) = pair(&mut sds.clone(), param).map(|(a, b)| (*a, *b))?;
     let at = param.scaled(sds, k);
-    let (sf_back, cross_back) = match param {
-        Parameter::AccelHigherOrder => {
-            let mut a = at;
-            a.accel_ho.scale_factor = sds.accel_ho.scale_factor;
-            let mut b = at;
-            b.accel_ho.cross_axis = sds.accel_ho.cross_axis;
-            (a, b)
-        }
-        Parameter::GyroHigherOrder => {
-            let mut a = at;
-            a.gyro_ho.scale_factor = sds.gyro_ho.scale_factor;
-            let mut b = at;
-            b.gyro_ho.cross_axis = sds.gyro_ho.cross_axis;
-            (a, b)
-        }
-        _ => return None,
-    };
+    let (mut sf_back, mut cross_back) = (at, at);
+    *pair(&mut sf_back, param)?.0 = sf0;
+    *pair(&mut cross_back, param)?.1 = cross0;
     let sf_binds = !passes_all(judge, profiles, &sf_back);
     let cross_binds = !passes_all(judge, profiles, &cross_back);
     match (sf_binds, cross_binds) {
