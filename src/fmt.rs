@@ -49,3 +49,12 @@ mod tests {
         assert_eq!(fmt_g(-0.0), "-0");
     }
 }
+
+/// `s` cut to at most `n` characters, with "..." where cut (for echoing
+/// a bad line in a message).
+pub fn clip(s: &str, n: usize) -> String {
+    match s.char_indices().nth(n) {
+        Some((i, _)) => format!("{}...", &s[..i]),
+        None => s.to_string(),
+    }
+}

@@ -4,16 +4,19 @@
 
 use std::path::Path;
 
+pub use super::refine::Stage;
 use super::table::{COLUMNS, Row, TableSpec, append_line, read_table, shard_indices};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 
-/// Compute one point of `spec`'s grid by a fresh Monte Carlo.
-pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize) -> Row {
+/// Compute grid point `index` of `spec`, with its gyro bias SD set to
+/// `gyro_bias_deg_h` (its own, or a refinement rung above it), by a fresh
+/// Monte Carlo.
+pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize, gyro_bias_deg_h: f64) -> Row {
     let r = run_point(
         prep,
         &PointSpec {
-            sds: spec.grid.sds(index),
+            sds: spec.grid.sds_at(index, gyro_bias_deg_h),
             tuning: spec.tuning,
             runs: spec.runs,
             seed: spec.seed,
@@ -50,16 +53,18 @@ fn header_text(spec: &TableSpec, shard: Option<(usize, usize)>) -> String {
 }
 
 /// Build (or with `resume`, continue) the table of `spec` into `out`,
-/// only the points of `shard` if given. `compute` gives a point's row;
-/// `progress(done, total)` is told after each. Returns the number of
-/// points computed by this call.
+/// only the points of `shard` if given; a whole table (no shard) then
+/// goes on to the refinement along gyro bias ([`super::refine`]).
+/// `compute(index, gyro_bias_deg_h)` gives a point's row;
+/// `progress(stage, done, total)` is told after each. Returns the number
+/// of points computed by this call (grid and refinement).
 pub fn build(
     spec: &TableSpec,
     out: &Path,
     resume: bool,
     shard: Option<(usize, usize)>,
-    compute: &dyn Fn(usize) -> Row,
-    progress: &dyn Fn(usize, usize),
+    compute: &dyn Fn(usize, f64) -> Row,
+    progress: &dyn Fn(Stage, usize, usize),
 ) -> Result<usize> {
     let todo: Vec<usize> = shard_indices(spec.grid.len(), shard).collect();
     let done = if out.exists() {
@@ -79,6 +84,9 @@ pub fn build(
                     shard.map_or("none".into(), |(k, n)| format!("{k}/{n}"))
                 ),
             ));
+        }
+        if t.refining && shard.is_some() {
+            return Err(Error::new(out, "is a whole table being refined, not a shard"));
         }
         for (i, r) in t.rows.iter().enumerate() {
             if todo.get(i) != Some(&r.index) {
@@ -118,11 +126,18 @@ pub fn build(
         .map_err(|e| Error::io(out, &e))?;
     let total = todo.len();
     for (n, &index) in todo.iter().enumerate().skip(done) {
-        let row = compute(index);
+        let row = compute(index, spec.grid.values(index)[5]);
         append_line(&mut file, &row.line(&spec.grid), out)?;
-        progress(n + 1, total);
+        progress(Stage::Points, n + 1, total);
     }
-    Ok(total - done)
+    drop(file);
+    let refined = match shard {
+        // A shard lacks its neighbours: the refinement runs on the merged
+        // table (`build --resume` after `merge`).
+        Some(_) => 0,
+        None => super::refine::refine(spec, out, compute, progress)?,
+    };
+    Ok(total - done + refined)
 }
 
 /// Join shard files into `out`: the same bytes a single build writes.
@@ -131,6 +146,12 @@ pub fn merge(spec: &TableSpec, shards: &[&Path], out: &Path) -> Result<()> {
     let mut rows: Vec<Option<Row>> = vec![None; spec.grid.len()];
     for &path in shards {
         let t = read_table(path, spec)?;
+        if t.refining {
+            return Err(Error::new(
+                path,
+                "is a whole table (it has a refinement section), not a shard",
+            ));
+        }
         for r in t.rows {
             let i = r.index;
             if rows[i].is_some() {

@@ -35,15 +35,20 @@ pub struct Grid {
     pub axes: [Axis; 6],
 }
 
-/// `a * r^k` for k in `ks`, rounded to 4 significant digits so the grid
-/// reads the same in every file and on every machine.
-fn geometric(a: f64, r: f64, ks: std::ops::RangeInclusive<i32>) -> Vec<f64> {
-    ks.map(|k| {
-        let v = a * r.powi(k);
-        format!("{v:.3e}").parse().unwrap_or(v)
-    })
-    .collect()
+/// `v` rounded to 4 significant digits, so that grid and ladder values
+/// read the same in every file and on every machine.
+fn four_digits(v: f64) -> f64 {
+    format!("{v:.3e}").parse().unwrap_or(v)
 }
+
+/// `a * r^k` for k in `ks`, to 4 significant digits.
+fn geometric(a: f64, r: f64, ks: std::ops::RangeInclusive<i32>) -> Vec<f64> {
+    ks.map(|k| four_digits(a * r.powi(k))).collect()
+}
+
+/// The refinement ladder's ratio: 10 % steps in gyro bias, as the study
+/// located its edges (method.md §3).
+pub const LADDER_RATIO: f64 = 1.1;
 
 impl Grid {
     /// The shipped grid. The study's values (method.md §3) and the
@@ -128,15 +133,82 @@ impl Grid {
     /// The point's SDs (SI): isotropic biases and noises, higher-order
     /// errors by level, the fixed quantization levels (method.md §3).
     pub fn sds(&self, index: usize) -> ErrorSds {
+        self.sds_at(index, self.values(index)[5])
+    }
+
+    /// The SDs of point `index` with its gyro bias SD set to
+    /// `gyro_bias_deg_h` (a refinement point on the ladder above it).
+    pub fn sds_at(&self, index: usize, gyro_bias_deg_h: f64) -> ErrorSds {
         let v = self.values(index);
         ErrorSds::from_levels(
             v[4] * 1e-3 * G_0,
-            v[5] * DEG_TO_RAD / 3600.0,
+            gyro_bias_deg_h * DEG_TO_RAD / 3600.0,
             v[2] * 1e-6 * G_0,
             v[3] * DEG_TO_RAD / 60.0,
             Level::ALL[v[0] as usize],
             Level::ALL[v[1] as usize],
         )
+    }
+
+    /// The ladder steps strictly between point `lower` and its neighbour
+    /// up the gyro-bias axis: the largest k with lower's bias x 1.1^k
+    /// below the neighbour's (0 at the axis' top).
+    pub fn ladder_steps(&self, lower: usize) -> u32 {
+        let axis = &self.axes[5].values;
+        let i = self.coords(lower)[5];
+        if i + 1 >= axis.len() {
+            return 0;
+        }
+        let steps = (axis[i + 1] / axis[i]).ln() / LADDER_RATIO.ln();
+        let k = steps.floor() as u32;
+        // A neighbour exactly on the ladder is not a step of it.
+        if self.ladder_value(lower, k) >= axis[i + 1] * (1.0 - 1e-9) {
+            k.saturating_sub(1)
+        } else {
+            k
+        }
+    }
+
+    /// The gyro bias (deg/h, 4 significant digits) `step` rungs above
+    /// point `lower`.
+    pub fn ladder_value(&self, lower: usize, step: u32) -> f64 {
+        let g = self.axes[5].values[self.coords(lower)[5]];
+        if step == 0 {
+            g
+        } else {
+            four_digits(g * LADDER_RATIO.powi(step as i32))
+        }
+    }
+
+    /// Read a grid back from a table's `# grid NAME: v1 v2 ...` lines
+    /// (None unless all six axes are there, in order, ascending).
+    pub fn from_header<'a>(lines: impl IntoIterator<Item = &'a str>) -> Option<Grid> {
+        let mut axes = Vec::new();
+        for line in lines {
+            let Some(rest) = line.strip_prefix("# grid ") else {
+                continue;
+            };
+            let (name, vals) = rest.split_once(": ")?;
+            let k = axes.len();
+            if k >= 6 || AXIS_NAMES[k] != name {
+                return None;
+            }
+            let values: Vec<f64> = vals.split(' ').map(str::parse).collect::<Result<_, _>>().ok()?;
+            let levels_ok = k > 1 || values.iter().all(|&v| v.fract() == 0.0 && (0.0..=4.0).contains(&v));
+            let ok = !values.is_empty()
+                && levels_ok
+                && values.iter().all(|v| v.is_finite() && *v >= 0.0 && (k < 2 || *v > 0.0))
+                && values.windows(2).all(|w| w[0] < w[1]);
+            if !ok {
+                return None;
+            }
+            axes.push(Axis {
+                name: AXIS_NAMES[k],
+                values,
+            });
+        }
+        let axes: [Axis; 6] = axes.try_into().ok()?;
+        Some(Grid { axes })
     }
 
     /// The grid as header lines (`# grid NAME: v1 v2 ...`), the form the
@@ -187,5 +259,19 @@ mod tests {
         }
         assert_eq!(g.coords(1)[5], 1);
         assert_eq!(g.coords(11)[4], 1);
+    }
+
+    #[test]
+    fn the_ladder_steps_stay_below_the_upper_neighbour() {
+        let g = Grid::shipped();
+        // 10 -> 30.37 deg/h: 1.1^11 = 2.85 < 3.037 < 1.1^12.
+        let lower = g.index(&[0, 0, 0, 0, 0, 2]);
+        assert_eq!(g.ladder_steps(lower), 11);
+        assert_eq!(g.ladder_value(lower, 1), 11.0);
+        assert!(g.ladder_value(lower, 11) < g.axes[5].values[3]);
+        // 0.1 -> 1 deg/h: 1.1^24 = 9.85.
+        assert_eq!(g.ladder_steps(g.index(&[0, 0, 0, 0, 0, 0])), 24);
+        assert_eq!(g.ladder_steps(g.index(&[0, 0, 0, 0, 0, 10])), 0, "the top has none");
+        assert_eq!(Grid::from_header(g.header_lines().iter().map(String::as_str)), Some(g));
     }
 }

@@ -2,22 +2,35 @@
 //! score interpolated between the enclosing grid points, and a verdict
 //! that says how sure it is.
 //!
-//! The rules (stated here, tested in `tests/it/boundary.rs`):
+//! The rules (stated here and in boundary/README.md, tested in
+//! `tests/it/boundary.rs`):
 //! - biases and noises are placed on log axes; a per-axis figure by its
 //!   largest axis (the grid's biases are isotropic);
 //! - the higher-order errors go onto the five levels conservatively: a
 //!   sensor takes the least level whose every figure (scale factor,
 //!   cross-axis, g-sensitivity) is at least the sensor's; above the
 //!   very-high level it is outside the grid;
-//! - accelerometer noise below the grid's least (100 ug/rtHz) is outside
-//!   the grid: less noise is not safe to round up to 100, since in the car
-//!   table 110 of 12,540 point pairs pass at 200 ug/rtHz but fail at 100
-//!   (7 the other way): a larger noise makes the filter more cautious;
-//! - the score is interpolated multilinearly in log(score) over the four
-//!   continuous axes (16 corners), levels fixed;
-//! - the answer is marginal where the corners disagree, where the score
-//!   lies within [`MARGINAL_BAND`] of 2, where a corner diverged or is not
-//!   computed yet, or where the point is outside the grid.
+//! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
+//!   parts and most arrays) is read at the least, and the marginal band
+//!   widened by [`LOW_ACCEL_NOISE_FACTOR`] / [`LOW_GYRO_NOISE_FACTOR`]:
+//!   down to 3 % of the least noise the score moved by 0.979-1.040x
+//!   (accel) and 1.000-1.004x (gyro) at 64 random points of both profiles
+//!   (`examples/table_rules.rs`), since the filter's tuning then rests on
+//!   the higher-order terms, not the noise;
+//! - a quantization at or below the table's (an array's is smaller by
+//!   sqrt(N)) is read at the table's, the band widened by
+//!   [`QUANT_FACTOR`] (measured 0.997-1.003x at / 2 and / 8); a coarser one
+//!   is outside;
+//! - along gyro bias the score is interpolated between the nearest samples
+//!   of each grid line, the refinement rungs included; across the other
+//!   three continuous axes multilinearly (8 lines), all in log(score) and
+//!   log(figure), levels fixed;
+//! - the answer is marginal where the samples it uses disagree, where the
+//!   score lies within [`MARGINAL_BAND`] (times the factors above) of 2,
+//!   where one of them diverged or is not computed, or where the point is
+//!   outside the grid.
+
+use std::collections::BTreeMap;
 
 use super::table::{Row, TableFile, TableSpec};
 use crate::mc::point::{ErrorSds, Level};
@@ -29,6 +42,9 @@ use crate::sim::earth::{DEG_TO_RAD, G_0};
 pub struct Table {
     pub spec: TableSpec,
     pub rows: Vec<Option<Row>>,
+    /// The refinement rungs above each refined lower point: (gyro bias
+    /// deg/h, row), ascending.
+    pub ladders: BTreeMap<usize, Vec<(f64, Row)>>,
 }
 
 impl Table {
@@ -38,7 +54,55 @@ impl Table {
             let i = r.index;
             rows[i] = Some(r);
         }
-        Table { spec, rows }
+        let mut ladders: BTreeMap<usize, Vec<(f64, Row)>> = BTreeMap::new();
+        for r in file.refined {
+            ladders.entry(r.row.index).or_default().push((r.gyro_bias, r.row));
+        }
+        for l in ladders.values_mut() {
+            l.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        Table { spec, rows, ladders }
+    }
+
+    /// The refined edge above grid point `lower`: the last rung (gyro
+    /// bias, deg/h) agreeing with the lower point and the first
+    /// disagreeing one (the upper grid point if no rung does). None where
+    /// the two points agree or a point is not computed.
+    pub fn edge(&self, lower: usize) -> Option<(f64, f64)> {
+        let g = &self.spec.grid;
+        let n = g.axes[5].values.len();
+        if lower % n + 1 >= n {
+            return None;
+        }
+        let (a, b) = (self.rows[lower].as_ref()?, self.rows[lower + 1].as_ref()?);
+        if a.pass() == b.pass() {
+            return None;
+        }
+        let mut last = g.ladder_value(lower, 0);
+        let mut first = g.ladder_value(lower + 1, 0);
+        for (bias, r) in self.ladders.get(&lower).into_iter().flatten() {
+            if r.pass() == a.pass() {
+                last = last.max(*bias);
+            } else {
+                first = first.min(*bias);
+            }
+        }
+        Some((last, first))
+    }
+
+    /// The samples along the gyro-bias line through grid point `lower`
+    /// and its upper neighbour: (gyro bias, row), ascending; None where a
+    /// point is not computed.
+    fn line(&self, lower: usize) -> std::result::Result<Vec<(f64, &Row)>, usize> {
+        let g = &self.spec.grid;
+        let n = g.axes[5].values.len();
+        let row = |i: usize| self.rows[i].as_ref().ok_or(i);
+        let mut v = vec![(g.ladder_value(lower, 0), row(lower)?)];
+        if lower % n + 1 < n {
+            v.extend(self.ladders.get(&lower).into_iter().flatten().map(|(b, r)| (*b, r)));
+            v.push((g.ladder_value(lower + 1, 0), row(lower + 1)?));
+        }
+        Ok(v)
     }
 
     /// Points computed, of all.
@@ -51,6 +115,14 @@ impl Table {
 /// the score's standard error near the pass line at 100 runs (0.13-0.16,
 /// `tests/it/montecarlo.rs`).
 pub const MARGINAL_BAND: f64 = 1.15;
+
+/// The band's widening for an accelerometer noise below the grid's least
+/// (the score moved by at most 4.0 % there, see the module notes).
+pub const LOW_ACCEL_NOISE_FACTOR: f64 = 1.05;
+/// The band's widening for a gyro noise below the grid's least (0.4 %).
+pub const LOW_GYRO_NOISE_FACTOR: f64 = 1.01;
+/// The band's widening for a quantization finer than the table's (0.3 %).
+pub const QUANT_FACTOR: f64 = 1.01;
 
 /// How sure a table answer is.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +199,23 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     let (Some(la), Some(lg)) = (level_at_least(s, false), level_at_least(s, true)) else {
         return outside("higher-order errors above the very-high level: outside the grid".into());
     };
-    let x = place(s);
+    // The table's quantization is the method's fixed one (method.md §1).
+    use crate::mc::point::{ACCEL_QUANT, GYRO_QUANT};
+    let mut band = MARGINAL_BAND;
+    if s.accel_quant > ACCEL_QUANT * (1.0 + 1e-9) || s.gyro_quant > GYRO_QUANT * (1.0 + 1e-9) {
+        return outside("quantization coarser than the table's: outside the grid".into());
+    }
+    if s.accel_quant < ACCEL_QUANT * (1.0 - 1e-9) || s.gyro_quant < GYRO_QUANT * (1.0 - 1e-9) {
+        band *= QUANT_FACTOR;
+    }
+    let mut x = place(s);
+    for (k, factor) in [(0, LOW_ACCEL_NOISE_FACTOR), (1, LOW_GYRO_NOISE_FACTOR)] {
+        let least = grid.axes[k + 2].values[0];
+        if x[k] < least * (1.0 - 1e-9) {
+            x[k] = least;
+            band *= factor;
+        }
+    }
     let mut br = [(0usize, 0.0f64); 4];
     for (k, axis) in (2..6).enumerate() {
         match bracket(&grid.axes[axis].values, x[k]) {
@@ -141,17 +229,17 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
             }
         }
     }
-    // The 16 corners (fewer distinct where a fraction is 0 or the axis has
-    // one value).
+    // The 8 lines along gyro bias (fewer distinct where a fraction is 0
+    // or an axis has one value), each sampled at the sensor's gyro bias.
     let mut log_score = 0.0;
     let mut any_pass = false;
     let mut any_fail = false;
     let mut diverged = false;
     let mut nearest: Option<(&Row, f64)> = None;
-    for corner in 0..16usize {
-        let mut c = [la, lg, 0, 0, 0, 0];
+    for corner in 0..8usize {
+        let mut c = [la, lg, 0, 0, 0, br[3].0];
         let mut w = 1.0;
-        for k in 0..4 {
+        for k in 0..3 {
             let up = corner >> k & 1 == 1;
             let (i, t) = br[k];
             let n = grid.axes[k + 2].values.len();
@@ -161,27 +249,44 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         if w == 0.0 {
             continue;
         }
-        let Some(row) = &table.rows[grid.index(&c)] else {
-            return outside(format!("grid point {} is not computed yet", grid.index(&c)));
+        let samples = match table.line(grid.index(&c)) {
+            Ok(v) => v,
+            Err(i) => return outside(format!("grid point {i} is not computed yet")),
         };
-        any_pass |= row.pass();
-        any_fail |= !row.pass();
-        diverged |= row.diverged_runs > 0;
-        log_score += w * row.score.ln();
-        if nearest.is_none_or(|(_, nw)| w > nw) {
-            nearest = Some((row, w));
+        // The adjacent pair around the gyro bias (or the one sample on it).
+        let xg = x[3].clamp(samples[0].0, samples[samples.len() - 1].0);
+        let b = samples
+            .iter()
+            .position(|(g, _)| *g >= xg * (1.0 - 1e-12))
+            .unwrap_or(samples.len() - 1);
+        let used: Vec<(&Row, f64)> = if b == 0 || samples[b].0 <= xg * (1.0 + 1e-12) {
+            vec![(samples[b].1, 1.0)]
+        } else {
+            let (ga, gb) = (samples[b - 1].0, samples[b].0);
+            let t = (xg.ln() - ga.ln()) / (gb.ln() - ga.ln());
+            vec![(samples[b - 1].1, 1.0 - t), (samples[b].1, t)]
+        };
+        for (row, wl) in used {
+            any_pass |= row.pass();
+            any_fail |= !row.pass();
+            diverged |= row.diverged_runs > 0;
+            log_score += w * wl * row.score.ln();
+            if nearest.is_none_or(|(_, nw)| w * wl > nw) {
+                nearest = Some((row, w * wl));
+            }
         }
     }
     let score = log_score.exp();
     let pass = !diverged && score <= THRESHOLD;
     let confidence = if any_pass && any_fail {
-        Confidence::Marginal("the enclosing grid points disagree".into())
+        Confidence::Marginal("the enclosing table points disagree".into())
     } else if diverged && any_pass {
-        Confidence::Marginal("runs diverged at an enclosing grid point".into())
-    } else if (score / THRESHOLD).ln().abs() <= MARGINAL_BAND.ln() && !diverged {
+        Confidence::Marginal("runs diverged at an enclosing table point".into())
+    } else if (score / THRESHOLD).ln().abs() <= band.ln() && !diverged {
         Confidence::Marginal(format!(
-            "the score {} is within a factor {MARGINAL_BAND} of 2",
-            crate::fmt::fmt_g((score * 1000.0).round() / 1000.0)
+            "the score {} is within a factor {} of 2",
+            crate::fmt::fmt_g((score * 1000.0).round() / 1000.0),
+            crate::fmt::fmt_g((band * 1000.0).round() / 1000.0)
         ))
     } else {
         Confidence::Confident

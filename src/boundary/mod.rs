@@ -5,6 +5,7 @@
 pub mod build;
 pub mod grid;
 pub mod lookup;
+pub mod refine;
 pub mod summary;
 pub mod table;
 

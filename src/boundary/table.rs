@@ -64,6 +64,91 @@ impl TableSpec {
     }
 }
 
+/// The comment line that opens the refinement section, after the last
+/// point row.
+pub const REFINE_NOTE: &str = "# refinement: where neighbours along gyro bias disagree, the edge bisected on a 10 % geometric ladder above the lower point (gyro bias = the lower's x 1.1^step, 4 significant digits)";
+
+/// The columns of a refinement row.
+pub const REFINE_COLUMNS: [&str; 8] = [
+    "lower_index",
+    "step",
+    AXIS_NAMES[5],
+    "score",
+    "score_se",
+    "exceed_fraction",
+    "worst_state",
+    "diverged_runs",
+];
+
+/// One refinement point: the outcome at gyro bias `gyro_bias` (deg/h),
+/// `step` rungs of the ladder above grid point `lower` (`row.index`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RefineRow {
+    pub step: u32,
+    pub gyro_bias: f64,
+    pub row: Row,
+}
+
+impl RefineRow {
+    pub fn line(&self) -> String {
+        let mut cells = vec![self.row.index.to_string(), self.step.to_string(), fmt_g(self.gyro_bias)];
+        cells.extend(self.row.outcome_cells());
+        cells.join("\t")
+    }
+
+    fn parse(line: &str, grid: &Grid) -> std::result::Result<RefineRow, String> {
+        let c: Vec<&str> = line.split('\t').collect();
+        if c.len() != REFINE_COLUMNS.len() {
+            return Err(format!(
+                "{} columns, expected the refinement's {}",
+                c.len(),
+                REFINE_COLUMNS.len()
+            ));
+        }
+        let lower: usize = c[0]
+            .parse()
+            .map_err(|_| format!("lower_index `{}` is not a whole number", c[0]))?;
+        if lower >= grid.len() {
+            return Err(format!(
+                "lower_index {lower} is outside the grid's {} points",
+                grid.len()
+            ));
+        }
+        let step: u32 = c[1]
+            .parse()
+            .map_err(|_| format!("step `{}` is not a whole number", c[1]))?;
+        let steps = grid.ladder_steps(lower);
+        if step == 0 || step > steps {
+            return Err(format!("step {step} is not on point {lower}'s ladder (1 to {steps})"));
+        }
+        let want = grid.ladder_value(lower, step);
+        if num(c[2], AXIS_NAMES[5])? != want {
+            return Err(format!(
+                "{} `{}` is not step {step}'s {}",
+                AXIS_NAMES[5],
+                c[2],
+                fmt_g(want)
+            ));
+        }
+        Ok(RefineRow {
+            step,
+            gyro_bias: want,
+            row: Row::from_outcome(lower, &c[3..])?,
+        })
+    }
+}
+
+fn num(s: &str, what: &str) -> std::result::Result<f64, String> {
+    match s {
+        "Inf" => Ok(f64::INFINITY),
+        _ => s
+            .parse::<f64>()
+            .ok()
+            .filter(|x| !x.is_nan())
+            .ok_or_else(|| format!("{what} `{s}` is not a number")),
+    }
+}
+
 /// One computed point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -86,12 +171,45 @@ impl Row {
         let v = grid.values(self.index);
         let mut cells = vec![self.index.to_string()];
         cells.extend(v.iter().map(|&x| fmt_g(x)));
-        cells.push(fmt_g(self.score));
-        cells.push(self.score_se.map_or("-".into(), fmt_g));
-        cells.push(fmt_g(self.exceed_fraction));
-        cells.push(self.worst_state.clone());
-        cells.push(self.diverged_runs.to_string());
+        cells.extend(self.outcome_cells());
         cells.join("\t")
+    }
+
+    /// score, score_se, exceed_fraction, worst_state, diverged_runs.
+    fn outcome_cells(&self) -> [String; 5] {
+        [
+            fmt_g(self.score),
+            self.score_se.map_or("-".into(), fmt_g),
+            fmt_g(self.exceed_fraction),
+            self.worst_state.clone(),
+            self.diverged_runs.to_string(),
+        ]
+    }
+
+    /// The row of point `index` from its five outcome cells.
+    fn from_outcome(index: usize, c: &[&str]) -> std::result::Result<Row, String> {
+        let score = num(c[0], "score")?;
+        if score < 0.0 {
+            return Err(format!("score `{}` is negative", c[0]));
+        }
+        let worst_state = c[3];
+        if !crate::mc::score::STATE_NAMES.contains(&worst_state) && worst_state != "-" {
+            return Err(format!("worst_state `{worst_state}` is not a state name"));
+        }
+        Ok(Row {
+            index,
+            score,
+            score_se: if c[1] == "-" {
+                None
+            } else {
+                Some(num(c[1], "score_se")?)
+            },
+            exceed_fraction: num(c[2], "exceed_fraction")?,
+            worst_state: worst_state.to_string(),
+            diverged_runs: c[4]
+                .parse()
+                .map_err(|_| format!("diverged_runs `{}` is not a whole number", c[4]))?,
+        })
     }
 
     /// Parse a row line; `grid` checks its coordinates.
@@ -100,12 +218,6 @@ impl Row {
         if c.len() != COLUMNS.len() {
             return Err(format!("{} columns, expected {}", c.len(), COLUMNS.len()));
         }
-        let num = |s: &str, what: &str| -> std::result::Result<f64, String> {
-            match s {
-                "Inf" => Ok(f64::INFINITY),
-                _ => s.parse::<f64>().map_err(|_| format!("{what} `{s}` is not a number")),
-            }
-        };
         let index: usize = c[0]
             .parse()
             .map_err(|_| format!("index `{}` is not a whole number", c[0]))?;
@@ -123,20 +235,7 @@ impl Row {
                 ));
             }
         }
-        Ok(Row {
-            index,
-            score: num(c[7], "score")?,
-            score_se: if c[8] == "-" {
-                None
-            } else {
-                Some(num(c[8], "score_se")?)
-            },
-            exceed_fraction: num(c[9], "exceed_fraction")?,
-            worst_state: c[10].to_string(),
-            diverged_runs: c[11]
-                .parse()
-                .map_err(|_| format!("diverged_runs `{}` is not a whole number", c[11]))?,
-        })
+        Row::from_outcome(index, &c[7..])
     }
 }
 
@@ -146,6 +245,10 @@ pub struct TableFile {
     pub header: Vec<String>,
     pub shard: Option<(usize, usize)>,
     pub rows: Vec<Row>,
+    /// Whether the refinement section has begun (its note and columns).
+    pub refining: bool,
+    /// The refinement rows, in file order.
+    pub refined: Vec<RefineRow>,
     /// Bytes of the file up to the last complete row (a build killed
     /// mid-line leaves a partial line after it).
     pub complete_len: usize,
@@ -173,6 +276,10 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
     let mut complete_len = 0;
     let mut offset = 0;
     let mut columns_seen = false;
+    let mut refined = Vec::new();
+    // 0: before the refinement note, 1: after it, 2: after its columns.
+    let mut refine_stage = 0;
+    let mut note_start = 0;
     for (n, raw) in text.split_inclusive('\n').enumerate() {
         let line_no = n + 1;
         offset += raw.len();
@@ -180,6 +287,30 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
             break; // a partial last line: dropped
         }
         let line = raw.trim_end_matches('\n');
+        if columns_seen && (refine_stage > 0 || line.starts_with('#')) {
+            match refine_stage {
+                0 if line == REFINE_NOTE => {
+                    refine_stage = 1;
+                    note_start = complete_len;
+                }
+                1 if line == REFINE_COLUMNS.join("\t") => refine_stage = 2,
+                2 if !line.starts_with('#') => {
+                    refined.push(RefineRow::parse(line, &spec.grid).map_err(|m| Error::new(path, m).at_line(line_no))?)
+                }
+                _ => {
+                    return Err(Error::new(
+                        path,
+                        format!(
+                            "`{}` is out of place: after the point rows come only the refinement note, its column line and its rows",
+                            crate::fmt::clip(line, 60)
+                        ),
+                    )
+                    .at_line(line_no));
+                }
+            }
+            complete_len = offset;
+            continue;
+        }
         if let Some(s) = line.strip_prefix("# shard: ") {
             shard = Some(
                 parse_shard(s).ok_or_else(|| Error::new(path, format!("`{s}` is not a shard K/N")).at_line(line_no))?,
@@ -212,10 +343,16 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
             "no column line: not a boundary table (or cut before its header ended)",
         ));
     }
+    if refine_stage == 1 {
+        // Killed between the note and its column line: as if before both.
+        complete_len = note_start;
+    }
     Ok(TableFile {
         header,
         shard,
         rows,
+        refining: refine_stage == 2,
+        refined,
         complete_len,
     })
 }

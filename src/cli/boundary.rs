@@ -71,23 +71,28 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             let prep = PreparedProfile::new(profile, &motion.render())?;
             let bar = indicatif::ProgressBar::new(0);
             if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} points ({per_sec}), {elapsed} so far, about {eta} left",
+                "{bar:40} {pos}/{len} {msg} ({per_sec}), {elapsed} so far, about {eta} left",
             ) {
                 bar.set_style(style);
             }
+            bar.set_message("points");
             let computed = build(
                 &spec,
                 out,
                 *resume,
                 shard,
-                &|i| compute_point(&prep, &spec, i),
-                &|done, total| {
+                &|i, g| compute_point(&prep, &spec, i, g),
+                &|stage, done, total| {
+                    if stage == crate::boundary::refine::Stage::Edges && bar.message() == "points" {
+                        bar.set_message("edges refined");
+                        bar.reset();
+                    }
                     bar.set_length(total as u64);
                     bar.set_position(done as u64);
                 },
             )?;
             bar.finish_and_clear();
-            eprintln!("{}: {computed} points computed", out.display());
+            eprintln!("{}: {computed} points computed (grid and refinement)", out.display());
             Ok(0)
         }
         BoundaryCommand::Show { profile, table } => {

@@ -32,19 +32,25 @@ fn small() -> TableSpec {
     }
 }
 
-/// A stand-in point: a score that grows with gyro and accel bias.
-fn compute(spec: &TableSpec) -> impl Fn(usize) -> Row + '_ {
-    move |i| {
+/// A stand-in point at grid point `i` with gyro bias `g` (deg/h): a
+/// score that grows with gyro and accel bias, 0.5 + 0.4 lg g + 0.1 lg
+/// (accel bias) + 0.01 (accel level); runs diverge above 5000 deg/h.
+fn compute(spec: &TableSpec) -> impl Fn(usize, f64) -> Row + '_ {
+    move |i, g| {
         let v = spec.grid.values(i);
         Row {
             index: i,
-            score: 0.5 + v[5].log10() * 0.4 + v[4].log10() * 0.1 + v[0] * 0.01,
+            score: stand_in_score(g, v[4], v[0]),
             score_se: Some(0.05),
             exceed_fraction: 0.0,
             worst_state: "bg_z".into(),
-            diverged_runs: usize::from(v[5] > 5000.0),
+            diverged_runs: usize::from(g > 5000.0),
         }
     }
+}
+
+fn stand_in_score(gyro_dph: f64, accel_mg: f64, accel_level: f64) -> f64 {
+    0.5 + gyro_dph.log10() * 0.4 + accel_mg.log10() * 0.1 + accel_level * 0.01
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -56,8 +62,8 @@ fn tmp(name: &str) -> PathBuf {
 
 fn whole(spec: &TableSpec, name: &str) -> (PathBuf, Vec<u8>) {
     let p = tmp(name);
-    let n = build(spec, &p, false, None, &compute(spec), &|_, _| {}).unwrap();
-    assert_eq!(n, spec.grid.len());
+    let n = build(spec, &p, false, None, &compute(spec), &|_, _, _| {}).unwrap();
+    assert!(n > spec.grid.len(), "48 points and the refinement rungs: {n}");
     let bytes = std::fs::read(&p).unwrap();
     (p, bytes)
 }
@@ -67,10 +73,12 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
     let spec = small();
     let (_, want) = whole(&spec, "whole.tsv");
     let text = String::from_utf8(want.clone()).unwrap();
-    assert_eq!(
-        text.lines().filter(|l| !l.starts_with('#')).count(),
-        1 + 48,
-        "columns and 48 rows"
+    // Columns, 48 rows, the refinement's columns and 12 brackets of 4 or
+    // 5 rungs (24 rungs between 1000 and 10000 deg/h: 4-5 bisections).
+    let lines = text.lines().filter(|l| !l.starts_with('#')).count();
+    assert!(
+        (1 + 48 + 1 + 12 * 4..=1 + 48 + 1 + 12 * 5).contains(&lines),
+        "{lines} lines"
     );
     // Killed at 10 moments: the file cut anywhere (mid-line too), resumed.
     let p = tmp("resumed.tsv");
@@ -78,11 +86,11 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
     for k in 0..10 {
         let cut = header_len + (want.len() - header_len) * k / 10 + 7 * k;
         std::fs::write(&p, &want[..cut.min(want.len())]).unwrap();
-        build(&spec, &p, true, None, &compute(&spec), &|_, _| {}).unwrap();
+        build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), want, "cut at byte {cut}");
     }
     // Without --resume an existing file is refused.
-    let e = build(&spec, &p, false, None, &compute(&spec), &|_, _| {}).unwrap_err();
+    let e = build(&spec, &p, false, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.message.contains("--resume"), "{e}");
 }
 
@@ -93,21 +101,39 @@ fn shards_merged_equal_a_single_build() {
     let shards: Vec<PathBuf> = (1..=3)
         .map(|k| {
             let p = tmp(&format!("shard{k}.tsv"));
-            build(&spec, &p, false, Some((k, 3)), &compute(&spec), &|_, _| {}).unwrap();
+            build(&spec, &p, false, Some((k, 3)), &compute(&spec), &|_, _, _| {}).unwrap();
             p
         })
         .collect();
     let out = tmp("merged.tsv");
     let refs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
     merge(&spec, &refs, &out).unwrap();
+    // The merged points, then the refinement (which needs every point):
+    // the single build's bytes.
+    let points_only = String::from_utf8(want.clone()).unwrap();
+    let points_only = &points_only[..points_only.find(imucheck::boundary::table::REFINE_NOTE).unwrap()];
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), points_only);
+    let rungs = build(&spec, &out, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    let want_rungs = String::from_utf8(want.clone())
+        .unwrap()
+        .split(imucheck::boundary::table::REFINE_NOTE)
+        .nth(1)
+        .unwrap()
+        .lines()
+        .count()
+        - 2;
+    assert_eq!(rungs, want_rungs);
     assert_eq!(std::fs::read(&out).unwrap(), want);
+    // A whole table is not a shard.
+    let e = merge(&spec, &[out.as_path()], &tmp("merged2.tsv")).unwrap_err();
+    assert!(e.message.contains("not a shard"), "{e}");
     // A gap (a shard left out) and a duplicate (a shard twice) are refused.
     let e = merge(&spec, &refs[..2], &out).unwrap_err();
     assert!(e.message.contains("lack 16 points"), "{e}");
     let e = merge(&spec, &[refs[0], refs[1], refs[2], refs[0]], &out).unwrap_err();
     assert!(e.message.contains("in another shard too"), "{e}");
     // A shard resumed as another shard is refused.
-    let e = build(&spec, &shards[0], true, Some((2, 3)), &compute(&spec), &|_, _| {}).unwrap_err();
+    let e = build(&spec, &shards[0], true, Some((2, 3)), &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.message.contains("shard 1/3, not 2/3"), "{e}");
 }
 
@@ -130,7 +156,7 @@ fn a_table_made_otherwise_is_refused() {
             ..small()
         },
     ] {
-        let e = build(&other, &p, true, None, &compute(&other), &|_, _| {}).unwrap_err();
+        let e = build(&other, &p, true, None, &compute(&other), &|_, _, _| {}).unwrap_err();
         assert!(e.message.contains("made otherwise"), "{e}");
     }
     // A row whose coordinates are not its point's is refused with its line.
@@ -138,7 +164,7 @@ fn a_table_made_otherwise_is_refused() {
         .unwrap()
         .replacen("\t10000\t", "\t10001\t", 1);
     std::fs::write(&p, text).unwrap();
-    let e = build(&spec, &p, true, None, &compute(&spec), &|_, _| {}).unwrap_err();
+    let e = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.line.is_some() && e.message.contains("gyro_bias_deg_h"), "{e}");
 }
 
@@ -167,8 +193,15 @@ fn committed_points_regenerate_identically() {
             .filter(|_| n > 0)
         {
             let row = &t.rows[k];
-            let fresh = imucheck::boundary::compute_point(&p, &spec, row.index);
+            let fresh = imucheck::boundary::compute_point(&p, &spec, row.index, spec.grid.values(row.index)[5]);
             assert_eq!(&fresh, row, "{profile} point {}", row.index);
+            checked += 1;
+        }
+        // And the first and last refinement rungs, where refined.
+        let m = t.refined.len();
+        for r in [t.refined.first(), t.refined.get(m / 2)].into_iter().flatten() {
+            let fresh = imucheck::boundary::compute_point(&p, &spec, r.row.index, r.gyro_bias);
+            assert_eq!(fresh, r.row, "{profile} point {} rung {}", r.row.index, r.step);
             checked += 1;
         }
     }
@@ -247,7 +280,7 @@ mod lookup {
 
     fn table(spec: &TableSpec, name: &str, keep: impl Fn(usize) -> bool) -> Table {
         let p = tmp(name);
-        build(spec, &p, false, None, &compute(spec), &|_, _| {}).unwrap();
+        build(spec, &p, false, None, &compute(spec), &|_, _, _| {}).unwrap();
         let mut t = parse_table(&std::fs::read_to_string(&p).unwrap(), &p, spec).unwrap();
         t.rows.retain(|r| keep(r.index));
         Table::new(spec.clone(), t)
@@ -283,16 +316,86 @@ mod lookup {
     }
 
     #[test]
+    fn the_refinement_finds_the_closed_form_edge_on_the_ladder() {
+        // The stand-in passes while g <= 5000 deg/h and its score <= 2,
+        // i.e. lg g <= (1.5 - 0.1 lg a - 0.01 level) / 0.4: each bracket's
+        // edge lies between the last rung at or below that and the next.
+        let spec = small();
+        let t = table(&spec, "lookup_edges.tsv", |_| true);
+        let g = &spec.grid;
+        let mut brackets = 0;
+        for lower in 0..g.len() {
+            let Some((last, first)) = t.edge(lower) else { continue };
+            brackets += 1;
+            let v = g.values(lower);
+            let edge = 5000f64.min(10f64.powf((1.5 - 0.1 * v[4].log10() - 0.01 * v[0]) / 0.4));
+            let rungs: Vec<f64> = (0..=g.ladder_steps(lower)).map(|k| g.ladder_value(lower, k)).collect();
+            let want_last = rungs.iter().copied().filter(|&r| r <= edge).fold(0.0, f64::max);
+            let want_first = rungs.iter().copied().find(|&r| r > edge).unwrap_or(10000.0);
+            assert_eq!((last, first), (want_last, want_first), "point {lower}, edge {edge}");
+            assert!(first / last < 1.1 + 1e-3, "one rung apart: {last} {first}");
+        }
+        assert_eq!(brackets, 12);
+    }
+
+    #[test]
+    fn lookup_interpolates_between_rungs_along_gyro_bias() {
+        // At a = 10 mg, level 0, the rungs between 1000 and 10000 deg/h
+        // sit where the bisection put them; a gyro bias between two
+        // adjacent samples gets the log-linear blend of their scores, and
+        // one just inside the refined edge is answered confidently, where
+        // the grid points alone (1000 pass, 10000 fail) could not.
+        let spec = small();
+        let t = table(&spec, "lookup_rungs.tsv", |_| true);
+        let g = &spec.grid;
+        let lower = g.index(&[0, 0, 0, 0, 1, 2]);
+        let (last, first) = t.edge(lower).unwrap();
+        let x = (last * first).sqrt();
+        let at = lookup(&t, &sds(10.0, x, 100.0, Level::Tactical));
+        let want = (stand_in_score(last, 10.0, 0.0) * stand_in_score(first, 10.0, 0.0)).sqrt();
+        assert!((at.score - want).abs() < 1e-12, "{at:?} vs {want}");
+        assert!(
+            matches!(at.confidence, Confidence::Marginal(_)),
+            "straddles the edge: {at:?}"
+        );
+        // Well inside (a thirtieth of the edge, score 1.41): pass, confident.
+        let inside = lookup(&t, &sds(10.0, last / 30.0, 100.0, Level::Tactical));
+        assert!(inside.pass && inside.confidence == Confidence::Confident, "{inside:?}");
+    }
+
+    #[test]
     fn outside_uncomputed_and_edge_rules() {
         let spec = small();
         let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
-        // Below the least accel noise: outside (less noise is not safe to
-        // round up: a larger noise makes the filter more cautious).
+        // Below the least accel noise: read at the least, the band widened
+        // by 1.05 (the stand-in ignores noise, so the score is the same).
+        let at_least = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
         let low = lookup(&t, &sds(10.0, 100.0, 20.0, Level::Tactical));
+        assert_eq!((low.score, low.pass), (at_least.score, at_least.pass));
+        // Score 1.7 (10 mg, 1000 deg/h... here 1 mg at 1000: 1.7): 2/1.7 =
+        // 1.176, outside 1.15 but inside 1.15 x 1.05 = 1.2075.
+        let s17 = lookup(&t, &sds(1.0, 1000.0, 100.0, Level::Tactical));
         assert!(
-            matches!(&low.confidence, Confidence::Marginal(w) if w.contains("accel_noise")),
-            "{low:?}"
+            (s17.score - 1.7).abs() < 1e-12 && s17.confidence == Confidence::Confident,
+            "{s17:?}"
         );
+        let s17_low = lookup(&t, &sds(1.0, 1000.0, 50.0, Level::Tactical));
+        assert!(
+            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("1.208")),
+            "{s17_low:?}"
+        );
+        // Finer quantization (an array's): the band widened by 1.01; coarser: outside.
+        let mut fine = sds(1.0, 1000.0, 100.0, Level::Tactical);
+        fine.accel_quant /= 8.0;
+        let f = lookup(&t, &fine);
+        assert_eq!(
+            (f.score, f.confidence.clone()),
+            (s17.score, Confidence::Confident),
+            "1.176 > 1.1615"
+        );
+        let mut coarse = fine;
+        coarse.gyro_quant *= 100.0;
+        assert!(matches!(lookup(&t, &coarse).confidence, Confidence::Marginal(w) if w.contains("quantization")));
         // Above the grid: outside, marginal.
         let out = lookup(&t, &sds(1000.0, 100.0, 100.0, Level::Tactical));
         assert!(

@@ -1,0 +1,88 @@
+//! Measures the boundary table's edge rules (boundary/README.md, "Edges
+//! of the grid"): how far the score moves below the grid's least noises
+//! (100 ug/rtHz, 0.01 deg/rth) and with an array's smaller quantization,
+//! at random grid points of both profiles (100 runs, seed 1).
+//!
+//!     cargo run --release --example table_rules
+use imucheck::boundary::{Grid, table_spec};
+use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use imucheck::mc::point::ErrorSds;
+use imucheck::motion::builtin;
+use rand::{Rng, SeedableRng};
+
+/// Noise factors below the grid's least: down to 3 % (a 64-array of a
+/// part at a quarter of the least).
+const FACTORS: [f64; 5] = [0.5, 0.25, 0.125, 0.0625, 0.03];
+
+fn main() {
+    let grid = Grid::shipped();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
+    let mut ranges = [(f64::INFINITY, 0.0f64); 3];
+    let mut rows = 0;
+    for name in ["car", "quadcopter"] {
+        let spec = table_spec(name).unwrap();
+        let prep = PreparedProfile::new(name, &builtin::builtin(name).unwrap().render()).unwrap();
+        let score = |s: ErrorSds| {
+            let r = run_point(
+                &prep,
+                &PointSpec {
+                    sds: s,
+                    tuning: spec.tuning,
+                    runs: 100,
+                    seed: 1,
+                },
+            );
+            (r.diverged_runs == 0).then_some(r.score)
+        };
+        for _ in 0..40 {
+            let mut c = grid.coords((rng.next_u64() % grid.len() as u64) as usize);
+            c[2] = 0;
+            c[3] = 0;
+            let base = grid.sds(grid.index(&c));
+            let Some(s0) = score(base) else { continue };
+            rows += 1;
+            let mut line = format!("{name}\t{c:?}\t{s0:.4}");
+            let variants: [Vec<ErrorSds>; 3] = [
+                FACTORS
+                    .map(|k| ErrorSds {
+                        accel_noise: base.accel_noise * k,
+                        ..base
+                    })
+                    .to_vec(),
+                FACTORS
+                    .map(|k| ErrorSds {
+                        gyro_noise: base.gyro_noise * k,
+                        ..base
+                    })
+                    .to_vec(),
+                [4.0f64, 64.0]
+                    .map(|n| ErrorSds {
+                        accel_quant: base.accel_quant / n.sqrt(),
+                        gyro_quant: base.gyro_quant / n.sqrt(),
+                        ..base
+                    })
+                    .to_vec(),
+            ];
+            for (v, range) in variants.iter().zip(&mut ranges) {
+                line += "\t|";
+                for &s in v {
+                    let r = score(s).map_or(f64::INFINITY, |x| x / s0);
+                    *range = (range.0.min(r), range.1.max(r));
+                    line += &format!("\t{r:.4}");
+                }
+            }
+            println!("{line}");
+        }
+    }
+    println!("{rows} points without diverged runs; score / score at the grid's edge:");
+    for (what, (lo, hi)) in [
+        "accel noise below 100 ug/rtHz",
+        "gyro noise below 0.01 deg/rth",
+        "quantization / 2 and / 8",
+    ]
+    .iter()
+    .zip(ranges)
+    {
+        println!("  {what}: {lo:.4} to {hi:.4}");
+    }
+}

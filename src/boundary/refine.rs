@@ -1,0 +1,125 @@
+//! Refinement along gyro bias (method.md §3, as the study located its
+//! edges): where two neighbouring grid points along gyro bias disagree
+//! (one passes, the other fails), the edge between them is bisected on a
+//! 10 % geometric ladder of gyro biases above the lower point. Each rung
+//! computed is a row of the table's refinement section, appended as soon
+//! as it is done; a resumed build replays the rows it finds and goes on.
+//!
+//! Brackets are refined in index order, each by a plain bisection, so the
+//! rows (and the file's bytes) are the same however often the build was
+//! cut and resumed.
+
+use std::path::Path;
+
+use super::table::{REFINE_COLUMNS, REFINE_NOTE, RefineRow, Row, TableSpec, append_line, read_table};
+use crate::error::{Error, Result};
+
+/// What a build is computing, for its progress report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The grid points.
+    Points,
+    /// The refinement rungs (counted by bracket).
+    Edges,
+}
+
+/// The lower points of the brackets to refine: where a point and its
+/// neighbour up the gyro-bias axis disagree and a rung lies between them.
+/// `rows` holds every point, in index order.
+pub fn brackets(spec: &TableSpec, rows: &[Row]) -> Vec<usize> {
+    let n = spec.grid.axes[5].values.len();
+    (0..rows.len())
+        .filter(|&i| i % n + 1 < n && rows[i].pass() != rows[i + 1].pass() && spec.grid.ladder_steps(i) > 0)
+        .collect()
+}
+
+/// Bisect one bracket: rungs 0 (the lower point, verdict `lower_pass`)
+/// and `steps + 1` (the upper point) disagree; `verdict(step)` gives a
+/// rung's. Returns the adjacent pair (last rung agreeing with the lower
+/// point, first disagreeing), `steps + 1` standing for the upper point.
+pub fn bisect(steps: u32, lower_pass: bool, verdict: &mut dyn FnMut(u32) -> Result<bool>) -> Result<(u32, u32)> {
+    let (mut lo, mut hi) = (0, steps + 1);
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if verdict(mid)? == lower_pass {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((lo, hi))
+}
+
+/// Refine the whole table in `out` (every point computed), continuing its
+/// refinement section if it has one. Returns the rungs computed.
+pub(super) fn refine(
+    spec: &TableSpec,
+    out: &Path,
+    compute: &dyn Fn(usize, f64) -> Row,
+    progress: &dyn Fn(Stage, usize, usize),
+) -> Result<usize> {
+    let t = read_table(out, spec)?;
+    if t.rows.len() != spec.grid.len() {
+        return Err(Error::new(
+            out,
+            format!(
+                "has {} of {} points: refinement needs them all",
+                t.rows.len(),
+                spec.grid.len()
+            ),
+        ));
+    }
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .open(out)
+        .map_err(|e| Error::io(out, &e))?;
+    // Drop a partial last line (or a note without its columns).
+    file.set_len(t.complete_len as u64).map_err(|e| Error::io(out, &e))?;
+    drop(file);
+    let mut file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(out)
+        .map_err(|e| Error::io(out, &e))?;
+    if !t.refining {
+        append_line(&mut file, &format!("{REFINE_NOTE}\n{}", REFINE_COLUMNS.join("\t")), out)?;
+    }
+    let todo = brackets(spec, &t.rows);
+    let mut found = t.refined.iter().enumerate().peekable();
+    let mut computed = 0;
+    for (n, &lower) in todo.iter().enumerate() {
+        let steps = spec.grid.ladder_steps(lower);
+        bisect(steps, t.rows[lower].pass(), &mut |step| {
+            if let Some((k, r)) = found.next() {
+                if r.row.index != lower || r.step != step {
+                    return Err(Error::new(
+                        out,
+                        format!(
+                            "refinement row {} is point {} step {}, where this build puts point {lower} step {step}",
+                            k + 1,
+                            r.row.index,
+                            r.step
+                        ),
+                    ));
+                }
+                return Ok(r.row.pass());
+            }
+            let gyro_bias = spec.grid.ladder_value(lower, step);
+            let row = RefineRow {
+                step,
+                gyro_bias,
+                row: compute(lower, gyro_bias),
+            };
+            append_line(&mut file, &row.line(), out)?;
+            computed += 1;
+            Ok(row.row.pass())
+        })?;
+        progress(Stage::Edges, n + 1, todo.len());
+    }
+    if let Some((k, _)) = found.next() {
+        return Err(Error::new(
+            out,
+            format!("refinement row {} is one more than this build computes", k + 1),
+        ));
+    }
+    Ok(computed)
+}
