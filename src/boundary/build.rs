@@ -58,6 +58,12 @@ fn header_text(spec: &TableSpec, shard: Option<(usize, usize)>) -> String {
 /// `compute(index, gyro_bias_deg_h)` gives a point's row;
 /// `progress(stage, done, total)` is told after each. Returns the number
 /// of points computed by this call (grid and refinement).
+///
+/// Points are computed in index order, each appended as it is done. A
+/// resumed file may hold its rows in any order (a table carried over to
+/// a larger grid has gaps); once every point is there the file is
+/// rewritten in index order (a new file renamed over it), so the bytes
+/// are the same however the build went.
 pub fn build(
     spec: &TableSpec,
     out: &Path,
@@ -67,7 +73,9 @@ pub fn build(
     progress: &dyn Fn(Stage, usize, usize),
 ) -> Result<usize> {
     let todo: Vec<usize> = shard_indices(spec.grid.len(), shard).collect();
-    let done = if out.exists() {
+    let mut have = vec![false; spec.grid.len()];
+    let mut sorted = true;
+    if out.exists() {
         if !resume {
             return Err(Error::new(
                 out,
@@ -88,18 +96,24 @@ pub fn build(
         if t.refining && shard.is_some() {
             return Err(Error::new(out, "is a whole table being refined, not a shard"));
         }
+        let (k, n) = shard.unwrap_or((1, 1));
         for (i, r) in t.rows.iter().enumerate() {
-            if todo.get(i) != Some(&r.index) {
+            if r.index % n != k - 1 {
                 return Err(Error::new(
                     out,
-                    format!(
-                        "row {} is point {}, where this build puts point {:?}",
-                        i + 1,
-                        r.index,
-                        todo.get(i)
-                    ),
+                    format!("row {} is point {}, which is not in shard {k}/{n}", i + 1, r.index),
                 ));
             }
+            if std::mem::replace(&mut have[r.index], true) {
+                return Err(Error::new(out, format!("row {} repeats point {}", i + 1, r.index)));
+            }
+        }
+        sorted = t.rows.windows(2).all(|w| w[0].index < w[1].index);
+        if t.refining && (!sorted || t.rows.len() < spec.grid.len()) {
+            return Err(Error::new(
+                out,
+                "has a refinement section but not every point, in order: not a file this build writes",
+            ));
         }
         // Drop a partial last line left by a kill.
         let f = std::fs::OpenOptions::new()
@@ -107,7 +121,6 @@ pub fn build(
             .open(out)
             .map_err(|e| Error::io(out, &e))?;
         f.set_len(t.complete_len as u64).map_err(|e| Error::io(out, &e))?;
-        t.rows.len()
     } else {
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
             && !dir.is_dir()
@@ -118,26 +131,53 @@ pub fn build(
             ));
         }
         std::fs::write(out, header_text(spec, shard)).map_err(|e| Error::io(out, &e))?;
-        0
-    };
+    }
     let mut file = std::fs::OpenOptions::new()
         .append(true)
         .open(out)
         .map_err(|e| Error::io(out, &e))?;
     let total = todo.len();
-    for (n, &index) in todo.iter().enumerate().skip(done) {
+    let missing: Vec<usize> = todo.iter().copied().filter(|&i| !have[i]).collect();
+    let mut done = total - missing.len();
+    for &index in &missing {
         let row = compute(index, spec.grid.values(index)[5]);
         append_line(&mut file, &row.line(&spec.grid), out)?;
-        progress(Stage::Points, n + 1, total);
+        done += 1;
+        progress(Stage::Points, done, total);
     }
     drop(file);
+    if !sorted {
+        rewrite_in_order(spec, out, shard)?;
+    }
     let refined = match shard {
         // A shard lacks its neighbours: the refinement runs on the merged
         // table (`build --resume` after `merge`).
         Some(_) => 0,
         None => super::refine::refine(spec, out, compute, progress)?,
     };
-    Ok(total - done + refined)
+    Ok(missing.len() + refined)
+}
+
+/// Rewrite `out` with its rows in index order: a new file beside it,
+/// renamed over it (a kill leaves the old file or the new, never half).
+fn rewrite_in_order(spec: &TableSpec, out: &Path, shard: Option<(usize, usize)>) -> Result<()> {
+    let mut t = read_table(out, spec)?;
+    t.rows.sort_by_key(|r| r.index);
+    let mut text = header_text(spec, shard);
+    for r in &t.rows {
+        text.push_str(&r.line(&spec.grid));
+        text.push('\n');
+    }
+    replace_file(out, &text)
+}
+
+/// Write `text` to a new file beside `out` and rename it over `out`.
+pub(super) fn replace_file(out: &Path, text: &str) -> Result<()> {
+    let mut tmp = out.as_os_str().to_owned();
+    tmp.push(".partial");
+    let tmp = std::path::PathBuf::from(tmp);
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, &e))?;
+    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, &e))
 }
 
 /// Join shard files into `out`: the same bytes a single build writes.

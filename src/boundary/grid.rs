@@ -30,8 +30,8 @@ pub const AXIS_NAMES: [&str; 6] = [
 /// A product grid over the six dimensions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
-    /// accel_ho and gyro_ho hold level indices 0..=4 (tactical ..
-    /// very-high); the others values in their display unit.
+    /// accel_ho and gyro_ho hold level indices 0..=5 (tactical ..
+    /// extreme); the others values in their display unit.
     pub axes: [Axis; 6],
 }
 
@@ -65,17 +65,19 @@ impl Grid {
     ///   see the lookup);
     /// - gyro noise: the study's 5 log-spaced values 0.01-1.8 deg/rth
     ///   (ratio 180^(1/4)) and one more step up, 6.6 deg/rth (6);
-    /// - the five higher-order levels of each sensor.
+    /// - the study's five higher-order levels of each sensor and one
+    ///   beyond, `extreme` (4 % scale factor, 2 % cross-axis, 360 deg/h/g),
+    ///   which the uncalibrated consumer datasheets need (6).
     pub fn shipped() -> Grid {
         Grid {
             axes: [
                 Axis {
                     name: AXIS_NAMES[0],
-                    values: (0..5).map(f64::from).collect(),
+                    values: (0..6).map(f64::from).collect(),
                 },
                 Axis {
                     name: AXIS_NAMES[1],
-                    values: (0..5).map(f64::from).collect(),
+                    values: (0..6).map(f64::from).collect(),
                 },
                 Axis {
                     name: AXIS_NAMES[2],
@@ -194,7 +196,7 @@ impl Grid {
                 return None;
             }
             let values: Vec<f64> = vals.split(' ').map(str::parse).collect::<Result<_, _>>().ok()?;
-            let levels_ok = k > 1 || values.iter().all(|&v| v.fract() == 0.0 && (0.0..=4.0).contains(&v));
+            let levels_ok = k > 1 || values.iter().all(|&v| v.fract() == 0.0 && (0.0..=5.0).contains(&v));
             let ok = !values.is_empty()
                 && levels_ok
                 && values.iter().all(|v| v.is_finite() && *v >= 0.0 && (k < 2 || *v > 0.0))
@@ -244,7 +246,7 @@ mod tests {
         for v in [100.0, 200.0, 300.0, 400.0, 500.0] {
             assert!(has(2, v));
         }
-        assert_eq!(g.len(), 5 * 5 * 5 * 6 * 10 * 11);
+        assert_eq!(g.len(), 6 * 6 * 5 * 6 * 10 * 11);
         // Each axis ascends (the lookup's interpolation needs it).
         for a in &g.axes {
             assert!(a.values.windows(2).all(|w| w[0] < w[1]), "{}", a.name);

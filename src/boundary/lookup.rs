@@ -9,7 +9,7 @@
 //! - the higher-order errors go onto the five levels conservatively: a
 //!   sensor takes the least level whose every figure (scale factor,
 //!   cross-axis, g-sensitivity) is at least the sensor's; above the
-//!   very-high level it is outside the grid;
+//!   extreme level it is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
 //!   parts and most arrays) is read at the least, and the marginal band
 //!   widened by [`LOW_ACCEL_NOISE_FACTOR`] / [`LOW_GYRO_NOISE_FACTOR`]:
@@ -144,7 +144,7 @@ pub struct TableAnswer {
 }
 
 /// The least level whose figures are all at least the sensor's (None:
-/// above very-high).
+/// above the extreme level).
 pub fn level_at_least(s: &ErrorSds, gyro: bool) -> Option<usize> {
     Level::ALL.iter().position(|l| {
         if gyro {
@@ -197,7 +197,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         worst_state: String::new(),
     };
     let (Some(la), Some(lg)) = (level_at_least(s, false), level_at_least(s, true)) else {
-        return outside("higher-order errors above the very-high level: outside the grid".into());
+        return outside("higher-order errors above the extreme level: outside the grid".into());
     };
     // The table's quantization is the method's fixed one (method.md §1).
     use crate::mc::point::{ACCEL_QUANT, GYRO_QUANT};

@@ -5,8 +5,10 @@
 //! computed is a row of the table's refinement section, appended as soon
 //! as it is done; a resumed build replays the rows it finds and goes on.
 //!
-//! Brackets are refined in index order, each by a plain bisection, so the
-//! rows (and the file's bytes) are the same however often the build was
+//! Brackets are refined in index order, each by a plain bisection; a
+//! resumed build takes the rungs it finds (in any order) and computes the
+//! rest. At the end the section is rewritten sorted by (lower point,
+//! step), so the file's bytes are the same however often the build was
 //! cut and resumed.
 
 use std::path::Path;
@@ -84,24 +86,24 @@ pub(super) fn refine(
         append_line(&mut file, &format!("{REFINE_NOTE}\n{}", REFINE_COLUMNS.join("\t")), out)?;
     }
     let todo = brackets(spec, &t.rows);
-    let mut found = t.refined.iter().enumerate().peekable();
+    let mut found: std::collections::BTreeMap<(usize, u32), (usize, RefineRow)> = Default::default();
+    for (k, r) in t.refined.iter().enumerate() {
+        if found.insert((r.row.index, r.step), (k, r.clone())).is_some() {
+            return Err(Error::new(
+                out,
+                format!("refinement row {} repeats point {} step {}", k + 1, r.row.index, r.step),
+            ));
+        }
+    }
+    let mut used = Vec::new();
     let mut computed = 0;
     for (n, &lower) in todo.iter().enumerate() {
         let steps = spec.grid.ladder_steps(lower);
         bisect(steps, t.rows[lower].pass(), &mut |step| {
-            if let Some((k, r)) = found.next() {
-                if r.row.index != lower || r.step != step {
-                    return Err(Error::new(
-                        out,
-                        format!(
-                            "refinement row {} is point {} step {}, where this build puts point {lower} step {step}",
-                            k + 1,
-                            r.row.index,
-                            r.step
-                        ),
-                    ));
-                }
-                return Ok(r.row.pass());
+            if let Some((_, r)) = found.remove(&(lower, step)) {
+                let pass = r.row.pass();
+                used.push(r);
+                return Ok(pass);
             }
             let gyro_bias = spec.grid.ladder_value(lower, step);
             let row = RefineRow {
@@ -111,15 +113,35 @@ pub(super) fn refine(
             };
             append_line(&mut file, &row.line(), out)?;
             computed += 1;
-            Ok(row.row.pass())
+            let pass = row.row.pass();
+            used.push(row);
+            Ok(pass)
         })?;
         progress(Stage::Edges, n + 1, todo.len());
     }
-    if let Some((k, _)) = found.next() {
+    drop(file);
+    if let Some((_, (k, r))) = found.into_iter().next() {
         return Err(Error::new(
             out,
-            format!("refinement row {} is one more than this build computes", k + 1),
+            format!(
+                "refinement row {} (point {} step {}) is not one this build computes from the points above it",
+                k + 1,
+                r.row.index,
+                r.step
+            ),
         ));
+    }
+    // The canonical order: by lower point, then step.
+    used.sort_by_key(|r| (r.row.index, r.step));
+    if used != t.refined || computed > 0 {
+        let text = std::fs::read_to_string(out).map_err(|e| Error::io(out, &e))?;
+        let head = &text[..text.find(REFINE_NOTE).unwrap_or(text.len())];
+        let mut new = format!("{head}{REFINE_NOTE}\n{}\n", REFINE_COLUMNS.join("\t"));
+        for r in &used {
+            new.push_str(&r.line());
+            new.push('\n');
+        }
+        super::build::replace_file(out, &new)?;
     }
     Ok(computed)
 }

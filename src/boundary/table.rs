@@ -52,7 +52,7 @@ impl TableSpec {
             "# criterion: pass iff no run diverged and score <= 2; score = the worst state's 95th-percentile over filter epochs of RMSE/sigma (score_se: its jackknife standard error; score is the surviving runs' when some diverged)".into(),
             format!("# tuning: bias random-walk PSDs {}", self.tuning.rule_text()),
             format!("# engine: {ENGINE_REVISION}"),
-            "# order: gyro_bias fastest, then accel_bias, gyro_noise, accel_noise, gyro_ho, accel_ho; levels 0..4 = tactical, low, medium, high, very-high".into(),
+            "# order: gyro_bias fastest, then accel_bias, gyro_noise, accel_noise, gyro_ho, accel_ho; levels 0..5 = tactical, low, medium, high, very-high, extreme".into(),
         ];
         h.extend(self.grid.header_lines());
         h.push(format!("# points: {}", self.grid.len()));

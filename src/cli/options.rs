@@ -107,7 +107,7 @@ pub fn level(flag: &str, v: &str) -> Result<Level> {
     Level::parse(v).ok_or_else(|| {
         Error::flag(
             flag,
-            format!("`{v}` is not a level; allowed: tactical, low, medium, high, very-high"),
+            format!("`{v}` is not a level; allowed: tactical, low, medium, high, very-high, extreme"),
         )
     })
 }

@@ -44,7 +44,7 @@ pub struct SimulateArgs {
     /// Gyro noise root-PSD, e.g. `0.01 deg/rth`.
     #[arg(long, allow_hyphen_values = true)]
     pub gyro_noise: Option<String>,
-    /// Accelerometer higher-order level: tactical, low, medium, high, very-high.
+    /// Accelerometer higher-order level: tactical, low, medium, high, very-high, extreme.
     #[arg(long)]
     pub accel_ho: Option<String>,
     /// Accelerometer scale-factor SD, e.g. `0.06 %` (with --accel-cross, instead of --accel-ho).
@@ -53,7 +53,7 @@ pub struct SimulateArgs {
     /// Accelerometer cross-axis SD, e.g. `0.025 %` or `0.1 deg`.
     #[arg(long, allow_hyphen_values = true)]
     pub accel_cross: Option<String>,
-    /// Gyro higher-order level: tactical, low, medium, high, very-high.
+    /// Gyro higher-order level: tactical, low, medium, high, very-high, extreme.
     #[arg(long)]
     pub gyro_ho: Option<String>,
     /// Gyro scale-factor SD (with --gyro-cross and --gyro-g, instead of --gyro-ho).
@@ -102,7 +102,7 @@ impl SimulateArgs {
             (None, None, None) => {
                 return Err(Error::flag(
                     "--accel-ho",
-                    "is required (or --accel-sf with --accel-cross): tactical, low, medium, high, very-high",
+                    "is required (or --accel-sf with --accel-cross): tactical, low, medium, high, very-high, extreme",
                 ));
             }
             (None, None, Some(_)) => return Err(Error::flag("--accel-sf", "is required with --accel-cross")),
@@ -124,7 +124,7 @@ impl SimulateArgs {
             (None, None, None, None) => {
                 return Err(Error::flag(
                     "--gyro-ho",
-                    "is required (or --gyro-sf, --gyro-cross and --gyro-g): tactical, low, medium, high, very-high",
+                    "is required (or --gyro-sf, --gyro-cross and --gyro-g): tactical, low, medium, high, very-high, extreme",
                 ));
             }
             (None, sf, cross, _) => {

@@ -27,7 +27,10 @@ pub const INIT_ATT_SD: f64 = 0.5 * DEG_TO_RAD;
 /// t_a = 10 t_u (method.md §1).
 pub const T_A: f64 = 10.0 * T_U;
 
-/// The higher-order ("unestimated") error levels of method.md §3.
+/// The higher-order ("unestimated") error levels of method.md §3, and
+/// one beyond the study's: `Extreme`, the figures uncalibrated consumer
+/// datasheets print (3-4 % scale factor, 2 % cross-axis, 0.1 deg/s/g),
+/// so that the boundary table takes them in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
     Tactical,
@@ -35,10 +38,18 @@ pub enum Level {
     Medium,
     High,
     VeryHigh,
+    Extreme,
 }
 
 impl Level {
-    pub const ALL: [Level; 5] = [Level::Tactical, Level::Low, Level::Medium, Level::High, Level::VeryHigh];
+    pub const ALL: [Level; 6] = [
+        Level::Tactical,
+        Level::Low,
+        Level::Medium,
+        Level::High,
+        Level::VeryHigh,
+        Level::Extreme,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -47,6 +58,7 @@ impl Level {
             Level::Medium => "medium",
             Level::High => "high",
             Level::VeryHigh => "very-high",
+            Level::Extreme => "extreme",
         }
     }
 
@@ -64,6 +76,7 @@ impl Level {
             Level::Medium => (1.0, 0.5),
             Level::High => (2.0, 0.75),
             Level::VeryHigh => (3.0, 1.0),
+            Level::Extreme => (4.0, 2.0),
         };
         AccelHigherOrder {
             scale_factor: sf * 1e-2,
@@ -79,6 +92,7 @@ impl Level {
             Level::Medium => (1.0, 1.0, 10.0),
             Level::High => (2.0, 1.5, 50.0),
             Level::VeryHigh => (3.0, 2.0, 100.0),
+            Level::Extreme => (4.0, 2.0, 360.0),
         };
         GyroHigherOrder {
             scale_factor: sf * 1e-2,

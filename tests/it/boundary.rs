@@ -418,10 +418,14 @@ mod lookup {
         assert_eq!(level_at_least(&s, false), Some(1));
         s.accel_ho.cross_axis = 0.006; // above medium's 0.5 % cross-axis
         assert_eq!(level_at_least(&s, false), Some(3));
-        s.accel_ho.scale_factor = 0.031; // above very-high's 3 %
+        s.accel_ho.scale_factor = 0.031; // above very-high's 3 %, within extreme's 4 %
+        assert_eq!(level_at_least(&s, false), Some(5));
+        s.accel_ho.cross_axis = 0.0201; // above extreme's 2 %
         assert_eq!(level_at_least(&s, false), None);
         let mut g = sds(1.0, 10.0, 100.0, Level::Tactical);
-        g.gyro_ho.g_sensitivity = 0.1 * DEG_TO_RAD / G_0; // 360 deg/h/g > 100
+        g.gyro_ho.g_sensitivity = 0.1 * DEG_TO_RAD / G_0; // 360 deg/h/g: extreme's, not very-high's 100
+        assert_eq!(level_at_least(&g, true), Some(5));
+        g.gyro_ho.g_sensitivity *= 1.01;
         assert_eq!(level_at_least(&g, true), None);
     }
 }
@@ -477,10 +481,16 @@ fn check_answers_from_a_table_where_it_is_sure() {
         assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
         assert!(err.contains(why), "{extra:?}: {err}");
     }
-    // Auto: the MPU-9150's 0.1 deg/s/g g-sensitivity is above the grid's
-    // very-high level, so it falls back to a fresh Monte Carlo and says why.
+    // Auto: an MPU-9150 with twice its g-sensitivity (0.2 deg/s/g) is above
+    // the grid's extreme level, so it falls back to a fresh Monte Carlo and
+    // says why.
+    let sheet = tmp("mpu9150-double-g.yaml");
+    let text = std::fs::read_to_string(root.join("datasheets/mpu9150.yaml"))
+        .unwrap()
+        .replace("g_sensitivity: 0.1 deg/s/g", "g_sensitivity: 0.2 deg/s/g");
+    std::fs::write(&sheet, text).unwrap();
     let mpu = [
-        "datasheets/mpu9150.yaml",
+        sheet.to_str().unwrap(),
         "--profile",
         "car",
         "--no-advice",
