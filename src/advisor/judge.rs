@@ -61,11 +61,7 @@ impl Judge for TableJudge<'_> {
             };
         };
         let a = lookup(table, sds);
-        let worst_state = crate::mc::score::STATE_NAMES
-            .iter()
-            .find(|n| **n == a.worst_state)
-            .copied()
-            .unwrap_or("-");
+        let worst_state = a.worst_state;
         let from_table = |note: Option<String>| Judgement {
             pass: a.pass,
             score: a.score,
@@ -145,7 +141,10 @@ fn point_key(profile: &str, s: &ErrorSds, j: &MonteCarloJudge) -> PointKey {
 /// again (the searches re-check limits and plans on every profile) is
 /// answered from memory: the same seed gives the same verdict.
 pub struct MonteCarloJudge {
-    pub prepared: Vec<PreparedProfile>,
+    /// The profiles, each prepared (truth and noise-free IMU rendered)
+    /// when first simulated: a check the boundary table answers never
+    /// pays for it.
+    pub prepared: Vec<ProfileSlot>,
     pub runs: usize,
     pub seed: u64,
     /// How the bias random-walk PSDs follow from each point's SDs.
@@ -156,8 +155,51 @@ pub struct MonteCarloJudge {
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, Judgement>>,
 }
 
+/// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
+/// one prepared on first use.
+pub struct ProfileSlot {
+    pub name: String,
+    prep: std::sync::OnceLock<PreparedProfile>,
+}
+
+impl ProfileSlot {
+    fn get(&self) -> &PreparedProfile {
+        self.prep.get_or_init(|| {
+            let motion = crate::motion::builtin::builtin(&self.name).expect("slots are made for built-in profiles");
+            // The built-in profiles render and prepare (tests/it/profiles.rs).
+            PreparedProfile::new(&self.name, &motion.render()).expect("a built-in profile prepares")
+        })
+    }
+}
+
 impl MonteCarloJudge {
     pub fn new(prepared: Vec<PreparedProfile>, runs: usize, seed: u64, tuning: BiasPsdTuning) -> Self {
+        let prepared = prepared
+            .into_iter()
+            .map(|p| ProfileSlot {
+                name: p.name.clone(),
+                prep: std::sync::OnceLock::from(p),
+            })
+            .collect();
+        Self::with_slots(prepared, runs, seed, tuning)
+    }
+
+    /// A judge on built-in profiles `names`, each prepared when first
+    /// needed. None if a name is not built in.
+    pub fn builtin(names: &[&str], runs: usize, seed: u64, tuning: BiasPsdTuning) -> Option<Self> {
+        let slots = names
+            .iter()
+            .map(|n| {
+                crate::motion::builtin::builtin(n).map(|_| ProfileSlot {
+                    name: n.to_string(),
+                    prep: std::sync::OnceLock::new(),
+                })
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self::with_slots(slots, runs, seed, tuning))
+    }
+
+    fn with_slots(prepared: Vec<ProfileSlot>, runs: usize, seed: u64, tuning: BiasPsdTuning) -> Self {
         MonteCarloJudge {
             prepared,
             runs,
@@ -179,7 +221,12 @@ impl Judge for MonteCarloJudge {
         if let Some(j) = self.memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
             return j;
         }
-        let prep = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
+        let prep = self
+            .prepared
+            .iter()
+            .find(|p| p.name == profile)
+            .expect("known profile")
+            .get();
         let r = run_point(
             prep,
             &PointSpec {

@@ -27,7 +27,7 @@ pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize, gyr
         score: round_sig(r.score, 6),
         score_se: r.score_se.map(|x| round_sig(x, 3)),
         exceed_fraction: round_sig(r.worst.exceed_fraction, 6),
-        worst_state: r.worst.name.to_string(),
+        worst_state: r.worst.name,
         diverged_runs: r.diverged_runs,
     }
 }

@@ -31,23 +31,46 @@
 //!   outside the grid.
 
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 
 use super::table::{Row, TableFile, TableSpec};
 use crate::mc::point::{ErrorSds, Level};
 use crate::mc::score::THRESHOLD;
 use crate::sim::earth::{DEG_TO_RAD, G_0};
 
-/// A table in memory: its spec and each point's row, by index.
-#[derive(Clone, Debug)]
+/// A table in memory: its spec and each point's row, by index, with the
+/// refinement rungs above each refined point.
+///
+/// A table read from a file ([`Table::new`]) has every row parsed and
+/// checked. The embedded tables ([`Table::indexed`]) are only indexed
+/// when loaded (each row's place in the text) and a row is parsed the
+/// first time a lookup asks for it: a check reads a few hundred rows of
+/// the 118,800, and loading in full would cost more than the answer.
+#[derive(Debug)]
 pub struct Table {
     pub spec: TableSpec,
-    pub rows: Vec<Option<Row>>,
-    /// The refinement rungs above each refined lower point: (gyro bias
-    /// deg/h, row), ascending.
-    pub ladders: BTreeMap<usize, Vec<(f64, Row)>>,
+    rows: Rows,
+}
+
+#[derive(Debug)]
+enum Rows {
+    Parsed {
+        rows: Vec<Option<Row>>,
+        ladders: BTreeMap<usize, Vec<(f64, Row)>>,
+    },
+    Indexed {
+        text: &'static str,
+        axis_text: Vec<Vec<String>>,
+        /// Byte offset of each point's line (usize::MAX: not computed).
+        at: Vec<usize>,
+        rows: Vec<OnceLock<Option<Row>>>,
+        /// Line offsets of the rungs above each refined point.
+        ladder_at: BTreeMap<usize, (Vec<usize>, OnceLock<Vec<(f64, Row)>>)>,
+    },
 }
 
 impl Table {
+    /// A table of rows already parsed.
     pub fn new(spec: TableSpec, file: TableFile) -> Table {
         let mut rows = vec![None; spec.grid.len()];
         for r in file.rows {
@@ -61,7 +84,82 @@ impl Table {
         for l in ladders.values_mut() {
             l.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
-        Table { spec, rows, ladders }
+        Table {
+            spec,
+            rows: Rows::Parsed { rows, ladders },
+        }
+    }
+
+    /// A table over `text` read with [`super::table::Depth::Index`]
+    /// (`file`): rows parsed on first use. A row that does not parse
+    /// counts as not computed (the embedded tables are checked whole by
+    /// a test, so none does).
+    pub fn indexed(spec: TableSpec, text: &'static str, file: &TableFile) -> Table {
+        let n = spec.grid.len();
+        let mut at = vec![usize::MAX; n];
+        for &(i, off) in &file.point_lines {
+            at[i] = off;
+        }
+        let mut ladder_at: BTreeMap<usize, (Vec<usize>, OnceLock<Vec<(f64, Row)>>)> = BTreeMap::new();
+        for &(lower, off) in &file.refine_lines {
+            ladder_at.entry(lower).or_default().0.push(off);
+        }
+        Table {
+            rows: Rows::Indexed {
+                text,
+                axis_text: super::table::axis_text(&spec.grid),
+                at,
+                rows: (0..n).map(|_| OnceLock::new()).collect(),
+                ladder_at,
+            },
+            spec,
+        }
+    }
+
+    /// Grid point `i`'s row, if computed.
+    pub fn row(&self, i: usize) -> Option<&Row> {
+        match &self.rows {
+            Rows::Parsed { rows, .. } => rows[i].as_ref(),
+            Rows::Indexed {
+                text,
+                axis_text,
+                at,
+                rows,
+                ..
+            } => rows[i]
+                .get_or_init(|| {
+                    (at[i] != usize::MAX)
+                        .then(|| super::table::parse_point_line(text, at[i], &self.spec.grid, axis_text).ok())
+                        .flatten()
+                        .filter(|r| r.index == i)
+                })
+                .as_ref(),
+        }
+    }
+
+    /// The rungs above grid point `lower`: (gyro bias deg/h, row), ascending.
+    pub fn ladder(&self, lower: usize) -> &[(f64, Row)] {
+        match &self.rows {
+            Rows::Parsed { ladders, .. } => ladders.get(&lower).map_or(&[], Vec::as_slice),
+            Rows::Indexed { text, ladder_at, .. } => match ladder_at.get(&lower) {
+                None => &[],
+                Some((offsets, parsed)) => parsed.get_or_init(|| {
+                    let mut v: Vec<(f64, Row)> = offsets
+                        .iter()
+                        .filter_map(|&off| super::table::parse_refine_line(text, off, &self.spec.grid).ok())
+                        .filter(|r| r.row.index == lower)
+                        .map(|r| (r.gyro_bias, r.row))
+                        .collect();
+                    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    v
+                }),
+            },
+        }
+    }
+
+    /// Every computed row, in index order.
+    pub fn computed(&self) -> impl Iterator<Item = &Row> {
+        (0..self.spec.grid.len()).filter_map(|i| self.row(i))
     }
 
     /// The refined edge above grid point `lower`: the last rung (gyro
@@ -74,13 +172,13 @@ impl Table {
         if lower % n + 1 >= n {
             return None;
         }
-        let (a, b) = (self.rows[lower].as_ref()?, self.rows[lower + 1].as_ref()?);
+        let (a, b) = (self.row(lower)?, self.row(lower + 1)?);
         if a.pass() == b.pass() {
             return None;
         }
         let mut last = g.ladder_value(lower, 0);
         let mut first = g.ladder_value(lower + 1, 0);
-        for (bias, r) in self.ladders.get(&lower).into_iter().flatten() {
+        for (bias, r) in self.ladder(lower) {
             if r.pass() == a.pass() {
                 last = last.max(*bias);
             } else {
@@ -96,10 +194,10 @@ impl Table {
     fn line(&self, lower: usize) -> std::result::Result<Vec<(f64, &Row)>, usize> {
         let g = &self.spec.grid;
         let n = g.axes[5].values.len();
-        let row = |i: usize| self.rows[i].as_ref().ok_or(i);
+        let row = |i: usize| self.row(i).ok_or(i);
         let mut v = vec![(g.ladder_value(lower, 0), row(lower)?)];
         if lower % n + 1 < n {
-            v.extend(self.ladders.get(&lower).into_iter().flatten().map(|(b, r)| (*b, r)));
+            v.extend(self.ladder(lower).iter().map(|(b, r)| (*b, r)));
             v.push((g.ladder_value(lower + 1, 0), row(lower + 1)?));
         }
         Ok(v)
@@ -107,7 +205,11 @@ impl Table {
 
     /// Points computed, of all.
     pub fn coverage(&self) -> (usize, usize) {
-        (self.rows.iter().filter(|r| r.is_some()).count(), self.rows.len())
+        let n = self.spec.grid.len();
+        match &self.rows {
+            Rows::Parsed { rows, .. } => (rows.iter().filter(|r| r.is_some()).count(), n),
+            Rows::Indexed { at, .. } => (at.iter().filter(|&&a| a != usize::MAX).count(), n),
+        }
     }
 }
 
@@ -140,7 +242,7 @@ pub struct TableAnswer {
     pub score: f64,
     pub confidence: Confidence,
     /// The worst state of the nearest corner.
-    pub worst_state: String,
+    pub worst_state: &'static str,
 }
 
 /// The least level whose figures are all at least the sensor's (None:
@@ -194,7 +296,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         pass: false,
         score: f64::NAN,
         confidence: Confidence::Marginal(why),
-        worst_state: String::new(),
+        worst_state: "-",
     };
     let (Some(la), Some(lg)) = (level_at_least(s, false), level_at_least(s, true)) else {
         return outside("higher-order errors above the extreme level: outside the grid".into());
@@ -295,6 +397,6 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         pass: if any_fail && !any_pass { false } else { pass },
         score,
         confidence,
-        worst_state: nearest.map_or(String::new(), |(r, _)| r.worst_state.clone()),
+        worst_state: nearest.map_or("-", |(r, _)| r.worst_state),
     }
 }

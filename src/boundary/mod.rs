@@ -3,8 +3,10 @@
 //! seed and tuning, kept as text tables in `boundary/`.
 
 pub mod build;
+pub mod embedded;
 pub mod grid;
 pub mod lookup;
+pub mod plot;
 pub mod refine;
 pub mod summary;
 pub mod table;

@@ -39,7 +39,7 @@ pub fn summarize(t: &Table) -> Summary {
         })
         .collect();
     let (mut computed, mut passing, mut diverged) = (0, 0, 0);
-    for row in t.rows.iter().flatten() {
+    for row in t.computed() {
         computed += 1;
         passing += usize::from(row.pass());
         diverged += usize::from(row.diverged_runs > 0);
@@ -52,7 +52,7 @@ pub fn summarize(t: &Table) -> Summary {
     let headline = (0..g.axes[4].values.len())
         .map(|ia| {
             let rows: Option<Vec<&super::table::Row>> = (0..g.axes[5].values.len())
-                .map(|ig| t.rows[g.index(&[0, 0, 0, 0, ia, ig])].as_ref())
+                .map(|ig| t.row(g.index(&[0, 0, 0, 0, ia, ig])))
                 .collect();
             let best = rows.and_then(|rows| {
                 rows.iter()
@@ -66,7 +66,7 @@ pub fn summarize(t: &Table) -> Summary {
         .collect();
     Summary {
         computed,
-        total: t.rows.len(),
+        total: g.len(),
         passing,
         diverged,
         slices,

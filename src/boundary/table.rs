@@ -97,14 +97,8 @@ impl RefineRow {
     }
 
     fn parse(line: &str, grid: &Grid) -> std::result::Result<RefineRow, String> {
-        let c: Vec<&str> = line.split('\t').collect();
-        if c.len() != REFINE_COLUMNS.len() {
-            return Err(format!(
-                "{} columns, expected the refinement's {}",
-                c.len(),
-                REFINE_COLUMNS.len()
-            ));
-        }
+        let c = split_cells::<{ REFINE_COLUMNS.len() }>(line)
+            .map_err(|found| format!("{found} columns, expected the refinement's {}", REFINE_COLUMNS.len()))?;
         let lower: usize = c[0]
             .parse()
             .map_err(|_| format!("lower_index `{}` is not a whole number", c[0]))?;
@@ -138,6 +132,29 @@ impl RefineRow {
     }
 }
 
+/// The `N` tab-separated cells of `line`, without allocating (the tables
+/// are read at every check); Err(the count) if there are not `N`.
+fn split_cells<const N: usize>(line: &str) -> std::result::Result<[&str; N], usize> {
+    let mut c = [""; N];
+    let mut k = 0;
+    let mut start = 0;
+    // Bytes, not chars: a tab never occurs inside a UTF-8 sequence.
+    for (i, &b) in line.as_bytes().iter().enumerate() {
+        if b == b'\t' {
+            if k < N {
+                c[k] = &line[start..i];
+            }
+            k += 1;
+            start = i + 1;
+        }
+    }
+    if k + 1 != N {
+        return Err(k + 1);
+    }
+    c[k] = &line[start..];
+    Ok(c)
+}
+
 fn num(s: &str, what: &str) -> std::result::Result<f64, String> {
     match s {
         "Inf" => Ok(f64::INFINITY),
@@ -157,7 +174,8 @@ pub struct Row {
     pub score: f64,
     pub score_se: Option<f64>,
     pub exceed_fraction: f64,
-    pub worst_state: String,
+    /// A name of [`crate::mc::score::STATE_NAMES`] ("-" if none).
+    pub worst_state: &'static str,
     pub diverged_runs: usize,
 }
 
@@ -181,7 +199,7 @@ impl Row {
             fmt_g(self.score),
             self.score_se.map_or("-".into(), fmt_g),
             fmt_g(self.exceed_fraction),
-            self.worst_state.clone(),
+            self.worst_state.to_string(),
             self.diverged_runs.to_string(),
         ]
     }
@@ -192,10 +210,12 @@ impl Row {
         if score < 0.0 {
             return Err(format!("score `{}` is negative", c[0]));
         }
-        let worst_state = c[3];
-        if !crate::mc::score::STATE_NAMES.contains(&worst_state) && worst_state != "-" {
-            return Err(format!("worst_state `{worst_state}` is not a state name"));
-        }
+        let worst_state = crate::mc::score::STATE_NAMES
+            .iter()
+            .copied()
+            .chain(["-"])
+            .find(|n| *n == c[3])
+            .ok_or_else(|| format!("worst_state `{}` is not a state name", c[3]))?;
         Ok(Row {
             index,
             score,
@@ -205,33 +225,31 @@ impl Row {
                 Some(num(c[1], "score_se")?)
             },
             exceed_fraction: num(c[2], "exceed_fraction")?,
-            worst_state: worst_state.to_string(),
+            worst_state,
             diverged_runs: c[4]
                 .parse()
                 .map_err(|_| format!("diverged_runs `{}` is not a whole number", c[4]))?,
         })
     }
 
-    /// Parse a row line; `grid` checks its coordinates.
-    fn parse(line: &str, grid: &Grid) -> std::result::Result<Row, String> {
-        let c: Vec<&str> = line.split('\t').collect();
-        if c.len() != COLUMNS.len() {
-            return Err(format!("{} columns, expected {}", c.len(), COLUMNS.len()));
-        }
+    /// Parse a row line; `grid` checks its coordinates, as written in
+    /// `axis_text` (each axis' values as the files print them).
+    fn parse(line: &str, grid: &Grid, axis_text: &[Vec<String>]) -> std::result::Result<Row, String> {
+        let c = split_cells::<{ COLUMNS.len() }>(line)
+            .map_err(|found| format!("{found} columns, expected {}", COLUMNS.len()))?;
         let index: usize = c[0]
             .parse()
             .map_err(|_| format!("index `{}` is not a whole number", c[0]))?;
         if index >= grid.len() {
             return Err(format!("index {index} is outside the grid's {} points", grid.len()));
         }
-        let want = grid.values(index);
-        for (i, w) in want.iter().enumerate() {
-            if num(c[1 + i], COLUMNS[1 + i])? != *w {
+        for (i, &ci) in grid.coords(index).iter().enumerate() {
+            let want = &axis_text[i][ci];
+            if c[1 + i] != want {
                 return Err(format!(
-                    "{} `{}` is not point {index}'s {}",
+                    "{} `{}` is not point {index}'s {want}",
                     COLUMNS[1 + i],
-                    c[1 + i],
-                    fmt_g(*w)
+                    c[1 + i]
                 ));
             }
         }
@@ -252,6 +270,56 @@ pub struct TableFile {
     /// Bytes of the file up to the last complete row (a build killed
     /// mid-line leaves a partial line after it).
     pub complete_len: usize,
+    /// Read with [`Depth::Index`]: (index, byte offset of its line) of
+    /// each point row and (lower index, offset) of each refinement row,
+    /// their rows left unparsed (`rows` and `refined` empty).
+    pub point_lines: Vec<(usize, usize)>,
+    pub refine_lines: Vec<(usize, usize)>,
+}
+
+/// How deep [`parse_table_at`] reads the rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Depth {
+    /// Every cell of every row, checked.
+    Full,
+    /// The header checked, each row's first cell (its index) and place
+    /// only; the rows are parsed when asked for ([`parse_point_line`]).
+    Index,
+}
+
+/// Each axis' values as the files print them.
+pub fn axis_text(grid: &Grid) -> Vec<Vec<String>> {
+    grid.axes
+        .iter()
+        .map(|a| a.values.iter().map(|&v| fmt_g(v)).collect())
+        .collect()
+}
+
+/// The point row on the line starting at byte `at` of `text`.
+pub fn parse_point_line(
+    text: &str,
+    at: usize,
+    grid: &Grid,
+    axis_text: &[Vec<String>],
+) -> std::result::Result<Row, String> {
+    let line = &text[at..];
+    Row::parse(&line[..line.find('\n').unwrap_or(line.len())], grid, axis_text)
+}
+
+/// The refinement row on the line starting at byte `at` of `text`.
+pub fn parse_refine_line(text: &str, at: usize, grid: &Grid) -> std::result::Result<RefineRow, String> {
+    let line = &text[at..];
+    RefineRow::parse(&line[..line.find('\n').unwrap_or(line.len())], grid)
+}
+
+/// The whole number before the first tab of `line`, below `len`.
+fn first_cell_index(line: &str, len: usize, what: &str) -> std::result::Result<usize, String> {
+    let cell = &line[..line.find('\t').unwrap_or(line.len())];
+    match cell.parse::<usize>() {
+        Ok(i) if i < len => Ok(i),
+        Ok(i) => Err(format!("{what} {i} is outside the grid's {len} points")),
+        Err(_) => Err(format!("{what} `{}` is not a whole number", crate::fmt::clip(cell, 30))),
+    }
 }
 
 /// `K/N` with 1 <= K <= N.
@@ -269,7 +337,14 @@ pub fn read_table(path: &Path, spec: &TableSpec) -> Result<TableFile> {
 
 /// Parse table text (see [`read_table`]).
 pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFile> {
+    parse_table_at(text, path, spec, Depth::Full)
+}
+
+/// Parse table text to `depth`.
+pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Result<TableFile> {
     let want = spec.header();
+    let mut point_lines = Vec::new();
+    let mut refine_lines = Vec::new();
     let mut header = Vec::new();
     let mut shard = None;
     let mut rows = Vec::new();
@@ -280,6 +355,7 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
     // 0: before the refinement note, 1: after it, 2: after its columns.
     let mut refine_stage = 0;
     let mut note_start = 0;
+    let axis_text = axis_text(&spec.grid);
     for (n, raw) in text.split_inclusive('\n').enumerate() {
         let line_no = n + 1;
         offset += raw.len();
@@ -294,9 +370,15 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
                     note_start = complete_len;
                 }
                 1 if line == REFINE_COLUMNS.join("\t") => refine_stage = 2,
-                2 if !line.starts_with('#') => {
-                    refined.push(RefineRow::parse(line, &spec.grid).map_err(|m| Error::new(path, m).at_line(line_no))?)
-                }
+                2 if !line.starts_with('#') => match depth {
+                    Depth::Full => refined
+                        .push(RefineRow::parse(line, &spec.grid).map_err(|m| Error::new(path, m).at_line(line_no))?),
+                    Depth::Index => refine_lines.push((
+                        first_cell_index(line, spec.grid.len(), "lower_index")
+                            .map_err(|m| Error::new(path, m).at_line(line_no))?,
+                        offset - raw.len(),
+                    )),
+                },
                 _ => {
                     return Err(Error::new(
                         path,
@@ -332,8 +414,13 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
                 ));
             }
             columns_seen = true;
+        } else if depth == Depth::Full {
+            rows.push(Row::parse(line, &spec.grid, &axis_text).map_err(|m| Error::new(path, m).at_line(line_no))?);
         } else {
-            rows.push(Row::parse(line, &spec.grid).map_err(|m| Error::new(path, m).at_line(line_no))?);
+            point_lines.push((
+                first_cell_index(line, spec.grid.len(), "index").map_err(|m| Error::new(path, m).at_line(line_no))?,
+                offset - raw.len(),
+            ));
         }
         complete_len = offset;
     }
@@ -354,6 +441,8 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
         refining: refine_stage == 2,
         refined,
         complete_len,
+        point_lines,
+        refine_lines,
     })
 }
 

@@ -37,6 +37,36 @@ pub enum BoundaryCommand {
         #[arg(long)]
         table: Option<PathBuf>,
     },
+    /// The pass/fail region over two parameters as SVG, the others fixed
+    /// (the study's figure 16: --x accel_bias --y gyro_bias).
+    Plot {
+        /// car or quadcopter.
+        #[arg(long, default_value = "car")]
+        profile: String,
+        /// Parameter across: accel_bias, gyro_bias, accel_noise, gyro_noise, accel_ho, gyro_ho.
+        #[arg(long)]
+        x: String,
+        /// Parameter up (as --x).
+        #[arg(long)]
+        y: String,
+        /// Fix another parameter, NAME=VALUE, in mg, deg/h, ug/rtHz or
+        /// deg/rth, levels by name (default: 1 mg, 10 deg/h, 100 ug/rtHz,
+        /// 0.01 deg/rth, tactical).
+        #[arg(long)]
+        fix: Vec<String>,
+        /// Datasheets to mark.
+        #[arg(long, num_args = 1..)]
+        sensors: Vec<PathBuf>,
+        /// Array sizes to mark each sensor at.
+        #[arg(long, value_delimiter = ',', default_value = "1,4,64")]
+        array: Vec<String>,
+        /// The table file (default: the embedded table).
+        #[arg(long)]
+        table: Option<PathBuf>,
+        /// The SVG file to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Join shard files into one table; refuses gaps, duplicates and mismatched headers.
     Merge {
         /// car or quadcopter.
@@ -105,6 +135,28 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             print!("{}", show_text(&crate::boundary::summary::summarize(&t), profile));
             Ok(0)
         }
+        BoundaryCommand::Plot {
+            profile,
+            x,
+            y,
+            fix,
+            sensors,
+            array,
+            table,
+            out,
+        } => {
+            let args = PlotArgs {
+                profile,
+                x,
+                y,
+                fix,
+                sensors,
+                array,
+                table: table.as_deref(),
+                out,
+            };
+            cmd_plot(&args)
+        }
         BoundaryCommand::Merge { profile, out, shards } => {
             let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
             let paths: Vec<&std::path::Path> = shards.iter().map(PathBuf::as_path).collect();
@@ -152,4 +204,109 @@ fn show_text(s: &crate::boundary::summary::Summary, profile: &str) -> String {
         ));
     }
     out
+}
+
+struct PlotArgs<'a> {
+    profile: &'a str,
+    x: &'a str,
+    y: &'a str,
+    fix: &'a [String],
+    sensors: &'a [PathBuf],
+    array: &'a [String],
+    table: Option<&'a std::path::Path>,
+    out: &'a std::path::Path,
+}
+
+const PARAM_LIST: &str = "accel_bias, gyro_bias, accel_noise, gyro_noise, accel_ho, gyro_ho";
+
+fn cmd_plot(a: &PlotArgs) -> Result<i32> {
+    use crate::boundary::plot::{DEFAULT_FIXED, Marker, param_axis, slice_svg};
+    let spec = table_spec(a.profile).map_err(|m| Error::flag("--profile", m))?;
+    crate::cli::plot::check_plot_path("--out", a.out)?;
+    let axis = |flag: &str, name: &str| {
+        param_axis(name).ok_or_else(|| Error::flag(flag, format!("`{name}` is not a parameter; allowed: {PARAM_LIST}")))
+    };
+    let (x, y) = (axis("--x", a.x)?, axis("--y", a.y)?);
+    if x == y {
+        return Err(Error::flag(
+            "--y",
+            format!("`{}` is --x too; give two different parameters", a.y),
+        ));
+    }
+    let mut fixed = DEFAULT_FIXED;
+    for f in a.fix {
+        let (name, value) = f
+            .split_once('=')
+            .ok_or_else(|| Error::flag("--fix", format!("`{f}` is not NAME=VALUE (e.g. accel_noise=200)")))?;
+        let k = axis("--fix", name.trim())?;
+        let value = value.trim();
+        fixed[k] = if k < 2 {
+            crate::mc::point::Level::ALL
+                .iter()
+                .position(|l| l.name() == value)
+                .ok_or_else(|| {
+                    Error::flag(
+                        "--fix",
+                        format!("`{value}` is not a level; allowed: tactical, low, medium, high, very-high, extreme"),
+                    )
+                })? as f64
+        } else {
+            match value.parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => v,
+                _ => {
+                    return Err(Error::flag(
+                        "--fix",
+                        format!(
+                            "`{value}` for {name} is not a positive number in the axis' unit ({})",
+                            crate::boundary::plot::PARAMS[k].1
+                        ),
+                    ));
+                }
+            }
+        };
+    }
+    let sizes = a
+        .array
+        .iter()
+        .map(|s| match s.trim().parse::<u32>() {
+            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => Ok(n),
+            _ => Err(Error::flag(
+                "--array",
+                format!(
+                    "`{s}` is not an array size; allowed whole numbers 1 to {}",
+                    crate::advisor::datasheet::MAX_ARRAY
+                ),
+            )),
+        })
+        .collect::<Result<Vec<u32>>>()?;
+    let mut markers = Vec::new();
+    for (k, path) in a.sensors.iter().enumerate() {
+        let sheet = crate::advisor::datasheet::Datasheet::read(path)?;
+        for &n in &sizes {
+            markers.push(Marker {
+                label: format!("{} x{n}", sheet.name),
+                colour: k,
+                array: n,
+                sds: sheet.sds.array(n),
+            });
+        }
+    }
+    let table = match a.table {
+        Some(p) => {
+            let file = crate::boundary::table::read_table(p, &spec)?;
+            crate::boundary::lookup::Table::new(spec, file)
+        }
+        None => crate::boundary::embedded::table(a.profile)?
+            .ok_or_else(|| Error::flag("--profile", format!("no embedded table for {}", a.profile)))?,
+    };
+    let (done, all) = table.coverage();
+    let title = format!(
+        "imucheck {}: {} profile, pass/fail from the boundary table ({done} of {all} points computed)",
+        env!("CARGO_PKG_VERSION"),
+        a.profile
+    );
+    let svg = slice_svg(&table, x, y, &fixed, &markers, &title);
+    std::fs::write(a.out, svg).map_err(|e| Error::io(a.out, &e))?;
+    eprintln!("{}: written", a.out.display());
+    Ok(0)
 }

@@ -10,8 +10,6 @@ use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::RunOptions;
 use crate::cli::report::check::{RunInfo, json_report, markdown_report, table_report};
 use crate::error::{Error, Result};
-use crate::mc::montecarlo::PreparedProfile;
-use crate::motion::builtin;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum ProfileChoice {
@@ -157,20 +155,12 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let defaults = runs == crate::boundary::TABLE_RUNS
         && seed == crate::boundary::TABLE_SEED
         && tuning == crate::mc::point::BiasPsdTuning::default();
-    let tables = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
-    if args.mode == JudgeMode::Table {
-        if !defaults {
-            return Err(Error::flag(
-                "--mode",
-                "the boundary tables hold 100 runs, seed 1 and the default tuning only; drop --runs, --seed and the PSD options, or use --mode fresh",
-            ));
-        }
-        if tables.is_empty() {
-            return Err(Error::flag(
-                "--mode",
-                "no boundary table is embedded yet: give one per profile with --table boundary/PROFILE.tsv, or use --mode auto or fresh",
-            ));
-        }
+    let mut tables = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
+    if args.mode == JudgeMode::Table && !defaults {
+        return Err(Error::flag(
+            "--mode",
+            "the boundary tables hold 100 runs, seed 1 and the default tuning only; drop --runs, --seed and the PSD options, or use --mode fresh",
+        ));
     }
     let sheets = read_sheets(&args.files)?;
     let names: Vec<&str> = match args.profile {
@@ -178,10 +168,26 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         ProfileChoice::Quadcopter => vec!["quadcopter"],
         ProfileChoice::Both => vec!["car", "quadcopter"],
     };
-    let prepared = names
+    // The embedded tables, for the profiles no --table gave.
+    if defaults && args.mode != JudgeMode::Fresh {
+        for n in &names {
+            if !tables.iter().any(|t| t.spec.profile == *n)
+                && let Some(t) = crate::boundary::embedded::table(n)?
+            {
+                tables.push(t);
+            }
+        }
+    }
+    let coverage: Vec<String> = names
         .iter()
-        .map(|n| PreparedProfile::new(n, &builtin::builtin(n).expect("built-in").render()))
-        .collect::<Result<Vec<_>>>()?;
+        .filter_map(|n| tables.iter().find(|t| t.spec.profile == *n))
+        .map(|t| {
+            let (done, all) = t.coverage();
+            let pct = 100.0 * done as f64 / all as f64;
+            let pct = if done < all { pct.min(99.9) } else { pct };
+            format!("{} {:.1} %", t.spec.profile, pct)
+        })
+        .collect();
     let scope = if args.no_advice {
         Scope::VerdictsOnly
     } else {
@@ -213,7 +219,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
                 counter.inc_length(counter.position() / 10 + 1);
             }
         })),
-        ..MonteCarloJudge::new(prepared, runs, seed, tuning)
+        ..MonteCarloJudge::builtin(&names, runs, seed, tuning).expect("built-in profile names")
     };
     if args.mode == JudgeMode::Table
         && let Some(p) = names.iter().find(|p| !tables.iter().any(|t| t.spec.profile == **p))
@@ -246,13 +252,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             JudgeMode::Fresh => "fresh",
         },
         method: match (args.mode, use_tables) {
-            (JudgeMode::Fresh, _) => "fresh Monte Carlo",
-            (JudgeMode::Table, _) => "boundary table only (unsure answers marked marginal)",
-            (JudgeMode::Auto, true) => "boundary table, with a fresh Monte Carlo where it is unsure",
+            (JudgeMode::Fresh, _) => "fresh Monte Carlo".into(),
+            (JudgeMode::Table, _) => format!(
+                "boundary table only (unsure answers marked marginal; points computed: {})",
+                coverage.join(", ")
+            ),
+            (JudgeMode::Auto, true) => format!(
+                "boundary table, with a fresh Monte Carlo where it is unsure (points computed: {})",
+                coverage.join(", ")
+            ),
             (JudgeMode::Auto, false) if !defaults => {
-                "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)"
+                "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)".into()
             }
-            (JudgeMode::Auto, false) => "fresh Monte Carlo (the boundary table is not built yet)",
+            (JudgeMode::Auto, false) => "fresh Monte Carlo (no boundary table for these profiles)".into(),
         },
         profiles: names.iter().map(|n| n.to_string()).collect(),
         tuning,

@@ -43,7 +43,7 @@ fn compute(spec: &TableSpec) -> impl Fn(usize, f64) -> Row + '_ {
             score: stand_in_score(g, v[4], v[0]),
             score_se: Some(0.05),
             exceed_fraction: 0.0,
-            worst_state: "bg_z".into(),
+            worst_state: "bg_z",
             diverged_runs: usize::from(g > 5000.0),
         }
     }
@@ -461,21 +461,25 @@ fn check_answers_from_a_table_where_it_is_sure() {
     let r = &v["sensors"][0]["results"][0];
     assert_eq!(r["method"], "table");
     assert_eq!(r["surviving_score"].as_f64(), Some(row.score));
-    assert_eq!(
-        v["run"]["method"],
-        "boundary table only (unsure answers marked marginal)"
+    assert_eq!(r["confidence"], "confident");
+    let method = v["run"]["method"].as_str().unwrap();
+    assert!(
+        method.starts_with("boundary table only (unsure answers marked marginal; points computed: car "),
+        "{method}"
     );
-    for (extra, why) in [
-        (vec!["--mode", "table"], "--table boundary/PROFILE.tsv"),
-        (
-            vec!["--mode", "table", "--table", "boundary/car.tsv", "--runs", "20"],
-            "100 runs, seed 1",
-        ),
-        (
-            vec!["--mode", "table", "--table", "boundary/car.tsv", "--profile", "both"],
-            "no table for the quadcopter",
-        ),
-    ] {
+    // Without --table the embedded table (the same committed file) answers.
+    let out = run(&[&base[..], &["--mode", "table"]].concat());
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    let r = &v["sensors"][0]["results"][0];
+    assert_eq!(
+        (&r["method"], r["surviving_score"].as_f64()),
+        (&serde_json::json!("table"), Some(row.score))
+    );
+    for (extra, why) in [(
+        vec!["--mode", "table", "--table", "boundary/car.tsv", "--runs", "20"],
+        "100 runs, seed 1",
+    )] {
         let out = run(&[&base[..], &extra[..]].concat());
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
@@ -499,9 +503,10 @@ fn check_answers_from_a_table_where_it_is_sure() {
     ];
     let out = run(&[&mpu[..], &["--table", "boundary/car.tsv"]].concat());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(
-        v["run"]["method"],
-        "boundary table, with a fresh Monte Carlo where it is unsure"
+    let method = v["run"]["method"].as_str().unwrap();
+    assert!(
+        method.starts_with("boundary table, with a fresh Monte Carlo where it is unsure"),
+        "{method}"
     );
     let r = &v["sensors"][0]["results"][0];
     assert_eq!(r["method"], "monte-carlo");

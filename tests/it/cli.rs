@@ -368,7 +368,7 @@ fn simulate_refuses_bad_values_naming_the_option() {
         (&["--gyro-noise", "0.01"], "--gyro-noise", "no unit"),
         (&["--runs", "0"], "--runs", "1 to"),
         (&["--runs", "ten"], "--runs", "whole number"),
-        (&["--accel-ho", "extreme"], "--accel-ho", "not a level"),
+        (&["--accel-ho", "ultra"], "--accel-ho", "not a level"),
         (&["--accel-sf", "1 %"], "--accel-ho", "not both"),
         (&["--accel-bias-psd", "-1"], "--accel-bias-psd", "> 0"),
         (

@@ -27,7 +27,7 @@ pub struct RunInfo {
     /// The `--mode` asked for.
     pub mode: &'static str,
     /// Where the verdicts came from, in words.
-    pub method: &'static str,
+    pub method: String,
     pub profiles: Vec<String>,
     pub tuning: BiasPsdTuning,
     pub scope: Scope,
@@ -553,6 +553,11 @@ struct JsonResult {
     score_spread: Option<f64>,
     /// Whether another seed could turn the verdict.
     marginal: bool,
+    /// "marginal" where the verdict could turn (another seed; or, from the
+    /// table, the corners disagree, the score is near 2 or the point is
+    /// outside the grid), else "confident".
+    confidence: &'static str,
+    /// "table" or "monte-carlo".
     method: &'static str,
     worst_state: &'static str,
     worst_state_words: String,
@@ -573,6 +578,7 @@ impl JsonResult {
             surviving_score: finite(j.score),
             score_spread: j.spread,
             marginal: j.marginal(),
+            confidence: if j.marginal() { "marginal" } else { "confident" },
             method: j.method,
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
@@ -688,7 +694,7 @@ struct JsonRun {
     tool: &'static str,
     version: &'static str,
     mode: &'static str,
-    method: &'static str,
+    method: String,
     runs: usize,
     seed: u64,
     profiles: Vec<String>,
@@ -731,7 +737,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             tool: "imucheck",
             version: env!("CARGO_PKG_VERSION"),
             mode: info.mode,
-            method: info.method,
+            method: info.method.clone(),
             runs: info.runs,
             seed: info.seed,
             profiles: info.profiles.clone(),

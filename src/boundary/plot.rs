@@ -1,0 +1,411 @@
+//! The pass/fail region of a table over two of its six parameters, the
+//! others fixed, as an SVG written as plain text: the study's figure 16
+//! is this plot for accel bias against gyro bias at tactical higher-order
+//! errors and the least noises. The region is the table's own lookup on a
+//! fine raster; the refined edge along gyro bias is drawn as a line;
+//! sensors are markers (circle a single sensor, square an array of 4,
+//! diamond 64, triangle any other size), one colour per sensor.
+
+use std::fmt::Write as _;
+
+use super::grid::AXIS_NAMES;
+use super::lookup::{Confidence, Table, level_at_least, lookup};
+use crate::mc::point::{ErrorSds, Level};
+use crate::sim::earth::{DEG_TO_RAD, G_0};
+
+/// Parameter names a plot takes (the grid's axes), with display units.
+pub const PARAMS: [(&str, &str); 6] = [
+    ("accel_ho", "accel higher-order level"),
+    ("gyro_ho", "gyro higher-order level"),
+    ("accel_noise", "accel noise (ug/rtHz)"),
+    ("gyro_noise", "gyro noise (deg/rth)"),
+    ("accel_bias", "accel bias SD (mg)"),
+    ("gyro_bias", "gyro bias SD (deg/h)"),
+];
+
+/// The axis of a parameter name (`accel_bias` or the grid's full
+/// `accel_bias_mg`).
+pub fn param_axis(name: &str) -> Option<usize> {
+    PARAMS
+        .iter()
+        .position(|(p, _)| *p == name)
+        .or_else(|| AXIS_NAMES.iter().position(|a| *a == name))
+}
+
+/// The defaults of the parameters a plot does not draw: the study's
+/// tactical point (1 mg, 10 deg/h, 100 ug/rtHz, 0.01 deg/rth, tactical
+/// levels), in display units (levels by index).
+pub const DEFAULT_FIXED: [f64; 6] = [0.0, 0.0, 100.0, 0.01, 1.0, 10.0];
+
+/// A sensor marker: a label, the sensor's colour slot, its array size,
+/// and its SDs (per the array).
+#[derive(Clone, Debug)]
+pub struct Marker {
+    pub label: String,
+    pub colour: usize,
+    pub array: u32,
+    pub sds: ErrorSds,
+}
+
+/// The SDs at display coordinates `v` (levels by index).
+pub fn sds_at(v: &[f64; 6]) -> ErrorSds {
+    let level = |x: f64| Level::ALL[(x.round().max(0.0) as usize).min(Level::ALL.len() - 1)];
+    ErrorSds::from_levels(
+        v[4] * 1e-3 * G_0,
+        v[5] * DEG_TO_RAD / 3600.0,
+        v[2] * 1e-6 * G_0,
+        v[3] * DEG_TO_RAD / 60.0,
+        level(v[0]),
+        level(v[1]),
+    )
+}
+
+/// A sensor's display coordinates (per-axis figures by their largest axis,
+/// higher-order figures by the least level covering them, one past the
+/// top if none does).
+pub fn coords_of(s: &ErrorSds) -> [f64; 6] {
+    let top = Level::ALL.len();
+    [
+        level_at_least(s, false).unwrap_or(top) as f64,
+        level_at_least(s, true).unwrap_or(top) as f64,
+        s.accel_noise / (1e-6 * G_0),
+        s.gyro_noise / (DEG_TO_RAD / 60.0),
+        s.accel_bias.max() / (1e-3 * G_0),
+        s.gyro_bias.max() / (DEG_TO_RAD / 3600.0),
+    ]
+}
+
+const PALETTE: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+];
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// One plotted axis, from `lo` to `hi` (log for the
+/// continuous axes, linear level index for the levels).
+struct PlotAxis {
+    lo: f64,
+    hi: f64,
+    log: bool,
+}
+
+impl PlotAxis {
+    fn new(table: &Table, axis: usize) -> PlotAxis {
+        let v = &table.spec.grid.axes[axis].values;
+        let log = axis >= 2;
+        let (lo, hi) = (v[0], v[v.len() - 1]);
+        if log {
+            PlotAxis { lo, hi, log }
+        } else {
+            PlotAxis {
+                lo: lo - 0.5,
+                hi: hi + 0.5,
+                log,
+            }
+        }
+    }
+
+    /// Fraction 0..1 of the way along the axis.
+    fn frac(&self, x: f64) -> f64 {
+        if self.log {
+            (x.max(1e-300).ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (x - self.lo) / (self.hi - self.lo)
+        }
+    }
+
+    fn at(&self, f: f64) -> f64 {
+        if self.log {
+            (self.lo.ln() + f * (self.hi.ln() - self.lo.ln())).exp()
+        } else {
+            self.lo + f * (self.hi - self.lo)
+        }
+    }
+
+    /// Tick positions and labels.
+    fn ticks(&self) -> Vec<(f64, String)> {
+        if !self.log {
+            return (0..Level::ALL.len())
+                .filter(|&k| (k as f64) > self.lo && (k as f64) < self.hi)
+                .map(|k| (k as f64, Level::ALL[k].name().to_string()))
+                .collect();
+        }
+        let (a, b) = (self.lo.log10().floor() as i32, self.hi.log10().ceil() as i32);
+        (a..=b)
+            .map(|e| 10f64.powi(e))
+            .filter(|&t| t >= self.lo * 0.999 && t <= self.hi * 1.001)
+            .map(|t| (t, crate::fmt::fmt_g(t)))
+            .collect()
+    }
+}
+
+/// The plot. `fixed` gives every parameter's value (display units, levels
+/// by index); those of `x` and `y` are ignored. `title` heads it.
+pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &[Marker], title: &str) -> String {
+    let (w, h) = (980.0, 640.0);
+    let (left, top, pw, ph) = (90.0, 70.0, 600.0, 480.0);
+    let ax = PlotAxis::new(table, x);
+    let ay = PlotAxis::new(table, y);
+    let px = |v: f64| left + ax.frac(v).clamp(0.0, 1.0) * pw;
+    let py = |v: f64| top + (1.0 - ay.frac(v).clamp(0.0, 1.0)) * ph;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(s, r#"<text x="{left}" y="24" font-size="16">{}</text>"#, esc(title));
+    let others: Vec<String> = (0..6)
+        .filter(|&k| k != x && k != y)
+        .map(|k| {
+            let v = fixed[k];
+            let text = if k < 2 {
+                Level::ALL[(v as usize).min(5)].name().to_string()
+            } else {
+                crate::fmt::fmt_g(v)
+            };
+            format!("{} {}", PARAMS[k].0, text)
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        r##"<text x="{left}" y="44" font-size="12" fill="#444">fixed: {}; sensors placed by these two figures only</text>"##,
+        esc(&others.join(", "))
+    );
+    // The region: the lookup on a raster.
+    let (nx, ny) = (120, 96);
+    let (cw, ch) = (pw / nx as f64, ph / ny as f64);
+    for j in 0..ny {
+        // Runs of one colour along the row are one rectangle.
+        let mut run: Option<(usize, &str)> = None;
+        for i in 0..=nx {
+            let fill = (i < nx).then(|| {
+                let mut v = *fixed;
+                v[x] = ax.at((i as f64 + 0.5) / nx as f64);
+                v[y] = ay.at(1.0 - (j as f64 + 0.5) / ny as f64);
+                if x < 2 {
+                    v[x] = v[x].round();
+                }
+                if y < 2 {
+                    v[y] = v[y].round();
+                }
+                let a = lookup(table, &sds_at(&v));
+                match (&a.confidence, a.pass) {
+                    (Confidence::Confident, true) => "#cfe8cf",
+                    (Confidence::Confident, false) => "#f4cccc",
+                    (Confidence::Marginal(why), _) if why.contains("not computed") => "#dddddd",
+                    (Confidence::Marginal(_), _) => "#f3ecc2",
+                }
+            });
+            match (run, fill) {
+                (Some((_, f)), Some(g)) if f == g => {}
+                _ => {
+                    if let Some((start, f)) = run {
+                        let _ = writeln!(
+                            s,
+                            r#"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="{f}"/>"#,
+                            left + start as f64 * cw,
+                            top + j as f64 * ch,
+                            (i - start) as f64 * cw + 0.3,
+                            ch + 0.3
+                        );
+                    }
+                    run = fill.map(|g| (i, g));
+                }
+            }
+        }
+    }
+    // The refined edge along gyro bias, where gyro bias is an axis and the
+    // other parameters sit on grid values.
+    if (x == 5 || y == 5) && x != y {
+        let other = if x == 5 { y } else { x };
+        let grid = &table.spec.grid;
+        let on_grid: Option<Vec<usize>> = (0..5)
+            .filter(|&k| k != other)
+            .map(|k| {
+                grid.axes[k]
+                    .values
+                    .iter()
+                    .position(|&g| (g - fixed[k]).abs() <= 1e-9 * g.abs().max(1.0))
+            })
+            .collect();
+        if let Some(idx) = on_grid {
+            let mut points = Vec::new();
+            for (io, &ov) in grid.axes[other].values.iter().enumerate() {
+                let mut c = [0usize; 6];
+                let mut rest = idx.iter();
+                for (k, ck) in c.iter_mut().enumerate().take(5) {
+                    *ck = if k == other { io } else { *rest.next().unwrap_or(&0) };
+                }
+                // The largest passing gyro bias's edge: the top bracket
+                // whose lower point passes.
+                let n = grid.axes[5].values.len();
+                let edge = (0..n - 1).rev().find_map(|ig| {
+                    c[5] = ig;
+                    let lower = grid.index(&c);
+                    let e = table.edge(lower)?;
+                    table.row(lower)?.pass().then_some(e)
+                });
+                if let Some((last, first)) = edge {
+                    let g = (last * first).sqrt();
+                    points.push(if x == 5 { (px(g), py(ov)) } else { (px(ov), py(g)) });
+                }
+            }
+            if !points.is_empty() {
+                let d: Vec<String> = points
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (a, b))| format!("{}{a:.1},{b:.1}", if k == 0 { "M" } else { "L" }))
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    r#"<path d="{}" fill="none" stroke="black" stroke-width="2"/>"#,
+                    d.join(" ")
+                );
+                for (a, b) in &points {
+                    let _ = writeln!(s, r#"<circle cx="{a:.1}" cy="{b:.1}" r="2.5" fill="black"/>"#);
+                }
+            }
+        }
+    }
+    // Frame and ticks.
+    let _ = writeln!(
+        s,
+        r#"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+    );
+    for (t, label) in ax.ticks() {
+        let xx = px(t);
+        let _ = writeln!(
+            s,
+            r#"<line x1="{xx:.1}" y1="{}" x2="{xx:.1}" y2="{}" stroke="black"/><text x="{xx:.1}" y="{}" text-anchor="middle">{}</text>"#,
+            top + ph,
+            top + ph + 6.0,
+            top + ph + 22.0,
+            esc(&label)
+        );
+    }
+    for (t, label) in ay.ticks() {
+        let yy = py(t);
+        let _ = writeln!(
+            s,
+            r#"<line x1="{}" y1="{yy:.1}" x2="{left}" y2="{yy:.1}" stroke="black"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            left - 6.0,
+            left - 9.0,
+            yy + 4.0,
+            esc(&label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+        left + pw / 2.0,
+        top + ph + 46.0,
+        PARAMS[x].1
+    );
+    let _ = writeln!(
+        s,
+        r#"<text transform="translate(22 {}) rotate(-90)" text-anchor="middle">{}</text>"#,
+        top + ph / 2.0,
+        PARAMS[y].1
+    );
+    // Sensors.
+    for m in markers {
+        let c = coords_of(&m.sds);
+        let (mx, my) = (px(c[x]), py(c[y]));
+        let inside = (0.0..=1.0).contains(&ax.frac(c[x])) && (0.0..=1.0).contains(&ay.frac(c[y]));
+        let colour = PALETTE[m.colour % PALETTE.len()];
+        let fill = if inside { colour } else { "white" };
+        let _ = writeln!(s, "{}", marker_shape(m.array, mx, my, colour, fill));
+    }
+    // Legend.
+    let lx = left + pw + 24.0;
+    let mut ly = top + 8.0;
+    let item = |s: &mut String, swatch: String, text: &str, ly: &mut f64| {
+        let _ = writeln!(
+            s,
+            "{swatch}<text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            lx + 22.0,
+            *ly + 4.0,
+            esc(text)
+        );
+        *ly += 20.0;
+    };
+    for (fill, text) in [
+        ("#cfe8cf", "pass"),
+        ("#f4cccc", "fail"),
+        ("#f3ecc2", "table unsure (near 2 or straddling)"),
+        ("#dddddd", "not computed yet"),
+    ] {
+        let sw = format!(
+            r##"<rect x="{lx:.1}" y="{:.1}" width="14" height="14" fill="{fill}" stroke="#888"/>"##,
+            ly - 7.0
+        );
+        item(&mut s, sw, text, &mut ly);
+    }
+    if x == 5 || y == 5 {
+        let sw = format!(
+            r#"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="black" stroke-width="2"/>"#,
+            lx + 14.0
+        );
+        item(&mut s, sw, "refined edge (10 % ladder)", &mut ly);
+    }
+    ly += 8.0;
+    let mut seen = Vec::new();
+    for m in markers {
+        if !seen.contains(&m.colour) {
+            seen.push(m.colour);
+            let colour = PALETTE[m.colour % PALETTE.len()];
+            let name = m.label.split(" x").next().unwrap_or(&m.label).to_string();
+            item(&mut s, marker_shape(1, lx + 7.0, ly, colour, colour), &name, &mut ly);
+        }
+    }
+    let mut sizes: Vec<u32> = markers.iter().map(|m| m.array).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    if !sizes.is_empty() {
+        ly += 8.0;
+        for n in sizes {
+            let text = if n == 1 {
+                "single sensor".to_string()
+            } else {
+                format!("array of {n}")
+            };
+            item(&mut s, marker_shape(n, lx + 7.0, ly, "#333", "white"), &text, &mut ly);
+        }
+        item(&mut s, String::new(), "hollow: outside the plot", &mut ly);
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Circle (1), square (4), diamond (64), triangle (other sizes).
+fn marker_shape(array: u32, x: f64, y: f64, stroke: &str, fill: &str) -> String {
+    let r = 6.0;
+    match array {
+        1 => format!(r#"<circle cx="{x:.1}" cy="{y:.1}" r="{r}" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#),
+        4 => format!(
+            r#"<rect x="{:.1}" y="{:.1}" width="{}" height="{}" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#,
+            x - r,
+            y - r,
+            2.0 * r,
+            2.0 * r
+        ),
+        64 => format!(
+            r#"<path d="M{x:.1},{:.1} L{:.1},{y:.1} L{x:.1},{:.1} L{:.1},{y:.1} Z" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#,
+            y - 1.3 * r,
+            x + 1.3 * r,
+            y + 1.3 * r,
+            x - 1.3 * r
+        ),
+        _ => format!(
+            r#"<path d="M{x:.1},{:.1} L{:.1},{:.1} L{:.1},{:.1} Z" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#,
+            y - r,
+            x + r,
+            y + r,
+            x - r,
+            y + r
+        ),
+    }
+}
