@@ -1,7 +1,8 @@
 //! Measures the boundary table's edge rules (boundary/README.md, "Edges
 //! of the grid"): how far the score moves below the grid's least noises
-//! (100 ug/rtHz, 0.01 deg/rth) and with an array's smaller quantization,
-//! at random grid points of both profiles (100 runs, seed 1).
+//! (100 ug/rtHz, 0.01 deg/rth), with an array's smaller quantization, and
+//! with higher-order errors below the tactical level, at random grid
+//! points of both profiles (100 runs, seed 1).
 //!
 //!     cargo run --release --example table_rules
 use imucheck::boundary::{Grid, table_spec};
@@ -17,7 +18,7 @@ const FACTORS: [f64; 5] = [0.5, 0.25, 0.125, 0.0625, 0.03];
 fn main() {
     let grid = Grid::shipped();
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
-    let mut ranges = [(f64::INFINITY, 0.0f64); 3];
+    let mut ranges = [(f64::INFINITY, 0.0f64); 4];
     let mut rows = 0;
     for name in ["car", "quadcopter"] {
         let spec = table_spec(name).unwrap();
@@ -42,7 +43,20 @@ fn main() {
             let Some(s0) = score(base) else { continue };
             rows += 1;
             let mut line = format!("{name}\t{c:?}\t{s0:.4}");
-            let variants: [Vec<ErrorSds>; 3] = [
+            // The same point at tactical levels, its higher-order errors
+            // then cut below them.
+            let tactical = grid.sds(grid.index(&[0, 0, c[2], c[3], c[4], c[5]]));
+            let s_tactical = score(tactical).unwrap_or(f64::INFINITY);
+            let below_tactical = |k: f64| {
+                let mut s = tactical;
+                s.accel_ho.scale_factor *= k;
+                s.accel_ho.cross_axis *= k;
+                s.gyro_ho.scale_factor *= k;
+                s.gyro_ho.cross_axis *= k;
+                s.gyro_ho.g_sensitivity *= k;
+                s
+            };
+            let variants: [Vec<ErrorSds>; 4] = [
                 FACTORS
                     .map(|k| ErrorSds {
                         accel_noise: base.accel_noise * k,
@@ -62,11 +76,16 @@ fn main() {
                         ..base
                     })
                     .to_vec(),
+                [0.5, 0.25, 0.125].map(below_tactical).to_vec(),
             ];
-            for (v, range) in variants.iter().zip(&mut ranges) {
+            for (n, (v, range)) in variants.iter().zip(&mut ranges).enumerate() {
                 line += "\t|";
+                let reference = if n == 3 { s_tactical } else { s0 };
+                if !reference.is_finite() {
+                    continue;
+                }
                 for &s in v {
-                    let r = score(s).map_or(f64::INFINITY, |x| x / s0);
+                    let r = score(s).map_or(f64::INFINITY, |x| x / reference);
                     *range = (range.0.min(r), range.1.max(r));
                     line += &format!("\t{r:.4}");
                 }
@@ -79,6 +98,7 @@ fn main() {
         "accel noise below 100 ug/rtHz",
         "gyro noise below 0.01 deg/rth",
         "quantization / 2 and / 8",
+        "higher-order errors / 2, / 4, / 8 below tactical",
     ]
     .iter()
     .zip(ranges)

@@ -6,21 +6,22 @@
 //! `tests/it/boundary.rs`):
 //! - biases and noises are placed on log axes; a per-axis figure by its
 //!   largest axis (the grid's biases are isotropic);
-//! - the higher-order errors go onto the five levels conservatively: a
-//!   sensor takes the least level whose every figure (scale factor,
-//!   cross-axis, g-sensitivity) is at least the sensor's; above the
-//!   extreme level it is outside the grid;
+//! - the higher-order errors go onto the six levels conservatively: a
+//!   sensor is read at the least level whose every figure (scale factor,
+//!   cross-axis, g-sensitivity) is at least the sensor's, and a pass there
+//!   is a pass; a fail there counts only if the greatest level whose
+//!   figures are all at most the sensor's fails too, else the answer is
+//!   marginal (the levels are up to 10x apart); above the extreme level a
+//!   sensor is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
-//!   parts and most arrays) is read at the least, and the marginal band
-//!   widened by [`LOW_ACCEL_NOISE_FACTOR`] / [`LOW_GYRO_NOISE_FACTOR`]:
-//!   down to 3 % of the least noise the score moved by 0.979-1.040x
-//!   (accel) and 1.000-1.004x (gyro) at 64 random points of both profiles
-//!   (`examples/table_rules.rs`), since the filter's tuning then rests on
-//!   the higher-order terms, not the noise;
-//! - a quantization at or below the table's (an array's is smaller by
-//!   sqrt(N)) is read at the table's, the band widened by
-//!   [`QUANT_FACTOR`] (measured 0.997-1.003x at / 2 and / 8); a coarser one
-//!   is outside;
+//!   parts and most arrays) is read at the least; a quantization finer
+//!   than the table's (an array's is smaller by sqrt(N)) at the table's; a
+//!   higher-order figure below tactical at tactical. Each rule carries the
+//!   range by which the true score may differ from the one read
+//!   ([`Spread`]), measured by `examples/table_rules.rs` at 128 random grid
+//!   points of both profiles with the figure cut to 3-50 % of the edge, and
+//!   the answer is marginal if 2 lies within that range (times the band);
+//!   a coarser quantization is outside;
 //! - along gyro bias the score is interpolated between the nearest samples
 //!   of each grid line, the refinement rungs included; across the other
 //!   three continuous axes multilinearly (8 lines), all in log(score) and
@@ -218,13 +219,39 @@ impl Table {
 /// `tests/it/montecarlo.rs`).
 pub const MARGINAL_BAND: f64 = 1.15;
 
-/// The band's widening for an accelerometer noise below the grid's least
-/// (the score moved by at most 4.0 % there, see the module notes).
-pub const LOW_ACCEL_NOISE_FACTOR: f64 = 1.05;
-/// The band's widening for a gyro noise below the grid's least (0.4 %).
-pub const LOW_GYRO_NOISE_FACTOR: f64 = 1.01;
-/// The band's widening for a quantization finer than the table's (0.3 %).
-pub const QUANT_FACTOR: f64 = 1.01;
+/// How far the true score may lie from the one read, as a range of
+/// ratios (true / read), where a rule reads a sensor at the grid's edge.
+/// Each is the range measured by `examples/table_rules.rs` (random grid
+/// points of both profiles, the figure cut to 3-50 % of the edge), widened
+/// by 1 % each way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spread {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Spread {
+    pub const NONE: Spread = Spread { lo: 1.0, hi: 1.0 };
+
+    fn and(self, o: Spread) -> Spread {
+        Spread {
+            lo: self.lo * o.lo,
+            hi: self.hi * o.hi,
+        }
+    }
+}
+
+/// Accelerometer noise below the grid's least, read at the least.
+pub const LOW_ACCEL_NOISE: Spread = Spread { lo: 0.97, hi: 1.10 };
+/// Gyro noise below the grid's least, read at the least.
+pub const LOW_GYRO_NOISE: Spread = Spread { lo: 0.99, hi: 1.06 };
+/// A quantization finer than the table's (an array's), read at the table's.
+pub const FINER_QUANT: Spread = Spread { lo: 0.985, hi: 1.013 };
+/// Higher-order errors below the tactical level, read at tactical: at the
+/// least biases the score falls by up to 2.6x with them, and elsewhere it
+/// can rise by up to 1.7x (the filter, tuned for smaller errors, trusts
+/// itself more).
+pub const BELOW_TACTICAL: Spread = Spread { lo: 0.37, hi: 1.72 };
 
 /// How sure a table answer is.
 #[derive(Clone, Debug, PartialEq)]
@@ -290,32 +317,94 @@ fn place(s: &ErrorSds) -> [f64; 4] {
 }
 
 /// The table's answer at `s`.
+///
+/// A sensor between levels (or below tactical in some figure) is read at
+/// the level above, which is conservative, and at the level below. A pass
+/// above or a fail below decides. Otherwise the answer is marginal: the
+/// levels are up to 10x apart, and at the level above alone an array would
+/// fail where it passes.
 pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
-    let grid = &table.spec.grid;
-    let outside = |why: String| TableAnswer {
+    let (Some(ha), Some(hg)) = (level_at_least(s, false), level_at_least(s, true)) else {
+        return outside("higher-order errors above the extreme level: outside the grid".into());
+    };
+    let (la, lg) = (level_at_most(s, false), level_at_most(s, true));
+    // A figure below tactical is read at tactical, with its spread.
+    let below_tactical = if la.is_none() || lg.is_none() {
+        BELOW_TACTICAL
+    } else {
+        Spread::NONE
+    };
+    if (ha, hg) == (0, 0) {
+        return lookup_at_levels(table, s, 0, 0, below_tactical);
+    }
+    let above = lookup_at_levels(table, s, ha, hg, Spread::NONE);
+    if (la, lg) == (Some(ha), Some(hg)) || above.confidence != Confidence::Confident || above.pass {
+        return above;
+    }
+    let (la, lg) = (la.unwrap_or(0), lg.unwrap_or(0));
+    let below = lookup_at_levels(table, s, la, lg, below_tactical);
+    if below.confidence == Confidence::Confident && !below.pass {
+        return above;
+    }
+    TableAnswer {
+        confidence: Confidence::Marginal(format!(
+            "higher-order figures between levels: {} / {} fails, {} / {} does not",
+            Level::ALL[ha].name(),
+            Level::ALL[hg].name(),
+            Level::ALL[la].name(),
+            Level::ALL[lg].name()
+        )),
+        ..above
+    }
+}
+
+/// An answer with no score, marginal for `why`.
+fn outside(why: String) -> TableAnswer {
+    TableAnswer {
         pass: false,
         score: f64::NAN,
         confidence: Confidence::Marginal(why),
         worst_state: "-",
-    };
-    let (Some(la), Some(lg)) = (level_at_least(s, false), level_at_least(s, true)) else {
-        return outside("higher-order errors above the extreme level: outside the grid".into());
-    };
+    }
+}
+
+/// The greatest level whose figures are all at most the sensor's (None:
+/// some figure below tactical's).
+pub fn level_at_most(s: &ErrorSds, gyro: bool) -> Option<usize> {
+    Level::ALL.iter().rposition(|l| {
+        if gyro {
+            let g = l.gyro();
+            s.gyro_ho.scale_factor >= g.scale_factor * (1.0 - 1e-12)
+                && s.gyro_ho.cross_axis >= g.cross_axis * (1.0 - 1e-12)
+                && s.gyro_ho.g_sensitivity >= g.g_sensitivity * (1.0 - 1e-12)
+        } else {
+            let a = l.accel();
+            s.accel_ho.scale_factor >= a.scale_factor * (1.0 - 1e-12)
+                && s.accel_ho.cross_axis >= a.cross_axis * (1.0 - 1e-12)
+        }
+    })
+}
+
+/// The table's answer at `s` with the higher-order errors read at levels
+/// `la` (accel) and `lg` (gyro), the true score within `spread` of the
+/// one read (and of the other edge rules it applies).
+fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: Spread) -> TableAnswer {
+    let grid = &table.spec.grid;
     // The table's quantization is the method's fixed one (method.md §1).
     use crate::mc::point::{ACCEL_QUANT, GYRO_QUANT};
-    let mut band = MARGINAL_BAND;
+    let mut spread = spread;
     if s.accel_quant > ACCEL_QUANT * (1.0 + 1e-9) || s.gyro_quant > GYRO_QUANT * (1.0 + 1e-9) {
         return outside("quantization coarser than the table's: outside the grid".into());
     }
     if s.accel_quant < ACCEL_QUANT * (1.0 - 1e-9) || s.gyro_quant < GYRO_QUANT * (1.0 - 1e-9) {
-        band *= QUANT_FACTOR;
+        spread = spread.and(FINER_QUANT);
     }
     let mut x = place(s);
-    for (k, factor) in [(0, LOW_ACCEL_NOISE_FACTOR), (1, LOW_GYRO_NOISE_FACTOR)] {
+    for (k, rule) in [(0, LOW_ACCEL_NOISE), (1, LOW_GYRO_NOISE)] {
         let least = grid.axes[k + 2].values[0];
         if x[k] < least * (1.0 - 1e-9) {
             x[k] = least;
-            band *= factor;
+            spread = spread.and(rule);
         }
     }
     let mut br = [(0usize, 0.0f64); 4];
@@ -384,12 +473,21 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         Confidence::Marginal("the enclosing table points disagree".into())
     } else if diverged && any_pass {
         Confidence::Marginal("runs diverged at an enclosing table point".into())
-    } else if (score / THRESHOLD).ln().abs() <= band.ln() && !diverged {
-        Confidence::Marginal(format!(
-            "the score {} is within a factor {} of 2",
-            crate::fmt::fmt_g((score * 1000.0).round() / 1000.0),
-            crate::fmt::fmt_g((band * 1000.0).round() / 1000.0)
-        ))
+    } else if !diverged
+        && score * spread.lo / MARGINAL_BAND <= THRESHOLD
+        && THRESHOLD <= score * spread.hi * MARGINAL_BAND
+    {
+        let round = |x: f64| crate::fmt::fmt_g((x * 1000.0).round() / 1000.0);
+        Confidence::Marginal(if spread == Spread::NONE {
+            format!("the score {} is within a factor {MARGINAL_BAND} of 2", round(score))
+        } else {
+            format!(
+                "the score {} may lie on either side of 2 (a factor {MARGINAL_BAND}, and {}-{}x for the grid's edge rules)",
+                round(score),
+                round(spread.lo),
+                round(spread.hi)
+            )
+        })
     } else {
         Confidence::Confident
     };

@@ -372,8 +372,8 @@ mod lookup {
         let at_least = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
         let low = lookup(&t, &sds(10.0, 100.0, 20.0, Level::Tactical));
         assert_eq!((low.score, low.pass), (at_least.score, at_least.pass));
-        // Score 1.7 (10 mg, 1000 deg/h... here 1 mg at 1000: 1.7): 2/1.7 =
-        // 1.176, outside 1.15 but inside 1.15 x 1.05 = 1.2075.
+        // Score 1.7 (1 mg at 1000 deg/h): 2/1.7 = 1.176, outside the band
+        // 1.15, but 1.7 x 1.10 (the low-noise rule's spread) x 1.15 = 2.15.
         let s17 = lookup(&t, &sds(1.0, 1000.0, 100.0, Level::Tactical));
         assert!(
             (s17.score - 1.7).abs() < 1e-12 && s17.confidence == Confidence::Confident,
@@ -381,17 +381,18 @@ mod lookup {
         );
         let s17_low = lookup(&t, &sds(1.0, 1000.0, 50.0, Level::Tactical));
         assert!(
-            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("1.208")),
+            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("either side") && w.contains("0.97-1.1x")),
             "{s17_low:?}"
         );
-        // Finer quantization (an array's): the band widened by 1.01; coarser: outside.
+        // Finer quantization (an array's): 1.7 x 1.013 x 1.15 = 1.98 < 2,
+        // still confident; coarser: outside.
         let mut fine = sds(1.0, 1000.0, 100.0, Level::Tactical);
         fine.accel_quant /= 8.0;
         let f = lookup(&t, &fine);
         assert_eq!(
             (f.score, f.confidence.clone()),
             (s17.score, Confidence::Confident),
-            "1.176 > 1.1615"
+            "1.7 x 1.013 x 1.15 < 2"
         );
         let mut coarse = fine;
         coarse.gyro_quant *= 100.0;
