@@ -20,6 +20,30 @@ pub use table::{Row, TableSpec};
 pub const TABLE_RUNS: usize = 100;
 pub const TABLE_SEED: u64 = 1;
 
+/// The spec of a table on `grid` (a user's own, read by
+/// [`read_grid`]) for a built-in `profile`.
+pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, String> {
+    Ok(TableSpec {
+        grid,
+        ..table_spec(profile)?
+    })
+}
+
+/// A grid from a file of the six `# grid NAME: v1 v2 ...` lines (as a
+/// table's header gives them; other lines are ignored).
+pub fn read_grid(path: &std::path::Path) -> crate::error::Result<Grid> {
+    let text = std::fs::read_to_string(path).map_err(|e| crate::error::Error::io(path, &e))?;
+    Grid::from_header(text.lines()).ok_or_else(|| {
+        crate::error::Error::new(
+            path,
+            format!(
+                "not a grid: give the six lines `# grid NAME: v1 v2 ...` for {} in that order, each ascending (levels 0-5, the others > 0)",
+                grid::AXIS_NAMES.join(", ")
+            ),
+        )
+    })
+}
+
 /// The spec of the shipped table for a built-in `profile`.
 pub fn table_spec(profile: &str) -> Result<TableSpec, String> {
     if crate::motion::builtin::builtin(profile).is_none() {

@@ -56,10 +56,17 @@ impl TableSpec {
         ];
         h.extend(self.grid.header_lines());
         h.push(format!("# points: {}", self.grid.len()));
-        h.push(format!(
-            "# regenerate: imucheck boundary build --profile {} --out boundary/{}.tsv",
-            self.profile, self.profile
-        ));
+        h.push(if self.grid == Grid::shipped() {
+            format!(
+                "# regenerate: imucheck boundary build --profile {} --out boundary/{}.tsv",
+                self.profile, self.profile
+            )
+        } else {
+            format!(
+                "# regenerate: imucheck boundary build --profile {} --grid GRID --out FILE (GRID: a file of the six `# grid` lines above)",
+                self.profile
+            )
+        });
         h
     }
 }

@@ -27,6 +27,10 @@ pub enum BoundaryCommand {
         /// Compute only every N-th point from the K-th: K/N (1 <= K <= N).
         #[arg(long)]
         shard: Option<String>,
+        /// A grid of your own: a file of the six `# grid NAME: v1 v2 ...`
+        /// lines (default: the shipped grid, boundary/README.md).
+        #[arg(long)]
+        grid: Option<PathBuf>,
     },
     /// Coverage, pass fraction per slice, and the largest passing gyro bias per accel bias.
     Show {
@@ -78,6 +82,9 @@ pub enum BoundaryCommand {
         /// The shard files.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+        /// The grid the shards were built on, if not the shipped one.
+        #[arg(long)]
+        grid: Option<PathBuf>,
     },
 }
 
@@ -88,8 +95,9 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             out,
             resume,
             shard,
+            grid,
         } => {
-            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            let spec = spec_with(profile, grid.as_deref())?;
             let shard = shard
                 .as_deref()
                 .map(|s| {
@@ -126,12 +134,12 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             Ok(0)
         }
         BoundaryCommand::Show { profile, table } => {
-            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
-            let path = table
-                .clone()
-                .unwrap_or_else(|| PathBuf::from(format!("boundary/{profile}.tsv")));
-            let file = crate::boundary::table::read_table(&path, &spec)?;
-            let t = crate::boundary::lookup::Table::new(spec, file);
+            table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            let t = match table {
+                Some(path) => read_own_table(profile, path)?,
+                None => crate::boundary::embedded::table(profile)?
+                    .ok_or_else(|| Error::flag("--profile", format!("no embedded table for {profile}")))?,
+            };
             print!("{}", show_text(&crate::boundary::summary::summarize(&t), profile));
             Ok(0)
         }
@@ -157,8 +165,13 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             };
             cmd_plot(&args)
         }
-        BoundaryCommand::Merge { profile, out, shards } => {
-            let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+        BoundaryCommand::Merge {
+            profile,
+            out,
+            shards,
+            grid,
+        } => {
+            let spec = spec_with(profile, grid.as_deref())?;
             let paths: Vec<&std::path::Path> = shards.iter().map(PathBuf::as_path).collect();
             merge(&spec, &paths, out)?;
             eprintln!("{}: merged {} shards", out.display(), shards.len());
@@ -221,7 +234,7 @@ const PARAM_LIST: &str = "accel_bias, gyro_bias, accel_noise, gyro_noise, accel_
 
 fn cmd_plot(a: &PlotArgs) -> Result<i32> {
     use crate::boundary::plot::{DEFAULT_FIXED, Marker, param_axis, slice_svg};
-    let spec = table_spec(a.profile).map_err(|m| Error::flag("--profile", m))?;
+    table_spec(a.profile).map_err(|m| Error::flag("--profile", m))?;
     crate::cli::plot::check_plot_path("--out", a.out)?;
     let axis = |flag: &str, name: &str| {
         param_axis(name).ok_or_else(|| Error::flag(flag, format!("`{name}` is not a parameter; allowed: {PARAM_LIST}")))
@@ -292,10 +305,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
         }
     }
     let table = match a.table {
-        Some(p) => {
-            let file = crate::boundary::table::read_table(p, &spec)?;
-            crate::boundary::lookup::Table::new(spec, file)
-        }
+        Some(p) => read_own_table(a.profile, p)?,
         None => crate::boundary::embedded::table(a.profile)?
             .ok_or_else(|| Error::flag("--profile", format!("no embedded table for {}", a.profile)))?,
     };
@@ -309,4 +319,23 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
     std::fs::write(a.out, svg).map_err(|e| Error::io(a.out, &e))?;
     eprintln!("{}: written", a.out.display());
     Ok(0)
+}
+
+/// The spec of `profile` on the shipped grid or the one in `grid`.
+fn spec_with(profile: &str, grid: Option<&std::path::Path>) -> Result<crate::boundary::TableSpec> {
+    let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+    Ok(match grid {
+        None => spec,
+        Some(p) => crate::boundary::TableSpec {
+            grid: crate::boundary::read_grid(p)?,
+            ..spec
+        },
+    })
+}
+
+/// A table file of `profile`, on the grid its header names, read in full.
+pub fn read_own_table(profile: &str, path: &std::path::Path) -> Result<crate::boundary::lookup::Table> {
+    let spec = spec_with(profile, Some(path))?;
+    let file = crate::boundary::table::read_table(path, &spec)?;
+    Ok(crate::boundary::lookup::Table::new(spec, file))
 }

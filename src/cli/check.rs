@@ -73,9 +73,8 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
         .take_while(|l| l.starts_with('#'))
         .find_map(|l| l.strip_prefix("# profile: "))
         .ok_or_else(|| Error::new(path, "no `# profile:` header line: not a boundary table").in_field("--table"))?;
-    let spec = crate::boundary::table_spec(profile).map_err(|m| Error::new(path, m))?;
-    let file = crate::boundary::table::parse_table(&text, path, &spec)?;
-    Ok(crate::boundary::lookup::Table::new(spec, file))
+    crate::boundary::table_spec(profile).map_err(|m| Error::new(path, m))?;
+    crate::cli::boundary::read_own_table(profile, path)
 }
 
 /// Monte Carlo points a sensor's evaluation at one array size is expected

@@ -536,3 +536,105 @@ fn the_summary_counts_and_finds_the_largest_passing_gyro_bias() {
     let by_gyro: Vec<(usize, usize)> = s.slices[5].values.iter().map(|&(_, n, p)| (n, p)).collect();
     assert_eq!(by_gyro, vec![(12, 12), (12, 12), (12, 12), (12, 0)]);
 }
+
+/// A 6-point grid for the process tests: tactical levels, the least
+/// noises, accel bias 1 and 100 mg, gyro bias 10, 1000 and 30000 deg/h
+/// (each edge refined with real Monte Carlo rungs).
+const PROCESS_GRID: &str = "# grid accel_ho: 0\n# grid gyro_ho: 0\n# grid accel_noise_ug_rthz: 100\n# grid gyro_noise_deg_rth: 0.01\n# grid accel_bias_mg: 1 100\n# grid gyro_bias_deg_h: 10 1000 30000\n";
+
+fn imucheck(args: &[&str]) -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"));
+    c.args(args);
+    c
+}
+
+fn build_args<'a>(grid: &'a str, out: &'a str) -> Vec<&'a str> {
+    vec!["boundary", "build", "--profile", "car", "--grid", grid, "--out", out]
+}
+
+fn single_process_build(name: &str) -> (PathBuf, Vec<u8>) {
+    let grid = tmp(&format!("{name}.grid"));
+    std::fs::write(&grid, PROCESS_GRID).unwrap();
+    let out = tmp(&format!("{name}.tsv"));
+    let o = imucheck(&build_args(grid.to_str().unwrap(), out.to_str().unwrap()))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (grid, std::fs::read(&out).unwrap())
+}
+
+#[test]
+fn shards_built_by_parallel_processes_merge_into_the_single_build() {
+    let (grid, want) = single_process_build("proc-single");
+    let text = String::from_utf8(want.clone()).unwrap();
+    assert!(text.contains("--grid GRID") && text.contains(imucheck::boundary::table::REFINE_NOTE));
+    let g = grid.to_str().unwrap();
+    let shards: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("proc-shard{k}.tsv"))).collect();
+    let children: Vec<_> = shards
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let shard = format!("{}/3", k + 1);
+            let mut args = build_args(g, p.to_str().unwrap());
+            args.extend(["--shard", &shard]);
+            imucheck(&args).stderr(std::process::Stdio::piped()).spawn().unwrap()
+        })
+        .collect();
+    for c in children {
+        let o = c.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let merged = tmp("proc-merged.tsv");
+    let mut args = vec![
+        "boundary",
+        "merge",
+        "--profile",
+        "car",
+        "--grid",
+        g,
+        "--out",
+        merged.to_str().unwrap(),
+    ];
+    args.extend(shards.iter().map(|p| p.to_str().unwrap()));
+    let o = imucheck(&args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The merged points, then the refinement by a resumed build.
+    let o = imucheck(&[build_args(g, merged.to_str().unwrap()), vec!["--resume"]].concat())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&merged).unwrap(), want);
+}
+
+#[test]
+fn a_build_killed_with_sigkill_and_resumed_equals_the_single_build() {
+    let (grid, want) = single_process_build("proc-kill-single");
+    let g = grid.to_str().unwrap();
+    let out = tmp("proc-killed.tsv");
+    let o = out.to_str().unwrap();
+    // Killed once a given number of lines is on disk: during the points
+    // (1 and 4 of 6 rows) and during the refinement (2 rungs).
+    let header_lines = 17; // 16 header lines and the column line
+    for lines in [header_lines + 1, header_lines + 4, header_lines + 6 + 2 + 2] {
+        let _ = std::fs::remove_file(&out);
+        let mut child = imucheck(&build_args(g, o))
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let t = std::time::Instant::now();
+        loop {
+            let n = std::fs::read_to_string(&out).map_or(0, |s| s.lines().count());
+            if n >= lines || t.elapsed().as_secs() > 60 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        let o2 = imucheck(&[build_args(g, o), vec!["--resume"]].concat())
+            .output()
+            .unwrap();
+        assert!(o2.status.success(), "{}", String::from_utf8_lossy(&o2.stderr));
+        assert_eq!(std::fs::read(&out).unwrap(), want, "killed at {lines} lines");
+    }
+}
