@@ -81,6 +81,36 @@ impl Judge for TableJudge<'_> {
             (Confidence::Marginal(why), None) => from_table(Some(format!("the table is unsure here: {why}"))),
         }
     }
+
+    fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        self.best_guess(profile, sds)
+    }
+}
+
+impl TableJudge<'_> {
+    /// The table's best guess at `sds` (its interpolated answer, sure or
+    /// not); the fallback (or the marginal answer) only where the table has
+    /// no score (outside the grid, not computed).
+    fn best_guess(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
+            return self.judge(profile, sds);
+        };
+        let a = crate::boundary::lookup::lookup(table, sds);
+        if a.score.is_finite() {
+            Judgement {
+                pass: a.pass,
+                score: a.score,
+                worst_state: a.worst_state,
+                diverged_runs: 0,
+                spread: None,
+                method: "table",
+                table_marginal: a.confidence != crate::boundary::lookup::Confidence::Confident,
+                note: None,
+            }
+        } else {
+            self.judge(profile, sds)
+        }
+    }
 }
 
 /// A table judge without a fallback is only built with a table for every
@@ -104,6 +134,14 @@ pub trait Judge: Sync {
     fn profiles(&self) -> Vec<String>;
     /// The verdict at `sds` on `profile`.
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement;
+    /// The verdict a search step uses (limits, plans, array sizes): by
+    /// default the same. The boundary tables give their interpolated
+    /// answer here even where they are unsure, so that a search costs
+    /// milliseconds; the reported verdicts still come from
+    /// [`Judge::judge`].
+    fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        self.judge(profile, sds)
+    }
 }
 
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything

@@ -168,7 +168,7 @@ pub const MAX_ARRAY: u32 = 1024;
 
 /// Passes on every profile?
 pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
-    profiles.iter().all(|p| judge.judge(p, sds).pass)
+    profiles.iter().all(|p| judge.search(p, sds).pass)
 }
 
 /// The largest multiplier k of `param` (others unchanged) for which the
@@ -385,7 +385,7 @@ pub const NEGLIGIBLE_GAIN: f64 = 0.02;
 pub fn worst_score(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> f64 {
     let mut worst: f64 = 0.0;
     for p in profiles {
-        let j = judge.judge(p, sds);
+        let j = judge.search(p, sds);
         if !j.pass {
             return f64::INFINITY;
         }

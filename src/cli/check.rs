@@ -253,11 +253,11 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         method: match (args.mode, use_tables) {
             (JudgeMode::Fresh, _) => "fresh Monte Carlo".into(),
             (JudgeMode::Table, _) => format!(
-                "boundary table only (unsure answers marked marginal; points computed: {})",
+                "boundary table only (unsure answers marked marginal; advice searched on its interpolated scores; points computed: {})",
                 coverage.join(", ")
             ),
             (JudgeMode::Auto, true) => format!(
-                "boundary table, with a fresh Monte Carlo where it is unsure (points computed: {})",
+                "boundary table, with a fresh Monte Carlo where it is unsure (advice searched on its interpolated scores, a fresh Monte Carlo outside it; points computed: {})",
                 coverage.join(", ")
             ),
             (JudgeMode::Auto, false) if !defaults => {

@@ -465,7 +465,8 @@ fn check_answers_from_a_table_where_it_is_sure() {
     assert_eq!(r["confidence"], "confident");
     let method = v["run"]["method"].as_str().unwrap();
     assert!(
-        method.starts_with("boundary table only (unsure answers marked marginal; points computed: car "),
+        method.starts_with("boundary table only (unsure answers marked marginal;")
+            && method.contains("points computed: car "),
         "{method}"
     );
     // Without --table the embedded table (the same committed file) answers.
