@@ -639,3 +639,65 @@ fn a_build_killed_with_sigkill_and_resumed_equals_the_single_build() {
         assert_eq!(std::fs::read(&out).unwrap(), want, "killed at {lines} lines");
     }
 }
+
+#[test]
+fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
+    // Figure 16: accel bias against gyro bias on the embedded car table,
+    // two sensors at sizes 1, 4 and 64: a circle, a square and a diamond
+    // in each sensor's colour, the refined edge as a path, a legend.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = tmp("fig16.svg");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .current_dir(root)
+        .args([
+            "boundary",
+            "plot",
+            "--profile",
+            "car",
+            "--x",
+            "accel_bias",
+            "--y",
+            "gyro_bias",
+            "--sensors",
+        ])
+        .args([
+            "datasheets/tactical.yaml",
+            "datasheets/xsens-mti-g.yaml",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    for colour in ["#1f77b4", "#d62728"] {
+        let circles = svg.matches(&format!(r#"r="6" fill="{colour}""#)).count();
+        let squares = svg
+            .matches(&format!(r#"width="12" height="12" fill="{colour}""#))
+            .count();
+        let diamonds = svg.matches(&format!(r#"Z" fill="{colour}""#)).count();
+        // The legend repeats each sensor's circle once.
+        assert_eq!((circles, squares, diamonds), (2, 1, 1), "{colour}");
+    }
+    assert!(svg.contains(r#"stroke="black" stroke-width="2"/>"#), "the refined edge");
+    assert!(svg.contains("Tactical-grade reference IMU") && svg.contains("array of 64"));
+    // A bad parameter and the same one twice are refused, naming the flag.
+    for (args, needle) in [
+        (vec!["--x", "accel_bias", "--y", "gyro_drift"], "--y"),
+        (vec!["--x", "gyro_bias", "--y", "gyro_bias"], "two different"),
+        (
+            vec!["--x", "accel_bias", "--y", "gyro_bias", "--fix", "accel_noise=loud"],
+            "--fix",
+        ),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .current_dir(root)
+            .args(["boundary", "plot", "--out", out.to_str().unwrap()])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
