@@ -21,10 +21,11 @@ pub struct Summary {
     pub passing: usize,
     pub diverged: usize,
     pub slices: Vec<Slice>,
-    /// Per accel-bias value (mg): the largest gyro-bias grid value
-    /// (deg/h) that passes at tactical levels and the least noises (smaller
-    /// ones need not all pass: at tiny biases the filter's bias random
-    /// walks shrink with them); None if none passes or one is not computed.
+    /// Per accel-bias value (mg): the largest gyro bias (deg/h) that passes
+    /// at tactical levels and the least noises: the top passing grid value,
+    /// or the last passing rung of its refined edge (smaller ones need not
+    /// all pass: at tiny biases the filter's bias random walks shrink with
+    /// them); None if none passes or one is not computed.
     pub headline: Vec<(f64, Option<f64>)>,
 }
 
@@ -55,11 +56,9 @@ pub fn summarize(t: &Table) -> Summary {
                 .map(|ig| t.row(g.index(&[0, 0, 0, 0, ia, ig])))
                 .collect();
             let best = rows.and_then(|rows| {
-                rows.iter()
-                    .zip(&g.axes[5].values)
-                    .rev()
-                    .find(|(r, _)| r.pass())
-                    .map(|(_, &v)| v)
+                let top = rows.iter().rposition(|r| r.pass())?;
+                let lower = g.index(&[0, 0, 0, 0, ia, top]);
+                Some(t.edge(lower).map_or(g.axes[5].values[top], |(last, _)| last))
             });
             (g.axes[4].values[ia], best)
         })

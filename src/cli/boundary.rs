@@ -207,7 +207,7 @@ fn show_text(s: &crate::boundary::summary::Summary, profile: &str) -> String {
         out.push_str(&format!("pass fraction by {}: {}\n", sl.axis, cells.join(", ")));
     }
     out.push_str(
-        "largest passing gyro bias (deg/h) per accel bias (mg), tactical higher-order errors, least noises:\n",
+        "largest passing gyro bias (deg/h, refined on the 10 % ladder) per accel bias (mg), tactical higher-order errors, least noises:\n",
     );
     for (a, g) in &s.headline {
         out.push_str(&format!(

@@ -520,7 +520,9 @@ fn check_answers_from_a_table_where_it_is_sure() {
 fn the_summary_counts_and_finds_the_largest_passing_gyro_bias() {
     // The stand-in passes while 0.5 + 0.4 lg(gyro bias) + 0.1 lg(accel
     // bias) <= 2 and the gyro bias is at most 5000 deg/h: 1000 deg/h is the
-    // largest passing grid value at every accel bias (1, 10, 100 mg).
+    // largest passing grid value at every accel bias (1, 10, 100 mg), and
+    // the refined edges above it put the largest passing rung at
+    // 1000 x 1.1^k for the largest k within 5000, 3162 and 1778 deg/h.
     use imucheck::boundary::lookup::Table;
     use imucheck::boundary::summary::summarize;
     let spec = small();
@@ -529,9 +531,11 @@ fn the_summary_counts_and_finds_the_largest_passing_gyro_bias() {
     let s = summarize(&t);
     assert_eq!((s.computed, s.total), (48, 48));
     assert_eq!(s.diverged, 12, "gyro bias 10000 deg/h diverges: a quarter");
+    let rung = |k: u32| spec.grid.ladder_value(spec.grid.index(&[0, 0, 0, 0, 0, 2]), k);
+    assert_eq!((rung(16), rung(12), rung(6)), (4595.0, 3138.0, 1772.0));
     assert_eq!(
         s.headline,
-        vec![(1.0, Some(1000.0)), (10.0, Some(1000.0)), (100.0, Some(1000.0))]
+        vec![(1.0, Some(rung(16))), (10.0, Some(rung(12))), (100.0, Some(rung(6)))]
     );
     // By gyro bias: 10, 100 and 1000 deg/h pass everywhere, 10000 nowhere.
     let by_gyro: Vec<(usize, usize)> = s.slices[5].values.iter().map(|&(_, n, p)| (n, p)).collect();
