@@ -328,19 +328,16 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         return outside("higher-order errors above the extreme level: outside the grid".into());
     };
     let (la, lg) = (level_at_most(s, false), level_at_most(s, true));
-    // A figure below tactical is read at tactical, with its spread.
-    let below_tactical = if la.is_none() || lg.is_none() {
-        BELOW_TACTICAL
-    } else {
-        Spread::NONE
-    };
-    if (ha, hg) == (0, 0) {
-        return lookup_at_levels(table, s, 0, 0, below_tactical);
-    }
-    let above = lookup_at_levels(table, s, ha, hg, Spread::NONE);
-    if (la, lg) == (Some(ha), Some(hg)) || above.confidence != Confidence::Confident || above.pass {
+    // A sensor whose figures fall below tactical is read at tactical, with
+    // that rule's spread.
+    let spread_if = |below: bool| if below { BELOW_TACTICAL } else { Spread::NONE };
+    let above_spread = spread_if((ha == 0 && la.is_none()) || (hg == 0 && lg.is_none()));
+    let above = lookup_at_levels(table, s, ha, hg, above_spread);
+    if (la, lg) == (Some(ha), Some(hg)) || (ha, hg) == (0, 0) || above.confidence != Confidence::Confident || above.pass
+    {
         return above;
     }
+    let below_tactical = spread_if(la.is_none() || lg.is_none());
     let (la, lg) = (la.unwrap_or(0), lg.unwrap_or(0));
     let below = lookup_at_levels(table, s, la, lg, below_tactical);
     if below.confidence == Confidence::Confident && !below.pass {
@@ -387,9 +384,18 @@ pub fn level_at_most(s: &ErrorSds, gyro: bool) -> Option<usize> {
 
 /// The table's answer at `s` with the higher-order errors read at levels
 /// `la` (accel) and `lg` (gyro), the true score within `spread` of the
-/// one read (and of the other edge rules it applies).
+/// one read (and of the other edge rules it applies). A grid of one's own
+/// may hold only some levels: a level it lacks is outside it.
 fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: Spread) -> TableAnswer {
     let grid = &table.spec.grid;
+    let position = |k: usize, level: usize| grid.axes[k].values.iter().position(|&v| v == level as f64);
+    let (Some(la), Some(lg)) = (position(0, la), position(1, lg)) else {
+        return outside(format!(
+            "the table holds no {} / {} higher-order level",
+            Level::ALL[la].name(),
+            Level::ALL[lg].name()
+        ));
+    };
     // The table's quantization is the method's fixed one (method.md §1).
     use crate::mc::point::{ACCEL_QUANT, GYRO_QUANT};
     let mut spread = spread;

@@ -412,6 +412,82 @@ mod lookup {
     }
 
     #[test]
+    fn between_levels_a_pass_above_or_a_fail_below_decides() {
+        // A stand-in whose score triples with each accel level: 0.5 at
+        // tactical, 1.5 at low (pass), 4.5 at medium, 13.5 at high (fail).
+        let axis = |i: usize, v: &[f64]| Axis {
+            name: AXIS_NAMES[i],
+            values: v.to_vec(),
+        };
+        let spec_on = |levels: &[f64]| TableSpec {
+            grid: Grid {
+                axes: [
+                    axis(0, levels),
+                    axis(1, &[0.0]),
+                    axis(2, &[100.0]),
+                    axis(3, &[0.01]),
+                    axis(4, &[1.0]),
+                    axis(5, &[10.0, 100.0]),
+                ],
+            },
+            ..small()
+        };
+        let built = |spec: &TableSpec, name: &str| {
+            let p = tmp(name);
+            let compute = |i: usize, _g: f64| Row {
+                index: i,
+                score: 0.5 * 3f64.powf(spec.grid.values(i)[0]),
+                score_se: Some(0.05),
+                exceed_fraction: 0.0,
+                worst_state: "ba_z",
+                diverged_runs: 0,
+            };
+            build(spec, &p, false, None, &compute, &|_, _, _| {}).unwrap();
+            Table::new(
+                spec.clone(),
+                parse_table(&std::fs::read_to_string(&p).unwrap(), &p, spec).unwrap(),
+            )
+        };
+        let spec = spec_on(&[0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        let t = built(&spec, "levels.tsv");
+        let at = |sf: f64, cross: f64| {
+            let mut s = sds(1.0, 10.0, 100.0, Level::Tactical);
+            s.accel_ho.scale_factor = sf;
+            s.accel_ho.cross_axis = cross;
+            lookup(&t, &s)
+        };
+        // On the low level: 1.5, a confident pass.
+        let low = at(0.005, 0.0025);
+        assert!(low.pass && low.confidence == Confidence::Confident, "{low:?}");
+        // Between low and medium: medium fails, low passes: marginal.
+        let mid = at(0.007, 0.003);
+        assert!(
+            matches!(&mid.confidence, Confidence::Marginal(w) if w.contains("between levels")),
+            "{mid:?}"
+        );
+        // Between medium and high: both fail, a confident fail at high's 13.5.
+        let hi = at(0.015, 0.006);
+        assert!(
+            !hi.pass && hi.confidence == Confidence::Confident && (hi.score - 13.5).abs() < 1e-9,
+            "{hi:?}"
+        );
+        // Below tactical: read at tactical (0.5) with the rule's spread,
+        // 0.5 x 1.72 x 1.15 < 2: a confident pass.
+        let below = at(0.0003, 0.0001);
+        assert!(below.pass && below.confidence == Confidence::Confident, "{below:?}");
+        // A grid without the medium level: a sensor on it is outside.
+        let gap = spec_on(&[0.0, 1.0, 3.0, 4.0, 5.0]);
+        let t = built(&gap, "levels-gap.tsv");
+        let mut s = sds(1.0, 10.0, 100.0, Level::Medium);
+        s.gyro_ho = Level::Tactical.gyro();
+        let a = lookup(&t, &s);
+        assert!(
+            matches!(&a.confidence, Confidence::Marginal(w) if w.contains("holds no medium")),
+            "{a:?}"
+        );
+    }
+
+    #[test]
     fn higher_order_figures_go_to_the_least_level_that_covers_them() {
         let mut s = sds(1.0, 10.0, 100.0, Level::Tactical);
         assert_eq!(level_at_least(&s, false), Some(0));
