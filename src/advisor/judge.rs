@@ -191,6 +191,8 @@ pub struct MonteCarloJudge {
     pub on_point: Option<Box<dyn Fn() + Sync>>,
     /// Verdicts already simulated.
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, Judgement>>,
+    /// Points simulated so far (the memo's answers not counted).
+    pub simulated: std::sync::atomic::AtomicU64,
 }
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
@@ -245,6 +247,7 @@ impl MonteCarloJudge {
             tuning,
             on_point: None,
             memo: Default::default(),
+            simulated: Default::default(),
         }
     }
 }
@@ -274,6 +277,7 @@ impl Judge for MonteCarloJudge {
                 seed: self.seed,
             },
         );
+        self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         if let Some(f) = &self.on_point {
             f();
         }

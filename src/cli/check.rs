@@ -268,6 +268,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         profiles: names.iter().map(|n| n.to_string()).collect(),
         tuning,
         scope,
+        simulated: judge.simulated.load(std::sync::atomic::Ordering::Relaxed),
     };
     match args.format {
         ReportFormat::Table => print!("{}", table_report(&reports, &info)),

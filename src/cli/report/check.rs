@@ -31,6 +31,8 @@ pub struct RunInfo {
     pub profiles: Vec<String>,
     pub tuning: BiasPsdTuning,
     pub scope: Scope,
+    /// Points simulated by a fresh Monte Carlo for this report.
+    pub simulated: u64,
 }
 
 impl RunInfo {
@@ -695,6 +697,9 @@ struct JsonRun {
     version: &'static str,
     mode: &'static str,
     method: String,
+    /// Points simulated by a fresh Monte Carlo for this report (0 when
+    /// the tables answered everything).
+    monte_carlo_points: u64,
     runs: usize,
     seed: u64,
     profiles: Vec<String>,
@@ -738,6 +743,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             version: env!("CARGO_PKG_VERSION"),
             mode: info.mode,
             method: info.method.clone(),
+            monte_carlo_points: info.simulated,
             runs: info.runs,
             seed: info.seed,
             profiles: info.profiles.clone(),
