@@ -27,6 +27,15 @@ pub fn fmt_g(x: f64) -> String {
     }
 }
 
+/// `s` cut to at most `n` characters, with "..." where cut (for echoing
+/// a bad line in a message).
+pub fn clip(s: &str, n: usize) -> String {
+    match s.char_indices().nth(n) {
+        Some((i, _)) => format!("{}...", &s[..i]),
+        None => s.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::fmt_g;
@@ -47,14 +56,5 @@ mod tests {
         assert_eq!(fmt_g(4.686148135273915e-06), "4.686148135273915e-06");
         assert_eq!(fmt_g(0.5), "0.5");
         assert_eq!(fmt_g(-0.0), "-0");
-    }
-}
-
-/// `s` cut to at most `n` characters, with "..." where cut (for echoing
-/// a bad line in a message).
-pub fn clip(s: &str, n: usize) -> String {
-    match s.char_indices().nth(n) {
-        Some((i, _)) => format!("{}...", &s[..i]),
-        None => s.to_string(),
     }
 }

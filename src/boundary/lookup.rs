@@ -53,6 +53,9 @@ pub struct Table {
     rows: Rows,
 }
 
+/// The line offsets of a point's rungs, and the rungs once parsed.
+type LazyLadder = (Vec<usize>, OnceLock<Vec<(f64, Row)>>);
+
 #[derive(Debug)]
 enum Rows {
     Parsed {
@@ -66,7 +69,7 @@ enum Rows {
         at: Vec<usize>,
         rows: Vec<OnceLock<Option<Row>>>,
         /// Line offsets of the rungs above each refined point.
-        ladder_at: BTreeMap<usize, (Vec<usize>, OnceLock<Vec<(f64, Row)>>)>,
+        ladder_at: BTreeMap<usize, LazyLadder>,
     },
 }
 
@@ -101,7 +104,7 @@ impl Table {
         for &(i, off) in &file.point_lines {
             at[i] = off;
         }
-        let mut ladder_at: BTreeMap<usize, (Vec<usize>, OnceLock<Vec<(f64, Row)>>)> = BTreeMap::new();
+        let mut ladder_at: BTreeMap<usize, LazyLadder> = BTreeMap::new();
         for &(lower, off) in &file.refine_lines {
             ladder_at.entry(lower).or_default().0.push(off);
         }

@@ -554,10 +554,11 @@ fn check_answers_from_a_table_where_it_is_sure() {
         (&r["method"], r["surviving_score"].as_f64()),
         (&serde_json::json!("table"), Some(row.score))
     );
-    for (extra, why) in [(
-        vec!["--mode", "table", "--table", "boundary/car.tsv", "--runs", "20"],
-        "100 runs, seed 1",
-    )] {
+    // The tables hold the defaults only: other runs or seeds are refused.
+    for (extra, why) in [
+        (vec!["--mode", "table", "--runs", "20"], "100 runs, seed 1"),
+        (vec!["--mode", "table", "--seed", "2"], "100 runs, seed 1"),
+    ] {
         let out = run(&[&base[..], &extra[..]].concat());
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
