@@ -75,6 +75,7 @@ pub fn build(
     let todo: Vec<usize> = shard_indices(spec.grid.len(), shard).collect();
     let mut have = vec![false; spec.grid.len()];
     let mut sorted = true;
+    let mut last_index = None;
     if out.exists() {
         if !resume {
             return Err(Error::new(
@@ -109,10 +110,11 @@ pub fn build(
             }
         }
         sorted = t.rows.windows(2).all(|w| w[0].index < w[1].index);
-        if t.refining && (!sorted || t.rows.len() < spec.grid.len()) {
+        last_index = t.rows.last().map(|r| r.index);
+        if t.refining && t.rows.len() < spec.grid.len() {
             return Err(Error::new(
                 out,
-                "has a refinement section but not every point, in order: not a file this build writes",
+                "has a refinement section but not every point: not a file this build writes",
             ));
         }
         // Drop a partial last line left by a kill.
@@ -146,7 +148,10 @@ pub fn build(
         progress(Stage::Points, done, total);
     }
     drop(file);
-    if !sorted {
+    // Points appended before the last one already there (a file with gaps)
+    // leave it out of order too.
+    let appended_below = matches!((missing.first(), last_index), (Some(&m), Some(l)) if m < l);
+    if !sorted || appended_below {
         rewrite_in_order(spec, out, shard)?;
     }
     let refined = match shard {
@@ -158,8 +163,9 @@ pub fn build(
     Ok(missing.len() + refined)
 }
 
-/// Rewrite `out` with its rows in index order: a new file beside it,
-/// renamed over it (a kill leaves the old file or the new, never half).
+/// Rewrite `out` with its point rows in index order, its refinement
+/// section (if any) kept as it is: a new file beside it, renamed over it
+/// (a kill leaves the old file or the new, never half).
 fn rewrite_in_order(spec: &TableSpec, out: &Path, shard: Option<(usize, usize)>) -> Result<()> {
     let mut t = read_table(out, spec)?;
     t.rows.sort_by_key(|r| r.index);
@@ -167,6 +173,17 @@ fn rewrite_in_order(spec: &TableSpec, out: &Path, shard: Option<(usize, usize)>)
     for r in &t.rows {
         text.push_str(&r.line(&spec.grid));
         text.push('\n');
+    }
+    if t.refining {
+        text.push_str(&format!(
+            "{}\n{}\n",
+            super::table::REFINE_NOTE,
+            super::table::REFINE_COLUMNS.join("\t")
+        ));
+        for r in &t.refined {
+            text.push_str(&r.line());
+            text.push('\n');
+        }
     }
     replace_file(out, &text)
 }

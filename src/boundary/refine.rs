@@ -27,8 +27,8 @@ pub enum Stage {
 
 /// The lower points of the brackets to refine: where a point and its
 /// neighbour up the gyro-bias axis disagree and a rung lies between them.
-/// `rows` holds every point, in index order.
-pub fn brackets(spec: &TableSpec, rows: &[Row]) -> Vec<usize> {
+/// `rows` holds every point, by index (`rows[i].index == i`).
+pub fn brackets(spec: &TableSpec, rows: &[&Row]) -> Vec<usize> {
     let n = spec.grid.axes[5].values.len();
     (0..rows.len())
         .filter(|&i| i % n + 1 < n && rows[i].pass() != rows[i + 1].pass() && spec.grid.ladder_steps(i) > 0)
@@ -85,7 +85,15 @@ pub(super) fn refine(
     if !t.refining {
         append_line(&mut file, &format!("{REFINE_NOTE}\n{}", REFINE_COLUMNS.join("\t")), out)?;
     }
-    let todo = brackets(spec, &t.rows);
+    // Every point by its index, whatever order the file holds them in.
+    let mut by_index: Vec<Option<&Row>> = vec![None; spec.grid.len()];
+    for r in &t.rows {
+        by_index[r.index] = Some(r);
+    }
+    let Some(rows) = by_index.into_iter().collect::<Option<Vec<&Row>>>() else {
+        return Err(Error::new(out, "lacks a point: refinement needs them all"));
+    };
+    let todo = brackets(spec, &rows);
     let mut found: std::collections::BTreeMap<(usize, u32), (usize, RefineRow)> = Default::default();
     for (k, r) in t.refined.iter().enumerate() {
         if found.insert((r.row.index, r.step), (k, r.clone())).is_some() {
@@ -99,7 +107,7 @@ pub(super) fn refine(
     let mut computed = 0;
     for (n, &lower) in todo.iter().enumerate() {
         let steps = spec.grid.ladder_steps(lower);
-        bisect(steps, t.rows[lower].pass(), &mut |step| {
+        bisect(steps, rows[lower].pass(), &mut |step| {
             if let Some((_, r)) = found.remove(&(lower, step)) {
                 let pass = r.row.pass();
                 used.push(r);

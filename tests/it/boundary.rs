@@ -89,6 +89,26 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
         build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), want, "cut at byte {cut}");
     }
+    // A file with gaps (rows in order, some missing, as a table carried
+    // over to a larger grid has): the missing points are appended and the
+    // file is rewritten in order, the same bytes.
+    let points_end = text.find(imucheck::boundary::table::REFINE_NOTE).unwrap();
+    let gappy: String = text[..points_end]
+        .lines()
+        .filter(|l| !(l.starts_with("7\t") || l.starts_with("30\t")))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&p, gappy).unwrap();
+    build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    assert_eq!(std::fs::read(&p).unwrap(), want, "gaps filled");
+    // A whole file whose points are out of order (refinement and all) is
+    // put in order, its rungs kept.
+    let mut lines: Vec<&str> = text[..points_end].lines().collect();
+    let first_row = lines.iter().position(|l| l.starts_with("0\t")).unwrap();
+    lines.swap(first_row, first_row + 5);
+    std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..]).unwrap();
+    let n = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    assert_eq!((n, std::fs::read(&p).unwrap()), (0, want.clone()), "put in order");
     // Without --resume an existing file is refused.
     let e = build(&spec, &p, false, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.message.contains("--resume"), "{e}");
