@@ -2,6 +2,7 @@
 //! implementation. The precomputed boundary table will implement the same
 //! trait, so the searches in [`super::search`] work on either.
 
+use super::search::Parameter;
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
 
@@ -85,6 +86,20 @@ impl Judge for TableJudge<'_> {
     fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         self.best_guess(profile, sds)
     }
+
+    /// The table's edge: a margin is sought only as far as the table
+    /// answers. A sensor past the edge already is searched by the fallback
+    /// (a fresh Monte Carlo) where there is one; without one its margin is
+    /// "at least as it is".
+    fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
+        let table = self.tables.iter().find(|t| t.spec.profile == profile)?;
+        let k = crate::boundary::lookup::headroom(table, sds, param)?;
+        match (k >= 1.0, self.fallback) {
+            (true, _) => Some(k),
+            (false, Some(_)) => None,
+            (false, None) => Some(1.0),
+        }
+    }
 }
 
 impl TableJudge<'_> {
@@ -141,6 +156,12 @@ pub trait Judge: Sync {
     /// [`Judge::judge`].
     fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         self.judge(profile, sds)
+    }
+    /// How far up a margin search of `param` at `sds` may go on
+    /// `profile` (a multiplier), where the judge answers searches only up
+    /// to a bound (a table's edge); None: no bound of its own.
+    fn search_ceiling(&self, _profile: &str, _sds: &ErrorSds, _param: Parameter) -> Option<f64> {
+        None
     }
 }
 

@@ -171,10 +171,42 @@ pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> boo
     profiles.iter().all(|p| judge.search(p, sds).pass)
 }
 
+/// Why a margin search stopped short: the multiplier it reached is a
+/// lower bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cap {
+    /// [`MAX_MARGIN`]: the search goes no further.
+    SearchLimit,
+    /// The boundary table's edge (`--mode fresh` searches past it).
+    TableEdge,
+}
+
+impl Cap {
+    pub fn name(self) -> &'static str {
+        match self {
+            Cap::SearchLimit => "search limit",
+            Cap::TableEdge => "table edge",
+        }
+    }
+}
+
+/// How far up a margin search of `param` at `sds` goes: [`MAX_MARGIN`], or
+/// less where the judge answers searches only up to a bound on some
+/// profile (the table's edge), and which of the two binds.
+pub fn margin_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+    profiles
+        .iter()
+        .filter_map(|p| judge.search_ceiling(p, sds, param))
+        .fold((MAX_MARGIN, Cap::SearchLimit), |(k, cap), c| {
+            if c < k { (c, Cap::TableEdge) } else { (k, cap) }
+        })
+}
+
 /// The largest multiplier k of `param` (others unchanged) for which the
 /// point passes every profile in `profiles`, to [`RESOLUTION`]: below 1 for
 /// a failing point (None if even [`MIN_FACTOR`] fails), above 1 for a
-/// passing one (capped at [`MAX_MARGIN`]).
+/// passing one (capped at [`margin_ceiling`]: a result equal to it is a
+/// lower bound).
 pub fn limit_factor(
     judge: &dyn Judge,
     profiles: &[String],
@@ -184,15 +216,19 @@ pub fn limit_factor(
 ) -> Option<f64> {
     let ok = |k: f64| passes_all(judge, profiles, &param.scaled(sds, k));
     let (mut lo, mut hi) = if passes_now {
-        // Grow until it fails.
-        let mut k = 1.0;
+        // Grow until it fails, or reaches the ceiling passing.
+        let (ceiling, _) = margin_ceiling(judge, profiles, sds, param);
+        let mut k: f64 = 1.0;
         loop {
-            let next = k * 10.0;
-            if next > MAX_MARGIN {
-                return Some(MAX_MARGIN);
+            let next = (k * 10.0).min(ceiling);
+            if next <= k {
+                return Some(k);
             }
             if !ok(next) {
                 break (k, next);
+            }
+            if next == ceiling {
+                return Some(ceiling);
             }
             k = next;
         }
@@ -274,8 +310,9 @@ pub struct Advice {
     pub limit: Option<f64>,
     /// current / limit (> 1: reduce by this factor; < 1: margin).
     pub factor: Option<f64>,
-    /// Whether the limit is a lower bound (margin search capped).
-    pub capped: bool,
+    /// Whether the limit is a lower bound (margin search capped), and
+    /// where it stopped.
+    pub capped: Option<Cap>,
     /// For a higher-order limit of a failing sensor: which of its errors
     /// binds ("scale factor", "cross-axis" or both), so the right fixture
     /// is asked for.
@@ -324,12 +361,13 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
             let k = limit_factor(judge, profiles, sds, p, passes_now);
+            let (ceiling, cap) = margin_ceiling(judge, profiles, sds, p);
             Advice {
                 parameter: p,
                 current,
                 limit: k.map(|k| current * k),
                 factor: k.map(|k| 1.0 / k),
-                capped: k == Some(MAX_MARGIN),
+                capped: (passes_now && k == Some(ceiling)).then_some(cap),
                 binding: match k {
                     Some(k) if !passes_now => binding_component(judge, profiles, sds, p, k),
                     _ => None,

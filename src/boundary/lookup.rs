@@ -14,7 +14,8 @@
 //!   marginal (the levels are up to 10x apart); above the extreme level a
 //!   sensor is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
-//!   parts and most arrays) is read at the least; a quantization finer
+//!   parts and most arrays) is read at the least, and so is a bias below
+//!   the least (0.1 mg, 0.1 deg/h; tactical arrays, deep pre-calibration); a quantization finer
 //!   than the table's (an array's is smaller by sqrt(N)) at the table's; a
 //!   higher-order figure below tactical at tactical. Each rule carries the
 //!   range by which the true score may differ from the one read
@@ -250,6 +251,14 @@ pub const LOW_ACCEL_NOISE: Spread = Spread { lo: 0.97, hi: 1.10 };
 pub const LOW_GYRO_NOISE: Spread = Spread { lo: 0.99, hi: 1.06 };
 /// A quantization finer than the table's (an array's), read at the table's.
 pub const FINER_QUANT: Spread = Spread { lo: 0.985, hi: 1.013 };
+/// Accelerometer bias below the grid's least (0.1 mg), read at the least:
+/// the score rises by up to 1.29x as the bias shrinks (measured 0.988 to
+/// 1.293 at 80 points; the filter's bias uncertainty, which follows the
+/// SD, shrinks with it), and is flat below an eighth of the least.
+pub const LOW_ACCEL_BIAS: Spread = Spread { lo: 0.98, hi: 1.32 };
+/// Gyro bias below the grid's least (0.1 deg/h), read at the least
+/// (measured 0.986 to 1.005).
+pub const LOW_GYRO_BIAS: Spread = Spread { lo: 0.98, hi: 1.01 };
 /// Higher-order errors below the tactical level, read at tactical: at the
 /// least biases the score falls by up to 2.6x with them, and elsewhere it
 /// can rise by up to 1.7x (the filter, tuned for smaller errors, trusts
@@ -358,6 +367,45 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     }
 }
 
+/// How far `param` may be multiplied at `s` before the sensor leaves the
+/// table's grid upward (its top noise or bias, its highest higher-order
+/// level): the edge of what the table can answer. None where the
+/// parameter is zero (no edge to reach). Below 1 where the sensor is past
+/// the edge already.
+pub fn headroom(table: &Table, s: &ErrorSds, param: crate::advisor::Parameter) -> Option<f64> {
+    use crate::advisor::Parameter as P;
+    let grid = &table.spec.grid;
+    let top = |axis: usize| grid.axes[axis].values[grid.axes[axis].values.len() - 1];
+    let x = place(s);
+    let level = |axis: usize| Level::ALL[top(axis) as usize];
+    let ratio = |edge: f64, now: f64| (now > 0.0).then(|| edge / now);
+    let min = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    match param {
+        P::AccelNoise => ratio(top(2), x[0]),
+        P::GyroNoise => ratio(top(3), x[1]),
+        P::AccelBias => ratio(top(4), x[2]),
+        P::GyroBias => ratio(top(5), x[3]),
+        P::AccelHigherOrder => {
+            let a = level(0).accel();
+            min(
+                ratio(a.scale_factor, s.accel_ho.scale_factor),
+                ratio(a.cross_axis, s.accel_ho.cross_axis),
+            )
+        }
+        P::GyroHigherOrder => {
+            let g = level(1).gyro();
+            min(
+                ratio(g.scale_factor, s.gyro_ho.scale_factor),
+                ratio(g.cross_axis, s.gyro_ho.cross_axis),
+            )
+        }
+        P::GyroGSensitivity => ratio(level(1).gyro().g_sensitivity, s.gyro_ho.g_sensitivity),
+    }
+}
+
 /// An answer with no score, marginal for `why`.
 fn outside(why: String) -> TableAnswer {
     TableAnswer {
@@ -409,7 +457,12 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         spread = spread.and(FINER_QUANT);
     }
     let mut x = place(s);
-    for (k, rule) in [(0, LOW_ACCEL_NOISE), (1, LOW_GYRO_NOISE)] {
+    for (k, rule) in [
+        (0, LOW_ACCEL_NOISE),
+        (1, LOW_GYRO_NOISE),
+        (2, LOW_ACCEL_BIAS),
+        (3, LOW_GYRO_BIAS),
+    ] {
         let least = grid.axes[k + 2].values[0];
         if x[k] < least * (1.0 - 1e-9) {
             x[k] = least;

@@ -423,12 +423,63 @@ mod lookup {
             matches!(&out.confidence, Confidence::Marginal(w) if w.contains("outside")),
             "{out:?}"
         );
+        // A bias below the grid's least (1 mg, 10 deg/h here) is read at the
+        // least: 0.1 mg at 100 deg/h scores 1.3 as at 1 mg, and 1.3 x 1.32
+        // (the low accel-bias rule's spread) x 1.15 = 1.97 < 2: a confident
+        // pass; at 1000 deg/h (1.7) the spread reaches past 2: marginal.
+        // (On a table with point 0, which this one lacks.)
+        let t = table(&spec, "lookup_low_bias.tsv", |_| true);
+        let b13 = lookup(&t, &sds(0.1, 100.0, 100.0, Level::Tactical));
+        assert!(
+            (b13.score - 1.3).abs() < 1e-12 && b13.pass && b13.confidence == Confidence::Confident,
+            "{b13:?}"
+        );
+        let b17 = lookup(&t, &sds(0.1, 1000.0, 100.0, Level::Tactical));
+        assert!(
+            matches!(&b17.confidence, Confidence::Marginal(w) if w.contains("0.98-1.32x")),
+            "{b17:?}"
+        );
+        let g1 = lookup(&t, &sds(10.0, 1.0, 100.0, Level::Tactical));
+        assert!(
+            (g1.score - 1.0).abs() < 1e-12 && g1.confidence == Confidence::Confident,
+            "1 deg/h read at 10: {g1:?}"
+        );
         // A corner not computed yet (point 0): marginal, said so.
+        let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
         let missing = lookup(&t, &sds(1.0, 10.0, 100.0, Level::Tactical));
         assert!(
             matches!(&missing.confidence, Confidence::Marginal(w) if w.contains("not computed")),
             "{missing:?}"
         );
+    }
+
+    #[test]
+    fn a_margin_from_the_table_stops_at_its_edge_and_says_so() {
+        // The stand-in ignores noise and passes while 0.5 + 0.4 lg g + 0.1
+        // lg a <= 2 and g <= 5000 deg/h. At 1 mg, 10 deg/h, 100 ug/rtHz:
+        // the accel noise and bias margins reach the grid's top (500
+        // ug/rtHz, 100 mg) passing, so they are lower bounds, capped at the
+        // table's edge (5x, 100x); the gyro bias margin is found inside
+        // (the divergence at 5000 deg/h, located to a 10 % rung: 500x, to
+        // the 10 % resolution of the search).
+        use imucheck::advisor::{Cap, Parameter, TableJudge, advise};
+        let spec = small();
+        let t = table(&spec, "lookup_margins.tsv", |_| true);
+        let judge = TableJudge {
+            tables: vec![t],
+            fallback: None,
+        };
+        let s = sds(1.0, 10.0, 100.0, Level::Tactical);
+        let advice = advise(&judge, &["car".into()], &s, true);
+        let of = |p: Parameter| advice.iter().find(|a| a.parameter == p).unwrap();
+        for (p, k) in [(Parameter::AccelNoise, 5.0), (Parameter::AccelBias, 100.0)] {
+            let a = of(p);
+            assert_eq!(a.capped, Some(Cap::TableEdge), "{a:?}");
+            assert!((1.0 / a.factor.unwrap() - k).abs() < 1e-9 * k, "{a:?}");
+        }
+        let gyro = of(Parameter::GyroBias);
+        let k = 1.0 / gyro.factor.unwrap();
+        assert!(gyro.capped.is_none() && (500.0 / 1.21..=500.0).contains(&k), "{gyro:?}");
     }
 
     #[test]

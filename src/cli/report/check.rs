@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use super::{JsonFilter, finite, g, g3, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
-use crate::advisor::{Advice, Judgement, PLAN_SCORE, Parameter, PlanStep, Scope, SensorReport};
+use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, Parameter, PlanStep, Scope, SensorReport};
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
 
@@ -241,10 +241,17 @@ fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
             current,
             format!(
                 "{}{}",
-                if a.capped { ">= " } else { "" },
+                if a.capped.is_some() { ">= " } else { "" },
                 limit_text(a.parameter, per_sensor(l, r.array), sheet)
             ),
-            format!("could be {}x worse", g(sig2_down(1.0 / f))),
+            match a.capped {
+                None => format!("could be {}x worse", g(sig2_down(1.0 / f))),
+                Some(Cap::SearchLimit) => format!("could be at least {}x worse", g(sig2_down(1.0 / f))),
+                Some(Cap::TableEdge) => format!(
+                    "could be at least {}x worse (the table's edge; --mode fresh looks further)",
+                    g(sig2_down(1.0 / f))
+                ),
+            },
         ),
         (Some(l), Some(f)) => (
             current,
@@ -608,6 +615,9 @@ struct JsonAdvice {
     sufficient: bool,
     /// For a passing sensor the limit is a margin; `capped` means at least.
     capped: bool,
+    /// Where a capped margin search stopped: "search limit" (1000x) or
+    /// "table edge" (the boundary table's grid ends there).
+    capped_by: Option<&'static str>,
     /// For a higher-order limit: which of its errors binds.
     binding: Option<&'static str>,
     how: &'static str,
@@ -729,7 +739,8 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
         current_as_written: clean(to_written(per_sensor(a.current, r.array))),
         limit_as_written: a.limit.map(|l| sig2_down(to_written(per_sensor(l, r.array)))),
         sufficient: a.limit.is_some(),
-        capped: a.capped,
+        capped: a.capped.is_some(),
+        capped_by: a.capped.map(Cap::name),
         binding: a.binding,
         how: a.parameter.how(),
     }
