@@ -5,7 +5,9 @@
 //! Multisensor Integrated Navigation Systems*, 2nd ed. (2013), and his
 //! MATLAB reference code, step for step; the method is that of Martin,
 //! Groves & Newman, "In-run calibration limits of inertial sensors",
-//! NAVIGATION 63(2), 2016 (see `../shared/method.md`).
+//! NAVIGATION 63(2), 2016. `docs/method.md` is the method as implemented
+//! (the code cites it as `method.md §N`, the book as `Groves (N.NN)`);
+//! `docs/interface.md` the command-line, file and JSON contracts.
 //!
 //! Conventions: SI units inside (rad, m, s); quantities named in Groves'
 //! notation (`c_b_e` body-to-ECEF, `v_eb_e` velocity of b w.r.t. e resolved

@@ -1,5 +1,5 @@
 //! Physical quantities as users type them: a number followed by a unit,
-//! written the way datasheets write it (`../shared/interface.md`,
+//! written the way datasheets write it (docs/interface.md,
 //! "Quantities with units"). Converted once, here, to SI.
 //!
 //! A unit is read as an expression, not looked up as a whole: words from

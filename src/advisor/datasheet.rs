@@ -1,4 +1,4 @@
-//! The datasheet file (`../shared/interface.md`, "The datasheet file"): an
+//! The datasheet file (docs/interface.md, "The datasheet file"): an
 //! IMU described as its datasheet prints it, values with units, converted
 //! here (once) to the SDs of a Monte Carlo point.
 //!
@@ -78,7 +78,7 @@ impl Grade {
     /// a missing figure is also judged at.
     /// - consumer: 0.5 % scale factor and 1 % cross-axis for both sensors,
     ///   0.1 deg/s/g: the typical figures printed by the consumer parts of
-    ///   `../shared/datasheets.md` (ICM-20948 and ICM-42688-P sensitivity
+    ///   shipped datasheets (`datasheets/`; ICM-20948 and ICM-42688-P sensitivity
     ///   tolerance ±0.5 %, LSM6DSOX ±0.5 % to MPU-6050 ±2 % cross-axis,
     ///   MPU-6050 family 0.1 º/s/g);
     /// - industrial: the study's "low" level (method.md §3);
@@ -796,10 +796,10 @@ impl Datasheet {
             .iter()
             .map(|m| {
                 if m.typical == m.favourable {
-                    format!("{} not given: assumed {} (tactical grade, method.md §3)", m.field, m.favourable_text)
+                    format!("{} not given: assumed {} (tactical grade, docs/method.md §3)", m.field, m.favourable_text)
                 } else {
                     format!(
-                        "{} not given: judged at {} (tactical grade, the most favourable, method.md §3) and at {} (typical {} grade)",
+                        "{} not given: judged at {} (tactical grade, the most favourable, docs/method.md §3) and at {} (typical {} grade)",
                         m.field,
                         m.favourable_text,
                         m.typical_text,

@@ -83,6 +83,9 @@ impl Judge for TableJudge<'_> {
         }
     }
 
+    /// A search step: the table's best guess (its interpolated score,
+    /// sure or not), so that a search costs milliseconds; the fallback
+    /// only where the table has no score.
     fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         self.best_guess(profile, sds)
     }

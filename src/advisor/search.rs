@@ -452,20 +452,21 @@ pub fn plan_point(sds: &ErrorSds, plan: &[PlanStep]) -> ErrorSds {
 pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
     let score = |k: &[f64; NC]| worst_score(judge, profiles, &scaled_all(sds, k));
     let ok = |k: &[f64; NC]| score(k) <= PLAN_SCORE;
-    // Common factor c: largest with ok([c; 4]), to RESOLUTION.
-    let (mut lo, mut hi) = (MIN_FACTOR, 1.0);
-    if !ok(&[lo; NC]) {
-        return None;
-    }
-    let mut probe = 0.1;
-    while probe > MIN_FACTOR {
+    // Common factor c: the largest of 0.1, 0.01, ... [`MIN_FACTOR`] that
+    // passes, then bisected to RESOLUTION. Not "smallest first": passing
+    // is not monotone in c at the smallest biases (the filter's bias
+    // random walks shrink with them), so 1e-4 may fail where 0.01 passes.
+    let mut hi = 1.0;
+    let mut lo = None;
+    for e in 1..=(-MIN_FACTOR.log10()).round() as i32 {
+        let probe = 10f64.powi(-e);
         if ok(&[probe; NC]) {
-            lo = probe;
+            lo = Some(probe);
             break;
         }
         hi = probe;
-        probe /= 10.0;
     }
+    let mut lo = lo?;
     while hi / lo > RESOLUTION {
         let mid = (lo * hi).sqrt();
         if ok(&[mid; NC]) { lo = mid } else { hi = mid }

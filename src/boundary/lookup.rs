@@ -11,8 +11,10 @@
 //!   cross-axis, g-sensitivity) is at least the sensor's, and a pass there
 //!   is a pass; a fail there counts only if the greatest level whose
 //!   figures are all at most the sensor's fails too, else the answer is
-//!   marginal (the levels are up to 10x apart); above the extreme level a
-//!   sensor is outside the grid;
+//!   marginal (the levels are up to 10x apart), its score then the best
+//!   guess of [`level_position`]: the score blended between the levels
+//!   around the mean of the figures' places on the level ladder; above
+//!   the extreme level a sensor is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
 //!   parts and most arrays) is read at the least, and so is a bias below
 //!   the least (0.1 mg, 0.1 deg/h; tactical arrays, deep pre-calibration); a quantization finer
@@ -355,6 +357,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     if below.confidence == Confidence::Confident && !below.pass {
         return above;
     }
+    let best = between_levels(table, s).unwrap_or_else(|| above.clone());
     TableAnswer {
         confidence: Confidence::Marginal(format!(
             "higher-order figures between levels: {} / {} fails, {} / {} does not",
@@ -363,8 +366,79 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
             Level::ALL[la].name(),
             Level::ALL[lg].name()
         )),
-        ..above
+        ..best
     }
+}
+
+/// A sensor's place on the level ladder of one sensor (accelerometer, or
+/// gyro with `gyro`): per figure, the level index it reaches, fractional
+/// between two levels (log scale), 0 at or below tactical; the mean over
+/// its figures. A best guess for a sensor whose figures sit at different
+/// levels (a g-sensitivity at "high" with scale factors at "low"): the
+/// confident answers keep the conservative rule of [`lookup`]. None above
+/// the extreme level.
+pub fn level_position(s: &ErrorSds, gyro: bool) -> Option<f64> {
+    let ladder = |f: fn(&Level) -> f64| Level::ALL.map(|l| f(&l));
+    let figures: Vec<(f64, [f64; 6])> = if gyro {
+        vec![
+            (s.gyro_ho.scale_factor, ladder(|l| l.gyro().scale_factor)),
+            (s.gyro_ho.cross_axis, ladder(|l| l.gyro().cross_axis)),
+            (s.gyro_ho.g_sensitivity, ladder(|l| l.gyro().g_sensitivity)),
+        ]
+    } else {
+        vec![
+            (s.accel_ho.scale_factor, ladder(|l| l.accel().scale_factor)),
+            (s.accel_ho.cross_axis, ladder(|l| l.accel().cross_axis)),
+        ]
+    };
+    let sum = figures.iter().try_fold(0.0f64, |sum, (x, l)| {
+        let i = l.iter().position(|&v| *x <= v * (1.0 + 1e-12))?;
+        let p = if i == 0 {
+            0.0
+        } else {
+            (i - 1) as f64 + ((x / l[i - 1]).ln() / (l[i] / l[i - 1]).ln()).clamp(0.0, 1.0)
+        };
+        Some(sum + p)
+    })?;
+    Some(sum / figures.len() as f64)
+}
+
+/// The table's best guess for a sensor between levels, for the searches
+/// and as the score of a marginal answer: the score interpolated in log
+/// space between the levels around its [`level_position`]s (bilinear over
+/// accelerometer and gyro levels). None where a corner has no score.
+fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer> {
+    let (pa, pg) = (level_position(s, false)?, level_position(s, true)?);
+    let (fa, fg) = (pa.floor() as usize, pg.floor() as usize);
+    let (ta, tg) = (pa - fa as f64, pg - fg as f64);
+    let mut log_score = 0.0;
+    let mut nearest: Option<(TableAnswer, f64)> = None;
+    for (da, wa) in [(0, 1.0 - ta), (1, ta)] {
+        for (dg, wg) in [(0, 1.0 - tg), (1, tg)] {
+            let w = wa * wg;
+            if w == 0.0 {
+                continue;
+            }
+            let a = lookup_at_levels(table, s, (fa + da).min(5), (fg + dg).min(5), Spread::NONE);
+            if !a.score.is_finite() {
+                return None;
+            }
+            log_score += w * a.score.ln();
+            if nearest.as_ref().is_none_or(|(_, nw)| w > *nw) {
+                nearest = Some((a, w));
+            }
+        }
+    }
+    let (near, w) = nearest?;
+    let score = log_score.exp();
+    // A dominant corner that fails only through diverged runs fails here.
+    let pass = score <= THRESHOLD && !(w > 0.5 && !near.pass && near.score <= THRESHOLD);
+    Some(TableAnswer {
+        pass,
+        score,
+        confidence: near.confidence,
+        worst_state: near.worst_state,
+    })
 }
 
 /// How far `param` may be multiplied at `s` before the sensor leaves the

@@ -1,6 +1,6 @@
 //! The `trace` scenario file: one deterministic run with fixed IMU errors,
-//! for checking the simulation against `../shared/oracle`
-//! (`../shared/interface.md`, "imucheck trace").
+//! for checking the simulation against Groves' reference outputs
+//! (docs/interface.md, "imucheck trace"; tests/oracle).
 //!
 //! Numbers are SI (rad, m, s); keys follow Groves' configuration names.
 //! `profile`, `mode` and `imu` are required. Within `imu`, an omitted

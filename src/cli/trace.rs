@@ -1,5 +1,6 @@
 //! `imucheck trace`: one deterministic run written as CSV files with the
-//! headers, units and row timing of `../shared/oracle` (interface.md).
+//! headers, units and row timing of Groves' reference outputs
+//! (docs/interface.md; a copy in tests/oracle).
 
 use std::fmt::Write as _;
 use std::path::Path;

@@ -536,6 +536,26 @@ mod lookup {
             matches!(&mid.confidence, Confidence::Marginal(w) if w.contains("between levels")),
             "{mid:?}"
         );
+        // Its score is the best guess: the mean of the figures' places on
+        // the level ladder (scale factor 1 + lg(1.4)/lg 2, cross-axis
+        // 1 + lg(1.2)/lg 2), the score blended in log space: 1.5 x 3^0.374.
+        let p = (1.0 + 1.4f64.log2() + 1.0 + 1.2f64.log2()) / 2.0;
+        let want = 1.5 * 3f64.powf(p - 1.0);
+        assert!(
+            (mid.score - want).abs() < 1e-9 && mid.pass == (want <= 2.0),
+            "{mid:?} vs {want}"
+        );
+        // Figures at different levels (scale factor at medium, cross-axis
+        // at low) sit at 1.5, as both at the middle in log space do.
+        let mixed = at(0.01, 0.0025);
+        let middle = at(0.005 * 2f64.sqrt(), 0.0025 * 2f64.sqrt());
+        let want = (1.5f64 * 4.5).sqrt();
+        for a in [&mixed, &middle] {
+            assert!(
+                (a.score - want).abs() < 1e-9 && !a.pass && matches!(a.confidence, Confidence::Marginal(_)),
+                "{a:?} vs {want}"
+            );
+        }
         // Between medium and high: both fail, a confident fail at high's 13.5.
         let hi = at(0.015, 0.006);
         assert!(

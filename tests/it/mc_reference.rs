@@ -23,7 +23,10 @@ pub fn sds(accel_bias_mg: f64, gyro_bias_dph: f64, accel: Level, gyro: Level) ->
 #[test]
 fn profile_2_points_match_the_independent_implementation() {
     use Level::*;
-    let prep = PreparedProfile::new("Profile_2", &profile("Profile_2.csv")).unwrap();
+    let Some(profile_2) = profile("Profile_2.csv") else {
+        return;
+    };
+    let prep = PreparedProfile::new("Profile_2", &profile_2).unwrap();
     assert_eq!(prep.filter_epochs(), 350);
     let table: [(f64, f64, Level, Level, bool, f64, &str); 10] = [
         (1.0, 10.0, Tactical, Tactical, true, 0.98, "bg_x"),

@@ -51,9 +51,14 @@ kf:
   vel_meas_sd: 0.1
 ";
 
-/// Scenario text for an oracle case.
-pub fn case_yaml(case: &str) -> String {
-    let profile = oracle::path("profiles/Profile_1.csv");
+/// Scenario text for an oracle case, on Groves' Profile_1 if it is there
+/// (None: the caller skips; [`oracle::profile_path`] has said so).
+pub fn case_yaml(case: &str) -> Option<String> {
+    oracle::profile_path("Profile_1.csv").map(|p| case_yaml_on(case, &p))
+}
+
+/// Scenario text for an oracle case on the profile file `profile`.
+pub fn case_yaml_on(case: &str, profile: &Path) -> String {
     let imu = match case {
         "a0" => "  accel_noise_root_psd: 0\n".to_string(),
         "aq" => format!("{IMU_T}  accel_quant_level: 1.0e-2\n  gyro_quant_level: 2.0e-4\n"),
@@ -104,9 +109,37 @@ fn read_abs(p: &Path) -> Csv {
 }
 
 /// Compare column `c` of two files: max |diff| and whether each row is
-/// within abs + rel*|oracle|.
+/// within abs + rel*|oracle|. Against the compact oracle (every 10th
+/// epoch of the long files) our rows at its times are compared.
 fn compare(ours: &Csv, theirs: &Csv, file: &str, tol: impl Fn(usize) -> (f64, f64)) -> Vec<(String, f64)> {
     assert_eq!(ours.header, theirs.header, "{file}: headers differ");
+    let ours = if ours.rows.len() > theirs.rows.len() && !oracle::is_full() {
+        let mut rows = ours.rows.iter().peekable();
+        let picked: Vec<Vec<f64>> = theirs
+            .rows
+            .iter()
+            .map(|b| {
+                while rows.peek().is_some_and(|a| a[0] < b[0] - 1e-9) {
+                    rows.next();
+                }
+                let a = rows
+                    .next()
+                    .unwrap_or_else(|| panic!("{file}: no row of ours at t = {}", b[0]));
+                assert!((a[0] - b[0]).abs() <= 1e-9, "{file}: no row of ours at t = {}", b[0]);
+                a.clone()
+            })
+            .collect();
+        Csv {
+            header: ours.header.clone(),
+            rows: picked,
+        }
+    } else {
+        Csv {
+            header: ours.header.clone(),
+            rows: ours.rows.clone(),
+        }
+    };
+    let ours = &ours;
     assert_eq!(ours.rows.len(), theirs.rows.len(), "{file}: row counts differ");
     let mut worst = Vec::new();
     for c in 0..theirs.header.len() {
@@ -149,8 +182,8 @@ fn profile_tol(c: usize) -> (f64, f64) {
     }
 }
 
-fn run_case(case: &str) -> Vec<(String, String, f64)> {
-    let yaml = case_yaml(case);
+fn run_case(case: &str) -> Option<Vec<(String, String, f64)>> {
+    let yaml = case_yaml(case)?;
     let scenario = Scenario::parse(&yaml, Path::new(&format!("{case}.yaml"))).unwrap();
     let profile = imucheck::motion::source::load_profile(&scenario.profile).unwrap();
     let truth = Truth::from_profile(&profile);
@@ -198,7 +231,7 @@ fn run_case(case: &str) -> Vec<(String, String, f64)> {
             report.push((ours.to_string(), col, d));
         }
     }
-    report
+    Some(report)
 }
 
 fn print_report(case: &str, report: &[(String, String, f64)]) {
@@ -230,40 +263,48 @@ fn print_report(case: &str, report: &[(String, String, f64)]) {
 
 #[test]
 fn case_a0_error_free_ins() {
-    let r = run_case("a0");
-    print_report("a0", &r);
+    if let Some(r) = run_case("a0") {
+        print_report("a0", &r);
+    }
 }
 
 #[test]
 fn case_a_tactical_ins() {
-    let r = run_case("a");
-    print_report("a", &r);
+    if let Some(r) = run_case("a") {
+        print_report("a", &r);
+    }
 }
 
 #[test]
 fn case_aq_tactical_quantized_ins() {
-    let r = run_case("aq");
-    print_report("aq", &r);
+    if let Some(r) = run_case("aq") {
+        print_report("aq", &r);
+    }
 }
 
 #[test]
 fn case_c_loosely_coupled() {
-    let r = run_case("c");
-    print_report("c", &r);
+    if let Some(r) = run_case("c") {
+        print_report("c", &r);
+    }
 }
 
 #[test]
 fn case_c0_loosely_coupled_zero_init() {
-    let r = run_case("c0");
-    print_report("c0", &r);
+    if let Some(r) = run_case("c0") {
+        print_report("c0", &r);
+    }
 }
 
 #[test]
 fn shipped_example_scenario_is_oracle_case_c() {
+    // Everything but the profile (which must be Groves' Profile_1, not
+    // needed to compare the rest): both read with the built-in car.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trace-c.yaml");
     let text = std::fs::read_to_string(&path).unwrap();
-    let mut shipped = Scenario::parse(&text, &path).unwrap();
-    let generated = Scenario::parse(&case_yaml("c"), Path::new("c.yaml")).unwrap();
-    shipped.profile = generated.profile.clone();
+    let profile_line = text.lines().find(|l| l.starts_with("profile:")).unwrap();
+    assert!(profile_line.trim_end().ends_with("/Profile_1.csv"), "{profile_line}");
+    let shipped = Scenario::parse(&text.replace(profile_line, "profile: car"), &path).unwrap();
+    let generated = Scenario::parse(&case_yaml_on("c", Path::new("car")), Path::new("c.yaml")).unwrap();
     assert_eq!(shipped, generated);
 }

@@ -76,7 +76,10 @@ fn ned_ecef_round_trip_matches_oracle() {
 
 #[test]
 fn kinematics_and_imu_model_match_oracle_every_epoch() {
-    let truth = Truth::from_profile(&profile("Profile_1.csv"));
+    let Some(profile) = profile("Profile_1.csv") else {
+        return;
+    };
+    let truth = Truth::from_profile(&profile);
     let csv = read_csv("units/kinematics_imu_profile1.csv");
     assert_eq!(csv.rows.len(), truth.len() - 1);
     let imu = tactical_t();
@@ -107,21 +110,40 @@ fn kinematics_and_imu_model_match_oracle_every_epoch() {
 }
 
 #[test]
+fn imu_model_matches_oracle_every_epoch_from_its_own_true_inputs() {
+    // The IMU model alone, fed the oracle's true f_ib_b and omega_ib_b
+    // (no profile needed): Groves (4.16), (4.17) with the tactical errors.
+    let csv = read_csv("units/kinematics_imu_profile1.csv");
+    assert_eq!(csv.rows.len(), 6000, "every epoch after t = 0");
+    let imu = tactical_t();
+    let mut res = QuantResiduals::default();
+    for row in &csv.rows {
+        let (f, w) = (
+            Vector3::new(row[2], row[3], row[4]),
+            Vector3::new(row[5], row[6], row[7]),
+        );
+        let meas = imu_model(row[1], &f, &w, &imu, &Vector3::zeros(), &Vector3::zeros(), &mut res);
+        for i in 0..3 {
+            assert_close(meas.f_ib_b[i], row[8 + i], 1e-15, 1e-15, "meas_f");
+            assert_close(meas.omega_ib_b[i], row[11 + i], 1e-18, 1e-15, "meas_omega");
+        }
+    }
+}
+
+#[test]
 fn satellites_elevations_and_error_sds_match_oracle() {
     let csv = read_csv("units/satellites_profile1.csv");
-    let truth = Truth::from_profile(&profile("Profile_1.csv"));
     let cfg = GnssConfig::groves_demo();
     for row in &csv.rows {
         let t = row[0];
-        let k = truth.epochs.iter().position(|e| (e.t - t).abs() < 1e-9).unwrap();
-        let te = &truth.epochs[k];
+        let te = true_at(t);
         let sats = satellite_positions_and_velocities(t, &cfg);
         let j = row[1] as usize - 1;
         for i in 0..3 {
             assert_close(sats.r_es_e[j][i], row[2 + i], 1e-6, 0.0, "sat r");
             assert_close(sats.v_es_e[j][i], row[5 + i], 1e-9, 0.0, "sat v");
         }
-        let el = elevations(&sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon)[j];
+        let el = elevations(&sats, &te.r_eb_e, te.lat, te.lon)[j];
         assert_close(el, row[8], 1e-13, 0.0, "elevation");
         assert_eq!(el >= cfg.mask_angle, row[9] == 1.0, "visibility of sat {}", j + 1);
         let (s_iono, s_trop) = iono_trop_sd(el, &cfg);
@@ -130,19 +152,55 @@ fn satellites_elevations_and_error_sds_match_oracle() {
     }
 }
 
-fn measurements_at(t: f64, truth: &Truth, cfg: &GnssConfig) -> ([GnssMeasurement; MAX_SATS], usize) {
-    let k = truth.epochs.iter().position(|e| (e.t - t).abs() < 1e-9).unwrap();
-    let te = &truth.epochs[k];
+/// The true position, velocity and geodetic position at `t` (0, 30.5 or
+/// 60 s of Profile_1), as the oracle's unit files give them: the least
+/// squares file holds the truth at its two epochs, the NED/ECEF samples
+/// the last epoch. So these tests need no profile file.
+struct TrueAt {
+    r_eb_e: Vector3<f64>,
+    v_eb_e: Vector3<f64>,
+    lat: f64,
+    lon: f64,
+}
+
+fn true_at(t: f64) -> TrueAt {
+    let ls = read_csv("units/gnss_ls_profile1.csv");
+    if let Some(row) = ls.rows.iter().find(|r| (r[0] - t).abs() < 1e-9) {
+        let r_eb_e = Vector3::new(row[10], row[11], row[12]);
+        let (lat, lon, _) = ecef_to_llh(&r_eb_e);
+        return TrueAt {
+            r_eb_e,
+            v_eb_e: Vector3::new(row[13], row[14], row[15]),
+            lat,
+            lon,
+        };
+    }
+    let ned = read_csv("units/ned_ecef_profile1_samples.csv");
+    let row = ned
+        .rows
+        .iter()
+        .find(|r| (r[0] - t).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no truth at t = {t} in the unit files"));
+    TrueAt {
+        r_eb_e: Vector3::new(row[10], row[11], row[12]),
+        v_eb_e: Vector3::new(row[13], row[14], row[15]),
+        lat: row[1],
+        lon: row[2],
+    }
+}
+
+fn measurements_at(t: f64, cfg: &GnssConfig) -> ([GnssMeasurement; MAX_SATS], usize) {
+    let te = true_at(t);
     let sats = satellite_positions_and_velocities(t, cfg);
     let mut out = [GnssMeasurement::default(); MAX_SATS];
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
     let n = generate_gnss_measurements(
         t,
         &sats,
-        &te.nav.r_eb_e,
-        te.ned.lat,
-        te.ned.lon,
-        &te.nav.v_eb_e,
+        &te.r_eb_e,
+        te.lat,
+        te.lon,
+        &te.v_eb_e,
         &[0.0; MAX_SATS],
         cfg,
         &mut rng,
@@ -154,10 +212,9 @@ fn measurements_at(t: f64, truth: &Truth, cfg: &GnssConfig) -> ([GnssMeasurement
 #[test]
 fn gnss_measurements_match_oracle() {
     let csv = read_csv("units/gnss_measurements_profile1.csv");
-    let truth = Truth::from_profile(&profile("Profile_1.csv"));
     let cfg = gnss_errorless();
     for t in [0.0, 30.5] {
-        let (meas, n) = measurements_at(t, &truth, &cfg);
+        let (meas, n) = measurements_at(t, &cfg);
         let rows: Vec<_> = csv.rows.iter().filter(|r| r[0] == t).collect();
         assert_eq!(n, rows.len(), "visible satellites at t={t}");
         for (m, row) in meas.iter().zip(rows) {
@@ -171,10 +228,9 @@ fn gnss_measurements_match_oracle() {
 #[test]
 fn least_squares_matches_oracle() {
     let csv = read_csv("units/gnss_ls_profile1.csv");
-    let truth = Truth::from_profile(&profile("Profile_1.csv"));
     let cfg = gnss_errorless();
     for row in &csv.rows {
-        let (meas, n) = measurements_at(row[0], &truth, &cfg);
+        let (meas, n) = measurements_at(row[0], &cfg);
         assert_eq!(n as f64, row[1]);
         let fix = gnss_ls_position_velocity(&meas, n, &Vector3::zeros(), &Vector3::zeros()).unwrap();
         for i in 0..3 {

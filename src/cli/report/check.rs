@@ -10,10 +10,11 @@
 //! resolve 10 %) and rounded down (towards passing); values per sensor, in
 //! the unit the datasheet used.
 
-use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{JsonFilter, finite, g, g3, psd_rule_text, psd_values_text, reported_score, score_text, verdict};
+use super::{
+    JsonFilter, finite, g, g3, psd_rule_text, psd_values_text, reported_score, score_text, text_table, verdict,
+};
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
 use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, Parameter, PlanStep, Scope, SensorReport};
 use crate::mc::point::BiasPsdTuning;
@@ -379,8 +380,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
         out.push('\n');
     }
     let any_typical = reports.iter().any(|r| r.typical.is_some());
-    let mut t = Table::new();
-    t.load_style(UTF8_FULL_CONDENSED);
+    let mut t = text_table();
     let mut header = vec!["sensor", "array", "profile", "verdict", "score", "limiting state"];
     if any_typical {
         header.push("at typical values of the figures left out");
@@ -414,8 +414,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             }
         }
         if !r.advice.is_empty() {
-            let mut a = Table::new();
-            a.load_style(UTF8_FULL_CONDENSED);
+            let mut a = text_table();
             a.set_header(vec![
                 "parameter".to_string(),
                 current_header(r),
@@ -432,8 +431,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
         if let Some(plan) = &r.plan {
             out.push_str(&plan_intro(r));
             out.push('\n');
-            let mut t = Table::new();
-            t.load_style(UTF8_FULL_CONDENSED);
+            let mut t = text_table();
             t.set_header(vec![
                 "parameter".to_string(),
                 current_header(r),

@@ -9,6 +9,24 @@ use serde::Serialize;
 
 use crate::mc::point::{BiasPsdTuning, BiasPsds};
 
+/// Width of a text table when the output is not a terminal (a file, a
+/// pipe, a CI log): the reports stay readable there too.
+pub const PIPE_WIDTH: u16 = 100;
+
+/// A terminal table: the condensed UTF-8 style, columns arranged to fit
+/// the terminal's width (long cells wrap), or [`PIPE_WIDTH`] columns when
+/// standard output is not a terminal.
+pub fn text_table() -> comfy_table::Table {
+    use std::io::IsTerminal;
+    let mut t = comfy_table::Table::new();
+    t.load_style(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_content_arrangement(comfy_table::ContentArrangement::Dynamic);
+    if !std::io::stdout().is_terminal() || t.width().is_none() {
+        t.set_width(PIPE_WIDTH);
+    }
+    t
+}
+
 pub fn verdict(pass: bool) -> &'static str {
     if pass { "pass" } else { "fail" }
 }

@@ -1,10 +1,9 @@
 //! The report of `imucheck simulate`: one point as a table or as the JSON
 //! of interface.md.
 
-use comfy_table::{Table, presets::UTF8_FULL_CONDENSED};
 use serde::Serialize;
 
-use super::{JsonFilter, finite, psd_rule_text, psd_values_text, reported_score, score_text};
+use super::{JsonFilter, finite, psd_rule_text, psd_values_text, reported_score, score_text, text_table};
 use crate::mc::montecarlo::PointResult;
 
 #[derive(Serialize)]
@@ -179,8 +178,7 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
         psd_values_text(&r.psds),
         psd_rule_text(&r.tuning)
     ));
-    let mut t = Table::new();
-    t.load_style(UTF8_FULL_CONDENSED);
+    let mut t = text_table();
     t.set_header(vec!["state", "score (95th pct RMSE/sigma)", "epochs above 2 sigma", ""]);
     for s in &r.states {
         let mark = if s.name == r.worst.name { "worst" } else { "" };
