@@ -1,5 +1,7 @@
-# Oracle case c (../shared/oracle/README.md): tactical IMU with fixed errors,
-# loosely coupled on Profile_1, every GNSS error off. Run from the project root:
+# Oracle case c (tests/oracle/README.md): tactical IMU with fixed errors,
+# loosely coupled on Groves' Profile_1, every GNSS error off. Run from the
+# project root with his profiles beside it (or change the path below to
+# your copy of Profile_1.csv from his code release):
 #   imucheck trace tests/data/trace-c.yaml --out /tmp/trace-c
 profile: ../shared/oracle/profiles/Profile_1.csv
 mode: lc
