@@ -4,8 +4,8 @@
 use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::search::{
-    Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, advise, array_needed, combined_plan,
-    passes_all, plan_point, worst_score,
+    Advice, CALIBRATABLE, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, Verdicts, advise, checked_array_needed,
+    combined_plan, passes_all, plan_point, verdicts_pass, worst_score,
 };
 use crate::mc::point::ErrorSds;
 
@@ -101,14 +101,14 @@ pub fn evaluate_sizes(
     }
     each(&format!("{} (smallest passing array)", sheet.name));
     let known: Vec<(u32, bool)> = reports.iter().map(|r| (r.array, r.pass())).collect();
-    let needed = array_needed(judge, &judge.profiles(), &sheet.sds, &known);
+    let needed = checked_array_needed(judge, &judge.profiles(), &sheet.sds, &known);
     // And with the missing figures at their typical values, when known.
     let typical_needed = sheet.typical_sds().map(|typical| {
         let known: Vec<(u32, bool)> = reports
             .iter()
             .filter_map(|r| r.typical.as_ref().map(|t| (r.array, t.pass())))
             .collect();
-        array_needed(judge, &judge.profiles(), &typical, &known)
+        checked_array_needed(judge, &judge.profiles(), &typical, &known)
     });
     for r in &mut reports {
         r.array_needed = needed;
@@ -217,6 +217,19 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             score = plan
                 .as_ref()
                 .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
+        }
+        // The plan's point as the report judges it: a plan steered by a
+        // table's best guesses that the verdicts do not pass is searched
+        // again on them.
+        if plan
+            .as_ref()
+            .is_some_and(|p| !verdicts_pass(judge, &profiles, &plan_point(&sds, p)))
+        {
+            let on_verdicts = Verdicts(judge);
+            plan = combined_plan(&on_verdicts, &profiles, &sds);
+            score = plan
+                .as_ref()
+                .map(|p| worst_score(&on_verdicts, &profiles, &plan_point(&sds, p)));
         }
         (plan, score)
     };

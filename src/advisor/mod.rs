@@ -16,6 +16,7 @@ pub mod search;
 pub use evaluate::{Scope, SensorReport, TypicalOutcome, evaluate, evaluate_sizes};
 pub use judge::{Judge, Judgement, MonteCarloJudge, TableJudge};
 pub use search::{
-    Advice, CALIBRATABLE, Cap, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, advise, array_needed,
-    combined_plan, limit_factor, margin_ceiling, passes_all, plan_point, worst_score,
+    Advice, CALIBRATABLE, Cap, NEGLIGIBLE_GAIN, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, Verdicts, advise,
+    array_needed, checked_array_needed, checked_limit_factor, combined_plan, limit_factor, margin_ceiling, passes_all,
+    plan_point, verdicts_pass, worst_score,
 };

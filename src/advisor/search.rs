@@ -166,9 +166,73 @@ pub const MAX_MARGIN: f64 = 1e3;
 /// The largest array considered (interface.md: null if none up to 1024).
 pub const MAX_ARRAY: u32 = 1024;
 
-/// Passes on every profile?
+/// Passes on every profile (a search step's answer)?
 pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
     profiles.iter().all(|p| judge.search(p, sds).pass)
+}
+
+/// Passes on every profile by the judge's verdicts, the answers a report
+/// gives (a fresh Monte Carlo wherever a table is unsure, in `--mode
+/// auto`)?
+pub fn verdicts_pass(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
+    profiles.iter().all(|p| judge.judge(p, sds).pass)
+}
+
+/// A judge whose search steps are its verdicts. A search steered by a
+/// table's best guesses ends on an answer its verdict may not confirm
+/// (near the edge, where the table is unsure); the search is then run
+/// again on this, settled by the same answers a report gives.
+pub struct Verdicts<'a>(pub &'a dyn Judge);
+
+impl Judge for Verdicts<'_> {
+    fn profiles(&self) -> Vec<String> {
+        self.0.profiles()
+    }
+    fn judge(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
+        self.0.judge(profile, sds)
+    }
+    fn search(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
+        self.0.judge(profile, sds)
+    }
+    fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
+        self.0.search_ceiling(profile, sds, param)
+    }
+}
+
+/// [`limit_factor`], its answer checked by the judge's verdicts: for a
+/// failing sensor, a limit the verdicts do not pass at is searched again
+/// on them (a remedy the report offers must hold as the report judges).
+/// A passing sensor's margins stay the search's.
+pub fn checked_limit_factor(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    passes_now: bool,
+) -> Option<f64> {
+    let k = limit_factor(judge, profiles, sds, param, passes_now);
+    match k {
+        Some(k) if !passes_now && !verdicts_pass(judge, profiles, &param.scaled(sds, k)) => {
+            limit_factor(&Verdicts(judge), profiles, sds, param, passes_now)
+        }
+        k => k,
+    }
+}
+
+/// [`array_needed`], its answer checked by the judge's verdicts: a size
+/// they do not pass is searched again on them.
+pub fn checked_array_needed(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    known: &[(u32, bool)],
+) -> Option<u32> {
+    match array_needed(judge, profiles, sds, known) {
+        Some(n) if !verdicts_pass(judge, profiles, &sds.array(n)) => {
+            array_needed(&Verdicts(judge), profiles, sds, known)
+        }
+        n => n,
+    }
 }
 
 /// Why a margin search stopped short: the multiplier it reached is a
@@ -360,7 +424,7 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
         .map(|&p| {
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
-            let k = limit_factor(judge, profiles, sds, p, passes_now);
+            let k = checked_limit_factor(judge, profiles, sds, p, passes_now);
             let (ceiling, cap) = margin_ceiling(judge, profiles, sds, p);
             Advice {
                 parameter: p,

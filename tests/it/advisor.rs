@@ -131,12 +131,41 @@ fn the_advised_limit_is_the_pass_fail_edge() {
     assert_eq!(limit_factor(&j, &profiles, &s, Parameter::AccelNoise, false), None);
 }
 
+/// `imucheck` with `args`, its tables 400 columns wide so that a phrase
+/// the tests look for is not wrapped inside a cell.
 fn check(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_imucheck"))
         .args(args)
         .current_dir(root())
+        .env("COLUMNS", "400")
         .output()
         .unwrap()
+}
+
+#[test]
+fn the_terminal_report_fits_100_columns_when_piped() {
+    // Issue 11 §6: the advice column made the report ~260 columns wide.
+    // Piped (not a terminal) without $COLUMNS the tables wrap to 100;
+    // with it, to its width.
+    for (columns, width) in [(None, 100), (Some("80"), 80)] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_imucheck"));
+        cmd.args(["datasheets/mpu9150.yaml", "datasheets/tactical.yaml", "--mode", "table"])
+            .current_dir(root());
+        match columns {
+            Some(c) => cmd.env("COLUMNS", c),
+            None => cmd.env_remove("COLUMNS"),
+        };
+        let out = String::from_utf8(cmd.output().unwrap().stdout).unwrap();
+        let table_lines: Vec<&str> = out
+            .lines()
+            .filter(|l| l.starts_with(['│', '┌', '└', '╞', '├']))
+            .collect();
+        assert!(table_lines.len() > 20, "{out}");
+        for l in table_lines {
+            assert!(l.chars().count() <= width, "{} columns: {l}", l.chars().count());
+        }
+        assert!(out.contains("reduce") && out.contains("could be"), "{out}");
+    }
 }
 
 #[test]
@@ -788,4 +817,54 @@ fn a_plot_path_is_checked_before_the_simulation() {
         assert!(err.contains("--plot") && err.contains(why), "{err}");
         assert!(t.elapsed().as_secs_f64() < 1.0, "refused before simulating");
     }
+}
+
+/// A judge whose search steps (a table's best guess) are optimistic: they
+/// pass up to twice the gyro bias its verdicts (a fresh Monte Carlo where
+/// a table is unsure) pass.
+struct OptimisticSearch {
+    verdicts: GyroBiasJudge,
+}
+
+impl Judge for OptimisticSearch {
+    fn profiles(&self) -> Vec<String> {
+        self.verdicts.profiles()
+    }
+    fn judge(&self, profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        self.verdicts.judge(profile, sds)
+    }
+    fn search(&self, _profile: &str, sds: &imucheck::mc::point::ErrorSds) -> imucheck::advisor::Judgement {
+        verdict(sds.gyro_bias.amax() <= 2.0 * self.verdicts.limit)
+    }
+}
+
+#[test]
+fn a_remedy_steered_by_best_guesses_holds_by_the_verdicts() {
+    // A limit or array size found on a table's best guesses is checked by
+    // the verdicts a report gives; where they do not pass it is searched
+    // again on them. Closed form: verdicts pass iff gyro bias <= L, the
+    // search's steps iff <= 2L. From 10 L: the search alone finds 0.2 (to
+    // 10 %); checked, 0.1. Arrays: the search alone finds 25 (sqrt(25) =
+    // 5 >= 10/2), checked 100.
+    use imucheck::advisor::{array_needed, checked_array_needed, checked_limit_factor};
+    let sheet = Datasheet::parse(
+        &std::fs::read_to_string(root().join("datasheets/tactical.yaml")).unwrap(),
+        &root().join("datasheets/tactical.yaml"),
+    )
+    .unwrap();
+    let g = sheet.sds.gyro_bias.amax();
+    let j = OptimisticSearch {
+        verdicts: GyroBiasJudge {
+            limit: g / 10.0,
+            islands: vec![],
+            asked: 0.into(),
+        },
+    };
+    let profiles = j.profiles();
+    let alone = limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias, false).unwrap();
+    assert!((0.2 / RESOLUTION..=0.2).contains(&alone), "{alone}");
+    let checked = checked_limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias, false).unwrap();
+    assert!((0.1 / RESOLUTION..=0.1).contains(&checked), "{checked}");
+    assert_eq!(array_needed(&j, &profiles, &sheet.sds, &[]), Some(25));
+    assert_eq!(checked_array_needed(&j, &profiles, &sheet.sds, &[]), Some(100));
 }

@@ -14,15 +14,17 @@ use crate::mc::point::{BiasPsdTuning, BiasPsds};
 pub const PIPE_WIDTH: u16 = 100;
 
 /// A terminal table: the condensed UTF-8 style, columns arranged to fit
-/// the terminal's width (long cells wrap), or [`PIPE_WIDTH`] columns when
-/// standard output is not a terminal.
+/// the terminal's width (long cells wrap). When standard output is not a
+/// terminal: `$COLUMNS` columns if set to a number (as shells export it),
+/// else [`PIPE_WIDTH`].
 pub fn text_table() -> comfy_table::Table {
     use std::io::IsTerminal;
     let mut t = comfy_table::Table::new();
     t.load_style(comfy_table::presets::UTF8_FULL_CONDENSED);
     t.set_content_arrangement(comfy_table::ContentArrangement::Dynamic);
     if !std::io::stdout().is_terminal() || t.width().is_none() {
-        t.set_width(PIPE_WIDTH);
+        let columns = std::env::var("COLUMNS").ok().and_then(|c| c.trim().parse::<u16>().ok());
+        t.set_width(columns.filter(|&c| c >= 40).unwrap_or(PIPE_WIDTH));
     }
     t
 }
