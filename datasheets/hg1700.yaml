@@ -2,7 +2,7 @@
 # a maximum random walk (VRW 0.065 fps/rt-hr = 0.0198 m/s/rth; ARW 0.125
 # deg/rth), taken as is.
 name: Honeywell HG1700
-source: "Honeywell brochure N61-1619-000-001 via IS4S NavToolkit hg1700_model() (datasheets.md §23): all 1 sigma; scale factor not in the sheet"
+source: "Honeywell brochure N61-1619-000-001 via IS4S NavToolkit hg1700_model(): all 1 sigma; scale factor not in the sheet"
 sigma: 1
 grade: tactical
 accelerometer:

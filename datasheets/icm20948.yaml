@@ -4,7 +4,7 @@
 # includes soldering stress that a mounted unit shows: choose that one for a
 # finished product).
 name: TDK InvenSense ICM-20948
-source: "DS-000189 Rev 1.3 (06/02/2017) Table 2 p.12 (accelerometer); gyro ZRO ±5 dps and 0.015 dps/rtHz from a secondary source quoting the datasheet (datasheets.md §4)"
+source: "DS-000189 Rev 1.3 (06/02/2017) Table 2 p.12 (accelerometer); gyro ZRO ±5 dps and 0.015 dps/rtHz from a secondary source quoting the datasheet"
 sigma: 1
 grade: consumer   # uncalibrated consumer MEMS: sets the typical value of any figure left out
 accelerometer:

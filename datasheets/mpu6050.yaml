@@ -1,6 +1,6 @@
 name: InvenSense MPU-6050
-source: "PS-MPU-6000A-00 Rev 3.4 (08/19/2013) §6.1 p.12 and §6.2 p.13, 25 °C typical (datasheets.md §1)"
-sigma: 1          # InvenSense typical ± values taken as 1 sigma (datasheets.md §25)
+source: "PS-MPU-6000A-00 Rev 3.4 (08/19/2013) §6.1 p.12 and §6.2 p.13, 25 °C typical"
+sigma: 1          # InvenSense typical ± values taken as 1 sigma
 grade: consumer   # uncalibrated consumer MEMS: sets the typical value of any figure left out
 accelerometer:
   bias: [50 mg, 50 mg, 80 mg]       # zero-G initial calibration tolerance X/Y, Z

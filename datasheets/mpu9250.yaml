@@ -1,6 +1,6 @@
 name: InvenSense MPU-9250
-source: "PS-MPU-9250A-01 Rev 1.0 (01/17/2014) Table 1 p.8 and Table 2 p.9, 25 °C typical (datasheets.md §3)"
-sigma: 1          # InvenSense typical ± values taken as 1 sigma (datasheets.md §25)
+source: "PS-MPU-9250A-01 Rev 1.0 (01/17/2014) Table 1 p.8 and Table 2 p.9, 25 °C typical"
+sigma: 1          # InvenSense typical ± values taken as 1 sigma
 grade: consumer   # uncalibrated consumer MEMS: sets the typical value of any figure left out
 accelerometer:
   bias: [60 mg, 60 mg, 80 mg]       # zero-G initial tolerance X,Y and Z, component level

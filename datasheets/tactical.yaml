@@ -1,4 +1,4 @@
-# The study's tactical level (Martin, Groves & Newman 2016; method.md §3,
+# The study's tactical level (Martin, Groves & Newman 2016; docs/method.md §3,
 # table "tactical"): the least accelerometer bias (1 mg) and gyro bias
 # (10 deg/h) of its search space, its least noises (100 ug/rtHz,
 # 0.01 deg/rth) and its tactical higher-order errors. The reference point
@@ -6,7 +6,7 @@
 # comfortably. (Groves' demo magnitudes, with larger gyro scale factor and
 # cross-axis, are datasheets/groves-demo.yaml.)
 name: Tactical-grade reference IMU (study's tactical level)
-source: "Martin, Groves & Newman, In-run calibration limits of inertial sensors, NAVIGATION 63(2), 2016: search space and higher-order level 'tactical' (method.md §3)"
+source: "Martin, Groves & Newman, In-run calibration limits of inertial sensors, NAVIGATION 63(2), 2016: search space and higher-order level 'tactical' (docs/method.md §3)"
 sigma: 1
 grade: tactical
 accelerometer:

@@ -243,6 +243,10 @@ pub enum Cap {
     SearchLimit,
     /// The boundary table's edge (`--mode fresh` searches past it).
     TableEdge,
+    /// [`Parameter::physical_max`]: beyond it the figure makes no sense
+    /// for an IMU (an accelerometer bias over 1 g), so no margin is
+    /// claimed past it.
+    PhysicalLimit,
 }
 
 impl Cap {
@@ -250,20 +254,46 @@ impl Cap {
         match self {
             Cap::SearchLimit => "search limit",
             Cap::TableEdge => "table edge",
+            Cap::PhysicalLimit => "physical limit",
+        }
+    }
+}
+
+impl Parameter {
+    /// The largest value (SI) a margin is sought up to: past it the
+    /// figure has no physical sense for an IMU the method describes (its
+    /// small-error filter would not apply): 1 g of accelerometer bias,
+    /// 100 deg/s of gyro bias, 10 % scale factor or cross-axis, 1 deg/s/g,
+    /// 10 mg/rtHz, 1 deg/s/rtHz.
+    pub fn physical_max(self) -> f64 {
+        match self {
+            Parameter::AccelBias => G_0,
+            Parameter::GyroBias => 100.0 * DEG_TO_RAD,
+            Parameter::AccelHigherOrder | Parameter::GyroHigherOrder => 0.1,
+            Parameter::GyroGSensitivity => DEG_TO_RAD / G_0,
+            Parameter::AccelNoise => 1e-2 * G_0,
+            Parameter::GyroNoise => DEG_TO_RAD,
         }
     }
 }
 
 /// How far up a margin search of `param` at `sds` goes: [`MAX_MARGIN`], or
 /// less where the judge answers searches only up to a bound on some
-/// profile (the table's edge), and which of the two binds.
+/// profile (the table's edge) or the parameter would pass its physical
+/// limit, and which of them binds.
 pub fn margin_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+    let now = param.value(sds);
+    let physical = (now > 0.0).then(|| (param.physical_max() / now).max(1.0));
     profiles
         .iter()
-        .filter_map(|p| judge.search_ceiling(p, sds, param))
-        .fold((MAX_MARGIN, Cap::SearchLimit), |(k, cap), c| {
-            if c < k { (c, Cap::TableEdge) } else { (k, cap) }
-        })
+        .filter_map(|p| judge.search_ceiling(p, sds, param).map(|c| (c, Cap::TableEdge)))
+        .chain(physical.map(|c| (c, Cap::PhysicalLimit)))
+        .fold(
+            (MAX_MARGIN, Cap::SearchLimit),
+            |(k, cap), (c, why)| {
+                if c < k { (c, why) } else { (k, cap) }
+            },
+        )
 }
 
 /// The largest multiplier k of `param` (others unchanged) for which the

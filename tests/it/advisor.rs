@@ -868,3 +868,39 @@ fn a_remedy_steered_by_best_guesses_holds_by_the_verdicts() {
     assert_eq!(array_needed(&j, &profiles, &sheet.sds, &[]), Some(25));
     assert_eq!(checked_array_needed(&j, &profiles, &sheet.sds, &[]), Some(100));
 }
+
+#[test]
+fn margins_stop_at_the_physical_limits() {
+    // Issue 11 §6: a passing sensor was told its accelerometer bias
+    // "could be 1000x worse" (over 1 g). With every point passing, each
+    // margin stops at its physical limit (1 g of bias, 100 deg/s, ...)
+    // or the search's 1000x, whichever comes first, and says which.
+    use imucheck::advisor::{Cap, advise};
+    let sheet = Datasheet::parse(
+        &std::fs::read_to_string(root().join("datasheets/xsens-mti-g.yaml")).unwrap(),
+        &root().join("datasheets/xsens-mti-g.yaml"),
+    )
+    .unwrap();
+    let j = GyroBiasJudge {
+        limit: f64::INFINITY,
+        islands: vec![],
+        asked: 0.into(),
+    };
+    let advice = advise(&j, &j.profiles(), &sheet.sds, true);
+    for a in &advice {
+        let (k, max) = (1.0 / a.factor.unwrap(), a.parameter.physical_max());
+        let now = a.parameter.value(&sheet.sds);
+        if now * 1000.0 > max {
+            assert_eq!(a.capped, Some(Cap::PhysicalLimit), "{a:?}");
+            assert!((k * now - max).abs() <= 1e-9 * max, "{a:?}: {} vs {max}", k * now);
+        } else {
+            assert_eq!((a.capped, k), (Some(Cap::SearchLimit), 1000.0), "{a:?}");
+        }
+    }
+    let accel = advice.iter().find(|a| a.parameter == Parameter::AccelBias).unwrap();
+    assert_eq!(
+        accel.capped,
+        Some(Cap::PhysicalLimit),
+        "the 0.02 m/s^2 bias stops at 1 g"
+    );
+}

@@ -813,6 +813,52 @@ fn a_build_killed_with_sigkill_and_resumed_equals_the_single_build() {
 }
 
 #[test]
+fn a_build_killed_at_10_random_moments_and_resumed_each_time_equals_the_single_build() {
+    // Issue 11 §3: one build, killed with SIGKILL at 10 random moments
+    // (seeded: uniform over the single build's own duration), resumed
+    // after each kill, then run to the end: the same bytes.
+    use rand::{Rng, SeedableRng};
+    let t0 = std::time::Instant::now();
+    let (grid, want) = single_process_build("proc-kill10-single");
+    let took = t0.elapsed().as_secs_f64();
+    let g = grid.to_str().unwrap();
+    let out = tmp("proc-kill10.tsv");
+    let o = out.to_str().unwrap();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+    for k in 0..10 {
+        let mut args = build_args(g, o);
+        if k > 0 {
+            args.push("--resume");
+        }
+        let mut child = imucheck(&args).stderr(std::process::Stdio::null()).spawn().unwrap();
+        let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        std::thread::sleep(std::time::Duration::from_secs_f64(u * took));
+        let _ = child.kill(); // SIGKILL (a no-op if it has finished)
+        child.wait().unwrap();
+    }
+    let done = imucheck(&[build_args(g, o), vec!["--resume"]].concat())
+        .output()
+        .unwrap();
+    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    assert_eq!(std::fs::read(&out).unwrap(), want);
+}
+
+#[test]
+fn a_build_gives_the_same_bytes_at_1_2_and_8_threads() {
+    let (grid, want) = single_process_build("proc-threads-single");
+    let g = grid.to_str().unwrap();
+    for threads in ["1", "2", "8"] {
+        let out = tmp(&format!("proc-threads-{threads}.tsv"));
+        let o = imucheck(&build_args(g, out.to_str().unwrap()))
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(std::fs::read(&out).unwrap(), want, "{threads} threads");
+    }
+}
+
+#[test]
 fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     // Figure 16: accel bias against gyro bias on the embedded car table,
     // two sensors at sizes 1, 4 and 64: a circle, a square and a diamond

@@ -281,11 +281,65 @@ fn json_without_timing(out: &Output) -> String {
 #[test]
 fn simulate_json_is_identical_at_any_thread_count() {
     let a = simulate(&["--runs", "12", "--format", "json", "--seed", "3"], Some("1"));
-    let b = simulate(&["--runs", "12", "--format", "json", "--seed", "3"], Some("2"));
-    assert_eq!(a.status.code(), b.status.code());
-    assert_eq!(json_without_timing(&a), json_without_timing(&b));
+    for t in ["2", "8"] {
+        let b = simulate(&["--runs", "12", "--format", "json", "--seed", "3"], Some(t));
+        assert_eq!(a.status.code(), b.status.code());
+        assert_eq!(json_without_timing(&a), json_without_timing(&b), "{t} threads");
+    }
     let c = simulate(&["--runs", "12", "--format", "json", "--seed", "4"], Some("2"));
     assert_ne!(json_without_timing(&a), json_without_timing(&c), "the seed must matter");
+}
+
+#[test]
+fn check_output_is_identical_at_1_2_and_8_threads() {
+    // Issue 11 §3, `check`: fresh Monte Carlo (with advice searches) and
+    // the table (with its fallback) give the same bytes at any thread
+    // count, in JSON and on the terminal.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let run = |threads: &str, args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .args(args)
+            .current_dir(root)
+            .env("RAYON_NUM_THREADS", threads)
+            .env("COLUMNS", "120")
+            .output()
+            .unwrap()
+    };
+    let cases: [&[&str]; 3] = [
+        &[
+            "datasheets/xsens-mti-g.yaml",
+            "--profile",
+            "car",
+            "--mode",
+            "fresh",
+            "--runs",
+            "12",
+            "--format",
+            "json",
+        ],
+        &[
+            "datasheets/mpu9150.yaml",
+            "datasheets/xsens-mti-g.yaml",
+            "--array",
+            "1,4",
+            "--format",
+            "json",
+        ],
+        &["datasheets/mpu9250.yaml", "--array", "1,64"],
+    ];
+    for args in cases {
+        let one = run("1", args);
+        assert!(
+            one.status.code().unwrap() < 2,
+            "{}",
+            String::from_utf8_lossy(&one.stderr)
+        );
+        for t in ["2", "8"] {
+            let other = run(t, args);
+            assert_eq!(one.status.code(), other.status.code(), "{args:?}");
+            assert!(one.stdout == other.stdout, "{args:?}: {t} threads differ");
+        }
+    }
 }
 
 #[test]

@@ -252,6 +252,10 @@ fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
                     "could be at least {}x worse (the table's edge; --mode fresh looks further)",
                     g(sig2_down(1.0 / f))
                 ),
+                Some(Cap::PhysicalLimit) => format!(
+                    "could be at least {}x worse (searched up to the physical limit shown)",
+                    g(sig2_down(1.0 / f))
+                ),
             },
         ),
         (Some(l), Some(f)) => (
@@ -613,8 +617,9 @@ struct JsonAdvice {
     sufficient: bool,
     /// For a passing sensor the limit is a margin; `capped` means at least.
     capped: bool,
-    /// Where a capped margin search stopped: "search limit" (1000x) or
-    /// "table edge" (the boundary table's grid ends there).
+    /// Where a capped margin search stopped: "search limit" (1000x),
+    /// "table edge" (the boundary table's grid ends there) or "physical
+    /// limit" (a figure past sense: 1 g of bias, 10 % scale factor, ...).
     capped_by: Option<&'static str>,
     /// For a higher-order limit: which of its errors binds.
     binding: Option<&'static str>,
