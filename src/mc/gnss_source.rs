@@ -228,6 +228,20 @@ impl GnssGeometry {
     pub fn epoch_indices(&self) -> impl Iterator<Item = usize> + '_ {
         self.epochs.iter().map(|e| e.k)
     }
+
+    /// Fault injection, for tests of the engine's numerical safety: every
+    /// fix of GNSS epoch `epoch` (0 = the initial fix) carries `value`
+    /// (NaN, infinity) in its clock offset and in its position through
+    /// the solution's first column. Not used by imucheck itself.
+    #[doc(hidden)]
+    pub fn inject_fault(&mut self, epoch: usize, value: f64) {
+        if let Some(e) = self.epochs.get_mut(epoch) {
+            e.clock[0] = value;
+            if let Some(g) = e.g.first_mut() {
+                *g = Vector4::repeat(value);
+            }
+        }
+    }
 }
 
 /// Fixes from a [`GnssGeometry`] plus this run's tracking noise.

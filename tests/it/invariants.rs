@@ -217,3 +217,121 @@ fn a_blown_up_run_is_a_result_not_a_panic() {
         }
     }
 }
+
+mod faults {
+    //! Issue 11 §4: NaN and infinity injected into the IMU samples, the
+    //! GNSS fixes and the covariance each make every run diverged and the
+    //! point fail: never a panic, never a pass. A filter that becomes
+    //! inconsistent without blowing up fails on the criterion.
+    use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+    use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
+    use imucheck::sim::earth::{DEG_TO_RAD, G_0};
+
+    fn tactical() -> ErrorSds {
+        ErrorSds::from_levels(
+            1e-3 * G_0,
+            10.0 * DEG_TO_RAD / 3600.0,
+            100e-6 * G_0,
+            0.01 * DEG_TO_RAD / 60.0,
+            Level::Tactical,
+            Level::Tactical,
+        )
+    }
+
+    fn car() -> PreparedProfile {
+        PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap()
+    }
+
+    fn point(prep: &PreparedProfile, sds: ErrorSds, tuning: BiasPsdTuning) -> imucheck::mc::montecarlo::PointResult {
+        run_point(
+            prep,
+            &PointSpec {
+                sds,
+                tuning,
+                runs: 16,
+                seed: 1,
+            },
+        )
+    }
+
+    #[test]
+    fn a_clean_tactical_point_passes() {
+        // The reference the faults below are injected into.
+        let r = point(&car(), tactical(), BiasPsdTuning::default());
+        assert!(r.pass && r.diverged_runs == 0, "{} {}", r.score, r.diverged_runs);
+    }
+
+    #[test]
+    fn non_finite_imu_samples_fail_the_point() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for (what, k) in [("specific force", 1000), ("angular rate", 9000)] {
+                let mut prep = car();
+                if what == "specific force" {
+                    prep.truth.f_ib_b[k].y = bad;
+                } else {
+                    prep.truth.omega_ib_b[k].z = bad;
+                }
+                let r = point(&prep, tactical(), BiasPsdTuning::default());
+                assert!(
+                    !r.pass && r.diverged_runs == 16,
+                    "{what} {bad} at epoch {k}: pass {} diverged {}",
+                    r.pass,
+                    r.diverged_runs
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn non_finite_gnss_fixes_fail_the_point() {
+        for bad in [f64::NAN, f64::INFINITY] {
+            for epoch in [0, 1, 200] {
+                let mut prep = car();
+                prep.geometry.inject_fault(epoch, bad);
+                let r = point(&prep, tactical(), BiasPsdTuning::default());
+                assert!(
+                    !r.pass && r.diverged_runs == 16,
+                    "GNSS epoch {epoch} {bad}: pass {} diverged {}",
+                    r.pass,
+                    r.diverged_runs
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_covariance_fails_the_point() {
+        // Q of the bias states from a fixed PSD (the command line refuses
+        // these; the library is where they could arrive): the covariance
+        // turns NaN or infinite at the first propagation.
+        let prep = car();
+        for bad in [f64::NAN, f64::INFINITY] {
+            for tuning in [BiasPsdTuning::fixed(bad, 2e-12), BiasPsdTuning::fixed(1e-7, bad)] {
+                let r = point(&prep, tactical(), tuning);
+                assert!(
+                    !r.pass && r.diverged_runs == 16,
+                    "{tuning:?}: pass {} diverged {}",
+                    r.pass,
+                    r.diverged_runs
+                );
+            }
+        }
+        // An initial uncertainty that is not finite: an SD of infinity.
+        let mut s = tactical();
+        s.gyro_bias.x = f64::INFINITY;
+        let r = point(&prep, s, BiasPsdTuning::default());
+        assert!(!r.pass, "infinite gyro-bias SD: pass {}", r.pass);
+    }
+
+    #[test]
+    fn an_inconsistent_filter_that_stays_finite_fails_on_the_criterion() {
+        // Very-high gyro scale factor and cross-axis at a tactical bias:
+        // no run blows up, but the filter's sigma no longer covers its
+        // errors (mc-reference: 19.8 on Profile_2), so the point fails on
+        // the score alone.
+        let mut s = tactical();
+        s.gyro_ho = Level::VeryHigh.gyro();
+        let r = point(&car(), s, BiasPsdTuning::default());
+        assert!(r.diverged_runs == 0 && !r.pass && r.score > 4.0, "score {} diverged {}", r.score, r.diverged_runs);
+    }
+}
