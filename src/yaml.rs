@@ -194,7 +194,10 @@ fn yaml_error(e: serde_saphyr::Error, path: &Path) -> Error {
     if let Some(i) = msg.rfind(" at line ") {
         msg.truncate(i);
     }
-    if let Some(rest) = msg.strip_prefix("duplicate mapping key") {
+    if msg.starts_with("budget breached") {
+        // An alias bomb or a document too large once aliases are expanded.
+        msg = "the document expands to too many YAML nodes (aliases are limited: an alias bomb?)".into();
+    } else if let Some(rest) = msg.strip_prefix("duplicate mapping key") {
         // The library's advice (a policy option) is for programmers.
         let key = rest.split(", set ").next().unwrap_or("").trim_start_matches(':').trim();
         msg = if key.is_empty() {

@@ -132,6 +132,27 @@ fn read_sheets(files: &[PathBuf]) -> Result<Vec<Datasheet>> {
     }
 }
 
+/// The most array sizes one check compares: each is a whole evaluation
+/// (verdicts and advice) per file.
+pub const MAX_SIZES: usize = 32;
+
+/// `--array` sizes without repeats, in the order given; more than
+/// [`MAX_SIZES`] distinct sizes are refused.
+fn distinct_sizes(sizes: Vec<u32>) -> Result<Vec<u32>> {
+    let mut seen = std::collections::HashSet::new();
+    let out: Vec<u32> = sizes.into_iter().filter(|n| seen.insert(*n)).collect();
+    if out.len() > MAX_SIZES {
+        return Err(Error::flag(
+            "--array",
+            format!(
+                "found {} distinct sizes; at most {MAX_SIZES} (each is a whole evaluation)",
+                out.len()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let (runs, seed, tuning) = args.run.validate()?;
@@ -146,7 +167,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
                         format!("`{s}` is not an array size; allowed whole numbers 1 to {MAX_ARRAY}"),
                     )),
                 })
-                .collect::<Result<_>>()?,
+                .collect::<Result<Vec<u32>>>()
+                .and_then(distinct_sizes)?,
         ),
     };
     // The tables hold the method's defaults only (100 runs, seed 1, the

@@ -194,6 +194,67 @@ fn oversized_yaml_is_refused_quickly() {
 }
 
 #[test]
+fn resource_bombs_are_refused_at_once_with_a_message() {
+    // Issue 11 §5: each is refused (exit 2, a message naming the input and
+    // the limit) long before it could cost anything. The bound asserted is
+    // a generous 5 s against hangs; measured, each takes milliseconds.
+    let check = |args: &[&str], needles: &[&str]| {
+        let t = std::time::Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        let took = t.elapsed();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n) && !err.contains("panicked"), "{args:?}: {err}");
+        }
+        assert!(took.as_secs_f64() < 5.0, "{args:?} took {took:?}");
+    };
+    // A 20 MB datasheet.
+    let big = write("big-sheet.yaml", &format!("name: x\n#{}\n", "x".repeat(20 << 20)));
+    check(&[big.to_str().unwrap()], &["big-sheet.yaml", "limited to"]);
+    // A 2 GB profile CSV (sparse: no disk used).
+    let huge = tmp("huge.csv");
+    std::fs::File::create(&huge).unwrap().set_len(2 << 30).unwrap();
+    let mut sim: Vec<&str> = vec!["simulate", "--profile", huge.to_str().unwrap()];
+    sim.extend_from_slice(&TACTICAL);
+    check(&sim, &["huge.csv", "limited to"]);
+    // An alias bomb (a billion laughs) in a datasheet.
+    let mut bomb = String::from("a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n");
+    for i in 1..10 {
+        let refs = vec![format!("*a{}", i - 1); 10].join(", ");
+        bomb += &format!("a{i}: &a{i} [{refs}]\n");
+    }
+    bomb += "name: *a9\n";
+    let bomb = write("bomb.yaml", &bomb);
+    check(&[bomb.to_str().unwrap()], &["bomb.yaml", "aliases are limited"]);
+    // A 10,000-sensor array, in the file and on the command line.
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("datasheets/tactical.yaml")).unwrap()
+        + "array: 10000\n";
+    let arr = write("array-10000.yaml", &text);
+    check(&[arr.to_str().unwrap()], &["array-10000.yaml", "array", "1024"]);
+    check(
+        &["datasheets/tactical.yaml", "--array", "10000"],
+        &["--array", "1 to 1024"],
+    );
+    // --runs 100000000.
+    check(
+        &["datasheets/tactical.yaml", "--runs", "100000000"],
+        &["--runs", "1 to 100000"],
+    );
+    // An array list of 10,000 sizes.
+    let sizes: Vec<String> = (0..10_000).map(|i| (i % 1024 + 1).to_string()).collect();
+    let list = sizes.join(",");
+    check(
+        &["datasheets/tactical.yaml", "--array", &list],
+        &["--array", "distinct sizes", "at most 32"],
+    );
+}
+
+#[test]
 fn usage_errors_exit_2() {
     assert_eq!(imucheck(&["trace"]).status.code(), Some(2));
     assert_eq!(imucheck(&["profile", "helicopter"]).status.code(), Some(2));

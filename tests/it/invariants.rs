@@ -332,6 +332,11 @@ mod faults {
         let mut s = tactical();
         s.gyro_ho = Level::VeryHigh.gyro();
         let r = point(&car(), s, BiasPsdTuning::default());
-        assert!(r.diverged_runs == 0 && !r.pass && r.score > 4.0, "score {} diverged {}", r.score, r.diverged_runs);
+        assert!(
+            r.diverged_runs == 0 && !r.pass && r.score > 4.0,
+            "score {} diverged {}",
+            r.score,
+            r.diverged_runs
+        );
     }
 }
