@@ -96,3 +96,30 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A file's text, read only if it is a regular file of at most `limit`
+/// bytes (`what` names the kind in the message): a device or a pipe
+/// (`/dev/zero`, `/dev/stdin`) would never end, and a size checked
+/// before reading could grow while read, so at most `limit + 1` bytes are
+/// ever read.
+pub fn read_bounded(path: &Path, limit: u64, what: &str) -> Result<String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
+    if !meta.is_file() {
+        return Err(Error::new(path, format!("not a regular file; {what} must be files")));
+    }
+    let too_big = |n: u64| Error::new(path, format!("file is {n} bytes; {what} are limited to {limit}"));
+    if meta.len() > limit {
+        return Err(too_big(meta.len()));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(|e| Error::io(path, &e))?
+        .take(limit + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| Error::io(path, &e))?;
+    if text.len() as u64 > limit {
+        return Err(too_big(text.len() as u64));
+    }
+    Ok(text)
+}

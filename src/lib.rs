@@ -25,6 +25,8 @@ pub mod sim;
 
 pub mod error;
 pub mod fmt;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod units;
 pub mod yaml;
 

@@ -19,19 +19,9 @@ pub fn read_yaml<T: DeserializeOwned>(path: &Path) -> Result<T> {
     parse_yaml(&read_text(path)?, path)
 }
 
-/// A YAML file's text, refused before reading when over [`MAX_YAML_BYTES`].
+/// A YAML file's text: a regular file of at most [`MAX_YAML_BYTES`].
 fn read_text(path: &Path) -> Result<String> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
-    if meta.len() > MAX_YAML_BYTES as u64 {
-        return Err(Error::new(
-            path,
-            format!(
-                "file is {} bytes; YAML inputs are limited to {MAX_YAML_BYTES}",
-                meta.len()
-            ),
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))
+    crate::error::read_bounded(path, MAX_YAML_BYTES as u64, "YAML inputs")
 }
 
 /// Refuse text over [`MAX_YAML_BYTES`].
@@ -48,10 +38,25 @@ fn check_size(text: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The parser's budget for imucheck's inputs: a datasheet or scenario
+/// has tens of nodes, so 20,000 nodes and 1,000 aliases leave room for any
+/// real file while an alias bomb is refused after a few milliseconds (the
+/// library's defaults, 250,000 nodes, took over a second under the
+/// fuzzer's instrumentation).
+fn budget() -> Option<serde_saphyr::Budget> {
+    serde_saphyr::budget! {
+        max_nodes: 20_000,
+        max_aliases: 1_000,
+    }
+}
+
 /// Deserialize YAML text; `path` names the source in errors.
 pub fn parse_yaml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
     check_size(text, path)?;
-    serde_saphyr::from_str::<T>(text).map_err(|e| yaml_error(e, path))
+    let options = serde_saphyr::options! {
+        budget: budget(),
+    };
+    serde_saphyr::from_str_with_options::<T>(text, options).map_err(|e| yaml_error(e, path))
 }
 
 /// A YAML document as a tree with line numbers, for inputs validated by
@@ -178,6 +183,7 @@ pub fn parse_tree(text: &str, path: &Path) -> Result<Spanned> {
     check_size(text, path)?;
     let options = serde_saphyr::options! {
         duplicate_keys: serde_saphyr::DuplicateKeyPolicy::PassThrough,
+        budget: budget(),
     };
     serde_saphyr::from_str_with_options::<Spanned>(text, options).map_err(|e| yaml_error(e, path))
 }

@@ -32,7 +32,7 @@ pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, String> {
 /// A grid from a file of the six `# grid NAME: v1 v2 ...` lines (as a
 /// table's header gives them; other lines are ignored).
 pub fn read_grid(path: &std::path::Path) -> crate::error::Result<Grid> {
-    let text = std::fs::read_to_string(path).map_err(|e| crate::error::Error::io(path, &e))?;
+    let text = crate::error::read_bounded(path, 1 << 20, "grid files")?;
     Grid::from_header(text.lines()).ok_or_else(|| {
         crate::error::Error::new(
             path,

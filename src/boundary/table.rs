@@ -336,9 +336,13 @@ pub fn parse_shard(s: &str) -> Option<(usize, usize)> {
     (k >= 1 && k <= n && n <= 100_000).then_some((k, n))
 }
 
+/// The largest table file read: the shipped ones are 7 MB; a grid of
+/// one's own may be larger, up to this.
+pub const MAX_TABLE_BYTES: u64 = 1 << 30;
+
 /// Read a table file against the spec it must have been made with.
 pub fn read_table(path: &Path, spec: &TableSpec) -> Result<TableFile> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
+    let text = crate::error::read_bounded(path, MAX_TABLE_BYTES, "table files")?;
     parse_table(&text, path, spec)
 }
 

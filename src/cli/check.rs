@@ -67,7 +67,7 @@ pub struct CheckArgs {
 
 /// Read a boundary table file; its header names its profile.
 fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
+    let text = crate::error::read_bounded(path, crate::boundary::table::MAX_TABLE_BYTES, "table files")?;
     let profile = text
         .lines()
         .take_while(|l| l.starts_with('#'))

@@ -52,17 +52,7 @@ const MAX_PROFILE_BYTES: u64 = 256 * 1024 * 1024;
 impl Profile {
     /// Read and validate a Groves CSV profile.
     pub fn read_csv(path: &Path) -> Result<Profile> {
-        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
-        if meta.len() > MAX_PROFILE_BYTES {
-            return Err(Error::new(
-                path,
-                format!(
-                    "file is {} bytes; profiles are limited to {MAX_PROFILE_BYTES}",
-                    meta.len()
-                ),
-            ));
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))?;
+        let text = crate::error::read_bounded(path, MAX_PROFILE_BYTES, "profiles")?;
         Profile::parse_csv(&text, path)
     }
 

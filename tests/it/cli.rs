@@ -245,6 +245,11 @@ fn resource_bombs_are_refused_at_once_with_a_message() {
         &["datasheets/tactical.yaml", "--runs", "100000000"],
         &["--runs", "1 to 100000"],
     );
+    // A device or a pipe where a file belongs (it would never end).
+    check(&["/dev/zero"], &["/dev/zero", "not a regular file"]);
+    let mut sim: Vec<&str> = vec!["simulate", "--profile", "/dev/zero"];
+    sim.extend_from_slice(&TACTICAL);
+    check(&sim, &["/dev/zero", "not a regular file"]);
     // An array list of 10,000 sizes.
     let sizes: Vec<String> = (0..10_000).map(|i| (i % 1024 + 1).to_string()).collect();
     let list = sizes.join(",");

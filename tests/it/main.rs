@@ -7,6 +7,7 @@ mod bias_psd;
 mod boundary;
 mod cli;
 mod datasheet_input;
+mod fuzz_corpus;
 mod gnss_linear;
 mod invariants;
 mod mc_reference;

@@ -1,0 +1,8 @@
+name: Test IMU
+source: "test"
+accelerometer:
+  bias: 0.001
+  noise: 100 ug/rtHz
+gyroscope:
+  bias: 10 deg/h
+  noise: 0.01 deg/rth

@@ -1,0 +1,3 @@
+profile: car
+mode: ins
+imu: {}

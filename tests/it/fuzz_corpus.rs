@@ -1,0 +1,52 @@
+//! The fuzzers' corpus replayed (issue 11 §2): every input the coverage-
+//! guided fuzzers in `fuzz/` kept, and every crash they found once (fixed
+//! since, kept as a regression), fed to the same parser entry points on
+//! stable Rust. A parser may refuse an input; it must not panic, and no
+//! input may take more than a second.
+
+use std::path::Path;
+
+fn replay(target: &str, run: fn(&[u8])) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(target);
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let path = entry.unwrap().path();
+        let data = std::fs::read(&path).unwrap();
+        let t = std::time::Instant::now();
+        let outcome = std::panic::catch_unwind(|| run(&data));
+        assert!(outcome.is_ok(), "{target}: {} panics", path.display());
+        assert!(
+            t.elapsed().as_secs_f64() < 1.0,
+            "{target}: {} took {:?}",
+            path.display(),
+            t.elapsed()
+        );
+        n += 1;
+    }
+    assert!(n >= 3, "{target}: only {n} corpus inputs in {}", dir.display());
+}
+
+#[test]
+fn datasheet_corpus() {
+    replay("datasheet", imucheck::fuzzing::datasheet);
+}
+
+#[test]
+fn units_corpus() {
+    replay("units", imucheck::fuzzing::units);
+}
+
+#[test]
+fn profile_csv_corpus() {
+    replay("profile_csv", imucheck::fuzzing::profile_csv);
+}
+
+#[test]
+fn scenario_corpus() {
+    replay("scenario", imucheck::fuzzing::scenario);
+}
+
+#[test]
+fn table_corpus() {
+    replay("table", imucheck::fuzzing::table);
+}
