@@ -260,6 +260,32 @@ fn resource_bombs_are_refused_at_once_with_a_message() {
 }
 
 #[test]
+fn ctrl_c_stops_long_work_without_a_partial_file() {
+    // Issue 11 §5: legitimate large work (here 20,000 runs with a plot)
+    // stopped by Ctrl-C (SIGINT) in the middle leaves no partial file:
+    // the SVG is written only once the point is done.
+    let svg = tmp("interrupted.svg");
+    let _ = std::fs::remove_file(&svg);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .arg("simulate")
+        .args(TACTICAL)
+        .args(["--runs", "20000", "--plot", svg.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "stopped before the end: {status:?}");
+    assert!(!svg.exists(), "no partial plot after Ctrl-C");
+}
+
+#[test]
 fn usage_errors_exit_2() {
     assert_eq!(imucheck(&["trace"]).status.code(), Some(2));
     assert_eq!(imucheck(&["profile", "helicopter"]).status.code(), Some(2));
