@@ -32,7 +32,7 @@ pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, String> {
 /// A grid from a file of the six `# grid NAME: v1 v2 ...` lines (as a
 /// table's header gives them; other lines are ignored).
 pub fn read_grid(path: &std::path::Path) -> crate::error::Result<Grid> {
-    let text = crate::error::read_bounded(path, 1 << 20, "grid files")?;
+    let text = crate::error::read_bounded(path, table::MAX_TABLE_BYTES, "grid and table files")?;
     Grid::from_header(text.lines()).ok_or_else(|| {
         crate::error::Error::new(
             path,
