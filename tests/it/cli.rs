@@ -262,8 +262,10 @@ fn resource_bombs_are_refused_at_once_with_a_message() {
 #[test]
 fn ctrl_c_stops_long_work_without_a_partial_file() {
     // Issue 11 §5: legitimate large work (here 20,000 runs with a plot)
-    // stopped by Ctrl-C (SIGINT) in the middle leaves no partial file:
-    // the SVG is written only once the point is done.
+    // stopped in the middle leaves no partial file: the SVG is written
+    // only once the point is done. Sent as SIGTERM, whose default action
+    // is Ctrl-C's (SIGINT's): a test run started in the background (as CI
+    // may start it) inherits SIGINT ignored, so SIGINT would not stop it.
     let svg = tmp("interrupted.svg");
     let _ = std::fs::remove_file(&svg);
     let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
@@ -276,13 +278,13 @@ fn ctrl_c_stops_long_work_without_a_partial_file() {
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(700));
     let sent = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-TERM", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(sent.success());
     let status = child.wait().unwrap();
     assert!(!status.success(), "stopped before the end: {status:?}");
-    assert!(!svg.exists(), "no partial plot after Ctrl-C");
+    assert!(!svg.exists(), "no partial plot after the interruption");
 }
 
 #[test]
