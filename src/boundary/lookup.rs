@@ -17,7 +17,8 @@
 //!   the extreme level a sensor is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
 //!   parts and most arrays) is read at the least, and so is a bias below
-//!   the least (0.1 mg, 0.1 deg/h; tactical arrays, deep pre-calibration); a quantization finer
+//!   the least (0.1 mg, 0.1 deg/h: tactical arrays, deep
+//!   pre-calibration); a quantization finer
 //!   than the table's (an array's is smaller by sqrt(N)) at the table's; a
 //!   higher-order figure below tactical at tactical. Each rule carries the
 //!   range by which the true score may differ from the one read
@@ -379,18 +380,22 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
 /// the extreme level.
 pub fn level_position(s: &ErrorSds, gyro: bool) -> Option<f64> {
     let ladder = |f: fn(&Level) -> f64| Level::ALL.map(|l| f(&l));
-    let figures: Vec<(f64, [f64; 6])> = if gyro {
-        vec![
+    // Fixed-size (searches call this at every step): the gyro's three
+    // figures, or the accelerometer's two.
+    let all: [(f64, [f64; 6]); 3] = if gyro {
+        [
             (s.gyro_ho.scale_factor, ladder(|l| l.gyro().scale_factor)),
             (s.gyro_ho.cross_axis, ladder(|l| l.gyro().cross_axis)),
             (s.gyro_ho.g_sensitivity, ladder(|l| l.gyro().g_sensitivity)),
         ]
     } else {
-        vec![
+        [
             (s.accel_ho.scale_factor, ladder(|l| l.accel().scale_factor)),
             (s.accel_ho.cross_axis, ladder(|l| l.accel().cross_axis)),
+            (0.0, [0.0; 6]),
         ]
     };
+    let figures = &all[..if gyro { 3 } else { 2 }];
     let sum = figures.iter().try_fold(0.0f64, |sum, (x, l)| {
         let i = l.iter().position(|&v| *x <= v * (1.0 + 1e-12))?;
         let p = if i == 0 {
