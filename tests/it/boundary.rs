@@ -825,6 +825,7 @@ fn a_build_killed_at_10_random_moments_and_resumed_each_time_equals_the_single_b
     let out = tmp("proc-kill10.tsv");
     let o = out.to_str().unwrap();
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+    let mut interrupted = 0;
     for k in 0..10 {
         let mut args = build_args(g, o);
         if k > 0 {
@@ -835,7 +836,10 @@ fn a_build_killed_at_10_random_moments_and_resumed_each_time_equals_the_single_b
         std::thread::sleep(std::time::Duration::from_secs_f64(u * took));
         let _ = child.kill(); // SIGKILL (a no-op if it has finished)
         child.wait().unwrap();
+        // A kill that landed mid-build leaves the file short of the end.
+        interrupted += usize::from(std::fs::read(&out).map_or(true, |b| b != want));
     }
+    assert!(interrupted >= 1, "no kill landed before the build's end");
     let done = imucheck(&[build_args(g, o), vec!["--resume"]].concat())
         .output()
         .unwrap();
