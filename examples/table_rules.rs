@@ -1,29 +1,49 @@
 //! Measures the boundary table's edge rules (boundary/README.md, "Edges
-//! of the grid"): how far the score moves below the grid's least noises
-//! (100 ug/rtHz, 0.01 deg/rth), with an array's smaller quantization, and
-//! with higher-order errors below the tactical level, and with biases
-//! below the grid's least (0.1 mg, 0.1 deg/h), at random grid points of
-//! both profiles (100 runs, seed 1).
+//! of the grid"; `src/boundary/rules.rs`): how far the true score lies
+//! from the one read when a sensor is read at an edge of the grid. At 64
+//! random grid points of each profile (100 runs, seed 1, the table's
+//! tuning), each point is cut past the edge and re-simulated:
+//! - accelerometer and gyro noise below the grid's least (the point with
+//!   its noises at the least, cut to 50, 25, 12.5, 6.25 and 3 %);
+//! - quantization as fine as a 4- and a 64-array's;
+//! - higher-order figures below tactical (the point at tactical levels,
+//!   every figure cut to 50, 25 and 12.5 %);
+//! - accelerometer and gyro bias below the grid's least (the point with
+//!   that bias at the least, cut as the noises);
+//! - biases that differ by axis (the point as drawn, two of each
+//!   sensor's axes cut to a random 10-100 % or to zero).
 //!
-//!     cargo run --release --example table_rules [bias]
+//! Both scores run at the same seed, so the ratio is the rule's effect,
+//! not Monte Carlo noise. Writes the rows of `boundary/edge-rules.tsv`:
 //!
-//! With `bias`, only the bias rules are measured.
+//!     cargo run --release --example table_rules > boundary/edge-rules.tsv
+use imucheck::boundary::rules::{Measured, Rule, Spread, measured_range};
 use imucheck::boundary::{Grid, table_spec};
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::ErrorSds;
 use imucheck::motion::builtin;
 use rand::{Rng, SeedableRng};
 
-/// Noise factors below the grid's least: down to 3 % (a 64-array of a
-/// part at a quarter of the least).
+/// Noise and bias factors below the grid's least: down to 3 % (a
+/// 64-array of a part at a quarter of the least).
 const FACTORS: [f64; 5] = [0.5, 0.25, 0.125, 0.0625, 0.03];
+/// Grid points drawn per profile.
+const POINTS: usize = 64;
 
 fn main() {
     let grid = Grid::shipped();
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
-    let only_bias = std::env::args().nth(1).as_deref() == Some("bias");
-    let mut ranges = [(f64::INFINITY, 0.0f64); 6];
-    let mut rows = 0;
+    let mut u = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    println!("# imucheck edge-rule measurement: examples/table_rules.rs (see its doc and src/boundary/rules.rs)");
+    println!(
+        "# runs: 100; seed: 1; tuning: the table's; grid points: {POINTS} per profile, drawn with Xoshiro256++ seed 7"
+    );
+    println!(
+        "# read: the score at the grid's edge (grid index `reference`); true: the sensor's own (inf: runs diverged)"
+    );
+    println!("{}", Measured::HEADER);
+    let mut rows: Vec<Measured> = Vec::new();
+    let mut skipped = 0;
     for name in ["car", "quadcopter"] {
         let spec = table_spec(name).unwrap();
         let prep = PreparedProfile::new(name, &builtin::builtin(name).unwrap().render()).unwrap();
@@ -37,24 +57,87 @@ fn main() {
                     seed: 1,
                 },
             );
-            (r.diverged_runs == 0).then_some(r.score)
+            if r.diverged_runs == 0 { r.score } else { f64::INFINITY }
         };
-        for _ in 0..40 {
-            let mut c = grid.coords((rng.next_u64() % grid.len() as u64) as usize);
-            let c0 = c;
-            c[2] = 0;
-            c[3] = 0;
-            let base = grid.sds(grid.index(&c));
-            let mut line = format!("{name}\t{c:?}");
-            // The biases cut below the least, from the point with that
-            // bias at the least (its other coordinates as drawn).
-            for (n, axis) in [(4, 4usize), (5, 5)] {
+        let mut emit = |rule: Rule, reference: usize, read: f64, sensor: ErrorSds| {
+            let m = Measured {
+                rule,
+                profile: name.to_string(),
+                read,
+                reference: Some(reference),
+                truth: score(sensor),
+                sensor,
+            };
+            println!("{}", m.line());
+            rows.push(m);
+        };
+        for _ in 0..POINTS {
+            let c0 = grid.coords(((u() * grid.len() as f64) as usize).min(grid.len() - 1));
+            // Each reference read once; a diverged one leaves its rule out.
+            let reference = |c: [usize; 6]| {
+                let i = grid.index(&c);
+                (i, grid.sds(i), score(grid.sds(i)))
+            };
+            let mut at_least_noise = c0;
+            at_least_noise[2] = 0;
+            at_least_noise[3] = 0;
+            let (i, base, s0) = reference(at_least_noise);
+            if s0.is_finite() {
+                for k in FACTORS {
+                    emit(
+                        Rule::LowAccelNoise,
+                        i,
+                        s0,
+                        ErrorSds {
+                            accel_noise: base.accel_noise * k,
+                            ..base
+                        },
+                    );
+                }
+                for k in FACTORS {
+                    emit(
+                        Rule::LowGyroNoise,
+                        i,
+                        s0,
+                        ErrorSds {
+                            gyro_noise: base.gyro_noise * k,
+                            ..base
+                        },
+                    );
+                }
+                for n in [4.0f64, 64.0] {
+                    let q = ErrorSds {
+                        accel_quant: base.accel_quant / n.sqrt(),
+                        gyro_quant: base.gyro_quant / n.sqrt(),
+                        ..base
+                    };
+                    emit(Rule::FinerQuant, i, s0, q);
+                }
+            } else {
+                skipped += 1;
+            }
+            let (i, tactical, st) = reference([0, 0, c0[2], c0[3], c0[4], c0[5]]);
+            if st.is_finite() {
+                for k in [0.5, 0.25, 0.125] {
+                    let mut s = tactical;
+                    s.accel_ho.scale_factor *= k;
+                    s.accel_ho.cross_axis *= k;
+                    s.gyro_ho.scale_factor *= k;
+                    s.gyro_ho.cross_axis *= k;
+                    s.gyro_ho.g_sensitivity *= k;
+                    emit(Rule::BelowTactical, i, st, s);
+                }
+            } else {
+                skipped += 1;
+            }
+            for (rule, axis) in [(Rule::LowAccelBias, 4usize), (Rule::LowGyroBias, 5)] {
                 let mut cb = c0;
                 cb[axis] = 0;
-                let at_least = grid.sds(grid.index(&cb));
-                line += "\t|";
-                let Some(reference) = score(at_least) else { continue };
-                line += &format!("\t{reference:.4}");
+                let (i, at_least, sb) = reference(cb);
+                if !sb.is_finite() {
+                    skipped += 1;
+                    continue;
+                }
                 for k in FACTORS {
                     let mut s = at_least;
                     if axis == 4 {
@@ -62,81 +145,39 @@ fn main() {
                     } else {
                         s.gyro_bias *= k;
                     }
-                    let r = score(s).map_or(f64::INFINITY, |x| x / reference);
-                    ranges[n] = (ranges[n].0.min(r), ranges[n].1.max(r));
-                    line += &format!("\t{r:.4}");
+                    emit(rule, i, sb, s);
                 }
             }
-            if only_bias {
-                rows += 1;
-                println!("{line}");
+            let (i, drawn, sd) = reference(c0);
+            if !sd.is_finite() {
+                skipped += 1;
                 continue;
             }
-            let Some(s0) = score(base) else { continue };
-            rows += 1;
-            line += &format!("\t{s0:.4}");
-            // The same point at tactical levels, its higher-order errors
-            // then cut below them.
-            let tactical = grid.sds(grid.index(&[0, 0, c[2], c[3], c[4], c[5]]));
-            let s_tactical = score(tactical).unwrap_or(f64::INFINITY);
-            let below_tactical = |k: f64| {
-                let mut s = tactical;
-                s.accel_ho.scale_factor *= k;
-                s.accel_ho.cross_axis *= k;
-                s.gyro_ho.scale_factor *= k;
-                s.gyro_ho.cross_axis *= k;
-                s.gyro_ho.g_sensitivity *= k;
-                s
-            };
-            let variants: [Vec<ErrorSds>; 4] = [
-                FACTORS
-                    .map(|k| ErrorSds {
-                        accel_noise: base.accel_noise * k,
-                        ..base
-                    })
-                    .to_vec(),
-                FACTORS
-                    .map(|k| ErrorSds {
-                        gyro_noise: base.gyro_noise * k,
-                        ..base
-                    })
-                    .to_vec(),
-                [4.0f64, 64.0]
-                    .map(|n| ErrorSds {
-                        accel_quant: base.accel_quant / n.sqrt(),
-                        gyro_quant: base.gyro_quant / n.sqrt(),
-                        ..base
-                    })
-                    .to_vec(),
-                [0.5, 0.25, 0.125].map(below_tactical).to_vec(),
-            ];
-            for (n, (v, range)) in variants.iter().zip(&mut ranges).enumerate() {
-                line += "\t|";
-                let reference = if n == 3 { s_tactical } else { s0 };
-                if !reference.is_finite() {
-                    continue;
+            for _ in 0..3 {
+                // One axis of each sensor keeps the largest, the other two
+                // are cut (a sixth of them to zero).
+                let mut s = drawn;
+                for v in [&mut s.accel_bias, &mut s.gyro_bias] {
+                    let keep = ((u() * 3.0) as usize).min(2);
+                    for a in (0..3).filter(|&a| a != keep) {
+                        v[a] *= if u() < 1.0 / 6.0 {
+                            0.0
+                        } else {
+                            (0.1f64.ln() * u()).exp()
+                        };
+                    }
                 }
-                for &s in v {
-                    let r = score(s).map_or(f64::INFINITY, |x| x / reference);
-                    *range = (range.0.min(r), range.1.max(r));
-                    line += &format!("\t{r:.4}");
-                }
+                emit(Rule::PerAxisBias, i, sd, s);
             }
-            println!("{line}");
         }
     }
-    println!("{rows} points; score / score at the grid's edge (runs diverged: inf):");
-    for (what, (lo, hi)) in [
-        "accel noise below 100 ug/rtHz",
-        "gyro noise below 0.01 deg/rth",
-        "quantization / 2 and / 8",
-        "higher-order errors / 2, / 4, / 8 below tactical",
-        "accel bias below 0.1 mg",
-        "gyro bias below 0.1 deg/h",
-    ]
-    .iter()
-    .zip(ranges)
-    {
-        println!("  {what}: {lo:.4} to {hi:.4}");
+    println!("# references whose runs diverged (their rule left out at that point): {skipped}");
+    for rule in &Rule::ALL[..7] {
+        let (lo, hi, n, diverged) = measured_range(&rows, *rule);
+        let Spread { lo: slo, hi: shi } = Spread::from_measured(lo, hi);
+        println!(
+            "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged; widened 1 % and rounded outward: {slo:.2} to {shi:.2}",
+            rule.name()
+        );
     }
 }

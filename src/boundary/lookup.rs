@@ -6,38 +6,37 @@
 //! `tests/it/boundary.rs`):
 //! - biases and noises are placed on log axes; a per-axis figure by its
 //!   largest axis (the grid's biases are isotropic);
-//! - the higher-order errors go onto the six levels conservatively: a
-//!   sensor is read at the least level whose every figure (scale factor,
-//!   cross-axis, g-sensitivity) is at least the sensor's, and a pass there
-//!   is a pass; a fail there counts only if the greatest level whose
-//!   figures are all at most the sensor's fails too, else the answer is
-//!   marginal (the levels are up to 10x apart), its score then the best
-//!   guess of [`level_position`]: the score blended between the levels
-//!   around the mean of the figures' places on the level ladder; above
-//!   the extreme level a sensor is outside the grid;
+//! - the higher-order errors go onto the six levels: a sensor is read at
+//!   the least level whose every figure (scale factor, cross-axis,
+//!   g-sensitivity) is at least the sensor's and at the greatest whose
+//!   figures are all at most the sensor's; where those differ, the answer
+//!   is sure only if both levels are sure and agree (the score is not
+//!   monotone in the higher-order errors), its score then the best guess
+//!   of [`level_position`] between them (the score blended between the
+//!   levels around the mean of the figures' places on the level ladder);
+//!   above the extreme level a sensor is outside the grid;
 //! - a noise below the grid's least (100 ug/rtHz, 0.01 deg/rth; the quiet
 //!   parts and most arrays) is read at the least, and so is a bias below
 //!   the least (0.1 mg, 0.1 deg/h: tactical arrays, deep
-//!   pre-calibration); a quantization finer
-//!   than the table's (an array's is smaller by sqrt(N)) at the table's; a
-//!   higher-order figure below tactical at tactical. Each rule carries the
-//!   range by which the true score may differ from the one read
-//!   ([`Spread`]), measured by `examples/table_rules.rs` at 128 random grid
-//!   points of both profiles with the figure cut to 3-50 % of the edge, and
-//!   the answer is marginal if 2 lies within that range (times the band);
-//!   a coarser quantization is outside;
+//!   pre-calibration); a quantization finer than the table's (an array's
+//!   is smaller by sqrt(N)) at the table's; a higher-order figure below
+//!   tactical at tactical; a coarser quantization is outside;
 //! - along gyro bias the score is interpolated between the nearest samples
 //!   of each grid line, the refinement rungs included; across the other
 //!   three continuous axes multilinearly (8 lines), all in log(score) and
 //!   log(figure), levels fixed;
-//! - the answer is marginal where the samples it uses disagree, where the
-//!   score lies within [`MARGINAL_BAND`] (times the factors above) of 2,
-//!   where one of them diverged or is not computed, or where the point is
-//!   outside the grid.
+//! - every such reading (an edge rule, per-axis biases, interpolation, the
+//!   best guess between levels) carries the range by which the true score
+//!   may differ from the one read ([`Spread`], measured: see
+//!   [`super::rules`]), and the answer is marginal where 2 lies within the
+//!   score's range times [`MARGINAL_BAND`]; so it is where the samples it
+//!   uses disagree, where one of them diverged or is not computed, or
+//!   where the point is outside the grid.
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
+use super::rules::{Rule, Spread};
 use super::table::{Row, TableFile, TableSpec};
 use crate::mc::point::{ErrorSds, Level};
 use crate::mc::score::THRESHOLD;
@@ -226,48 +225,6 @@ impl Table {
 /// `tests/it/montecarlo.rs`).
 pub const MARGINAL_BAND: f64 = 1.15;
 
-/// How far the true score may lie from the one read, as a range of
-/// ratios (true / read), where a rule reads a sensor at the grid's edge.
-/// Each is the range measured by `examples/table_rules.rs` (random grid
-/// points of both profiles, the figure cut to 3-50 % of the edge), widened
-/// by 1 % each way.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Spread {
-    pub lo: f64,
-    pub hi: f64,
-}
-
-impl Spread {
-    pub const NONE: Spread = Spread { lo: 1.0, hi: 1.0 };
-
-    fn and(self, o: Spread) -> Spread {
-        Spread {
-            lo: self.lo * o.lo,
-            hi: self.hi * o.hi,
-        }
-    }
-}
-
-/// Accelerometer noise below the grid's least, read at the least.
-pub const LOW_ACCEL_NOISE: Spread = Spread { lo: 0.97, hi: 1.10 };
-/// Gyro noise below the grid's least, read at the least.
-pub const LOW_GYRO_NOISE: Spread = Spread { lo: 0.99, hi: 1.06 };
-/// A quantization finer than the table's (an array's), read at the table's.
-pub const FINER_QUANT: Spread = Spread { lo: 0.985, hi: 1.013 };
-/// Accelerometer bias below the grid's least (0.1 mg), read at the least:
-/// the score rises by up to 1.29x as the bias shrinks (measured 0.988 to
-/// 1.293 at 80 points; the filter's bias uncertainty, which follows the
-/// SD, shrinks with it), and is flat below an eighth of the least.
-pub const LOW_ACCEL_BIAS: Spread = Spread { lo: 0.98, hi: 1.32 };
-/// Gyro bias below the grid's least (0.1 deg/h), read at the least
-/// (measured 0.986 to 1.005).
-pub const LOW_GYRO_BIAS: Spread = Spread { lo: 0.98, hi: 1.01 };
-/// Higher-order errors below the tactical level, read at tactical: at the
-/// least biases the score falls by up to 2.6x with them, and elsewhere it
-/// can rise by up to 1.7x (the filter, tuned for smaller errors, trusts
-/// itself more).
-pub const BELOW_TACTICAL: Spread = Spread { lo: 0.37, hi: 1.72 };
-
 /// How sure a table answer is.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Confidence {
@@ -348,7 +305,13 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     let (la, lg) = (level_at_most(s, false), level_at_most(s, true));
     // A sensor whose figures fall below tactical is read at tactical, with
     // that rule's spread.
-    let spread_if = |below: bool| if below { BELOW_TACTICAL } else { Spread::NONE };
+    let spread_if = |below: bool| {
+        if below {
+            Rule::BelowTactical.spread()
+        } else {
+            Spread::NONE
+        }
+    };
     let above_spread = spread_if((ha == 0 && la.is_none()) || (hg == 0 && lg.is_none()));
     let above = lookup_at_levels(table, s, ha, hg, above_spread);
     if (la, lg) == (Some(ha), Some(hg)) || (ha, hg) == (0, 0) || above.confidence != Confidence::Confident {
@@ -357,10 +320,29 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     let below_tactical = spread_if(la.is_none() || lg.is_none());
     let (la, lg) = (la.unwrap_or(0), lg.unwrap_or(0));
     let below = lookup_at_levels(table, s, la, lg, below_tactical);
-    if below.confidence == Confidence::Confident && below.pass == above.pass {
-        return above;
-    }
     let best = between_levels(table, s).unwrap_or_else(|| above.clone());
+    if below.confidence == Confidence::Confident && below.pass == above.pass {
+        // Both levels agree: the answer is theirs, its score the best
+        // guess between them, sure only where 2 lies outside that guess's
+        // measured error (times the band).
+        let spread = Rule::BetweenLevels.spread();
+        let confidence = if near_the_line(best.score, spread) {
+            Confidence::Marginal(format!(
+                "higher-order figures between levels that agree, and the best guess {} between them may lie on either side of 2 (a factor {MARGINAL_BAND}, and {}-{}x for placing it between levels)",
+                round3(best.score),
+                round3(spread.lo),
+                round3(spread.hi)
+            ))
+        } else {
+            Confidence::Confident
+        };
+        return TableAnswer {
+            pass: above.pass,
+            score: best.score,
+            confidence,
+            worst_state: above.worst_state,
+        };
+    }
     TableAnswer {
         confidence: Confidence::Marginal(format!(
             "higher-order figures between levels: {} / {} {}, {} / {} {}",
@@ -541,20 +523,25 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         return outside("quantization coarser than the table's: outside the grid".into());
     }
     if s.accel_quant < ACCEL_QUANT * (1.0 - 1e-9) || s.gyro_quant < GYRO_QUANT * (1.0 - 1e-9) {
-        spread = spread.and(FINER_QUANT);
+        spread = spread.and(Rule::FinerQuant.spread());
     }
     let mut x = place(s);
     for (k, rule) in [
-        (0, LOW_ACCEL_NOISE),
-        (1, LOW_GYRO_NOISE),
-        (2, LOW_ACCEL_BIAS),
-        (3, LOW_GYRO_BIAS),
+        (0, Rule::LowAccelNoise),
+        (1, Rule::LowGyroNoise),
+        (2, Rule::LowAccelBias),
+        (3, Rule::LowGyroBias),
     ] {
         let least = grid.axes[k + 2].values[0];
         if x[k] < least * (1.0 - 1e-9) {
             x[k] = least;
-            spread = spread.and(rule);
+            spread = spread.and(rule.spread());
         }
+    }
+    // Biases that differ by axis are read as isotropic at the largest.
+    let anisotropic = |v: &nalgebra::Vector3<f64>| v.min() < v.max() * (1.0 - 1e-9);
+    if anisotropic(&s.accel_bias) || anisotropic(&s.gyro_bias) {
+        spread = spread.and(Rule::PerAxisBias.spread());
     }
     let mut br = [(0usize, 0.0f64); 4];
     for (k, axis) in (2..6).enumerate() {
@@ -576,6 +563,8 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
     let mut any_fail = false;
     let mut diverged = false;
     let mut nearest: Option<(&Row, f64)> = None;
+    let strictly_between = |t: f64| t > 1e-9 && t < 1.0 - 1e-9;
+    let mut interpolated = br[..3].iter().any(|&(_, t)| strictly_between(t));
     for corner in 0..8usize {
         let mut c = [la, lg, 0, 0, 0, br[3].0];
         let mut w = 1.0;
@@ -604,6 +593,7 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         } else {
             let (ga, gb) = (samples[b - 1].0, samples[b].0);
             let t = (xg.ln() - ga.ln()) / (gb.ln() - ga.ln());
+            interpolated |= strictly_between(t);
             vec![(samples[b - 1].1, 1.0 - t), (samples[b].1, t)]
         };
         for (row, wl) in used {
@@ -618,23 +608,27 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
     }
     let score = log_score.exp();
     let pass = !diverged && score <= THRESHOLD;
+    if interpolated {
+        spread = spread.and(Rule::Interpolation.spread());
+    }
     let confidence = if any_pass && any_fail {
         Confidence::Marginal("the enclosing table points disagree".into())
     } else if diverged && any_pass {
         Confidence::Marginal("runs diverged at an enclosing table point".into())
-    } else if !diverged
-        && score * spread.lo / MARGINAL_BAND <= THRESHOLD
-        && THRESHOLD <= score * spread.hi * MARGINAL_BAND
-    {
-        let round = |x: f64| crate::fmt::fmt_g((x * 1000.0).round() / 1000.0);
+    } else if !diverged && near_the_line(score, spread) {
         Confidence::Marginal(if spread == Spread::NONE {
-            format!("the score {} is within a factor {MARGINAL_BAND} of 2", round(score))
+            format!("the score {} is within a factor {MARGINAL_BAND} of 2", round3(score))
         } else {
             format!(
-                "the score {} may lie on either side of 2 (a factor {MARGINAL_BAND}, and {}-{}x for the grid's edge rules)",
-                round(score),
-                round(spread.lo),
-                round(spread.hi)
+                "the score {} may lie on either side of 2 (a factor {MARGINAL_BAND}, and {}-{}x for {})",
+                round3(score),
+                round3(spread.lo),
+                round3(spread.hi),
+                if interpolated {
+                    "interpolating and the grid's edge rules"
+                } else {
+                    "the grid's edge rules"
+                }
             )
         })
     } else {
@@ -646,4 +640,14 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         confidence,
         worst_state: nearest.map_or("-", |(r, _)| r.worst_state),
     }
+}
+
+/// Whether 2 lies within `score`'s range (`spread`, times the band).
+fn near_the_line(score: f64, spread: Spread) -> bool {
+    score * spread.lo / MARGINAL_BAND <= THRESHOLD && THRESHOLD <= score * spread.hi * MARGINAL_BAND
+}
+
+/// `x` to 3 decimals, shortest.
+fn round3(x: f64) -> String {
+    crate::fmt::fmt_g((x * 1000.0).round() / 1000.0)
 }

@@ -8,6 +8,7 @@ pub mod grid;
 pub mod lookup;
 pub mod plot;
 pub mod refine;
+pub mod rules;
 pub mod summary;
 pub mod table;
 

@@ -191,8 +191,9 @@ impl ErrorSds {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum TuningRule {
     /// imucheck's (the default, the headline): one bias-state sigma per
-    /// axis for both P0 and the random walk, sigma = RSS(bias SD, the
-    /// bias-like share of the higher-order errors), never below the
+    /// sensor for both P0 and the random walk, sigma = RSS(bias SD, the
+    /// bias-like share of the higher-order errors) of its largest axis, on
+    /// every axis, never below the
     /// study's least figures (1 mg, 10 deg/h); S_b = sigma^2 / T_b.
     #[default]
     Designer,
@@ -315,9 +316,13 @@ impl BiasPsdTuning {
         let t = self.tuning_sds(sds);
         let (a, g) = rss_bias_sds(&t);
         match self.rule {
+            // The largest axis's on every axis: a sensor whose biases
+            // differ by axis is tuned as for the largest, so that a
+            // smaller bias on one axis never tightens the filter there
+            // (issue 18 §4: per axis, the score rose up to 3.5x).
             TuningRule::Designer => (
-                a.map(|s| s.max(self.sigma_floor[0])),
-                g.map(|s| s.max(self.sigma_floor[1])),
+                Vector3::repeat(a.max().max(self.sigma_floor[0])),
+                Vector3::repeat(g.max().max(self.sigma_floor[1])),
             ),
             TuningRule::Study => (a, g),
         }
@@ -374,7 +379,7 @@ impl BiasPsdTuning {
                     )
                 };
                 format!(
-                    "designer's rule (method.md §1): bias-state sigma per axis = RSS(bias SD, higher-order share), at least {floor}, for P0 and the random walk sigma^2 / T_b, T_b = {time} s"
+                    "designer's rule (method.md §1): bias-state sigma = RSS(bias SD, higher-order share) of the largest axis, on every axis, at least {floor}, for P0 and the random walk sigma^2 / T_b, T_b = {time} s"
                 )
             }
             TuningRule::Study => format!(

@@ -282,7 +282,7 @@ fn report_formats_and_exit_status() {
         "imucheck {}: fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only), 30 runs per point, seed 1, --mode auto, profiles car",
         env!("CARGO_PKG_VERSION")
     );
-    let tuning = "filter tuning: designer's rule (method.md §1): bias-state sigma per axis = RSS(bias SD, higher-order share), at least 1 mg and 10 deg/h, for P0 and the random walk sigma^2 / T_b, T_b = 1000 s";
+    let tuning = "filter tuning: designer's rule (method.md §1): bias-state sigma = RSS(bias SD, higher-order share) of the largest axis, on every axis, at least 1 mg and 10 deg/h, for P0 and the random walk sigma^2 / T_b, T_b = 1000 s";
     assert!(md.contains(&made) && md.contains(tuning), "{md}");
     let yaml = check(&[&common[..], &["--format", "yaml"]].concat());
     let y: serde_json::Value = serde_saphyr::from_slice(&yaml.stdout).unwrap();

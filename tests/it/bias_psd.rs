@@ -64,7 +64,7 @@ fn assert_rel(got: f64, want: f64, tol: f64) {
 
 #[test]
 fn simulate_reports_per_axis_psds_equal_to_sd_squared_over_t() {
-    // The designer's rule: one sigma per axis for P0 and the random walk,
+    // The designer's rule: one sigma for P0 and the random walk,
     // RSS(bias SD, g x the larger of scale factor and cross-axis) for the
     // accelerometers (0.06 % at tactical), RSS(bias SD, g x SD_G) for the
     // gyros (1 deg/h/g), at least 1 mg and 10 deg/h.

@@ -413,12 +413,12 @@ mod lookup {
         let spec = small();
         let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
         // Below the least accel noise: read at the least, the band widened
-        // by 1.05 (the stand-in ignores noise, so the score is the same).
+        // by its spread (the stand-in ignores noise, so the score is the same).
         let at_least = lookup(&t, &sds(10.0, 100.0, 100.0, Level::Tactical));
         let low = lookup(&t, &sds(10.0, 100.0, 20.0, Level::Tactical));
         assert_eq!((low.score, low.pass), (at_least.score, at_least.pass));
         // Score 1.7 (1 mg at 1000 deg/h): 2/1.7 = 1.176, outside the band
-        // 1.15, but 1.7 x 1.10 (the low-noise rule's spread) x 1.15 = 2.15.
+        // 1.15, but 1.7 x 1.05 (the low-noise rule's spread) x 1.15 = 2.05.
         let s17 = lookup(&t, &sds(1.0, 1000.0, 100.0, Level::Tactical));
         assert!(
             (s17.score - 1.7).abs() < 1e-12 && s17.confidence == Confidence::Confident,
@@ -426,18 +426,25 @@ mod lookup {
         );
         let s17_low = lookup(&t, &sds(1.0, 1000.0, 50.0, Level::Tactical));
         assert!(
-            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("either side") && w.contains("0.97-1.1x")),
+            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("either side") && w.contains("0.96-1.05x")),
             "{s17_low:?}"
         );
-        // Finer quantization (an array's): 1.7 x 1.013 x 1.15 = 1.98 < 2,
-        // still confident; coarser: outside.
+        // Finer quantization (an array's): at 1.3 (100 deg/h), 1.3 x 1.05
+        // x 1.15 = 1.57 < 2, still confident; at 1.7, 2.05: marginal;
+        // coarser: outside.
+        let mut fine = sds(1.0, 100.0, 100.0, Level::Tactical);
+        fine.accel_quant /= 8.0;
+        let f = lookup(&table(&spec, "lookup_fine.tsv", |_| true), &fine);
+        assert!(
+            (f.score - 1.3).abs() < 1e-12 && f.confidence == Confidence::Confident,
+            "1.3 x 1.05 x 1.15 < 2: {f:?}"
+        );
         let mut fine = sds(1.0, 1000.0, 100.0, Level::Tactical);
         fine.accel_quant /= 8.0;
         let f = lookup(&t, &fine);
-        assert_eq!(
-            (f.score, f.confidence.clone()),
-            (s17.score, Confidence::Confident),
-            "1.7 x 1.013 x 1.15 < 2"
+        assert!(
+            f.score == s17.score && matches!(&f.confidence, Confidence::Marginal(w) if w.contains("0.98-1.05x")),
+            "1.7 x 1.05 x 1.15 > 2: {f:?}"
         );
         let mut coarse = fine;
         coarse.gyro_quant *= 100.0;
@@ -449,8 +456,8 @@ mod lookup {
             "{out:?}"
         );
         // A bias below the grid's least (1 mg, 10 deg/h here) is read at the
-        // least: 0.1 mg at 100 deg/h scores 1.3 as at 1 mg, and 1.3 x 1.32
-        // (the low accel-bias rule's spread) x 1.15 = 1.97 < 2: a confident
+        // least: 0.1 mg at 100 deg/h scores 1.3 as at 1 mg, and 1.3 x 1.04
+        // (the low accel-bias rule's spread) x 1.15 = 1.55 < 2: a confident
         // pass; at 1000 deg/h (1.7) the spread reaches past 2: marginal.
         // (On a table with point 0, which this one lacks.)
         let t = table(&spec, "lookup_low_bias.tsv", |_| true);
@@ -461,7 +468,7 @@ mod lookup {
         );
         let b17 = lookup(&t, &sds(0.1, 1000.0, 100.0, Level::Tactical));
         assert!(
-            matches!(&b17.confidence, Confidence::Marginal(w) if w.contains("0.98-1.32x")),
+            matches!(&b17.confidence, Confidence::Marginal(w) if w.contains("0.96-1.04x")),
             "{b17:?}"
         );
         let g1 = lookup(&t, &sds(10.0, 1.0, 100.0, Level::Tactical));
@@ -581,11 +588,15 @@ mod lookup {
                 "{a:?} vs {want}"
             );
         }
-        // Between medium and high: both fail, a confident fail at high's 13.5.
+        // Between medium and high: both fail, a confident fail, its score
+        // the best guess (places 2 + lg(1.5)/lg 2 and 2 + lg(1.2)/lg 1.5 on
+        // the ladder).
         let hi = at(0.015, 0.006);
+        let p = (2.0 + 1.5f64.log2() + 2.0 + 1.2f64.ln() / 1.5f64.ln()) / 2.0;
+        let want = 1.5 * 3f64.powf(p - 1.0);
         assert!(
-            !hi.pass && hi.confidence == Confidence::Confident && (hi.score - 13.5).abs() < 1e-9,
-            "{hi:?}"
+            !hi.pass && hi.confidence == Confidence::Confident && (hi.score - want).abs() < 1e-9,
+            "{hi:?} vs {want}"
         );
         // Below tactical: read at tactical (0.5) with the rule's spread,
         // 0.5 x 1.72 x 1.15 < 2: a confident pass.
@@ -971,5 +982,100 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+/// The measured spreads of the table's reading rules
+/// (`src/boundary/rules.rs`, issue 18 §4).
+mod rules {
+    use std::path::Path;
+
+    use imucheck::boundary::rules::{Measured, Rule, Spread, measured_range};
+    use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+
+    fn record(file: &str) -> (String, Vec<Measured>) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let rows = Measured::read_all(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        (text, rows)
+    }
+
+    /// The records and the rules each measures.
+    fn records() -> [(&'static str, &'static [Rule]); 1] {
+        [("boundary/edge-rules.tsv", &Rule::ALL[..7])]
+    }
+
+    fn score(profile: &str, s: imucheck::mc::point::ErrorSds) -> f64 {
+        let m = imucheck::motion::builtin::builtin(profile).unwrap();
+        let prep = PreparedProfile::new(profile, &m.render()).unwrap();
+        let spec = imucheck::boundary::table_spec(profile).unwrap();
+        let r = run_point(
+            &prep,
+            &PointSpec {
+                sds: s,
+                tuning: spec.tuning,
+                runs: 100,
+                seed: 1,
+            },
+        );
+        if r.diverged_runs == 0 { r.score } else { f64::INFINITY }
+    }
+
+    #[test]
+    fn every_spread_is_its_committed_measurement_widened_by_one_percent() {
+        for (file, rules) in records() {
+            let (text, rows) = record(file);
+            for &rule in rules {
+                let (lo, hi, n, diverged) = measured_range(&rows, rule);
+                assert!(n >= 200, "{file}: {} has {n} rows", rule.name());
+                // The record's own summary says the same.
+                let summary = format!(
+                    "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged;",
+                    rule.name()
+                );
+                assert!(text.contains(&summary), "{file}: no line `{summary}`");
+                assert_eq!(rule.spread(), Spread::from_measured(lo, hi), "{}", rule.name());
+                // A cut sensor that diverged was cut from one that fails
+                // (a diverged run where the edge passes would be a
+                // confident wrong answer no spread covers).
+                for r in rows.iter().filter(|r| r.rule == rule && !r.truth.is_finite()) {
+                    assert!(
+                        r.read > 2.0,
+                        "{file}: {} diverged where the edge scores {}",
+                        rule.name(),
+                        r.read
+                    );
+                }
+                // The spread covers every ratio measured, by at least 1 %.
+                let s = rule.spread();
+                assert!(s.lo <= lo / 1.01 && s.hi >= hi * 1.01, "{}", rule.name());
+            }
+        }
+    }
+
+    #[test]
+    fn rows_of_the_records_rerun_identically() {
+        // The first row of each rule: the edge rules' read (the grid point
+        // they read) and true scores re-simulated; the table's reading
+        // re-read from the embedded table and its true score re-simulated.
+        let grid = imucheck::boundary::Grid::shipped();
+        let mut checked = 0;
+        for (file, rules) in records() {
+            let (_, rows) = record(file);
+            for &rule in rules {
+                let r = rows.iter().find(|r| r.rule == rule).expect("a row");
+                let read = match r.reference {
+                    Some(i) => score(&r.profile, grid.sds(i)),
+                    None => {
+                        let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
+                        imucheck::boundary::lookup::lookup(&t, &r.sensor).score
+                    }
+                };
+                assert_eq!(read, r.read, "{file}: {} read", rule.name());
+                assert_eq!(score(&r.profile, r.sensor), r.truth, "{file}: {} true", rule.name());
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 7);
     }
 }

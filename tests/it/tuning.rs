@@ -279,3 +279,29 @@ fn a_navigation_grade_datasheet_passes_alone_and_as_an_array() {
         }
     }
 }
+
+#[test]
+fn smaller_biases_on_some_axes_never_fail_where_every_axis_at_the_largest_passes() {
+    // The designer's rule tunes every axis as the largest (method.md §1).
+    // Tuned axis by axis, this quadcopter sensor (the grid point at
+    // 215.4 mg / 279.6 deg/h, high / low higher-order errors, 400
+    // ug/rtHz, 0.134 deg/rth, with two accelerometer axes cut to 34 % and
+    // 19 % and two gyro axes to zero) scored 2.60 where the isotropic
+    // point scores 1.04 (boundary/edge-rules.tsv before the change).
+    let grid = imucheck::boundary::Grid::shipped();
+    let iso = grid.sds(84804);
+    let mut cut = iso;
+    cut.accel_bias = Vector3::new(iso.accel_bias.x, 0.344 * iso.accel_bias.x, 0.195 * iso.accel_bias.x);
+    cut.gyro_bias = Vector3::new(0.0, iso.gyro_bias.y, 0.0);
+    let t = BiasPsdTuning::default();
+    assert_eq!(t.bias_sigmas(&cut), t.bias_sigmas(&iso), "tuned as the largest axis");
+    let p = prep("quadcopter");
+    let (a, b) = (point(&p, iso, t), point(&p, cut, t));
+    assert!(a.pass && a.score < 1.1, "the isotropic point: {}", a.score);
+    assert!(
+        b.pass && b.score <= a.score * 1.01,
+        "cut: {} against {}",
+        b.score,
+        a.score
+    );
+}
