@@ -79,8 +79,55 @@ impl Error {
             }
         }
         s.push_str(&format!(": {}", self.message));
-        s
+        bounded_echo(&s)
     }
+}
+
+/// The most characters of the user's input one message quotes.
+pub const ECHO_CHARS: usize = 80;
+
+/// A message made safe to print: every character that would not show
+/// (controls but tab and newline, zero-width and bidi marks, soft hyphen,
+/// byte-order mark) written as `\u{XXXX}`, and each quoted stretch (between
+/// backticks) of more than [`ECHO_CHARS`] characters cut to that with an
+/// ellipsis, so that no input puts more than a line of itself on stderr.
+pub fn bounded_echo(s: &str) -> String {
+    let mut out = String::with_capacity(s.len().min(4096));
+    let mut quoted = false;
+    let mut run = 0usize;
+    for c in s.chars() {
+        if c == '`' {
+            if quoted && run > ECHO_CHARS {
+                out.push_str("...");
+            }
+            quoted = !quoted;
+            run = 0;
+            out.push(c);
+            continue;
+        }
+        if quoted {
+            run += 1;
+            if run > ECHO_CHARS {
+                continue;
+            }
+        }
+        if invisible(c) {
+            out.push_str(&format!("\\u{{{:04x}}}", c as u32));
+        } else {
+            out.push(c);
+        }
+    }
+    if quoted && run > ECHO_CHARS {
+        out.push_str("...");
+    }
+    out
+}
+
+/// A character that prints as nothing (or moves the text): controls other
+/// than tab and newline, and Unicode's format characters in common use.
+fn invisible(c: char) -> bool {
+    (c.is_control() && c != '\t' && c != '\n')
+        || matches!(c, '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}' | '\u{2066}'..='\u{2069}' | '\u{feff}')
 }
 
 impl fmt::Display for Error {
@@ -112,14 +159,27 @@ pub fn read_bounded(path: &Path, limit: u64, what: &str) -> Result<String> {
     if meta.len() > limit {
         return Err(too_big(meta.len()));
     }
-    let mut text = String::new();
+    let mut bytes = Vec::new();
     std::fs::File::open(path)
         .map_err(|e| Error::io(path, &e))?
         .take(limit + 1)
-        .read_to_string(&mut text)
+        .read_to_end(&mut bytes)
         .map_err(|e| Error::io(path, &e))?;
-    if text.len() as u64 > limit {
-        return Err(too_big(text.len() as u64));
+    if bytes.len() as u64 > limit {
+        return Err(too_big(bytes.len() as u64));
     }
-    Ok(text)
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let b = e.as_bytes();
+        let line_start = b[..at].iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1);
+        let column = String::from_utf8_lossy(&b[line_start..at]).chars().count() + 1;
+        Error::new(
+            path,
+            format!(
+                "byte {at} (0x{:02x}, column {column}) is not UTF-8: {what} are UTF-8 text",
+                b[at]
+            ),
+        )
+        .at_line(b[..at].iter().filter(|&&c| c == b'\n').count() + 1)
+    })
 }

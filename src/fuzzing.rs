@@ -60,7 +60,7 @@ pub fn table(data: &[u8]) {
     use crate::boundary::table::{Depth, parse_table_at};
     let Some(t) = text(data) else { return };
     let path = Path::new("fuzz.tsv");
-    if let Some(grid) = crate::boundary::Grid::from_header(t.lines().take(64))
+    if let Ok(grid) = crate::boundary::Grid::from_header(t.lines().take(64))
         && grid.len() <= 4096
         && let Ok(spec) = crate::boundary::table_spec_on("car", grid)
     {

@@ -475,6 +475,13 @@ impl Reader<'_> {
             });
         }
         let m: Vec<f64> = qs.iter().map(|q| q.si.abs()).collect();
+        let largest = m.iter().copied().fold(0.0, f64::max);
+        if let Some(why) = beyond_physical(field, largest) {
+            let q = &qs[m.iter().position(|&x| x == largest).unwrap_or(0)];
+            let found = format!("{} {}", crate::fmt::fmt_g(q.value.abs()), q.unit);
+            self.error(field, v.line, format!("found {found}, which {why}"));
+            return None;
+        }
         Some(if m.len() == 3 {
             Vector3::new(m[0], m[1], m[2])
         } else {
@@ -579,6 +586,41 @@ impl Reader<'_> {
             }
         }
     }
+}
+
+/// The largest SD (SI) a typed figure may have, and that limit as
+/// printed: past it no sensor of the kind is meant (an accelerometer bias
+/// over 1 g) and the method's small-error filter would not apply. The
+/// same limits stop the margin searches ([`crate::advisor::Parameter::physical_max`]);
+/// datasheets and `simulate` refuse beyond them alike.
+pub fn physical_limit(field: &str) -> Option<(f64, &'static str)> {
+    use crate::advisor::Parameter as P;
+    let (p, shown) = match field {
+        "accelerometer.bias" => (P::AccelBias, "1 g"),
+        "gyroscope.bias" => (P::GyroBias, "100 deg/s"),
+        "accelerometer.noise" => (P::AccelNoise, "10 mg/rtHz"),
+        "gyroscope.noise" => (P::GyroNoise, "1 deg/s/rtHz"),
+        "accelerometer.scale_factor"
+        | "accelerometer.cross_axis"
+        | "gyroscope.scale_factor"
+        | "gyroscope.cross_axis" => (P::AccelHigherOrder, "10 %"),
+        "gyroscope.g_sensitivity" => (P::GyroGSensitivity, "1 deg/s/g"),
+        _ => return None,
+    };
+    Some((p.physical_max(), shown))
+}
+
+/// Why `si` (the SD of `field`) is refused, if it is beyond
+/// [`physical_limit`].
+pub fn beyond_physical(field: &str, si: f64) -> Option<String> {
+    let (max, shown) = physical_limit(field)?;
+    (si > max * (1.0 + 1e-9)).then(|| {
+        let what = field.replace('.', " ").replace('_', "-");
+        let article = if what.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        format!(
+            "is above {shown}, the most this method takes for {article} {what}: a sensor that poor is outside the small-error model its filter rests on (docs/method.md §1), so no verdict would mean anything"
+        )
+    })
 }
 
 /// The full field name of a section key as `'static`.

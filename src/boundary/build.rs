@@ -5,7 +5,7 @@
 use std::path::Path;
 
 pub use super::refine::Stage;
-use super::table::{COLUMNS, Row, TableSpec, append_line, read_table, shard_indices};
+use super::table::{COLUMNS, Row, TableSpec, append_line, read_table, read_table_to_resume, shard_indices};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 
@@ -83,7 +83,7 @@ pub fn build(
                 "exists; give --resume to continue it, or remove it to start again",
             ));
         }
-        let t = read_table(out, spec)?;
+        let t = read_table_to_resume(out, spec)?;
         if t.shard != shard {
             return Err(Error::new(
                 out,
@@ -167,7 +167,7 @@ pub fn build(
 /// section (if any) kept as it is: a new file beside it, renamed over it
 /// (a kill leaves the old file or the new, never half).
 fn rewrite_in_order(spec: &TableSpec, out: &Path, shard: Option<(usize, usize)>) -> Result<()> {
-    let mut t = read_table(out, spec)?;
+    let mut t = read_table_to_resume(out, spec)?;
     t.rows.sort_by_key(|r| r.index);
     let mut text = header_text(spec, shard);
     for r in &t.rows {
@@ -237,5 +237,8 @@ pub fn merge(spec: &TableSpec, shards: &[&Path], out: &Path) -> Result<()> {
         text.push_str(&r.line(&spec.grid));
         text.push('\n');
     }
+    let seal = super::table::checksum_line(&text);
+    text.push_str(&seal);
+    text.push('\n');
     replace_file(out, &text)
 }

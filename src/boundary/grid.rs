@@ -50,6 +50,14 @@ fn geometric(a: f64, r: f64, ks: std::ops::RangeInclusive<i32>) -> Vec<f64> {
 /// located its edges (method.md §3).
 pub const LADDER_RATIO: f64 = 1.1;
 
+/// The most values one axis of a grid may hold.
+pub const MAX_AXIS_VALUES: usize = 64;
+
+/// The most points a grid may hold: about 4x the shipped grid (a build at
+/// the shipped speed takes days), and few enough that a table over it is
+/// held in memory in well under 100 MB.
+pub const MAX_GRID_POINTS: usize = 500_000;
+
 impl Grid {
     /// The shipped grid. The study's values (method.md §3) and the
     /// extension, the least that takes in the shipped datasheets and their
@@ -182,35 +190,105 @@ impl Grid {
         }
     }
 
-    /// Read a grid back from a table's `# grid NAME: v1 v2 ...` lines
-    /// (None unless all six axes are there, in order, ascending).
-    pub fn from_header<'a>(lines: impl IntoIterator<Item = &'a str>) -> Option<Grid> {
+    /// Read a grid back from a table's `# grid NAME: v1 v2 ...` lines,
+    /// among the leading `#` lines of `lines` (the six axes in order, each
+    /// ascending, levels 0-5, the others finite and > 0), bounded before
+    /// anything is allocated for its points: at most [`MAX_AXIS_VALUES`]
+    /// values per axis and [`MAX_GRID_POINTS`] points. Err gives the line
+    /// (1-based, where one is to blame) and what is wrong with it.
+    pub fn from_header<'a>(lines: impl IntoIterator<Item = &'a str>) -> Result<Grid, (Option<usize>, String)> {
+        use crate::fmt::clip;
         let mut axes = Vec::new();
-        for line in lines {
+        let mut last_line = None;
+        for (n, line) in lines.into_iter().enumerate() {
+            if !line.starts_with('#') {
+                break;
+            }
             let Some(rest) = line.strip_prefix("# grid ") else {
                 continue;
             };
-            let (name, vals) = rest.split_once(": ")?;
+            let at = Some(n + 1);
             let k = axes.len();
+            let (name, vals) = rest
+                .split_once(": ")
+                .ok_or_else(|| (at, format!("`{}` is not `# grid NAME: v1 v2 ...`", clip(line, 80))))?;
             if k >= 6 || AXIS_NAMES[k] != name {
-                return None;
+                let want = AXIS_NAMES
+                    .get(k)
+                    .map_or("no more axes".to_string(), |a| format!("`{a}`"));
+                return Err((
+                    at,
+                    format!(
+                        "axis `{}` where {want} belongs: the six `# grid` lines are {} in that order",
+                        clip(name, 40),
+                        AXIS_NAMES.join(", ")
+                    ),
+                ));
             }
-            let values: Vec<f64> = vals.split(' ').map(str::parse).collect::<Result<_, _>>().ok()?;
-            let levels_ok = k > 1 || values.iter().all(|&v| v.fract() == 0.0 && (0.0..=5.0).contains(&v));
-            let ok = !values.is_empty()
-                && levels_ok
-                && values.iter().all(|v| v.is_finite() && *v >= 0.0 && (k < 2 || *v > 0.0))
-                && values.windows(2).all(|w| w[0] < w[1]);
-            if !ok {
-                return None;
+            let count = vals.split(' ').count();
+            if count > MAX_AXIS_VALUES {
+                return Err((at, format!("{count} values on axis {name}: at most {MAX_AXIS_VALUES}")));
+            }
+            let mut values = Vec::with_capacity(count);
+            for v in vals.split(' ') {
+                let x: f64 = v
+                    .parse()
+                    .map_err(|_| (at, format!("`{}` on axis {name} is not a number", clip(v, 40))))?;
+                let bad = if k < 2 {
+                    (x.fract() != 0.0 || !(0.0..=5.0).contains(&x))
+                        .then(|| "levels are 0-5 (tactical, low, medium, high, very-high, extreme)".to_string())
+                } else {
+                    (!(x.is_finite() && x > 0.0)).then(|| "values are finite and > 0".to_string())
+                };
+                if let Some(why) = bad {
+                    return Err((at, format!("`{}` on axis {name}: {why}", clip(v, 40))));
+                }
+                if let Some(&prev) = values.last()
+                    && x <= prev
+                {
+                    return Err((
+                        at,
+                        format!(
+                            "`{}` after `{}` on axis {name}: values ascend",
+                            clip(v, 40),
+                            crate::fmt::fmt_g(prev)
+                        ),
+                    ));
+                }
+                values.push(x);
             }
             axes.push(Axis {
                 name: AXIS_NAMES[k],
                 values,
             });
+            last_line = at;
         }
-        let axes: [Axis; 6] = axes.try_into().ok()?;
-        Some(Grid { axes })
+        let k = axes.len();
+        let axes: [Axis; 6] = axes.try_into().map_err(|_| {
+            (
+                None,
+                format!(
+                    "{k} of the six `# grid NAME: v1 v2 ...` lines (missing `{}`); they are {} in that order",
+                    AXIS_NAMES[k],
+                    AXIS_NAMES.join(", ")
+                ),
+            )
+        })?;
+        let points = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len()));
+        match points {
+            Some(n) if n <= MAX_GRID_POINTS => Ok(Grid { axes }),
+            _ => Err((
+                last_line,
+                format!(
+                    "the grid has {} points: at most {MAX_GRID_POINTS} (the shipped one has {})",
+                    axes.iter()
+                        .map(|a| a.values.len().to_string())
+                        .collect::<Vec<_>>()
+                        .join(" x "),
+                    Grid::shipped().len()
+                ),
+            )),
+        }
     }
 
     /// The grid as header lines (`# grid NAME: v1 v2 ...`), the form the
@@ -274,6 +352,6 @@ mod tests {
         // 0.1 -> 1 deg/h: 1.1^24 = 9.85.
         assert_eq!(g.ladder_steps(g.index(&[0, 0, 0, 0, 0, 0])), 24);
         assert_eq!(g.ladder_steps(g.index(&[0, 0, 0, 0, 0, 10])), 0, "the top has none");
-        assert_eq!(Grid::from_header(g.header_lines().iter().map(String::as_str)), Some(g));
+        assert_eq!(Grid::from_header(g.header_lines().iter().map(String::as_str)), Ok(g));
     }
 }

@@ -34,14 +34,12 @@ pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, String> {
 /// table's header gives them; other lines are ignored).
 pub fn read_grid(path: &std::path::Path) -> crate::error::Result<Grid> {
     let text = crate::error::read_bounded(path, table::MAX_TABLE_BYTES, "grid and table files")?;
-    Grid::from_header(text.lines()).ok_or_else(|| {
-        crate::error::Error::new(
-            path,
-            format!(
-                "not a grid: give the six lines `# grid NAME: v1 v2 ...` for {} in that order, each ascending (levels 0-5, the others > 0)",
-                grid::AXIS_NAMES.join(", ")
-            ),
-        )
+    Grid::from_header(text.lines()).map_err(|(line, m)| {
+        let e = crate::error::Error::new(path, format!("not a grid: {m}"));
+        match line {
+            Some(n) => e.at_line(n),
+            None => e,
+        }
     })
 }
 

@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use super::table::{REFINE_COLUMNS, REFINE_NOTE, RefineRow, Row, TableSpec, append_line, read_table};
+use super::table::{REFINE_COLUMNS, REFINE_NOTE, RefineRow, Row, TableSpec, append_line, read_table_to_resume};
 use crate::error::{Error, Result};
 
 /// What a build is computing, for its progress report.
@@ -60,7 +60,7 @@ pub(super) fn refine(
     compute: &dyn Fn(usize, f64) -> Row,
     progress: &dyn Fn(Stage, usize, usize),
 ) -> Result<usize> {
-    let t = read_table(out, spec)?;
+    let t = read_table_to_resume(out, spec)?;
     if t.rows.len() != spec.grid.len() {
         return Err(Error::new(
             out,
@@ -141,14 +141,19 @@ pub(super) fn refine(
     }
     // The canonical order: by lower point, then step.
     used.sort_by_key(|r| (r.row.index, r.step));
-    if used != t.refined || computed > 0 {
-        let text = std::fs::read_to_string(out).map_err(|e| Error::io(out, &e))?;
-        let head = &text[..text.find(REFINE_NOTE).unwrap_or(text.len())];
-        let mut new = format!("{head}{REFINE_NOTE}\n{}\n", REFINE_COLUMNS.join("\t"));
-        for r in &used {
-            new.push_str(&r.line());
-            new.push('\n');
-        }
+    // The section in canonical order and the checksum closing the whole
+    // table (the same bytes however the build went).
+    let text = crate::error::read_bounded(out, super::table::MAX_TABLE_BYTES, "table files")?;
+    let head = &text[..text.find(REFINE_NOTE).unwrap_or(text.len())];
+    let mut new = format!("{head}{REFINE_NOTE}\n{}\n", REFINE_COLUMNS.join("\t"));
+    for r in &used {
+        new.push_str(&r.line());
+        new.push('\n');
+    }
+    let seal = super::table::checksum_line(&new);
+    new.push_str(&seal);
+    new.push('\n');
+    if new != text {
         super::build::replace_file(out, &new)?;
     }
     Ok(computed)

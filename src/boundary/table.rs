@@ -75,6 +75,28 @@ impl TableSpec {
 /// point row.
 pub const REFINE_NOTE: &str = "# refinement: where neighbours along gyro bias disagree, the edge bisected on a 10 % geometric ladder above the lower point (gyro bias = the lower's x 1.1^step, 4 significant digits)";
 
+/// The last line of a whole table: a checksum over every byte before it
+/// ([`checksum`]), written by `build` (after its refinement), `merge` and
+/// `refine`, and verified by every reader. A build in progress (or a
+/// shard) has none until it is whole.
+pub const CHECKSUM_PREFIX: &str = "# checksum: fnv1a-64 ";
+
+/// FNV-1a, 64 bits (Fowler, Noll & Vo; offset basis 0xcbf29ce484222325,
+/// prime 0x100000001b3) over `bytes`: one changed, added or removed byte
+/// anywhere changes it. A guard against edits and damage, not against
+/// forgery.
+pub fn checksum(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The checksum line for a table whose text (every line before it) is
+/// `text`.
+pub fn checksum_line(text: &str) -> String {
+    format!("{CHECKSUM_PREFIX}{:016x}", checksum(text.as_bytes()))
+}
+
 /// The columns of a refinement row.
 pub const REFINE_COLUMNS: [&str; 8] = [
     "lower_index",
@@ -240,10 +262,16 @@ impl Row {
                 None
             } else {
                 Some(num(c[1], "score_se").and_then(|se| {
-                    if se >= 0.0 && se.is_finite() {
+                    // A standard error above its score is no Monte Carlo's
+                    // at 100 runs (the shipped tables' largest is 0.18x).
+                    if se >= 0.0 && se.is_finite() && se <= score {
                         Ok(se)
                     } else {
-                        Err(format!("score_se `{}` is not a finite number >= 0", c[1]))
+                        Err(format!(
+                            "score_se `{}` is not a finite number from 0 to the score {}",
+                            c[1],
+                            fmt_g(score)
+                        ))
                     }
                 })?)
             },
@@ -298,6 +326,12 @@ pub struct TableFile {
     /// their rows left unparsed (`rows` and `refined` empty).
     pub point_lines: Vec<(usize, usize)>,
     pub refine_lines: Vec<(usize, usize)>,
+    /// The line the text ends in the middle of, if it does (dropped).
+    pub cut_line: Option<usize>,
+    /// Whether it ends in a checksum line (verified; [`CHECKSUM_PREFIX`]).
+    pub sealed: bool,
+    /// Whether it is a whole table (every point, no shard) without one.
+    pub unsealed: bool,
 }
 
 /// How deep [`parse_table_at`] reads the rows.
@@ -319,10 +353,17 @@ pub fn axis_text(grid: &Grid) -> Vec<Vec<String>> {
 }
 
 /// `row`, unless more of its runs diverged than the table ran.
-fn runs_at_most<R>(row: R, runs: usize, diverged: impl Fn(&R) -> usize) -> std::result::Result<R, String> {
-    let d = diverged(&row);
+fn runs_at_most<R>(row: R, runs: usize, get: impl Fn(&R) -> &Row) -> std::result::Result<R, String> {
+    let r = get(&row);
+    let d = r.diverged_runs;
     if d > runs {
         return Err(format!("diverged_runs {d} is more than the table's {runs} runs"));
+    }
+    // The score is that of the surviving runs: infinite only with none.
+    if r.score.is_infinite() && d < runs {
+        return Err(format!(
+            "score Inf with {d} of {runs} runs diverged: a score is infinite only when every run diverged"
+        ));
     }
     Ok(row)
 }
@@ -365,10 +406,19 @@ pub fn parse_shard(s: &str) -> Option<(usize, usize)> {
 /// one's own may be larger, up to this.
 pub const MAX_TABLE_BYTES: u64 = 1 << 30;
 
-/// Read a table file against the spec it must have been made with.
+/// Read a table file against the spec it must have been made with, in
+/// full: a file that ends in the middle of a line is refused (it was cut).
 pub fn read_table(path: &Path, spec: &TableSpec) -> Result<TableFile> {
     let text = crate::error::read_bounded(path, MAX_TABLE_BYTES, "table files")?;
     parse_table(&text, path, spec)
+}
+
+/// Read the table a build or refinement resumes: as [`read_table`], but a
+/// partial last line (a build killed mid-write) is dropped, to be
+/// computed again.
+pub fn read_table_to_resume(path: &Path, spec: &TableSpec) -> Result<TableFile> {
+    let text = crate::error::read_bounded(path, MAX_TABLE_BYTES, "table files")?;
+    parse_lines(&text, path, spec, Depth::Full)
 }
 
 /// Parse table text (see [`read_table`]).
@@ -376,12 +426,34 @@ pub fn parse_table(text: &str, path: &Path, spec: &TableSpec) -> Result<TableFil
     parse_table_at(text, path, spec, Depth::Full)
 }
 
-/// Parse table text to `depth`.
+/// Parse table text to `depth`; a cut last line is refused.
 pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Result<TableFile> {
+    let t = parse_lines(text, path, spec, depth)?;
+    if let Some(n) = t.cut_line {
+        return Err(Error::new(
+            path,
+            "the file ends in the middle of this line (no newline after it): cut short; an interrupted build is resumed with --resume",
+        )
+        .at_line(n));
+    }
+    if t.unsealed {
+        return Err(Error::new(
+            path,
+            format!(
+                "every point is there but the closing `{CHECKSUM_PREFIX}...` line is not: a table is whole only with its checksum (`imucheck boundary build --resume` on it writes one after checking its rows)"
+            ),
+        ));
+    }
+    Ok(t)
+}
+
+/// Parse table text to `depth`, a partial last line noted and dropped.
+fn parse_lines(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Result<TableFile> {
     let want = spec.header();
     let mut point_lines = Vec::new();
     let mut refine_lines = Vec::new();
     let mut header = Vec::new();
+    let mut header_at = Vec::new();
     let mut shard = None;
     let mut rows = Vec::new();
     let mut complete_len = 0;
@@ -392,13 +464,44 @@ pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -
     let mut refine_stage = 0;
     let mut note_start = 0;
     let axis_text = axis_text(&spec.grid);
+    let mut cut_line = None;
+    let mut sealed = false;
+    let mut unsealed = false;
     for (n, raw) in text.split_inclusive('\n').enumerate() {
         let line_no = n + 1;
         offset += raw.len();
         if !raw.ends_with('\n') {
-            break; // a partial last line: dropped
+            cut_line = Some(line_no); // a partial last line: dropped
+            break;
         }
         let line = raw.trim_end_matches('\n');
+        if sealed {
+            return Err(
+                Error::new(path, "a line after the checksum line: the checksum closes a table").at_line(line_no),
+            );
+        }
+        if columns_seen && line.starts_with(CHECKSUM_PREFIX) {
+            let body = &text[..offset - raw.len()];
+            let want = checksum_line(body);
+            if line != want {
+                return Err(Error::new(
+                    path,
+                    format!(
+                        "the checksum `{}` is not that of the lines above it (`{}`): the table was changed after it was written; rebuild it, or take it again from where it came",
+                        &line[CHECKSUM_PREFIX.len()..],
+                        &want[CHECKSUM_PREFIX.len()..]
+                    ),
+                )
+                .at_line(line_no));
+            }
+            if refine_stage == 1 {
+                return Err(
+                    Error::new(path, "the checksum follows a refinement note without its column line").at_line(line_no),
+                );
+            }
+            sealed = true;
+            continue;
+        }
         if columns_seen && (refine_stage > 0 || line.starts_with('#')) {
             match refine_stage {
                 0 if line == REFINE_NOTE => {
@@ -409,7 +512,7 @@ pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -
                 2 if !line.starts_with('#') => match depth {
                     Depth::Full => refined.push(
                         RefineRow::parse(line, &spec.grid)
-                            .and_then(|r| runs_at_most(r, spec.runs, |r| r.row.diverged_runs))
+                            .and_then(|r| runs_at_most(r, spec.runs, |r| &r.row))
                             .map_err(|m| Error::new(path, m).at_line(line_no))?,
                     ),
                     Depth::Index => refine_lines.push((
@@ -438,32 +541,60 @@ pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -
             );
         } else if line.starts_with('#') {
             header.push(line.to_string());
+            header_at.push(line_no);
         } else if !columns_seen {
             if line != COLUMNS.join("\t") {
                 return Err(Error::new(path, "the column line differs from this version's").at_line(line_no));
             }
             if header != want {
-                let first = header.iter().zip(&want).find(|(a, b)| a != b).map_or_else(
-                    || format!("{} header lines, expected {}", header.len(), want.len()),
-                    |(a, b)| format!("found `{a}`, expected `{b}`"),
-                );
-                return Err(Error::new(
-                    path,
-                    format!("the table was made otherwise than asked: {first}"),
-                ));
+                let (at, first) = header
+                    .iter()
+                    .zip(&want)
+                    .zip(&header_at)
+                    .find(|((a, b), _)| a != b)
+                    .map_or_else(
+                        || {
+                            (
+                                line_no,
+                                format!("{} header lines, expected {}", header.len(), want.len()),
+                            )
+                        },
+                        |((a, b), &at)| {
+                            let (a, b) = from_first_difference(a, b);
+                            (at, format!("found `{a}`, expected `{b}`"))
+                        },
+                    );
+                return Err(Error::new(path, format!("the table was made otherwise than asked: {first}")).at_line(at));
             }
             columns_seen = true;
-        } else if depth == Depth::Full {
-            rows.push(
-                Row::parse(line, &spec.grid, &axis_text)
-                    .and_then(|r| runs_at_most(r, spec.runs, |r| r.diverged_runs))
-                    .map_err(|m| Error::new(path, m).at_line(line_no))?,
-            );
         } else {
-            point_lines.push((
-                first_cell_index(line, spec.grid.len(), "index").map_err(|m| Error::new(path, m).at_line(line_no))?,
-                offset - raw.len(),
-            ));
+            let index = if depth == Depth::Full {
+                let r = Row::parse(line, &spec.grid, &axis_text)
+                    .and_then(|r| runs_at_most(r, spec.runs, |r| r))
+                    .map_err(|m| Error::new(path, m).at_line(line_no))?;
+                rows.push(r);
+                rows[rows.len() - 1].index
+            } else {
+                let i = first_cell_index(line, spec.grid.len(), "index")
+                    .map_err(|m| Error::new(path, m).at_line(line_no))?;
+                point_lines.push((i, offset - raw.len()));
+                i
+            };
+            // A shard K/N holds the points K-1, K-1+N, ... only.
+            if let Some((k, n)) = shard
+                && index % n != k - 1
+            {
+                return Err(Error::new(
+                    path,
+                    format!(
+                        "point {index} is not shard {k}/{n}'s (its points are {}, {}, {}, ...)",
+                        k - 1,
+                        k - 1 + n,
+                        k - 1 + 2 * n
+                    ),
+                )
+                .at_line(line_no));
+            }
         }
         complete_len = offset;
     }
@@ -477,6 +608,14 @@ pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -
         // Killed between the note and its column line: as if before both.
         complete_len = note_start;
     }
+    let points = match depth {
+        Depth::Full => rows.len(),
+        Depth::Index => point_lines.len(),
+    };
+    if !sealed && shard.is_none() && points == spec.grid.len() && cut_line.is_none() && refine_stage != 1 {
+        // Every point there but no checksum: a whole table is sealed.
+        unsealed = true;
+    }
     Ok(TableFile {
         header,
         shard,
@@ -486,7 +625,26 @@ pub fn parse_table_at(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -
         complete_len,
         point_lines,
         refine_lines,
+        cut_line,
+        sealed,
+        unsealed,
     })
+}
+
+/// Two lines that differ, each from a little before their first
+/// difference (`...` where cut), so that a message quoting them (cut at
+/// [`crate::error::ECHO_CHARS`]) shows where they part.
+fn from_first_difference(a: &str, b: &str) -> (String, String) {
+    let first = a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count();
+    let start = first.saturating_sub(30);
+    let from = |s: &str| {
+        if start == 0 {
+            s.to_string()
+        } else {
+            format!("...{}", s.chars().skip(start).collect::<String>())
+        }
+    };
+    (from(a), from(b))
 }
 
 /// The indices a shard computes, in order: every N-th point from K-1

@@ -185,7 +185,7 @@ impl SimulateArgs {
                 ));
             }
         };
-        let sds = ErrorSds {
+        let typed = ErrorSds {
             accel_bias: per_axis("--accel-bias", &self.accel_bias, Dimension::Acceleration, "1 mg")?,
             gyro_bias: per_axis("--gyro-bias", &self.gyro_bias, Dimension::AngularRate, "10 deg/h")?,
             accel_noise: quantity("--accel-noise", &self.accel_noise, Dimension::AccelNoise, "100 ug/rtHz")?,
@@ -199,8 +199,60 @@ impl SimulateArgs {
                 "0.01 m/s^2",
             )?,
             gyro_quant: quant("--gyro-quant", &self.gyro_quant, Dimension::AngularRate, "2e-4 rad/s")?,
+        };
+        // The datasheets' physical limits, flag by flag.
+        for (flag, field, x, text) in [
+            (
+                "--accel-bias",
+                "accelerometer.bias",
+                typed.accel_bias.max(),
+                &self.accel_bias,
+            ),
+            ("--gyro-bias", "gyroscope.bias", typed.gyro_bias.max(), &self.gyro_bias),
+            (
+                "--accel-noise",
+                "accelerometer.noise",
+                typed.accel_noise,
+                &self.accel_noise,
+            ),
+            ("--gyro-noise", "gyroscope.noise", typed.gyro_noise, &self.gyro_noise),
+            (
+                "--accel-sf",
+                "accelerometer.scale_factor",
+                typed.accel_ho.scale_factor,
+                &self.accel_sf,
+            ),
+            (
+                "--accel-cross",
+                "accelerometer.cross_axis",
+                typed.accel_ho.cross_axis,
+                &self.accel_cross,
+            ),
+            (
+                "--gyro-sf",
+                "gyroscope.scale_factor",
+                typed.gyro_ho.scale_factor,
+                &self.gyro_sf,
+            ),
+            (
+                "--gyro-cross",
+                "gyroscope.cross_axis",
+                typed.gyro_ho.cross_axis,
+                &self.gyro_cross,
+            ),
+            (
+                "--gyro-g",
+                "gyroscope.g_sensitivity",
+                typed.gyro_ho.g_sensitivity,
+                &self.gyro_g,
+            ),
+        ] {
+            if let Some(why) = crate::advisor::datasheet::beyond_physical(field, x) {
+                let text = text.as_deref().unwrap_or("");
+                return Err(Error::flag(flag, format!("found `{text}`, which {why}")));
+            }
         }
-        .array(array);
+        let sds = typed.array(array);
         if let Some(p) = &self.plot {
             crate::cli::plot::check_plot_path("--plot", p)?;
         }

@@ -46,6 +46,30 @@ const COLUMNS: [&str; 10] = [
     "yaw",
 ];
 
+/// The range each column after time may take (low, high, unit, why):
+/// what a land, water or air vehicle can do.
+const LIMITS: [(f64, f64, &str, &str); 9] = [
+    (-90.0, 90.0, "deg", "a latitude"),
+    (
+        -360.0,
+        360.0,
+        "deg",
+        "a longitude (either convention, -180..180 or 0..360)",
+    ),
+    (
+        -12_000.0,
+        100_000.0,
+        "m",
+        "from below the deepest ocean floor to the edge of space",
+    ),
+    (-1000.0, 1000.0, "m/s", "no vehicle this tool models moves faster"),
+    (-1000.0, 1000.0, "m/s", "no vehicle this tool models moves faster"),
+    (-1000.0, 1000.0, "m/s", "no vehicle this tool models moves faster"),
+    (-360.0, 360.0, "deg", "a roll angle"),
+    (-90.0, 90.0, "deg", "a pitch angle (Euler pitch lies in -90..90)"),
+    (-360.0, 360.0, "deg", "a heading (either convention)"),
+];
+
 /// Largest file read as a profile (a 1 h profile at 100 Hz is ~40 MB).
 const MAX_PROFILE_BYTES: u64 = 256 * 1024 * 1024;
 
@@ -100,10 +124,22 @@ impl Profile {
                 .at_line(line_no)
                 .in_field("time"));
             }
-            if v[1].abs() > 90.0 {
-                return Err(Error::new(path, format!("latitude {} deg is outside [-90, 90]", v[1]))
+            for (c, &(lo, hi, unit, why)) in LIMITS.iter().enumerate() {
+                let x = v[c + 1];
+                if !(lo..=hi).contains(&x) {
+                    return Err(Error::new(
+                        path,
+                        format!(
+                            "{} {unit} (column {}) is outside [{}, {}] {unit}: {why}",
+                            fmt_g(x),
+                            c + 2,
+                            fmt_g(lo),
+                            fmt_g(hi)
+                        ),
+                    )
                     .at_line(line_no)
-                    .in_field("latitude"));
+                    .in_field(COLUMNS[c + 1]));
+                }
             }
             rows.push(ProfileRow {
                 t: v[0],

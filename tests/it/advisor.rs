@@ -175,7 +175,7 @@ fn the_terminal_report_fits_100_columns_when_piped() {
         for l in table_lines {
             assert!(l.chars().count() <= width, "{} columns: {l}", l.chars().count());
         }
-        assert!(out.contains("reduce") && out.contains("could be"), "{out}");
+        assert!(out.contains("reducing this alone") && out.contains("could be"), "{out}");
     }
 }
 
@@ -357,12 +357,12 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     use imucheck::advisor::{CALIBRATABLE, combined_plan};
     let j = judge(100);
     let profiles = j.profiles();
-    let m = Datasheet::read(&root().join("datasheets/mpu9150.yaml")).unwrap();
+    let m = Datasheet::read(&root().join("datasheets/mpu6050.yaml")).unwrap();
     for p in CALIBRATABLE {
         assert_eq!(
             limit_factor(&j, &profiles, &m.sds, p, false),
             None,
-            "{p:?} alone rescues the MPU-9150?"
+            "{p:?} alone rescues the MPU-6050?"
         );
     }
     let plan = combined_plan(&j, &profiles, &m.sds).expect("biases and higher-order errors together can");
@@ -378,13 +378,45 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     // another seed about half the time): at most PLAN_SCORE on its seed,
     // after pruning too, and passing on two other seeds.
     use imucheck::advisor::{PLAN_SCORE, plan_point, worst_score};
-    assert_eq!(plan_point(&m.sds, &plan), s);
+    // The plan's point is the targets applied (to rounding).
+    let (a, b) = (
+        imucheck::boundary::rules::sensor_field(&plan_point(&m.sds, &plan)),
+        imucheck::boundary::rules::sensor_field(&s),
+    );
+    for (x, y) in a.split(',').zip(b.split(',')) {
+        let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+        assert!((x - y).abs() <= 1e-12 * y.abs(), "{a} vs {b}");
+    }
     let on_seed = worst_score(&j, &profiles, &s);
     assert!(on_seed <= PLAN_SCORE, "plan scores {on_seed}");
-    for seed in [2, 3] {
+    // Issue 18 §2: confirmed as the report confirms it (every reduction
+    // deepened 10 % at a time until the plan passes at seeds 2-5 with
+    // margin), it then passes at seeds 6 and 7, which nothing searched on.
+    let deepened = |f: f64| -> Vec<_> {
+        plan.iter()
+            .map(|st| {
+                let mut st = st.clone();
+                if st.factor > 1.0 {
+                    st.target *= f;
+                    st.factor /= f;
+                }
+                st
+            })
+            .collect()
+    };
+    let (f, c) = imucheck::advisor::search::hold(&j, &profiles, 1.0, &|f| plan_point(&m.sds, &deepened(f)), &|f| {
+        (f > 1e-3).then_some(f / 1.1)
+    })
+    .expect("a plan that holds");
+    assert!(c.holds(), "{c:?}");
+    let held = plan_point(&m.sds, &deepened(f));
+    for seed in [6, 7] {
         let other = MonteCarloJudge { seed, ..judge(100) };
-        let score = worst_score(&other, &profiles, &s);
-        assert!(score <= 2.0, "seed {seed}: the plan scores {score}");
+        let score = worst_score(&other, &profiles, &held);
+        assert!(
+            score <= 2.0,
+            "seed {seed}: the confirmed plan (deepened {f}) scores {score}"
+        );
     }
     // Minimal: undoing any reduction asked for breaks the margin.
     for (i, step) in plan.iter().enumerate().filter(|(_, st)| st.factor > 1.0) {

@@ -106,9 +106,18 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
     let mut lines: Vec<&str> = text[..points_end].lines().collect();
     let first_row = lines.iter().position(|l| l.starts_with("0\t")).unwrap();
     lines.swap(first_row, first_row + 5);
-    std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..]).unwrap();
+    // (Unsealed: a sealed file so edited is refused, below.)
+    let seal_at = text.find("# checksum: ").unwrap();
+    std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..seal_at]).unwrap();
     let n = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
     assert_eq!((n, std::fs::read(&p).unwrap()), (0, want.clone()), "put in order");
+    // Sealed and so edited: refused, naming the checksum's line.
+    std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..]).unwrap();
+    let e = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
+    assert!(
+        e.message.contains("is not that of the lines above it") && e.line == Some(text.lines().count()),
+        "{e}"
+    );
     // Without --resume an existing file is refused.
     let e = build(&spec, &p, false, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.message.contains("--resume"), "{e}");
@@ -132,7 +141,11 @@ fn shards_merged_equal_a_single_build() {
     // the single build's bytes.
     let points_only = String::from_utf8(want.clone()).unwrap();
     let points_only = &points_only[..points_only.find(imucheck::boundary::table::REFINE_NOTE).unwrap()];
-    assert_eq!(std::fs::read_to_string(&out).unwrap(), points_only);
+    let sealed = format!(
+        "{points_only}{}\n",
+        imucheck::boundary::table::checksum_line(points_only)
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), sealed, "the points, sealed");
     let rungs = build(&spec, &out, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
     let want_rungs = String::from_utf8(want.clone())
         .unwrap()
@@ -140,6 +153,7 @@ fn shards_merged_equal_a_single_build() {
         .nth(1)
         .unwrap()
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .count()
         - 2;
     assert_eq!(rungs, want_rungs);
@@ -609,7 +623,7 @@ mod lookup {
         let down = |i: usize, _g: f64| Row {
             index: i,
             score: 4.5 / 3f64.powf(spec.grid.values(i)[0]),
-            score_se: Some(0.05),
+            score_se: Some(0.01),
             exceed_fraction: 0.0,
             worst_state: "ba_z",
             diverged_runs: 0,

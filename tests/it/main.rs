@@ -9,6 +9,7 @@ mod cli;
 mod datasheet_input;
 mod fuzz_corpus;
 mod gnss_linear;
+mod hardening;
 mod invariants;
 mod mc_reference;
 mod montecarlo;
