@@ -72,3 +72,44 @@ pub fn table(data: &[u8]) {
         let _ = parse_table_at(t, path, &spec, Depth::Full);
     }
 }
+
+/// A grid file (`--grid`): the six `# grid` lines, bounded before any
+/// allocation; a grid that reads is small enough to index every point.
+pub fn grid(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    if let Ok(g) = crate::boundary::Grid::from_header(t.lines()) {
+        assert!(g.len() <= crate::boundary::grid::MAX_GRID_POINTS);
+        let last = g.len() - 1;
+        assert_eq!(g.index(&g.coords(last)), last);
+    }
+}
+
+/// A shard file: a valid header on a small grid with a `# shard: K/N`
+/// line (K, N from the first two bytes), then the rest as its rows; read
+/// as a shard (labels checked) and as a table to resume.
+pub fn shard(data: &[u8]) {
+    use crate::boundary::table::{Depth, parse_table_at};
+    let [k, n, rest @ ..] = data else { return };
+    let Some(rows) = text(rest) else { return };
+    let n = usize::from(*n % 8) + 1;
+    let k = usize::from(*k) % n + 1;
+    let Ok(grid) = crate::boundary::Grid::from_header(SHARD_GRID.lines()) else {
+        return;
+    };
+    let Ok(spec) = crate::boundary::table_spec_on("car", grid) else {
+        return;
+    };
+    let mut lines = spec.header();
+    lines.push(format!("# shard: {k}/{n}"));
+    lines.push(crate::boundary::table::COLUMNS.join("\t"));
+    let file = lines.join("\n") + "\n" + rows;
+    for depth in [Depth::Full, Depth::Index] {
+        if let Ok(t) = parse_table_at(&file, Path::new("fuzz-shard.tsv"), &spec, depth) {
+            assert!(t.rows.iter().all(|r| r.index % n == k - 1), "a shard's rows are its own");
+        }
+    }
+}
+
+/// The grid of [`shard`]'s header: 2 x 1 x 2 x 1 x 3 x 4 = 48 points.
+const SHARD_GRID: &str = "# grid accel_ho: 0 4\n# grid gyro_ho: 0\n# grid accel_noise_ug_rthz: 100 500\n# grid gyro_noise_deg_rth: 0.01\n# grid accel_bias_mg: 1 10 100\n# grid gyro_bias_deg_h: 10 100 1000 10000\n";
+

@@ -50,3 +50,13 @@ fn scenario_corpus() {
 fn table_corpus() {
     replay("table", imucheck::fuzzing::table);
 }
+
+#[test]
+fn grid_corpus() {
+    replay("grid", imucheck::fuzzing::grid);
+}
+
+#[test]
+fn shard_corpus() {
+    replay("shard", imucheck::fuzzing::shard);
+}
