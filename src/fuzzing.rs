@@ -105,11 +105,13 @@ pub fn shard(data: &[u8]) {
     let file = lines.join("\n") + "\n" + rows;
     for depth in [Depth::Full, Depth::Index] {
         if let Ok(t) = parse_table_at(&file, Path::new("fuzz-shard.tsv"), &spec, depth) {
-            assert!(t.rows.iter().all(|r| r.index % n == k - 1), "a shard's rows are its own");
+            assert!(
+                t.rows.iter().all(|r| r.index % n == k - 1),
+                "a shard's rows are its own"
+            );
         }
     }
 }
 
 /// The grid of [`shard`]'s header: 2 x 1 x 2 x 1 x 3 x 4 = 48 points.
 const SHARD_GRID: &str = "# grid accel_ho: 0 4\n# grid gyro_ho: 0\n# grid accel_noise_ug_rthz: 100 500\n# grid gyro_noise_deg_rth: 0.01\n# grid accel_bias_mg: 1 10 100\n# grid gyro_bias_deg_h: 10 100 1000 10000\n";
-

@@ -314,13 +314,21 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     };
     let above_spread = spread_if((ha == 0 && la.is_none()) || (hg == 0 && lg.is_none()));
     let above = lookup_at_levels(table, s, ha, hg, above_spread);
-    if (la, lg) == (Some(ha), Some(hg)) || (ha, hg) == (0, 0) || above.confidence != Confidence::Confident {
+    if (la, lg) == (Some(ha), Some(hg)) || (ha, hg) == (0, 0) {
         return above;
+    }
+    // Between levels the score is always the best guess between them
+    // (what `examples/table_error.rs` measures), however sure the answer.
+    let best = between_levels(table, s).unwrap_or_else(|| above.clone());
+    if above.confidence != Confidence::Confident {
+        return TableAnswer {
+            confidence: above.confidence,
+            ..best
+        };
     }
     let below_tactical = spread_if(la.is_none() || lg.is_none());
     let (la, lg) = (la.unwrap_or(0), lg.unwrap_or(0));
     let below = lookup_at_levels(table, s, la, lg, below_tactical);
-    let best = between_levels(table, s).unwrap_or_else(|| above.clone());
     if below.confidence == Confidence::Confident && below.pass == above.pass {
         // Both levels agree: the answer is theirs, its score the best
         // guess between them, sure only where 2 lies outside that guess's

@@ -112,10 +112,10 @@ impl Rule {
             Rule::LowAccelBias => (0.96, 1.04),
             Rule::LowGyroBias => (0.98, 1.02),
             Rule::PerAxisBias => (0.16, 1.16),
-            // Not measured yet (boundary/table-error.tsv waits for the
-            // rebuilt tables): no widening, as before issue 18 §4.
-            Rule::Interpolation => (1.0, 1.0),
-            Rule::BetweenLevels => (1.0, 1.0),
+            // Measured on the car table only so far (the quadcopter's is
+            // being rebuilt): boundary/table-error.tsv.
+            Rule::Interpolation => (0.68, 1.18),
+            Rule::BetweenLevels => (0.52, 2.09),
         };
         Spread { lo, hi }
     }

@@ -613,7 +613,7 @@ mod lookup {
             "{hi:?} vs {want}"
         );
         // Below tactical: read at tactical (0.5) with the rule's spread,
-        // 0.5 x 1.72 x 1.15 < 2: a confident pass.
+        // 0.5 x 1.15 x 1.15 < 2: a confident pass.
         let below = at(0.0003, 0.0001);
         assert!(below.pass && below.confidence == Confidence::Confident, "{below:?}");
         // Issue 18 §4: the score need not grow with the level. Scores
@@ -1015,8 +1015,11 @@ mod rules {
     }
 
     /// The records and the rules each measures.
-    fn records() -> [(&'static str, &'static [Rule]); 1] {
-        [("boundary/edge-rules.tsv", &Rule::ALL[..7])]
+    fn records() -> [(&'static str, &'static [Rule]); 2] {
+        [
+            ("boundary/edge-rules.tsv", &Rule::ALL[..7]),
+            ("boundary/table-error.tsv", &Rule::ALL[7..]),
+        ]
     }
 
     fn score(profile: &str, s: imucheck::mc::point::ErrorSds) -> f64 {
@@ -1053,6 +1056,17 @@ mod rules {
                 // (a diverged run where the edge passes would be a
                 // confident wrong answer no spread covers).
                 for r in rows.iter().filter(|r| r.rule == rule && !r.truth.is_finite()) {
+                    if r.reference.is_none() {
+                        // Read from the table: never a confident pass.
+                        let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
+                        let a = imucheck::boundary::lookup::lookup(&t, &r.sensor);
+                        assert!(
+                            !(a.pass && a.confidence == imucheck::boundary::lookup::Confidence::Confident),
+                            "{file}: {} diverged where the table confidently passes: {a:?}",
+                            rule.name()
+                        );
+                        continue;
+                    }
                     assert!(
                         r.read > 2.0,
                         "{file}: {} diverged where the edge scores {}",
@@ -1065,6 +1079,33 @@ mod rules {
                 assert!(s.lo <= lo / 1.01 && s.hi >= hi * 1.01, "{}", rule.name());
             }
         }
+    }
+
+    #[test]
+    fn no_confident_table_answer_in_the_record_disagrees_with_its_monte_carlo() {
+        // boundary/table-error.tsv: random points off the grid, each read
+        // from the embedded table and simulated; with the spreads in the
+        // code, every confident answer agrees.
+        let (_, rows) = record("boundary/table-error.tsv");
+        let (mut confident, mut n) = (0, 0);
+        for r in &rows {
+            let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
+            let a = imucheck::boundary::lookup::lookup(&t, &r.sensor);
+            n += 1;
+            if a.confidence == imucheck::boundary::lookup::Confidence::Confident {
+                confident += 1;
+                let truth = r.truth.is_finite() && r.truth <= 2.0;
+                assert_eq!(
+                    a.pass,
+                    truth,
+                    "{} {}: table {a:?}, Monte Carlo {}",
+                    r.profile,
+                    r.rule.name(),
+                    r.truth
+                );
+            }
+        }
+        assert!(n >= 500 && confident >= 250, "{confident} confident of {n}");
     }
 
     #[test]
@@ -1090,6 +1131,6 @@ mod rules {
                 checked += 1;
             }
         }
-        assert_eq!(checked, 7);
+        assert_eq!(checked, Rule::ALL.len());
     }
 }
