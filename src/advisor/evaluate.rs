@@ -230,6 +230,16 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let (plan, plan_score, plan_confirmation) = if pass || calibration_suffices {
         (None, None, None)
     } else {
+        // Issue 18 §3: a plan moves every calibratable error at once, far
+        // from any point the table is sure of, and a plan steered by its
+        // best guesses differed from the Monte Carlo's (the MPU-9150's
+        // failed to confirm where the Monte Carlo's held). Where a Monte
+        // Carlo is at hand (`--mode auto`), the plan is searched on it, so
+        // both modes offer the same plan; `--mode table` keeps the table's.
+        let judge: &dyn Judge = match judge.fresh() {
+            Some(f) => f,
+            None => judge,
+        };
         // Searched on the failing profiles; its margin checked on every one
         // (and the plan searched again on all if one misses it), as the
         // limits.

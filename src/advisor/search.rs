@@ -473,7 +473,7 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
             let found = checked_limit_factor(judge, profiles, sds, p, passes_now);
-            let (ceiling, cap) = margin_ceiling(judge, profiles, sds, p);
+            let (ceiling, cap) = verdict_ceiling(judge, profiles, sds, p);
             // Confirmed at other seeds, tightened a step at a time until it
             // holds: a limit down to the search's least, a margin down to
             // the sensor as it is (1x).
@@ -554,13 +554,16 @@ pub const PLAN_SCORE: f64 = 1.8;
 /// holds at the confirmation seeds.
 pub const MAX_TIGHTEN: usize = 12;
 
-/// The edge by the judge's verdicts near `k`, a value a search on best
+/// The edge by the judge's verdicts from `k`, a value a search on best
 /// guesses found (issue 18 §3: the table brackets, the verdicts decide,
 /// so `--mode auto` and `--mode fresh` give the same remedy to the
 /// search's resolution). `up` means a larger `k` is the better remedy (a
 /// limit or margin: the largest value that passes; an array: the smallest,
-/// with `up` false). Steps of [`RESOLUTION`], at most 8 past `k`, never
-/// past `ceiling`; None when no step passes.
+/// with `up` false). From `k` the value doubles (halves) until the
+/// verdicts turn or `ceiling` is reached, then the turn is bisected to
+/// [`RESOLUTION`]; None when no value passes within 12 doublings the
+/// other way. With no Monte Carlo behind the verdicts (`--mode table`),
+/// `k` as it is.
 pub fn edge_on_verdicts(
     judge: &dyn Judge,
     profiles: &[String],
@@ -573,32 +576,58 @@ pub fn edge_on_verdicts(
         return Some(k);
     }
     let pass = |k: f64| verdicts_pass(judge, profiles, &at(k));
-    let better = |k: f64| {
-        if up {
-            (k * RESOLUTION).min(ceiling)
-        } else {
-            (k / RESOLUTION).max(ceiling)
+    // Towards the better remedy by `r`, never past the ceiling.
+    let better = |k: f64, r: f64| if up { (k * r).min(ceiling) } else { (k / r).max(ceiling) };
+    let worse = |k: f64, r: f64| if up { k / r } else { k * r };
+    // (passing, failing) bracket of the turn; no failing one: the ceiling
+    // passes.
+    let (good, bad) = if pass(k) {
+        let mut good = k;
+        loop {
+            let next = better(good, 2.0);
+            if next == good {
+                return Some(good);
+            }
+            if !pass(next) {
+                break (good, next);
+            }
+            good = next;
         }
-    };
-    let worse = |k: f64| if up { k / RESOLUTION } else { k * RESOLUTION };
-    let mut k = k;
-    if pass(k) {
-        for _ in 0..8 {
-            let next = better(k);
-            if next == k || !pass(next) {
+    } else {
+        let mut bad = k;
+        let mut found = None;
+        for _ in 0..12 {
+            let next = worse(bad, 2.0);
+            if pass(next) {
+                found = Some(next);
                 break;
             }
-            k = next;
+            bad = next;
         }
-        Some(k)
-    } else {
-        for _ in 0..12 {
-            k = worse(k);
-            if pass(k) {
-                return Some(k);
-            }
+        (found?, bad)
+    };
+    let (mut good, mut bad) = (good, bad);
+    while (bad / good).ln().abs() > RESOLUTION.ln() * (1.0 + 1e-9) {
+        let mid = (good * bad).sqrt();
+        if pass(mid) {
+            good = mid;
+        } else {
+            bad = mid;
         }
-        None
+    }
+    Some(good)
+}
+
+/// The ceiling of a margin searched on the verdicts: [`margin_ceiling`]
+/// without the table's edge where a Monte Carlo answers past it.
+pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+    if judge.fresh().is_none() {
+        return margin_ceiling(judge, profiles, sds, param);
+    }
+    let now = param.value(sds);
+    match (now > 0.0).then(|| (param.physical_max() / now).max(1.0)) {
+        Some(c) if c < MAX_MARGIN => (c, Cap::PhysicalLimit),
+        _ => (MAX_MARGIN, Cap::SearchLimit),
     }
 }
 
