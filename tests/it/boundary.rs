@@ -1022,6 +1022,14 @@ mod rules {
         ]
     }
 
+    /// The embedded table of `profile`, read once per test process.
+    fn embedded(profile: &str) -> &'static imucheck::boundary::lookup::Table {
+        use std::sync::OnceLock;
+        static TABLES: [OnceLock<imucheck::boundary::lookup::Table>; 2] = [OnceLock::new(), OnceLock::new()];
+        let i = usize::from(profile == "quadcopter");
+        TABLES[i].get_or_init(|| imucheck::boundary::embedded::table(profile).unwrap().unwrap())
+    }
+
     fn score(profile: &str, s: imucheck::mc::point::ErrorSds) -> f64 {
         let m = imucheck::motion::builtin::builtin(profile).unwrap();
         let prep = PreparedProfile::new(profile, &m.render()).unwrap();
@@ -1058,8 +1066,8 @@ mod rules {
                 for r in rows.iter().filter(|r| r.rule == rule && !r.truth.is_finite()) {
                     if r.reference.is_none() {
                         // Read from the table: never a confident pass.
-                        let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
-                        let a = imucheck::boundary::lookup::lookup(&t, &r.sensor);
+                        let t = embedded(&r.profile);
+                        let a = imucheck::boundary::lookup::lookup(t, &r.sensor);
                         assert!(
                             !(a.pass && a.confidence == imucheck::boundary::lookup::Confidence::Confident),
                             "{file}: {} diverged where the table confidently passes: {a:?}",
@@ -1089,8 +1097,8 @@ mod rules {
         let (_, rows) = record("boundary/table-error.tsv");
         let (mut confident, mut n) = (0, 0);
         for r in &rows {
-            let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
-            let a = imucheck::boundary::lookup::lookup(&t, &r.sensor);
+            let t = embedded(&r.profile);
+            let a = imucheck::boundary::lookup::lookup(t, &r.sensor);
             n += 1;
             if a.confidence == imucheck::boundary::lookup::Confidence::Confident {
                 confident += 1;
@@ -1122,8 +1130,8 @@ mod rules {
                 let read = match r.reference {
                     Some(i) => score(&r.profile, grid.sds(i)),
                     None => {
-                        let t = imucheck::boundary::embedded::table(&r.profile).unwrap().unwrap();
-                        imucheck::boundary::lookup::lookup(&t, &r.sensor).score
+                        let t = embedded(&r.profile);
+                        imucheck::boundary::lookup::lookup(t, &r.sensor).score
                     }
                 };
                 assert_eq!(read, r.read, "{file}: {} read", rule.name());
