@@ -914,6 +914,23 @@ fn a_build_killed_at_10_random_moments_and_resumed_each_time_equals_the_single_b
         // A kill that landed mid-build leaves the file short of the end.
         interrupted += usize::from(std::fs::read(&out).map_or(true, |b| b != want));
     }
+    // On a machine whose load fell since the single build was timed, each
+    // seeded kill may come after the end: then kill fresh builds early
+    // (a twentieth of that time) until one lands.
+    for _ in 0..10 {
+        if interrupted > 0 {
+            break;
+        }
+        let _ = std::fs::remove_file(&out);
+        let mut child = imucheck(&build_args(g, o))
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_secs_f64(took / 20.0));
+        let _ = child.kill();
+        child.wait().unwrap();
+        interrupted += usize::from(std::fs::read(&out).map_or(true, |b| b != want));
+    }
     assert!(interrupted >= 1, "no kill landed before the build's end");
     let done = imucheck(&[build_args(g, o), vec!["--resume"]].concat())
         .output()
