@@ -296,18 +296,25 @@ impl Parameter {
 /// profile (the table's edge) or the parameter would pass its physical
 /// limit, and which of them binds.
 pub fn margin_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
-    let now = param.value(sds);
-    let physical = (now > 0.0).then(|| (param.physical_max() / now).max(1.0));
     profiles
         .iter()
         .filter_map(|p| judge.search_ceiling(p, sds, param).map(|c| (c, Cap::TableEdge)))
-        .chain(physical.map(|c| (c, Cap::PhysicalLimit)))
         .fold(
-            (MAX_MARGIN, Cap::SearchLimit),
+            physical_ceiling(sds, param),
             |(k, cap), (c, why)| {
                 if c < k { (c, why) } else { (k, cap) }
             },
         )
+}
+
+/// [`MAX_MARGIN`], or less where the parameter would pass its physical
+/// limit first.
+fn physical_ceiling(sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+    let now = param.value(sds);
+    match (now > 0.0).then(|| (param.physical_max() / now).max(1.0)) {
+        Some(c) if c < MAX_MARGIN => (c, Cap::PhysicalLimit),
+        _ => (MAX_MARGIN, Cap::SearchLimit),
+    }
 }
 
 /// The largest multiplier k of `param` (others unchanged) for which the
@@ -621,13 +628,9 @@ pub fn edge_on_verdicts(
 /// The ceiling of a margin searched on the verdicts: [`margin_ceiling`]
 /// without the table's edge where a Monte Carlo answers past it.
 pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
-    if judge.fresh().is_none() {
-        return margin_ceiling(judge, profiles, sds, param);
-    }
-    let now = param.value(sds);
-    match (now > 0.0).then(|| (param.physical_max() / now).max(1.0)) {
-        Some(c) if c < MAX_MARGIN => (c, Cap::PhysicalLimit),
-        _ => (MAX_MARGIN, Cap::SearchLimit),
+    match judge.fresh() {
+        None => margin_ceiling(judge, profiles, sds, param),
+        Some(_) => physical_ceiling(sds, param),
     }
 }
 

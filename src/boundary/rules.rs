@@ -127,55 +127,14 @@ impl Rule {
 /// cross-axis, g-sensitivity, accel and gyro quantization. Shortest
 /// round-trip decimals, so a row re-runs exactly.
 pub fn sensor_field(s: &ErrorSds) -> String {
-    let v = sensor_figures(s);
-    v.map(|x| format!("{x:?}")).join(",")
-}
-
-fn sensor_figures(s: &ErrorSds) -> [f64; 15] {
-    [
-        s.accel_bias.x,
-        s.accel_bias.y,
-        s.accel_bias.z,
-        s.gyro_bias.x,
-        s.gyro_bias.y,
-        s.gyro_bias.z,
-        s.accel_noise,
-        s.gyro_noise,
-        s.accel_ho.scale_factor,
-        s.accel_ho.cross_axis,
-        s.gyro_ho.scale_factor,
-        s.gyro_ho.cross_axis,
-        s.gyro_ho.g_sensitivity,
-        s.accel_quant,
-        s.gyro_quant,
-    ]
+    s.figures().map(|x| format!("{x:?}")).join(",")
 }
 
 /// The sensor of a [`sensor_field`] (None: not 15 finite numbers >= 0).
 pub fn parse_sensor_field(f: &str) -> Option<ErrorSds> {
     let v: Vec<f64> = f.split(',').map(|x| x.parse().ok()).collect::<Option<_>>()?;
-    if v.len() != 15 || v.iter().any(|x| !x.is_finite() || *x < 0.0) {
-        return None;
-    }
-    use crate::mc::point::{AccelHigherOrder, GyroHigherOrder};
-    use nalgebra::Vector3;
-    Some(ErrorSds {
-        accel_bias: Vector3::new(v[0], v[1], v[2]),
-        gyro_bias: Vector3::new(v[3], v[4], v[5]),
-        accel_noise: v[6],
-        gyro_noise: v[7],
-        accel_ho: AccelHigherOrder {
-            scale_factor: v[8],
-            cross_axis: v[9],
-        },
-        gyro_ho: GyroHigherOrder {
-            scale_factor: v[10],
-            cross_axis: v[11],
-            g_sensitivity: v[12],
-        },
-        accel_quant: v[13],
-        gyro_quant: v[14],
-    })
+    let v: [f64; 15] = v.try_into().ok()?;
+    (v.iter().all(|x| x.is_finite() && *x >= 0.0)).then(|| ErrorSds::from_figures(v))
 }
 
 /// One row of a measurement file: the rule, the profile, the score read

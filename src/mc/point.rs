@@ -158,6 +158,52 @@ impl ErrorSds {
         }
     }
 
+    /// The 15 figures in a fixed order (accel bias x y z, gyro bias x y z,
+    /// accel noise, gyro noise, accel scale factor, cross-axis, gyro scale
+    /// factor, cross-axis, g-sensitivity, accel and gyro quantization): a
+    /// point's identity, as the judge's memo and the measurement records
+    /// key it. [`ErrorSds::from_figures`] is the inverse.
+    pub fn figures(&self) -> [f64; 15] {
+        [
+            self.accel_bias.x,
+            self.accel_bias.y,
+            self.accel_bias.z,
+            self.gyro_bias.x,
+            self.gyro_bias.y,
+            self.gyro_bias.z,
+            self.accel_noise,
+            self.gyro_noise,
+            self.accel_ho.scale_factor,
+            self.accel_ho.cross_axis,
+            self.gyro_ho.scale_factor,
+            self.gyro_ho.cross_axis,
+            self.gyro_ho.g_sensitivity,
+            self.accel_quant,
+            self.gyro_quant,
+        ]
+    }
+
+    /// The point of [`ErrorSds::figures`].
+    pub fn from_figures(v: [f64; 15]) -> ErrorSds {
+        ErrorSds {
+            accel_bias: Vector3::new(v[0], v[1], v[2]),
+            gyro_bias: Vector3::new(v[3], v[4], v[5]),
+            accel_noise: v[6],
+            gyro_noise: v[7],
+            accel_ho: AccelHigherOrder {
+                scale_factor: v[8],
+                cross_axis: v[9],
+            },
+            gyro_ho: GyroHigherOrder {
+                scale_factor: v[10],
+                cross_axis: v[11],
+                g_sensitivity: v[12],
+            },
+            accel_quant: v[13],
+            gyro_quant: v[14],
+        }
+    }
+
     /// Every systematic-error SD and noise root-PSD divided by sqrt(n):
     /// an array of n independent triads, averaged (method.md §4). The
     /// quantization level is divided by sqrt(n) too: the average of n

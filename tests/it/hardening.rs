@@ -85,6 +85,22 @@ fn first_row_line(text: &str) -> usize {
 
 const SHEET: &str = "datasheets/mpu9150.yaml";
 
+/// `simulate` with every figure but the accelerometer's bias and
+/// higher-order errors, 10 runs: each test adds those it is about.
+const SIMULATE: [&str; 11] = [
+    "simulate",
+    "--gyro-bias",
+    "10 deg/h",
+    "--accel-noise",
+    "100 ug/rtHz",
+    "--gyro-noise",
+    "0.01 deg/rth",
+    "--gyro-ho",
+    "low",
+    "--runs",
+    "10",
+];
+
 fn root(p: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join(p)
@@ -324,24 +340,6 @@ fn merge_refuses_its_own_input_as_out_and_a_shard_holding_another_shards_points(
 fn profile_values_no_vehicle_can_have_are_refused_with_line_and_column() {
     let good = "0,50.425,-3.5958333,50,0,10,0,0,0,90\n0.01,50.425,-3.595831893,50,0,10,0,0,0,90\n";
     let p = tmp("profile.csv");
-    let base = [
-        "simulate",
-        "--accel-bias",
-        "1 mg",
-        "--gyro-bias",
-        "10 deg/h",
-        "--accel-noise",
-        "100 ug/rtHz",
-        "--gyro-noise",
-        "0.01 deg/rth",
-        "--gyro-ho",
-        "low",
-        "--accel-ho",
-        "low",
-        "--runs",
-        "10",
-        "--profile",
-    ];
     for (col, value, field) in [
         (8, "1.8e19", "pitch"),
         (9, "-1e308", "yaw"),
@@ -353,7 +351,20 @@ fn profile_values_no_vehicle_can_have_are_refused_with_line_and_column() {
         let mut row: Vec<&str> = good.lines().nth(1).unwrap().split(',').collect();
         row[col] = value;
         std::fs::write(&p, format!("{}\n{}\n", good.lines().next().unwrap(), row.join(","))).unwrap();
-        let o = imucheck(&[&base[..], &[p.to_str().unwrap()]].concat());
+        let o = imucheck(
+            &[
+                &SIMULATE[..],
+                &[
+                    "--accel-bias",
+                    "1 mg",
+                    "--accel-ho",
+                    "low",
+                    "--profile",
+                    p.to_str().unwrap(),
+                ],
+            ]
+            .concat(),
+        );
         refused(
             &o,
             &p,
@@ -382,35 +393,20 @@ fn figures_beyond_any_sensor_are_refused_by_datasheets_and_simulate_alike() {
         Some(4),
         &["field `accelerometer.bias`", "found 50 g", "above 1 g"],
     );
-    let base = [
-        "simulate",
-        "--accel-bias",
-        "1 mg",
-        "--gyro-bias",
-        "10 deg/h",
-        "--accel-noise",
-        "100 ug/rtHz",
-        "--gyro-noise",
-        "0.01 deg/rth",
-        "--gyro-ho",
-        "low",
-        "--runs",
-        "10",
-    ];
-    let o = imucheck(&[&base[..], &["--accel-sf", "150 %", "--accel-cross", "0.1 %"]].concat());
+    let o = imucheck(
+        &[
+            &SIMULATE[..],
+            &["--accel-bias", "1 mg", "--accel-sf", "150 %", "--accel-cross", "0.1 %"],
+        ]
+        .concat(),
+    );
     refused(
         &o,
         Path::new("<command line>"),
         None,
         &["option `--accel-sf`", "found `150 %`", "above 10 %"],
     );
-    let o = imucheck(
-        &[&base[..], &["--accel-ho", "low"]]
-            .concat()
-            .iter()
-            .map(|s| if *s == "1 mg" { "50 g" } else { s })
-            .collect::<Vec<_>>(),
-    );
+    let o = imucheck(&[&SIMULATE[..], &["--accel-bias", "50 g", "--accel-ho", "low"]].concat());
     refused(
         &o,
         Path::new("<command line>"),
