@@ -107,18 +107,20 @@ impl fmt::Display for Dimension {
 /// README (a test checks the README carries it verbatim).
 pub const UNITS_HELP: &str = "\
 Units (a number, then a unit; case and spaces do not matter):
-  length        m, mm, cm, km, ft (foot, feet)
+  length        m, mm, um (µm, micron), cm, km, ft (foot, feet)
   time          s (sec, second), ms (msec), min (minute), h (hr, hour); Hz
   angle         rad, mrad, urad (µrad), deg (°, º, degree), mdeg, arcmin, arcsec
   acceleration  g, mg (milli-g), ug (µg, micro-g)
   angular rate  dps (deg/s), mdps, dph (deg/h)
   ratio         % (percent, pct), ppm
-Words combine with / * . · or a space; powers as ^2, ², ^-1, ^0.5, ^(1/2);
-square roots as √Hz, √(Hz), sqrt(Hz), sqrtHz, rtHz, rt-hr. So deg/s/rtHz,
-dps/Hz^0.5, deg/√hour, ft/s/√h, mm/s^2 and dps/(m/s^2) all read as meant.
-Plurals (seconds, hours, degrees, radians, meters) are read too. A leading
-± (or +/-) and a trailing typ, (typ), typical or rms are accepted.
-Figures in LSB (counts) must first be divided by the sensitivity figure.";
+Words combine with / * . · x or a space; powers as ^2, ², ^-1, ^0.5, ^(1/2)
+or flattened (s2, Hz-1/2); square roots as √Hz, √(Hz), sqrt(Hz), sqrtHz,
+rtHz, rt-hr. So deg/s/rtHz, dps/Hz^0.5, µg x Hz-1/2, deg/√hour, ft/s/√h,
+µm/sec², mm/s^2 and dps/(m/s^2) all read as meant. Plurals (seconds,
+hours, degrees, radians, meters) are read too. A leading ± (or +/-) and a
+trailing typ, (typ), typical or rms are accepted. A bound (max, <, ≤, up
+to) needs the datasheet's bound_sigma; %FS needs its range. Figures in LSB
+(counts) must first be divided by the sensitivity figure.";
 
 /// One unit word: SI factor and doubled (length, time, angle) exponents;
 /// `rt`/`sqrt` glued to a word (`rtHz`, `rt-hr`, `sqrtHz`) is its root.
@@ -143,6 +145,7 @@ fn base_word(w: &str) -> Option<(f64, Dims)> {
         "mm" => (1e-3, [2, 0, 0]),
         "cm" => (1e-2, [2, 0, 0]),
         "km" => (1e3, [2, 0, 0]),
+        "um" | "micrometer" | "micrometers" | "micrometre" | "micrometres" | "micron" | "microns" => (1e-6, [2, 0, 0]),
         "ft" | "foot" | "feet" => (0.3048, [2, 0, 0]),
         "s" | "sec" | "secs" | "second" | "seconds" => (1.0, [0, 2, 0]),
         "ms" | "msec" => (1e-3, [0, 2, 0]),
@@ -253,10 +256,16 @@ impl Reader<'_> {
         }
     }
 
-    /// term := primary (^ exponent)?
+    /// term := primary (^ exponent)? | primary exponent (a superscript
+    /// flattened in copying: `s2`, `Hz-1/2`, `Hz1/2`)
     fn term(&mut self) -> Result<Unit, String> {
         let base = self.primary()?;
-        if self.eat(b'^') {
+        let flattened = match self.peek() {
+            Some(c) if c.is_ascii_digit() => true,
+            Some(b'-') => self.s.get(self.i + 1).is_some_and(u8::is_ascii_digit),
+            _ => false,
+        };
+        if flattened || self.eat(b'^') {
             let (num, den) = self.exponent()?;
             return base
                 .pow(num, den)
@@ -314,7 +323,9 @@ impl Reader<'_> {
         }
         let start = self.i;
         while let Some(c) = self.peek() {
-            if Self::is_word_char(c) {
+            // `Hz-1/2`: a `-` before a digit starts a flattened power.
+            let power = c == b'-' && self.s.get(self.i + 1).is_some_and(u8::is_ascii_digit);
+            if Self::is_word_char(c) && !power {
                 self.i += 1;
             } else {
                 break;
@@ -364,7 +375,12 @@ fn fold(unit: &str) -> String {
             c => out.extend(c.to_lowercase()),
         }
     }
-    out.trim().to_string()
+    // `µg x Hz-1/2`: a lone `x` between words is a multiplication sign.
+    out.trim()
+        .split(' ')
+        .map(|w| if w == "x" { "*" } else { w })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Longest unit accepted (characters): bounds the reader's recursion.
@@ -445,33 +461,82 @@ pub fn split_number(text: &str) -> Option<(f64, &str)> {
 }
 
 /// Drop a trailing `typ`, `(typ)`, `typ.`, `typical`, `(typical)`, `rms`,
-/// `(rms)`; refuse `(max)` / `max` (not an SD figure).
-fn strip_annotation(unit: &str) -> Result<&str, String> {
+/// `(rms)`; a trailing `max` / `(max)` marks an upper bound (returned as
+/// `true`); refuse `min` (a minimum bounds no error).
+fn strip_annotation(unit: &str) -> Result<(&str, bool), String> {
     let mut u = unit.trim();
+    let mut bound = false;
     loop {
         let lower = u.to_lowercase();
         let mut cut = None;
-        for a in ["(typ)", "(typ.)", "(typical)", "(rms)", "(1σ)", "(1 sigma)"] {
+        for a in [
+            "(typ)",
+            "(typ.)",
+            "(typical)",
+            "(rms)",
+            "(1σ)",
+            "(1 sigma)",
+            "(max)",
+            "(max.)",
+            "(maximum)",
+        ] {
             if lower.ends_with(a) {
                 cut = Some(a.len());
             }
         }
-        for a in [" typ", " typ.", " typical", " rms"] {
+        for a in [" typ", " typ.", " typical", " rms", " max", " max.", " maximum"] {
             if lower.ends_with(a) {
                 cut = Some(a.len() - 1);
             }
         }
-        if lower.ends_with("(max)") || lower.ends_with(" max") || lower.ends_with("(min)") {
-            return Err(
-                "is a maximum or minimum, not an SD figure: give the typical value, or this bound with `sigma:` saying how many SDs it is (e.g. `sigma: 3`)"
-                    .into(),
-            );
+        if lower.ends_with("(min)") || lower.ends_with("(minimum)") {
+            return Err("is a minimum, which bounds no error from above: give the typical value".into());
         }
         match cut {
-            Some(n) => u = u[..u.len() - n].trim_end(),
-            None => return Ok(u),
+            Some(n) => {
+                bound |= lower[lower.len() - n..].contains("max");
+                u = u[..u.len() - n].trim_end();
+            }
+            None => return Ok((u, bound)),
         }
     }
+}
+
+/// Why a bound is not read as a figure without being told how many SDs
+/// it is.
+pub const BOUND_HELP: &str = "is an upper bound (a maximum), not an SD figure: give the typical value, or say how many SDs the datasheet's bounds are with `bound_sigma:` (e.g. `bound_sigma: 3`)";
+
+/// A leading `<`, `<=`, `≤`, `⩽`, `up to`, `below` or `less than` (an
+/// upper bound, returned as `true`); a leading `>`, `≥` or `at least` is
+/// refused.
+fn strip_bound(text: &str) -> Result<(&str, bool), String> {
+    let t = text.trim();
+    let lower = t.to_lowercase();
+    for p in ["<=", "≤", "⩽", "<", "up to ", "below ", "less than ", "under "] {
+        if lower.starts_with(p) {
+            return Ok((t[p.len()..].trim_start(), true));
+        }
+    }
+    for p in [">=", "≥", "⩾", ">", "at least ", "above ", "more than "] {
+        if lower.starts_with(p) {
+            return Err("is a lower bound, which bounds no error from above: give the typical value".into());
+        }
+    }
+    Ok((t, false))
+}
+
+/// `%FS` and its spellings (`% FS`, `%F.S.`, `% of FS`, `%FSR`, `% of full
+/// scale`): a fraction of the sensor's full-scale range.
+fn is_percent_of_full_scale(unit: &str) -> bool {
+    let u: String = unit
+        .to_lowercase()
+        .chars()
+        .filter(|c| !c.is_whitespace() && *c != '.')
+        .collect();
+    matches!(
+        u.as_str(),
+        "%fs" | "%offs" | "%fsr" | "%offsr" | "%fullscale" | "%offullscale" | "%ofrange" | "%range" | "%fullscalerange"
+    )
 }
 
 /// A quantity as typed and in SI.
@@ -487,12 +552,32 @@ pub struct Quantity {
     pub to_si: f64,
     /// Whether the unit is an angle converted by its sine.
     pub angle: bool,
+    /// Whether the figure is an upper bound (`max`, `<`, `≤`), not an SD.
+    pub bound: bool,
+    /// Whether the unit was `%FS` (a fraction of the full-scale range).
+    pub of_full_scale: bool,
 }
 
 /// Parse "number unit" as a quantity of dimension `dim`.
-/// Errors say what was found and what is allowed.
+/// Errors say what was found and what is allowed; an upper bound or a
+/// `%FS` figure is refused with what would make it readable.
 pub fn parse(text: &str, dim: Dimension) -> Result<Quantity, String> {
-    let (value, unit) = split_number(text).ok_or_else(|| {
+    let q = parse_figure(text, dim, None)?;
+    if q.bound {
+        return Err(format!("`{text}` {BOUND_HELP}"));
+    }
+    Ok(q)
+}
+
+/// [`parse`] as a datasheet figure: an upper bound is returned marked
+/// ([`Quantity::bound`]) for the caller to scale, and `%FS` is read
+/// against `full_scale` (SI, the section's `range:`): a rate or
+/// acceleration is that fraction of it; a ratio (scale factor,
+/// cross-axis) is that fraction as it stands, the error at full scale
+/// relative to full scale.
+pub fn parse_figure(text: &str, dim: Dimension, full_scale: Option<f64>) -> Result<Quantity, String> {
+    let (body, bound_before) = strip_bound(text).map_err(|m| format!("`{text}` {m}"))?;
+    let (value, unit) = split_number(body).ok_or_else(|| {
         if text.trim().is_empty() {
             format!("is empty; {dim} needs a number and a unit ({})", dim.allowed())
         } else {
@@ -502,7 +587,35 @@ pub fn parse(text: &str, dim: Dimension) -> Result<Quantity, String> {
     if !value.is_finite() {
         return Err(format!("`{text}` is not finite"));
     }
-    let unit = strip_annotation(unit).map_err(|m| format!("`{text}` {m}"))?;
+    let (unit, bound_after) = strip_annotation(unit).map_err(|m| format!("`{text}` {m}"))?;
+    let bound = bound_before || bound_after;
+    if is_percent_of_full_scale(unit) {
+        let fraction = value / 100.0;
+        let (si, to_si) = match (dim, full_scale) {
+            (Dimension::Ratio | Dimension::RatioOrAngle, _) => (fraction, 0.01),
+            (Dimension::Acceleration | Dimension::AngularRate, Some(fs)) => (fraction * fs, fs / 100.0),
+            (Dimension::Acceleration | Dimension::AngularRate, None) => {
+                return Err(format!(
+                    "`{text}` is a percentage of the full-scale range, which is not given: add the range you use (e.g. `range: 16 g` under `accelerometer:`, `range: 2000 deg/s` under `gyroscope:`)"
+                ));
+            }
+            _ => {
+                return Err(format!(
+                    "`{text}`: {dim} is not given as a percentage of full scale ({})",
+                    dim.allowed()
+                ));
+            }
+        };
+        return Ok(Quantity {
+            si,
+            value,
+            unit: unit.to_string(),
+            to_si,
+            angle: false,
+            bound,
+            of_full_scale: true,
+        });
+    }
     if unit.is_empty() {
         return Err(format!("`{text}` has no unit; {dim} needs one ({})", dim.allowed()));
     }
@@ -551,6 +664,8 @@ pub fn parse(text: &str, dim: Dimension) -> Result<Quantity, String> {
         unit: unit.to_string(),
         to_si: u.factor,
         angle,
+        bound,
+        of_full_scale: false,
     })
 }
 
@@ -721,6 +836,15 @@ mod tests {
             ("±0.1 deg", RatioOrAngle, (0.1 * d2r).sin()),
             ("6 arcmin", RatioOrAngle, (0.1 * d2r).sin()),
             ("0.1 µrad", RatioOrAngle, (1e-7f64).sin()),
+            // Issue 20 §3: `x` for times, flattened superscripts, µm.
+            ("120 µg x Hz-1/2", AccelNoise, 120e-6 * g0),
+            ("120 ug x Hz^-1/2", AccelNoise, 120e-6 * g0),
+            ("0.005 dps/Hz1/2", RateNoise, 0.005 * d2r),
+            ("5 m/s2", Acceleration, 5.0),
+            ("5 m s-2", Acceleration, 5.0),
+            ("50 µm/sec²", Acceleration, 50e-6),
+            ("150 µm/s²/√Hz", AccelNoise, 150e-6),
+            ("0.3 deg/rt-hr", RateNoise, 0.3 * d2r / 60.0),
         ] {
             let got = q(s, d);
             assert!((got - si).abs() <= 1e-12 * si.abs(), "{s}: {got} vs {si}");
@@ -738,7 +862,34 @@ mod tests {
         let e = parse_quantity("60 LSB", Dimension::Acceleration).unwrap_err();
         assert!(e.contains("accelerometer's sensitivity"), "{e}");
         let e = parse_quantity("3 dps (max)", Dimension::AngularRate).unwrap_err();
-        assert!(e.contains("not an SD figure") && e.contains("sigma: 3"), "{e}");
+        assert!(e.contains("not an SD figure") && e.contains("bound_sigma: 3"), "{e}");
+        for b in [
+            "< 6 deg/hr",
+            "<6 deg/hr",
+            "≤ 6 deg/hr",
+            "<= 6 deg/hr",
+            "up to 6 deg/hr",
+            "6 deg/hr max",
+        ] {
+            let e = parse_quantity(b, Dimension::AngularRate).unwrap_err();
+            assert!(e.contains("upper bound") && e.contains("bound_sigma"), "{b}: {e}");
+            let q = parse_figure(b, Dimension::AngularRate, None).unwrap();
+            assert!(q.bound && (q.si - 6.0 * DEG_TO_RAD / 3600.0).abs() < 1e-18, "{b}");
+        }
+        for b in ["> 6 deg/hr", "≥ 6 deg/hr", "6 deg/hr (min)"] {
+            let e = parse_quantity(b, Dimension::AngularRate).unwrap_err();
+            assert!(e.contains("bounds no error from above"), "{b}: {e}");
+        }
+        // %FS: against the range for a rate, as it stands for a ratio.
+        let fs = 2000.0 * DEG_TO_RAD;
+        let q = parse_figure("0.1 %FS", Dimension::AngularRate, Some(fs)).unwrap();
+        assert!(q.of_full_scale && (q.si - 2.0 * DEG_TO_RAD).abs() < 1e-15);
+        let q = parse_figure("±0.2 % of FS typ", Dimension::Ratio, None).unwrap();
+        assert!((q.si - 0.002).abs() < 1e-18);
+        let e = parse_quantity("0.1 %FS", Dimension::AngularRate).unwrap_err();
+        assert!(e.contains("range: 2000 deg/s"), "{e}");
+        let e = parse_figure("0.1 %FS", Dimension::RateNoise, Some(fs)).unwrap_err();
+        assert!(e.contains("not given as a percentage of full scale"), "{e}");
         let e = parse_quantity("3 dps/Hz^0.3", Dimension::RateNoise).unwrap_err();
         assert!(e.contains("half power"), "{e}");
         let e = parse_quantity("3 deg/(s", Dimension::AngularRate).unwrap_err();

@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 use crate::error::{Error, Result};
 use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder, Level};
 use crate::sim::earth::{DEG_TO_RAD, G_0};
-use crate::units::{Dimension, Quantity, parse};
+use crate::units::{BOUND_HELP, Dimension, Quantity, parse_figure};
 use crate::yaml::{Node, Spanned};
 
 /// Largest array a datasheet may declare.
@@ -136,14 +136,20 @@ pub struct Datasheet {
     pub sds: ErrorSds,
     /// Triads averaged (1 = a single sensor).
     pub array: u32,
-    /// The sensor's grade, and whether the file named it (else inferred
-    /// from the gyro bias).
+    /// The sensor's grade, and whether the file named it (`grade:`, or
+    /// `calibrated:`; else inferred from the gyro bias).
     pub grade: Grade,
     pub grade_given: bool,
+    /// `calibrated:` as the file says it (a factory-calibrated module).
+    pub calibrated: Option<bool>,
     /// Figures the datasheet does not give.
     pub missing: Vec<Missing>,
     /// What was assumed where the datasheet is silent (empty if nothing).
     pub assumptions: Vec<String>,
+    /// How figures were read that the method takes otherwise than printed
+    /// (which bias figure stands for the turn-on bias, bounds, `%FS`,
+    /// zeros), each with its reason (docs/method.md §4).
+    pub notes: Vec<String>,
     /// Units as written, for reports.
     pub written: Vec<Written>,
 }
@@ -191,38 +197,80 @@ impl Datasheet {
 }
 
 /// The keys of each section: (key, required).
-const TOP: [(&str, bool); 7] = [
+const TOP: [(&str, bool); 9] = [
     ("name", true),
     ("source", true),
     ("sigma", false),
+    ("bound_sigma", false),
     ("grade", false),
+    ("calibrated", false),
     ("accelerometer", true),
     ("gyroscope", true),
     ("array", false),
 ];
-const ACCEL: [(&str, bool); 4] = [
-    ("bias", true),
+const ACCEL: [(&str, bool); 10] = [
+    ("bias", false),
+    ("turn_on_bias", false),
+    ("zero_g_offset", false),
+    ("bias_over_temperature", false),
+    ("in_run_bias_stability", false),
+    ("bias_instability", false),
     ("noise", true),
     ("scale_factor", false),
     ("cross_axis", false),
+    ("range", false),
 ];
-const GYRO: [(&str, bool); 5] = [
-    ("bias", true),
+const GYRO: [(&str, bool); 11] = [
+    ("bias", false),
+    ("turn_on_bias", false),
+    ("zero_rate_offset", false),
+    ("bias_over_temperature", false),
+    ("in_run_bias_stability", false),
+    ("bias_instability", false),
     ("noise", true),
     ("scale_factor", false),
     ("cross_axis", false),
     ("g_sensitivity", false),
+    ("range", false),
 ];
 
+/// What a bias key of a datasheet stands for (docs/method.md §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BiasKind {
+    /// The turn-on (run-to-run) bias: what the filter must estimate.
+    TurnOn,
+    /// The bias band over the operating temperatures.
+    OverTemperature,
+    /// The in-run bias stability (the Allan-deviation minimum).
+    InRun,
+}
+
+/// The bias keys of a section and what each stands for.
+fn bias_kind(key: &str) -> Option<BiasKind> {
+    match key {
+        "bias" | "turn_on_bias" | "zero_g_offset" | "zero_rate_offset" => Some(BiasKind::TurnOn),
+        "bias_over_temperature" => Some(BiasKind::OverTemperature),
+        "in_run_bias_stability" | "bias_instability" => Some(BiasKind::InRun),
+        _ => None,
+    }
+}
+
 /// Names datasheets use for the keys (a synonym points to its key).
-const SYNONYMS: [(&str, &str); 24] = [
+const SYNONYMS: [(&str, &str); 31] = [
     ("offset", "bias"),
-    ("zero_rate", "bias"),
-    ("zero_rate_output", "bias"),
-    ("zro", "bias"),
-    ("zero_g", "bias"),
-    ("zero_g_offset", "bias"),
+    ("zero_rate", "zero_rate_offset"),
+    ("zero_rate_output", "zero_rate_offset"),
+    ("zero_rate_level", "zero_rate_offset"),
+    ("zro", "zero_rate_offset"),
+    ("zero_g", "zero_g_offset"),
+    ("zero_g_level", "zero_g_offset"),
     ("bias_sd", "bias"),
+    ("bias_stability", "in_run_bias_stability"),
+    ("in_run_bias", "in_run_bias_stability"),
+    ("bias_repeatability", "turn_on_bias"),
+    ("full_scale", "range"),
+    ("full_scale_range", "range"),
+    ("fsr", "range"),
     ("noise_density", "noise"),
     ("arw", "noise"),
     ("vrw", "noise"),
@@ -312,6 +360,15 @@ struct Reader<'a> {
     path: &'a Path,
     errors: Vec<Error>,
     written: Vec<Written>,
+    notes: Vec<String>,
+    /// How many SDs a '±' figure is, and an upper bound (`bound_sigma`).
+    sigma: f64,
+    bound_sigma: Option<f64>,
+    /// The full-scale range of each section (SI), for `%FS` figures.
+    accel_range: Option<f64>,
+    gyro_range: Option<f64>,
+    /// `calibrated:` as read (before the sections).
+    calibrated: Option<bool>,
 }
 
 impl Reader<'_> {
@@ -399,20 +456,52 @@ impl Reader<'_> {
     }
 
     /// One figure: a quantity, or x, y, z (signed per-axis values are
-    /// offsets whose magnitude is the SD figure). Returns per-axis SI
-    /// magnitudes.
+    /// offsets whose magnitude is the SD figure; a single value must not
+    /// be negative). An upper bound is read as `bound_sigma` SDs (a noise
+    /// bound as it stands); `%FS` against the section's `range`. Returns
+    /// per-axis SI magnitudes, as '±' figures (`sigma` SDs).
     fn figure(&mut self, field: &'static str, v: &Spanned, dim: Dimension, signed: bool) -> Option<Vector3<f64>> {
-        let one = |r: &mut Self, s: &Spanned| -> Option<Quantity> {
+        let full_scale = if field.starts_with("accelerometer.") {
+            self.accel_range
+        } else {
+            self.gyro_range
+        };
+        let noise = matches!(dim, Dimension::AccelNoise | Dimension::RateNoise);
+        let one = |r: &mut Self, s: &Spanned, per_axis: bool| -> Option<Quantity> {
             match &s.node {
-                Node::Str(t) => match parse(t, dim) {
-                    Ok(q) if q.si < 0.0 && !signed => {
-                        r.error(
-                            field,
-                            s.line,
-                            format!("found `{t}`, which is negative; a noise density is an RMS figure, give its size"),
-                        );
+                Node::Str(t) => match parse_figure(t, dim, full_scale) {
+                    Ok(q) if q.si < 0.0 && !(signed && per_axis) => {
+                        let why = if noise {
+                            "a noise density is an RMS figure, give its size"
+                        } else {
+                            "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
+                        };
+                        r.error(field, s.line, format!("found `{t}`, which is negative; {why}"));
                         None
                     }
+                    Ok(q) if q.bound => match r.bound_sigma {
+                        None => {
+                            r.error(field, s.line, format!("found `{t}`, which {BOUND_HELP}"));
+                            None
+                        }
+                        Some(k) => {
+                            let mut q = q;
+                            if noise {
+                                r.notes.push(format!(
+                                    "{field}: `{t}` is a bound; used as it stands (a noise density is not divided by a sigma, and the bound is the worse figure)"
+                                ));
+                            } else {
+                                r.notes.push(format!(
+                                    "{field}: `{t}` is a bound, read as {} SDs (`bound_sigma`)",
+                                    crate::fmt::fmt_g(k)
+                                ));
+                                // The caller divides by `sigma`: scale so
+                                // that leaves the bound / bound_sigma.
+                                q.si *= r.sigma / k;
+                            }
+                            Some(q)
+                        }
+                    },
                     Ok(q) => Some(q),
                     Err(m) => {
                         r.error(field, s.line, m);
@@ -448,7 +537,7 @@ impl Reader<'_> {
         };
         let qs: Vec<Quantity> = match &v.node {
             Node::Seq(items) if items.len() == 3 => {
-                let got: Vec<Option<Quantity>> = items.iter().map(|s| one(self, s)).collect();
+                let got: Vec<Option<Quantity>> = items.iter().map(|s| one(self, s, true)).collect();
                 got.into_iter().collect::<Option<Vec<_>>>()?
             }
             Node::Seq(items) => {
@@ -463,7 +552,7 @@ impl Reader<'_> {
                 );
                 return None;
             }
-            _ => vec![one(self, v)?],
+            _ => vec![one(self, v, false)?],
         };
         if !self.written.iter().any(|w| w.field == field)
             && let Some(q) = qs.iter().find(|q| !q.angle)
@@ -474,9 +563,20 @@ impl Reader<'_> {
                 to_si: q.to_si,
             });
         }
+        if let Some(q) = qs.iter().find(|q| q.of_full_scale)
+            && !matches!(dim, Dimension::Ratio | Dimension::RatioOrAngle)
+        {
+            self.notes.push(format!(
+                "{field}: `{} {}` read as that share of the full-scale range (`range:`), {} {}",
+                crate::fmt::fmt_g(q.value),
+                q.unit,
+                crate::fmt::fmt_g(q.si),
+                dim.display_unit()
+            ));
+        }
         let m: Vec<f64> = qs.iter().map(|q| q.si.abs()).collect();
         let largest = m.iter().copied().fold(0.0, f64::max);
-        if let Some(why) = beyond_physical(field, largest) {
+        if let Some(why) = beyond_physical(field, largest / if noise { 1.0 } else { self.sigma }) {
             let q = &qs[m.iter().position(|&x| x == largest).unwrap_or(0)];
             let found = format!("{} {}", crate::fmt::fmt_g(q.value.abs()), q.unit);
             self.error(field, v.line, format!("found {found}, which {why}"));
@@ -487,6 +587,20 @@ impl Reader<'_> {
         } else {
             Vector3::repeat(m[0])
         })
+    }
+
+    /// A section's full-scale range: above 0.
+    fn range(&mut self, field: &'static str, v: &Spanned, dim: Dimension) -> Option<f64> {
+        let x = self.figure(field, v, dim, false)?.max();
+        if x <= 0.0 {
+            self.error(
+                field,
+                v.line,
+                "found 0; a full-scale range is above 0, e.g. `range: 16 g` or `range: 2000 deg/s`",
+            );
+            return None;
+        }
+        Some(x)
     }
 
     /// A scale factor or cross-axis figure: below 100 %.
@@ -532,7 +646,8 @@ impl Reader<'_> {
     }
 
     /// `sigma`: a number > 0, optionally followed by `sigma`, `σ` or `SD`.
-    fn sigma(&mut self, v: &Spanned) -> Option<f64> {
+    /// `sigma` or `bound_sigma` (`field`).
+    fn sigma(&mut self, field: &str, v: &Spanned) -> Option<f64> {
         let x = match &v.node {
             Node::Number(x) => Some(*x),
             Node::Str(s) => {
@@ -552,14 +667,12 @@ impl Reader<'_> {
         match x {
             Some(x) if x.is_finite() && x > 0.0 => Some(x),
             _ => {
-                self.error(
-                    "sigma",
-                    v.line,
-                    format!(
-                        "found `{}`; sigma is how many SDs a '±' figure is: a number > 0, e.g. `sigma: 1` (typical values) or `sigma: 3` (3-sigma limits)",
-                        v.node.text()
-                    ),
-                );
+                let what = if field == "sigma" {
+                    "sigma is how many SDs a '±' figure is: a number > 0, e.g. `sigma: 1` (typical values) or `sigma: 3` (3-sigma limits)"
+                } else {
+                    "bound_sigma is how many SDs a bound (max, <, ≤) is: a number > 0, e.g. `bound_sigma: 3`"
+                };
+                self.error(field, v.line, format!("found `{}`; {what}", v.node.text()));
                 None
             }
         }
@@ -625,22 +738,131 @@ pub fn beyond_physical(field: &str, si: f64) -> Option<String> {
 
 /// The full field name of a section key as `'static`.
 fn field_name(section: &str, key: &str) -> &'static str {
-    const FIELDS: [&str; 9] = [
+    const FIELDS: [&str; 21] = [
         "accelerometer.bias",
+        "accelerometer.turn_on_bias",
+        "accelerometer.zero_g_offset",
+        "accelerometer.bias_over_temperature",
+        "accelerometer.in_run_bias_stability",
+        "accelerometer.bias_instability",
         "accelerometer.noise",
         "accelerometer.scale_factor",
         "accelerometer.cross_axis",
+        "accelerometer.range",
         "gyroscope.bias",
+        "gyroscope.turn_on_bias",
+        "gyroscope.zero_rate_offset",
+        "gyroscope.bias_over_temperature",
+        "gyroscope.in_run_bias_stability",
+        "gyroscope.bias_instability",
         "gyroscope.noise",
         "gyroscope.scale_factor",
         "gyroscope.cross_axis",
         "gyroscope.g_sensitivity",
+        "gyroscope.range",
     ];
     FIELDS
         .iter()
         .find(|f| f.split_once('.') == Some((section, key)))
         .copied()
         .unwrap_or("?")
+}
+
+/// `calibrated:` true or false (also yes / no).
+fn boolean(v: &Spanned) -> Option<bool> {
+    match &v.node {
+        Node::Bool(b) => Some(*b),
+        Node::Str(t) => match t.trim().to_lowercase().as_str() {
+            "true" | "yes" => Some(true),
+            "false" | "no" => Some(false),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// Which of a section's bias keys stands for the turn-on bias (docs/method.md
+/// §4): a turn-on figure (`bias`, `turn_on_bias`, the offset), else the bias
+/// over temperature, else the in-run bias stability. Two keys for the same
+/// figure are an error; the keys not used get a note saying why.
+fn choose_bias<'n>(
+    r: &mut Reader,
+    section: &str,
+    entries: &[(&'static str, &'n Spanned)],
+    section_line: usize,
+) -> Option<(&'static str, BiasKind, &'n Spanned)> {
+    let given: Vec<(&'static str, BiasKind, &Spanned)> = entries
+        .iter()
+        .filter_map(|(k, v)| bias_kind(k).map(|kind| (*k, kind, *v)))
+        .collect();
+    for kind in [BiasKind::TurnOn, BiasKind::InRun] {
+        let same: Vec<_> = given.iter().filter(|g| g.1 == kind).collect();
+        if let [first, second, ..] = same[..] {
+            let what = if kind == BiasKind::TurnOn {
+                "the turn-on bias"
+            } else {
+                "the in-run bias stability"
+            };
+            r.error(
+                field_name(section, second.0),
+                second.2.line,
+                format!(
+                    "`{}` and `{}` (line {}) are both {what}; keep one",
+                    second.0, first.0, first.2.line
+                ),
+            );
+        }
+    }
+    let chosen = [BiasKind::TurnOn, BiasKind::OverTemperature, BiasKind::InRun]
+        .iter()
+        .find_map(|k| given.iter().find(|g| g.1 == *k).copied());
+    let Some((key, kind, node)) = chosen else {
+        let field = field_name(section, "bias");
+        r.error(
+            field,
+            section_line,
+            format!(
+                "`{field}` is missing; add e.g. `{}` under `{section}:` (the turn-on bias; or the datasheet's `turn_on_bias`, `{}`, `bias_over_temperature` or `in_run_bias_stability`, docs/method.md §4)",
+                example(field),
+                if section == "accelerometer" { "zero_g_offset" } else { "zero_rate_offset" }
+            ),
+        );
+        return None;
+    };
+    let shown = |v: &Spanned| v.node.text();
+    match kind {
+        BiasKind::TurnOn => {}
+        BiasKind::OverTemperature => r.notes.push(format!(
+            "{section}.bias: no turn-on bias is given; the bias over temperature ({}) stands for it: a run started anywhere in the temperature range starts with a bias in that band (docs/method.md §4)",
+            shown(node)
+        )),
+        BiasKind::InRun if r.calibrated == Some(true) => r.notes.push(format!(
+            "{section}.bias: only the in-run bias stability ({}) is given; for a factory-calibrated module (`calibrated: true`) it stands for the turn-on bias, the offset the maker's calibration leaves being taken as of its order; the bias margin says how much larger a turn-on bias would still pass (docs/method.md §4)",
+            shown(node)
+        )),
+        BiasKind::InRun => r.notes.push(format!(
+            "{section}.bias: only the in-run bias stability ({}) is given; it stands for the turn-on bias, which it understates unless the module is factory-calibrated (say so with `calibrated: true`); the bias margin says how large a turn-on bias would still pass (docs/method.md §4)",
+            shown(node)
+        )),
+    }
+    for (k, other, v) in &given {
+        if *k == key || *other == kind {
+            continue;
+        }
+        let why = match other {
+            BiasKind::OverTemperature => {
+                "the runs are at one temperature (docs/method.md §6); the turn-on bias is what the filter must estimate"
+            }
+            _ => {
+                "the filter estimates the turn-on bias; the in-run wander the stability measures is part of it and far smaller"
+            }
+        };
+        r.notes.push(format!(
+            "{section}.{k} ({}) is not used: {why} (docs/method.md §4)",
+            shown(v)
+        ));
+    }
+    Some((key, kind, node))
 }
 
 impl Datasheet {
@@ -661,6 +883,12 @@ impl Datasheet {
             path,
             errors: Vec::new(),
             written: Vec::new(),
+            notes: Vec::new(),
+            sigma: 1.0,
+            bound_sigma: None,
+            accel_range: None,
+            gyro_range: None,
+            calibrated: None,
         };
         let top = r.entries(tree, 1, "", &TOP).unwrap_or_default();
         let get = |k: &str| top.iter().find(|(n, _)| *n == k).map(|(_, v)| *v);
@@ -674,8 +902,28 @@ impl Datasheet {
         };
         let name = get("name").and_then(|v| r.text("name", v));
         let source = get("source").and_then(|v| r.text("source", v));
-        let sigma = get("sigma").map_or(Some(1.0), |v| r.sigma(v));
+        let sigma = get("sigma").map_or(Some(1.0), |v| r.sigma("sigma", v));
+        let bound_sigma = get("bound_sigma").map(|v| r.sigma("bound_sigma", v));
+        r.sigma = sigma.unwrap_or(1.0);
+        r.bound_sigma = bound_sigma.flatten();
         let array = get("array").map_or(Some(1), |v| r.array(v));
+        let calibrated = match get("calibrated") {
+            None => Some(None),
+            Some(v) => match boolean(v) {
+                Some(b) => Some(Some(b)),
+                None => {
+                    r.error(
+                        "calibrated",
+                        v.line,
+                        format!(
+                            "found `{}`; `calibrated:` is true (a factory-calibrated module: figures after the maker's calibration, grade industrial) or false (an uncalibrated part, grade consumer)",
+                            v.node.text()
+                        ),
+                    );
+                    None
+                }
+            },
+        };
         let grade = match get("grade") {
             None => Some(None),
             Some(v) => match Grade::parse(&v.node.text()) {
@@ -693,20 +941,82 @@ impl Datasheet {
                 }
             },
         };
-        // Sections in file order, so their errors come out in file order.
-        let mut figures: Vec<(&'static str, Option<&Spanned>)> = Vec::new();
+        r.calibrated = calibrated.flatten();
+        if let (Some(Some(g)), Some(Some(c))) = (grade, calibrated)
+            && (g == Grade::Consumer) == c
+        {
+            let line = get("calibrated").map_or(0, |v| v.line);
+            r.error(
+                "calibrated",
+                line,
+                format!(
+                    "`calibrated: {c}` contradicts `grade: {}`: a consumer part is uncalibrated, industrial and tactical ones are calibrated; keep one",
+                    g.name()
+                ),
+            );
+        }
+        // Sections in file order, so their errors come out in file order;
+        // `range` first, as `%FS` figures need it.
+        let mut figures: Vec<(&'static str, Option<(&'static str, &Spanned)>)> = Vec::new();
+        let mut bias_kinds: Vec<(&'static str, BiasKind)> = Vec::new();
         for (section, keys) in [("accelerometer", &ACCEL[..]), ("gyroscope", &GYRO[..])] {
             let Some(node) = get(section) else { continue };
             let entries = r.entries(node, key_line(section), section, keys).unwrap_or_default();
+            if let Some((_, v)) = entries.iter().find(|(n, _)| *n == "range") {
+                let (f, dim) = if section == "accelerometer" {
+                    ("accelerometer.range", Dimension::Acceleration)
+                } else {
+                    ("gyroscope.range", Dimension::AngularRate)
+                };
+                let x = r.range(f, v, dim);
+                if section == "accelerometer" {
+                    r.accel_range = x;
+                } else {
+                    r.gyro_range = x;
+                }
+            }
+            if let Some((key, kind, v)) = choose_bias(&mut r, section, &entries, key_line(section)) {
+                let f = field_name(section, "bias");
+                figures.push((f, Some((field_name(section, key), v))));
+                bias_kinds.push((f, kind));
+            }
             for (k, _) in keys {
+                if bias_kind(k).is_some() || *k == "range" {
+                    continue;
+                }
                 let f = field_name(section, k);
-                figures.push((f, entries.iter().find(|(n, _)| n == k).map(|(_, v)| *v)));
+                let given = entries.iter().find(|(n, _)| n == k).map(|(_, v)| (f, *v));
+                figures.push((f, given));
+            }
+            // The bias figures not used are still checked.
+            for (k, v) in &entries {
+                if bias_kind(k).is_some()
+                    && !figures
+                        .iter()
+                        .any(|(_, g)| g.is_some_and(|(kf, _)| kf == field_name(section, k)))
+                {
+                    let dim = if section == "accelerometer" {
+                        Dimension::Acceleration
+                    } else {
+                        Dimension::AngularRate
+                    };
+                    r.figure(field_name(section, k), v, dim, true);
+                }
             }
         }
         let fig = |f: &str| figures.iter().find(|(n, _)| *n == f).and_then(|(_, v)| *v);
-        // Figures, each checked (missing required ones were reported above).
-        let vec_of =
-            |r: &mut Reader, f: &'static str, dim: Dimension, signed: bool| fig(f).map(|v| r.figure(f, v, dim, signed));
+        // Figures, each checked (missing required ones were reported
+        // above), errors naming the key as written; the unit as written is
+        // recorded under the method's field.
+        let vec_of = |r: &mut Reader, f: &'static str, dim: Dimension, signed: bool| {
+            fig(f).map(|(key, v)| {
+                let x = r.figure(key, v, dim, signed);
+                for w in r.written.iter_mut().filter(|w| w.field == key) {
+                    w.field = f;
+                }
+                x
+            })
+        };
         let accel_bias = vec_of(&mut r, "accelerometer.bias", Dimension::Acceleration, true);
         let accel_noise = vec_of(&mut r, "accelerometer.noise", Dimension::AccelNoise, false);
         let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
@@ -714,7 +1024,7 @@ impl Datasheet {
         let opt = |r: &mut Reader, f: &'static str, dim: Dimension| -> Option<Option<f64>> {
             match fig(f) {
                 None => Some(None),
-                Some(v) => match dim {
+                Some((_, v)) => match dim {
                     Dimension::Ratio | Dimension::RatioOrAngle => r.ratio(f, v, dim).map(Some),
                     _ => r.figure(f, v, dim, true).map(|x| Some(x.max())),
                 },
@@ -731,7 +1041,8 @@ impl Datasheet {
             return Err(e);
         }
         // No error: every value is there.
-        let (Some(name), Some(source), Some(sigma), Some(array), Some(grade)) = (name, source, sigma, array, grade)
+        let (Some(name), Some(source), Some(sigma), Some(array), Some(grade), Some(calibrated)) =
+            (name, source, sigma, array, grade, calibrated)
         else {
             return Err(Error::new(path, "internal: a field was neither read nor refused"));
         };
@@ -760,8 +1071,33 @@ impl Datasheet {
             return Err(Error::new(path, "internal: a figure was neither read nor refused"));
         };
         let gyro_bias = gyro_bias / sigma;
-        let grade_given = grade.is_some();
-        let grade = grade.unwrap_or_else(|| Grade::from_gyro_bias(gyro_bias.max()));
+        let grade_given = grade.is_some() || calibrated.is_some();
+        let grade = grade.unwrap_or(match calibrated {
+            Some(true) => Grade::Industrial,
+            Some(false) => Grade::Consumer,
+            None => Grade::from_gyro_bias(gyro_bias.max()),
+        });
+        if !grade_given && bias_kinds.contains(&("gyroscope.bias", BiasKind::InRun)) {
+            r.notes.push(format!(
+                "grade {} inferred from the gyro's in-run bias stability, which understates the turn-on bias the grades are drawn on: say `grade:` or `calibrated:` to set it",
+                grade.name()
+            ));
+        }
+        // Zero figures: no real sensor has none (judged as given, an
+        // ideal sensor).
+        for (f, x) in [
+            ("accelerometer.bias", accel_bias.max()),
+            ("accelerometer.noise", accel_noise.max()),
+            ("gyroscope.bias", gyro_bias.max()),
+            ("gyroscope.noise", gyro_noise.max()),
+        ] {
+            if x == 0.0 {
+                r.notes.push(format!(
+                    "{f} is 0: no real sensor has none; judged as given (an ideal {})",
+                    if f.starts_with("acc") { "accelerometer" } else { "gyro" }
+                ));
+            }
+        }
         let (typ_a, typ_g) = grade.typical();
         let (tac_a, tac_g) = (Level::Tactical.accel(), Level::Tactical.gyro());
         let mut missing = Vec::new();
@@ -869,8 +1205,10 @@ impl Datasheet {
             array,
             grade,
             grade_given,
+            calibrated,
             missing,
             assumptions,
+            notes: r.notes,
             written: r.written,
         })
     }

@@ -112,10 +112,10 @@ impl Rule {
             Rule::LowAccelBias => (0.96, 1.04),
             Rule::LowGyroBias => (0.98, 1.02),
             Rule::PerAxisBias => (0.16, 1.16),
-            // Measured on the car table only so far (the quadcopter's is
-            // being rebuilt): boundary/table-error.tsv.
-            Rule::Interpolation => (0.68, 1.18),
-            Rule::BetweenLevels => (0.52, 2.09),
+            // boundary/table-error.tsv, both profiles (the quadcopter's
+            // lower ends: its between-level scores are the less regular).
+            Rule::Interpolation => (0.37, 1.18),
+            Rule::BetweenLevels => (0.35, 2.98),
         };
         Spread { lo, hi }
     }

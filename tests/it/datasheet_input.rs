@@ -202,7 +202,7 @@ fn other_typos_and_misplacements_get_a_fix() {
         "{m:?}"
     );
     let m = refusal(&sheet(
-        "  bias: 3 dps (max)\n  noise: 100 ug/rtHz\n",
+        "  bias: 3 mg (max)\n  noise: 100 ug/rtHz\n",
         "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
     ));
     assert!(m[0].contains("not an SD figure"), "{m:?}");
@@ -257,5 +257,278 @@ fn the_readme_lists_the_units_help_verbatim() {
         ("dps/(m/s^2)", GSensitivity),
     ] {
         assert!(parse_quantity(&format!("1 {u}"), d).is_ok(), "{u}");
+    }
+}
+
+/// Issue 20 §3: the spellings and keys of printed datasheets, round two.
+mod round_two {
+    use super::*;
+
+    const DPH: f64 = DEG_TO_RAD / 3600.0;
+
+    fn notes(d: &Datasheet) -> String {
+        d.notes.join("\n")
+    }
+
+    #[test]
+    fn times_sign_flattened_powers_and_micrometres_read_as_meant() {
+        let d = parse(&sheet(
+            "  bias: 50 µm/sec²\n  noise: 120 µg x Hz-1/2\n",
+            "  bias: 3 deg/h\n  noise: 0.005 dps/Hz1/2\n",
+        ))
+        .unwrap();
+        assert!(rel(d.sds.accel_bias.x, 50e-6), "{}", d.sds.accel_bias.x);
+        assert!(rel(d.sds.accel_noise, 120e-6 * G_0));
+        assert!(rel(d.sds.gyro_noise, 0.005 * DEG_TO_RAD));
+        // Reports print the unit as written.
+        assert_eq!(d.written("accelerometer.noise").unwrap().unit, "µg x Hz-1/2");
+    }
+
+    #[test]
+    fn percent_of_full_scale_needs_the_range_and_reads_against_it() {
+        let d = parse(&sheet(
+            "  range: ±16 g\n  bias: 0.5 %FS\n  noise: 100 ug/rtHz\n  scale_factor: 0.1 %FS\n",
+            "  range: ±2000 dps\n  bias: 0.1 % FS\n  noise: 0.01 deg/rth\n",
+        ))
+        .unwrap();
+        assert!(rel(d.sds.accel_bias.x, 0.005 * 16.0 * G_0));
+        assert!(rel(d.sds.gyro_bias.x, 2.0 * DEG_TO_RAD));
+        assert!(rel(d.sds.accel_ho.scale_factor, 0.001));
+        assert!(notes(&d).contains("share of the full-scale range"), "{}", notes(&d));
+        let m = refusal(&sheet(
+            "  bias: 0.5 %FS\n  noise: 100 ug/rtHz\n",
+            "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+        ));
+        assert!(
+            m[0].starts_with("x.yaml:4: field `accelerometer.bias`") && m[0].contains("range: 16 g"),
+            "{m:?}"
+        );
+        let m = refusal(&sheet(
+            "  range: 0 g\n  bias: 1 mg\n  noise: 100 ug/rtHz\n",
+            "  bias: 3 deg/h\n  noise: 0.01 %FS\n",
+        ));
+        assert!(
+            m[0].contains("accelerometer.range") && m[0].contains("above 0"),
+            "{m:?}"
+        );
+        assert!(m[1].contains("not given as a percentage of full scale"), "{m:?}");
+    }
+
+    #[test]
+    fn bounds_are_read_only_with_bound_sigma() {
+        for b in [
+            "< 6 deg/hr",
+            "≤ 6 deg/hr",
+            "<= 6 deg/hr",
+            "up to 6 deg/hr",
+            "6 deg/hr max",
+            "6 deg/hr (max)",
+        ] {
+            let text = sheet(
+                "  bias: 3 mg\n  noise: 100 ug/rtHz\n",
+                &format!("  bias: {b}\n  noise: 0.01 deg/rth\n"),
+            );
+            let m = refusal(&text);
+            assert!(
+                m[0].starts_with("x.yaml:7: field `gyroscope.bias`") && m[0].contains("bound_sigma: 3"),
+                "{b}: {m:?}"
+            );
+            // Told how many SDs a bound is, the SD is the bound / 3, while
+            // `sigma` still divides the '±' figures.
+            let d = parse(&format!("bound_sigma: 3\nsigma: 2\n{text}")).unwrap();
+            assert!(rel(d.sds.gyro_bias.x, 2.0 * DPH), "{b}: {}", d.sds.gyro_bias.x / DPH);
+            assert!(rel(d.sds.accel_bias.x, 1.5e-3 * G_0), "{b}");
+            assert!(notes(&d).contains("read as 3 SDs"), "{b}");
+        }
+        // A noise bound is the worse figure, used as it stands.
+        let d = parse(&format!(
+            "bound_sigma: 3\n{}",
+            sheet(
+                "  bias: 3 mg\n  noise: < 150 ug/rtHz\n",
+                "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n"
+            )
+        ))
+        .unwrap();
+        assert!(rel(d.sds.accel_noise, 150e-6 * G_0));
+        let m = refusal(&sheet(
+            "  bias: \"> 3 mg\"\n  noise: 100 ug/rtHz\n",
+            "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+        ));
+        assert!(m[0].contains("lower bound"), "{m:?}");
+        let m = refusal(&format!(
+            "bound_sigma: none\n{}",
+            sheet(
+                "  bias: 3 mg\n  noise: 100 ug/rtHz\n",
+                "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n"
+            )
+        ));
+        assert!(
+            m[0].contains("field `bound_sigma`") && m[0].contains("how many SDs a bound"),
+            "{m:?}"
+        );
+    }
+
+    #[test]
+    fn every_bias_key_stands_for_the_turn_on_bias_by_the_stated_rule() {
+        let gyro = |keys: &str| {
+            sheet(
+                "  bias: 3 mg\n  noise: 100 ug/rtHz\n",
+                &format!("{keys}  noise: 0.01 deg/rth\n"),
+            )
+        };
+        // Each key alone is the bias, with the note the rule gives.
+        for (key, note) in [
+            ("bias", None),
+            ("turn_on_bias", None),
+            ("zero_rate_offset", None),
+            (
+                "bias_over_temperature",
+                Some("the bias over temperature (5 deg/h) stands for it"),
+            ),
+            (
+                "in_run_bias_stability",
+                Some("only the in-run bias stability (5 deg/h) is given"),
+            ),
+            (
+                "bias_instability",
+                Some("only the in-run bias stability (5 deg/h) is given"),
+            ),
+        ] {
+            let d = parse(&gyro(&format!("  {key}: 5 deg/h\n"))).unwrap_or_else(|e| panic!("{key}: {e}"));
+            assert!(rel(d.sds.gyro_bias.x, 5.0 * DPH), "{key}");
+            match note {
+                None => assert!(d.notes.is_empty(), "{key}: {:?}", d.notes),
+                Some(n) => assert!(notes(&d).contains(n), "{key}: {:?}", d.notes),
+            }
+        }
+        for key in [
+            "turn_on_bias",
+            "zero_g_offset",
+            "bias_over_temperature",
+            "in_run_bias_stability",
+        ] {
+            let d = parse(&sheet(
+                &format!("  {key}: 2 mg\n  noise: 100 ug/rtHz\n"),
+                "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+            ))
+            .unwrap_or_else(|e| panic!("{key}: {e}"));
+            assert!(rel(d.sds.accel_bias.x, 2e-3 * G_0), "{key}");
+        }
+        // The turn-on figure wins; the others are named as not used, why.
+        let d = parse(&gyro(
+            "  in_run_bias_stability: 2 deg/h\n  turn_on_bias: 50 deg/h\n  bias_over_temperature: 90 deg/h\n",
+        ))
+        .unwrap();
+        assert!(rel(d.sds.gyro_bias.x, 50.0 * DPH));
+        let n = notes(&d);
+        assert!(
+            n.contains("in_run_bias_stability (2 deg/h) is not used") && n.contains("far smaller"),
+            "{n}"
+        );
+        assert!(
+            n.contains("bias_over_temperature (90 deg/h) is not used") && n.contains("one temperature"),
+            "{n}"
+        );
+        // Over temperature before in-run stability.
+        let d = parse(&gyro(
+            "  in_run_bias_stability: 2 deg/h\n  bias_over_temperature: 90 deg/h\n",
+        ))
+        .unwrap();
+        assert!(rel(d.sds.gyro_bias.x, 90.0 * DPH));
+        // Two keys for one figure, and none at all, are refused.
+        let m = refusal(&gyro("  bias: 5 deg/h\n  zero_rate_offset: 6 deg/h\n"));
+        assert!(
+            m[0].starts_with("x.yaml:8: field `gyroscope.zero_rate_offset`") && m[0].contains("both the turn-on bias"),
+            "{m:?}"
+        );
+        let m = refusal(&gyro("  bias_instability: 5 deg/h\n  in_run_bias_stability: 6 deg/h\n"));
+        assert!(m[0].contains("both the in-run bias stability"), "{m:?}");
+        let m = refusal(&gyro(""));
+        assert!(
+            m[0].contains("`gyroscope.bias` is missing") && m[0].contains("in_run_bias_stability"),
+            "{m:?}"
+        );
+        // An unused figure is still checked.
+        let m = refusal(&gyro("  bias: 5 deg/h\n  bias_over_temperature: 90\n"));
+        assert!(
+            m[0].contains("gyroscope.bias_over_temperature") && m[0].contains("bare number"),
+            "{m:?}"
+        );
+    }
+
+    #[test]
+    fn calibrated_sets_the_grade_so_it_is_not_inferred_from_a_bias_figure() {
+        let base = sheet(
+            "  in_run_bias_stability: 15 ug\n  noise: 60 ug/rtHz\n",
+            "  in_run_bias_stability: 8 deg/h\n  noise: 0.01 deg/s/rtHz\n",
+        );
+        // Inferred from 8 deg/h: tactical, and the report says why that is shaky.
+        let d = parse(&base).unwrap();
+        assert_eq!((d.grade, d.grade_given), (Grade::Tactical, false));
+        assert!(
+            notes(&d).contains("inferred from the gyro's in-run bias stability"),
+            "{:?}",
+            d.notes
+        );
+        let d = parse(&format!("calibrated: true\n{base}")).unwrap();
+        assert_eq!(
+            (d.grade, d.grade_given, d.calibrated),
+            (Grade::Industrial, true, Some(true))
+        );
+        assert!(
+            notes(&d).contains("factory-calibrated module (`calibrated: true`)"),
+            "{:?}",
+            d.notes
+        );
+        let t = d.typical_sds().unwrap();
+        assert!(rel(
+            t.gyro_ho.scale_factor,
+            imucheck::mc::point::Level::Low.gyro().scale_factor
+        ));
+        let d = parse(&format!("calibrated: no\n{base}")).unwrap();
+        assert_eq!(d.grade, Grade::Consumer);
+        let m = refusal(&format!("calibrated: false\ngrade: industrial\n{base}"));
+        assert!(m[0].contains("contradicts `grade: industrial`"), "{m:?}");
+        let m = refusal(&format!("calibrated: maybe\n{base}"));
+        assert!(
+            m[0].starts_with("x.yaml:1: field `calibrated`") && m[0].contains("`maybe`"),
+            "{m:?}"
+        );
+    }
+
+    #[test]
+    fn negative_zero_and_impossible_biases_are_flagged() {
+        let m = refusal(&sheet(
+            "  bias: -5 mg\n  noise: 100 ug/rtHz\n",
+            "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+        ));
+        assert!(
+            m[0].contains("`-5 mg`, which is negative") && m[0].contains("per axis"),
+            "{m:?}"
+        );
+        // Signed offsets per axis are a part's measured offsets: read by size.
+        let d = parse(&sheet(
+            "  bias: [-5 mg, 5 mg, 2 mg]\n  noise: 100 ug/rtHz\n",
+            "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+        ))
+        .unwrap();
+        assert!(rel(d.sds.accel_bias.x, 5e-3 * G_0));
+        let m = refusal(&sheet(
+            "  bias: 1 mg\n  noise: 100 ug/rtHz\n",
+            "  bias: 5000 deg/s\n  noise: 0.01 deg/rth\n",
+        ));
+        assert!(m[0].contains("above 100 deg/s"), "{m:?}");
+        // A zero is judged as given, and flagged: no real sensor has none.
+        let d = parse(&sheet(
+            "  bias: 0 mg\n  noise: 100 ug/rtHz\n",
+            "  bias: 0 deg/h\n  noise: 0.01 deg/rth\n",
+        ))
+        .unwrap();
+        assert_eq!(d.sds.gyro_bias.x, 0.0);
+        let n = notes(&d);
+        assert!(
+            n.contains("accelerometer.bias is 0: no real sensor has none") && n.contains("gyroscope.bias is 0"),
+            "{n}"
+        );
     }
 }

@@ -375,13 +375,16 @@ fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
         v.push(format!(
             "grade: {} ({})",
             r.sheet.grade.name(),
-            if r.sheet.grade_given {
+            if let Some(c) = r.sheet.calibrated {
+                format!("`calibrated: {c}` in the datasheet file")
+            } else if r.sheet.grade_given {
                 "as the datasheet file says".to_string()
             } else {
                 "from the gyro bias; set `grade:` in the file to change it".to_string()
             }
         ));
     }
+    v.extend(r.sheet.notes.iter().cloned());
     let depends = verdict_depends(r);
     for a in &r.sheet.assumptions {
         v.push(match (&r.typical, depends) {
@@ -823,7 +826,11 @@ struct JsonSensor {
     sigma: f64,
     grade: &'static str,
     grade_given: bool,
+    /// `calibrated:` as the datasheet says it (null: not said).
+    calibrated: Option<bool>,
     assumptions: Vec<String>,
+    /// How figures were read otherwise than printed, with the reason.
+    notes: Vec<String>,
     depends_on_assumptions: bool,
     missing: Vec<JsonMissing>,
     typical: Option<JsonTypical>,
@@ -1082,7 +1089,9 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 sigma: r.sheet.sigma,
                 grade: r.sheet.grade.name(),
                 grade_given: r.sheet.grade_given,
+                calibrated: r.sheet.calibrated,
                 assumptions: r.sheet.assumptions.clone(),
+                notes: r.sheet.notes.clone(),
                 depends_on_assumptions: verdict_depends(r),
                 missing: r
                     .sheet
