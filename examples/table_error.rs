@@ -115,13 +115,20 @@ fn main() {
             }
         }
     }
+    let profiles: Vec<String> = {
+        let mut p: Vec<String> = rows.iter().map(|r| r.profile.clone()).collect();
+        p.dedup();
+        p
+    };
     for rule in [Rule::Interpolation, Rule::BetweenLevels] {
-        let (lo, hi, n, diverged) = measured_range(&rows, rule);
-        let Spread { lo: slo, hi: shi } = Spread::from_measured(lo, hi);
-        println!(
-            "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged; widened 1 % and rounded outward: {slo:.2} to {shi:.2}",
-            rule.name()
-        );
+        for p in &profiles {
+            let (lo, hi, n, diverged) = measured_range(&rows, rule, Some(p));
+            let Spread { lo: slo, hi: shi } = Spread::from_measured(lo, hi);
+            println!(
+                "# {} ({p}): {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged; widened 1 % and rounded outward: {slo:.2} to {shi:.2}",
+                rule.name()
+            );
+        }
     }
     println!(
         "# with the spreads in the code: {confident} confident answers, {} disagreeing with the Monte Carlo",

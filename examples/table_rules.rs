@@ -173,7 +173,7 @@ fn main() {
     }
     println!("# references whose runs diverged (their rule left out at that point): {skipped}");
     for rule in &Rule::ALL[..7] {
-        let (lo, hi, n, diverged) = measured_range(&rows, *rule);
+        let (lo, hi, n, diverged) = measured_range(&rows, *rule, None);
         let Spread { lo: slo, hi: shi } = Spread::from_measured(lo, hi);
         println!(
             "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged; widened 1 % and rounded outward: {slo:.2} to {shi:.2}",

@@ -307,7 +307,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     // that rule's spread.
     let spread_if = |below: bool| {
         if below {
-            Rule::BelowTactical.spread()
+            Rule::BelowTactical.spread(&table.spec.profile)
         } else {
             Spread::NONE
         }
@@ -333,7 +333,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
         // Both levels agree: the answer is theirs, its score the best
         // guess between them, sure only where 2 lies outside that guess's
         // measured error (times the band).
-        let spread = Rule::BetweenLevels.spread();
+        let spread = Rule::BetweenLevels.spread(&table.spec.profile);
         let confidence = if near_the_line(best.score, spread) {
             Confidence::Marginal(format!(
                 "higher-order figures between levels that agree, and the best guess {} between them may lie on either side of 2 (a factor {MARGINAL_BAND}, and {}-{}x for placing it between levels)",
@@ -531,7 +531,7 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         return outside("quantization coarser than the table's: outside the grid".into());
     }
     if s.accel_quant < ACCEL_QUANT * (1.0 - 1e-9) || s.gyro_quant < GYRO_QUANT * (1.0 - 1e-9) {
-        spread = spread.and(Rule::FinerQuant.spread());
+        spread = spread.and(Rule::FinerQuant.spread(&table.spec.profile));
     }
     let mut x = place(s);
     for (k, rule) in [
@@ -543,13 +543,13 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
         let least = grid.axes[k + 2].values[0];
         if x[k] < least * (1.0 - 1e-9) {
             x[k] = least;
-            spread = spread.and(rule.spread());
+            spread = spread.and(rule.spread(&table.spec.profile));
         }
     }
     // Biases that differ by axis are read as isotropic at the largest.
     let anisotropic = |v: &nalgebra::Vector3<f64>| v.min() < v.max() * (1.0 - 1e-9);
     if anisotropic(&s.accel_bias) || anisotropic(&s.gyro_bias) {
-        spread = spread.and(Rule::PerAxisBias.spread());
+        spread = spread.and(Rule::PerAxisBias.spread(&table.spec.profile));
     }
     let mut br = [(0usize, 0.0f64); 4];
     for (k, axis) in (2..6).enumerate() {
@@ -617,7 +617,7 @@ fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: S
     let score = log_score.exp();
     let pass = !diverged && score <= THRESHOLD;
     if interpolated {
-        spread = spread.and(Rule::Interpolation.spread());
+        spread = spread.and(Rule::Interpolation.spread(&table.spec.profile));
     }
     let confidence = if any_pass && any_fail {
         Confidence::Marginal("the enclosing table points disagree".into())

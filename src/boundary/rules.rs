@@ -101,21 +101,33 @@ impl Rule {
         Rule::ALL.into_iter().find(|r| r.name() == s)
     }
 
-    /// The spread the lookup uses: the measured range (the file named in
-    /// the module doc), widened by 1 % and rounded outward.
-    pub fn spread(self) -> Spread {
-        let (lo, hi) = match self {
-            Rule::LowAccelNoise => (0.96, 1.05),
-            Rule::LowGyroNoise => (0.98, 1.02),
-            Rule::FinerQuant => (0.98, 1.05),
-            Rule::BelowTactical => (0.65, 1.15),
-            Rule::LowAccelBias => (0.96, 1.04),
-            Rule::LowGyroBias => (0.98, 1.02),
-            Rule::PerAxisBias => (0.16, 1.16),
-            // boundary/table-error.tsv, both profiles (the quadcopter's
-            // lower ends: its between-level scores are the less regular).
-            Rule::Interpolation => (0.37, 1.18),
-            Rule::BetweenLevels => (0.35, 2.98),
+    /// Whether the rule is measured and applied per profile: the
+    /// table's own reading (interpolation, placement between levels)
+    /// errs as far as its profile's scores are irregular, the
+    /// quadcopter's more than the car's.
+    pub fn per_profile(self) -> bool {
+        matches!(self, Rule::Interpolation | Rule::BetweenLevels)
+    }
+
+    /// The spread the lookup uses on a table of `profile`: the measured
+    /// range (the file named in the module doc; for a per-profile rule,
+    /// that profile's rows), widened by 1 % and rounded outward. A table
+    /// of another motion gets the wider of the two.
+    pub fn spread(self, profile: &str) -> Spread {
+        let (lo, hi) = match (self, profile) {
+            (Rule::LowAccelNoise, _) => (0.96, 1.05),
+            (Rule::LowGyroNoise, _) => (0.98, 1.02),
+            (Rule::FinerQuant, _) => (0.98, 1.05),
+            (Rule::BelowTactical, _) => (0.65, 1.15),
+            (Rule::LowAccelBias, _) => (0.96, 1.04),
+            (Rule::LowGyroBias, _) => (0.98, 1.02),
+            (Rule::PerAxisBias, _) => (0.16, 1.16),
+            (Rule::Interpolation, "car") => (0.68, 1.18),
+            (Rule::Interpolation, "quadcopter") => (0.37, 1.16),
+            (Rule::Interpolation, _) => (0.37, 1.18),
+            (Rule::BetweenLevels, "car") => (0.52, 2.09),
+            (Rule::BetweenLevels, "quadcopter") => (0.35, 2.98),
+            (Rule::BetweenLevels, _) => (0.35, 2.98),
         };
         Spread { lo, hi }
     }
@@ -208,11 +220,15 @@ impl Measured {
 /// The measured range of true / read over `rows` of `rule`: (least,
 /// greatest, rows, rows whose true runs diverged). The diverged rows are
 /// counted, not ranged: a rule whose cut sensor diverges is reported so.
-pub fn measured_range(rows: &[Measured], rule: Rule) -> (f64, f64, usize, usize) {
+/// `profile`: that profile's rows only (None: every row).
+pub fn measured_range(rows: &[Measured], rule: Rule, profile: Option<&str>) -> (f64, f64, usize, usize) {
     let mut lo = f64::INFINITY;
     let mut hi = 0.0f64;
     let (mut n, mut diverged) = (0, 0);
-    for r in rows.iter().filter(|r| r.rule == rule) {
+    for r in rows
+        .iter()
+        .filter(|r| r.rule == rule && profile.is_none_or(|p| r.profile == p))
+    {
         n += 1;
         let x = r.ratio();
         if x.is_finite() {

@@ -1067,20 +1067,54 @@ mod rules {
     fn every_spread_is_its_committed_measurement_widened_by_one_percent() {
         for (file, rules) in records() {
             let (text, rows) = record(file);
-            for &rule in rules {
-                let (lo, hi, n, diverged) = measured_range(&rows, rule);
+            for (&rule, profile) in rules.iter().flat_map(|r| {
+                let p: &[Option<&str>] = if r.per_profile() {
+                    &[Some("car"), Some("quadcopter")]
+                } else {
+                    &[None]
+                };
+                p.iter().map(move |p| (r, *p))
+            }) {
+                let (lo, hi, n, diverged) = measured_range(&rows, rule, profile);
                 assert!(n >= 200, "{file}: {} has {n} rows", rule.name());
                 // The record's own summary says the same.
-                let summary = format!(
-                    "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged;",
+                let summary = match profile {
+                    None => format!(
+                        "# {}: {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged;",
+                        rule.name()
+                    ),
+                    Some(p) => format!(
+                        "# {} ({p}): {n} rows, true / read {lo:.4} to {hi:.4}, {diverged} diverged;",
+                        rule.name()
+                    ),
+                };
+                assert!(text.contains(&summary), "{file}: no line `{summary}`");
+                let profile_or_any = profile.unwrap_or("car");
+                assert_eq!(
+                    rule.spread(profile_or_any),
+                    Spread::from_measured(lo, hi),
+                    "{} {profile_or_any}",
                     rule.name()
                 );
-                assert!(text.contains(&summary), "{file}: no line `{summary}`");
-                assert_eq!(rule.spread(), Spread::from_measured(lo, hi), "{}", rule.name());
+                if profile.is_none() {
+                    assert_eq!(rule.spread("car"), rule.spread("quadcopter"), "{}", rule.name());
+                } else {
+                    // A table of another motion: the wider of the two.
+                    let (c, q) = (rule.spread("car"), rule.spread("quadcopter"));
+                    let other = rule.spread("my-tractor");
+                    assert!(
+                        other.lo <= c.lo.min(q.lo) && other.hi >= c.hi.max(q.hi),
+                        "{}",
+                        rule.name()
+                    );
+                }
                 // A cut sensor that diverged was cut from one that fails
                 // (a diverged run where the edge passes would be a
                 // confident wrong answer no spread covers).
-                for r in rows.iter().filter(|r| r.rule == rule && !r.truth.is_finite()) {
+                for r in rows
+                    .iter()
+                    .filter(|r| r.rule == rule && profile.is_none_or(|p| r.profile == p) && !r.truth.is_finite())
+                {
                     if r.reference.is_none() {
                         // Read from the table: never a confident pass.
                         let t = embedded(&r.profile);
@@ -1100,7 +1134,7 @@ mod rules {
                     );
                 }
                 // The spread covers every ratio measured, by at least 1 %.
-                let s = rule.spread();
+                let s = rule.spread(profile_or_any);
                 assert!(s.lo <= lo / 1.01 && s.hi >= hi * 1.01, "{}", rule.name());
             }
         }
