@@ -164,14 +164,15 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
             let text = if k < 2 {
                 Level::ALL[(v as usize).min(5)].name().to_string()
             } else {
-                crate::fmt::fmt_g(v)
+                let unit = ["", "", "ug/rtHz", "deg/rth", "mg", "deg/h"][k];
+                format!("{} {unit}", crate::fmt::fmt_g(v))
             };
             format!("{} {}", PARAMS[k].0, text)
         })
         .collect();
     let _ = writeln!(
         s,
-        r##"<text x="{left}" y="44" font-size="12" fill="#444">fixed: {}; sensors placed by these two figures only</text>"##,
+        r##"<text x="{left}" y="44" font-size="12" fill="#444">slice: {} (sensors drawn by their plotted figures only)</text>"##,
         esc(&others.join(", "))
     );
     // The region: the lookup on a raster.

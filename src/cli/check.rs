@@ -306,9 +306,16 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             crate::out!("{text}");
         }
     }
-    Ok(if reports.iter().all(SensorReport::headline_pass) {
-        0
-    } else {
+    // interface.md "Exit status": 3 where every sensor passes but some
+    // pass rests on an answer the table is unsure of (`--mode table`).
+    let unsure = reports
+        .iter()
+        .any(|r| r.results.iter().any(|(_, j)| j.pass && j.table_marginal));
+    Ok(if !reports.iter().all(SensorReport::headline_pass) {
         1
+    } else if unsure {
+        3
+    } else {
+        0
     })
 }

@@ -641,3 +641,33 @@ fn a_closed_pipe_ends_the_output_quietly() {
     assert!(out.status.code().is_some_and(|c| c < 2), "{:?}: {err}", out.status);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_table_pass_the_table_is_unsure_of_exits_3_and_a_sure_one_0() {
+    // interface.md "Exit status". Issue 18's reproducer on the quadcopter
+    // table: between levels, near 2 within the measured spreads, so the
+    // table's PASS is marginal; the HG1700 is a confident pass.
+    let sheet = write(
+        "reproducer.yaml",
+        "name: reproducer\nsource: issue 18\naccelerometer:\n  bias: 0.1 mg\n  noise: 400 ug/rtHz\n  scale_factor: 0.061 %\n  cross_axis: 0.0251 %\ngyroscope:\n  bias: 2575 deg/h\n  noise: 0.01 deg/rth\n  scale_factor: 0.03 %\n  cross_axis: 0.02 %\n  g_sensitivity: 1 deg/h/g\n",
+    );
+    let s = sheet.to_str().unwrap();
+    let out = imucheck(&[
+        s,
+        "--profile",
+        "quadcopter",
+        "--mode",
+        "table",
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("\"verdict\": \"pass\"") && text.contains("\"confidence\": \"marginal\""),
+        "{text}"
+    );
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = imucheck(&["datasheets/hg1700.yaml", "--mode", "table", "--no-advice"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+}
