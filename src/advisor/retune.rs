@@ -179,6 +179,8 @@ const ACCEL_LADDER_MG: [f64; 9] = [1.0, 2.154, 4.642, 10.0, 21.54, 46.42, 100.0,
 /// Candidates whose worse sensor passes that are simulated at most (each
 /// costs a Monte Carlo per profile).
 const MAX_TRIED: usize = 6;
+/// Then at most this many from the most relaxed end.
+const MAX_TRIED_RELAXED: usize = 2;
 
 /// The least retuning (first in the search order) under which the sensor
 /// at `sds` passes every profile, confirmed at other seeds; `extra` are
@@ -219,9 +221,26 @@ pub fn find_retuning(
         .copied()
         .chain(grid.into_iter().map(|(_, _, ab, gb)| (ab, gb)))
         .collect();
-    let mut tried = 0;
+    // Cheapest first; then, where none of those rescues, from the most
+    // relaxed end: a retuning that rescues a worse sensor (more error, a
+    // smaller array) is one of the relaxed ones, and a better sensor must
+    // not be left without it (issue 18 §1: the headline never punishes a
+    // better sensor; examples/monotone_pairs found arrays of 16 failing
+    // where their single sensor passed retuned).
+    let relaxed: Vec<(Vector3<f64>, Vector3<f64>)> = candidates.iter().rev().copied().collect();
+    let order = candidates
+        .into_iter()
+        .map(|c| (c, false))
+        .chain(relaxed.into_iter().map(|c| (c, true)));
+    let (mut tried, mut tried_relaxed) = (0, 0);
     let mut seen: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::new();
-    for (ab, gb) in candidates {
+    for ((ab, gb), from_relaxed_end) in order {
+        if from_relaxed_end && tried_relaxed >= MAX_TRIED_RELAXED {
+            break;
+        }
+        if !from_relaxed_end && tried >= MAX_TRIED {
+            continue;
+        }
         // Only a worse sensor: every axis at least the sensor's, one more.
         if ab.iter().zip(sds.accel_bias.iter()).any(|(t, s)| t < s)
             || gb.iter().zip(sds.gyro_bias.iter()).any(|(t, s)| t < s)
@@ -243,7 +262,11 @@ pub fn find_retuning(
         if !own.iter().all(|(_, j)| j.pass) {
             continue;
         }
-        tried += 1;
+        if from_relaxed_end {
+            tried_relaxed += 1;
+        } else {
+            tried += 1;
+        }
         let tuning = mc.tuning.tuned_for(ab, gb);
         let runs: Vec<(String, Judgement, BiasKnowledge)> = profiles
             .iter()
@@ -269,9 +292,6 @@ pub fn find_retuning(
                     cost,
                 });
             }
-        }
-        if tried >= MAX_TRIED {
-            break;
         }
     }
     None
