@@ -1021,6 +1021,28 @@ impl Datasheet {
         let accel_noise = vec_of(&mut r, "accelerometer.noise", Dimension::AccelNoise, false);
         let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
         let gyro_noise = vec_of(&mut r, "gyroscope.noise", Dimension::RateNoise, false);
+        // A bias beyond the full-scale range, where the datasheet gives
+        // it, is no sensor of that kind (issue 19 §7).
+        for (f, bias, range) in [
+            ("accelerometer.bias", &accel_bias, r.accel_range),
+            ("gyroscope.bias", &gyro_bias, r.gyro_range),
+        ] {
+            if let (Some(Some(b)), Some(fs), Some((key, v))) = (bias, range, fig(f))
+                && b.max() > fs
+            {
+                let unit = if f.starts_with("acc") { "g" } else { "deg/s" };
+                let to = if f.starts_with("acc") { G_0 } else { DEG_TO_RAD };
+                r.error(
+                    key,
+                    v.line,
+                    format!(
+                        "found {}, above the full-scale range given ({} {unit}): the output saturates before the bias is reached; check the unit or the range",
+                        v.node.text(),
+                        crate::fmt::fmt_g((fs / to * 1e9).round() / 1e9)
+                    ),
+                );
+            }
+        }
         let opt = |r: &mut Reader, f: &'static str, dim: Dimension| -> Option<Option<f64>> {
             match fig(f) {
                 None => Some(None),

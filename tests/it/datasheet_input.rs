@@ -532,3 +532,22 @@ mod round_two {
         );
     }
 }
+
+#[test]
+fn a_bias_beyond_the_full_scale_range_is_refused() {
+    // Issue 19 §7: "a bias above its full-scale range, if given".
+    let m = refusal(&sheet(
+        "  range: ±0.5 g\n  bias: 0.7 g\n  noise: 100 ug/rtHz\n",
+        "  range: ±250 dps\n  zero_rate_offset: 300 dps\n  noise: 0.01 deg/rth\n",
+    ));
+    assert!(
+        m[0].starts_with("x.yaml:5: field `accelerometer.bias`")
+            && m[0].contains("above the full-scale range given (0.5 g)"),
+        "{m:?}"
+    );
+    assert!(
+        m.iter()
+            .any(|x| x.contains("gyroscope.zero_rate_offset") && x.contains("(250 deg/s)")),
+        "{m:?}"
+    );
+}
