@@ -311,8 +311,14 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let unsure = reports
         .iter()
         .any(|r| r.results.iter().any(|(_, j)| j.pass && j.table_marginal));
+    // 4 where every sensor passes at the figures as given (those left out
+    // at their favourable values) but some fails with them at its grade's
+    // typical values: not a pass to build on until those figures are known.
+    let fails_at_typical = reports.iter().any(|r| r.typical.as_ref().is_some_and(|t| !t.pass()));
     Ok(if !reports.iter().all(SensorReport::headline_pass) {
         1
+    } else if fails_at_typical {
+        4
     } else if unsure {
         3
     } else {

@@ -425,8 +425,9 @@ fn check_output_is_identical_at_1_2_and_8_threads() {
     ];
     for args in cases {
         let one = run("1", args);
+        // Run, not refused (2): a verdict's status (0, 1, 3, 4).
         assert!(
-            one.status.code().unwrap() < 2,
+            one.status.code().unwrap() != 2,
             "{}",
             String::from_utf8_lossy(&one.stderr)
         );
@@ -669,5 +670,31 @@ fn a_table_pass_the_table_is_unsure_of_exits_3_and_a_sure_one_0() {
     );
     assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
     let out = imucheck(&["datasheets/hg1700.yaml", "--mode", "table", "--no-advice"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn a_pass_that_fails_at_typical_values_of_the_figures_left_out_exits_4() {
+    // interface.md "Exit status": the ICM-42688-P leaves its scale
+    // factors, cross-axis and g-sensitivity out; it passes at the tactical
+    // values and fails at typical consumer ones, so a CI script sees 4.
+    let out = imucheck(&[
+        "datasheets/icm42688p.yaml",
+        "--mode",
+        "table",
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["sensors"][0];
+    assert_eq!(
+        (s["verdict"].as_str(), s["verdict_if_typical"].as_str()),
+        (Some("pass"), Some("fail"))
+    );
+    assert_eq!(out.status.code(), Some(4), "{}", String::from_utf8_lossy(&out.stderr));
+    // A tactical-grade datasheet has one outcome (its missing figures are
+    // typical at the tactical level): the HG9900 exits 0.
+    let out = imucheck(&["datasheets/hg9900.yaml", "--mode", "table", "--no-advice"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
 }
