@@ -433,6 +433,10 @@ pub struct Advice {
     /// binds ("scale factor", "cross-axis" or both), so the right fixture
     /// is asked for.
     pub binding: Option<&'static str>,
+    /// The profile that binds the limit: the one scoring worst a
+    /// resolution step past it (None: no limit, or the search stopped at
+    /// its ceiling before any profile turned).
+    pub binding_profile: Option<String>,
     /// How the limit or margin was confirmed at other seeds (None: no
     /// limit to confirm).
     pub confirmation: Option<super::retune::Confirmation>,
@@ -504,12 +508,22 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 .ok()
             });
             let k = held.as_ref().map(|(k, _)| *k);
+            let capped = (passes_now && k == Some(ceiling)).then_some(cap);
+            let binding_profile = k.filter(|_| capped.is_none()).and_then(|k| {
+                let past = p.scaled(sds, k * RESOLUTION);
+                profiles
+                    .iter()
+                    .map(|pr| (pr, judge.judge(pr, &past).score))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(pr, _)| pr.clone())
+            });
             Advice {
                 parameter: p,
                 current,
                 limit: k.map(|k| current * k),
                 factor: k.map(|k| 1.0 / k),
-                capped: (passes_now && k == Some(ceiling)).then_some(cap),
+                capped,
+                binding_profile,
                 confirmation: held.map(|(_, c)| c),
                 binding: match k {
                     Some(k) if !passes_now => binding_component(judge, profiles, sds, p, k),

@@ -26,7 +26,9 @@ pub fn table(profile: &str) -> Result<Option<Table>> {
     };
     let path = format!("<embedded boundary/{profile}.tsv>");
     let file = parse_table_at(text, Path::new(&path), &spec, Depth::Index)?;
-    Ok(Some(Table::indexed(spec, text, &file)))
+    let mut t = Table::indexed(spec, text, &file);
+    t.origin = format!("embedded boundary/{profile}.tsv");
+    Ok(Some(t))
 }
 
 #[cfg(test)]

@@ -53,6 +53,10 @@ use crate::sim::earth::{DEG_TO_RAD, G_0};
 #[derive(Debug)]
 pub struct Table {
     pub spec: TableSpec,
+    /// Where it came from (a path, or the embedded file), and its
+    /// checksum where sealed: reports name the table that answered.
+    pub origin: String,
+    pub checksum: Option<String>,
     rows: Rows,
 }
 
@@ -93,6 +97,8 @@ impl Table {
         }
         Table {
             spec,
+            origin: String::new(),
+            checksum: file.checksum,
             rows: Rows::Parsed { rows, ladders },
         }
     }
@@ -112,6 +118,8 @@ impl Table {
             ladder_at.entry(lower).or_default().0.push(off);
         }
         Table {
+            origin: String::new(),
+            checksum: file.checksum.clone(),
             rows: Rows::Indexed {
                 text,
                 axis_text: super::table::axis_text(&spec.grid),

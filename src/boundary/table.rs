@@ -330,6 +330,8 @@ pub struct TableFile {
     pub cut_line: Option<usize>,
     /// Whether it ends in a checksum line (verified; [`CHECKSUM_PREFIX`]).
     pub sealed: bool,
+    /// That checksum (16 hex digits), for reports to name the table by.
+    pub checksum: Option<String>,
     /// Whether it is a whole table (every point, no shard) without one.
     pub unsealed: bool,
 }
@@ -466,6 +468,7 @@ fn parse_lines(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Resul
     let axis_text = axis_text(&spec.grid);
     let mut cut_line = None;
     let mut sealed = false;
+    let mut checksum_hex = None;
     let mut unsealed = false;
     for (n, raw) in text.split_inclusive('\n').enumerate() {
         let line_no = n + 1;
@@ -500,6 +503,7 @@ fn parse_lines(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Resul
                 );
             }
             sealed = true;
+            checksum_hex = Some(line[CHECKSUM_PREFIX.len()..].to_string());
             continue;
         }
         if columns_seen && (refine_stage > 0 || line.starts_with('#')) {
@@ -627,6 +631,7 @@ fn parse_lines(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Resul
         refine_lines,
         cut_line,
         sealed,
+        checksum: checksum_hex,
         unsealed,
     })
 }

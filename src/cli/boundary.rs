@@ -337,5 +337,7 @@ fn spec_with(profile: &str, grid: Option<&std::path::Path>) -> Result<crate::bou
 pub fn read_own_table(profile: &str, path: &std::path::Path) -> Result<crate::boundary::lookup::Table> {
     let spec = spec_with(profile, Some(path))?;
     let file = crate::boundary::table::read_table(path, &spec)?;
-    Ok(crate::boundary::lookup::Table::new(spec, file))
+    let mut t = crate::boundary::lookup::Table::new(spec, file);
+    t.origin = path.display().to_string();
+    Ok(t)
 }

@@ -251,6 +251,25 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         ));
     }
     let use_tables = defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh;
+    let table_names: Vec<String> = if use_tables {
+        names
+            .iter()
+            .filter_map(|n| tables.iter().find(|t| t.spec.profile == *n))
+            .map(|t| {
+                format!(
+                    "{}: {} ({}, {} points)",
+                    t.spec.profile,
+                    t.origin,
+                    t.checksum
+                        .as_ref()
+                        .map_or("not sealed".into(), |c| format!("fnv1a-64 {c}")),
+                    t.spec.grid.len()
+                )
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let table_judge = crate::advisor::TableJudge {
         tables,
         fallback: (args.mode == JudgeMode::Auto).then_some(&judge as &dyn crate::advisor::Judge),
@@ -291,6 +310,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         tuning,
         scope,
         simulated: judge.simulated.load(std::sync::atomic::Ordering::Relaxed),
+        tables: table_names,
     };
     match args.format {
         ReportFormat::Table => crate::out!("{}", table_report(&reports, &info)),

@@ -262,16 +262,37 @@ fn report_formats_and_exit_status() {
     assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
     let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
     assert!(
-        md.contains("| sensor | array | profile | verdict | score | limiting state |")
+        md.contains("| sensor | array | profile | verdict | score | diverged runs | limiting state |")
             && md.contains("## InvenSense MPU-9150")
     );
+    // Issue 20 §1: what a reviewer signs. Prose is wrapped at 100 columns.
+    assert!(
+        md.lines()
+            .all(|l| l.starts_with(['|', '#']) || l.starts_with("imucheck simulate") || l.chars().count() <= 100),
+        "{md}"
+    );
+    let flat = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let md_flat = flat(&md);
+    for needle in [
+        "Figures as read (1 sigma; a '±' figure is 1 SD;",
+        "| gyroscope.bias | 20 deg/s | given |",
+        "| accelerometer.cross_axis | 0.025 % | assumed (not given): the tactical value; also judged at the typical consumer 1 % |",
+        "binding profile |",
+        "| 0 of 30 |",
+        "Re-run each result bit for bit:",
+        "imucheck simulate --profile car --runs 30 --seed 1",
+        "What a verdict does not say (docs/method.md §6): two motions",
+        "Headline: the verdict at the figures as given",
+    ] {
+        assert!(md_flat.contains(needle), "no `{needle}` in {md}");
+    }
     // Issue 18 §5: "depends on this assumption" only where the verdicts at
     // the favourable and the typical figures differ.
     let depends = v["sensors"][1]["depends_on_assumptions"].as_bool().unwrap();
     let differ = v["sensors"][1]["verdict"] != v["sensors"][1]["verdict_if_typical"];
     assert_eq!(depends, differ);
     assert!(
-        md.contains("Assumptions:")
+        md.contains("Assumptions and notes:")
             && md.contains(if depends {
                 "depends on this assumption"
             } else {
@@ -283,7 +304,7 @@ fn report_formats_and_exit_status() {
         env!("CARGO_PKG_VERSION")
     );
     let tuning = "filter tuning: designer's rule (method.md §1): bias-state sigma = RSS(bias SD, higher-order share) of the largest axis, on every axis, at least 1 mg and 10 deg/h, for P0 and the random walk sigma^2 / T_b, T_b = 1000 s";
-    assert!(md.contains(&made) && md.contains(tuning), "{md}");
+    assert!(md_flat.contains(&made) && md_flat.contains(tuning), "{md}");
     let yaml = check(&[&common[..], &["--format", "yaml"]].concat());
     let y: serde_json::Value = serde_saphyr::from_slice(&yaml.stdout).unwrap();
     assert_eq!(y["sensors"][1]["verdict"], "fail");
@@ -293,7 +314,8 @@ fn report_formats_and_exit_status() {
     );
     let table = String::from_utf8(check(&[&common[..], &["--format", "table"]].concat()).stdout).unwrap();
     assert!(table.contains("Honeywell HG1700") && table.contains("PASS") && table.contains("FAIL"));
-    assert!(table.contains(&made) && table.contains(tuning) && table.contains("passes iff score <= 2"));
+    let table_flat = flat(&table);
+    assert!(table_flat.contains(&made) && table_flat.contains(tuning) && table_flat.contains("passes iff score <= 2"));
     // The limiting state in words, and 1-sigma values labelled.
     assert!(
         (table.contains("gyro bias (bg_") || table.contains("accelerometer bias (ba_"))

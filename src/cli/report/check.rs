@@ -35,6 +35,9 @@ pub struct RunInfo {
     pub scope: Scope,
     /// Points simulated by a fresh Monte Carlo for this report.
     pub simulated: u64,
+    /// The boundary tables that answered, each named by where it came
+    /// from and its checksum (empty for a fresh Monte Carlo).
+    pub tables: Vec<String>,
 }
 
 impl RunInfo {
@@ -98,6 +101,11 @@ fn as_written(param: Parameter, v: f64, sheet: &Datasheet) -> (f64, String) {
     if let Some(w) = sheet.written(param.datasheet_field()) {
         return (v / param.unit().1 / w.to_si, w.unit.clone());
     }
+    for_people(param, v)
+}
+
+/// A value of `param` (its JSON display unit) in a unit for people.
+fn for_people(param: Parameter, v: f64) -> (f64, String) {
     use Parameter::*;
     match param {
         GyroBias if v < 0.1 => (v * 3600.0, "deg/h".into()),
@@ -214,12 +222,23 @@ fn headline(r: &SensorReport) -> String {
     s
 }
 
+/// The failing profiles' scores at typical values, then any passing ones
+/// named as passing (a passing score is never printed as a failure).
 fn typical_scores(t: &crate::advisor::TypicalOutcome) -> String {
-    t.results
-        .iter()
-        .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
-        .collect::<Vec<_>>()
-        .join(", ")
+    let part = |pass: bool| {
+        t.results
+            .iter()
+            .filter(|(_, j)| j.pass == pass)
+            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (fails, passes) = (part(false), part(true));
+    if passes.is_empty() || fails.is_empty() {
+        fails + &passes
+    } else {
+        format!("{fails}; passes on {passes}")
+    }
 }
 
 /// "pass only if" lines: each missing figure's largest passing value.
@@ -251,36 +270,70 @@ fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
         .collect()
 }
 
+/// A current value for a report's column, marked where the datasheet
+/// leaves it out (the value is then the assumed one).
+fn current_cell(param: Parameter, v: f64, r: &SensorReport) -> String {
+    let t = current_text(param, v, &r.sheet);
+    if assumed(param, &r.sheet) {
+        format!("{t} (assumed)")
+    } else {
+        t
+    }
+}
+
+/// The profile that binds a limit, for the report's column.
+fn binding_profile(a: &Advice, r: &SensorReport) -> String {
+    match (&a.binding_profile, a.limit, r.results.len()) {
+        (Some(p), _, 1) => p.clone(),
+        (Some(p), _, _) => format!("{p} (the first to fail past it)"),
+        (None, Some(_), _) => "none reached (the search stopped first)".into(),
+        (None, None, _) => "-".into(),
+    }
+}
+
 fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
     let sheet = &r.sheet;
-    let current = current_text(a.parameter, per_sensor(a.current, r.array), sheet);
+    let current = current_cell(a.parameter, per_sensor(a.current, r.array), r);
+    // The factor between the figures as printed (the limit rounded down to
+    // two digits), so the ratio the reader computes is the one shown.
+    let shown_ratio = |l: f64| {
+        // The limit as printed, back in the display unit (the two may be
+        // printed in different units: deg/h/g and deg/s/g).
+        let (x, _) = as_written(a.parameter, per_sensor(l, r.array), sheet);
+        let printed = if x > 0.0 { l * sig2_down(x) / x } else { l };
+        printed / a.current
+    };
     match (a.limit, a.factor) {
-        (Some(l), Some(f)) if r.pass() => (
-            current,
-            format!(
-                "{}{}",
-                if a.capped.is_some() { ">= " } else { "" },
-                limit_text(a.parameter, per_sensor(l, r.array), sheet)
-            ),
-            match a.capped {
-                None => format!("could be {}x worse", g(sig2_down(1.0 / f))),
-                Some(Cap::SearchLimit) => format!("could be at least {}x worse", g(sig2_down(1.0 / f))),
-                Some(Cap::TableEdge) => format!(
-                    "could be at least {}x worse (the table's edge; --mode fresh looks further)",
-                    g(sig2_down(1.0 / f))
+        (Some(l), Some(_)) if r.pass() => {
+            let k = shown_ratio(l);
+            (
+                current,
+                format!(
+                    "{}{}",
+                    if a.capped.is_some() { ">= " } else { "" },
+                    limit_text(a.parameter, per_sensor(l, r.array), sheet)
                 ),
-                Some(Cap::PhysicalLimit) => format!(
-                    "could be at least {}x worse (searched up to the physical limit shown)",
-                    g(sig2_down(1.0 / f))
-                ),
-            },
-        ),
-        (Some(l), Some(f)) => (
+                match a.capped {
+                    None if k < 1.05 => "no margin: at its limit".to_string(),
+                    None => format!("could be {}x worse", g(sig2_down(k))),
+                    Some(Cap::SearchLimit) => format!("could be at least {}x worse", g(sig2_down(k))),
+                    Some(Cap::TableEdge) => format!(
+                        "could be at least {}x worse (the table's edge; --mode fresh looks further)",
+                        g(sig2_down(k))
+                    ),
+                    Some(Cap::PhysicalLimit) => format!(
+                        "could be at least {}x worse (searched up to the physical limit shown)",
+                        g(sig2_down(k))
+                    ),
+                },
+            )
+        }
+        (Some(l), Some(_)) => (
             current,
             limit_text(a.parameter, per_sensor(l, r.array), sheet),
             format!(
                 "reduce {}x{}: {}",
-                g(sig2(f)),
+                g(sig2(1.0 / shown_ratio(l))),
                 a.binding.map_or(String::new(), |b| format!(" ({b} binds)")),
                 a.parameter.how()
             ),
@@ -485,9 +538,14 @@ fn axes(v: &nalgebra::Vector3<f64>, unit: &str) -> String {
 
 pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
     let mut out = String::new();
+    // Prose wraps at the tables' width, continuation lines indented.
+    let width = usize::from(text_table().width().unwrap_or(super::PIPE_WIDTH));
+    let para = |text: &str, first: &str, rest: &str| format!("{}\n", wrap(&format!("{first}{text}"), width, rest));
     for l in info.lines() {
-        out.push_str(&l);
-        out.push('\n');
+        out.push_str(&para(&l, "", "  "));
+    }
+    for t in &info.tables {
+        out.push_str(&para(&format!("boundary table {t}"), "", "  "));
     }
     let any_typical = reports.iter().any(|r| r.typical.is_some());
     let mut t = text_table();
@@ -515,15 +573,20 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
     out.push_str(&t.to_string());
     out.push('\n');
     for r in reports {
-        out.push_str(&format!("\n{} (array of {}): {}\n", r.sheet.name, r.array, headline(r)));
+        out.push('\n');
+        out.push_str(&para(
+            &format!("{} (array of {}): {}", r.sheet.name, r.array, headline(r)),
+            "",
+            "  ",
+        ));
         for l in retuning_lines(r, info) {
-            out.push_str(&format!("  {l}\n"));
+            out.push_str(&para(&l, "  ", "    "));
         }
         let only_if = pass_only_if_lines(r);
         if !only_if.is_empty() {
             out.push_str("  it passes only if:\n");
             for l in only_if {
-                out.push_str(&format!("    {l}\n"));
+                out.push_str(&para(&l, "    ", "      "));
             }
         }
         if !r.advice.is_empty() {
@@ -542,8 +605,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push('\n');
         }
         if let Some(plan) = &r.plan {
-            out.push_str(&plan_intro(r));
-            out.push('\n');
+            out.push_str(&para(&plan_intro(r), "", "  "));
             let mut t = text_table();
             t.set_header(vec![
                 "parameter".to_string(),
@@ -554,56 +616,239 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             for s in plan {
                 t.add_row(vec![
                     s.parameter.words().to_string(),
-                    current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
+                    current_cell(s.parameter, per_sensor(s.current, r.array), r),
                     target_text(s, r),
                     plan_how(s),
                 ]);
             }
             out.push_str(&t.to_string());
             out.push('\n');
+            if let Some(l) = limiting_state_note(r) {
+                out.push_str(&para(&l, "", "  "));
+            }
         }
         if let Some(l) = no_plan_line(r) {
-            out.push_str(&l);
-            out.push('\n');
+            out.push_str(&para(&l, "", "  "));
         }
         if let Some(l) = array_line(r, info) {
-            out.push_str(&l);
-            out.push('\n');
+            out.push_str(&para(&l, "", "  "));
         }
         if let Some(l) = confirmation_line(r, info) {
-            out.push_str(&format!("  {l}\n"));
+            out.push_str(&para(&l, "  ", "    "));
         }
         for line in assumptions_lines(r, &info.tuning) {
-            out.push_str(&format!("  assumption: {line}\n"));
+            out.push_str(&para(&line, "  assumption: ", "    "));
         }
     }
     out
 }
 
+/// `text` wrapped at `width` columns, continuation lines indented by
+/// `indent` (Markdown reads them as one paragraph or list item).
+fn wrap(text: &str, width: usize, indent: &str) -> String {
+    let body = text.trim_start_matches(' ');
+    let mut out = String::new();
+    let mut line = text[..text.len() - body.len()].to_string();
+    for word in body.split(' ') {
+        if !line.trim().is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(&line);
+            out.push('\n');
+            line = format!("{indent}{word}");
+        } else {
+            if !line.trim().is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    out.push_str(&line);
+    out
+}
+
+/// Whether the datasheet leaves out (some of) the figures of `param`.
+fn assumed(param: Parameter, sheet: &Datasheet) -> bool {
+    let fields: &[&str] = match param {
+        Parameter::AccelHigherOrder => &["accelerometer.scale_factor", "accelerometer.cross_axis"],
+        Parameter::GyroHigherOrder => &["gyroscope.scale_factor", "gyroscope.cross_axis"],
+        Parameter::GyroGSensitivity => &["gyroscope.g_sensitivity"],
+        _ => &[],
+    };
+    sheet.missing.iter().any(|m| fields.contains(&m.field))
+}
+
+/// The parameter a datasheet field belongs to.
+fn field_parameter(field: &str) -> Parameter {
+    match field {
+        "accelerometer.bias" => Parameter::AccelBias,
+        "accelerometer.noise" => Parameter::AccelNoise,
+        "accelerometer.scale_factor" | "accelerometer.cross_axis" => Parameter::AccelHigherOrder,
+        "gyroscope.bias" => Parameter::GyroBias,
+        "gyroscope.noise" => Parameter::GyroNoise,
+        "gyroscope.g_sensitivity" => Parameter::GyroGSensitivity,
+        _ => Parameter::GyroHigherOrder,
+    }
+}
+
+/// The figures as read (Markdown rows): each field, its 1-sigma value
+/// as used (in the unit written, else a unit for people), and whether the
+/// datasheet gives it or it is assumed.
+fn figure_rows(r: &SensorReport) -> Vec<String> {
+    let sheet = &r.sheet;
+    let s = &sheet.sds;
+    let vec_text = |v: &nalgebra::Vector3<f64>, f: &str| {
+        let one = |x: f64| value_as_written(f, x, sheet);
+        if v.x == v.y && v.y == v.z {
+            one(v.x)
+        } else {
+            format!("[{}, {}, {}]", one(v.x), one(v.y), one(v.z))
+        }
+    };
+    let fields: [(&str, String); 9] = [
+        ("accelerometer.bias", vec_text(&s.accel_bias, "accelerometer.bias")),
+        (
+            "accelerometer.noise",
+            value_as_written("accelerometer.noise", s.accel_noise, sheet),
+        ),
+        (
+            "accelerometer.scale_factor",
+            value_as_written("accelerometer.scale_factor", s.accel_ho.scale_factor, sheet),
+        ),
+        (
+            "accelerometer.cross_axis",
+            value_as_written("accelerometer.cross_axis", s.accel_ho.cross_axis, sheet),
+        ),
+        ("gyroscope.bias", vec_text(&s.gyro_bias, "gyroscope.bias")),
+        (
+            "gyroscope.noise",
+            value_as_written("gyroscope.noise", s.gyro_noise, sheet),
+        ),
+        (
+            "gyroscope.scale_factor",
+            value_as_written("gyroscope.scale_factor", s.gyro_ho.scale_factor, sheet),
+        ),
+        (
+            "gyroscope.cross_axis",
+            value_as_written("gyroscope.cross_axis", s.gyro_ho.cross_axis, sheet),
+        ),
+        (
+            "gyroscope.g_sensitivity",
+            value_as_written("gyroscope.g_sensitivity", s.gyro_ho.g_sensitivity, sheet),
+        ),
+    ];
+    fields
+        .iter()
+        .map(|(f, v)| {
+            let how = match sheet.missing.iter().find(|m| m.field == *f) {
+                Some(m) if m.typical != m.favourable => format!(
+                    "assumed (not given): the tactical value; also judged at the typical {} {}",
+                    sheet.grade.name(),
+                    m.typical_text
+                ),
+                Some(_) => "assumed (not given): the tactical value".to_string(),
+                None => {
+                    let noise = f.ends_with("noise");
+                    if noise || sheet.sigma == 1.0 {
+                        "given".to_string()
+                    } else {
+                        format!("given; the '±' figure / {}", g(sheet.sigma))
+                    }
+                }
+            };
+            format!("| {f} | {v} | {how} |")
+        })
+        .collect()
+}
+
+/// A 1-sigma SI value of a datasheet field in the unit the datasheet
+/// wrote it in, else in a unit for people.
+fn value_as_written(field: &str, si: f64, sheet: &Datasheet) -> String {
+    if let Some(w) = sheet.written(field) {
+        return format!("{} {}", g(clean(si / w.to_si)), w.unit);
+    }
+    let p = field_parameter(field);
+    let (x, u) = for_people(p, si * p.unit().1);
+    format!("{} {u}", g(clean(x)))
+}
+
+/// Why the limiting state can be one the plan leaves alone.
+fn limiting_state_note(r: &SensorReport) -> Option<String> {
+    let plan = r.plan.as_ref()?;
+    let (_, worst) = r.results.iter().max_by(|a, b| a.1.score.total_cmp(&b.1.score))?;
+    let param = match worst.worst_state.get(..3) {
+        Some("ba_") => Parameter::AccelBias,
+        Some("bg_") => Parameter::GyroBias,
+        _ => return None,
+    };
+    let untouched = plan.iter().any(|s| s.parameter == param && s.factor <= 1.0 + 1e-9);
+    untouched.then(|| {
+        format!(
+            "The limiting state, the {}, is the state the filter estimates worst, not the error to remove: the errors the plan reduces are what keep it from being estimated; with them reduced the {} is estimated in-run and needs no pre-calibration.",
+            state_words(worst.worst_state),
+            param.words()
+        )
+    })
+}
+
+/// How to verify a "PASS only if" figure: the test that measures it.
+fn measure_how(field: &str) -> &'static str {
+    field_parameter(field).how()
+}
+
+/// docs/method.md §6, in brief, for a report a reviewer signs.
+const CAVEATS: &str = "What a verdict does not say (docs/method.md §6): two motions (a car and a quadcopter) of 2-3 minutes each, with GNSS throughout (no outages); a basic 15-state filter; IMU errors constant over the run, Gaussian and independent, with no temperature effects or bias instability; a verdict is on the filter's consistency (its errors within its own uncertainty), not on an accuracy figure.";
+
+/// Which of the two verdicts (the figures left out at favourable or at
+/// typical values) the headline is, and why.
+fn headline_basis(r: &SensorReport) -> Option<String> {
+    let t = r.typical.as_ref()?;
+    Some(format!(
+        "Headline: the verdict at the figures as given, those left out at the tactical values (the most favourable); at their typical {} values it {}. The exit status gives the worse of the two (4: passes as given, fails at typical values; interface.md \"Exit status\"): measure the figures left out to settle it.",
+        r.sheet.grade.name(),
+        if t.pass() { "passes too" } else { "fails" }
+    ))
+}
+
 /// The design-review report (Markdown).
 pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
+    const WIDTH: usize = 100;
     let mut out = String::from("# imucheck: in-run calibration verdicts\n\n");
-    out.push_str(
-        "Method: Martin, Groves & Newman, NAVIGATION 63(2) 2016, on Groves' loosely-coupled INS/GNSS filter.\n\n",
-    );
+    out.push_str(&wrap(
+        "Method: Martin, Groves & Newman, NAVIGATION 63(2) 2016, on Groves' loosely-coupled INS/GNSS filter (docs/method.md in the imucheck repository).",
+        WIDTH,
+        "",
+    ));
+    out.push_str("\n\n");
     for l in info.lines() {
-        out.push_str(&format!("- {l}\n"));
+        out.push_str(&wrap(&format!("- {l}"), WIDTH, "  "));
+        out.push('\n');
+    }
+    for t in &info.tables {
+        out.push_str(&wrap(&format!("- boundary table {t}"), WIDTH, "  "));
+        out.push('\n');
     }
     let any_typical = reports.iter().any(|r| r.typical.is_some());
-    out.push_str("\n| sensor | array | profile | verdict | score | limiting state |");
+    out.push_str("\n| sensor | array | profile | verdict | score | diverged runs | limiting state |");
     out.push_str(if any_typical {
-        " at typical values of the figures left out |\n|---|---|---|---|---|---|---|\n"
+        " at typical values of the figures left out |\n|---|---|---|---|---|---|---|---|\n"
     } else {
-        "\n|---|---|---|---|---|---|\n"
+        "\n|---|---|---|---|---|---|---|\n"
     });
+    let diverged_cell = |j: &Judgement| {
+        if j.method == "table" {
+            "unknown (table answer)".to_string()
+        } else {
+            format!("{} of {}", j.diverged_runs, info.runs)
+        }
+    };
     for r in reports {
         for (i, (p, j)) in r.results.iter().enumerate() {
             out.push_str(&format!(
-                "| {} | {} | {p} | {} | {} | {} |",
+                "| {} | {} | {p} | {} | {} | {} | {} |",
                 r.sheet.name,
                 r.array,
                 qualified(j, r.typical.is_some()),
                 score_cell(j),
+                diverged_cell(j),
                 state_cell(j)
             ));
             if any_typical {
@@ -619,63 +864,125 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
             r.array,
             headline(r)
         ));
-        out.push_str(&format!("Source: {}\n\n", r.sheet.source));
+        out.push_str(&wrap(&format!("Source: {}", r.sheet.source), WIDTH, ""));
+        out.push_str("\n\n");
+        if let Some(l) = headline_basis(r) {
+            out.push_str(&wrap(&l, WIDTH, ""));
+            out.push_str("\n\n");
+        }
+        out.push_str(&format!(
+            "Figures as read (1 sigma; a '±' figure is {} SD{}; noise densities are RMS, not divided):\n\n| figure | 1σ as used | given or assumed |\n|---|---|---|\n",
+            g(r.sheet.sigma),
+            if r.sheet.sigma == 1.0 { "" } else { "s" }
+        ));
+        for row in figure_rows(r) {
+            out.push_str(&row);
+            out.push('\n');
+        }
+        out.push('\n');
+        if r.array > 1 {
+            out.push_str(&wrap(
+                &format!(
+                    "Array of {}: every SD and noise root-PSD of the averaged output is a sensor's / sqrt({}); the figures above, limits and targets are per sensor.",
+                    r.array, r.array
+                ),
+                WIDTH,
+                "",
+            ));
+            out.push_str("\n\n");
+        }
         let retune = retuning_lines(r, info);
         if !retune.is_empty() {
             for l in retune {
-                out.push_str(&format!("- {l}\n"));
+                out.push_str(&wrap(&format!("- {l}"), WIDTH, "  "));
+                out.push('\n');
             }
             out.push('\n');
         }
         let only_if = pass_only_if_lines(r);
         if !only_if.is_empty() {
-            out.push_str("It passes only if:\n\n");
-            for l in only_if {
-                out.push_str(&format!("- {l}\n"));
+            out.push_str("It passes only if (each measured by the test named):\n\n");
+            let fields: Vec<&str> = r
+                .typical
+                .as_ref()
+                .and_then(|t| t.pass_only_if.as_ref())
+                .map(|e| e.iter().map(|(m, _)| m.field).collect())
+                .unwrap_or_default();
+            for (l, f) in only_if.iter().zip(fields) {
+                out.push_str(&wrap(&format!("- {l}; measured by {}", measure_how(f)), WIDTH, "  "));
+                out.push('\n');
             }
             out.push('\n');
         }
         if !r.advice.is_empty() {
             out.push_str(&format!(
-                "| parameter | {} | {} | advice |\n|---|---|---|---|\n",
+                "| parameter | {} | {} | advice | binding profile |\n|---|---|---|---|---|\n",
                 current_header(r),
                 limit_header(r)
             ));
             for adv in &r.advice {
                 let (c, l, how) = advice_text(adv, r);
-                out.push_str(&format!("| {} | {c} | {l} | {how} |\n", adv.parameter.words()));
+                out.push_str(&format!(
+                    "| {} | {c} | {l} | {how} | {} |\n",
+                    adv.parameter.words(),
+                    binding_profile(adv, r)
+                ));
             }
         }
         if let Some(plan) = &r.plan {
             out.push_str(&format!(
                 "\n{}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
-                plan_intro(r),
+                wrap(&plan_intro(r), WIDTH, ""),
                 current_header(r)
             ));
             for s in plan {
                 out.push_str(&format!(
                     "| {} | {} | {} | {} |\n",
                     s.parameter.words(),
-                    current_text(s.parameter, per_sensor(s.current, r.array), &r.sheet),
+                    current_cell(s.parameter, per_sensor(s.current, r.array), r),
                     target_text(s, r),
                     plan_how(s)
                 ));
             }
+            if let Some(l) = limiting_state_note(r) {
+                out.push('\n');
+                out.push_str(&wrap(&l, WIDTH, ""));
+                out.push('\n');
+            }
         }
         if let Some(l) = no_plan_line(r) {
-            out.push_str(&format!("\n{l}\n"));
+            out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
         }
         if let Some(l) = array_line(r, info) {
-            out.push_str(&format!("\n{l}\n"));
+            out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
         }
         if let Some(l) = confirmation_line(r, info) {
-            out.push_str(&format!("\n{}{}\n", l[..1].to_uppercase(), &l[1..]));
+            out.push_str(&format!(
+                "\n{}\n",
+                wrap(&format!("{}{}", l[..1].to_uppercase(), &l[1..]), WIDTH, "")
+            ));
         }
-        out.push_str("\nAssumptions:\n");
+        out.push_str("\nAssumptions and notes:\n");
         for line in assumptions_lines(r, &info.tuning) {
-            out.push_str(&format!("- {line}\n"));
+            out.push_str(&wrap(&format!("- {line}"), WIDTH, "  "));
+            out.push('\n');
         }
+        out.push_str("\nRe-run each result bit for bit:\n\n```sh\n");
+        for (p, _) in &r.results {
+            out.push_str(&super::point::simulate_command(
+                p,
+                &r.sds(),
+                info.runs,
+                info.seed,
+                &info.tuning,
+            ));
+            out.push('\n');
+        }
+        out.push_str("```\n");
     }
+    out.push('\n');
+    out.push_str(&wrap(CAVEATS, WIDTH, ""));
+    out.push('\n');
     out
 }
 
@@ -753,6 +1060,8 @@ struct JsonAdvice {
     capped_by: Option<&'static str>,
     /// For a higher-order limit: which of its errors binds.
     binding: Option<&'static str>,
+    /// The profile that binds the limit (null: none reached).
+    binding_profile: Option<String>,
     how: &'static str,
     /// Whether the limit or margin holds at the confirmation seeds.
     confirmed: bool,
@@ -981,6 +1290,7 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
         capped: a.capped.is_some(),
         capped_by: a.capped.map(Cap::name),
         binding: a.binding,
+        binding_profile: a.binding_profile.clone(),
         how: a.parameter.how(),
         confirmed: a.confirmation.as_ref().is_some_and(crate::advisor::Confirmation::holds),
         confirmation: a.confirmation.as_ref().map(crate::advisor::Confirmation::text),
