@@ -231,11 +231,13 @@ pub fn checked_array_needed(
     sds: &ErrorSds,
     known: &[(u32, bool)],
 ) -> Option<u32> {
+    // On best guesses first; where they find no size, or one the verdicts
+    // fail, on the verdicts themselves (the table's best guess can fail
+    // every size where the Monte Carlo passes: issue 18, the ICM-20948 at
+    // typical values).
     let n = match array_needed(judge, profiles, sds, known) {
-        Some(n) if !verdicts_pass(judge, profiles, &sds.array(n)) => {
-            array_needed(&Verdicts(judge), profiles, sds, known)
-        }
-        n => n,
+        Some(n) if verdicts_pass(judge, profiles, &sds.array(n)) => Some(n),
+        _ => array_needed(&Verdicts(judge), profiles, sds, known),
     }?;
     let grow = |k: f64| {
         let next = (k * RESOLUTION).ceil().max(k + 1.0);

@@ -981,3 +981,29 @@ fn margins_stop_at_the_physical_limits() {
         "the 0.02 m/s^2 bias stops at 1 g"
     );
 }
+
+#[test]
+fn auto_finds_the_typical_value_array_the_fresh_monte_carlo_finds() {
+    // Issue 18: at typical values of the figures it leaves out, auto said
+    // "no array up to 1024 passes" for the ICM-20948 where fresh found 12
+    // (the table's best guess failed every size). Both modes now agree
+    // within the search's 10 %.
+    let needed = |mode: &str| {
+        let out = check(&[
+            "datasheets/icm20948.yaml",
+            "--profile",
+            "car",
+            "--mode",
+            mode,
+            "--format",
+            "json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["sensors"][0]["typical"]["array_needed"].as_u64()
+    };
+    let (auto, fresh) = (needed("auto"), needed("fresh"));
+    let (Some(a), Some(f)) = (auto, fresh) else {
+        panic!("auto {auto:?}, fresh {fresh:?}");
+    };
+    assert!((a as f64 / f as f64 - 1.0).abs() <= 0.1 + 1e-9, "auto {a}, fresh {f}");
+}
