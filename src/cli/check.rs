@@ -77,6 +77,38 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
     crate::cli::boundary::read_own_table(profile, path)
 }
 
+/// Seconds a fresh Monte Carlo of `points` points of `runs` runs is
+/// expected to take: four runs of the first sensor on the first profile,
+/// timed (after the profile is prepared), scaled.
+fn expected_seconds(
+    names: &[&str],
+    sheets: &[Datasheet],
+    points: u64,
+    runs: usize,
+    seed: u64,
+    tuning: crate::mc::point::BiasPsdTuning,
+) -> Option<f64> {
+    let (name, sheet) = (names.first()?, sheets.first()?);
+    let probe = MonteCarloJudge::builtin(&[name], 4, seed, tuning)?;
+    // The first call prepares the profile; the second is timed.
+    probe.judge_with(name, &sheet.sds, &tuning, seed);
+    let t = std::time::Instant::now();
+    probe.judge_with(name, &sheet.sds, &tuning, seed.wrapping_add(1));
+    let per_run = t.elapsed().as_secs_f64() / 4.0;
+    Some(points as f64 * runs as f64 * per_run)
+}
+
+/// A duration for people: seconds, minutes or hours.
+fn duration_text(secs: f64) -> String {
+    if secs < 90.0 {
+        format!("{secs:.0} s")
+    } else if secs < 5400.0 {
+        format!("{:.0} min", secs / 60.0)
+    } else {
+        format!("{:.1} h", secs / 3600.0)
+    }
+}
+
 /// Monte Carlo points a sensor's evaluation at one array size is expected
 /// to take, for the progress bar's estimate: the verdict, the verdict at
 /// typical values of missing figures, and, with advice, about seven
@@ -224,6 +256,23 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             points_estimate(names.len(), s, sizes, scope)
         })
         .sum();
+    // Long work is announced before it starts (issue 20 §5): a fresh Monte
+    // Carlo's points times its runs at the rate measured here, on a few
+    // runs of the first sensor.
+    let fresh_only = !(defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh);
+    let expected_secs = if fresh_only {
+        expected_seconds(&names, &sheets, estimate, runs, seed, tuning)
+    } else {
+        None
+    };
+    if let Some(secs) = expected_secs.filter(|&s| s > 60.0) {
+        eprintln!(
+            "imucheck: about {estimate} Monte Carlo point{} of {runs} runs ahead: about {} at the rate measured on this machine ({} threads); fewer --runs, or --mode auto with the defaults, answer sooner",
+            if estimate == 1 { "" } else { "s" },
+            duration_text(secs),
+            rayon::current_num_threads()
+        );
+    }
     let bar = indicatif::ProgressBar::new(estimate.max(1));
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({per_sec}), {elapsed}, about {eta} left",
@@ -233,8 +282,28 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar.set_message("Monte Carlo points");
     let counter = bar.clone();
+    // indicatif draws nothing when stderr is not a terminal: long work
+    // piped gets a line every 30 s instead.
+    let lines = {
+        use std::io::IsTerminal;
+        expected_secs.is_some_and(|s| s > 60.0) && !std::io::stderr().is_terminal()
+    };
+    let started = std::time::Instant::now();
+    let last_line = std::sync::Mutex::new(started);
     let judge = MonteCarloJudge {
         on_point: Some(Box::new(move || {
+            if lines
+                && let Ok(mut last) = last_line.lock()
+                && last.elapsed().as_secs() >= 30
+            {
+                *last = std::time::Instant::now();
+                eprintln!(
+                    "imucheck: {}/~{} Monte Carlo points, {} so far",
+                    counter.position() + 1,
+                    counter.length().unwrap_or(0),
+                    duration_text(started.elapsed().as_secs_f64())
+                );
+            }
             counter.inc(1);
             if counter.length().is_some_and(|l| counter.position() >= l) {
                 counter.inc_length(counter.position() / 10 + 1);

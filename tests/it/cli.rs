@@ -698,3 +698,31 @@ fn a_pass_that_fails_at_typical_values_of_the_figures_left_out_exits_4() {
     let out = imucheck(&["datasheets/hg9900.yaml", "--mode", "table", "--no-advice"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
 }
+
+#[test]
+fn long_work_is_announced_before_it_starts() {
+    // Issue 20 §5: `--runs 100000` showed "0/~2 points, about 0 s left"
+    // and, piped, nothing. The estimate (points x runs x a measured rate)
+    // comes first, on stderr, piped or not; the run is then stopped.
+    use std::io::{BufRead, BufReader};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        .args([
+            "datasheets/hg1700.yaml",
+            "--runs",
+            "100000",
+            "--profile",
+            "car",
+            "--no-advice",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stderr.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(line.contains("Monte Carlo point of 100000 runs ahead: about"), "{line}");
+}
