@@ -139,10 +139,20 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &typical))).collect();
     let typical_passes = results.iter().all(|(_, j)| j.pass);
     let pass_only_if = (pass && !typical_passes && scope == Scope::Full).then(|| {
+        // Bisected on the verdicts where a Monte Carlo stands behind them
+        // (issue 18 §3: on the table's best guesses, auto's edges lay up
+        // to 3x from fresh's: ICM-42688-P, LSM6DSOX), else on the table's.
+        let passes = |s: &ErrorSds| {
+            if judge.fresh().is_some() {
+                super::search::verdicts_pass(judge, &profiles, s)
+            } else {
+                passes_all(judge, &profiles, s)
+            }
+        };
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..TYPICAL_STEPS {
             let mid = 0.5 * (lo + hi);
-            if passes_all(judge, &profiles, &sheet.sds_with_missing(mid).array(n)) {
+            if passes(&sheet.sds_with_missing(mid).array(n)) {
                 lo = mid;
             } else {
                 hi = mid;

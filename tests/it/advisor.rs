@@ -1007,3 +1007,34 @@ fn auto_finds_the_typical_value_array_the_fresh_monte_carlo_finds() {
     };
     assert!((a as f64 / f as f64 - 1.0).abs() <= 0.1 + 1e-9, "auto {a}, fresh {f}");
 }
+
+#[test]
+fn auto_and_fresh_give_the_same_pass_only_if_edges() {
+    // Issue 18 §3: the "PASS only if" edges of a datasheet that leaves
+    // figures out were bisected on the table's best guesses in auto and
+    // lay up to 3x from fresh's (ICM-42688-P: accelerometer cross-axis
+    // 0.22 % against 0.40 %). Both are now bisected on the verdicts.
+    let edges = |mode: &str| -> Vec<f64> {
+        let out = check(&[
+            "datasheets/icm42688p.yaml",
+            "--profile",
+            "car",
+            "--mode",
+            mode,
+            "--format",
+            "json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["sensors"][0]["missing"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["pass_only_if_at_most"].as_f64().expect("a pass-only-if edge"))
+            .collect()
+    };
+    let (auto, fresh) = (edges("auto"), edges("fresh"));
+    assert_eq!(auto.len(), 5);
+    for (a, f) in auto.iter().zip(&fresh) {
+        assert!((a / f - 1.0).abs() <= 0.1, "auto {auto:?}, fresh {fresh:?}");
+    }
+}
