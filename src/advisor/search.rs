@@ -582,10 +582,12 @@ pub const MAX_TIGHTEN: usize = 12;
 /// so `--mode auto` and `--mode fresh` give the same remedy to the
 /// search's resolution). `up` means a larger `k` is the better remedy (a
 /// limit or margin: the largest value that passes; an array: the smallest,
-/// with `up` false). From `k` the value doubles (halves) until the
-/// verdicts turn or `ceiling` is reached, then the turn is bisected to
-/// [`RESOLUTION`]; None when no value passes within 12 doublings the
-/// other way. With no Monte Carlo behind the verdicts (`--mode table`),
+/// with `up` false). The values tried are the rungs of a fixed ladder,
+/// [`RESOLUTION`]^i, so that two searches from different starts that see
+/// the same verdicts end on the same rung: from `k`'s rung the search
+/// strides eight rungs (2.14x) until the verdicts turn or `ceiling` is
+/// reached, then bisects the turn to adjacent rungs; None when no rung
+/// passes within 12 strides the other way. With no Monte Carlo behind the verdicts (`--mode table`),
 /// `k` as it is.
 pub fn edge_on_verdicts(
     judge: &dyn Judge,
@@ -598,18 +600,27 @@ pub fn edge_on_verdicts(
     if judge.fresh().is_none() {
         return Some(k);
     }
-    let pass = |k: f64| verdicts_pass(judge, profiles, &at(k));
-    // Towards the better remedy by `r`, never past the ceiling.
-    let better = |k: f64, r: f64| if up { (k * r).min(ceiling) } else { (k / r).max(ceiling) };
-    let worse = |k: f64, r: f64| if up { k / r } else { k * r };
-    // (passing, failing) bracket of the turn; no failing one: the ceiling
-    // passes.
-    let (good, bad) = if pass(k) {
-        let mut good = k;
+    // The edge is searched on a fixed ladder, k = 1.1^i (RESOLUTION), the
+    // same rungs whatever the start: where the verdicts agree, auto and
+    // fresh (which start from different brackets) end on the same rung.
+    let rung = |i: i64| RESOLUTION.powf(i as f64);
+    let beyond = |i: i64| if up { rung(i) > ceiling } else { rung(i) < ceiling };
+    // A rung past the ceiling counts as failing (the ceiling is tried
+    // itself first).
+    let pass = |i: i64| !beyond(i) && verdicts_pass(judge, profiles, &at(rung(i)));
+    let toward: i64 = if up { 1 } else { -1 };
+    // Eight rungs at a stride: a factor of 2.14.
+    const STRIDE: i64 = 8;
+    let i0 = (k.ln() / RESOLUTION.ln()).round() as i64;
+    let (mut good, mut bad) = if pass(i0) {
+        let mut good = i0;
         loop {
-            let next = better(good, 2.0);
-            if next == good {
-                return Some(good);
+            let next = good + toward * STRIDE;
+            if beyond(next) {
+                if verdicts_pass(judge, profiles, &at(ceiling)) {
+                    return Some(ceiling);
+                }
+                break (good, next);
             }
             if !pass(next) {
                 break (good, next);
@@ -617,10 +628,10 @@ pub fn edge_on_verdicts(
             good = next;
         }
     } else {
-        let mut bad = k;
+        let mut bad = i0;
         let mut found = None;
         for _ in 0..12 {
-            let next = worse(bad, 2.0);
+            let next = bad - toward * STRIDE;
             if pass(next) {
                 found = Some(next);
                 break;
@@ -629,15 +640,15 @@ pub fn edge_on_verdicts(
         }
         (found?, bad)
     };
-    let (mut good, mut bad) = (good, bad);
-    while (bad / good).ln().abs() > RESOLUTION.ln() * (1.0 + 1e-9) {
-        let mid = (good * bad).sqrt();
+    while (bad - good).abs() > 1 {
+        let mid = (good + bad).div_euclid(2);
         if pass(mid) {
             good = mid;
         } else {
             bad = mid;
         }
     }
+    let good = rung(good);
     Some(good)
 }
 
