@@ -25,6 +25,14 @@ use crate::sim::earth::{DEG_TO_RAD, G_0};
 /// limit: 1.75-2.02 at seeds 1-4, 3.97 at seed 5).
 pub const CONFIRM_SEEDS: u64 = 4;
 
+/// The margin a confirmed remedy keeps for another seed, in seed-to-seed
+/// spreads of ln(score): three (a Gaussian next seed fails it with
+/// probability 0.13 %). With two, 1 of 187 remedies for the shipped
+/// datasheets failed at the two seeds after the confirmation's (the
+/// Xsens MTi-G x64 gyro-bias margin: 2.03), as the 2.3 % a two-spread
+/// margin leaves per seed would have it.
+pub const MARGIN_SPREADS: f64 = 3.0;
+
 /// The seeds a remedy found at `seed` is confirmed at: the next
 /// [`CONFIRM_SEEDS`] (their run streams are independent of `seed`'s,
 /// method.md §2 "Reproducibility").
@@ -46,8 +54,8 @@ pub enum Confirmation {
         diverged_runs: usize,
     },
     /// Passed at every seed, but without the margin another seed needs on
-    /// `profile`: the scores' geometric mean, and it times two seed-to-seed
-    /// spreads (`predicted`, above 2).
+    /// `profile`: the scores' geometric mean, and it times
+    /// [`MARGIN_SPREADS`] seed-to-seed spreads (`predicted`, above 2).
     NoMargin {
         profile: String,
         geometric_mean: f64,
@@ -82,7 +90,7 @@ impl Confirmation {
                 geometric_mean,
                 predicted,
             } => format!(
-                "passes every seed on {profile} (geometric mean {geometric_mean:.2}) but another seed may fail it (two spreads up: {predicted:.2})"
+                "passes every seed on {profile} (geometric mean {geometric_mean:.2}) but another seed may fail it (three spreads up: {predicted:.2})"
             ),
             Confirmation::Unconfirmed => {
                 "unconfirmed (the table cannot simulate other seeds; use --mode auto or fresh)".into()
@@ -122,12 +130,13 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
         // A margin for the next seed: its ln(score) is predicted as the
         // mean of these, give or take the seed-to-seed spread (the larger
         // of their sample SD and the runs' own relative standard error);
-        // two of it must stay below ln 2 (method.md §5 "Confirmation").
+        // MARGIN_SPREADS of it must stay below ln 2 (method.md §5
+        // "Confirmation").
         let n = logs.len() as f64;
         let mean = logs.iter().sum::<f64>() / n;
         let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
         let spread = sd.max(rel_se);
-        let predicted = (mean + 2.0 * spread).exp();
+        let predicted = (mean + MARGIN_SPREADS * spread).exp();
         if predicted > crate::mc::score::THRESHOLD {
             return Confirmation::NoMargin {
                 profile: p.clone(),
