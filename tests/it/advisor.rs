@@ -988,19 +988,8 @@ fn auto_finds_the_typical_value_array_the_fresh_monte_carlo_finds() {
     // "no array up to 1024 passes" for the ICM-20948 where fresh found 12
     // (the table's best guess failed every size). Both modes now agree
     // within the search's 10 %.
-    let needed = |mode: &str| {
-        let out = check(&[
-            "datasheets/icm20948.yaml",
-            "--profile",
-            "car",
-            "--mode",
-            mode,
-            "--format",
-            "json",
-        ]);
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v["sensors"][0]["typical"]["array_needed"].as_u64()
-    };
+    let needed =
+        |mode: &str| car_json("datasheets/icm20948.yaml", mode)["sensors"][0]["typical"]["array_needed"].as_u64();
     let (auto, fresh) = (needed("auto"), needed("fresh"));
     let (Some(a), Some(f)) = (auto, fresh) else {
         panic!("auto {auto:?}, fresh {fresh:?}");
@@ -1015,17 +1004,7 @@ fn auto_and_fresh_give_the_same_pass_only_if_edges() {
     // lay up to 3x from fresh's (ICM-42688-P: accelerometer cross-axis
     // 0.22 % against 0.40 %). Both are now bisected on the verdicts.
     let edges = |mode: &str| -> Vec<f64> {
-        let out = check(&[
-            "datasheets/icm42688p.yaml",
-            "--profile",
-            "car",
-            "--mode",
-            mode,
-            "--format",
-            "json",
-        ]);
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v["sensors"][0]["missing"]
+        car_json("datasheets/icm42688p.yaml", mode)["sensors"][0]["missing"]
             .as_array()
             .unwrap()
             .iter()
@@ -1037,4 +1016,10 @@ fn auto_and_fresh_give_the_same_pass_only_if_edges() {
     for (a, f) in auto.iter().zip(&fresh) {
         assert!((a / f - 1.0).abs() <= 0.1, "auto {auto:?}, fresh {fresh:?}");
     }
+}
+
+/// The JSON report of `sheet` on the car profile in `mode`.
+fn car_json(sheet: &str, mode: &str) -> serde_json::Value {
+    let out = check(&[sheet, "--profile", "car", "--mode", mode, "--format", "json"]);
+    serde_json::from_slice(&out.stdout).unwrap()
 }

@@ -703,38 +703,36 @@ fn figure_rows(r: &SensorReport) -> Vec<String> {
             format!("[{}, {}, {}]", one(v.x), one(v.y), one(v.z))
         }
     };
-    let fields: [(&str, String); 9] = [
-        ("accelerometer.bias", vec_text(&s.accel_bias, "accelerometer.bias")),
-        (
-            "accelerometer.noise",
-            value_as_written("accelerometer.noise", s.accel_noise, sheet),
-        ),
-        (
-            "accelerometer.scale_factor",
-            value_as_written("accelerometer.scale_factor", s.accel_ho.scale_factor, sheet),
-        ),
-        (
-            "accelerometer.cross_axis",
-            value_as_written("accelerometer.cross_axis", s.accel_ho.cross_axis, sheet),
-        ),
-        ("gyroscope.bias", vec_text(&s.gyro_bias, "gyroscope.bias")),
-        (
-            "gyroscope.noise",
-            value_as_written("gyroscope.noise", s.gyro_noise, sheet),
-        ),
-        (
-            "gyroscope.scale_factor",
-            value_as_written("gyroscope.scale_factor", s.gyro_ho.scale_factor, sheet),
-        ),
-        (
-            "gyroscope.cross_axis",
-            value_as_written("gyroscope.cross_axis", s.gyro_ho.cross_axis, sheet),
-        ),
-        (
-            "gyroscope.g_sensitivity",
-            value_as_written("gyroscope.g_sensitivity", s.gyro_ho.g_sensitivity, sheet),
-        ),
-    ];
+    let scalar = |f: &str| match f {
+        "accelerometer.noise" => s.accel_noise,
+        "accelerometer.scale_factor" => s.accel_ho.scale_factor,
+        "accelerometer.cross_axis" => s.accel_ho.cross_axis,
+        "gyroscope.noise" => s.gyro_noise,
+        "gyroscope.scale_factor" => s.gyro_ho.scale_factor,
+        "gyroscope.cross_axis" => s.gyro_ho.cross_axis,
+        _ => s.gyro_ho.g_sensitivity,
+    };
+    let fields: Vec<(&str, String)> = [
+        "accelerometer.bias",
+        "accelerometer.noise",
+        "accelerometer.scale_factor",
+        "accelerometer.cross_axis",
+        "gyroscope.bias",
+        "gyroscope.noise",
+        "gyroscope.scale_factor",
+        "gyroscope.cross_axis",
+        "gyroscope.g_sensitivity",
+    ]
+    .into_iter()
+    .map(|f| {
+        let v = match f {
+            "accelerometer.bias" => vec_text(&s.accel_bias, f),
+            "gyroscope.bias" => vec_text(&s.gyro_bias, f),
+            _ => value_as_written(f, scalar(f), sheet),
+        };
+        (f, v)
+    })
+    .collect();
     fields
         .iter()
         .map(|(f, v)| {
