@@ -975,7 +975,8 @@ impl Datasheet {
                     r.gyro_range = x;
                 }
             }
-            if let Some((key, kind, v)) = choose_bias(&mut r, section, &entries, key_line(section)) {
+            let chosen = choose_bias(&mut r, section, &entries, key_line(section));
+            if let Some((key, kind, v)) = chosen {
                 let f = field_name(section, "bias");
                 figures.push((f, Some((field_name(section, key), v))));
                 bias_kinds.push((f, kind));
@@ -990,11 +991,7 @@ impl Datasheet {
             }
             // The bias figures not used are still checked.
             for (k, v) in &entries {
-                if bias_kind(k).is_some()
-                    && !figures
-                        .iter()
-                        .any(|(_, g)| g.is_some_and(|(kf, _)| kf == field_name(section, k)))
-                {
+                if bias_kind(k).is_some() && chosen.is_none_or(|(key, _, _)| key != *k) {
                     let dim = if section == "accelerometer" {
                         Dimension::Acceleration
                     } else {

@@ -142,13 +142,9 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
         // Bisected on the verdicts where a Monte Carlo stands behind them
         // (issue 18 §3: on the table's best guesses, auto's edges lay up
         // to 3x from fresh's: ICM-42688-P, LSM6DSOX), else on the table's.
-        let passes = |s: &ErrorSds| {
-            if judge.fresh().is_some() {
-                super::search::verdicts_pass(judge, &profiles, s)
-            } else {
-                passes_all(judge, &profiles, s)
-            }
-        };
+        let verdicts = super::search::Verdicts(judge);
+        let steps: &dyn Judge = if judge.fresh().is_some() { &verdicts } else { judge };
+        let passes = |s: &ErrorSds| passes_all(steps, &profiles, s);
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..TYPICAL_STEPS {
             let mid = 0.5 * (lo + hi);

@@ -185,22 +185,7 @@ type PointKey = (String, [u64; 29]);
 
 fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, runs: usize, seed: u64) -> PointKey {
     let f = s.figures();
-    let v = [
-        f[0],
-        f[1],
-        f[2],
-        f[3],
-        f[4],
-        f[5],
-        f[6],
-        f[7],
-        f[8],
-        f[9],
-        f[10],
-        f[11],
-        f[12],
-        f[13],
-        f[14],
+    let tail = [
         tuning.time,
         tuning.accel.unwrap_or(-1.0),
         tuning.gyro.unwrap_or(-1.0),
@@ -216,7 +201,11 @@ fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, runs: usize, s
         runs as f64,
         f64::from_bits(seed),
     ];
-    (profile.to_string(), v.map(f64::to_bits))
+    let mut v = [0u64; 29];
+    for (k, x) in f.iter().chain(&tail).enumerate() {
+        v[k] = x.to_bits();
+    }
+    (profile.to_string(), v)
 }
 
 /// Verdicts from a fresh Monte Carlo of `runs` runs. A point asked for
@@ -323,6 +312,23 @@ pub struct BiasKnowledge {
 }
 
 impl MonteCarloJudge {
+    /// Seconds a run at `sds` on `profile` takes on this machine, timed on
+    /// `runs` runs (the profile prepared first, untimed, once for the
+    /// judge's later work): the rate an estimate of long work scales. Not
+    /// memoized, not counted as a point. None for an unknown profile.
+    pub fn seconds_per_run(&self, profile: &str, sds: &ErrorSds, runs: usize) -> Option<f64> {
+        let prep = self.prepared.iter().find(|p| p.name == profile)?.get();
+        let spec = PointSpec {
+            sds: *sds,
+            tuning: self.tuning,
+            runs,
+            seed: self.seed,
+        };
+        let t = std::time::Instant::now();
+        run_point(prep, &spec);
+        Some(t.elapsed().as_secs_f64() / runs.max(1) as f64)
+    }
+
     /// The verdict at `sds` with the filter tuned by `tuning` and the runs
     /// seeded by `seed` (the judge's own or others: a retuning, a
     /// confirmation at another seed), and the biases' final knowledge.

@@ -587,8 +587,8 @@ pub const MAX_TIGHTEN: usize = 12;
 /// the same verdicts end on the same rung: from `k`'s rung the search
 /// strides eight rungs (2.14x) until the verdicts turn or `ceiling` is
 /// reached, then bisects the turn to adjacent rungs; None when no rung
-/// passes within 12 strides the other way. With no Monte Carlo behind the verdicts (`--mode table`),
-/// `k` as it is.
+/// passes within 12 strides the other way. With no Monte Carlo behind
+/// the verdicts (`--mode table`), `k` as it is.
 pub fn edge_on_verdicts(
     judge: &dyn Judge,
     profiles: &[String],

@@ -77,26 +77,8 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
     crate::cli::boundary::read_own_table(profile, path)
 }
 
-/// Seconds a fresh Monte Carlo of `points` points of `runs` runs is
-/// expected to take: four runs of the first sensor on the first profile,
-/// timed (after the profile is prepared), scaled.
-fn expected_seconds(
-    names: &[&str],
-    sheets: &[Datasheet],
-    points: u64,
-    runs: usize,
-    seed: u64,
-    tuning: crate::mc::point::BiasPsdTuning,
-) -> Option<f64> {
-    let (name, sheet) = (names.first()?, sheets.first()?);
-    let probe = MonteCarloJudge::builtin(&[name], 4, seed, tuning)?;
-    // The first call prepares the profile; the second is timed.
-    probe.judge_with(name, &sheet.sds, &tuning, seed);
-    let t = std::time::Instant::now();
-    probe.judge_with(name, &sheet.sds, &tuning, seed.wrapping_add(1));
-    let per_run = t.elapsed().as_secs_f64() / 4.0;
-    Some(points as f64 * runs as f64 * per_run)
-}
+/// Runs timed to estimate a long fresh Monte Carlo before it starts.
+const PROBE_RUNS: usize = 4;
 
 /// A duration for people: seconds, minutes or hours.
 fn duration_text(secs: f64) -> String {
@@ -260,10 +242,13 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // Carlo's points times its runs at the rate measured here, on a few
     // runs of the first sensor.
     let fresh_only = !(defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh);
-    let expected_secs = if fresh_only {
-        expected_seconds(&names, &sheets, estimate, runs, seed, tuning)
-    } else {
-        None
+    let mut judge = MonteCarloJudge::builtin(&names, runs, seed, tuning).expect("built-in profile names");
+    // Timed on the judge itself, so its profile is prepared once.
+    let expected_secs = match (fresh_only, names.first(), sheets.first()) {
+        (true, Some(name), Some(sheet)) => judge
+            .seconds_per_run(name, &sheet.sds, PROBE_RUNS)
+            .map(|per_run| estimate as f64 * runs as f64 * per_run),
+        _ => None,
     };
     if let Some(secs) = expected_secs.filter(|&s| s > 60.0) {
         eprintln!(
@@ -290,27 +275,24 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     };
     let started = std::time::Instant::now();
     let last_line = std::sync::Mutex::new(started);
-    let judge = MonteCarloJudge {
-        on_point: Some(Box::new(move || {
-            if lines
-                && let Ok(mut last) = last_line.lock()
-                && last.elapsed().as_secs() >= 30
-            {
-                *last = std::time::Instant::now();
-                eprintln!(
-                    "imucheck: {}/~{} Monte Carlo points, {} so far",
-                    counter.position() + 1,
-                    counter.length().unwrap_or(0),
-                    duration_text(started.elapsed().as_secs_f64())
-                );
-            }
-            counter.inc(1);
-            if counter.length().is_some_and(|l| counter.position() >= l) {
-                counter.inc_length(counter.position() / 10 + 1);
-            }
-        })),
-        ..MonteCarloJudge::builtin(&names, runs, seed, tuning).expect("built-in profile names")
-    };
+    judge.on_point = Some(Box::new(move || {
+        if lines
+            && let Ok(mut last) = last_line.lock()
+            && last.elapsed().as_secs() >= 30
+        {
+            *last = std::time::Instant::now();
+            eprintln!(
+                "imucheck: {}/~{} Monte Carlo points, {} so far",
+                counter.position() + 1,
+                counter.length().unwrap_or(0),
+                duration_text(started.elapsed().as_secs_f64())
+            );
+        }
+        counter.inc(1);
+        if counter.length().is_some_and(|l| counter.position() >= l) {
+            counter.inc_length(counter.position() / 10 + 1);
+        }
+    }));
     if args.mode == JudgeMode::Table
         && let Some(p) = names.iter().find(|p| !tables.iter().any(|t| t.spec.profile == **p))
     {
