@@ -31,11 +31,48 @@ pub struct TypicalOutcome {
     /// The smallest array that passes every profile with the missing
     /// figures at their typical values (set by [`evaluate_sizes`]).
     pub array_needed: Option<u32>,
+    /// Where it fails at typical values: the combined pre-calibration plan
+    /// that passes there (as [`SensorReport::plan`], with its worst score
+    /// and confirmation), so a designer who cannot measure the figures
+    /// left out knows what calibrating instead would take.
+    pub plan: Option<Vec<PlanStep>>,
+    pub plan_score: Option<f64>,
+    pub plan_confirmation: Option<super::retune::Confirmation>,
+    /// Where its own tuning fails at typical values: the filter retuned as
+    /// for a worse sensor, as for the figures as given (the first remedy),
+    /// with the same tuning judged at the figures as given.
+    pub retuning: Option<TypicalRetuning>,
+}
+
+/// A retuning found at typical values, and whether the one tuning also
+/// passes at the figures as given: a designer who does not know the
+/// figures left out tunes the filter once, for both.
+#[derive(Clone, Debug)]
+pub struct TypicalRetuning {
+    pub retuning: super::retune::Retuning,
+    /// The figures as given (those left out at their favourable values)
+    /// judged with the retuned filter, per profile (seed of the report).
+    pub at_given: Vec<(String, Judgement)>,
+}
+
+impl TypicalRetuning {
+    /// The retuning passes at typical values (confirmed) and at the
+    /// figures as given.
+    pub fn covers_both(&self) -> bool {
+        self.retuning.pass() && self.at_given.iter().all(|(_, j)| j.pass)
+    }
 }
 
 impl TypicalOutcome {
+    /// Passes at typical values with the designer's tuning of those SDs.
     pub fn pass(&self) -> bool {
         self.results.iter().all(|(_, j)| j.pass)
+    }
+
+    /// Passes at typical values with its own tuning, or with one retuning
+    /// that passes both there and at the figures as given.
+    pub fn headline_pass(&self) -> bool {
+        self.pass() || self.retuning.as_ref().is_some_and(TypicalRetuning::covers_both)
     }
 }
 
@@ -137,7 +174,22 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
     let typical = sheet.typical_sds()?.array(n);
     let profiles = judge.profiles();
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &typical))).collect();
-    let typical_passes = results.iter().all(|(_, j)| j.pass);
+    let own_passes = results.iter().all(|(_, j)| j.pass);
+    // Its own tuning failing there: the first remedy, a retuning, found
+    // as for the figures as given and judged at those too.
+    let retuning = (!own_passes)
+        .then(|| super::retune::find_retuning(judge, &profiles, &typical, &[]))
+        .flatten()
+        .and_then(|retuning| {
+            let mc = judge.fresh()?;
+            let given = sheet.sds.array(n);
+            let at_given = profiles
+                .iter()
+                .map(|p| (p.clone(), mc.judge_with(p, &given, &retuning.tuning, mc.seed).0))
+                .collect();
+            Some(TypicalRetuning { retuning, at_given })
+        });
+    let typical_passes = own_passes || retuning.as_ref().is_some_and(TypicalRetuning::covers_both);
     let pass_only_if = (pass && !typical_passes && scope == Scope::Full).then(|| {
         // Bisected on the verdicts where a Monte Carlo stands behind them
         // (issue 18 §3: on the table's best guesses, auto's edges lay up
@@ -166,10 +218,20 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
             .map(|m| (m.clone(), sheet.missing_at(m, lo)))
             .collect()
     });
+    let (plan, plan_score, plan_confirmation) = if typical_passes || scope != Scope::Full {
+        (None, None, None)
+    } else {
+        let failing: Vec<String> = results.iter().filter(|(_, j)| !j.pass).map(|(p, _)| p.clone()).collect();
+        plan_remedy(judge, &profiles, &failing, &typical)
+    };
     Some(TypicalOutcome {
         results,
         pass_only_if,
         array_needed: None,
+        plan,
+        plan_score,
+        plan_confirmation,
+        retuning,
     })
 }
 
@@ -236,70 +298,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let (plan, plan_score, plan_confirmation) = if pass || calibration_suffices {
         (None, None, None)
     } else {
-        // Issue 18 §3: a plan moves every calibratable error at once, far
-        // from any point the table is sure of, and a plan steered by its
-        // best guesses differed from the Monte Carlo's (the MPU-9150's
-        // failed to confirm where the Monte Carlo's held). Where a Monte
-        // Carlo is at hand (`--mode auto`), the plan is searched on it, so
-        // both modes offer the same plan; `--mode table` keeps the table's.
-        let judge: &dyn Judge = match judge.fresh() {
-            Some(f) => f,
-            None => judge,
-        };
-        // Searched on the failing profiles; its margin checked on every one
-        // (and the plan searched again on all if one misses it), as the
-        // limits.
-        let mut plan = combined_plan(judge, &binding, &sds);
-        let mut score = plan
-            .as_ref()
-            .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
-        if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
-            plan = combined_plan(judge, &profiles, &sds);
-            score = plan
-                .as_ref()
-                .map(|p| worst_score(judge, &profiles, &plan_point(&sds, p)));
-        }
-        // The plan's point as the report judges it: a plan steered by a
-        // table's best guesses that the verdicts do not pass is searched
-        // again on them.
-        if plan
-            .as_ref()
-            .is_some_and(|p| !verdicts_pass(judge, &profiles, &plan_point(&sds, p)))
-        {
-            let on_verdicts = Verdicts(judge);
-            plan = combined_plan(&on_verdicts, &profiles, &sds);
-            score = plan
-                .as_ref()
-                .map(|p| worst_score(&on_verdicts, &profiles, &plan_point(&sds, p)));
-        }
-        // Confirmed at other seeds: every reduction asked for deepened a
-        // resolution step at a time until the plan holds there.
-        let mut confirmation = None;
-        if let Some(p) = plan.clone() {
-            // Steps of 10 %, growing after the fourth, as the limits'.
-            let steps = std::cell::Cell::new(0i32);
-            let deepen = |f: f64| {
-                steps.set(steps.get() + 1);
-                (f > 1e-3).then_some(f / super::search::RESOLUTION.powi((steps.get() - 3).max(1)))
-            };
-            match super::search::hold(judge, &profiles, 1.0, &|f| plan_point(&sds, &deepened(&p, f)), &deepen) {
-                Ok((f, c)) => {
-                    let q = deepened(&p, f);
-                    if f < 1.0 {
-                        score = Some(worst_score(&Verdicts(judge), &profiles, &plan_point(&sds, &q)));
-                    }
-                    plan = Some(q);
-                    confirmation = Some(c);
-                }
-                Err(last) => {
-                    // No plan offered: none holds. Why, for the report.
-                    plan = None;
-                    score = None;
-                    confirmation = last;
-                }
-            }
-        }
-        (plan, score, confirmation)
+        plan_remedy(judge, &profiles, &binding, &sds)
     };
     SensorReport {
         sheet: sheet.clone(),
@@ -313,6 +312,83 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         typical,
         retuning,
     }
+}
+
+/// The combined pre-calibration plan for a sensor that fails: searched on
+/// its failing profiles (`binding`), its margin checked on every one, then
+/// confirmed at other seeds (every reduction deepened until it holds).
+/// (plan, worst score at its point, how it was confirmed); no plan where
+/// none passes or none holds.
+fn plan_remedy(
+    judge: &dyn Judge,
+    profiles: &[String],
+    binding: &[String],
+    sds: &ErrorSds,
+) -> (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>) {
+    // Issue 18 §3: a plan moves every calibratable error at once, far
+    // from any point the table is sure of, and a plan steered by its
+    // best guesses differed from the Monte Carlo's (the MPU-9150's
+    // failed to confirm where the Monte Carlo's held). Where a Monte
+    // Carlo is at hand (`--mode auto`), the plan is searched on it, so
+    // both modes offer the same plan; `--mode table` keeps the table's.
+    let judge: &dyn Judge = match judge.fresh() {
+        Some(f) => f,
+        None => judge,
+    };
+    // Searched on the failing profiles; its margin checked on every one
+    // (and the plan searched again on all if one misses it), as the
+    // limits.
+    let mut plan = combined_plan(judge, binding, sds);
+    let mut score = plan
+        .as_ref()
+        .map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
+    if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
+        plan = combined_plan(judge, profiles, sds);
+        score = plan
+            .as_ref()
+            .map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
+    }
+    // The plan's point as the report judges it: a plan steered by a
+    // table's best guesses that the verdicts do not pass is searched
+    // again on them.
+    if plan
+        .as_ref()
+        .is_some_and(|p| !verdicts_pass(judge, profiles, &plan_point(sds, p)))
+    {
+        let on_verdicts = Verdicts(judge);
+        plan = combined_plan(&on_verdicts, profiles, sds);
+        score = plan
+            .as_ref()
+            .map(|p| worst_score(&on_verdicts, profiles, &plan_point(sds, p)));
+    }
+    // Confirmed at other seeds: every reduction asked for deepened a
+    // resolution step at a time until the plan holds there.
+    let mut confirmation = None;
+    if let Some(p) = plan.clone() {
+        // Steps of 10 %, growing after the fourth, as the limits'.
+        let steps = std::cell::Cell::new(0i32);
+        let deepen = |f: f64| {
+            steps.set(steps.get() + 1);
+            (f > 1e-3).then_some(f / super::search::RESOLUTION.powi((steps.get() - 3).max(1)))
+        };
+        match super::search::hold(judge, profiles, 1.0, &|f| plan_point(sds, &deepened(&p, f)), &deepen) {
+            Ok((f, c)) => {
+                let q = deepened(&p, f);
+                if f < 1.0 {
+                    score = Some(worst_score(&Verdicts(judge), profiles, &plan_point(sds, &q)));
+                }
+                plan = Some(q);
+                confirmation = Some(c);
+            }
+            Err(last) => {
+                // No plan offered: none holds. Why, for the report.
+                plan = None;
+                score = None;
+                confirmation = last;
+            }
+        }
+    }
+    (plan, score, confirmation)
 }
 
 /// `plan` with every reduction it asks for deepened by `f` (<= 1): the

@@ -14,7 +14,7 @@ pub mod judge;
 pub mod retune;
 pub mod search;
 
-pub use evaluate::{Scope, SensorReport, TypicalOutcome, evaluate, evaluate_sizes};
+pub use evaluate::{Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
 pub use judge::{BiasKnowledge, Judge, Judgement, MonteCarloJudge, TableJudge};
 pub use retune::{Confirmation, Retuning, confirm, find_retuning};
 pub use search::{

@@ -4,7 +4,10 @@
 //! errors and the least noises. The region is the table's own lookup on a
 //! fine raster; the refined edge along gyro bias is drawn as a line;
 //! sensors are markers (circle a single sensor, square an array of 4,
-//! diamond 64, triangle any other size), one colour per sensor.
+//! diamond 64, triangle any other size), one colour per sensor, each in a
+//! ring coloured by the table's verdict at all of the sensor's own
+//! figures (its own slice): the background is one slice, and a sensor's
+//! noise or higher-order level off that slice can turn its verdict.
 
 use std::fmt::Write as _;
 
@@ -165,14 +168,17 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
                 Level::ALL[(v as usize).min(5)].name().to_string()
             } else {
                 let unit = ["", "", "ug/rtHz", "deg/rth", "mg", "deg/h"][k];
-                format!("{} {unit}", crate::fmt::fmt_g(v))
+                // Three significant digits: a sensor's own slice is not
+                // on the grid's round values.
+                let v3: f64 = format!("{v:.2e}").parse().unwrap_or(v);
+                format!("{} {unit}", crate::fmt::fmt_g(v3))
             };
             format!("{} {}", PARAMS[k].0, text)
         })
         .collect();
     let _ = writeln!(
         s,
-        r##"<text x="{left}" y="44" font-size="12" fill="#444">slice: {} (sensors drawn by their plotted figures only)</text>"##,
+        r##"<text x="{left}" y="44" font-size="12" fill="#444">slice: {} (sensors placed by their plotted figures; ring: the verdict at all their own figures)</text>"##,
         esc(&others.join(", "))
     );
     // The region: the lookup on a raster.
@@ -319,6 +325,18 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
         let colour = PALETTE[m.colour % PALETTE.len()];
         let fill = if inside { colour } else { "white" };
         let _ = writeln!(s, "{}", marker_shape(m.array, mx, my, colour, fill));
+        let own = lookup(table, &m.sds);
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{mx:.1}" cy="{my:.1}" r="11" fill="none" stroke="{}" stroke-width="2.5"><title>{}: {} at its own figures</title></circle>"#,
+            ring_colour(&own.confidence, own.pass),
+            esc(&m.label),
+            match (&own.confidence, own.pass) {
+                (Confidence::Confident, true) => "pass",
+                (Confidence::Confident, false) => "fail",
+                _ => "table unsure",
+            }
+        );
     }
     // Legend.
     let lx = left + pw + 24.0;
@@ -376,9 +394,34 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
             item(&mut s, marker_shape(n, lx + 7.0, ly, "#333", "white"), &text, &mut ly);
         }
         item(&mut s, String::new(), "hollow: outside the plot", &mut ly);
+        ly += 8.0;
+        for (pass, text) in [(true, "ring: pass at its own figures"), (false, "ring: fail at its own figures")] {
+            let sw = format!(
+                r#"<circle cx="{:.1}" cy="{ly:.1}" r="7" fill="none" stroke="{}" stroke-width="2.5"/>"#,
+                lx + 7.0,
+                ring_colour(&Confidence::Confident, pass)
+            );
+            item(&mut s, sw, text, &mut ly);
+        }
+        let sw = format!(
+            r#"<circle cx="{:.1}" cy="{ly:.1}" r="7" fill="none" stroke="{}" stroke-width="2.5"/>"#,
+            lx + 7.0,
+            ring_colour(&Confidence::Marginal(String::new()), false)
+        );
+        item(&mut s, sw, "ring: table unsure", &mut ly);
     }
     s.push_str("</svg>\n");
     s
+}
+
+/// A marker's ring: the table's verdict at the sensor's own figures
+/// (darker than the region's fills, so it shows on either).
+fn ring_colour(confidence: &Confidence, pass: bool) -> &'static str {
+    match (confidence, pass) {
+        (Confidence::Confident, true) => "#2e7d32",
+        (Confidence::Confident, false) => "#c62828",
+        _ => "#b8860b",
+    }
 }
 
 /// Circle (1), square (4), diamond (64), triangle (other sizes).

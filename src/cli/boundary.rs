@@ -61,6 +61,11 @@ pub enum BoundaryCommand {
         /// Datasheets to mark.
         #[arg(long, num_args = 1..)]
         sensors: Vec<PathBuf>,
+        /// Draw the first sensor's own slice: the parameters not plotted
+        /// at its own figures (at the first array size), not at the
+        /// defaults; --fix still overrides.
+        #[arg(long)]
+        own_slice: bool,
         /// Array sizes to mark each sensor at.
         #[arg(long, value_delimiter = ',', default_value = "1,4,64")]
         array: Vec<String>,
@@ -149,6 +154,7 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             y,
             fix,
             sensors,
+            own_slice,
             array,
             table,
             out,
@@ -159,6 +165,7 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
                 y,
                 fix,
                 sensors,
+                own_slice: *own_slice,
                 array,
                 table: table.as_deref(),
                 out,
@@ -225,6 +232,7 @@ struct PlotArgs<'a> {
     y: &'a str,
     fix: &'a [String],
     sensors: &'a [PathBuf],
+    own_slice: bool,
     array: &'a [String],
     table: Option<&'a std::path::Path>,
     out: &'a std::path::Path,
@@ -246,7 +254,41 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
             format!("`{}` is --x too; give two different parameters", a.y),
         ));
     }
+    let sizes = a
+        .array
+        .iter()
+        .map(|s| match s.trim().parse::<u32>() {
+            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => Ok(n),
+            _ => Err(Error::flag(
+                "--array",
+                format!(
+                    "`{s}` is not an array size; allowed whole numbers 1 to {}",
+                    crate::advisor::datasheet::MAX_ARRAY
+                ),
+            )),
+        })
+        .collect::<Result<Vec<u32>>>()?;
+    let mut markers = Vec::new();
+    for (k, path) in a.sensors.iter().enumerate() {
+        let sheet = crate::advisor::datasheet::Datasheet::read(path)?;
+        for &n in &sizes {
+            markers.push(Marker {
+                label: format!("{} x{n}", sheet.name),
+                colour: k,
+                array: n,
+                sds: sheet.sds.array(n),
+            });
+        }
+    }
+    // The slice: the defaults, or the first sensor's own figures; then
+    // --fix.
     let mut fixed = DEFAULT_FIXED;
+    if a.own_slice {
+        let first = markers.first().ok_or_else(|| {
+            Error::flag("--own-slice", "needs a sensor to take the slice from: give --sensors FILE")
+        })?;
+        fixed = crate::boundary::plot::coords_of(&first.sds);
+    }
     for f in a.fix {
         let (name, value) = f
             .split_once('=')
@@ -277,32 +319,6 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
                 }
             }
         };
-    }
-    let sizes = a
-        .array
-        .iter()
-        .map(|s| match s.trim().parse::<u32>() {
-            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => Ok(n),
-            _ => Err(Error::flag(
-                "--array",
-                format!(
-                    "`{s}` is not an array size; allowed whole numbers 1 to {}",
-                    crate::advisor::datasheet::MAX_ARRAY
-                ),
-            )),
-        })
-        .collect::<Result<Vec<u32>>>()?;
-    let mut markers = Vec::new();
-    for (k, path) in a.sensors.iter().enumerate() {
-        let sheet = crate::advisor::datasheet::Datasheet::read(path)?;
-        for &n in &sizes {
-            markers.push(Marker {
-                label: format!("{} x{n}", sheet.name),
-                colour: k,
-                array: n,
-                sds: sheet.sds.array(n),
-            });
-        }
     }
     let table = match a.table {
         Some(p) => read_own_table(a.profile, p)?,

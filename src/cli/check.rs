@@ -385,7 +385,9 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // 4 where every sensor passes at the figures as given (those left out
     // at their favourable values) but some fails with them at its grade's
     // typical values: not a pass to build on until those figures are known.
-    let fails_at_typical = reports.iter().any(|r| r.typical.as_ref().is_some_and(|t| !t.pass()));
+    let fails_at_typical = reports
+        .iter()
+        .any(|r| r.typical.as_ref().is_some_and(|t| !t.headline_pass()));
     Ok(if !reports.iter().all(SensorReport::headline_pass) {
         1
     } else if fails_at_typical {

@@ -995,6 +995,52 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     }
     assert!(svg.contains(r#"stroke="black" stroke-width="2"/>"#), "the refined edge");
     assert!(svg.contains("Tactical-grade reference IMU") && svg.contains("array of 64"));
+    // Each marker's ring is the verdict at all of the sensor's own figures
+    // (issue 20 §5): the same as `check --mode table` on that profile.
+    for (file, name) in [
+        ("datasheets/tactical.yaml", "Tactical-grade reference IMU (study's tactical level)"),
+        ("datasheets/xsens-mti-g.yaml", "Xsens MTi-G"),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+            .current_dir(root)
+            .args([file, "--profile", "car", "--mode", "table", "--no-advice", "--array", "1,4,64"])
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for sensor in v["sensors"].as_array().unwrap() {
+            let r = &sensor["results"][0];
+            let want = match (r["verdict"].as_str().unwrap(), r["marginal"].as_bool().unwrap()) {
+                (_, true) => "table unsure",
+                (v, false) => v,
+            };
+            let title = format!("<title>{name} x{}: {want} at its own figures</title>", sensor["array"]);
+            assert!(svg.contains(&title), "{title}");
+        }
+    }
+    // --own-slice: the background is the first sensor's own slice. The
+    // tactical reference sits on the default slice, so its own slice is
+    // that one (with the refined edge); the MPU-9150's is not.
+    let slice_of = |sensor: &str, own: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"));
+        c.current_dir(root)
+            .args(["boundary", "plot", "--x", "accel_bias", "--y", "gyro_bias"])
+            .args(["--sensors", sensor, "--out", out.to_str().unwrap()]);
+        if own {
+            c.arg("--own-slice");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        let slice = svg.split("slice: ").nth(1).unwrap().split(" (").next().unwrap().to_string();
+        (slice, svg.contains(r#"stroke="black" stroke-width="2"/>"#))
+    };
+    let default = slice_of("datasheets/tactical.yaml", false);
+    assert_eq!(default.0, "accel_ho tactical, gyro_ho tactical, accel_noise 100 ug/rtHz, gyro_noise 0.01 deg/rth");
+    assert_eq!(slice_of("datasheets/tactical.yaml", true), default);
+    let mpu = slice_of("datasheets/mpu9150.yaml", true);
+    assert_ne!(mpu.0, default.0);
+    assert!(!mpu.0.contains("accel_noise 100 ug/rtHz"), "{}", mpu.0);
     // A bad parameter and the same one twice are refused, naming the flag.
     for (args, needle) in [
         (vec!["--x", "accel_bias", "--y", "gyro_drift"], "--y"),
@@ -1003,6 +1049,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
             vec!["--x", "accel_bias", "--y", "gyro_bias", "--fix", "accel_noise=loud"],
             "--fix",
         ),
+        (vec!["--x", "accel_bias", "--y", "gyro_bias", "--own-slice"], "--own-slice"),
     ] {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
             .current_dir(root)

@@ -295,10 +295,9 @@ fn usage_errors_exit_2() {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn trace_writes_the_oracle_file_set() {
-    let Some(yaml) = crate::oracle_trace::case_yaml("c") else {
-        return;
-    };
+    let yaml = crate::oracle_trace::case_yaml("c");
     let sc = write("case_c.yaml", &yaml);
     let dir = tmp("case_c_out");
     let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
@@ -499,10 +498,9 @@ fn simulate_exit_status_is_the_verdict() {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn simulate_accepts_a_groves_csv_profile() {
-    let Some(p) = crate::oracle::profile_path("Profile_1.csv") else {
-        return;
-    };
+    let p = crate::oracle::profile_path("Profile_1.csv");
     let out = simulate(
         &["--runs", "4", "--profile", p.to_str().unwrap(), "--format", "json"],
         None,
@@ -677,7 +675,9 @@ fn a_table_pass_the_table_is_unsure_of_exits_3_and_a_sure_one_0() {
 fn a_pass_that_fails_at_typical_values_of_the_figures_left_out_exits_4() {
     // interface.md "Exit status": the ICM-42688-P leaves its scale
     // factors, cross-axis and g-sensitivity out; it passes at the tactical
-    // values and fails at typical consumer ones, so a CI script sees 4.
+    // values and fails at typical consumer ones, and `--mode table` tries
+    // no retuning there, so a CI script sees 4. (In auto and fresh modes a
+    // retuning covers both: tests/it/tuning.rs.)
     let out = imucheck(&[
         "datasheets/icm42688p.yaml",
         "--mode",

@@ -2,9 +2,10 @@
 //! (`$IMUCHECK_ORACLE`, else `../shared/oracle`) when present, else the
 //! compact copy committed in `tests/oracle` (its README says what it
 //! keeps). Groves' truth profiles are not committed: tests that need them
-//! skip, saying so, when neither `$IMUCHECK_PROFILES` nor the full oracle
-//! has them, unless `IMUCHECK_REQUIRE_ORACLE` is set (CI), which makes a
-//! missing full oracle or profile a failure.
+//! are ignored, with the reason, when build.rs finds neither
+//! `$IMUCHECK_PROFILES` nor the full oracle's profiles;
+//! `IMUCHECK_REQUIRE_ORACLE` (CI) makes a missing full oracle or profile
+//! a failure.
 
 use std::path::PathBuf;
 
@@ -44,35 +45,49 @@ pub fn path(rel: &str) -> PathBuf {
     dir().join(rel)
 }
 
-/// Where Groves' profile `name` (e.g. `Profile_1.csv`) is, if anywhere.
-/// None means the calling test should return at once: it has said, on
-/// stderr, that it was skipped and why.
-pub fn profile_path(name: &str) -> Option<PathBuf> {
+/// Where Groves' profile `name` (e.g. `Profile_1.csv`) is, if anywhere
+/// (the same places build.rs looks).
+fn find_profile(name: &str) -> Option<PathBuf> {
     let from_env = std::env::var_os("IMUCHECK_PROFILES").map(|d| PathBuf::from(d).join(name));
-    let found = from_env
+    from_env
         .into_iter()
         .chain(full_dir().map(|d| d.join("profiles").join(name)))
-        .find(|p| p.is_file());
-    if found.is_none() {
-        assert!(
-            !required(),
-            "IMUCHECK_REQUIRE_ORACLE is set but Groves' {name} was not found (IMUCHECK_PROFILES, or the full oracle's profiles/)"
-        );
-        // Written to the terminal directly, past the test harness's
-        // capture, so that a skip shows in a plain `cargo test`.
-        use std::io::Write;
-        let test = std::thread::current().name().unwrap_or("test").to_string();
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED {test} (needs Groves' {name}: set IMUCHECK_PROFILES to the folder of his profiles, or put ../shared beside the checkout)"
-        );
-    }
-    found
+        .find(|p| p.is_file())
 }
 
-/// Groves' profile `name`, read; None (the test skips, said so) if absent.
-pub fn profile(name: &str) -> Option<Profile> {
-    profile_path(name).map(|p| Profile::read_csv(&p).unwrap())
+/// Where Groves' profile `name` is. Only tests built with the
+/// `groves_profiles` cfg (build.rs found the profiles) call this; the
+/// others are ignored with [`NEEDS_PROFILES`] as the reason.
+pub fn profile_path(name: &str) -> PathBuf {
+    find_profile(name).unwrap_or_else(|| {
+        panic!(
+            "Groves' {name} was found when the tests were built but is gone now: set IMUCHECK_PROFILES to its folder, or `touch build.rs`"
+        )
+    })
+}
+
+/// Groves' profile `name`, read.
+pub fn profile(name: &str) -> Profile {
+    Profile::read_csv(&profile_path(name)).unwrap()
+}
+
+#[test]
+fn the_profiles_found_at_build_time_are_the_ones_found_now() {
+    // build.rs and find_profile look in the same places: they must agree,
+    // or tests would be ignored that could run (or run and fail to find
+    // their input). With IMUCHECK_REQUIRE_ORACLE (CI) the profiles must be
+    // there, so that no comparison is ignored.
+    let now = ["Profile_1.csv", "Profile_2.csv"].iter().all(|n| find_profile(n).is_some());
+    assert_eq!(
+        cfg!(groves_profiles),
+        now,
+        "build.rs found the profiles: {}, the tests find them: {now}; set IMUCHECK_PROFILES or `touch build.rs` to rebuild",
+        cfg!(groves_profiles)
+    );
+    assert!(
+        !required() || now,
+        "IMUCHECK_REQUIRE_ORACLE is set but Groves' profiles were not found (IMUCHECK_PROFILES, or the full oracle's profiles/)"
+    );
 }
 
 /// A CSV with one header line and numeric rows.

@@ -37,10 +37,9 @@ impl Observer for Final {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn demo3_monte_carlo_rms_matches_oracle() {
-    let Some(profile) = profile("Profile_1.csv") else {
-        return;
-    };
+    let profile = profile("Profile_1.csv");
     let truth = Truth::from_profile(&profile);
     let d2r = imucheck::sim::earth::DEG_TO_RAD_GROVES;
     let imu = ImuErrors {

@@ -51,10 +51,9 @@ kf:
   vel_meas_sd: 0.1
 ";
 
-/// Scenario text for an oracle case, on Groves' Profile_1 if it is there
-/// (None: the caller skips; [`oracle::profile_path`] has said so).
-pub fn case_yaml(case: &str) -> Option<String> {
-    oracle::profile_path("Profile_1.csv").map(|p| case_yaml_on(case, &p))
+/// Scenario text for an oracle case on Groves' Profile_1.
+pub fn case_yaml(case: &str) -> String {
+    case_yaml_on(case, &oracle::profile_path("Profile_1.csv"))
 }
 
 /// Scenario text for an oracle case on the profile file `profile`.
@@ -182,8 +181,8 @@ fn profile_tol(c: usize) -> (f64, f64) {
     }
 }
 
-fn run_case(case: &str) -> Option<Vec<(String, String, f64)>> {
-    let yaml = case_yaml(case)?;
+fn run_case(case: &str) -> Vec<(String, String, f64)> {
+    let yaml = case_yaml(case);
     let scenario = Scenario::parse(&yaml, Path::new(&format!("{case}.yaml"))).unwrap();
     let profile = imucheck::motion::source::load_profile(&scenario.profile).unwrap();
     let truth = Truth::from_profile(&profile);
@@ -231,7 +230,7 @@ fn run_case(case: &str) -> Option<Vec<(String, String, f64)>> {
             report.push((ours.to_string(), col, d));
         }
     }
-    Some(report)
+    report
 }
 
 fn print_report(case: &str, report: &[(String, String, f64)]) {
@@ -262,38 +261,33 @@ fn print_report(case: &str, report: &[(String, String, f64)]) {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn case_a0_error_free_ins() {
-    if let Some(r) = run_case("a0") {
-        print_report("a0", &r);
-    }
+    print_report("a0", &run_case("a0"));
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn case_a_tactical_ins() {
-    if let Some(r) = run_case("a") {
-        print_report("a", &r);
-    }
+    print_report("a", &run_case("a"));
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn case_aq_tactical_quantized_ins() {
-    if let Some(r) = run_case("aq") {
-        print_report("aq", &r);
-    }
+    print_report("aq", &run_case("aq"));
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn case_c_loosely_coupled() {
-    if let Some(r) = run_case("c") {
-        print_report("c", &r);
-    }
+    print_report("c", &run_case("c"));
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn case_c0_loosely_coupled_zero_init() {
-    if let Some(r) = run_case("c0") {
-        print_report("c0", &r);
-    }
+    print_report("c0", &run_case("c0"));
 }
 
 #[test]

@@ -75,10 +75,9 @@ fn ned_ecef_round_trip_matches_oracle() {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn kinematics_and_imu_model_match_oracle_every_epoch() {
-    let Some(profile) = profile("Profile_1.csv") else {
-        return;
-    };
+    let profile = profile("Profile_1.csv");
     let truth = Truth::from_profile(&profile);
     let csv = read_csv("units/kinematics_imu_profile1.csv");
     assert_eq!(csv.rows.len(), truth.len() - 1);

@@ -21,28 +21,33 @@ fn within(x: f64, target: f64, frac: f64, what: &str) {
 }
 
 #[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
 fn profile_2_statistics_match_method_md() {
     // method.md §1: Profile_2 gives k_f = 0.1054 and k_w = 0.00822 with
     // centred moving averages (trailing windows would give ~60% more).
-    let Some(profile_2) = profile("Profile_2.csv") else {
-        return;
-    };
+    let profile_2 = profile("Profile_2.csv");
     let s = stats(&profile_2);
     within(s.k_f, 0.1054, 0.005, "Profile_2 k_f");
     within(s.k_w, 0.00822, 0.005, "Profile_2 k_w");
 }
 
 #[test]
-fn car_follows_profile_2_and_matches_the_published_statistics() {
+fn car_matches_the_published_statistics() {
     let car = imucheck::motion::builtin::car().render();
     let s = stats(&car);
     within(s.k_f, 0.1058, 0.10, "car k_f");
     within(s.k_w, 0.008228, 0.10, "car k_w");
     assert_eq!(car.rows.len(), 17_501);
     assert!((s.speed_max - 30.0).abs() < 1e-6 && s.speed_min.abs() < 1e-9);
+}
+
+#[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+fn car_follows_profile_2() {
     // Same speed and heading history as Profile_2, to its 1 mm/s rounding
     // and the smoothed turn/speed transitions (< 0.3 m/s, 1.5 deg there).
-    let Some(p2) = profile("Profile_2.csv") else { return };
+    let car = imucheck::motion::builtin::car().render();
+    let p2 = profile("Profile_2.csv");
     let mut worst_v = 0.0f64;
     for (a, b) in car.rows.iter().zip(&p2.rows) {
         worst_v = worst_v.max((a.v_eb_n - b.v_eb_n).norm());
@@ -105,11 +110,14 @@ fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
         let (rf, rw) = (roughness(&t.f_ib_b[1..]), roughness(&t.omega_ib_b[1..]));
         assert!(rf < 0.6 && rw < 0.6, "{}: roughness f {rf}, omega {rw}", m.name);
     }
-    // Groves' own Profile_2 (velocities rounded to 1 mm/s) fails the same
-    // test: the check can tell.
-    let Some(profile_2) = profile("Profile_2.csv") else {
-        return;
-    };
+}
+
+#[test]
+#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+fn profile_2_fails_the_continuity_check() {
+    // Groves' own Profile_2 (velocities rounded to 1 mm/s) fails the test
+    // the built-in profiles pass: the check can tell.
+    let profile_2 = profile("Profile_2.csv");
     let p2 = Truth::from_profile(&profile_2);
     let r = roughness(&p2.f_ib_b[1..]);
     assert!(r > 1.0, "Profile_2 roughness {r}");

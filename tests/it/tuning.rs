@@ -231,6 +231,50 @@ fn a_retuned_filter_rescues_the_corner_confirmed_and_with_its_cost() {
     assert_eq!(r["score"].as_f64().unwrap(), retuned, "{cmd}");
 }
 
+#[test]
+fn at_typical_values_a_retuning_counts_only_if_it_covers_the_figures_as_given_too() {
+    // method.md §5 "Retuning", interface.md `typical`: the ICM-42688-P
+    // leaves its higher-order figures out; with them at typical consumer
+    // values its own tuning fails the car. A retuning passes there,
+    // confirmed, and the same tuning passes at the figures as given, so
+    // the verdict at typical values is a pass and the exit status 0 (not
+    // 4). Each result's command re-runs it with that tuning: the same
+    // score bit for bit.
+    let out = imucheck(&[
+        "check",
+        "datasheets/icm42688p.yaml",
+        "--profile",
+        "car",
+        "--mode",
+        "fresh",
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["sensors"][0];
+    let t = &s["typical"];
+    assert_eq!(t["verdict_own_tuning"], "fail", "{t}");
+    let rt = &t["retuning"];
+    assert_eq!(rt["confirmed"], true, "{rt}");
+    assert_eq!(rt["passes_at_given"], true, "{rt}");
+    assert_eq!((t["verdict"].as_str(), s["verdict_if_typical"].as_str()), (Some("pass"), Some("pass")));
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // The retuned filter claims more bias than the sensor has, never less.
+    let tuned = rt["tuned_for_gyro_bias"][0].as_f64().unwrap();
+    assert!(tuned >= 0.5 * 3600.0 * DEG_H, "{tuned}");
+    for (what, r) in [("at typical values", &rt["results"][0]), ("as given", &rt["at_given"][0])] {
+        let cmd = r["rerun"].as_str().unwrap();
+        assert!(cmd.contains("--tune-gyro-bias"), "{what}: {cmd}");
+        let args = shell_words(cmd);
+        let mut rerun_args: Vec<&str> = args[1..].iter().map(String::as_str).collect();
+        rerun_args.extend(["--format", "json"]);
+        let rerun: serde_json::Value = serde_json::from_slice(&imucheck(&rerun_args).stdout).unwrap();
+        assert_eq!(rerun["score"], r["score"], "{what}: {cmd}");
+        assert!(r["score"].as_f64().unwrap() <= 2.0, "{what}: {r}");
+    }
+}
+
 /// Split a command line with single-quoted words (as the reports print).
 fn shell_words(cmd: &str) -> Vec<String> {
     let mut words = Vec::new();

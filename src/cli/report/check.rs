@@ -167,8 +167,16 @@ fn qualified(j: &Judgement, assumed: bool) -> String {
 fn typical_cell(r: &SensorReport, i: usize) -> String {
     r.typical.as_ref().map_or("-".into(), |tp| {
         let (_, tj) = &tp.results[i];
+        let retuned = tp
+            .retuning
+            .as_ref()
+            .filter(|x| x.retuning.pass())
+            .and_then(|x| x.retuning.results.get(i))
+            .map_or(String::new(), |(_, j)| {
+                format!("; retuned {} {}", verdict_cell(j), score_text(j.score, j.diverged_runs))
+            });
         format!(
-            "{} {} ({} grade)",
+            "{} {} ({} grade){retuned}",
             verdict_cell(tj),
             score_text(tj.score, tj.diverged_runs),
             r.sheet.grade.name()
@@ -202,7 +210,12 @@ fn headline(r: &SensorReport) -> String {
     let marginal = r.results.iter().any(|(_, j)| j.marginal());
     let mut s = if marginal { format!("{v} (marginal)") } else { v };
     if let Some(t) = &r.typical {
-        match (r.pass(), t.pass()) {
+        let retuned = !t.pass() && t.headline_pass();
+        match (r.pass(), t.headline_pass()) {
+            (true, true) if retuned => s.push_str(&format!(
+                " (also at typical {} values of the figures the datasheet leaves out, with the filter retuned as for a worse sensor: see below)",
+                r.sheet.grade.name()
+            )),
             (true, false) => s.push_str(&format!(
                 " only if the figures the datasheet leaves out are small: it FAILS at typical {} values ({})",
                 r.sheet.grade.name(),
@@ -212,11 +225,11 @@ fn headline(r: &SensorReport) -> String {
                 " (also at typical {} values of the figures the datasheet leaves out)",
                 r.sheet.grade.name()
             )),
-            (false, true) => s.push_str(&format!(
+            (false, true) if t.pass() => s.push_str(&format!(
                 " (yet PASSES at typical {} values of the figures left out: the score is not monotone here)",
                 r.sheet.grade.name()
             )),
-            (false, false) => {}
+            _ => {}
         }
     }
     s
@@ -367,11 +380,56 @@ fn plan_intro(r: &SensorReport) -> String {
     )
 }
 
+/// The plan at typical values of the figures left out, where the sensor
+/// fails there: (its introduction, the plan).
+fn typical_plan(r: &SensorReport) -> Option<(String, &[PlanStep])> {
+    let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
+    let plan = t.plan.as_ref()?;
+    Some((
+        format!(
+            "At typical {} values of the figures left out it fails; a combined pre-calibration that passes there with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
+            r.sheet.grade.name(),
+            t.plan_score.map_or("-".into(), g3)
+        ),
+        plan,
+    ))
+}
+
+/// A plan's rows: parameter, current value (1 sigma; a figure left out
+/// marked assumed, or typical for the plan at typical values), target,
+/// how.
+fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[String; 4]> {
+    plan.iter()
+        .map(|s| {
+            let v = per_sensor(s.current, r.array);
+            let current = if at_typical && assumed(s.parameter, &r.sheet) {
+                format!("{} (typical)", current_text(s.parameter, v, &r.sheet))
+            } else {
+                current_cell(s.parameter, v, r)
+            };
+            [s.parameter.words().to_string(), current, target_text(s, r), plan_how(s)]
+        })
+        .collect()
+}
+
+/// Where the plan at typical values was searched but none holds.
+fn no_typical_plan_line(r: &SensorReport) -> Option<String> {
+    let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
+    match (&t.plan, &t.plan_confirmation) {
+        (None, Some(c)) => Some(format!(
+            "At typical {} values of the figures left out, no combined pre-calibration holds at other seeds: the last tried {}",
+            r.sheet.grade.name(),
+            c.text()
+        )),
+        _ => None,
+    }
+}
+
 fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
     if info.scope == Scope::VerdictsOnly {
         return None;
     }
-    let typical = r.typical.as_ref().filter(|t| !t.pass()).map(|t| {
+    let typical = r.typical.as_ref().filter(|t| !t.headline_pass()).map(|t| {
         let grade = r.sheet.grade.name();
         match t.array_needed {
             Some(n) => format!("at typical {grade} values of the figures left out, an array of {n} would pass"),
@@ -460,19 +518,61 @@ fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
 /// Whether the datasheet's assumptions decide the verdict: the verdicts
 /// at the favourable and the typical values of the missing figures differ.
 fn verdict_depends(r: &SensorReport) -> bool {
-    !r.sheet.assumptions.is_empty() && r.typical.as_ref().is_some_and(|t| t.pass() != r.pass())
+    !r.sheet.assumptions.is_empty()
+        && r
+            .typical
+            .as_ref()
+            .is_some_and(|t| t.headline_pass() != r.headline_pass())
 }
 
 /// The retuning remedy in words (method.md §5 "Retuning"): what to tell
 /// the filter, the values to put in it, what it costs, how it was
 /// confirmed, and the command that re-runs it.
 fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
-    let Some(t) = r.retuning.as_ref().filter(|t| t.pass()) else {
-        return Vec::new();
+    let mut lines = match r.retuning.as_ref().filter(|t| t.pass()) {
+        Some(t) => retuning_text(t, &r.sds(), info),
+        None => Vec::new(),
     };
+    if !lines.is_empty() {
+        lines.push("without retuning: the pre-calibration below".into());
+    }
+    // At typical values of the figures left out, where its own tuning
+    // fails there and a retuning passes.
+    if let Some(x) = r
+        .typical
+        .as_ref()
+        .and_then(|t| t.retuning.as_ref())
+        .filter(|x| x.retuning.pass())
+    {
+        let typical = r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array);
+        let grade = r.sheet.grade.name();
+        for (i, l) in retuning_text(&x.retuning, &typical, info).into_iter().enumerate() {
+            lines.push(if i == 0 {
+                format!("at typical {grade} values of the figures left out (its own tuning fails there), {l}")
+            } else {
+                l
+            });
+        }
+        let scores = x
+            .at_given
+            .iter()
+            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        lines.push(if x.covers_both() {
+            format!("the same retuning at the figures as given: {scores}: it passes there too, so one tuning covers both")
+        } else {
+            format!("the same retuning at the figures as given: {scores}: it FAILS there, so no one tuning is known to cover both")
+        });
+    }
+    lines
+}
+
+/// One retuning in words, for the sensor at `sds`.
+fn retuning_text(t: &crate::advisor::Retuning, sds: &crate::mc::point::ErrorSds, info: &RunInfo) -> Vec<String> {
     let mg = |v: &nalgebra::Vector3<f64>| axes(&(v * (1e3 / G_0)), "mg");
     let dph = |v: &nalgebra::Vector3<f64>| axes(&(v * (3600.0 / DEG_TO_RAD)), "deg/h");
-    let sds = r.sds();
+    let sds = *sds;
     let (p0_a, p0_g) = t.tuning.bias_sigmas(&sds);
     let psds = t.tuning.psds(&sds);
     let scores = |v: &[(String, Judgement)]| {
@@ -518,7 +618,6 @@ fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
             super::point::simulate_command(p, &sds, info.runs, info.seed, &t.tuning)
         ));
     }
-    lines.push("without retuning: the pre-calibration below".into());
     lines
 }
 
@@ -613,13 +712,8 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 "target".into(),
                 "how".into(),
             ]);
-            for s in plan {
-                t.add_row(vec![
-                    s.parameter.words().to_string(),
-                    current_cell(s.parameter, per_sensor(s.current, r.array), r),
-                    target_text(s, r),
-                    plan_how(s),
-                ]);
+            for row in plan_rows(plan, r, false) {
+                t.add_row(row.to_vec());
             }
             out.push_str(&t.to_string());
             out.push('\n');
@@ -631,6 +725,24 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push_str(&para(&l, "", "  "));
         }
         if let Some(l) = array_line(r, info) {
+            out.push_str(&para(&l, "", "  "));
+        }
+        if let Some((intro, plan)) = typical_plan(r) {
+            out.push_str(&para(&intro, "", "  "));
+            let mut t = text_table();
+            t.set_header(vec![
+                "parameter".to_string(),
+                current_header(r),
+                "target".into(),
+                "how".into(),
+            ]);
+            for row in plan_rows(plan, r, true) {
+                t.add_row(row.to_vec());
+            }
+            out.push_str(&t.to_string());
+            out.push('\n');
+        }
+        if let Some(l) = no_typical_plan_line(r) {
             out.push_str(&para(&l, "", "  "));
         }
         if let Some(l) = confirmation_line(r, info) {
@@ -799,10 +911,21 @@ const CAVEATS: &str = "What a verdict does not say (docs/method.md §6): two mot
 /// typical values) the headline is, and why.
 fn headline_basis(r: &SensorReport) -> Option<String> {
     let t = r.typical.as_ref()?;
+    let at_typical = match (t.pass(), t.headline_pass()) {
+        (true, _) => "passes too",
+        (false, true) => {
+            "passes too, with the filter retuned as for a worse sensor (one tuning that passes at the figures as given as well)"
+        }
+        (false, false) => "fails",
+    };
+    let exit = if r.headline_pass() && !t.headline_pass() {
+        " The exit status gives the worse of the two (4: passes as given, fails at typical values; interface.md \"Exit status\"): measure the figures left out to settle it."
+    } else {
+        ""
+    };
     Some(format!(
-        "Headline: the verdict at the figures as given, those left out at the tactical values (the most favourable); at their typical {} values it {}. The exit status gives the worse of the two (4: passes as given, fails at typical values; interface.md \"Exit status\"): measure the figures left out to settle it.",
+        "Headline: the verdict at the figures as given, those left out at the tactical values (the most favourable); at their typical {} values it {at_typical}.{exit}",
         r.sheet.grade.name(),
-        if t.pass() { "passes too" } else { "fails" }
     ))
 }
 
@@ -933,14 +1056,8 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 wrap(&plan_intro(r), WIDTH, ""),
                 current_header(r)
             ));
-            for s in plan {
-                out.push_str(&format!(
-                    "| {} | {} | {} | {} |\n",
-                    s.parameter.words(),
-                    current_cell(s.parameter, per_sensor(s.current, r.array), r),
-                    target_text(s, r),
-                    plan_how(s)
-                ));
+            for row in plan_rows(plan, r, false) {
+                out.push_str(&format!("| {} |\n", row.join(" | ")));
             }
             if let Some(l) = limiting_state_note(r) {
                 out.push('\n');
@@ -952,6 +1069,19 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
         }
         if let Some(l) = array_line(r, info) {
+            out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
+        }
+        if let Some((intro, plan)) = typical_plan(r) {
+            out.push_str(&format!(
+                "\n{}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
+                wrap(&intro, WIDTH, ""),
+                current_header(r)
+            ));
+            for row in plan_rows(plan, r, true) {
+                out.push_str(&format!("| {} |\n", row.join(" | ")));
+            }
+        }
+        if let Some(l) = no_typical_plan_line(r) {
             out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
         }
         if let Some(l) = confirmation_line(r, info) {
@@ -1017,6 +1147,12 @@ struct JsonResult {
 
 impl JsonResult {
     fn new(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo) -> Self {
+        Self::tuned(p, j, sds, info, &info.tuning)
+    }
+
+    /// A result judged with the filter tuned by `tuning` (a retuning):
+    /// its `rerun` command carries that tuning.
+    fn tuned(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo, tuning: &BiasPsdTuning) -> Self {
         JsonResult {
             profile: p.to_string(),
             verdict: verdict(j.pass),
@@ -1029,7 +1165,7 @@ impl JsonResult {
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
             diverged_runs: (j.method != "table").then_some(j.diverged_runs),
-            rerun: super::point::simulate_command(p, sds, info.runs, info.seed, &info.tuning),
+            rerun: super::point::simulate_command(p, sds, info.runs, info.seed, tuning),
             note: j.note.clone(),
         }
     }
@@ -1089,13 +1225,36 @@ struct JsonMissing {
 }
 
 #[derive(Serialize)]
+struct JsonTypicalRetuning {
+    #[serde(flatten)]
+    retuning: JsonRetuning,
+    /// Whether the same tuning passes every profile at the figures as
+    /// given (those left out at their favourable values).
+    passes_at_given: bool,
+    at_given: Vec<JsonResult>,
+}
+
+#[derive(Serialize)]
 struct JsonTypical {
     grade: &'static str,
+    /// The verdict at these values: with the designer's tuning of them,
+    /// or with `retuning` where that one tuning passes here and at the
+    /// figures as given.
     verdict: &'static str,
+    /// With the designer's tuning of these values.
+    verdict_own_tuning: &'static str,
+    /// Where its own tuning fails here: the retuning that passes here
+    /// (confirmed), judged at the figures as given too.
+    retuning: Option<JsonTypicalRetuning>,
     results: Vec<JsonResult>,
     /// The smallest array that passes at these values (null if none up
     /// to 1024, or with --no-advice).
     array_needed: Option<u32>,
+    /// Where it fails at these values: the combined pre-calibration plan
+    /// that passes there (null otherwise, or with --no-advice).
+    plan: Option<Vec<JsonPlanStep>>,
+    plan_score: Option<f64>,
+    plan_confirmation: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -1205,7 +1364,7 @@ impl JsonRetuning {
             results: t
                 .results
                 .iter()
-                .map(|(p, j)| JsonResult::new(p, j, sds, info))
+                .map(|(p, j)| JsonResult::tuned(p, j, sds, info, &t.tuning))
                 .collect(),
             worse_sensor_results: t.own.iter().map(|(p, j)| JsonResult::new(p, j, &worse, info)).collect(),
             confirmed: t.confirmation.holds(),
@@ -1318,6 +1477,12 @@ fn confirmation_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
         .iter()
         .filter_map(|a| a.confirmation.as_ref())
         .chain(r.plan_confirmation.as_ref().filter(|_| r.plan.is_some()))
+        .chain(
+            r.typical
+                .iter()
+                .filter(|t| t.plan.is_some())
+                .filter_map(|t| t.plan_confirmation.as_ref()),
+        )
         .collect();
     if all.is_empty() {
         return None;
@@ -1335,6 +1500,24 @@ fn confirmation_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
         info.runs * (seeds.len() + 1),
         300.0 / (info.runs * (seeds.len() + 1)) as f64
     ))
+}
+
+/// A plan's steps for the JSON report (values per sensor, SI).
+fn json_plan(plan: &[PlanStep], r: &SensorReport) -> Vec<JsonPlanStep> {
+    plan.iter()
+        .map(|s| JsonPlanStep {
+            parameter: s.parameter.name(),
+            current: clean(per_sensor(s.current, r.array)),
+            target: if s.factor > 1.0 + 1e-9 {
+                sig2_down(per_sensor(s.target, r.array))
+            } else {
+                clean(per_sensor(s.current, r.array))
+            },
+            unit: s.parameter.unit().0,
+            factor: sig2(s.factor),
+            how: s.parameter.how(),
+        })
+        .collect()
 }
 
 pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
@@ -1367,7 +1550,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                     .filter(|t| t.pass())
                     .map(|t| JsonRetuning::new(t, &r.sds(), info)),
                 marginal: r.results.iter().any(|(_, j)| j.marginal()),
-                verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.pass())),
+                verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.headline_pass())),
                 results: r
                     .results
                     .iter()
@@ -1378,22 +1561,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 array_needed: r.array_needed,
                 plan_score: r.plan_score,
                 plan_confirmation: r.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
-                plan: r.plan.as_ref().map(|p| {
-                    p.iter()
-                        .map(|s| JsonPlanStep {
-                            parameter: s.parameter.name(),
-                            current: clean(per_sensor(s.current, r.array)),
-                            target: if s.factor > 1.0 + 1e-9 {
-                                sig2_down(per_sensor(s.target, r.array))
-                            } else {
-                                clean(per_sensor(s.current, r.array))
-                            },
-                            unit: s.parameter.unit().0,
-                            factor: sig2(s.factor),
-                            how: s.parameter.how(),
-                        })
-                        .collect()
-                }),
+                plan: r.plan.as_ref().map(|p| json_plan(p, r)),
                 sigma: r.sheet.sigma,
                 grade: r.sheet.grade.name(),
                 grade_given: r.sheet.grade_given,
@@ -1419,8 +1587,29 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                     .collect(),
                 typical: r.typical.as_ref().map(|t| JsonTypical {
                     grade: r.sheet.grade.name(),
-                    verdict: verdict(t.pass()),
+                    verdict: verdict(t.headline_pass()),
+                    verdict_own_tuning: verdict(t.pass()),
+                    retuning: t
+                        .retuning
+                        .as_ref()
+                        .filter(|x| x.retuning.pass())
+                        .map(|x| JsonTypicalRetuning {
+                            retuning: JsonRetuning::new(
+                                &x.retuning,
+                                &r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array),
+                                info,
+                            ),
+                            passes_at_given: x.at_given.iter().all(|(_, j)| j.pass),
+                            at_given: x
+                                .at_given
+                                .iter()
+                                .map(|(p, j)| JsonResult::tuned(p, j, &r.sds(), info, &x.retuning.tuning))
+                                .collect(),
+                        }),
                     array_needed: t.array_needed,
+                    plan: t.plan.as_ref().map(|p| json_plan(p, r)),
+                    plan_score: t.plan_score,
+                    plan_confirmation: t.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                     results: t
                         .results
                         .iter()

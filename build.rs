@@ -1,0 +1,39 @@
+//! Build script: sets one cfg, `groves_profiles`, when Groves' truth
+//! profiles (`Profile_1.csv`, `Profile_2.csv`, from his code release, not
+//! shipped) are found, so that the tests that need them are marked
+//! `#[ignore]` with the reason when they are not: `cargo test` then counts
+//! them as ignored instead of passing them silently (tests/oracle/README.md).
+//!
+//! Looked for, in order: `$IMUCHECK_PROFILES`, `$IMUCHECK_ORACLE/profiles`,
+//! `../shared/oracle/profiles` beside the checkout (the same places as
+//! `tests/it/oracle.rs`). Cargo reruns this script when either variable
+//! changes or a profile it found changes or goes; a folder that appears
+//! later is noticed by setting `IMUCHECK_PROFILES` (or `touch build.rs`):
+//! watching the checkout's parent would make Cargo scan it on every build.
+
+use std::path::PathBuf;
+
+const PROFILES: [&str; 2] = ["Profile_1.csv", "Profile_2.csv"];
+
+fn main() {
+    println!("cargo::rustc-check-cfg=cfg(groves_profiles)");
+    println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rerun-if-env-changed=IMUCHECK_PROFILES");
+    println!("cargo::rerun-if-env-changed=IMUCHECK_ORACLE");
+    let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
+    let candidates = [
+        std::env::var_os("IMUCHECK_PROFILES").map(PathBuf::from),
+        std::env::var_os("IMUCHECK_ORACLE").map(|d| PathBuf::from(d).join("profiles")),
+        Some(manifest.join("../shared/oracle/profiles")),
+    ];
+    let found = candidates
+        .into_iter()
+        .flatten()
+        .find(|d| PROFILES.iter().all(|f| d.join(f).is_file()));
+    if let Some(dir) = found {
+        for f in PROFILES {
+            println!("cargo::rerun-if-changed={}", dir.join(f).display());
+        }
+        println!("cargo::rustc-cfg=groves_profiles");
+    }
+}
