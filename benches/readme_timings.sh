@@ -8,9 +8,18 @@
 #   benches/readme_timings.sh           # the checks (a few minutes)
 #   FULL=1 benches/readme_timings.sh    # also the shipped set at
 #                                       # --array 1,4,64 in both modes and
-#                                       # `cargo test --locked` (an hour)
+#                                       # `cargo test --locked` (half an
+#                                       # hour)
 #   BUILD=1 benches/readme_timings.sh   # also a first release build in a
-#                                       # fresh clone (minutes)
+#                                       # fresh clone, then its test build
+#                                       # (minutes)
+#   SPEED=1 benches/readme_timings.sh   # also the README's Speed section:
+#                                       # benches/vs_naive.sh (needs
+#                                       # ../shared/bench-naive) and
+#                                       # `cargo bench` (divan)
+#
+# Everything the README quotes as a time comes from one run of this
+# script, recorded in benches/results/ (the README names the file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPS=${REPS:-3}
@@ -26,6 +35,12 @@ if [ -n "${BUILD:-}" ]; then
   (cd "$dir/imucheck" && cargo build --release --locked -q)
   e=$(date +%s.%N)
   printf 'first release build of a fresh clone: %.0f s\n' "$(echo "$e - $s" | bc)"
+  # The test build of the same fresh clone (its dependencies at the
+  # test profile, then the crate and its tests).
+  s=$(date +%s.%N)
+  (cd "$dir/imucheck" && cargo test --locked --no-run -q 2> /dev/null)
+  e=$(date +%s.%N)
+  printf 'first test build of a fresh clone (cargo test --no-run): %.0f s\n' "$(echo "$e - $s" | bc)"
   rm -rf "$dir"
 fi
 
@@ -53,5 +68,15 @@ if [ -n "${FULL:-}" ]; then
   REPS=1
   printf 'imucheck datasheets/*.yaml --array 1,4,64 (auto): %.0f s\n' "$(median $bin datasheets/*.yaml --array 1,4,64)"
   printf 'imucheck datasheets/*.yaml --array 1,4,64 --mode fresh: %.0f s\n' "$(median $bin datasheets/*.yaml --array 1,4,64 --mode fresh)"
-  printf 'cargo test --locked (test build included): %.0f s\n' "$(median cargo test --locked)"
+  cargo test --locked --no-run -q 2> /dev/null
+  printf 'cargo test --locked, the tests alone (built before): %.0f s\n' "$(median cargo test --locked)"
+fi
+
+if [ -n "${SPEED:-}" ]; then
+  echo
+  echo "== benches/vs_naive.sh (REPS=${REPS_NAIVE:-7})"
+  REPS=${REPS_NAIVE:-7} benches/vs_naive.sh
+  echo
+  echo "== cargo bench (divan)"
+  cargo bench --locked --bench simulation 2>/dev/null
 fi

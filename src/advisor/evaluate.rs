@@ -23,10 +23,12 @@ pub enum Scope {
 #[derive(Clone, Debug)]
 pub struct TypicalOutcome {
     pub results: Vec<(String, Judgement)>,
-    /// When the favourable assumption passes and the typical one fails:
-    /// each missing figure at the largest common step (in log space, from
-    /// favourable towards typical) that still passes every profile; the
-    /// verdict is "pass only if" they are at most these (SI).
+    /// When the favourable assumption passes and the typical one fails
+    /// with its own tuning: each missing figure at the largest common step
+    /// (in log space, from favourable towards typical) that still passes
+    /// every profile; the verdict is "pass only if" they are at most these
+    /// (SI), or, where a retuning passes at typical values, "without that
+    /// retuning, pass only if".
     pub pass_only_if: Option<Vec<(Missing, f64)>>,
     /// The smallest array that passes every profile with the missing
     /// figures at their typical values (set by [`evaluate_sizes`]).
@@ -190,7 +192,10 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
             Some(TypicalRetuning { retuning, at_given })
         });
     let typical_passes = own_passes || retuning.as_ref().is_some_and(TypicalRetuning::covers_both);
-    let pass_only_if = (pass && !typical_passes && scope == Scope::Full).then(|| {
+    // Where its own tuning fails there, the figures left out it passes
+    // with: the alternative to a retuning as to a plan ("without that
+    // retuning, it passes only if ...").
+    let pass_only_if = (pass && !own_passes && scope == Scope::Full).then(|| {
         // Bisected on the verdicts where a Monte Carlo stands behind them
         // (issue 18 §3: on the table's best guesses, auto's edges lay up
         // to 3x from fresh's: ICM-42688-P, LSM6DSOX), else on the table's.

@@ -710,17 +710,11 @@ fn a_datasheet_missing_figures_reports_both_outcomes() {
 
 #[test]
 fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
-    // The same, through the command line and a real Monte Carlo: the
-    // ICM-42688-P passes at the assumed figures and fails at typical
-    // consumer ones; JSON says both, the table says "only if".
-    let args = [
-        "datasheets/icm42688p.yaml",
-        "--profile",
-        "car",
-        "--runs",
-        "30",
-        "--no-advice",
-    ];
+    // The same, through the command line: the ICM-42688-P passes at the
+    // assumed figures and fails at typical consumer ones with its own
+    // tuning. `--mode table` tries no retuning: JSON says both outcomes,
+    // the table says "only if".
+    let args = ["datasheets/icm42688p.yaml", "--profile", "car", "--mode", "table", "--no-advice"];
     let out = check(&[&args[..], &["--format", "json"]].concat());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = &v["sensors"][0];
@@ -737,6 +731,23 @@ fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
         "{table}"
     );
     assert!(table.contains("at assumed figures"), "{table}");
+    // With a real Monte Carlo (30 runs) its own tuning fails there too,
+    // and a retuning that passes there and as given makes the verdict at
+    // typical values a pass; the report names it, and keeps "PASS only
+    // if" as the alternative to retuning.
+    let mc = ["datasheets/icm42688p.yaml", "--profile", "car", "--runs", "30"];
+    let v: serde_json::Value =
+        serde_json::from_slice(&check(&[&mc[..], &["--no-advice", "--format", "json"]].concat()).stdout).unwrap();
+    let s = &v["sensors"][0];
+    assert_eq!(s["typical"]["verdict_own_tuning"], "fail");
+    assert_eq!(s["typical"]["retuning"]["passes_at_given"], true);
+    assert_eq!(s["verdict_if_typical"], "pass");
+    let table = String::from_utf8(check(&mc).stdout).unwrap();
+    assert!(
+        table.contains("with the filter retuned as for a worse sensor")
+            && table.contains("without that retuning, it passes only if:"),
+        "{table}"
+    );
 }
 
 #[test]

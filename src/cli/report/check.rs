@@ -254,6 +254,12 @@ fn typical_scores(t: &crate::advisor::TypicalOutcome) -> String {
     }
 }
 
+/// Whether the verdict at typical values is a pass through a retuning
+/// (its own tuning fails there).
+fn retuned_at_typical(r: &SensorReport) -> bool {
+    r.typical.as_ref().is_some_and(|t| !t.pass() && t.headline_pass())
+}
+
 /// "pass only if" lines: each missing figure's largest passing value.
 fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
     let Some(t) = &r.typical else { return Vec::new() };
@@ -683,7 +689,11 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
         }
         let only_if = pass_only_if_lines(r);
         if !only_if.is_empty() {
-            out.push_str("  it passes only if:\n");
+            out.push_str(if retuned_at_typical(r) {
+                "  without that retuning, it passes only if:\n"
+            } else {
+                "  it passes only if:\n"
+            });
             for l in only_if {
                 out.push_str(&para(&l, "    ", "      "));
             }
@@ -1022,7 +1032,11 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
         }
         let only_if = pass_only_if_lines(r);
         if !only_if.is_empty() {
-            out.push_str("It passes only if (each measured by the test named):\n\n");
+            out.push_str(if retuned_at_typical(r) {
+                "Without that retuning it passes only if (each measured by the test named):\n\n"
+            } else {
+                "It passes only if (each measured by the test named):\n\n"
+            });
             let fields: Vec<&str> = r
                 .typical
                 .as_ref()
