@@ -226,7 +226,11 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
     let (plan, plan_score, plan_confirmation) = if typical_passes || scope != Scope::Full {
         (None, None, None)
     } else {
-        let failing: Vec<String> = results.iter().filter(|(_, j)| !j.pass).map(|(p, _)| p.clone()).collect();
+        let failing: Vec<String> = results
+            .iter()
+            .filter(|(_, j)| !j.pass)
+            .map(|(p, _)| p.clone())
+            .collect();
         plan_remedy(judge, &profiles, &failing, &typical)
     };
     Some(TypicalOutcome {
@@ -344,14 +348,10 @@ fn plan_remedy(
     // (and the plan searched again on all if one misses it), as the
     // limits.
     let mut plan = combined_plan(judge, binding, sds);
-    let mut score = plan
-        .as_ref()
-        .map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
+    let mut score = plan.as_ref().map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
     if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
         plan = combined_plan(judge, profiles, sds);
-        score = plan
-            .as_ref()
-            .map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
+        score = plan.as_ref().map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
     }
     // The plan's point as the report judges it: a plan steered by a
     // table's best guesses that the verdicts do not pass is searched

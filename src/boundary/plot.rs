@@ -395,7 +395,10 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
         }
         item(&mut s, String::new(), "hollow: outside the plot", &mut ly);
         ly += 8.0;
-        for (pass, text) in [(true, "ring: pass at its own figures"), (false, "ring: fail at its own figures")] {
+        for (pass, text) in [
+            (true, "ring: pass at its own figures"),
+            (false, "ring: fail at its own figures"),
+        ] {
             let sw = format!(
                 r#"<circle cx="{:.1}" cy="{ly:.1}" r="7" fill="none" stroke="{}" stroke-width="2.5"/>"#,
                 lx + 7.0,

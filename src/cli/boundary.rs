@@ -285,7 +285,10 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
     let mut fixed = DEFAULT_FIXED;
     if a.own_slice {
         let first = markers.first().ok_or_else(|| {
-            Error::flag("--own-slice", "needs a sensor to take the slice from: give --sensors FILE")
+            Error::flag(
+                "--own-slice",
+                "needs a sensor to take the slice from: give --sensors FILE",
+            )
         })?;
         fixed = crate::boundary::plot::coords_of(&first.sds);
     }

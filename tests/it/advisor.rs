@@ -714,7 +714,14 @@ fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
     // assumed figures and fails at typical consumer ones with its own
     // tuning. `--mode table` tries no retuning: JSON says both outcomes,
     // the table says "only if".
-    let args = ["datasheets/icm42688p.yaml", "--profile", "car", "--mode", "table", "--no-advice"];
+    let args = [
+        "datasheets/icm42688p.yaml",
+        "--profile",
+        "car",
+        "--mode",
+        "table",
+        "--no-advice",
+    ];
     let out = check(&[&args[..], &["--format", "json"]].concat());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = &v["sensors"][0];

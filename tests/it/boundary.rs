@@ -998,12 +998,24 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     // Each marker's ring is the verdict at all of the sensor's own figures
     // (issue 20 §5): the same as `check --mode table` on that profile.
     for (file, name) in [
-        ("datasheets/tactical.yaml", "Tactical-grade reference IMU (study's tactical level)"),
+        (
+            "datasheets/tactical.yaml",
+            "Tactical-grade reference IMU (study's tactical level)",
+        ),
         ("datasheets/xsens-mti-g.yaml", "Xsens MTi-G"),
     ] {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
             .current_dir(root)
-            .args([file, "--profile", "car", "--mode", "table", "--no-advice", "--array", "1,4,64"])
+            .args([
+                file,
+                "--profile",
+                "car",
+                "--mode",
+                "table",
+                "--no-advice",
+                "--array",
+                "1,4,64",
+            ])
             .args(["--format", "json"])
             .output()
             .unwrap();
@@ -1032,11 +1044,21 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
         let o = c.output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let svg = std::fs::read_to_string(&out).unwrap();
-        let slice = svg.split("slice: ").nth(1).unwrap().split(" (").next().unwrap().to_string();
+        let slice = svg
+            .split("slice: ")
+            .nth(1)
+            .unwrap()
+            .split(" (")
+            .next()
+            .unwrap()
+            .to_string();
         (slice, svg.contains(r#"stroke="black" stroke-width="2"/>"#))
     };
     let default = slice_of("datasheets/tactical.yaml", false);
-    assert_eq!(default.0, "accel_ho tactical, gyro_ho tactical, accel_noise 100 ug/rtHz, gyro_noise 0.01 deg/rth");
+    assert_eq!(
+        default.0,
+        "accel_ho tactical, gyro_ho tactical, accel_noise 100 ug/rtHz, gyro_noise 0.01 deg/rth"
+    );
     assert_eq!(slice_of("datasheets/tactical.yaml", true), default);
     let mpu = slice_of("datasheets/mpu9150.yaml", true);
     assert_ne!(mpu.0, default.0);
@@ -1049,7 +1071,10 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
             vec!["--x", "accel_bias", "--y", "gyro_bias", "--fix", "accel_noise=loud"],
             "--fix",
         ),
-        (vec!["--x", "accel_bias", "--y", "gyro_bias", "--own-slice"], "--own-slice"),
+        (
+            vec!["--x", "accel_bias", "--y", "gyro_bias", "--own-slice"],
+            "--own-slice",
+        ),
     ] {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
             .current_dir(root)

@@ -295,7 +295,10 @@ fn usage_errors_exit_2() {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn trace_writes_the_oracle_file_set() {
     let yaml = crate::oracle_trace::case_yaml("c");
     let sc = write("case_c.yaml", &yaml);
@@ -498,7 +501,10 @@ fn simulate_exit_status_is_the_verdict() {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn simulate_accepts_a_groves_csv_profile() {
     let p = crate::oracle::profile_path("Profile_1.csv");
     let out = simulate(

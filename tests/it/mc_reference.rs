@@ -21,7 +21,10 @@ pub fn sds(accel_bias_mg: f64, gyro_bias_dph: f64, accel: Level, gyro: Level) ->
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn profile_2_points_match_the_independent_implementation() {
     use Level::*;
     let profile_2 = profile("Profile_2.csv");

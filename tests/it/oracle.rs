@@ -77,7 +77,9 @@ fn the_profiles_found_at_build_time_are_the_ones_found_now() {
     // or tests would be ignored that could run (or run and fail to find
     // their input). With IMUCHECK_REQUIRE_ORACLE (CI) the profiles must be
     // there, so that no comparison is ignored.
-    let now = ["Profile_1.csv", "Profile_2.csv"].iter().all(|n| find_profile(n).is_some());
+    let now = ["Profile_1.csv", "Profile_2.csv"]
+        .iter()
+        .all(|n| find_profile(n).is_some());
     assert_eq!(
         cfg!(groves_profiles),
         now,

@@ -37,7 +37,10 @@ impl Observer for Final {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn demo3_monte_carlo_rms_matches_oracle() {
     let profile = profile("Profile_1.csv");
     let truth = Truth::from_profile(&profile);

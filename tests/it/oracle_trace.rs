@@ -261,31 +261,46 @@ fn print_report(case: &str, report: &[(String, String, f64)]) {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn case_a0_error_free_ins() {
     print_report("a0", &run_case("a0"));
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn case_a_tactical_ins() {
     print_report("a", &run_case("a"));
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn case_aq_tactical_quantized_ins() {
     print_report("aq", &run_case("aq"));
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn case_c_loosely_coupled() {
     print_report("c", &run_case("c"));
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn case_c0_loosely_coupled_zero_init() {
     print_report("c0", &run_case("c0"));
 }

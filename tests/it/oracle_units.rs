@@ -75,7 +75,10 @@ fn ned_ecef_round_trip_matches_oracle() {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn kinematics_and_imu_model_match_oracle_every_epoch() {
     let profile = profile("Profile_1.csv");
     let truth = Truth::from_profile(&profile);

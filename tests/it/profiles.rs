@@ -21,7 +21,10 @@ fn within(x: f64, target: f64, frac: f64, what: &str) {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn profile_2_statistics_match_method_md() {
     // method.md §1: Profile_2 gives k_f = 0.1054 and k_w = 0.00822 with
     // centred moving averages (trailing windows would give ~60% more).
@@ -42,7 +45,10 @@ fn car_matches_the_published_statistics() {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn car_follows_profile_2() {
     // Same speed and heading history as Profile_2, to its 1 mm/s rounding
     // and the smoothed turn/speed transitions (< 0.3 m/s, 1.5 deg there).
@@ -113,7 +119,10 @@ fn built_in_profiles_have_continuous_specific_force_and_angular_rate() {
 }
 
 #[test]
-#[cfg_attr(not(groves_profiles), ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md")]
+#[cfg_attr(
+    not(groves_profiles),
+    ignore = "needs Groves' Profile_N.csv: see tests/oracle/README.md"
+)]
 fn profile_2_fails_the_continuity_check() {
     // Groves' own Profile_2 (velocities rounded to 1 mm/s) fails the test
     // the built-in profiles pass: the check can tell.

@@ -258,12 +258,18 @@ fn at_typical_values_a_retuning_counts_only_if_it_covers_the_figures_as_given_to
     let rt = &t["retuning"];
     assert_eq!(rt["confirmed"], true, "{rt}");
     assert_eq!(rt["passes_at_given"], true, "{rt}");
-    assert_eq!((t["verdict"].as_str(), s["verdict_if_typical"].as_str()), (Some("pass"), Some("pass")));
+    assert_eq!(
+        (t["verdict"].as_str(), s["verdict_if_typical"].as_str()),
+        (Some("pass"), Some("pass"))
+    );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     // The retuned filter claims more bias than the sensor has, never less.
     let tuned = rt["tuned_for_gyro_bias"][0].as_f64().unwrap();
     assert!(tuned >= 0.5 * 3600.0 * DEG_H, "{tuned}");
-    for (what, r) in [("at typical values", &rt["results"][0]), ("as given", &rt["at_given"][0])] {
+    for (what, r) in [
+        ("at typical values", &rt["results"][0]),
+        ("as given", &rt["at_given"][0]),
+    ] {
         let cmd = r["rerun"].as_str().unwrap();
         assert!(cmd.contains("--tune-gyro-bias"), "{what}: {cmd}");
         let args = shell_words(cmd);

@@ -525,8 +525,7 @@ fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
 /// at the favourable and the typical values of the missing figures differ.
 fn verdict_depends(r: &SensorReport) -> bool {
     !r.sheet.assumptions.is_empty()
-        && r
-            .typical
+        && r.typical
             .as_ref()
             .is_some_and(|t| t.headline_pass() != r.headline_pass())
 }
