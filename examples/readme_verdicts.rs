@@ -82,23 +82,33 @@ fn main() {
         let typical = single
             .and_then(|s| s["typical"].as_object())
             .map_or("-".to_string(), |t| {
+                // Its own tuning's scores, and where a retuning makes the
+                // verdict there, "own -> retuned".
+                let retuned = t["retuning"]["results"].as_array();
                 let scores: Vec<String> = t["results"]
                     .as_array()
                     .map(|rs| {
                         rs.iter()
-                            .map(|r| {
-                                format!(
-                                    "{} {}",
-                                    r["profile"].as_str().unwrap_or("?"),
-                                    imucheck::fmt::fmt_g(sig3(r["surviving_score"].as_f64().unwrap_or(f64::NAN)))
-                                )
+                            .enumerate()
+                            .map(|(i, r)| {
+                                let own = imucheck::fmt::fmt_g(sig3(r["surviving_score"].as_f64().unwrap_or(f64::NAN)));
+                                let with = retuned
+                                    .filter(|_| t["verdict"] != t["verdict_own_tuning"])
+                                    .and_then(|v| v.get(i))
+                                    .and_then(|x| x["score"].as_f64())
+                                    .map_or(String::new(), |x| format!(" -> {}", imucheck::fmt::fmt_g(sig3(x))));
+                                format!("{} {own}{with}", r["profile"].as_str().unwrap_or("?"))
                             })
                             .collect()
                     })
                     .unwrap_or_default();
+                let verdict = if t["verdict"] != t["verdict_own_tuning"] {
+                    format!("{} retuned", t["verdict"].as_str().unwrap_or("?"))
+                } else {
+                    t["verdict"].as_str().unwrap_or("?").to_string()
+                };
                 format!(
-                    "{} ({}): {}; {}",
-                    t["verdict"].as_str().unwrap_or("?"),
+                    "{verdict} ({}): {}; {}",
                     t["grade"].as_str().unwrap_or("?"),
                     scores.join(", "),
                     t["array_needed"].as_u64().map_or("none".to_string(), |n| n.to_string())

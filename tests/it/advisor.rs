@@ -699,6 +699,31 @@ fn a_datasheet_missing_figures_reports_both_outcomes() {
     // 0.5 % / sqrt(N) <= 0.2 % first at N = 7 (the g-sensitivity, 0.1
     // deg/s/g / sqrt(N) <= 1e-4 rad/s/(m/s^2), already at 4).
     assert_eq!(t.array_needed, Some(7));
+    // And the combined pre-calibration that passes at typical values: the
+    // gyro scale factor (0.5 %) cut to 0.2 % at most, so its group by at
+    // least 2.5x, and the g-sensitivity (0.1 deg/s/g = 1.78e-4
+    // rad/s/(m/s^2)) to 1e-4 at most, 1.78x; minimal, so nothing else.
+    let plan = t.plan.as_ref().expect("a plan at typical values");
+    let typical = sheet.typical_sds().unwrap();
+    assert!(
+        HigherOrderJudge
+            .judge("car", &imucheck::advisor::plan_point(&typical, plan))
+            .pass
+    );
+    let asked: Vec<(Parameter, f64)> = plan
+        .iter()
+        .filter(|s| s.factor > 1.0)
+        .map(|s| (s.parameter, s.factor))
+        .collect();
+    let g_sens = 0.1 * std::f64::consts::PI / 180.0 / 9.80665 / 1e-4;
+    assert_eq!(asked.len(), 2, "{asked:?}");
+    for (p, f) in asked {
+        match p {
+            Parameter::GyroHigherOrder => assert!((2.5..2.5 * 1.1 * 1.1).contains(&f), "{f}"),
+            Parameter::GyroGSensitivity => assert!((g_sens..g_sens * 1.1 * 1.1).contains(&f), "{f}"),
+            p => panic!("{p:?} asked for"),
+        }
+    }
     // A sensor whose file gives every figure has one outcome.
     let full = Datasheet::read(&root().join("datasheets/tactical.yaml")).unwrap();
     assert!(

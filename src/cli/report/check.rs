@@ -391,6 +391,9 @@ fn plan_intro(r: &SensorReport) -> String {
 fn typical_plan(r: &SensorReport) -> Option<(String, &[PlanStep])> {
     let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
     let plan = t.plan.as_ref()?;
+    if same_targets(plan, r.plan.as_deref()) {
+        return None;
+    }
     Some((
         format!(
             "At typical {} values of the figures left out it fails; a combined pre-calibration that passes there with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
@@ -418,9 +421,30 @@ fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[Stri
         .collect()
 }
 
-/// Where the plan at typical values was searched but none holds.
+/// Whether two plans ask the same reductions (the same targets).
+fn same_targets(a: &[PlanStep], b: Option<&[PlanStep]>) -> bool {
+    b.is_some_and(|b| {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(x, y)| {
+                x.parameter == y.parameter && (x.factor > 1.0 + 1e-9) == (y.factor > 1.0 + 1e-9) && {
+                    let (tx, ty) = (sig2_down(x.target), sig2_down(y.target));
+                    x.factor <= 1.0 + 1e-9 || (tx - ty).abs() <= 1e-12 * tx.abs().max(ty.abs())
+                }
+            })
+    })
+}
+
+/// Where the plan at typical values was searched but none holds, or is
+/// the plan at the figures as given.
 fn no_typical_plan_line(r: &SensorReport) -> Option<String> {
     let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
+    if t.plan.as_ref().is_some_and(|p| same_targets(p, r.plan.as_deref())) {
+        return Some(format!(
+            "At typical {} values of the figures left out the same combined pre-calibration passes too (worst score {}).",
+            r.sheet.grade.name(),
+            t.plan_score.map_or("-".into(), g3)
+        ));
+    }
     match (&t.plan, &t.plan_confirmation) {
         (None, Some(c)) => Some(format!(
             "At typical {} values of the figures left out, no combined pre-calibration holds at other seeds: the last tried {}",
