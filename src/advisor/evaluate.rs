@@ -172,14 +172,24 @@ pub fn evaluate_sizes(
 
 /// The verdict with the missing figures at their typical values, and
 /// where a pass at the favourable ones turns into a fail.
-fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, scope: Scope) -> Option<TypicalOutcome> {
+/// `pass`: the verdict as given with its own tuning; `headline`: with a
+/// retuning too. A retuning at typical values is searched only where the
+/// headline as given is a pass (elsewhere the sensor fails either way).
+fn typical_outcome(
+    judge: &dyn Judge,
+    sheet: &Datasheet,
+    n: u32,
+    pass: bool,
+    headline: bool,
+    scope: Scope,
+) -> Option<TypicalOutcome> {
     let typical = sheet.typical_sds()?.array(n);
     let profiles = judge.profiles();
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &typical))).collect();
     let own_passes = results.iter().all(|(_, j)| j.pass);
     // Its own tuning failing there: the first remedy, a retuning, found
     // as for the figures as given and judged at those too.
-    let retuning = (!own_passes)
+    let retuning = (!own_passes && headline)
         .then(|| super::retune::find_retuning(judge, &profiles, &typical, &[]))
         .flatten()
         .and_then(|retuning| {
@@ -191,7 +201,6 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
                 .collect();
             Some(TypicalRetuning { retuning, at_given })
         });
-    let typical_passes = own_passes || retuning.as_ref().is_some_and(TypicalRetuning::covers_both);
     // Where its own tuning fails there, the figures left out it passes
     // with: the alternative to a retuning as to a plan ("without that
     // retuning, it passes only if ...").
@@ -223,23 +232,13 @@ fn typical_outcome(judge: &dyn Judge, sheet: &Datasheet, n: u32, pass: bool, sco
             .map(|m| (m.clone(), sheet.missing_at(m, lo)))
             .collect()
     });
-    let (plan, plan_score, plan_confirmation) = if typical_passes || scope != Scope::Full {
-        (None, None, None)
-    } else {
-        let failing: Vec<String> = results
-            .iter()
-            .filter(|(_, j)| !j.pass)
-            .map(|(p, _)| p.clone())
-            .collect();
-        plan_remedy(judge, &profiles, &failing, &typical)
-    };
     Some(TypicalOutcome {
         results,
         pass_only_if,
         array_needed: None,
-        plan,
-        plan_score,
-        plan_confirmation,
+        plan: None,
+        plan_score: None,
+        plan_confirmation: None,
         retuning,
     })
 }
@@ -251,7 +250,6 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let sds = sheet.sds.array(n);
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &sds))).collect();
     let pass = results.iter().all(|(_, j)| j.pass);
-    let typical = typical_outcome(judge, sheet, n, pass, scope);
     // A failing sensor: first the remedy that costs no hardware. An array
     // tries its single sensor's biases first.
     let retuning = (!pass)
@@ -260,6 +258,8 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             super::retune::find_retuning(judge, &profiles, &sds, single.as_slice())
         })
         .flatten();
+    let headline = pass || retuning.as_ref().is_some_and(super::retune::Retuning::pass);
+    let typical = typical_outcome(judge, sheet, n, pass, headline, scope);
     if scope == Scope::VerdictsOnly {
         return SensorReport {
             sheet: sheet.clone(),
@@ -309,6 +309,18 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     } else {
         plan_remedy(judge, &profiles, &binding, &sds)
     };
+    // Where it fails at typical values: the plan there (set last, to try
+    // the plan as given first).
+    let mut typical = typical;
+    if let Some(t) = typical.as_mut().filter(|t| !t.headline_pass()) {
+        (t.plan, t.plan_score, t.plan_confirmation) = typical_plan(
+            judge,
+            &profiles,
+            t,
+            &sheet.typical_sds().unwrap_or(sheet.sds).array(n),
+            plan.as_deref(),
+        );
+    }
     SensorReport {
         sheet: sheet.clone(),
         array: n,
@@ -321,6 +333,50 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         typical,
         retuning,
     }
+}
+
+/// The combined pre-calibration at typical values (`typical`, the SDs
+/// there): the plan as given, its reductions applied there, where it
+/// passes with margin and holds (one plan for both, and ten points
+/// instead of a search); else one searched there.
+fn typical_plan(
+    judge: &dyn Judge,
+    profiles: &[String],
+    t: &TypicalOutcome,
+    typical: &ErrorSds,
+    given: Option<&[PlanStep]>,
+) -> (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>) {
+    if let Some(given) = given {
+        let steps: Vec<PlanStep> = given
+            .iter()
+            .map(|s| {
+                let current = s.parameter.value(typical) * s.parameter.unit().1;
+                PlanStep {
+                    current,
+                    target: current / s.factor,
+                    ..s.clone()
+                }
+            })
+            .collect();
+        let mc: &dyn Judge = match judge.fresh() {
+            Some(f) => f,
+            None => judge,
+        };
+        let point = plan_point(typical, &steps);
+        let score = worst_score(&Verdicts(mc), profiles, &point);
+        if score <= PLAN_SCORE
+            && let Ok((_, c)) = super::search::hold(mc, profiles, 1.0, &|_| point, &|_| None)
+        {
+            return (Some(steps), Some(score), Some(c));
+        }
+    }
+    let failing: Vec<String> = t
+        .results
+        .iter()
+        .filter(|(_, j)| !j.pass)
+        .map(|(p, _)| p.clone())
+        .collect();
+    plan_remedy(judge, profiles, &failing, typical)
 }
 
 /// The combined pre-calibration plan for a sensor that fails: searched on
