@@ -283,6 +283,10 @@ fn report_formats_and_exit_status() {
         "imucheck simulate --profile car --runs 30 --seed 1",
         "What a verdict does not say (docs/method.md §6): two motions",
         "Headline: the verdict at the figures as given",
+        // The MPU-9150 gives its accelerometer scale factor (3 %) and
+        // leaves the cross-axis out: the group's value is marked for the
+        // member assumed, not as if all of it were.
+        "| accelerometer scale factor and cross-axis | 3 % (cross-axis assumed) |",
     ] {
         assert!(md_flat.contains(needle), "no `{needle}` in {md}");
     }

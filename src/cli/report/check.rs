@@ -293,10 +293,9 @@ fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
 /// leaves it out (the value is then the assumed one).
 fn current_cell(param: Parameter, v: f64, r: &SensorReport) -> String {
     let t = current_text(param, v, &r.sheet);
-    if assumed(param, &r.sheet) {
-        format!("{t} (assumed)")
-    } else {
-        t
+    match assumed_mark(param, &r.sheet, "assumed") {
+        Some(mark) => format!("{t} {mark}"),
+        None => t,
     }
 }
 
@@ -411,10 +410,9 @@ fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[Stri
     plan.iter()
         .map(|s| {
             let v = per_sensor(s.current, r.array);
-            let current = if at_typical && assumed(s.parameter, &r.sheet) {
-                format!("{} (typical)", current_text(s.parameter, v, &r.sheet))
-            } else {
-                current_cell(s.parameter, v, r)
+            let current = match assumed_mark(s.parameter, &r.sheet, "typical").filter(|_| at_typical) {
+                Some(mark) => format!("{} {mark}", current_text(s.parameter, v, &r.sheet)),
+                None => current_cell(s.parameter, v, r),
             };
             [s.parameter.words().to_string(), current, target_text(s, r), plan_how(s)]
         })
@@ -811,14 +809,32 @@ fn wrap(text: &str, width: usize, indent: &str) -> String {
 }
 
 /// Whether the datasheet leaves out (some of) the figures of `param`.
-fn assumed(param: Parameter, sheet: &Datasheet) -> bool {
-    let fields: &[&str] = match param {
-        Parameter::AccelHigherOrder => &["accelerometer.scale_factor", "accelerometer.cross_axis"],
-        Parameter::GyroHigherOrder => &["gyroscope.scale_factor", "gyroscope.cross_axis"],
-        Parameter::GyroGSensitivity => &["gyroscope.g_sensitivity"],
+/// Which of a parameter's figures the datasheet leaves out, as a mark
+/// for its value: "assumed" (all of them), "cross-axis assumed" (one of
+/// a group), None (all given); `word` is "assumed" or "typical".
+fn assumed_mark(param: Parameter, sheet: &Datasheet, word: &str) -> Option<String> {
+    let fields: &[(&str, &str)] = match param {
+        Parameter::AccelHigherOrder => &[
+            ("accelerometer.scale_factor", "scale factor"),
+            ("accelerometer.cross_axis", "cross-axis"),
+        ],
+        Parameter::GyroHigherOrder => &[
+            ("gyroscope.scale_factor", "scale factor"),
+            ("gyroscope.cross_axis", "cross-axis"),
+        ],
+        Parameter::GyroGSensitivity => &[("gyroscope.g_sensitivity", "g-sensitivity")],
         _ => &[],
     };
-    sheet.missing.iter().any(|m| fields.contains(&m.field))
+    let left_out: Vec<&str> = fields
+        .iter()
+        .filter(|(f, _)| sheet.missing.iter().any(|m| m.field == *f))
+        .map(|(_, name)| *name)
+        .collect();
+    match left_out.len() {
+        0 => None,
+        n if n == fields.len() => Some(format!("({word})")),
+        _ => Some(format!("({} {word})", left_out.join(", "))),
+    }
 }
 
 /// The parameter a datasheet field belongs to.
