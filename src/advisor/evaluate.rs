@@ -55,13 +55,20 @@ pub struct TypicalRetuning {
     /// The figures as given (those left out at their favourable values)
     /// judged with the retuned filter, per profile (seed of the report).
     pub at_given: Vec<(String, Judgement)>,
+    /// Those confirmed at the other seeds (None where they fail first).
+    pub given_confirmation: Option<super::retune::Confirmation>,
 }
 
 impl TypicalRetuning {
-    /// The retuning passes at typical values (confirmed) and at the
-    /// figures as given.
+    /// The retuning passes at typical values and at the figures as given,
+    /// both confirmed at the other seeds.
     pub fn covers_both(&self) -> bool {
-        self.retuning.pass() && self.at_given.iter().all(|(_, j)| j.pass)
+        self.retuning.pass()
+            && self.at_given.iter().all(|(_, j)| j.pass)
+            && self
+                .given_confirmation
+                .as_ref()
+                .is_some_and(super::retune::Confirmation::holds)
     }
 }
 
@@ -195,11 +202,21 @@ fn typical_outcome(
         .and_then(|retuning| {
             let mc = judge.fresh()?;
             let given = sheet.sds.array(n);
-            let at_given = profiles
+            let at_given: Vec<(String, Judgement)> = profiles
                 .iter()
                 .map(|p| (p.clone(), mc.judge_with(p, &given, &retuning.tuning, mc.seed).0))
                 .collect();
-            Some(TypicalRetuning { retuning, at_given })
+            // Relied on at the figures as given too: confirmed there as
+            // every remedy is.
+            let given_confirmation = at_given
+                .iter()
+                .all(|(_, j)| j.pass)
+                .then(|| super::retune::confirm(judge, &profiles, &given, Some(&retuning.tuning)));
+            Some(TypicalRetuning {
+                retuning,
+                at_given,
+                given_confirmation,
+            })
         });
     // Where its own tuning fails there, the figures left out it passes
     // with: the alternative to a retuning as to a plan ("without that

@@ -529,6 +529,9 @@ fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
         v.push(match (&r.typical, depends) {
             (None, _) => a.clone(),
             (Some(_), true) => format!("{a}; the verdict depends on this assumption"),
+            (Some(_), false) if retuned_at_typical(r) => {
+                format!("{a}; the verdict is the same either way, at typical values with the retuning above")
+            }
             (Some(_), false) => format!("{a}; the verdict is the same either way"),
         });
     }
@@ -586,10 +589,18 @@ fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
             .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
             .collect::<Vec<_>>()
             .join(", ");
+        let confirmed = x
+            .given_confirmation
+            .as_ref()
+            .map_or(String::new(), |c| format!(", {}", c.text()));
         lines.push(if x.covers_both() {
-            format!("the same retuning at the figures as given: {scores}: it passes there too, so one tuning covers both")
+            format!(
+                "the same retuning at the figures as given: {scores}{confirmed}: it passes there too, so one tuning covers both"
+            )
         } else {
-            format!("the same retuning at the figures as given: {scores}: it FAILS there, so no one tuning is known to cover both")
+            format!(
+                "the same retuning at the figures as given: {scores}{confirmed}: it does not hold there, so no one tuning is known to cover both"
+            )
         });
     }
     lines
@@ -1284,6 +1295,8 @@ struct JsonTypicalRetuning {
     /// Whether the same tuning passes every profile at the figures as
     /// given (those left out at their favourable values).
     passes_at_given: bool,
+    /// How the pass at the figures as given was confirmed at other seeds.
+    given_confirmation: Option<String>,
     at_given: Vec<JsonResult>,
 }
 
@@ -1652,7 +1665,8 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                                 &r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array),
                                 info,
                             ),
-                            passes_at_given: x.at_given.iter().all(|(_, j)| j.pass),
+                            passes_at_given: x.covers_both(),
+                            given_confirmation: x.given_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                             at_given: x
                                 .at_given
                                 .iter()
