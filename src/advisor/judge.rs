@@ -1,6 +1,7 @@
-//! Verdicts on one point: the [`Judge`] trait and its fresh Monte Carlo
-//! implementation. The precomputed boundary table will implement the same
-//! trait, so the searches in [`super::search`] work on either.
+//! Verdicts on one point: the [`Judge`] trait, its fresh Monte Carlo
+//! implementation ([`MonteCarloJudge`]) and the boundary tables'
+//! ([`TableJudge`], with a Monte Carlo where a table is unsure), so the
+//! searches in [`super::search`] work on either.
 
 use super::search::Parameter;
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};

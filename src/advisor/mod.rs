@@ -2,9 +2,9 @@
 //! profile, and, for a failing sensor, what to pre-calibrate and by how
 //! much, or how large an array would do (method.md §4, §5).
 //!
-//! Verdicts come from a [`Judge`]: a fresh Monte Carlo today
-//! ([`MonteCarloJudge`]); the precomputed boundary table will implement the
-//! same trait. Limits are found by log-space bisection to 10 % on one
+//! Verdicts come from a [`Judge`]: a fresh Monte Carlo
+//! ([`MonteCarloJudge`]) or the precomputed boundary tables ([`TableJudge`],
+//! a Monte Carlo where they are unsure). Limits are found by log-space bisection to 10 % on one
 //! parameter with the others unchanged; common random numbers make the
 //! score smooth along such a line (tests/it/montecarlo.rs).
 
