@@ -10,6 +10,10 @@
 //! changes or a profile it found changes or goes; a folder that appears
 //! later is noticed by setting `IMUCHECK_PROFILES` (or `touch build.rs`):
 //! watching the checkout's parent would make Cargo scan it on every build.
+//! Two checkouts building into one target folder share this script's
+//! output (Cargo's hash for it leaves the path out): the one that ran it
+//! last decides, and `the_profiles_found_at_build_time_are_the_ones_found_now`
+//! fails, saying to `touch build.rs`, where that is the wrong one.
 
 use std::path::PathBuf;
 

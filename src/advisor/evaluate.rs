@@ -125,6 +125,12 @@ impl SensorReport {
         self.sheet.sds.array(self.array)
     }
 
+    /// The SDs judged at typical values of the figures left out (those
+    /// as given where nothing is left out), divided for the array.
+    pub fn typical_sds(&self) -> ErrorSds {
+        self.sheet.typical_sds().unwrap_or(self.sheet.sds).array(self.array)
+    }
+
     /// Passes every profile with the designer's tuning of its own SDs.
     pub fn pass(&self) -> bool {
         self.results.iter().all(|(_, j)| j.pass)
@@ -352,6 +358,20 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     }
 }
 
+/// A combined plan as searched: its steps, its worst score, how it was
+/// confirmed (all None where none was searched; steps None and a
+/// confirmation where none holds).
+type PlanOutcome = (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>);
+
+/// The judge's fresh Monte Carlo where it has one (`--mode auto`), else
+/// the judge itself (`--mode table`).
+fn monte_carlo_or(judge: &dyn Judge) -> &dyn Judge {
+    match judge.fresh() {
+        Some(f) => f,
+        None => judge,
+    }
+}
+
 /// The combined pre-calibration at typical values (`typical`, the SDs
 /// there): the plan as given, its reductions applied there, where it
 /// passes with margin and holds (one plan for both, and ten points
@@ -362,7 +382,7 @@ fn typical_plan(
     t: &TypicalOutcome,
     typical: &ErrorSds,
     given: Option<&[PlanStep]>,
-) -> (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>) {
+) -> PlanOutcome {
     if let Some(given) = given {
         let steps: Vec<PlanStep> = given
             .iter()
@@ -375,10 +395,7 @@ fn typical_plan(
                 }
             })
             .collect();
-        let mc: &dyn Judge = match judge.fresh() {
-            Some(f) => f,
-            None => judge,
-        };
+        let mc = monte_carlo_or(judge);
         let point = plan_point(typical, &steps);
         let score = worst_score(&Verdicts(mc), profiles, &point);
         if score <= PLAN_SCORE
@@ -401,22 +418,14 @@ fn typical_plan(
 /// confirmed at other seeds (every reduction deepened until it holds).
 /// (plan, worst score at its point, how it was confirmed); no plan where
 /// none passes or none holds.
-fn plan_remedy(
-    judge: &dyn Judge,
-    profiles: &[String],
-    binding: &[String],
-    sds: &ErrorSds,
-) -> (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>) {
+fn plan_remedy(judge: &dyn Judge, profiles: &[String], binding: &[String], sds: &ErrorSds) -> PlanOutcome {
     // Issue 18 §3: a plan moves every calibratable error at once, far
     // from any point the table is sure of, and a plan steered by its
     // best guesses differed from the Monte Carlo's (the MPU-9150's
     // failed to confirm where the Monte Carlo's held). Where a Monte
     // Carlo is at hand (`--mode auto`), the plan is searched on it, so
     // both modes offer the same plan; `--mode table` keeps the table's.
-    let judge: &dyn Judge = match judge.fresh() {
-        Some(f) => f,
-        None => judge,
-    };
+    let judge = monte_carlo_or(judge);
     // Searched on the failing profiles; its margin checked on every one
     // (and the plan searched again on all if one misses it), as the
     // limits.

@@ -844,33 +844,6 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
     assert!(!j(1.5, None, 3).marginal() && !j(2.5, None, 1).marginal());
 }
 
-/// Split a command line as a POSIX shell would for single-quoted words.
-fn shell_words(cmd: &str) -> Vec<String> {
-    let (mut words, mut cur, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
-    for c in cmd.chars() {
-        match c {
-            '\'' => {
-                quoted = !quoted;
-                any = true;
-            }
-            ' ' if !quoted => {
-                if any {
-                    words.push(std::mem::take(&mut cur));
-                    any = false;
-                }
-            }
-            c => {
-                cur.push(c);
-                any = true;
-            }
-        }
-    }
-    if any {
-        words.push(cur);
-    }
-    words
-}
-
 #[test]
 fn every_advisor_point_can_be_rerun_by_hand() {
     // Issue 9 §4: `simulate` takes per-axis values and quantization levels
@@ -890,14 +863,10 @@ fn every_advisor_point_can_be_rerun_by_hand() {
     ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let r = &v["sensors"][0]["results"][0];
-    let words = shell_words(r["rerun"].as_str().unwrap());
-    assert_eq!(words[0], "imucheck");
+    let cmd = r["rerun"].as_str().unwrap();
+    let words = crate::rerun::shell_words(cmd);
     assert!(words.iter().any(|w| w.contains(',')), "per-axis biases: {words:?}");
-    let mut args: Vec<&str> = words[1..].iter().map(String::as_str).collect();
-    args.extend(["--format", "json"]);
-    let again = check(&args);
-    let p: serde_json::Value = serde_json::from_slice(&again.stdout)
-        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&again.stderr)));
+    let p = crate::rerun::rerun_json(cmd);
     assert_eq!(p["surviving_score"], r["surviving_score"]);
     assert_eq!(
         (&p["diverged_runs"], &p["worst_state"]),

@@ -1060,9 +1060,14 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
         "accel_ho tactical, gyro_ho tactical, accel_noise 100 ug/rtHz, gyro_noise 0.01 deg/rth"
     );
     assert_eq!(slice_of("datasheets/tactical.yaml", true), default);
+    // The MPU-9150's own noises, to three digits: 0.0039 m/s^2/rtHz /
+    // 9.80665e-6 = 397.7 ug/rtHz, 0.005 deg/s/rtHz x 60 = 0.3 deg/rth.
     let mpu = slice_of("datasheets/mpu9150.yaml", true);
-    assert_ne!(mpu.0, default.0);
-    assert!(!mpu.0.contains("accel_noise 100 ug/rtHz"), "{}", mpu.0);
+    assert!(
+        mpu.0.contains("accel_noise 398 ug/rtHz, gyro_noise 0.3 deg/rth"),
+        "{}",
+        mpu.0
+    );
     // A bad parameter and the same one twice are refused, naming the flag.
     for (args, needle) in [
         (vec!["--x", "accel_bias", "--y", "gyro_drift"], "--y"),

@@ -18,4 +18,5 @@ mod oracle_stochastic;
 mod oracle_trace;
 mod oracle_units;
 mod profiles;
+mod rerun;
 mod tuning;

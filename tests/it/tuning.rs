@@ -223,11 +223,7 @@ fn a_retuned_filter_rescues_the_corner_confirmed_and_with_its_cost() {
     assert!(sigma("with") > sigma("without"), "{cost}");
     // The command it gives re-runs it: the same score.
     let cmd = t["simulate"].as_str().unwrap();
-    let args = shell_words(cmd);
-    let mut rerun_args: Vec<&str> = args[1..].iter().map(String::as_str).collect();
-    rerun_args.extend(["--format", "json"]);
-    let rerun = imucheck(&rerun_args);
-    let r: serde_json::Value = serde_json::from_slice(&rerun.stdout).unwrap();
+    let r = crate::rerun::rerun_json(cmd);
     assert_eq!(r["score"].as_f64().unwrap(), retuned, "{cmd}");
 }
 
@@ -272,35 +268,10 @@ fn at_typical_values_a_retuning_counts_only_if_it_covers_the_figures_as_given_to
     ] {
         let cmd = r["rerun"].as_str().unwrap();
         assert!(cmd.contains("--tune-gyro-bias"), "{what}: {cmd}");
-        let args = shell_words(cmd);
-        let mut rerun_args: Vec<&str> = args[1..].iter().map(String::as_str).collect();
-        rerun_args.extend(["--format", "json"]);
-        let rerun: serde_json::Value = serde_json::from_slice(&imucheck(&rerun_args).stdout).unwrap();
+        let rerun = crate::rerun::rerun_json(cmd);
         assert_eq!(rerun["score"], r["score"], "{what}: {cmd}");
         assert!(r["score"].as_f64().unwrap() <= 2.0, "{what}: {r}");
     }
-}
-
-/// Split a command line with single-quoted words (as the reports print).
-fn shell_words(cmd: &str) -> Vec<String> {
-    let mut words = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    for c in cmd.chars() {
-        match c {
-            '\'' => quoted = !quoted,
-            ' ' if !quoted => {
-                if !cur.is_empty() {
-                    words.push(std::mem::take(&mut cur));
-                }
-            }
-            c => cur.push(c),
-        }
-    }
-    if !cur.is_empty() {
-        words.push(cur);
-    }
-    words
 }
 
 #[test]

@@ -419,17 +419,38 @@ fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[Stri
         .collect()
 }
 
+/// A plan on the terminal: its (wrapped) introduction, then its table.
+fn plan_text(intro: &str, plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> String {
+    let mut t = text_table();
+    t.set_header(vec![
+        "parameter".to_string(),
+        current_header(r),
+        "target".into(),
+        "how".into(),
+    ]);
+    for row in plan_rows(plan, r, at_typical) {
+        t.add_row(row.to_vec());
+    }
+    format!("{intro}{t}\n")
+}
+
+/// A plan in Markdown: its (wrapped) introduction, then its table.
+fn plan_markdown(intro: &str, plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> String {
+    let mut out = format!(
+        "\n{intro}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
+        current_header(r)
+    );
+    for row in plan_rows(plan, r, at_typical) {
+        out.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    out
+}
+
 /// Whether two plans ask the same reductions (the same targets).
 fn same_targets(a: &[PlanStep], b: Option<&[PlanStep]>) -> bool {
-    b.is_some_and(|b| {
-        a.len() == b.len()
-            && a.iter().zip(b).all(|(x, y)| {
-                x.parameter == y.parameter && (x.factor > 1.0 + 1e-9) == (y.factor > 1.0 + 1e-9) && {
-                    let (tx, ty) = (sig2_down(x.target), sig2_down(y.target));
-                    x.factor <= 1.0 + 1e-9 || (tx - ty).abs() <= 1e-12 * tx.abs().max(ty.abs())
-                }
-            })
-    })
+    // A step's target as printed, None where it asks for nothing.
+    let asked = |s: &PlanStep| (s.parameter, (s.factor > 1.0 + 1e-9).then(|| sig2_down(s.target)));
+    b.is_some_and(|b| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| asked(x) == asked(y)))
 }
 
 /// Where the plan at typical values was searched but none holds, or is
@@ -574,7 +595,7 @@ fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
         .and_then(|t| t.retuning.as_ref())
         .filter(|x| x.retuning.pass())
     {
-        let typical = r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array);
+        let typical = r.typical_sds();
         let grade = r.sheet.grade.name();
         for (i, l) in retuning_text(&x.retuning, &typical, info).into_iter().enumerate() {
             lines.push(if i == 0 {
@@ -746,19 +767,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push('\n');
         }
         if let Some(plan) = &r.plan {
-            out.push_str(&para(&plan_intro(r), "", "  "));
-            let mut t = text_table();
-            t.set_header(vec![
-                "parameter".to_string(),
-                current_header(r),
-                "target".into(),
-                "how".into(),
-            ]);
-            for row in plan_rows(plan, r, false) {
-                t.add_row(row.to_vec());
-            }
-            out.push_str(&t.to_string());
-            out.push('\n');
+            out.push_str(&plan_text(&para(&plan_intro(r), "", "  "), plan, r, false));
             if let Some(l) = limiting_state_note(r) {
                 out.push_str(&para(&l, "", "  "));
             }
@@ -770,19 +779,7 @@ pub fn table_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push_str(&para(&l, "", "  "));
         }
         if let Some((intro, plan)) = typical_plan(r) {
-            out.push_str(&para(&intro, "", "  "));
-            let mut t = text_table();
-            t.set_header(vec![
-                "parameter".to_string(),
-                current_header(r),
-                "target".into(),
-                "how".into(),
-            ]);
-            for row in plan_rows(plan, r, true) {
-                t.add_row(row.to_vec());
-            }
-            out.push_str(&t.to_string());
-            out.push('\n');
+            out.push_str(&plan_text(&para(&intro, "", "  "), plan, r, true));
         }
         if let Some(l) = no_typical_plan_line(r) {
             out.push_str(&para(&l, "", "  "));
@@ -819,27 +816,33 @@ fn wrap(text: &str, width: usize, indent: &str) -> String {
     out
 }
 
-/// Whether the datasheet leaves out (some of) the figures of `param`.
+/// A datasheet's figures, in the order the report lists them.
+const FIELDS: [&str; 9] = [
+    "accelerometer.bias",
+    "accelerometer.noise",
+    "accelerometer.scale_factor",
+    "accelerometer.cross_axis",
+    "gyroscope.bias",
+    "gyroscope.noise",
+    "gyroscope.scale_factor",
+    "gyroscope.cross_axis",
+    "gyroscope.g_sensitivity",
+];
+
 /// Which of a parameter's figures the datasheet leaves out, as a mark
-/// for its value: "assumed" (all of them), "cross-axis assumed" (one of
-/// a group), None (all given); `word` is "assumed" or "typical".
+/// for its value: "(assumed)" (all of them), "(cross-axis assumed)" (one
+/// of a group), None (all given); `word` is "assumed" or "typical".
 fn assumed_mark(param: Parameter, sheet: &Datasheet, word: &str) -> Option<String> {
-    let fields: &[(&str, &str)] = match param {
-        Parameter::AccelHigherOrder => &[
-            ("accelerometer.scale_factor", "scale factor"),
-            ("accelerometer.cross_axis", "cross-axis"),
-        ],
-        Parameter::GyroHigherOrder => &[
-            ("gyroscope.scale_factor", "scale factor"),
-            ("gyroscope.cross_axis", "cross-axis"),
-        ],
-        Parameter::GyroGSensitivity => &[("gyroscope.g_sensitivity", "g-sensitivity")],
-        _ => &[],
-    };
+    let fields: Vec<&str> = FIELDS.into_iter().filter(|f| field_parameter(f) == param).collect();
     let left_out: Vec<&str> = fields
         .iter()
-        .filter(|(f, _)| sheet.missing.iter().any(|m| m.field == *f))
-        .map(|(_, name)| *name)
+        .filter(|f| sheet.missing.iter().any(|m| m.field == **f))
+        .map(|f| match f.split_once('.').map_or(*f, |(_, k)| k) {
+            "scale_factor" => "scale factor",
+            "cross_axis" => "cross-axis",
+            "g_sensitivity" => "g-sensitivity",
+            k => k,
+        })
         .collect();
     match left_out.len() {
         0 => None,
@@ -884,27 +887,17 @@ fn figure_rows(r: &SensorReport) -> Vec<String> {
         "gyroscope.cross_axis" => s.gyro_ho.cross_axis,
         _ => s.gyro_ho.g_sensitivity,
     };
-    let fields: Vec<(&str, String)> = [
-        "accelerometer.bias",
-        "accelerometer.noise",
-        "accelerometer.scale_factor",
-        "accelerometer.cross_axis",
-        "gyroscope.bias",
-        "gyroscope.noise",
-        "gyroscope.scale_factor",
-        "gyroscope.cross_axis",
-        "gyroscope.g_sensitivity",
-    ]
-    .into_iter()
-    .map(|f| {
-        let v = match f {
-            "accelerometer.bias" => vec_text(&s.accel_bias, f),
-            "gyroscope.bias" => vec_text(&s.gyro_bias, f),
-            _ => value_as_written(f, scalar(f), sheet),
-        };
-        (f, v)
-    })
-    .collect();
+    let fields: Vec<(&str, String)> = FIELDS
+        .into_iter()
+        .map(|f| {
+            let v = match f {
+                "accelerometer.bias" => vec_text(&s.accel_bias, f),
+                "gyroscope.bias" => vec_text(&s.gyro_bias, f),
+                _ => value_as_written(f, scalar(f), sheet),
+            };
+            (f, v)
+        })
+        .collect();
     fields
         .iter()
         .map(|(f, v)| {
@@ -1115,14 +1108,7 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
             }
         }
         if let Some(plan) = &r.plan {
-            out.push_str(&format!(
-                "\n{}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
-                wrap(&plan_intro(r), WIDTH, ""),
-                current_header(r)
-            ));
-            for row in plan_rows(plan, r, false) {
-                out.push_str(&format!("| {} |\n", row.join(" | ")));
-            }
+            out.push_str(&plan_markdown(&wrap(&plan_intro(r), WIDTH, ""), plan, r, false));
             if let Some(l) = limiting_state_note(r) {
                 out.push('\n');
                 out.push_str(&wrap(&l, WIDTH, ""));
@@ -1136,14 +1122,7 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
             out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
         }
         if let Some((intro, plan)) = typical_plan(r) {
-            out.push_str(&format!(
-                "\n{}\n\n| parameter | {} | target | how |\n|---|---|---|---|\n",
-                wrap(&intro, WIDTH, ""),
-                current_header(r)
-            ));
-            for row in plan_rows(plan, r, true) {
-                out.push_str(&format!("| {} |\n", row.join(" | ")));
-            }
+            out.push_str(&plan_markdown(&wrap(&intro, WIDTH, ""), plan, r, true));
         }
         if let Some(l) = no_typical_plan_line(r) {
             out.push_str(&format!("\n{}\n", wrap(&l, WIDTH, "")));
@@ -1660,11 +1639,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                         .as_ref()
                         .filter(|x| x.retuning.pass())
                         .map(|x| JsonTypicalRetuning {
-                            retuning: JsonRetuning::new(
-                                &x.retuning,
-                                &r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array),
-                                info,
-                            ),
+                            retuning: JsonRetuning::new(&x.retuning, &r.typical_sds(), info),
                             passes_at_given: x.covers_both(),
                             given_confirmation: x.given_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                             at_given: x
@@ -1681,7 +1656,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                         .results
                         .iter()
                         .map(|(p, j)| {
-                            let typical = r.sheet.typical_sds().unwrap_or(r.sheet.sds).array(r.array);
+                            let typical = r.typical_sds();
                             JsonResult::new(p, j, &typical, info)
                         })
                         .collect(),
