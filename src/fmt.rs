@@ -1,6 +1,10 @@
-//! Number formatting for output files: shortest round-trip digits in a
-//! `%g`-like layout (fixed for moderate exponents, `e-06` style otherwise),
-//! so every value written reads back to the identical double.
+//! Number formatting, all of it in one place: for output files the
+//! shortest round-trip digits in a `%g`-like layout ([`fmt_g`]: fixed for
+//! moderate exponents, `e-06` style otherwise, so every value written reads
+//! back to the identical double); for people four or three significant
+//! digits ([`g`], [`g3`]); for advice two, rounded towards passing
+//! ([`sig2_down`], [`sig2`]); [`clean`] for a datasheet's figure after unit
+//! round trips.
 
 /// Format `x` with the shortest digits that round-trip, `%g` style.
 pub fn fmt_g(x: f64) -> String {
@@ -27,6 +31,59 @@ pub fn fmt_g(x: f64) -> String {
     }
 }
 
+/// Three significant digits (a score: its spread is a few percent).
+pub fn g3(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    g(format!("{v:.2e}").parse().unwrap_or(v))
+}
+
+/// Four significant digits, plain where readable.
+pub fn g(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&mag) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - mag).max(0) as usize;
+    let t = format!("{v:.decimals$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// `x` rounded down to two significant digits (a limit: towards passing).
+pub fn sig2_down(x: f64) -> f64 {
+    if !x.is_finite() || x <= 0.0 {
+        return x;
+    }
+    let e = x.log10().floor() as i32 - 1;
+    let m = (x / 10f64.powi(e) * (1.0 + 1e-12)).floor();
+    format!("{m}e{e}").parse().unwrap_or(x)
+}
+
+/// `x` to two significant digits (a factor).
+pub fn sig2(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.1e}").parse().unwrap_or(x)
+}
+
+/// `x` without float noise (15 significant digits): the datasheet's own
+/// figures after unit round trips, e.g. 20.000000000000004 -> 20.
+pub fn clean(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.14e}").parse().unwrap_or(x)
+}
+
 /// `s` cut to at most `n` characters, with "..." where cut (for echoing
 /// a bad line in a message).
 pub fn clip(s: &str, n: usize) -> String {
@@ -38,7 +95,7 @@ pub fn clip(s: &str, n: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::fmt_g;
+    use super::{clean, fmt_g, g, sig2, sig2_down};
 
     #[test]
     fn round_trips_and_layout() {
@@ -56,5 +113,21 @@ mod tests {
         assert_eq!(fmt_g(4.686148135273915e-06), "4.686148135273915e-06");
         assert_eq!(fmt_g(0.5), "0.5");
         assert_eq!(fmt_g(-0.0), "-0");
+    }
+
+    #[test]
+    fn numbers_for_people() {
+        assert_eq!(g(149.8983), "149.9");
+        assert_eq!(g(0.6796), "0.6796");
+        assert_eq!(g(20.0), "20");
+        assert_eq!(g(1.0e-5), "1.000e-5");
+        assert_eq!(sig2_down(2.2999), 2.2);
+        assert_eq!(sig2_down(0.0019283), 0.0019);
+        assert_eq!(sig2_down(134.9), 130.0);
+        assert_eq!(sig2_down(2.0), 2.0);
+        assert_eq!(sig2(10.46), 10.0);
+        assert_eq!(sig2(1.96), 2.0);
+        assert_eq!(clean(20.000000000000004), 20.0);
+        assert_eq!(clean(0.1 + 0.2), 0.3);
     }
 }

@@ -14,8 +14,11 @@
 //! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
 //! truth**.
 
-// The folders follow the data, lowest first; a folder imports only the
-// ones above it in this list (and the shared modules at the end).
+// The folders follow the data: sim -> motion -> mc -> boundary -> advisor
+// -> cli, with error and fmt below all, units and yaml above sim. A module
+// imports only from lower layers; tests/it/layers.rs fails on an upward
+// import and on a circle between the files of a folder
+// (docs/architecture.md).
 pub mod advisor;
 pub mod boundary;
 pub mod cli;

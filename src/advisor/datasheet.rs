@@ -612,7 +612,7 @@ impl Reader<'_> {
                 v.line,
                 format!(
                     "found {} %; a scale factor or cross-axis error must be below 100 %",
-                    crate::cli::report::g(x * 100.0)
+                    crate::fmt::g(x * 100.0)
                 ),
             );
             return None;
@@ -704,10 +704,10 @@ impl Reader<'_> {
 /// The largest SD (SI) a typed figure may have, and that limit as
 /// printed: past it no sensor of the kind is meant (an accelerometer bias
 /// over 1 g) and the method's small-error filter would not apply. The
-/// same limits stop the margin searches ([`crate::advisor::Parameter::physical_max`]);
+/// same limits stop the margin searches ([`crate::mc::parameter::Parameter::physical_max`]);
 /// datasheets and `simulate` refuse beyond them alike.
 pub fn physical_limit(field: &str) -> Option<(f64, &'static str)> {
-    use crate::advisor::Parameter as P;
+    use crate::mc::parameter::Parameter as P;
     let (p, shown) = match field {
         "accelerometer.bias" => (P::AccelBias, "1 g"),
         "gyroscope.bias" => (P::GyroBias, "100 deg/s"),
@@ -1120,7 +1120,7 @@ impl Datasheet {
         let (typ_a, typ_g) = grade.typical();
         let (tac_a, tac_g) = (Level::Tactical.accel(), Level::Tactical.gyro());
         let mut missing = Vec::new();
-        let pct = |x: f64| format!("{} %", crate::cli::report::g(x * 100.0));
+        let pct = |x: f64| format!("{} %", crate::fmt::g(x * 100.0));
         let mut take =
             |given: Option<f64>, field: &'static str, fav: f64, fav_text: &'static str, typ: f64, typ_text: String| {
                 match given {
@@ -1158,9 +1158,9 @@ impl Datasheet {
         let g_text = |x: f64| {
             let dps_g = x / DEG_TO_RAD * G_0;
             if dps_g < 0.01 {
-                format!("{} deg/h/g", crate::cli::report::g(dps_g * 3600.0))
+                format!("{} deg/h/g", crate::fmt::g(dps_g * 3600.0))
             } else {
-                format!("{} deg/s/g", crate::cli::report::g(dps_g))
+                format!("{} deg/s/g", crate::fmt::g(dps_g))
             }
         };
         let gyro_ho = GyroHigherOrder {

@@ -3,8 +3,8 @@
 //! ([`TableJudge`], with a Monte Carlo where a table is unsure), so the
 //! searches in [`super::search`] work on either.
 
-use super::search::Parameter;
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
 
 /// One verdict.

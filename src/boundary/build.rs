@@ -5,7 +5,9 @@
 use std::path::Path;
 
 pub use super::refine::Stage;
-use super::table::{COLUMNS, Row, TableSpec, append_line, read_table, read_table_to_resume, shard_indices};
+use super::table::{
+    COLUMNS, Row, TableSpec, append_line, read_table, read_table_to_resume, replace_file, shard_indices,
+};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 
@@ -186,15 +188,6 @@ fn rewrite_in_order(spec: &TableSpec, out: &Path, shard: Option<(usize, usize)>)
         }
     }
     replace_file(out, &text)
-}
-
-/// Write `text` to a new file beside `out` and rename it over `out`.
-pub(super) fn replace_file(out: &Path, text: &str) -> Result<()> {
-    let mut tmp = out.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = std::path::PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, &e))?;
-    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, &e))
 }
 
 /// Join shard files into `out`: the same bytes a single build writes.

@@ -457,8 +457,8 @@ fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer> {
 /// level): the edge of what the table can answer. None where the
 /// parameter is zero (no edge to reach). Below 1 where the sensor is past
 /// the edge already.
-pub fn headroom(table: &Table, s: &ErrorSds, param: crate::advisor::Parameter) -> Option<f64> {
-    use crate::advisor::Parameter as P;
+pub fn headroom(table: &Table, s: &ErrorSds, param: crate::mc::parameter::Parameter) -> Option<f64> {
+    use crate::mc::parameter::Parameter as P;
     let grid = &table.spec.grid;
     let top = |axis: usize| grid.axes[axis].values[grid.axes[axis].values.len() - 1];
     let x = place(s);

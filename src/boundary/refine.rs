@@ -154,7 +154,7 @@ pub(super) fn refine(
     new.push_str(&seal);
     new.push('\n');
     if new != text {
-        super::build::replace_file(out, &new)?;
+        super::table::replace_file(out, &new)?;
     }
     Ok(computed)
 }

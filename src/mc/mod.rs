@@ -6,6 +6,7 @@
 pub mod gnss_source;
 pub mod montecarlo;
 pub mod noise;
+pub mod parameter;
 pub mod point;
 pub mod run;
 pub mod score;

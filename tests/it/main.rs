@@ -11,6 +11,7 @@ mod fuzz_corpus;
 mod gnss_linear;
 mod hardening;
 mod invariants;
+mod layers;
 mod mc_reference;
 mod montecarlo;
 mod oracle;

@@ -17,6 +17,7 @@ use super::{
 };
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
 use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, Parameter, PlanStep, Scope, SensorReport};
+use crate::fmt::{clean, sig2, sig2_down};
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
 use crate::sim::earth::{DEG_TO_RAD, G_0};
@@ -65,33 +66,6 @@ impl RunInfo {
                 .into(),
         ]
     }
-}
-
-/// `x` rounded down to two significant digits (a limit: towards passing).
-pub fn sig2_down(x: f64) -> f64 {
-    if !x.is_finite() || x <= 0.0 {
-        return x;
-    }
-    let e = x.log10().floor() as i32 - 1;
-    let m = (x / 10f64.powi(e) * (1.0 + 1e-12)).floor();
-    format!("{m}e{e}").parse().unwrap_or(x)
-}
-
-/// `x` to two significant digits (a factor).
-pub fn sig2(x: f64) -> f64 {
-    if !x.is_finite() || x == 0.0 {
-        return x;
-    }
-    format!("{x:.1e}").parse().unwrap_or(x)
-}
-
-/// `x` without float noise (15 significant digits): the datasheet's own
-/// figures after unit round trips, e.g. 20.000000000000004 -> 20.
-pub fn clean(x: f64) -> f64 {
-    if !x.is_finite() || x == 0.0 {
-        return x;
-    }
-    format!("{x:.14e}").parse().unwrap_or(x)
 }
 
 /// A value of `param` (in its JSON display unit) in the unit the datasheet
@@ -1676,27 +1650,5 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             accel_bias_psd_fixed: tuning.accel,
             gyro_bias_psd_fixed: tuning.gyro,
         },
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::super::g;
-    use super::{clean, sig2, sig2_down};
-
-    #[test]
-    fn numbers_for_people() {
-        assert_eq!(g(149.8983), "149.9");
-        assert_eq!(g(0.6796), "0.6796");
-        assert_eq!(g(20.0), "20");
-        assert_eq!(g(1.0e-5), "1.000e-5");
-        assert_eq!(sig2_down(2.2999), 2.2);
-        assert_eq!(sig2_down(0.0019283), 0.0019);
-        assert_eq!(sig2_down(134.9), 130.0);
-        assert_eq!(sig2_down(2.0), 2.0);
-        assert_eq!(sig2(10.46), 10.0);
-        assert_eq!(sig2(1.96), 2.0);
-        assert_eq!(clean(20.000000000000004), 20.0);
-        assert_eq!(clean(0.1 + 0.2), 0.3);
     }
 }

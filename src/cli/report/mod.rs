@@ -7,6 +7,8 @@ pub mod point;
 
 use serde::Serialize;
 
+pub use crate::fmt::{g, g3};
+
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds};
 
 /// Width of a text table when the output is not a terminal (a file, a
@@ -52,32 +54,6 @@ pub fn score_text(score: f64, diverged_runs: usize) -> String {
         (0, _) => g3(score),
         (d, Some(s)) => format!("diverged ({d} runs; the others {})", g3(s)),
         (d, None) => format!("diverged (all {d} runs)"),
-    }
-}
-
-/// Three significant digits (a score: its spread is a few percent).
-pub fn g3(v: f64) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return format!("{v}");
-    }
-    g(format!("{v:.2e}").parse().unwrap_or(v))
-}
-
-/// Four significant digits, plain where readable.
-pub fn g(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-3..5).contains(&mag) {
-        return format!("{v:.3e}");
-    }
-    let decimals = (3 - mag).max(0) as usize;
-    let t = format!("{v:.decimals$}");
-    if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
     }
 }
 
