@@ -684,7 +684,10 @@ fn a_datasheet_missing_figures_reports_both_outcomes() {
     // Every missing figure moved the same log-fraction t of its span; the
     // edge passes, and the gyro scale factor is the one that binds: it is
     // within the bisection's resolution (1/32 of the span) below 0.2 %.
-    let sf = edge.iter().find(|(m, _)| m.field == "gyroscope.scale_factor").unwrap();
+    let sf = edge
+        .iter()
+        .find(|(m, _)| m.field() == "gyroscope.scale_factor")
+        .unwrap();
     assert!(
         sf.1 <= 0.002 && sf.1 >= 0.002 / (0.005f64 / 0.0003).powf(1.0 / 32.0),
         "{}",
@@ -692,7 +695,7 @@ fn a_datasheet_missing_figures_reports_both_outcomes() {
     );
     let mut at_edge = sheet.sds;
     for (m, v) in edge {
-        match m.field {
+        match m.field() {
             "gyroscope.scale_factor" => at_edge.gyro_ho.scale_factor = *v,
             "gyroscope.g_sensitivity" => at_edge.gyro_ho.g_sensitivity = *v,
             _ => {}

@@ -242,7 +242,7 @@ fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
     };
     edge.iter()
         .map(|(m, v)| {
-            let shown = if m.field.ends_with("g_sensitivity") {
+            let shown = if m.field().ends_with("g_sensitivity") {
                 let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
                 if dps_g < 0.01 {
                     format!("{} deg/h/g", g(sig2_down(dps_g * 3600.0)))
@@ -254,10 +254,10 @@ fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
             };
             format!(
                 "{} at most {shown} (assumed {}; typical {} {})",
-                m.field,
-                m.favourable_text,
+                m.field(),
+                m.favourable_text(),
                 r.sheet.grade.name(),
-                m.typical_text
+                m.typical_text()
             )
         })
         .collect()
@@ -810,7 +810,7 @@ fn assumed_mark(param: Parameter, sheet: &Datasheet, word: &str) -> Option<Strin
     let fields: Vec<&str> = FIELDS.into_iter().filter(|f| field_parameter(f) == param).collect();
     let left_out: Vec<&str> = fields
         .iter()
-        .filter(|f| sheet.missing.iter().any(|m| m.field == **f))
+        .filter(|f| sheet.missing.iter().any(|m| m.field() == **f))
         .map(|f| match f.split_once('.').map_or(*f, |(_, k)| k) {
             "scale_factor" => "scale factor",
             "cross_axis" => "cross-axis",
@@ -875,11 +875,11 @@ fn figure_rows(r: &SensorReport) -> Vec<String> {
     fields
         .iter()
         .map(|(f, v)| {
-            let how = match sheet.missing.iter().find(|m| m.field == *f) {
+            let how = match sheet.missing.iter().find(|m| m.field() == *f) {
                 Some(m) if m.typical != m.favourable => format!(
                     "assumed (not given): the tactical value; also judged at the typical {} {}",
                     sheet.grade.name(),
-                    m.typical_text
+                    m.typical_text()
                 ),
                 Some(_) => "assumed (not given): the tactical value".to_string(),
                 None => {
@@ -1058,7 +1058,7 @@ pub fn markdown_report(reports: &[SensorReport], info: &RunInfo) -> String {
                 .typical
                 .as_ref()
                 .and_then(|t| t.pass_only_if.as_ref())
-                .map(|e| e.iter().map(|(m, _)| m.field).collect())
+                .map(|e| e.iter().map(|(m, _)| m.field()).collect())
                 .unwrap_or_default();
             for (l, f) in only_if.iter().zip(fields) {
                 out.push_str(&wrap(&format!("- {l}; measured by {}", measure_how(f)), WIDTH, "  "));
@@ -1593,14 +1593,14 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                     .missing
                     .iter()
                     .map(|m| JsonMissing {
-                        field: m.field,
+                        field: m.field(),
                         assumed: m.favourable,
                         typical: m.typical,
                         pass_only_if_at_most: r
                             .typical
                             .as_ref()
                             .and_then(|t| t.pass_only_if.as_ref())
-                            .and_then(|e| e.iter().find(|(x, _)| x.field == m.field))
+                            .and_then(|e| e.iter().find(|(x, _)| x.field() == m.field()))
                             .map(|(_, v)| *v),
                     })
                     .collect(),

@@ -1,0 +1,365 @@
+//! One value of a datasheet checked: a figure with its unit (per axis,
+//! bounds, `%FS`), a full-scale range, a ratio, a text, `sigma`, the
+//! array. Every problem is collected; none stops the reading.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+use super::Written;
+use super::schema::{MAX_ARRAY, beyond_physical, example, suggestion};
+use crate::error::Error;
+use crate::units::{BOUND_HELP, Dimension, Quantity, parse_figure};
+use crate::yaml::{Node, Spanned};
+
+/// The checker: every problem is collected, none stops the reading.
+pub(super) struct Reader<'a> {
+    pub(super) path: &'a Path,
+    pub(super) errors: Vec<Error>,
+    pub(super) written: Vec<Written>,
+    pub(super) notes: Vec<String>,
+    /// How many SDs a '±' figure is, and an upper bound (`bound_sigma`).
+    pub(super) sigma: f64,
+    pub(super) bound_sigma: Option<f64>,
+    /// The full-scale range of each section (SI), for `%FS` figures.
+    pub(super) accel_range: Option<f64>,
+    pub(super) gyro_range: Option<f64>,
+    /// `calibrated:` as read (before the sections).
+    pub(super) calibrated: Option<bool>,
+}
+
+impl Reader<'_> {
+    pub(super) fn error(&mut self, field: &str, line: usize, msg: impl Into<String>) {
+        let mut e = Error::new(self.path, msg).in_field(field);
+        if line > 0 {
+            e = e.at_line(line);
+        }
+        self.errors.push(e);
+    }
+
+    /// The entries of a mapping by key, after reporting unknown and
+    /// repeated keys and missing required ones; `section` names the
+    /// section (empty at the top).
+    pub(super) fn entries<'n>(
+        &mut self,
+        node: &'n Spanned,
+        key_line: usize,
+        section: &str,
+        keys: &[(&'static str, bool)],
+    ) -> Option<Vec<(&'static str, &'n Spanned)>> {
+        let prefix = |k: &str| {
+            if section.is_empty() {
+                k.to_string()
+            } else {
+                format!("{section}.{k}")
+            }
+        };
+        let Node::Map(map) = &node.node else {
+            let what = if section.is_empty() { "the file" } else { section };
+            self.error(
+                if section.is_empty() { "(top level)" } else { section },
+                node.line,
+                format!(
+                    "found {}; {what} must be a mapping of keys ({})",
+                    node.node.kind(),
+                    keys.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
+                ),
+            );
+            return None;
+        };
+        let names: Vec<&str> = keys.iter().map(|(k, _)| *k).collect();
+        let mut out: Vec<(&'static str, &Spanned)> = Vec::new();
+        let mut first_line: Vec<(&'static str, usize)> = Vec::new();
+        for (k, v) in map {
+            let key = k.node.text();
+            match keys.iter().find(|(name, _)| *name == key) {
+                None => {
+                    let hint = suggestion(&key, &names, section);
+                    self.error(&prefix(&key), k.line, format!("unknown key `{key}`{hint}"));
+                }
+                Some(&(name, _)) => {
+                    if let Some((_, l)) = first_line.iter().find(|(n, _)| *n == name) {
+                        let l = *l;
+                        self.error(
+                            &prefix(name),
+                            k.line,
+                            format!("`{name}` is given twice (lines {l} and {}); keep one", k.line),
+                        );
+                        continue;
+                    }
+                    first_line.push((name, k.line));
+                    out.push((name, v));
+                }
+            }
+        }
+        for (name, required) in keys {
+            if *required && !out.iter().any(|(n, _)| n == name) {
+                let field = prefix(name);
+                let ex = example(&field);
+                let under = if section.is_empty() {
+                    String::new()
+                } else {
+                    format!(" under `{section}:`")
+                };
+                let hint = if ex.is_empty() {
+                    format!("add `{name}:`{under}")
+                } else {
+                    format!("add e.g. `{ex}`{under}")
+                };
+                self.error(&field, key_line, format!("`{field}` is missing; {hint}"));
+            }
+        }
+        Some(out)
+    }
+
+    /// One figure: a quantity, or x, y, z (signed per-axis values are
+    /// offsets whose magnitude is the SD figure; a single value must not
+    /// be negative). An upper bound is read as `bound_sigma` SDs (a noise
+    /// bound as it stands); `%FS` against the section's `range`. Returns
+    /// per-axis SI magnitudes, as '±' figures (`sigma` SDs).
+    pub(super) fn figure(
+        &mut self,
+        field: &'static str,
+        v: &Spanned,
+        dim: Dimension,
+        signed: bool,
+    ) -> Option<Vector3<f64>> {
+        let full_scale = if field.starts_with("accelerometer.") {
+            self.accel_range
+        } else {
+            self.gyro_range
+        };
+        let noise = matches!(dim, Dimension::AccelNoise | Dimension::RateNoise);
+        let one = |r: &mut Self, s: &Spanned, per_axis: bool| -> Option<Quantity> {
+            match &s.node {
+                Node::Str(t) => match parse_figure(t, dim, full_scale) {
+                    Ok(q) if q.si < 0.0 && !(signed && per_axis) => {
+                        let why = if noise {
+                            "a noise density is an RMS figure, give its size"
+                        } else {
+                            "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
+                        };
+                        r.error(field, s.line, format!("found `{t}`, which is negative; {why}"));
+                        None
+                    }
+                    Ok(q) if q.bound => match r.bound_sigma {
+                        None => {
+                            r.error(field, s.line, format!("found `{t}`, which {BOUND_HELP}"));
+                            None
+                        }
+                        Some(k) => {
+                            let mut q = q;
+                            if noise {
+                                r.notes.push(format!(
+                                    "{field}: `{t}` is a bound; used as it stands (a noise density is not divided by a sigma, and the bound is the worse figure)"
+                                ));
+                            } else {
+                                r.notes.push(format!(
+                                    "{field}: `{t}` is a bound, read as {} SDs (`bound_sigma`)",
+                                    crate::fmt::fmt_g(k)
+                                ));
+                                // The caller divides by `sigma`: scale so
+                                // that leaves the bound / bound_sigma.
+                                q.si *= r.sigma / k;
+                            }
+                            Some(q)
+                        }
+                    },
+                    Ok(q) => Some(q),
+                    Err(m) => {
+                        r.error(field, s.line, m);
+                        None
+                    }
+                },
+                Node::Number(x) => {
+                    r.error(
+                        field,
+                        s.line,
+                        format!(
+                            "found the bare number {}; {dim} needs a unit ({}), e.g. `{}`",
+                            crate::fmt::fmt_g(*x),
+                            dim.allowed(),
+                            example(field)
+                        ),
+                    );
+                    None
+                }
+                other => {
+                    r.error(
+                        field,
+                        s.line,
+                        format!(
+                            "found {}; give a value with a unit, e.g. `{}`",
+                            other.kind(),
+                            example(field)
+                        ),
+                    );
+                    None
+                }
+            }
+        };
+        let qs: Vec<Quantity> = match &v.node {
+            Node::Seq(items) if items.len() == 3 => {
+                let got: Vec<Option<Quantity>> = items.iter().map(|s| one(self, s, true)).collect();
+                got.into_iter().collect::<Option<Vec<_>>>()?
+            }
+            Node::Seq(items) => {
+                self.error(
+                    field,
+                    v.line,
+                    format!(
+                        "found a list of {}; give one value or three (x, y, z), e.g. `{}`",
+                        items.len(),
+                        example(field)
+                    ),
+                );
+                return None;
+            }
+            _ => vec![one(self, v, false)?],
+        };
+        if !self.written.iter().any(|w| w.field == field)
+            && let Some(q) = qs.iter().find(|q| !q.angle)
+        {
+            self.written.push(Written {
+                field,
+                unit: q.unit.clone(),
+                to_si: q.to_si,
+            });
+        }
+        if let Some(q) = qs.iter().find(|q| q.of_full_scale)
+            && !matches!(dim, Dimension::Ratio | Dimension::RatioOrAngle)
+        {
+            self.notes.push(format!(
+                "{field}: `{} {}` read as that share of the full-scale range (`range:`), {} {}",
+                crate::fmt::fmt_g(q.value),
+                q.unit,
+                crate::fmt::fmt_g(q.si),
+                dim.display_unit()
+            ));
+        }
+        let m: Vec<f64> = qs.iter().map(|q| q.si.abs()).collect();
+        let largest = m.iter().copied().fold(0.0, f64::max);
+        if let Some(why) = beyond_physical(field, largest / if noise { 1.0 } else { self.sigma }) {
+            let q = &qs[m.iter().position(|&x| x == largest).unwrap_or(0)];
+            let found = format!("{} {}", crate::fmt::fmt_g(q.value.abs()), q.unit);
+            self.error(field, v.line, format!("found {found}, which {why}"));
+            return None;
+        }
+        Some(if m.len() == 3 {
+            Vector3::new(m[0], m[1], m[2])
+        } else {
+            Vector3::repeat(m[0])
+        })
+    }
+
+    /// A section's full-scale range: above 0.
+    pub(super) fn range(&mut self, field: &'static str, v: &Spanned, dim: Dimension) -> Option<f64> {
+        let x = self.figure(field, v, dim, false)?.max();
+        if x <= 0.0 {
+            self.error(
+                field,
+                v.line,
+                "found 0; a full-scale range is above 0, e.g. `range: 16 g` or `range: 2000 deg/s`",
+            );
+            return None;
+        }
+        Some(x)
+    }
+
+    /// A scale factor or cross-axis figure: below 100 %.
+    pub(super) fn ratio(&mut self, field: &'static str, v: &Spanned, dim: Dimension) -> Option<f64> {
+        let x = self.figure(field, v, dim, true)?.max();
+        if x >= 1.0 {
+            self.error(
+                field,
+                v.line,
+                format!(
+                    "found {} %; a scale factor or cross-axis error must be below 100 %",
+                    crate::fmt::g(x * 100.0)
+                ),
+            );
+            return None;
+        }
+        Some(x)
+    }
+
+    pub(super) fn text(&mut self, field: &str, v: &Spanned) -> Option<String> {
+        match &v.node {
+            Node::Str(s) if !s.trim().is_empty() => Some(s.clone()),
+            Node::Number(_) | Node::Bool(_) => Some(v.node.text()),
+            other => {
+                let what = if field == "name" {
+                    "name the sensor"
+                } else {
+                    "say where every figure came from (document, revision, section)"
+                };
+                let found = if matches!(other, Node::Str(_)) {
+                    "empty text"
+                } else {
+                    other.kind()
+                };
+                self.error(
+                    field,
+                    v.line,
+                    format!("found {found}; {what}, e.g. `{}`", example(field)),
+                );
+                None
+            }
+        }
+    }
+
+    /// `sigma`: a number > 0, optionally followed by `sigma`, `σ` or `SD`.
+    /// `sigma` or `bound_sigma` (`field`).
+    pub(super) fn sigma(&mut self, field: &str, v: &Spanned) -> Option<f64> {
+        let x = match &v.node {
+            Node::Number(x) => Some(*x),
+            Node::Str(s) => {
+                let t = s.trim().to_lowercase();
+                let t = ["sigmas", "sigma", "σ", "sds", "sd"]
+                    .iter()
+                    .find_map(|w| t.strip_suffix(w))
+                    .unwrap_or(&t)
+                    .trim()
+                    .trim_end_matches('-')
+                    .trim()
+                    .to_string();
+                t.parse::<f64>().ok()
+            }
+            _ => None,
+        };
+        match x {
+            Some(x) if x.is_finite() && x > 0.0 => Some(x),
+            _ => {
+                let what = if field == "sigma" {
+                    "sigma is how many SDs a '±' figure is: a number > 0, e.g. `sigma: 1` (typical values) or `sigma: 3` (3-sigma limits)"
+                } else {
+                    "bound_sigma is how many SDs a bound (max, <, ≤) is: a number > 0, e.g. `bound_sigma: 3`"
+                };
+                self.error(field, v.line, format!("found `{}`; {what}", v.node.text()));
+                None
+            }
+        }
+    }
+
+    pub(super) fn array(&mut self, v: &Spanned) -> Option<u32> {
+        let x = match &v.node {
+            Node::Number(x) => Some(*x),
+            Node::Str(s) => s.trim().parse::<f64>().ok(),
+            _ => None,
+        };
+        match x {
+            Some(x) if x.fract() == 0.0 && (1.0..=f64::from(MAX_ARRAY)).contains(&x) => Some(x as u32),
+            _ => {
+                self.error(
+                    "array",
+                    v.line,
+                    format!(
+                        "found `{}`; an array is a whole number of sensor triads from 1 to {MAX_ARRAY}, e.g. `array: 4`",
+                        v.node.text()
+                    ),
+                );
+                None
+            }
+        }
+    }
+}
