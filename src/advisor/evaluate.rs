@@ -252,7 +252,7 @@ fn typical_outcome(
             .missing
             .iter()
             .filter(|m| m.typical != m.favourable)
-            .map(|m| (m.clone(), sheet.missing_at(m, lo)))
+            .map(|m| (*m, sheet.missing_at(m, lo)))
             .collect()
     });
     Some(TypicalOutcome {
