@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 
 use super::grid::AXIS_NAMES;
-use super::lookup::{Confidence, Table, level_at_least, lookup};
+use super::lookup::{Confidence, Reason, Table, level_at_least, lookup};
 use crate::mc::point::{ErrorSds, Level};
 use crate::sim::earth::{DEG_TO_RAD, G_0};
 
@@ -202,7 +202,7 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
                 match (&a.confidence, a.pass) {
                     (Confidence::Confident, true) => "#cfe8cf",
                     (Confidence::Confident, false) => "#f4cccc",
-                    (Confidence::Marginal(why), _) if why.contains("not computed") => "#dddddd",
+                    (Confidence::Marginal(Reason::NotComputed { .. }), _) => "#dddddd",
                     (Confidence::Marginal(_), _) => "#f3ecc2",
                 }
             });
@@ -409,7 +409,7 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
         let sw = format!(
             r#"<circle cx="{:.1}" cy="{ly:.1}" r="7" fill="none" stroke="{}" stroke-width="2.5"/>"#,
             lx + 7.0,
-            ring_colour(&Confidence::Marginal(String::new()), false)
+            ring_colour(&Confidence::Marginal(Reason::CornersDisagree), false)
         );
         item(&mut s, sw, "ring: table unsure", &mut ly);
     }

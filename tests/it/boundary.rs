@@ -332,7 +332,8 @@ fn bad_build_options_are_refused_naming_them() {
 
 mod lookup {
     use super::*;
-    use imucheck::boundary::lookup::{Confidence, Table, level_at_least, lookup};
+    use imucheck::boundary::lookup::{Confidence, Outside, Reason, Table, level_at_least, lookup};
+    use imucheck::boundary::rules::Rule;
     use imucheck::boundary::table::parse_table;
     use imucheck::mc::point::{ErrorSds, Level};
     use imucheck::sim::earth::{DEG_TO_RAD, G_0};
@@ -440,7 +441,7 @@ mod lookup {
         );
         let s17_low = lookup(&t, &sds(1.0, 1000.0, 50.0, Level::Tactical));
         assert!(
-            matches!(&s17_low.confidence, Confidence::Marginal(w) if w.contains("either side") && w.contains("0.96-1.05x")),
+            matches!(&s17_low.confidence, Confidence::Marginal(Reason::NearTwo { spread, interpolated: false, .. }) if *spread == Rule::LowAccelNoise.spread("car")),
             "{s17_low:?}"
         );
         // Finer quantization (an array's): at 1.3 (100 deg/h), 1.3 x 1.05
@@ -457,16 +458,23 @@ mod lookup {
         fine.accel_quant /= 8.0;
         let f = lookup(&t, &fine);
         assert!(
-            f.score == s17.score && matches!(&f.confidence, Confidence::Marginal(w) if w.contains("0.98-1.05x")),
+            f.score == s17.score
+                && matches!(&f.confidence, Confidence::Marginal(Reason::NearTwo { spread, .. }) if *spread == Rule::FinerQuant.spread("car")),
             "1.7 x 1.05 x 1.15 > 2: {f:?}"
         );
         let mut coarse = fine;
         coarse.gyro_quant *= 100.0;
-        assert!(matches!(lookup(&t, &coarse).confidence, Confidence::Marginal(w) if w.contains("quantization")));
+        assert!(matches!(
+            lookup(&t, &coarse).confidence,
+            Confidence::Marginal(Reason::Outside(Outside::CoarserQuantization))
+        ));
         // Above the grid: outside, marginal.
         let out = lookup(&t, &sds(1000.0, 100.0, 100.0, Level::Tactical));
         assert!(
-            matches!(&out.confidence, Confidence::Marginal(w) if w.contains("outside")),
+            matches!(
+                &out.confidence,
+                Confidence::Marginal(Reason::Outside(Outside::Axis { .. }))
+            ),
             "{out:?}"
         );
         // A bias below the grid's least (1 mg, 10 deg/h here) is read at the
@@ -482,7 +490,7 @@ mod lookup {
         );
         let b17 = lookup(&t, &sds(0.1, 1000.0, 100.0, Level::Tactical));
         assert!(
-            matches!(&b17.confidence, Confidence::Marginal(w) if w.contains("0.96-1.04x")),
+            matches!(&b17.confidence, Confidence::Marginal(Reason::NearTwo { spread, .. }) if *spread == Rule::LowAccelBias.spread("car")),
             "{b17:?}"
         );
         let g1 = lookup(&t, &sds(10.0, 1.0, 100.0, Level::Tactical));
@@ -494,7 +502,7 @@ mod lookup {
         let t = table(&spec, "lookup_gap.tsv", |i| i != 0);
         let missing = lookup(&t, &sds(1.0, 10.0, 100.0, Level::Tactical));
         assert!(
-            matches!(&missing.confidence, Confidence::Marginal(w) if w.contains("not computed")),
+            matches!(&missing.confidence, Confidence::Marginal(Reason::NotComputed { .. })),
             "{missing:?}"
         );
     }
@@ -579,7 +587,10 @@ mod lookup {
         // Between low and medium: medium fails, low passes: marginal.
         let mid = at(0.007, 0.003);
         assert!(
-            matches!(&mid.confidence, Confidence::Marginal(w) if w.contains("between levels")),
+            matches!(
+                &mid.confidence,
+                Confidence::Marginal(Reason::BetweenLevels { .. } | Reason::NearTwoBetweenLevels { .. })
+            ),
             "{mid:?}"
         );
         // Its score is the best guess: the mean of the figures' places on
@@ -638,7 +649,7 @@ mod lookup {
         s.accel_ho.cross_axis = 0.001;
         let a = lookup(&t_down, &s);
         assert!(
-            matches!(&a.confidence, Confidence::Marginal(w) if w.contains("low / tactical passes, tactical / tactical fails")),
+            matches!(&a.confidence, Confidence::Marginal(w @ Reason::BetweenLevels { above: (1, 0), above_passes: true, below: (0, 0), below_passes: Some(false) }) if w.to_string().contains("low / tactical passes, tactical / tactical fails")),
             "{a:?}"
         );
         // A grid without the medium level: a sensor on it is outside.
@@ -648,7 +659,7 @@ mod lookup {
         s.gyro_ho = Level::Tactical.gyro();
         let a = lookup(&t, &s);
         assert!(
-            matches!(&a.confidence, Confidence::Marginal(w) if w.contains("holds no medium")),
+            matches!(&a.confidence, Confidence::Marginal(w @ Reason::Outside(Outside::NoLevel { accel: 2, .. })) if w.to_string().contains("holds no medium")),
             "{a:?}"
         );
     }
