@@ -110,28 +110,82 @@ impl Rule {
     }
 
     /// The spread the lookup uses on a table of `profile`: the measured
-    /// range (the file named in the module doc; for a per-profile rule,
-    /// that profile's rows), widened by 1 % and rounded outward. A table
-    /// of another motion gets the wider of the two.
+    /// range ([`MEASURED`]; for a per-profile rule, that profile's rows),
+    /// widened by 1 % and rounded outward. A table of another motion gets
+    /// the wider of the two.
     pub fn spread(self, profile: &str) -> Spread {
-        let (lo, hi) = match (self, profile) {
-            (Rule::LowAccelNoise, _) => (0.96, 1.05),
-            (Rule::LowGyroNoise, _) => (0.98, 1.02),
-            (Rule::FinerQuant, _) => (0.98, 1.05),
-            (Rule::BelowTactical, _) => (0.65, 1.15),
-            (Rule::LowAccelBias, _) => (0.96, 1.04),
-            (Rule::LowGyroBias, _) => (0.98, 1.02),
-            (Rule::PerAxisBias, _) => (0.16, 1.16),
-            (Rule::Interpolation, "car") => (0.68, 1.18),
-            (Rule::Interpolation, "quadcopter") => (0.37, 1.16),
-            (Rule::Interpolation, _) => (0.37, 1.18),
-            (Rule::BetweenLevels, "car") => (0.52, 2.09),
-            (Rule::BetweenLevels, "quadcopter") => (0.35, 2.98),
-            (Rule::BetweenLevels, _) => (0.35, 2.98),
-        };
-        Spread { lo, hi }
+        let m = MEASURED
+            .iter()
+            .find(|m| m.rule == self)
+            .expect("every rule is measured");
+        match profile {
+            "car" => m.car,
+            "quadcopter" => m.quadcopter,
+            _ => Spread {
+                lo: m.car.lo.min(m.quadcopter.lo),
+                hi: m.car.hi.max(m.quadcopter.hi),
+            },
+        }
+    }
+
+    /// The measurement file a rule's rows are recorded in.
+    pub fn record(self) -> &'static str {
+        MEASURED
+            .iter()
+            .find(|m| m.rule == self)
+            .expect("every rule is measured")
+            .record
     }
 }
+
+/// One edge rule's measured spread, as data: the record its rows are in
+/// (and the script that wrote it) and the range on each built-in profile
+/// (the same on both where the rule is not [`Rule::per_profile`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Measurement {
+    pub rule: Rule,
+    pub record: &'static str,
+    pub car: Spread,
+    pub quadcopter: Spread,
+}
+
+const EDGE_RULES: &str = "boundary/edge-rules.tsv (examples/table_rules.rs)";
+const TABLE_ERROR: &str = "boundary/table-error.tsv (examples/table_error.rs)";
+
+const fn both(lo: f64, hi: f64) -> (Spread, Spread) {
+    (Spread { lo, hi }, Spread { lo, hi })
+}
+
+const fn measured(rule: Rule, record: &'static str, (car, quadcopter): (Spread, Spread)) -> Measurement {
+    Measurement {
+        rule,
+        record,
+        car,
+        quadcopter,
+    }
+}
+
+/// Every rule's measured spread; `tests/it/boundary.rs` recomputes each
+/// from its record.
+pub const MEASURED: [Measurement; 9] = [
+    measured(Rule::LowAccelNoise, EDGE_RULES, both(0.96, 1.05)),
+    measured(Rule::LowGyroNoise, EDGE_RULES, both(0.98, 1.02)),
+    measured(Rule::FinerQuant, EDGE_RULES, both(0.98, 1.05)),
+    measured(Rule::BelowTactical, EDGE_RULES, both(0.65, 1.15)),
+    measured(Rule::LowAccelBias, EDGE_RULES, both(0.96, 1.04)),
+    measured(Rule::LowGyroBias, EDGE_RULES, both(0.98, 1.02)),
+    measured(Rule::PerAxisBias, EDGE_RULES, both(0.16, 1.16)),
+    measured(
+        Rule::Interpolation,
+        TABLE_ERROR,
+        (Spread { lo: 0.68, hi: 1.18 }, Spread { lo: 0.37, hi: 1.16 }),
+    ),
+    measured(
+        Rule::BetweenLevels,
+        TABLE_ERROR,
+        (Spread { lo: 0.52, hi: 2.09 }, Spread { lo: 0.35, hi: 2.98 }),
+    ),
+];
 
 /// The sensor's 15 figures (SI) as one comma-separated field of the
 /// measurement files: accel bias x y z, gyro bias x y z, accel noise,

@@ -1119,12 +1119,19 @@ mod rules {
         (text, rows)
     }
 
-    /// The records and the rules each measures.
-    fn records() -> [(&'static str, &'static [Rule]); 2] {
-        [
-            ("boundary/edge-rules.tsv", &Rule::ALL[..7]),
-            ("boundary/table-error.tsv", &Rule::ALL[7..]),
-        ]
+    /// The records and the rules each measures (as `Rule::record` names
+    /// them).
+    fn records() -> Vec<(&'static str, Vec<Rule>)> {
+        let mut v: Vec<(&'static str, Vec<Rule>)> = Vec::new();
+        for r in Rule::ALL {
+            let file = r.record().split(' ').next().unwrap();
+            match v.iter_mut().find(|(f, _)| *f == file) {
+                Some((_, rules)) => rules.push(r),
+                None => v.push((file, vec![r])),
+            }
+        }
+        assert_eq!(v.len(), 2, "{v:?}");
+        v
     }
 
     /// The embedded table of `profile`, read once per test process.
@@ -1264,7 +1271,7 @@ mod rules {
         let mut checked = 0;
         for (file, rules) in records() {
             let (_, rows) = record(file);
-            for &rule in rules {
+            for &rule in &rules {
                 let r = rows.iter().find(|r| r.rule == rule).expect("a row");
                 let read = match r.reference {
                     Some(i) => score(&r.profile, grid.sds(i)),
