@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::RunOptions;
-use crate::cli::report::check::{RunInfo, json_report, markdown_report, table_report};
+use crate::cli::report::check::{RunInfo, render};
 use crate::error::{Error, Result};
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -363,20 +363,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         simulated: judge.simulated.load(std::sync::atomic::Ordering::Relaxed),
         tables: table_names,
     };
-    match args.format {
-        ReportFormat::Table => crate::out!("{}", table_report(&reports, &info)),
-        ReportFormat::Markdown => crate::out!("{}", markdown_report(&reports, &info)),
-        ReportFormat::Json => {
-            let text = serde_json::to_string_pretty(&json_report(&reports, &info))
-                .map_err(|e| Error::new("<stdout>", e.to_string()))?;
-            crate::outln!("{text}");
-        }
-        ReportFormat::Yaml => {
-            let text = serde_saphyr::to_string(&json_report(&reports, &info))
-                .map_err(|e| Error::new("<stdout>", e.to_string()))?;
-            crate::out!("{text}");
-        }
-    }
+    crate::out!("{}", render(args.format, &reports, &info)?);
     // interface.md "Exit status": 3 where every sensor passes but some
     // pass rests on an answer the table is unsure of (`--mode table`).
     let unsure = reports

@@ -1,0 +1,333 @@
+//! The cells and sentences every text report prints: verdicts with their
+//! qualifiers, the headline and what it rests on, the "passes only if"
+//! figures, advice and plan rows, retuning, array and confirmation lines,
+//! the assumptions and the caveats.
+
+use super::RunInfo;
+use super::written::*;
+use crate::advisor::datasheet::MAX_ARRAY;
+use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, PlanStep, Scope, SensorReport};
+use crate::cli::report::{g, g3, score_text, verdict};
+use crate::fmt::{sig2, sig2_down};
+use crate::mc::score::state_words;
+
+/// The score with its spread, or "diverged ...".
+pub(super) fn score_cell(j: &Judgement) -> String {
+    match (j.diverged_runs, j.spread) {
+        (0, Some(se)) => format!("{} ± {}", g3(j.score), g(sig2(se))),
+        (0, None) => g3(j.score),
+        (d, _) => score_text(j.score, d),
+    }
+}
+
+pub(super) fn verdict_cell(j: &Judgement) -> String {
+    qualified(j, false)
+}
+
+/// The verdict with its qualifiers: marginal, and (`assumed`) a pass that
+/// rests on figures the datasheet leaves out.
+pub(super) fn qualified(j: &Judgement, assumed: bool) -> String {
+    let mut q = Vec::new();
+    if j.marginal() {
+        q.push("marginal");
+    }
+    if assumed && j.pass {
+        q.push("at assumed figures");
+    }
+    let v = verdict(j.pass).to_uppercase();
+    if q.is_empty() {
+        v
+    } else {
+        format!("{v} ({})", q.join("; "))
+    }
+}
+
+/// The verdict of result `i` with the missing figures at typical values.
+pub(super) fn typical_cell(r: &SensorReport, i: usize) -> String {
+    r.typical.as_ref().map_or("-".into(), |tp| {
+        let (_, tj) = &tp.results[i];
+        let retuned = tp
+            .retuning
+            .as_ref()
+            .filter(|x| x.retuning.pass())
+            .and_then(|x| x.retuning.results.get(i))
+            .map_or(String::new(), |(_, j)| {
+                format!("; retuned {} {}", verdict_cell(j), score_text(j.score, j.diverged_runs))
+            });
+        format!(
+            "{} {} ({} grade){retuned}",
+            verdict_cell(tj),
+            score_text(tj.score, tj.diverged_runs),
+            r.sheet.grade.name()
+        )
+    })
+}
+
+pub(super) fn state_cell(j: &Judgement) -> String {
+    format!("{} ({})", state_words(j.worst_state), j.worst_state)
+}
+
+/// The sensor's overall verdict in words, with what it rests on.
+pub(super) fn headline(r: &SensorReport) -> String {
+    if !r.pass() && r.headline_pass() {
+        let scores = r
+            .retuning
+            .as_ref()
+            .map(|t| {
+                t.results
+                    .iter()
+                    .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default();
+        return format!(
+            "PASS with the filter retuned as for a worse sensor ({scores}; see below); FAIL with the filter tuned for its own SDs"
+        );
+    }
+    let v = verdict(r.pass()).to_uppercase();
+    let marginal = r.results.iter().any(|(_, j)| j.marginal());
+    let mut s = if marginal { format!("{v} (marginal)") } else { v };
+    if let Some(t) = &r.typical {
+        let retuned = !t.pass() && t.headline_pass();
+        match (r.pass(), t.headline_pass()) {
+            (true, true) if retuned => s.push_str(&format!(
+                " (also at typical {} values of the figures the datasheet leaves out, with the filter retuned as for a worse sensor: see below)",
+                r.sheet.grade.name()
+            )),
+            (true, false) => s.push_str(&format!(
+                " only if the figures the datasheet leaves out are small: it FAILS at typical {} values ({})",
+                r.sheet.grade.name(),
+                typical_scores(t)
+            )),
+            (true, true) => s.push_str(&format!(
+                " (also at typical {} values of the figures the datasheet leaves out)",
+                r.sheet.grade.name()
+            )),
+            (false, true) if t.pass() => s.push_str(&format!(
+                " (yet PASSES at typical {} values of the figures left out: the score is not monotone here)",
+                r.sheet.grade.name()
+            )),
+            _ => {}
+        }
+    }
+    s
+}
+
+/// The failing profiles' scores at typical values, then any passing ones
+/// named as passing (a passing score is never printed as a failure).
+pub(super) fn typical_scores(t: &crate::advisor::TypicalOutcome) -> String {
+    let part = |pass: bool| {
+        t.results
+            .iter()
+            .filter(|(_, j)| j.pass == pass)
+            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (fails, passes) = (part(false), part(true));
+    if passes.is_empty() || fails.is_empty() {
+        fails + &passes
+    } else {
+        format!("{fails}; passes on {passes}")
+    }
+}
+
+/// Whether the verdict at typical values is a pass through a retuning
+/// (its own tuning fails there).
+pub(super) fn retuned_at_typical(r: &SensorReport) -> bool {
+    r.typical.as_ref().is_some_and(|t| !t.pass() && t.headline_pass())
+}
+
+/// "pass only if" lines: each missing figure's largest passing value.
+pub(super) fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
+    let Some(t) = &r.typical else { return Vec::new() };
+    let Some(edge) = &t.pass_only_if else {
+        return Vec::new();
+    };
+    edge.iter()
+        .map(|(m, v)| {
+            let shown = if m.field().ends_with("g_sensitivity") {
+                let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
+                if dps_g < 0.01 {
+                    format!("{} deg/h/g", g(sig2_down(dps_g * 3600.0)))
+                } else {
+                    format!("{} deg/s/g", g(sig2_down(dps_g)))
+                }
+            } else {
+                format!("{} %", g(sig2_down(v * 100.0)))
+            };
+            format!(
+                "{} at most {shown} (assumed {}; typical {} {})",
+                m.field(),
+                m.favourable_text(),
+                r.sheet.grade.name(),
+                m.typical_text()
+            )
+        })
+        .collect()
+}
+
+/// The profile that binds a limit, for the report's column.
+pub(super) fn binding_profile(a: &Advice, r: &SensorReport) -> String {
+    match (&a.binding_profile, a.limit, r.results.len()) {
+        (Some(p), _, 1) => p.clone(),
+        (Some(p), _, _) => format!("{p} (the first to fail past it)"),
+        (None, Some(_), _) => "none reached (the search stopped first)".into(),
+        (None, None, _) => "-".into(),
+    }
+}
+
+pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
+    let sheet = &r.sheet;
+    let current = current_cell(a.parameter, per_sensor(a.current, r.array), r);
+    // The factor between the figures as printed (the limit rounded down to
+    // two digits), so the ratio the reader computes is the one shown.
+    let shown_ratio = |l: f64| {
+        // The limit as printed, back in the display unit (the two may be
+        // printed in different units: deg/h/g and deg/s/g).
+        let (x, _) = as_written(a.parameter, per_sensor(l, r.array), sheet);
+        let printed = if x > 0.0 { l * sig2_down(x) / x } else { l };
+        printed / a.current
+    };
+    match (a.limit, a.factor) {
+        (Some(l), Some(_)) if r.pass() => {
+            let k = shown_ratio(l);
+            (
+                current,
+                format!(
+                    "{}{}",
+                    if a.capped.is_some() { ">= " } else { "" },
+                    limit_text(a.parameter, per_sensor(l, r.array), sheet)
+                ),
+                match a.capped {
+                    None if k < 1.05 => "no margin: at its limit".to_string(),
+                    None => format!("could be {}x worse", g(sig2_down(k))),
+                    Some(Cap::SearchLimit) => format!("could be at least {}x worse", g(sig2_down(k))),
+                    Some(Cap::TableEdge) => format!(
+                        "could be at least {}x worse (the table's edge; --mode fresh looks further)",
+                        g(sig2_down(k))
+                    ),
+                    Some(Cap::PhysicalLimit) => format!(
+                        "could be at least {}x worse (searched up to the physical limit shown)",
+                        g(sig2_down(k))
+                    ),
+                },
+            )
+        }
+        (Some(l), Some(_)) => (
+            current,
+            limit_text(a.parameter, per_sensor(l, r.array), sheet),
+            format!(
+                "reduce {}x{}: {}",
+                g(sig2(1.0 / shown_ratio(l))),
+                a.binding.map_or(String::new(), |b| format!(" ({b} binds)")),
+                a.parameter.how()
+            ),
+        ),
+        _ => (current, "none".into(), "reducing this alone does not suffice".into()),
+    }
+}
+
+/// What a plan step asks of the user.
+pub(super) fn plan_how(s: &PlanStep) -> String {
+    if s.factor > 1.0 + 1e-9 {
+        format!("reduce {}x: {}", g(sig2(s.factor)), s.parameter.how())
+    } else {
+        "no pre-calibration needed".into()
+    }
+}
+
+pub(super) fn plan_intro(r: &SensorReport) -> String {
+    format!(
+        "No single parameter suffices; a combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
+        r.plan_score.map_or("-".into(), g3)
+    )
+}
+
+/// The plan at typical values of the figures left out, where the sensor
+/// fails there: (its introduction, the plan).
+pub(super) fn typical_plan(r: &SensorReport) -> Option<(String, &[PlanStep])> {
+    let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
+    let plan = t.plan.as_ref()?;
+    if same_targets(plan, r.plan.as_deref()) {
+        return None;
+    }
+    Some((
+        format!(
+            "At typical {} values of the figures left out it fails; a combined pre-calibration that passes there with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
+            r.sheet.grade.name(),
+            t.plan_score.map_or("-".into(), g3)
+        ),
+        plan,
+    ))
+}
+
+/// A plan's rows: parameter, current value (1 sigma; a figure left out
+/// marked assumed, or typical for the plan at typical values), target,
+/// how.
+pub(super) fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[String; 4]> {
+    plan.iter()
+        .map(|s| {
+            let v = per_sensor(s.current, r.array);
+            let current = match assumed_mark(s.parameter, &r.sheet, "typical").filter(|_| at_typical) {
+                Some(mark) => format!("{} {mark}", current_text(s.parameter, v, &r.sheet)),
+                None => current_cell(s.parameter, v, r),
+            };
+            [s.parameter.words().to_string(), current, target_text(s, r), plan_how(s)]
+        })
+        .collect()
+}
+
+/// Whether two plans ask the same reductions (the same targets).
+pub(super) fn same_targets(a: &[PlanStep], b: Option<&[PlanStep]>) -> bool {
+    // A step's target as printed, None where it asks for nothing.
+    let asked = |s: &PlanStep| (s.parameter, (s.factor > 1.0 + 1e-9).then(|| sig2_down(s.target)));
+    b.is_some_and(|b| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| asked(x) == asked(y)))
+}
+
+/// Where the plan at typical values was searched but none holds, or is
+/// the plan at the figures as given.
+pub(super) fn no_typical_plan_line(r: &SensorReport) -> Option<String> {
+    let t = r.typical.as_ref().filter(|t| !t.headline_pass())?;
+    if t.plan.as_ref().is_some_and(|p| same_targets(p, r.plan.as_deref())) {
+        return Some(format!(
+            "At typical {} values of the figures left out the same combined pre-calibration passes too (worst score {}).",
+            r.sheet.grade.name(),
+            t.plan_score.map_or("-".into(), g3)
+        ));
+    }
+    match (&t.plan, &t.plan_confirmation) {
+        (None, Some(c)) => Some(format!(
+            "At typical {} values of the figures left out, no combined pre-calibration holds at other seeds: the last tried {}",
+            r.sheet.grade.name(),
+            c.text()
+        )),
+        _ => None,
+    }
+}
+
+pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
+    if info.scope == Scope::VerdictsOnly {
+        return None;
+    }
+    let typical = r.typical.as_ref().filter(|t| !t.headline_pass()).map(|t| {
+        let grade = r.sheet.grade.name();
+        match t.array_needed {
+            Some(n) => format!("at typical {grade} values of the figures left out, an array of {n} would pass"),
+            None => format!("at typical {grade} values of the figures left out, no array up to {MAX_ARRAY} passes"),
+        }
+    });
+    match (r.pass(), typical) {
+        (true, None) => None,
+        (true, Some(t)) => Some(format!("{}{}.", t[..1].to_uppercase(), &t[1..])),
+        (false, t) => Some(format!(
+            "{}{}.",
+            match r.array_needed {
+                Some(n) => format!("An array of {n} such sensors (averaged) would pass"),
+                None => format!("No array up to {MAX_ARRAY} sensors passes"),
+            },
+            t.map_or(String::new(), |t| format!("; {t}"))
+        )),
+    }
+}

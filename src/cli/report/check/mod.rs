@@ -1,0 +1,122 @@
+//! The reports of `imucheck check`: terminal table, Markdown for a design
+//! review, JSON and YAML (interface.md), all rendered from the advisor's
+//! [`SensorReport`] values.
+//!
+//! As hyperfine exports: a view model ([`view::CheckView`]) is built once
+//! from the reports (values in the units the datasheet wrote, rounded as
+//! printed, every cell and sentence with its flags), and one [`Renderer`]
+//! per format lays it out: [`terminal`], [`markdown`], [`json`] (JSON and
+//! YAML, the only place with serde structs). A new format is a new
+//! renderer over the same view.
+//!
+//! What a reader needs to not misread a verdict is in every format: how it
+//! was made (tool version, runs, seed, mode, profiles, filter tuning), what
+//! the score means, its spread, whether it is marginal, what was assumed
+//! and how the verdict changes at typical values of what was assumed.
+//! Limits and targets are printed to two significant digits (the searches
+//! resolve 10 %) and rounded down (towards passing); values per sensor, in
+//! the unit the datasheet used.
+
+pub mod json;
+mod lines;
+pub mod markdown;
+mod notes;
+pub mod terminal;
+pub mod view;
+mod written;
+
+use crate::advisor::{Scope, SensorReport};
+use crate::cli::report::psd_rule_text;
+use crate::error::Result;
+use crate::mc::point::BiasPsdTuning;
+pub use view::CheckView;
+
+/// One report format: lays out a view built once for every format.
+pub trait Renderer {
+    /// The report's text, as written to standard output.
+    fn render(&self, view: &CheckView) -> Result<String>;
+}
+
+/// The renderer of a `--format`.
+pub fn renderer(format: crate::cli::check::ReportFormat) -> &'static dyn Renderer {
+    use crate::cli::check::ReportFormat as F;
+    match format {
+        F::Table => &terminal::Terminal,
+        F::Markdown => &markdown::Markdown,
+        F::Json => &json::Json,
+        F::Yaml => &json::Yaml,
+    }
+}
+
+/// The report of `reports` in `format`.
+pub fn render(format: crate::cli::check::ReportFormat, reports: &[SensorReport], info: &RunInfo) -> Result<String> {
+    renderer(format).render(&CheckView::new(reports, info))
+}
+
+/// How the verdicts of a report were made.
+#[derive(Clone, Debug)]
+pub struct RunInfo {
+    pub runs: usize,
+    pub seed: u64,
+    /// The `--mode` asked for.
+    pub mode: &'static str,
+    /// Where the verdicts came from, in words.
+    pub method: String,
+    pub profiles: Vec<String>,
+    pub tuning: BiasPsdTuning,
+    pub scope: Scope,
+    /// Points simulated by a fresh Monte Carlo for this report.
+    pub simulated: u64,
+    /// The boundary tables that answered, each named by where it came
+    /// from and its checksum (empty for a fresh Monte Carlo).
+    pub tables: Vec<String>,
+}
+
+impl RunInfo {
+    /// One paragraph for the text reports.
+    pub(super) fn lines(&self) -> Vec<String> {
+        vec![
+            format!(
+                "imucheck {}: {}, {} runs per point, seed {}, --mode {}, profiles {}{}",
+                env!("CARGO_PKG_VERSION"),
+                self.method,
+                self.runs,
+                self.seed,
+                self.mode,
+                self.profiles.join(", "),
+                if self.scope == Scope::VerdictsOnly {
+                    " (verdicts only, --no-advice)"
+                } else {
+                    ""
+                }
+            ),
+            format!("filter tuning: {}", psd_rule_text(&self.tuning)),
+            "score: the worst state's 95th-percentile (over filter epochs) of RMSE/sigma; a point passes iff score <= 2. \
+             ± is the score's standard error over runs; a verdict is marginal when 2 lies within two of them \
+             (another seed may turn it)"
+                .into(),
+        ]
+    }
+}
+
+/// `text` wrapped at `width` columns, continuation lines indented by
+/// `indent` (Markdown reads them as one paragraph or list item).
+pub(super) fn wrap(text: &str, width: usize, indent: &str) -> String {
+    let body = text.trim_start_matches(' ');
+    let mut out = String::new();
+    let mut line = text[..text.len() - body.len()].to_string();
+    for word in body.split(' ') {
+        if !line.trim().is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(&line);
+            out.push('\n');
+            line = format!("{indent}{word}");
+        } else {
+            if !line.trim().is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    out.push_str(&line);
+    out
+}
