@@ -11,6 +11,7 @@
 pub mod datasheet;
 pub mod evaluate;
 pub mod judge;
+pub mod policy;
 pub mod retune;
 pub mod search;
 

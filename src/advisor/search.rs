@@ -54,8 +54,7 @@ pub const RESOLUTION: f64 = 1.1;
 pub const MIN_FACTOR: f64 = 1e-4;
 /// How far up a margin is sought (factor 1e3).
 pub const MAX_MARGIN: f64 = 1e3;
-/// The largest array considered (interface.md: null if none up to 1024).
-pub const MAX_ARRAY: u32 = 1024;
+pub use crate::mc::point::MAX_ARRAY;
 
 /// Passes on every profile (a search step's answer)?
 pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {

@@ -257,16 +257,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
     let sizes = a
         .array
         .iter()
-        .map(|s| match s.trim().parse::<u32>() {
-            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => Ok(n),
-            _ => Err(Error::flag(
-                "--array",
-                format!(
-                    "`{s}` is not an array size; allowed whole numbers 1 to {}",
-                    crate::advisor::datasheet::MAX_ARRAY
-                ),
-            )),
-        })
+        .map(|s| crate::cli::options::array_size(s))
         .collect::<Result<Vec<u32>>>()?;
     let mut markers = Vec::new();
     for (k, path) in a.sensors.iter().enumerate() {

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use crate::advisor::datasheet::{Datasheet, MAX_ARRAY};
+use crate::advisor::datasheet::Datasheet;
+use crate::advisor::policy::{Policy, Refusal, Source};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
-use crate::cli::options::RunOptions;
+use crate::cli::options::{RunOptions, array_size};
 use crate::cli::report::check::{RunInfo, render};
 use crate::error::{Error, Result};
 
@@ -167,6 +168,30 @@ fn distinct_sizes(sizes: Vec<u32>) -> Result<Vec<u32>> {
     Ok(out)
 }
 
+impl From<JudgeMode> for Source {
+    fn from(m: JudgeMode) -> Source {
+        match m {
+            JudgeMode::Auto => Source::Auto,
+            JudgeMode::Table => Source::Table,
+            JudgeMode::Fresh => Source::Fresh,
+        }
+    }
+}
+
+/// A policy's refusal as the option it concerns.
+fn refused(r: Refusal) -> Error {
+    match r {
+        Refusal::TablesHoldDefaultsOnly => Error::flag(
+            "--mode",
+            "the boundary tables hold 100 runs, seed 1 and the default tuning only; drop --runs, --seed and the PSD options, or use --mode fresh",
+        ),
+        Refusal::NoTableFor(p) => Error::flag(
+            "--table",
+            format!("no table for the {p} profile: give --table boundary/{p}.tsv (or --profile to leave it out)"),
+        ),
+    }
+}
+
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let (runs, seed, tuning) = args.run.validate()?;
@@ -174,55 +199,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         None => None,
         Some(list) => Some(
             list.iter()
-                .map(|s| match s.trim().parse::<u32>() {
-                    Ok(n) if (1..=MAX_ARRAY).contains(&n) => Ok(n),
-                    _ => Err(Error::flag(
-                        "--array",
-                        format!("`{s}` is not an array size; allowed whole numbers 1 to {MAX_ARRAY}"),
-                    )),
-                })
+                .map(|s| array_size(s))
                 .collect::<Result<Vec<u32>>>()
                 .and_then(distinct_sizes)?,
         ),
     };
-    // The tables hold the method's defaults only (100 runs, seed 1, the
-    // default tuning): any other choice means a fresh Monte Carlo.
-    let defaults = runs == crate::boundary::TABLE_RUNS
-        && seed == crate::boundary::TABLE_SEED
-        && tuning == crate::mc::point::BiasPsdTuning::default();
-    let mut tables = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
-    if args.mode == JudgeMode::Table && !defaults {
-        return Err(Error::flag(
-            "--mode",
-            "the boundary tables hold 100 runs, seed 1 and the default tuning only; drop --runs, --seed and the PSD options, or use --mode fresh",
-        ));
-    }
-    let sheets = read_sheets(&args.files)?;
+    let given = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
     let names: Vec<&str> = match args.profile {
         ProfileChoice::Car => vec!["car"],
         ProfileChoice::Quadcopter => vec!["quadcopter"],
         ProfileChoice::Both => vec!["car", "quadcopter"],
     };
-    // The embedded tables, for the profiles no --table gave.
-    if defaults && args.mode != JudgeMode::Fresh {
-        for n in &names {
-            if !tables.iter().any(|t| t.spec.profile == *n)
-                && let Some(t) = crate::boundary::embedded::table(n)?
-            {
-                tables.push(t);
-            }
-        }
-    }
-    let coverage: Vec<String> = names
-        .iter()
-        .filter_map(|n| tables.iter().find(|t| t.spec.profile == *n))
-        .map(|t| {
-            let (done, all) = t.coverage();
-            let pct = 100.0 * done as f64 / all as f64;
-            let pct = if done < all { pct.min(99.9) } else { pct };
-            format!("{} {:.1} %", t.spec.profile, pct)
-        })
-        .collect();
+    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning), &names, given)?.map_err(refused)?;
+    let sheets = read_sheets(&args.files)?;
     let scope = if args.no_advice {
         Scope::VerdictsOnly
     } else {
@@ -241,7 +230,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // Long work is announced before it starts (issue 20 §5): a fresh Monte
     // Carlo's points times its runs at the rate measured here, on a few
     // runs of the first sensor.
-    let fresh_only = !(defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh);
+    let fresh_only = !policy.uses_tables();
     let mut judge = MonteCarloJudge::builtin(&names, runs, seed, tuning).expect("built-in profile names");
     // Timed on the judge itself, so its profile is prepared once.
     let expected_secs = match (fresh_only, names.first(), sheets.first()) {
@@ -293,43 +282,16 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             counter.inc_length(counter.position() / 10 + 1);
         }
     }));
-    if args.mode == JudgeMode::Table
-        && let Some(p) = names.iter().find(|p| !tables.iter().any(|t| t.spec.profile == **p))
-    {
-        return Err(Error::flag(
-            "--table",
-            format!("no table for the {p} profile: give --table boundary/{p}.tsv (or --profile to leave it out)"),
-        ));
+    if let Some(r) = policy.refusal(&names) {
+        return Err(refused(r));
     }
-    let use_tables = defaults && !tables.is_empty() && args.mode != JudgeMode::Fresh;
-    let table_names: Vec<String> = if use_tables {
-        names
-            .iter()
-            .filter_map(|n| tables.iter().find(|t| t.spec.profile == *n))
-            .map(|t| {
-                format!(
-                    "{}: {} ({}, {} points)",
-                    t.spec.profile,
-                    t.origin,
-                    t.checksum
-                        .as_ref()
-                        .map_or("not sealed".into(), |c| format!("fnv1a-64 {c}")),
-                    t.spec.grid.len()
-                )
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let table_judge = crate::advisor::TableJudge {
-        tables,
-        fallback: (args.mode == JudgeMode::Auto).then_some(&judge as &dyn crate::advisor::Judge),
-    };
-    let chosen: &dyn crate::advisor::Judge = if use_tables { &table_judge } else { &judge };
+    let method = policy.method_text(&names);
+    let table_names = policy.table_names(&names);
+    let chosen = policy.judge(&judge);
     let mut reports = Vec::new();
     for sheet in &sheets {
         let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-        reports.extend(evaluate_sizes(chosen, sheet, &sizes, scope, &|stage| {
+        reports.extend(evaluate_sizes(chosen.as_judge(), sheet, &sizes, scope, &|stage| {
             bar.set_message(stage.to_string())
         }));
     }
@@ -337,26 +299,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let info = RunInfo {
         runs,
         seed,
-        mode: match args.mode {
-            JudgeMode::Auto => "auto",
-            JudgeMode::Table => "table",
-            JudgeMode::Fresh => "fresh",
-        },
-        method: match (args.mode, use_tables) {
-            (JudgeMode::Fresh, _) => "fresh Monte Carlo".into(),
-            (JudgeMode::Table, _) => format!(
-                "boundary table only (unsure answers marked marginal; advice searched on its interpolated scores; points computed: {})",
-                coverage.join(", ")
-            ),
-            (JudgeMode::Auto, true) => format!(
-                "boundary table, with a fresh Monte Carlo where it is unsure (advice searched on its interpolated scores, a fresh Monte Carlo outside it; points computed: {})",
-                coverage.join(", ")
-            ),
-            (JudgeMode::Auto, false) if !defaults => {
-                "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)".into()
-            }
-            (JudgeMode::Auto, false) => "fresh Monte Carlo (no boundary table for these profiles)".into(),
-        },
+        mode: Source::from(args.mode).name(),
+        method,
         profiles: names.iter().map(|n| n.to_string()).collect(),
         tuning,
         scope,

@@ -4,7 +4,7 @@
 use clap::Args;
 
 use crate::error::{Error, Result};
-use crate::mc::point::{BiasPsdTuning, Level, TuningRule};
+use crate::mc::point::{BiasPsdTuning, Level, MAX_ARRAY, TuningRule};
 use crate::units::{Dimension, parse_quantity, split_number};
 
 /// Most runs one point may ask for.
@@ -122,4 +122,15 @@ pub fn level(flag: &str, v: &str) -> Result<Level> {
             format!("`{v}` is not a level; allowed: tactical, low, medium, high, very-high, extreme"),
         )
     })
+}
+
+/// An `--array` size: a whole number from 1 to [`MAX_ARRAY`].
+pub fn array_size(s: &str) -> Result<u32> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if (1..=MAX_ARRAY).contains(&n) => Ok(n),
+        _ => Err(Error::flag(
+            "--array",
+            format!("`{s}` is not an array size; allowed whole numbers 1 to {MAX_ARRAY}"),
+        )),
+    }
 }

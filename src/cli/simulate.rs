@@ -172,19 +172,7 @@ impl SimulateArgs {
                 quantity(flag, &Some(text.to_string()), dim, example)
             }
         };
-        let array: u32 = match self.array.trim().parse() {
-            Ok(n) if (1..=crate::advisor::datasheet::MAX_ARRAY).contains(&n) => n,
-            _ => {
-                return Err(Error::flag(
-                    "--array",
-                    format!(
-                        "`{}` is not an array size; allowed whole numbers 1 to {}",
-                        self.array,
-                        crate::advisor::datasheet::MAX_ARRAY
-                    ),
-                ));
-            }
-        };
+        let array = crate::cli::options::array_size(&self.array)?;
         let typed = ErrorSds {
             accel_bias: per_axis("--accel-bias", &self.accel_bias, Dimension::Acceleration, "1 mg")?,
             gyro_bias: per_axis("--gyro-bias", &self.gyro_bias, Dimension::AngularRate, "10 deg/h")?,

@@ -117,6 +117,12 @@ pub struct GyroHigherOrder {
     pub g_sensitivity: f64,
 }
 
+/// The largest array of sensors a check averages or searches
+/// (interface.md: an array size is 1 to 1024; `array_needed` is null if
+/// none up to it passes). An engineering bound: at 1024 the SDs shrink by
+/// 32x, past any array built of MEMS parts.
+pub const MAX_ARRAY: u32 = 1024;
+
 /// The SDs of one point, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorSds {

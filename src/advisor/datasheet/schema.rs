@@ -5,9 +5,8 @@
 
 use crate::mc::parameter::Parameter;
 
-/// Largest array a datasheet may declare (interface.md: the array search
-/// stops there too, [`crate::advisor::search`]).
-pub const MAX_ARRAY: u32 = 1024;
+/// Largest array a datasheet may declare: the method's.
+pub use crate::mc::point::MAX_ARRAY;
 
 /// The keys of each section: (key, required).
 pub(super) const TOP: [(&str, bool); 9] = [

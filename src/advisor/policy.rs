@@ -1,0 +1,186 @@
+//! The judge policy: where a check's verdicts come from. The boundary
+//! tables hold the method's defaults only (100 runs, seed 1, the default
+//! tuning: `boundary/README.md`), so any other choice means a fresh Monte
+//! Carlo; `--mode auto` answers from the tables with a fresh Monte Carlo
+//! where they are unsure, `table` from the tables alone, `fresh` from a
+//! fresh Monte Carlo always (interface.md, `check --mode`).
+
+use super::judge::{Judge, TableJudge};
+use crate::boundary::lookup::Table;
+use crate::error::Result;
+use crate::mc::point::BiasPsdTuning;
+
+/// Where verdicts come from, as asked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// The tables, with a fresh Monte Carlo where they cannot decide.
+    Auto,
+    /// The tables only.
+    Table,
+    /// A fresh Monte Carlo for every point.
+    Fresh,
+}
+
+impl Source {
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Auto => "auto",
+            Source::Table => "table",
+            Source::Fresh => "fresh",
+        }
+    }
+}
+
+/// Why a policy cannot be followed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Refusal {
+    /// Tables only, but with other runs, seed or tuning than theirs.
+    TablesHoldDefaultsOnly,
+    /// Tables only, and none for this profile.
+    NoTableFor(String),
+}
+
+/// The policy of one check: the source asked, whether the run options are
+/// the tables' own, and the tables (given, then the embedded ones for the
+/// profiles none was given for).
+pub struct Policy {
+    pub source: Source,
+    /// Runs, seed and tuning are the tables' (only then do they answer).
+    pub defaults: bool,
+    pub tables: Vec<Table>,
+}
+
+impl Policy {
+    /// The policy for `profiles` with the tables `given` (`--table`).
+    /// Tables only with other options than the tables' is refused here;
+    /// a profile without a table, by [`Policy::refusal`] once the
+    /// datasheets are read (their problems come first).
+    pub fn new(
+        source: Source,
+        (runs, seed, tuning): (usize, u64, &BiasPsdTuning),
+        profiles: &[&str],
+        given: Vec<Table>,
+    ) -> Result<std::result::Result<Policy, Refusal>> {
+        let defaults = runs == crate::boundary::TABLE_RUNS
+            && seed == crate::boundary::TABLE_SEED
+            && *tuning == BiasPsdTuning::default();
+        if source == Source::Table && !defaults {
+            return Ok(Err(Refusal::TablesHoldDefaultsOnly));
+        }
+        let mut tables = given;
+        if defaults && source != Source::Fresh {
+            for n in profiles {
+                if !tables.iter().any(|t| t.spec.profile == *n)
+                    && let Some(t) = crate::boundary::embedded::table(n)?
+                {
+                    tables.push(t);
+                }
+            }
+        }
+        Ok(Ok(Policy {
+            source,
+            defaults,
+            tables,
+        }))
+    }
+
+    /// A profile the tables-only policy has no table for.
+    pub fn refusal(&self, profiles: &[&str]) -> Option<Refusal> {
+        if self.source != Source::Table {
+            return None;
+        }
+        profiles
+            .iter()
+            .find(|p| !self.tables.iter().any(|t| t.spec.profile == **p))
+            .map(|p| Refusal::NoTableFor(p.to_string()))
+    }
+
+    /// Whether the tables answer (else every verdict is a fresh Monte
+    /// Carlo).
+    pub fn uses_tables(&self) -> bool {
+        self.defaults && !self.tables.is_empty() && self.source != Source::Fresh
+    }
+
+    fn tables_for<'a>(&'a self, profiles: &'a [&str]) -> impl Iterator<Item = &'a Table> {
+        profiles
+            .iter()
+            .filter_map(|n| self.tables.iter().find(|t| t.spec.profile == *n))
+    }
+
+    /// Where the verdicts come from, in words (the reports' first line).
+    pub fn method_text(&self, profiles: &[&str]) -> String {
+        let coverage: Vec<String> = self
+            .tables_for(profiles)
+            .map(|t| {
+                let (done, all) = t.coverage();
+                let pct = 100.0 * done as f64 / all as f64;
+                let pct = if done < all { pct.min(99.9) } else { pct };
+                format!("{} {:.1} %", t.spec.profile, pct)
+            })
+            .collect();
+        match (self.source, self.uses_tables()) {
+            (Source::Fresh, _) => "fresh Monte Carlo".into(),
+            (Source::Table, _) => format!(
+                "boundary table only (unsure answers marked marginal; advice searched on its interpolated scores; points computed: {})",
+                coverage.join(", ")
+            ),
+            (Source::Auto, true) => format!(
+                "boundary table, with a fresh Monte Carlo where it is unsure (advice searched on its interpolated scores, a fresh Monte Carlo outside it; points computed: {})",
+                coverage.join(", ")
+            ),
+            (Source::Auto, false) if !self.defaults => {
+                "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)".into()
+            }
+            (Source::Auto, false) => "fresh Monte Carlo (no boundary table for these profiles)".into(),
+        }
+    }
+
+    /// The tables that answer, each by where it came from, its checksum
+    /// and size (empty where none does).
+    pub fn table_names(&self, profiles: &[&str]) -> Vec<String> {
+        if !self.uses_tables() {
+            return Vec::new();
+        }
+        self.tables_for(profiles)
+            .map(|t| {
+                format!(
+                    "{}: {} ({}, {} points)",
+                    t.spec.profile,
+                    t.origin,
+                    t.checksum
+                        .as_ref()
+                        .map_or("not sealed".into(), |c| format!("fnv1a-64 {c}")),
+                    t.spec.grid.len()
+                )
+            })
+            .collect()
+    }
+
+    /// The judge the policy names: the tables (with `fresh` as their
+    /// fallback in auto mode), or `fresh` itself.
+    pub fn judge(self, fresh: &dyn Judge) -> Chosen<'_> {
+        if self.uses_tables() {
+            Chosen::Tables(TableJudge {
+                tables: self.tables,
+                fallback: (self.source == Source::Auto).then_some(fresh),
+            })
+        } else {
+            Chosen::Fresh(fresh)
+        }
+    }
+}
+
+/// The judge a policy chose.
+pub enum Chosen<'a> {
+    Tables(TableJudge<'a>),
+    Fresh(&'a dyn Judge),
+}
+
+impl Chosen<'_> {
+    pub fn as_judge(&self) -> &dyn Judge {
+        match self {
+            Chosen::Tables(t) => t,
+            Chosen::Fresh(f) => *f,
+        }
+    }
+}
