@@ -5,7 +5,7 @@ use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::search::{
     Advice, CALIBRATABLE, PLAN_SCORE, Parameter, PlanStep, Verdicts, advise, checked_array_needed, combined_plan,
-    passes_all, plan_point, verdicts_pass, worst_score,
+    passes_all, plan_point, worst_score,
 };
 use crate::mc::point::ErrorSds;
 
@@ -30,9 +30,13 @@ pub struct TypicalOutcome {
     /// (SI), or, where a retuning passes at typical values, "without that
     /// retuning, pass only if".
     pub pass_only_if: Option<Vec<(Missing, f64)>>,
+    /// How the "pass only if" figures were confirmed at other seeds.
+    pub pass_only_if_confirmation: Option<super::remedy::Confirmation>,
     /// The smallest array that passes every profile with the missing
-    /// figures at their typical values (set by [`evaluate_sizes`]).
+    /// figures at their typical values (set by [`evaluate_sizes`]), and
+    /// how it was confirmed.
     pub array_needed: Option<u32>,
+    pub array_confirmation: Option<super::remedy::Confirmation>,
     /// Where it fails at typical values: the combined pre-calibration plan
     /// that passes there (as [`SensorReport::plan`], with its worst score
     /// and confirmation), so a designer who cannot measure the figures
@@ -98,8 +102,10 @@ pub struct SensorReport {
     pub results: Vec<(String, Judgement)>,
     pub advice: Vec<Advice>,
     /// The smallest array of this sensor that passes every profile (the
-    /// same for every size asked; see [`evaluate_sizes`]).
+    /// same for every size asked; see [`evaluate_sizes`]), and how it was
+    /// confirmed at other seeds.
     pub array_needed: Option<u32>,
+    pub array_confirmation: Option<super::remedy::Confirmation>,
     /// For a failing sensor no single calibratable parameter rescues: the
     /// combined pre-calibration plan (None when noise alone fails it, or
     /// when calibrating one parameter suffices).
@@ -175,12 +181,20 @@ pub fn evaluate_sizes(
         .typical_sds()
         .map(|typical| checked_array_needed(judge, &judge.profiles(), &typical, &[]));
     for r in &mut reports {
-        r.array_needed = needed;
+        (r.array_needed, r.array_confirmation) = split(needed.clone());
         if let Some(t) = &mut r.typical {
-            t.array_needed = typical_needed.flatten();
+            (t.array_needed, t.array_confirmation) = split(typical_needed.clone().flatten());
         }
     }
     reports
+}
+
+/// A confirmed size as its two fields.
+fn split(found: Option<(u32, super::remedy::Confirmation)>) -> (Option<u32>, Option<super::remedy::Confirmation>) {
+    match found {
+        Some((n, c)) => (Some(n), Some(c)),
+        None => (None, None),
+    }
 }
 
 /// The verdict with the missing figures at their typical values, and
@@ -246,19 +260,29 @@ fn typical_outcome(
         // Confirmed at other seeds, stepped back towards the favourable
         // figures until it holds.
         let step = |t: f64| (t > 0.0).then_some((t - 1.0 / 32.0).max(0.0));
-        let lo = super::search::hold(judge, &profiles, lo, &|t| sheet.sds_with_missing(t).array(n), &step)
-            .map_or(0.0, |(t, _)| t);
-        sheet
+        let held = super::search::hold(judge, &profiles, lo, &|t| sheet.sds_with_missing(t).array(n), &step);
+        let (lo, confirmation) = match held {
+            Ok((t, c)) => (t, Some(c)),
+            Err(last) => (0.0, last),
+        };
+        let edges = sheet
             .missing
             .iter()
             .filter(|m| m.typical != m.favourable)
             .map(|m| (*m, sheet.missing_at(m, lo)))
-            .collect()
+            .collect();
+        (edges, confirmation)
     });
+    let (pass_only_if, pass_only_if_confirmation) = match pass_only_if {
+        Some((e, c)) => (Some(e), c),
+        None => (None, None),
+    };
     Some(TypicalOutcome {
         results,
         pass_only_if,
+        pass_only_if_confirmation,
         array_needed: None,
+        array_confirmation: None,
         plan: None,
         plan_score: None,
         plan_confirmation: None,
@@ -290,6 +314,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             results,
             advice: Vec::new(),
             array_needed: None,
+            array_confirmation: None,
             plan: None,
             plan_score: None,
             plan_confirmation: None,
@@ -350,6 +375,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         results,
         advice,
         array_needed: None,
+        array_confirmation: None,
         plan,
         plan_score,
         plan_confirmation,
@@ -428,26 +454,24 @@ fn plan_remedy(judge: &dyn Judge, profiles: &[String], binding: &[String], sds: 
     let judge = monte_carlo_or(judge);
     // Searched on the failing profiles; its margin checked on every one
     // (and the plan searched again on all if one misses it), as the
-    // limits.
-    let mut plan = combined_plan(judge, binding, sds);
-    let mut score = plan.as_ref().map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
-    if binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
-        plan = combined_plan(judge, profiles, sds);
-        score = plan.as_ref().map(|p| worst_score(judge, profiles, &plan_point(sds, p)));
-    }
-    // The plan's point as the report judges it: a plan steered by a
-    // table's best guesses that the verdicts do not pass is searched
-    // again on them.
-    if plan
-        .as_ref()
-        .is_some_and(|p| !verdicts_pass(judge, profiles, &plan_point(sds, p)))
-    {
-        let on_verdicts = Verdicts(judge);
-        plan = combined_plan(&on_verdicts, profiles, sds);
-        score = plan
-            .as_ref()
-            .map(|p| worst_score(&on_verdicts, profiles, &plan_point(sds, p)));
-    }
+    // limits. The plan's point as the report judges it: a plan steered by
+    // a table's best guesses that the verdicts do not pass is searched
+    // again on them, on every profile.
+    let search = |j: &dyn Judge, again: bool| {
+        let on = if again { profiles } else { binding };
+        let mut plan = combined_plan(j, on, sds);
+        let mut score = plan.as_ref().map(|p| worst_score(j, profiles, &plan_point(sds, p)));
+        if !again && binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
+            plan = combined_plan(j, profiles, sds);
+            score = plan.as_ref().map(|p| worst_score(j, profiles, &plan_point(sds, p)));
+        }
+        plan.map(|p| (p, score))
+    };
+    let found = super::remedy::checked(judge, profiles, &search, &|(p, _)| plan_point(sds, p), false);
+    let (mut plan, mut score) = match found {
+        Some((p, s)) => (Some(p), s),
+        None => (None, None),
+    };
     // Confirmed at other seeds: every reduction asked for deepened a
     // resolution step at a time until the plan holds there.
     let mut confirmation = None;

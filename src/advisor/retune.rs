@@ -1,6 +1,6 @@
 //! The remedy that costs no hardware: the filter retuned as for a worse
-//! sensor (method.md §5 "Retuning"), and the confirmation of any remedy at
-//! seeds it was not searched on (method.md §5 "Confirmation").
+//! sensor (method.md §5 "Retuning"), confirmed as every remedy is
+//! ([`super::remedy`]).
 //!
 //! The designer's rule tunes the bias states from the sensor's own SDs.
 //! Where higher-order errors dominate, a filter told of small biases can
@@ -14,143 +14,9 @@
 use nalgebra::Vector3;
 
 use super::judge::{BiasKnowledge, Judge, Judgement};
+pub use super::remedy::{CONFIRM_SEEDS, Confirmation, MARGIN_SPREADS, confirm, confirm_seeds};
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
 use crate::sim::earth::{DEG_TO_RAD, G_0};
-
-/// How many seeds besides the report's a remedy is confirmed at.
-/// Four (method.md §5 "Confirmation"): the score is heavy-tailed across
-/// seeds, since one run that all but diverges can lift a point from 1.8 to
-/// 4. With two confirmation seeds, 40 of 193 remedies for the shipped
-/// datasheets failed at seed 4 or 5 (the BMA180 + L3G4200D's gyro-bias
-/// limit: 1.75-2.02 at seeds 1-4, 3.97 at seed 5).
-pub const CONFIRM_SEEDS: u64 = 4;
-
-/// The margin a confirmed remedy keeps for another seed, in seed-to-seed
-/// spreads of ln(score): three (a Gaussian next seed fails it with
-/// probability 0.13 %). With two, 1 of 187 remedies for the shipped
-/// datasheets failed at the two seeds after the confirmation's (the
-/// Xsens MTi-G x64 gyro-bias margin: 2.03), as the 2.3 % a two-spread
-/// margin leaves per seed would have it.
-pub const MARGIN_SPREADS: f64 = 3.0;
-
-/// The seeds a remedy found at `seed` is confirmed at: the next
-/// [`CONFIRM_SEEDS`] (their run streams are independent of `seed`'s,
-/// method.md §2 "Reproducibility").
-pub fn confirm_seeds(seed: u64) -> Vec<u64> {
-    (1..=CONFIRM_SEEDS).map(|k| seed.wrapping_add(k)).collect()
-}
-
-/// How a remedy was confirmed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Confirmation {
-    /// Passed on every profile at each of `seeds` (besides the report's),
-    /// no run diverged; `worst` is the largest score seen.
-    Confirmed { seeds: Vec<u64>, worst: f64, runs: usize },
-    /// Failed at `seed` on `profile` with `score` (diverged runs included).
-    Failed {
-        seed: u64,
-        profile: String,
-        score: f64,
-        diverged_runs: usize,
-    },
-    /// Passed at every seed, but without the margin another seed needs on
-    /// `profile`: the scores' geometric mean, and it times
-    /// [`MARGIN_SPREADS`] seed-to-seed spreads (`predicted`, above 2).
-    NoMargin {
-        profile: String,
-        geometric_mean: f64,
-        predicted: f64,
-    },
-    /// Not confirmed: no Monte Carlo to do it with (`--mode table`).
-    Unconfirmed,
-}
-
-impl Confirmation {
-    pub fn holds(&self) -> bool {
-        matches!(self, Confirmation::Confirmed { .. })
-    }
-
-    /// In words, for reports.
-    pub fn text(&self) -> String {
-        match self {
-            Confirmation::Confirmed { seeds, worst, runs } => format!(
-                "confirmed at seeds {} ({} more runs per profile, none diverged; worst score {:.2})",
-                seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
-                runs,
-                worst
-            ),
-            Confirmation::Failed {
-                seed,
-                profile,
-                score,
-                diverged_runs,
-            } => format!("fails at seed {seed} on {profile} (score {score:.2}, {diverged_runs} runs diverged)"),
-            Confirmation::NoMargin {
-                profile,
-                geometric_mean,
-                predicted,
-            } => format!(
-                "passes every seed on {profile} (geometric mean {geometric_mean:.2}) but another seed may fail it (three spreads up: {predicted:.2})"
-            ),
-            Confirmation::Unconfirmed => {
-                "unconfirmed (the table cannot simulate other seeds; use --mode auto or fresh)".into()
-            }
-        }
-    }
-}
-
-/// Confirm that `sds`, with the filter tuned by `tuning` (None: the
-/// judge's own), passes every profile at the report's seed and the seeds
-/// of [`confirm_seeds`], with a margin for another seed.
-pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: Option<&BiasPsdTuning>) -> Confirmation {
-    let Some(mc) = judge.fresh() else {
-        return Confirmation::Unconfirmed;
-    };
-    let tuning = tuning.copied().unwrap_or(mc.tuning);
-    let seeds = confirm_seeds(mc.seed);
-    let mut worst: f64 = 0.0;
-    for p in profiles {
-        // The report's seed and the confirmation seeds: ln(score) each.
-        let mut logs = Vec::with_capacity(seeds.len() + 1);
-        let mut rel_se: f64 = 0.0;
-        for &seed in std::iter::once(&mc.seed).chain(&seeds) {
-            let (j, _) = mc.judge_with(p, sds, &tuning, seed);
-            if !j.pass {
-                return Confirmation::Failed {
-                    seed,
-                    profile: p.clone(),
-                    score: j.score,
-                    diverged_runs: j.diverged_runs,
-                };
-            }
-            worst = worst.max(j.score);
-            logs.push(j.score.ln());
-            rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
-        }
-        // A margin for the next seed: its ln(score) is predicted as the
-        // mean of these, give or take the seed-to-seed spread (the larger
-        // of their sample SD and the runs' own relative standard error);
-        // MARGIN_SPREADS of it must stay below ln 2 (method.md §5
-        // "Confirmation").
-        let n = logs.len() as f64;
-        let mean = logs.iter().sum::<f64>() / n;
-        let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        let spread = sd.max(rel_se);
-        let predicted = (mean + MARGIN_SPREADS * spread).exp();
-        if predicted > crate::mc::score::THRESHOLD {
-            return Confirmation::NoMargin {
-                profile: p.clone(),
-                geometric_mean: mean.exp(),
-                predicted,
-            };
-        }
-    }
-    Confirmation::Confirmed {
-        seeds,
-        worst,
-        runs: mc.runs * CONFIRM_SEEDS as usize,
-    }
-}
 
 /// A filter retuned as for a worse sensor, and what it does.
 #[derive(Clone, Debug)]

@@ -48,8 +48,8 @@ impl Parameter {
     }
 }
 
-/// Resolution of the limits: bisection stops when hi/lo <= this.
-pub const RESOLUTION: f64 = 1.1;
+pub use super::remedy::{MAX_TIGHTEN, RESOLUTION, Verdicts, checked, edge_on_verdicts, hold, verdicts_pass};
+
 /// How far down a limit is sought (factor 1e-4 of the current value).
 pub const MIN_FACTOR: f64 = 1e-4;
 /// How far up a margin is sought (factor 1e3).
@@ -59,37 +59,6 @@ pub use crate::mc::point::MAX_ARRAY;
 /// Passes on every profile (a search step's answer)?
 pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
     profiles.iter().all(|p| judge.search(p, sds).pass)
-}
-
-/// Passes on every profile by the judge's verdicts, the answers a report
-/// gives (a fresh Monte Carlo wherever a table is unsure, in `--mode
-/// auto`)?
-pub fn verdicts_pass(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
-    profiles.iter().all(|p| judge.judge(p, sds).pass)
-}
-
-/// A judge whose search steps are its verdicts. A search steered by a
-/// table's best guesses ends on an answer its verdict may not confirm
-/// (near the edge, where the table is unsure); the search is then run
-/// again on this, settled by the same answers a report gives.
-pub struct Verdicts<'a>(pub &'a dyn Judge);
-
-impl Judge for Verdicts<'_> {
-    fn profiles(&self) -> Vec<String> {
-        self.0.profiles()
-    }
-    fn judge(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
-        self.0.judge(profile, sds)
-    }
-    fn search(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
-        self.0.judge(profile, sds)
-    }
-    fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
-        self.0.search_ceiling(profile, sds, param)
-    }
-    fn fresh(&self) -> Option<&super::judge::MonteCarloJudge> {
-        self.0.fresh()
-    }
 }
 
 /// [`limit_factor`], its answer checked by the judge's verdicts: for a
@@ -103,32 +72,39 @@ pub fn checked_limit_factor(
     param: Parameter,
     passes_now: bool,
 ) -> Option<f64> {
-    let k = limit_factor(judge, profiles, sds, param, passes_now);
-    match k {
-        Some(k) if !passes_now && !verdicts_pass(judge, profiles, &param.scaled(sds, k)) => {
-            limit_factor(&Verdicts(judge), profiles, sds, param, passes_now)
-        }
-        k => k,
+    if passes_now {
+        return limit_factor(judge, profiles, sds, param, true);
     }
+    checked(
+        judge,
+        profiles,
+        &|j, _| limit_factor(j, profiles, sds, param, false),
+        &|k| param.scaled(sds, *k),
+        false,
+    )
 }
 
 /// [`array_needed`], its answer checked by the judge's verdicts (a size
 /// they do not pass is searched again on them), then confirmed at other
-/// seeds, grown by [`RESOLUTION`] until it holds ([`hold`]).
+/// seeds, grown by [`RESOLUTION`] until it holds ([`hold`]); the size and
+/// how it was confirmed.
 pub fn checked_array_needed(
     judge: &dyn Judge,
     profiles: &[String],
     sds: &ErrorSds,
     known: &[(u32, bool)],
-) -> Option<u32> {
+) -> Option<(u32, super::remedy::Confirmation)> {
     // On best guesses first; where they find no size, or one the verdicts
     // fail, on the verdicts themselves (the table's best guess can fail
     // every size where the Monte Carlo passes: issue 18, the ICM-20948 at
     // typical values).
-    let n = match array_needed(judge, profiles, sds, known) {
-        Some(n) if verdicts_pass(judge, profiles, &sds.array(n)) => Some(n),
-        _ => array_needed(&Verdicts(judge), profiles, sds, known),
-    }?;
+    let n = checked(
+        judge,
+        profiles,
+        &|j, _| array_needed(j, profiles, sds, known),
+        &|n| sds.array(*n),
+        true,
+    )?;
     let grow = |k: f64| {
         let next = (k * RESOLUTION).ceil().max(k + 1.0);
         (next <= f64::from(MAX_ARRAY)).then_some(next)
@@ -138,7 +114,9 @@ pub fn checked_array_needed(
     let n = edge_on_verdicts(judge, profiles, f64::from(n), &at, 1.0, false)?
         .round()
         .max(1.0);
-    hold(judge, profiles, n, &at, &grow).ok().map(|(k, _)| k.round() as u32)
+    hold(judge, profiles, n, &at, &grow)
+        .ok()
+        .map(|(k, c)| (k.round() as u32, c))
 }
 
 /// Why a margin search stopped short: the multiplier it reached is a
@@ -313,7 +291,7 @@ pub struct Advice {
     pub binding_profile: Option<String>,
     /// How the limit or margin was confirmed at other seeds (None: no
     /// limit to confirm).
-    pub confirmation: Option<super::retune::Confirmation>,
+    pub confirmation: Option<super::remedy::Confirmation>,
 }
 
 /// Which of a higher-order parameter's two errors binds at its limit
@@ -445,85 +423,6 @@ fn scaled_all(sds: &ErrorSds, k: &[f64; NC]) -> ErrorSds {
 /// time).
 pub const PLAN_SCORE: f64 = 1.8;
 
-/// How many resolution steps a remedy is tightened by, at most, until it
-/// holds at the confirmation seeds.
-pub const MAX_TIGHTEN: usize = 12;
-
-/// The edge by the judge's verdicts from `k`, a value a search on best
-/// guesses found (issue 18 §3: the table brackets, the verdicts decide,
-/// so `--mode auto` and `--mode fresh` give the same remedy to the
-/// search's resolution). `up` means a larger `k` is the better remedy (a
-/// limit or margin: the largest value that passes; an array: the smallest,
-/// with `up` false). The values tried are the rungs of a fixed ladder,
-/// [`RESOLUTION`]^i, so that two searches from different starts that see
-/// the same verdicts end on the same rung: from `k`'s rung the search
-/// strides eight rungs (2.14x) until the verdicts turn or `ceiling` is
-/// reached, then bisects the turn to adjacent rungs; None when no rung
-/// passes within 12 strides the other way. With no Monte Carlo behind
-/// the verdicts (`--mode table`), `k` as it is.
-pub fn edge_on_verdicts(
-    judge: &dyn Judge,
-    profiles: &[String],
-    k: f64,
-    at: &dyn Fn(f64) -> ErrorSds,
-    ceiling: f64,
-    up: bool,
-) -> Option<f64> {
-    if judge.fresh().is_none() {
-        return Some(k);
-    }
-    // The edge is searched on a fixed ladder, k = 1.1^i (RESOLUTION), the
-    // same rungs whatever the start: where the verdicts agree, auto and
-    // fresh (which start from different brackets) end on the same rung.
-    let rung = |i: i64| RESOLUTION.powf(i as f64);
-    let beyond = |i: i64| if up { rung(i) > ceiling } else { rung(i) < ceiling };
-    // A rung past the ceiling counts as failing (the ceiling is tried
-    // itself first).
-    let pass = |i: i64| !beyond(i) && verdicts_pass(judge, profiles, &at(rung(i)));
-    let toward: i64 = if up { 1 } else { -1 };
-    // Eight rungs at a stride: a factor of 2.14.
-    const STRIDE: i64 = 8;
-    let i0 = (k.ln() / RESOLUTION.ln()).round() as i64;
-    let (mut good, mut bad) = if pass(i0) {
-        let mut good = i0;
-        loop {
-            let next = good + toward * STRIDE;
-            if beyond(next) {
-                if verdicts_pass(judge, profiles, &at(ceiling)) {
-                    return Some(ceiling);
-                }
-                break (good, next);
-            }
-            if !pass(next) {
-                break (good, next);
-            }
-            good = next;
-        }
-    } else {
-        let mut bad = i0;
-        let mut found = None;
-        for _ in 0..12 {
-            let next = bad - toward * STRIDE;
-            if pass(next) {
-                found = Some(next);
-                break;
-            }
-            bad = next;
-        }
-        (found?, bad)
-    };
-    while (bad - good).abs() > 1 {
-        let mid = (good + bad).div_euclid(2);
-        if pass(mid) {
-            good = mid;
-        } else {
-            bad = mid;
-        }
-    }
-    let good = rung(good);
-    Some(good)
-}
-
 /// The ceiling of a margin searched on the verdicts: [`margin_ceiling`]
 /// without the table's edge where a Monte Carlo answers past it.
 pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
@@ -531,39 +430,6 @@ pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, p
         None => margin_ceiling(judge, profiles, sds, param),
         Some(_) => physical_ceiling(sds, param),
     }
-}
-
-/// A remedy that holds: the first value of `k` (from `k0`, then each
-/// `step`) at which the point `at(k)` passes every profile by the judge's
-/// verdicts and at the confirmation seeds ([`super::retune::confirm`]).
-/// With no Monte Carlo to confirm with (`--mode table`) `k0` comes back
-/// unconfirmed. When no step within [`MAX_TIGHTEN`] holds: the last
-/// confirmation that failed (None if no step passed the verdicts).
-pub fn hold(
-    judge: &dyn Judge,
-    profiles: &[String],
-    k0: f64,
-    at: &dyn Fn(f64) -> ErrorSds,
-    step: &dyn Fn(f64) -> Option<f64>,
-) -> Result<(f64, super::retune::Confirmation), Option<super::retune::Confirmation>> {
-    use super::retune::{Confirmation, confirm};
-    if judge.fresh().is_none() {
-        return Ok((k0, Confirmation::Unconfirmed));
-    }
-    let mut k = k0;
-    let mut last = None;
-    for _ in 0..=MAX_TIGHTEN {
-        let point = at(k);
-        if verdicts_pass(judge, profiles, &point) {
-            let c = confirm(judge, profiles, &point, None);
-            if c.holds() {
-                return Ok((k, c));
-            }
-            last = Some(c);
-        }
-        k = step(k).ok_or(last.clone())?;
-    }
-    Err(last)
 }
 
 /// The worst score over `profiles` at `sds`: infinite as soon as one

@@ -962,7 +962,12 @@ fn a_remedy_steered_by_best_guesses_holds_by_the_verdicts() {
     let checked = checked_limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias, false).unwrap();
     assert!((0.1 / RESOLUTION..=0.1).contains(&checked), "{checked}");
     assert_eq!(array_needed(&j, &profiles, &sheet.sds, &[]), Some(25));
-    assert_eq!(checked_array_needed(&j, &profiles, &sheet.sds, &[]), Some(100));
+    // No Monte Carlo behind these verdicts: the size comes back
+    // unconfirmed, as in `--mode table`.
+    assert_eq!(
+        checked_array_needed(&j, &profiles, &sheet.sds, &[]),
+        Some((100, imucheck::advisor::Confirmation::Unconfirmed))
+    );
 }
 
 #[test]

@@ -244,12 +244,14 @@ pub(super) fn confirmation_line(r: &SensorReport, info: &RunInfo) -> Option<Stri
         .iter()
         .filter_map(|a| a.confirmation.as_ref())
         .chain(r.plan_confirmation.as_ref().filter(|_| r.plan.is_some()))
+        .chain(r.array_confirmation.as_ref())
         .chain(
             r.typical
                 .iter()
                 .filter(|t| t.plan.is_some())
                 .filter_map(|t| t.plan_confirmation.as_ref()),
         )
+        .chain(r.typical.iter().filter_map(|t| t.array_confirmation.as_ref()))
         .collect();
     if all.is_empty() {
         return None;

@@ -1,0 +1,314 @@
+//! The one way a remedy is settled (method.md §5 "Confirmation"): every
+//! remedy the advisor offers (a limit or margin, a combined plan, an array
+//! size, the typical-value edge of "passes only if", a retuning) is
+//! searched on the judge's best guesses (a table's interpolated scores
+//! where it answers: milliseconds a step), [`checked`] on the verdicts a
+//! report gives (searched again on them where its point fails them),
+//! moved to the verdicts' own edge on a fixed ladder where the remedy is a
+//! value along a line ([`edge_on_verdicts`]), then confirmed at seeds it
+//! was not searched on and tightened until it holds ([`hold`], [`confirm`]);
+//! the remedy carries its [`Confirmation`], which the reports print.
+
+use super::judge::Judge;
+use crate::mc::parameter::Parameter;
+use crate::mc::point::{BiasPsdTuning, ErrorSds};
+
+/// Resolution of the limits: bisection stops when hi/lo <= this (10 %,
+/// the study's resolution of its limits), and the ratio of the ladder
+/// [`edge_on_verdicts`] climbs.
+pub const RESOLUTION: f64 = 1.1;
+
+/// How many resolution steps a remedy is tightened by, at most, until it
+/// holds at the confirmation seeds.
+pub const MAX_TIGHTEN: usize = 12;
+
+/// Passes on every profile by the judge's verdicts, the answers a report
+/// gives (a fresh Monte Carlo wherever a table is unsure, in `--mode
+/// auto`)?
+pub fn verdicts_pass(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
+    profiles.iter().all(|p| judge.judge(p, sds).pass)
+}
+
+/// A judge whose search steps are its verdicts. A search steered by a
+/// table's best guesses ends on an answer its verdict may not confirm
+/// (near the edge, where the table is unsure); the search is then run
+/// again on this, settled by the same answers a report gives.
+pub struct Verdicts<'a>(pub &'a dyn Judge);
+
+impl Judge for Verdicts<'_> {
+    fn profiles(&self) -> Vec<String> {
+        self.0.profiles()
+    }
+    fn judge(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
+        self.0.judge(profile, sds)
+    }
+    fn search(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
+        self.0.judge(profile, sds)
+    }
+    fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
+        self.0.search_ceiling(profile, sds, param)
+    }
+    fn fresh(&self) -> Option<&super::judge::MonteCarloJudge> {
+        self.0.fresh()
+    }
+}
+
+/// A remedy's search checked by the verdicts: `search` run on the judge
+/// (its best guesses; second argument false); where its answer's `point`
+/// fails the verdicts, or (with `again_if_none`) it found none, run again
+/// on the verdicts themselves ([`Verdicts`]; second argument true).
+pub fn checked<T>(
+    judge: &dyn Judge,
+    profiles: &[String],
+    search: &dyn Fn(&dyn Judge, bool) -> Option<T>,
+    point: &dyn Fn(&T) -> ErrorSds,
+    again_if_none: bool,
+) -> Option<T> {
+    match search(judge, false) {
+        Some(v) if verdicts_pass(judge, profiles, &point(&v)) => Some(v),
+        None if !again_if_none => None,
+        _ => search(&Verdicts(judge), true),
+    }
+}
+
+/// The edge by the judge's verdicts from `k`, a value a search on best
+/// guesses found (issue 18 §3: the table brackets, the verdicts decide,
+/// so `--mode auto` and `--mode fresh` give the same remedy to the
+/// search's resolution). `up` means a larger `k` is the better remedy (a
+/// limit or margin: the largest value that passes; an array: the smallest,
+/// with `up` false). The values tried are the rungs of a fixed ladder,
+/// [`RESOLUTION`]^i, so that two searches from different starts that see
+/// the same verdicts end on the same rung: from `k`'s rung the search
+/// strides eight rungs (2.14x) until the verdicts turn or `ceiling` is
+/// reached, then bisects the turn to adjacent rungs; None when no rung
+/// passes within 12 strides the other way. With no Monte Carlo behind
+/// the verdicts (`--mode table`), `k` as it is.
+pub fn edge_on_verdicts(
+    judge: &dyn Judge,
+    profiles: &[String],
+    k: f64,
+    at: &dyn Fn(f64) -> ErrorSds,
+    ceiling: f64,
+    up: bool,
+) -> Option<f64> {
+    if judge.fresh().is_none() {
+        return Some(k);
+    }
+    // The edge is searched on a fixed ladder, k = 1.1^i (RESOLUTION), the
+    // same rungs whatever the start: where the verdicts agree, auto and
+    // fresh (which start from different brackets) end on the same rung.
+    let rung = |i: i64| RESOLUTION.powf(i as f64);
+    let beyond = |i: i64| if up { rung(i) > ceiling } else { rung(i) < ceiling };
+    // A rung past the ceiling counts as failing (the ceiling is tried
+    // itself first).
+    let pass = |i: i64| !beyond(i) && verdicts_pass(judge, profiles, &at(rung(i)));
+    let toward: i64 = if up { 1 } else { -1 };
+    // Eight rungs at a stride: a factor of 2.14.
+    const STRIDE: i64 = 8;
+    let i0 = (k.ln() / RESOLUTION.ln()).round() as i64;
+    let (mut good, mut bad) = if pass(i0) {
+        let mut good = i0;
+        loop {
+            let next = good + toward * STRIDE;
+            if beyond(next) {
+                if verdicts_pass(judge, profiles, &at(ceiling)) {
+                    return Some(ceiling);
+                }
+                break (good, next);
+            }
+            if !pass(next) {
+                break (good, next);
+            }
+            good = next;
+        }
+    } else {
+        let mut bad = i0;
+        let mut found = None;
+        for _ in 0..12 {
+            let next = bad - toward * STRIDE;
+            if pass(next) {
+                found = Some(next);
+                break;
+            }
+            bad = next;
+        }
+        (found?, bad)
+    };
+    while (bad - good).abs() > 1 {
+        let mid = (good + bad).div_euclid(2);
+        if pass(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    let good = rung(good);
+    Some(good)
+}
+
+/// A remedy that holds: the first value of `k` (from `k0`, then each
+/// `step`) at which the point `at(k)` passes every profile by the judge's
+/// verdicts and at the confirmation seeds ([`confirm`]).
+/// With no Monte Carlo to confirm with (`--mode table`) `k0` comes back
+/// unconfirmed. When no step within [`MAX_TIGHTEN`] holds: the last
+/// confirmation that failed (None if no step passed the verdicts).
+pub fn hold(
+    judge: &dyn Judge,
+    profiles: &[String],
+    k0: f64,
+    at: &dyn Fn(f64) -> ErrorSds,
+    step: &dyn Fn(f64) -> Option<f64>,
+) -> Result<(f64, Confirmation), Option<Confirmation>> {
+    if judge.fresh().is_none() {
+        return Ok((k0, Confirmation::Unconfirmed));
+    }
+    let mut k = k0;
+    let mut last = None;
+    for _ in 0..=MAX_TIGHTEN {
+        let point = at(k);
+        if verdicts_pass(judge, profiles, &point) {
+            let c = confirm(judge, profiles, &point, None);
+            if c.holds() {
+                return Ok((k, c));
+            }
+            last = Some(c);
+        }
+        k = step(k).ok_or(last.clone())?;
+    }
+    Err(last)
+}
+
+/// How many seeds besides the report's a remedy is confirmed at.
+/// Four (method.md §5 "Confirmation"): the score is heavy-tailed across
+/// seeds, since one run that all but diverges can lift a point from 1.8 to
+/// 4. With two confirmation seeds, 40 of 193 remedies for the shipped
+/// datasheets failed at seed 4 or 5 (the BMA180 + L3G4200D's gyro-bias
+/// limit: 1.75-2.02 at seeds 1-4, 3.97 at seed 5).
+pub const CONFIRM_SEEDS: u64 = 4;
+
+/// The margin a confirmed remedy keeps for another seed, in seed-to-seed
+/// spreads of ln(score): three (a Gaussian next seed fails it with
+/// probability 0.13 %). With two, 1 of 187 remedies for the shipped
+/// datasheets failed at the two seeds after the confirmation's (the
+/// Xsens MTi-G x64 gyro-bias margin: 2.03), as the 2.3 % a two-spread
+/// margin leaves per seed would have it.
+pub const MARGIN_SPREADS: f64 = 3.0;
+
+/// The seeds a remedy found at `seed` is confirmed at: the next
+/// [`CONFIRM_SEEDS`] (their run streams are independent of `seed`'s,
+/// method.md §2 "Reproducibility").
+pub fn confirm_seeds(seed: u64) -> Vec<u64> {
+    (1..=CONFIRM_SEEDS).map(|k| seed.wrapping_add(k)).collect()
+}
+
+/// How a remedy was confirmed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Confirmation {
+    /// Passed on every profile at each of `seeds` (besides the report's),
+    /// no run diverged; `worst` is the largest score seen.
+    Confirmed { seeds: Vec<u64>, worst: f64, runs: usize },
+    /// Failed at `seed` on `profile` with `score` (diverged runs included).
+    Failed {
+        seed: u64,
+        profile: String,
+        score: f64,
+        diverged_runs: usize,
+    },
+    /// Passed at every seed, but without the margin another seed needs on
+    /// `profile`: the scores' geometric mean, and it times
+    /// [`MARGIN_SPREADS`] seed-to-seed spreads (`predicted`, above 2).
+    NoMargin {
+        profile: String,
+        geometric_mean: f64,
+        predicted: f64,
+    },
+    /// Not confirmed: no Monte Carlo to do it with (`--mode table`).
+    Unconfirmed,
+}
+
+impl Confirmation {
+    pub fn holds(&self) -> bool {
+        matches!(self, Confirmation::Confirmed { .. })
+    }
+
+    /// In words, for reports.
+    pub fn text(&self) -> String {
+        match self {
+            Confirmation::Confirmed { seeds, worst, runs } => format!(
+                "confirmed at seeds {} ({} more runs per profile, none diverged; worst score {:.2})",
+                seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
+                runs,
+                worst
+            ),
+            Confirmation::Failed {
+                seed,
+                profile,
+                score,
+                diverged_runs,
+            } => format!("fails at seed {seed} on {profile} (score {score:.2}, {diverged_runs} runs diverged)"),
+            Confirmation::NoMargin {
+                profile,
+                geometric_mean,
+                predicted,
+            } => format!(
+                "passes every seed on {profile} (geometric mean {geometric_mean:.2}) but another seed may fail it (three spreads up: {predicted:.2})"
+            ),
+            Confirmation::Unconfirmed => {
+                "unconfirmed (the table cannot simulate other seeds; use --mode auto or fresh)".into()
+            }
+        }
+    }
+}
+
+/// Confirm that `sds`, with the filter tuned by `tuning` (None: the
+/// judge's own), passes every profile at the report's seed and the seeds
+/// of [`confirm_seeds`], with a margin for another seed.
+pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: Option<&BiasPsdTuning>) -> Confirmation {
+    let Some(mc) = judge.fresh() else {
+        return Confirmation::Unconfirmed;
+    };
+    let tuning = tuning.copied().unwrap_or(mc.tuning);
+    let seeds = confirm_seeds(mc.seed);
+    let mut worst: f64 = 0.0;
+    for p in profiles {
+        // The report's seed and the confirmation seeds: ln(score) each.
+        let mut logs = Vec::with_capacity(seeds.len() + 1);
+        let mut rel_se: f64 = 0.0;
+        for &seed in std::iter::once(&mc.seed).chain(&seeds) {
+            let (j, _) = mc.judge_with(p, sds, &tuning, seed);
+            if !j.pass {
+                return Confirmation::Failed {
+                    seed,
+                    profile: p.clone(),
+                    score: j.score,
+                    diverged_runs: j.diverged_runs,
+                };
+            }
+            worst = worst.max(j.score);
+            logs.push(j.score.ln());
+            rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
+        }
+        // A margin for the next seed: its ln(score) is predicted as the
+        // mean of these, give or take the seed-to-seed spread (the larger
+        // of their sample SD and the runs' own relative standard error);
+        // MARGIN_SPREADS of it must stay below ln 2 (method.md §5
+        // "Confirmation").
+        let n = logs.len() as f64;
+        let mean = logs.iter().sum::<f64>() / n;
+        let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let spread = sd.max(rel_se);
+        let predicted = (mean + MARGIN_SPREADS * spread).exp();
+        if predicted > crate::mc::score::THRESHOLD {
+            return Confirmation::NoMargin {
+                profile: p.clone(),
+                geometric_mean: mean.exp(),
+                predicted,
+            };
+        }
+    }
+    Confirmation::Confirmed {
+        seeds,
+        worst,
+        runs: mc.runs * CONFIRM_SEEDS as usize,
+    }
+}
