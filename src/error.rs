@@ -84,6 +84,7 @@ impl Error {
 }
 
 /// The most characters of the user's input one message quotes.
+/// Engineering choice (interface.md, error messages): one terminal line.
 pub const ECHO_CHARS: usize = 80;
 
 /// A message made safe to print: every character that would not show

@@ -384,6 +384,7 @@ fn fold(unit: &str) -> String {
 }
 
 /// Longest unit accepted (characters): bounds the reader's recursion.
+/// Engineering choice (interface.md, input limits).
 const MAX_UNIT_CHARS: usize = 48;
 
 fn parse_unit(unit: &str) -> Result<Unit, String> {

@@ -12,6 +12,7 @@ use serde::de::DeserializeOwned;
 use crate::error::{Error, Result};
 
 /// Largest YAML input accepted (bytes).
+/// Engineering choice (interface.md, input limits).
 pub const MAX_YAML_BYTES: usize = 1024 * 1024;
 
 /// Read and deserialize a YAML file.

@@ -92,6 +92,7 @@ impl TypicalOutcome {
 /// Bisection steps on the favourable-to-typical span (a consumer gyro's
 /// scale factor spans 0.03 % to 0.5 %, a factor 17: five steps resolve it
 /// to 9 %, the limits' resolution).
+/// method.md §4 "Figures left out" (the limits' resolution).
 const TYPICAL_STEPS: usize = 5;
 
 /// One sensor (or array) judged on every profile asked for.

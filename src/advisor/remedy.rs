@@ -16,10 +16,13 @@ use crate::mc::point::{BiasPsdTuning, ErrorSds};
 /// Resolution of the limits: bisection stops when hi/lo <= this (10 %,
 /// the study's resolution of its limits), and the ratio of the ladder
 /// [`edge_on_verdicts`] climbs.
+/// method.md §4 (the limits' resolution).
 pub const RESOLUTION: f64 = 1.1;
 
 /// How many resolution steps a remedy is tightened by, at most, until it
 /// holds at the confirmation seeds.
+/// Engineering choice: with the steps growing after the fourth, twelve reach a factor of about 100
+/// (method.md §5 "Confirmation").
 pub const MAX_TIGHTEN: usize = 12;
 
 /// Passes on every profile by the judge's verdicts, the answers a report
@@ -103,7 +106,9 @@ pub fn edge_on_verdicts(
     // itself first).
     let pass = |i: i64| !beyond(i) && verdicts_pass(judge, profiles, &at(rung(i)));
     let toward: i64 = if up { 1 } else { -1 };
-    // Eight rungs at a stride: a factor of 2.14.
+    // Eight rungs at a stride: a factor of 2.14. Engineering choice
+    // (method.md §5): from a best guess the verdicts' edge is bracketed
+    // in a stride or two.
     const STRIDE: i64 = 8;
     let i0 = (k.ln() / RESOLUTION.ln()).round() as i64;
     let (mut good, mut bad) = if pass(i0) {
@@ -192,6 +197,7 @@ pub const CONFIRM_SEEDS: u64 = 4;
 /// datasheets failed at the two seeds after the confirmation's (the
 /// Xsens MTi-G x64 gyro-bias margin: 2.03), as the 2.3 % a two-spread
 /// margin leaves per seed would have it.
+/// method.md §5 "Confirmation".
 pub const MARGIN_SPREADS: f64 = 3.0;
 
 /// The seeds a remedy found at `seed` is confirmed at: the next

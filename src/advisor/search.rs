@@ -51,8 +51,11 @@ impl Parameter {
 pub use super::remedy::{MAX_TIGHTEN, RESOLUTION, Verdicts, checked, edge_on_verdicts, hold, verdicts_pass};
 
 /// How far down a limit is sought (factor 1e-4 of the current value).
+/// Engineering choice (interface.md, `limit` null): a sensor 10,000x better in one figure is no
+/// remedy to offer.
 pub const MIN_FACTOR: f64 = 1e-4;
 /// How far up a margin is sought (factor 1e3).
+/// Engineering choice (interface.md, `capped`): a margin beyond 1000x is reported as a lower bound.
 pub const MAX_MARGIN: f64 = 1e3;
 pub use crate::mc::point::MAX_ARRAY;
 
@@ -421,6 +424,7 @@ fn scaled_all(sds: &ErrorSds, k: &[f64; NC]) -> ErrorSds {
 /// plan survives another seed (scores move by a few percent between seeds
 /// at 100 runs; a plan at the edge failed on another seed about half the
 /// time).
+/// method.md §5 "Combined plan".
 pub const PLAN_SCORE: f64 = 1.8;
 
 /// The ceiling of a margin searched on the verdicts: [`margin_ceiling`]

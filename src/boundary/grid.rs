@@ -51,11 +51,14 @@ fn geometric(a: f64, r: f64, ks: std::ops::RangeInclusive<i32>) -> Vec<f64> {
 pub const LADDER_RATIO: f64 = 1.1;
 
 /// The most values one axis of a grid may hold.
+/// Engineering choice (boundary/README.md, a grid of one's own): about six times the shipped
+/// grid's longest axis (11 values).
 pub const MAX_AXIS_VALUES: usize = 64;
 
 /// The most points a grid may hold: about 4x the shipped grid (a build at
 /// the shipped speed takes days), and few enough that a table over it is
 /// held in memory in well under 100 MB.
+/// Engineering choice (boundary/README.md).
 pub const MAX_GRID_POINTS: usize = 500_000;
 
 impl Grid {
@@ -69,8 +72,8 @@ impl Grid {
     /// - gyro bias: the study's 9 log-spaced values 10 deg/h - 20 deg/s
     ///   (ratio 7200^(1/8)), and 0.1 and 1 deg/h below (11);
     /// - accel noise: the study's 100-500 ug/rtHz in 5 linear steps (a
-    ///   lower noise, as the quieter parts and most arrays have, is outside:
-    ///   see the lookup);
+    ///   lower noise, as the quieter parts and most arrays have, is read
+    ///   at the least with its measured spread: see the lookup);
     /// - gyro noise: the study's 5 log-spaced values 0.01-1.8 deg/rth
     ///   (ratio 180^(1/4)) and one more step up, 6.6 deg/rth (6);
     /// - the study's five higher-order levels of each sensor and one

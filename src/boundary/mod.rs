@@ -18,6 +18,7 @@ pub use table::{Row, TableSpec};
 
 /// The table's Monte Carlo: the method's default runs, seed and tuning
 /// (a table answers only for these).
+/// The method's defaults (method.md §2, boundary/README.md).
 pub const TABLE_RUNS: usize = 100;
 pub const TABLE_SEED: u64 = 1;
 

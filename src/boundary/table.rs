@@ -308,10 +308,10 @@ impl Row {
     }
 }
 
-/// A table file read back: its header lines, shard, rows in file order.
+/// A table file read back (its header checked against the spec's): its
+/// shard, rows in file order.
 #[derive(Clone, Debug)]
 pub struct TableFile {
-    pub header: Vec<String>,
     pub shard: Option<(usize, usize)>,
     pub rows: Vec<Row>,
     /// Whether the refinement section has begun (its note and columns).
@@ -406,6 +406,7 @@ pub fn parse_shard(s: &str) -> Option<(usize, usize)> {
 
 /// The largest table file read: the shipped ones are 7 MB; a grid of
 /// one's own may be larger, up to this.
+/// Engineering choice (interface.md, input limits): over 100x the shipped tables (8 MB).
 pub const MAX_TABLE_BYTES: u64 = 1 << 30;
 
 /// Read a table file against the spec it must have been made with, in
@@ -621,7 +622,6 @@ fn parse_lines(text: &str, path: &Path, spec: &TableSpec, depth: Depth) -> Resul
         unsealed = true;
     }
     Ok(TableFile {
-        header,
         shard,
         rows,
         refining: refine_stage == 2,

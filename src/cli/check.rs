@@ -79,6 +79,8 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
 }
 
 /// Runs timed to estimate a long fresh Monte Carlo before it starts.
+/// Engineering choice: a rough rate in a fraction of a second, for an estimate announced only
+/// above a minute (interface.md, "long work").
 const PROBE_RUNS: usize = 4;
 
 /// A duration for people: seconds, minutes or hours.
@@ -149,6 +151,7 @@ fn read_sheets(files: &[PathBuf]) -> Result<Vec<Datasheet>> {
 
 /// The most array sizes one check compares: each is a whole evaluation
 /// (verdicts and advice) per file.
+/// Engineering choice (interface.md, `--array`).
 pub const MAX_SIZES: usize = 32;
 
 /// `--array` sizes without repeats, in the order given; more than

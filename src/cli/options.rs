@@ -8,6 +8,7 @@ use crate::mc::point::{BiasPsdTuning, Level, MAX_ARRAY, TuningRule};
 use crate::units::{Dimension, parse_quantity, split_number};
 
 /// Most runs one point may ask for.
+/// Engineering choice (interface.md, `--runs`): 1000x the method's 100.
 pub const MAX_RUNS: usize = 100_000;
 
 pub fn quantity(flag: &str, v: &Option<String>, dim: Dimension, example: &str) -> Result<f64> {

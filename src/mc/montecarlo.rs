@@ -299,6 +299,7 @@ pub struct PointResult {
 }
 
 /// How many runs' individual errors a result keeps for plotting.
+/// Engineering choice (interface.md, `simulate --format json` `sample_runs`).
 pub const SAMPLE_RUNS: usize = 5;
 
 /// Run and score one point.

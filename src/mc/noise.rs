@@ -20,8 +20,11 @@
 use std::sync::OnceLock;
 
 /// Normals drawn per IMU epoch: accelerometer x, y, z, gyro x, y, z.
+/// method.md §2 "Reproducibility" (the draw order).
 pub const PER_EPOCH: usize = 6;
 /// IMU epochs drawn per refill of the buffer.
+/// method.md §2 "Reproducibility": the block size is part of the pinned stream (an engineering
+/// choice: a refill's cost spread over 64 epochs).
 pub const BLOCK: usize = 64;
 
 /// SplitMix64 (Steele, Lea & Flood 2014): the output step.
@@ -32,6 +35,7 @@ pub fn splitmix64_mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// method.md §2 "Reproducibility" (the 64-bit golden ratio of SplitMix64, Steele et al. 2014).
 const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
 
 /// The Xoshiro256++ state that `rand_xoshiro`'s `seed_from_u64(key)` makes:
@@ -54,11 +58,13 @@ struct Tables {
 }
 
 /// Layers of the ziggurat: the low 10 bits of a draw pick one.
+/// Marsaglia & Tsang, "The ziggurat method", J. Stat. Softw. 5(8), 2000 (method.md §2).
 const LAYERS: usize = 1024;
 const LAYER_MASK: u64 = LAYERS as u64 - 1;
 /// Right edge of the last layer for 1024 layers, and the common area of
 /// each layer, V = R f(R) + the tail beyond R (Marsaglia & Tsang 2000,
 /// section 2; R solved so the recurrence closes at f(0) = 1, tested).
+/// Marsaglia & Tsang (2000), the 1024-layer table's r and v (method.md §2).
 const R: f64 = 4.038_849_846_109_505;
 const V: f64 = 0.001_226_324_646_353_085_2;
 
@@ -108,6 +114,7 @@ struct Buffer<const L: usize> {
 }
 
 /// Mixed into a lane's key for its repair stream.
+/// method.md §2 "Reproducibility" (the bytes spell "repair").
 const REPAIR_STREAM: u64 = 0x7265_7061_6972;
 
 impl<const L: usize> NormalLanes<L> {

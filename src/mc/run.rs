@@ -177,6 +177,7 @@ pub fn check_covariance(p: &Mat15) -> Result<(), String> {
 
 /// Beyond these the navigation equations are meaningless: a solution
 /// 100,000 km from the Earth's centre or moving at 1,000 km/s has blown up.
+/// Engineering choice (method.md §2, a blow-up is a result).
 const MAX_RANGE_M: f64 = 1e8;
 const MAX_SPEED_MPS: f64 = 1e6;
 

@@ -28,6 +28,7 @@ pub fn state_words(name: &str) -> String {
 }
 
 /// The pass threshold on RMSE / sigma.
+/// method.md §3 (the study's criterion).
 pub const THRESHOLD: f64 = 2.0;
 /// The largest fraction of epochs allowed above the threshold.
 pub const MAX_EXCEED: f64 = 0.05;
@@ -101,6 +102,7 @@ pub fn is_marginal(score: f64, spread: Option<f64>, diverged_runs: usize) -> boo
 }
 
 /// Groups of the delete-a-group jackknife behind [`score_spread`].
+/// method.md §3 "Spread" (checked against 12 seeds in tests/it/montecarlo.rs).
 pub const JACKKNIFE_GROUPS: usize = 10;
 
 /// The standard error of the point's score over runs, by a delete-a-group
@@ -175,6 +177,8 @@ pub fn score_spread(
 
 /// States scoring at least the worst divided by this are recomputed by
 /// [`score_spread`].
+/// Engineering choice (method.md §3 "Spread"): a state scoring less than 2/3 of the worst cannot
+/// become the worst within the spread.
 pub const SPREAD_STATES: f64 = 1.5;
 
 #[cfg(test)]

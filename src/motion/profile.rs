@@ -71,6 +71,7 @@ const LIMITS: [(f64, f64, &str, &str); 9] = [
 ];
 
 /// Largest file read as a profile (a 1 h profile at 100 Hz is ~40 MB).
+/// Engineering choice (interface.md, input limits).
 const MAX_PROFILE_BYTES: u64 = 256 * 1024 * 1024;
 
 impl Profile {

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 pub const R_0: f64 = 6_378_137.0;
 /// WGS-84 eccentricity e. Groves (2.2).
 pub const ECCENTRICITY: f64 = 0.081_819_190_842_5;
-/// e^2, computed as the reference code does (`e^2`).
+/// e^2, computed as the reference code does (`e^2`), Groves (2.2).
 pub const E2: f64 = ECCENTRICITY * ECCENTRICITY;
 /// WGS-84 Earth gravitational constant mu (m^3/s^2). Groves (2.140).
 pub const MU: f64 = 3.986_004_418e14;
@@ -20,13 +20,14 @@ pub const OMEGA_IE: f64 = 7.292_115e-5;
 /// Speed of light in vacuum (m/s), for the Sagnac correction. Groves (8.36).
 pub const C_LIGHT: f64 = 299_792_458.0;
 /// Standard gravity (m/s^2): the `g` in micro-g and deg/h/g.
+/// The standard value (CGPM 1901), as Groves' reference code.
 pub const G_0: f64 = 9.806_65;
 
 /// Groves' truncated degree-to-radian constant, used by `Read_profile`,
 /// `Write_profile` and the demos (groves-model.md §1). Profile I/O uses it
 /// both ways so files round-trip and match the oracle.
 pub const DEG_TO_RAD_GROVES: f64 = 0.017_453_292_52;
-/// Exact pi/180, as MATLAB's `degtorad`.
+/// Exact pi/180, as MATLAB's `degtorad` in Groves' reference code.
 pub const DEG_TO_RAD: f64 = std::f64::consts::PI / 180.0;
 
 /// Earth-rotation vector omega_ie^e = [0, 0, omega_ie].

@@ -49,6 +49,7 @@ pub struct QuantResiduals {
 /// 2^52 rounding trick (exact for |x| < 2^52), then half up.
 #[inline]
 pub fn matlab_round(x: f64) -> f64 {
+    /// IEEE 754 binary64: 2^52 is where the spacing of doubles reaches 1.
     const TWO_52: f64 = 4_503_599_627_370_496.0;
     let a = x.abs();
     if a.is_nan() || a >= TWO_52 {

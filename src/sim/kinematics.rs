@@ -41,6 +41,8 @@ pub fn rotation_coefficients(m2: f64) -> (f64, f64, f64) {
 }
 
 /// Below this m^2 (m = 0.02 rad) [`rotation_coefficients`] uses the series.
+/// Engineering choice: below it the closed form loses digits to cancellation, the series'
+/// truncation error is below a double's; the oracle tests (tests/oracle) hold at 1e-8 m.
 pub const SERIES_LIMIT: f64 = 4e-4;
 
 /// The series branch of [`rotation_coefficients`].

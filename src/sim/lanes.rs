@@ -257,6 +257,7 @@ pub fn nav_equations_lanes<const L: usize>(tau_i: f64, nav: &mut NavLanes<L>, f:
     let (ce0, se0) = (ce[(0, 0)], ce[(0, 1)]);
     let half_alpha = 0.5 * alpha_ie;
     let half_tau = 0.5 * tau_i;
+    /// Groves (2.142).
     const K_J2: f64 = 1.5 * J_2 * (R_0 * R_0);
     const W2: f64 = OMEGA_IE * OMEGA_IE;
     const TWO_OMEGA: f64 = 2.0 * OMEGA_IE;

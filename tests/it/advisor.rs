@@ -123,8 +123,7 @@ fn the_advised_limit_is_the_pass_fail_edge() {
     // A tactical sensor with a 2 deg/s gyro bias fails on the gyro bias alone.
     let j = judge(100);
     let profiles = j.profiles();
-    let mut s = crate::mc_reference::sds(1.0, 7200.0, Level::Tactical, Level::Tactical);
-    s.gyro_bias *= 1.0;
+    let s = crate::mc_reference::sds(1.0, 7200.0, Level::Tactical, Level::Tactical);
     assert!(!j.judge("car", &s).pass);
     let k = limit_factor(&j, &profiles, &s, Parameter::GyroBias, false).expect("gyro bias alone suffices");
     let at = Parameter::GyroBias.scaled(&s, k);

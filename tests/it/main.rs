@@ -20,4 +20,5 @@ mod oracle_trace;
 mod oracle_units;
 mod profiles;
 mod rerun;
+mod sources;
 mod tuning;

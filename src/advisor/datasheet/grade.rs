@@ -19,8 +19,15 @@ pub enum Grade {
 }
 
 /// Gyro bias SD at or above which an undeclared grade is taken as consumer.
+/// Engineering choice, checked against the shipped datasheets (tests/it/sources.rs): every
+/// uncalibrated consumer part there prints a turn-on gyro bias of at least 0.1 deg/s, every
+/// tactical or navigation one less.
 pub const CONSUMER_GYRO_BIAS: f64 = 0.1 * DEG_TO_RAD;
-/// Gyro bias SD at or above which an undeclared grade is industrial.
+/// Gyro bias SD at or above which an undeclared grade is industrial: the study's least gyro
+/// bias, 10 deg/h (method.md §1 "Tuning", the designer rule's floor). Engineering choice: a
+/// sensor at the study's tactical level (10 deg/h) or Groves' demo figures (13 deg/h on the worst
+/// axis), which both call tactical, is inferred industrial, the less favourable grade; `grade:`
+/// says otherwise (both shipped files do).
 pub const INDUSTRIAL_GYRO_BIAS: f64 = 10.0 * DEG_TO_RAD / 3600.0;
 
 impl Grade {

@@ -13,6 +13,7 @@ use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds};
 
 /// Width of a text table when the output is not a terminal (a file, a
 /// pipe, a CI log): the reports stay readable there too.
+/// interface.md (reports wrap at 100 columns).
 pub const PIPE_WIDTH: u16 = 100;
 
 /// A terminal table: the condensed UTF-8 style, columns arranged to fit

@@ -10,8 +10,10 @@ use crate::sim::earth::omega_ie_e;
 use crate::sim::frames::skew;
 
 /// Convergence threshold on |dx| (m, m/s), as the reference.
+/// Groves' reference (groves-model.md, GNSS_LS_position_velocity), tests/oracle.
 const TOLERANCE: f64 = 1e-4;
 /// Iteration cap: the reference loops unbounded; we stop and report.
+/// Engineering choice: far above what the oracle's fixes take (tests/oracle).
 pub const MAX_ITERATIONS: usize = 50;
 
 /// A GNSS least-squares fix.

@@ -13,6 +13,7 @@ pub use measurements::{GnssMeasurement, RangeRateLos, generate_gnss_measurements
 use crate::sim::earth::DEG_TO_RAD;
 
 /// Maximum satellites a constellation may have (fixed-size storage).
+/// Engineering choice: above Groves' 30-satellite constellation (method.md §1).
 pub const MAX_SATS: usize = 64;
 
 /// GNSS configuration, SI units (angles in rad). Names follow Groves'

@@ -9,6 +9,7 @@ use crate::error::Result;
 
 pub struct Markdown;
 
+/// interface.md (reports wrap at 100 columns).
 const WIDTH: usize = 100;
 
 /// A Markdown table's header, rule and rows.
@@ -18,6 +19,11 @@ fn table<const N: usize>(t: &TableView<N>) -> String {
         out.push_str(&format!("| {} |\n", row.join(" | ")));
     }
     out
+}
+
+/// A table under its introduction, set off by a blank line.
+fn introduced<const N: usize>(t: &TableView<N>) -> String {
+    format!("\n{}\n\n{}", wrap(&t.intro, WIDTH, ""), table(t))
 }
 
 /// A paragraph set off by blank lines.
@@ -97,8 +103,7 @@ impl Renderer for Markdown {
                 out.push_str(&table(a));
             }
             if let Some(plan) = &s.plan {
-                out.push_str(&format!("\n{}\n\n", wrap(&plan.intro, WIDTH, "")));
-                out.push_str(&table(plan));
+                out.push_str(&introduced(plan));
                 if let Some(l) = &s.limiting_state {
                     out.push_str(&block(l));
                 }
@@ -107,8 +112,7 @@ impl Renderer for Markdown {
                 out.push_str(&block(l));
             }
             if let Some(plan) = &s.typical_plan {
-                out.push_str(&format!("\n{}\n\n", wrap(&plan.intro, WIDTH, "")));
-                out.push_str(&table(plan));
+                out.push_str(&introduced(plan));
             }
             if let Some(l) = &s.no_typical_plan {
                 out.push_str(&block(l));
