@@ -2,6 +2,10 @@
 //! written the way datasheets write it (docs/interface.md,
 //! "Quantities with units"). Converted once, here, to SI.
 //!
+//! Over 500 lines on purpose: one grammar, its word tables and its parser
+//! (the help text `UNITS_HELP` lists the same words), kept in one file so
+//! the three stay in step.
+//!
 //! A unit is read as an expression, not looked up as a whole: words from
 //! [`UNITS_HELP`]'s list joined by `/`, `*`, `.`, `·` or a space, powers
 //! (`^2`, `²`, `^0.5`, `^(1/2)`) and square roots (`√`, `sqrt(...)`,

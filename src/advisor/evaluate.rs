@@ -3,10 +3,8 @@
 
 use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
-use super::search::{
-    Advice, CALIBRATABLE, PLAN_SCORE, Parameter, PlanStep, Verdicts, advise, checked_array_needed, combined_plan,
-    passes_all, plan_point, worst_score,
-};
+use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
+use super::search::{Advice, Parameter, Verdicts, advise, checked_array_needed, passes_all, worst_score};
 use crate::mc::point::ErrorSds;
 
 /// How much of the advice to work out.
@@ -385,20 +383,6 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     }
 }
 
-/// A combined plan as searched: its steps, its worst score, how it was
-/// confirmed (all None where none was searched; steps None and a
-/// confirmation where none holds).
-type PlanOutcome = (Option<Vec<PlanStep>>, Option<f64>, Option<super::retune::Confirmation>);
-
-/// The judge's fresh Monte Carlo where it has one (`--mode auto`), else
-/// the judge itself (`--mode table`).
-fn monte_carlo_or(judge: &dyn Judge) -> &dyn Judge {
-    match judge.fresh() {
-        Some(f) => f,
-        None => judge,
-    }
-}
-
 /// The combined pre-calibration at typical values (`typical`, the SDs
 /// there): the plan as given, its reductions applied there, where it
 /// passes with margin and holds (one plan for both, and ten points
@@ -438,85 +422,4 @@ fn typical_plan(
         .map(|(p, _)| p.clone())
         .collect();
     plan_remedy(judge, profiles, &failing, typical)
-}
-
-/// The combined pre-calibration plan for a sensor that fails: searched on
-/// its failing profiles (`binding`), its margin checked on every one, then
-/// confirmed at other seeds (every reduction deepened until it holds).
-/// (plan, worst score at its point, how it was confirmed); no plan where
-/// none passes or none holds.
-fn plan_remedy(judge: &dyn Judge, profiles: &[String], binding: &[String], sds: &ErrorSds) -> PlanOutcome {
-    // Issue 18 §3: a plan moves every calibratable error at once, far
-    // from any point the table is sure of, and a plan steered by its
-    // best guesses differed from the Monte Carlo's (the MPU-9150's
-    // failed to confirm where the Monte Carlo's held). Where a Monte
-    // Carlo is at hand (`--mode auto`), the plan is searched on it, so
-    // both modes offer the same plan; `--mode table` keeps the table's.
-    let judge = monte_carlo_or(judge);
-    // Searched on the failing profiles; its margin checked on every one
-    // (and the plan searched again on all if one misses it), as the
-    // limits. The plan's point as the report judges it: a plan steered by
-    // a table's best guesses that the verdicts do not pass is searched
-    // again on them, on every profile.
-    let search = |j: &dyn Judge, again: bool| {
-        let on = if again { profiles } else { binding };
-        let mut plan = combined_plan(j, on, sds);
-        let mut score = plan.as_ref().map(|p| worst_score(j, profiles, &plan_point(sds, p)));
-        if !again && binding.len() < profiles.len() && score.is_some_and(|s| s > PLAN_SCORE) {
-            plan = combined_plan(j, profiles, sds);
-            score = plan.as_ref().map(|p| worst_score(j, profiles, &plan_point(sds, p)));
-        }
-        plan.map(|p| (p, score))
-    };
-    let found = super::remedy::checked(judge, profiles, &search, &|(p, _)| plan_point(sds, p), false);
-    let (mut plan, mut score) = match found {
-        Some((p, s)) => (Some(p), s),
-        None => (None, None),
-    };
-    // Confirmed at other seeds: every reduction asked for deepened a
-    // resolution step at a time until the plan holds there.
-    let mut confirmation = None;
-    if let Some(p) = plan.clone() {
-        // Steps of 10 %, growing after the fourth, as the limits'.
-        let steps = std::cell::Cell::new(0i32);
-        let deepen = |f: f64| {
-            steps.set(steps.get() + 1);
-            (f > 1e-3).then_some(f / super::search::RESOLUTION.powi((steps.get() - 3).max(1)))
-        };
-        match super::search::hold(judge, profiles, 1.0, &|f| plan_point(sds, &deepened(&p, f)), &deepen) {
-            Ok((f, c)) => {
-                let q = deepened(&p, f);
-                if f < 1.0 {
-                    score = Some(worst_score(&Verdicts(judge), profiles, &plan_point(sds, &q)));
-                }
-                plan = Some(q);
-                confirmation = Some(c);
-            }
-            Err(last) => {
-                // No plan offered: none holds. Why, for the report.
-                plan = None;
-                score = None;
-                confirmation = last;
-            }
-        }
-    }
-    (plan, score, confirmation)
-}
-
-/// `plan` with every reduction it asks for deepened by `f` (<= 1): the
-/// targets of the steps with a factor above 1 multiplied by `f`.
-fn deepened(plan: &[PlanStep], f: f64) -> Vec<PlanStep> {
-    plan.iter()
-        .map(|s| {
-            if s.factor > 1.0 {
-                PlanStep {
-                    target: s.target * f,
-                    factor: s.factor / f,
-                    ..s.clone()
-                }
-            } else {
-                s.clone()
-            }
-        })
-        .collect()
 }

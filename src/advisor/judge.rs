@@ -17,14 +17,33 @@ pub struct Judgement {
     /// The score's standard error over runs, where known (None when a run
     /// diverged).
     pub spread: Option<f64>,
-    /// "monte-carlo" or "table".
-    pub method: &'static str,
+    /// Where it came from.
+    pub method: Method,
     /// A table answer the table itself calls marginal (the corners
     /// disagree, near 2, outside the grid, ...).
     pub table_marginal: bool,
     /// Why the answer came from where it did, where worth saying (e.g. a
     /// fresh Monte Carlo because the table was unsure).
     pub note: Option<String>,
+}
+
+/// Where a verdict came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// A fresh Monte Carlo.
+    MonteCarlo,
+    /// A boundary table's answer.
+    Table,
+}
+
+impl Method {
+    /// As the JSON report names it (interface.md).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::MonteCarlo => "monte-carlo",
+            Method::Table => "table",
+        }
+    }
 }
 
 impl Judgement {
@@ -70,7 +89,7 @@ impl Judge for TableJudge<'_> {
             worst_state,
             diverged_runs: 0,
             spread: None,
-            method: "table",
+            method: Method::Table,
             table_marginal: note.is_some(),
             note,
         };
@@ -126,7 +145,7 @@ impl TableJudge<'_> {
                 worst_state: a.worst_state,
                 diverged_runs: 0,
                 spread: None,
-                method: "table",
+                method: Method::Table,
                 table_marginal: a.confidence != crate::boundary::lookup::Confidence::Confident,
                 note: None,
             }
@@ -145,7 +164,7 @@ fn unreachable_table(profile: &str) -> Judgement {
         worst_state: "-",
         diverged_runs: 0,
         spread: None,
-        method: "table",
+        method: Method::Table,
         table_marginal: true,
         note: Some(format!("no table for {profile}")),
     }
@@ -380,7 +399,7 @@ impl MonteCarloJudge {
                 worst_state: r.worst.name,
                 diverged_runs: r.diverged_runs,
                 spread: r.score_se,
-                method: "monte-carlo",
+                method: Method::MonteCarlo,
                 table_marginal: false,
                 note: None,
             },

@@ -11,17 +11,18 @@
 pub mod datasheet;
 pub mod evaluate;
 pub mod judge;
+pub mod plan;
 pub mod policy;
 pub mod remedy;
 pub mod retune;
 pub mod search;
 
 pub use evaluate::{Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
-pub use judge::{BiasKnowledge, Judge, Judgement, MonteCarloJudge, TableJudge};
+pub use judge::{BiasKnowledge, Judge, Judgement, Method, MonteCarloJudge, TableJudge};
+pub use plan::{CALIBRATABLE, PLAN_SCORE, PlanStep, combined_plan, plan_point};
 pub use remedy::{Confirmation, confirm};
 pub use retune::{Retuning, find_retuning};
 pub use search::{
-    Advice, CALIBRATABLE, Cap, PLAN_SCORE, Parameter, PlanStep, RESOLUTION, Verdicts, advise, array_needed,
-    checked_array_needed, checked_limit_factor, combined_plan, limit_factor, margin_ceiling, passes_all, plan_point,
-    verdicts_pass, worst_score,
+    Advice, Cap, Parameter, RESOLUTION, Verdicts, advise, array_needed, checked_array_needed, checked_limit_factor,
+    limit_factor, margin_ceiling, passes_all, verdicts_pass, worst_score,
 };

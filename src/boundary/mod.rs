@@ -24,7 +24,7 @@ pub const TABLE_SEED: u64 = 1;
 
 /// The spec of a table on `grid` (a user's own, read by
 /// [`read_grid`]) for a built-in `profile`.
-pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, String> {
+pub fn table_spec_on(profile: &str, grid: Grid) -> Result<TableSpec, NotBuiltIn> {
     Ok(TableSpec {
         grid,
         ..table_spec(profile)?
@@ -44,12 +44,21 @@ pub fn read_grid(path: &std::path::Path) -> crate::error::Result<Grid> {
     })
 }
 
+/// A profile name that is no built-in one (the tables are built on the
+/// built-in profiles).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NotBuiltIn(pub String);
+
+impl std::fmt::Display for NotBuiltIn {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "`{}` is not a built-in profile; allowed: car, quadcopter", self.0)
+    }
+}
+
 /// The spec of the shipped table for a built-in `profile`.
-pub fn table_spec(profile: &str) -> Result<TableSpec, String> {
+pub fn table_spec(profile: &str) -> Result<TableSpec, NotBuiltIn> {
     if crate::motion::builtin::builtin(profile).is_none() {
-        return Err(format!(
-            "`{profile}` is not a built-in profile; allowed: car, quadcopter"
-        ));
+        return Err(NotBuiltIn(profile.to_string()));
     }
     Ok(TableSpec {
         profile: profile.to_string(),

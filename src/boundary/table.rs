@@ -2,6 +2,10 @@
 //! made (and refuses a resume or merge made otherwise), then one
 //! tab-separated row per grid point, in index order. No timestamps, host
 //! or user names: the same build gives the same bytes.
+//!
+//! Over 500 lines on purpose: the format written and the format read
+//! (header, rows, refinement rows, checksum, the index-only read of the
+//! embedded tables) in one file, so that writer and reader cannot drift.
 
 use std::io::Write;
 use std::path::Path;

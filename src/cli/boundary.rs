@@ -139,7 +139,7 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             Ok(0)
         }
         BoundaryCommand::Show { profile, table } => {
-            table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+            table_spec(profile).map_err(|m| Error::flag("--profile", m.to_string()))?;
             let t = match table {
                 Some(path) => read_own_table(profile, path)?,
                 None => crate::boundary::embedded::table(profile)?
@@ -242,7 +242,7 @@ const PARAM_LIST: &str = "accel_bias, gyro_bias, accel_noise, gyro_noise, accel_
 
 fn cmd_plot(a: &PlotArgs) -> Result<i32> {
     use crate::boundary::plot::{DEFAULT_FIXED, Marker, param_axis, slice_svg};
-    table_spec(a.profile).map_err(|m| Error::flag("--profile", m))?;
+    table_spec(a.profile).map_err(|m| Error::flag("--profile", m.to_string()))?;
     crate::cli::plot::check_plot_path("--out", a.out)?;
     let axis = |flag: &str, name: &str| {
         param_axis(name).ok_or_else(|| Error::flag(flag, format!("`{name}` is not a parameter; allowed: {PARAM_LIST}")))
@@ -333,7 +333,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
 
 /// The spec of `profile` on the shipped grid or the one in `grid`.
 fn spec_with(profile: &str, grid: Option<&std::path::Path>) -> Result<crate::boundary::TableSpec> {
-    let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m))?;
+    let spec = table_spec(profile).map_err(|m| Error::flag("--profile", m.to_string()))?;
     Ok(match grid {
         None => spec,
         Some(p) => crate::boundary::TableSpec {

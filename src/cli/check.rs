@@ -74,7 +74,7 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
         .take_while(|l| l.starts_with('#'))
         .find_map(|l| l.strip_prefix("# profile: "))
         .ok_or_else(|| Error::new(path, "no `# profile:` header line: not a boundary table").in_field("--table"))?;
-    crate::boundary::table_spec(profile).map_err(|m| Error::new(path, m))?;
+    crate::boundary::table_spec(profile).map_err(|m| Error::new(path, m.to_string()))?;
     crate::cli::boundary::read_own_table(profile, path)
 }
 
@@ -97,7 +97,9 @@ fn duration_text(secs: f64) -> String {
 /// Monte Carlo points a sensor's evaluation at one array size is expected
 /// to take, for the progress bar's estimate: the verdict, the verdict at
 /// typical values of missing figures, and, with advice, about seven
-/// points per parameter and profile, the binding checks and the plan.
+/// points per parameter and profile, the binding checks and the plan. An
+/// engineering estimate for the progress bar only (it grows the bar when
+/// the work runs past it): the MPU-9150's check is estimated at 156 points.
 fn points_estimate(profiles: usize, sheet: &Datasheet, sizes: usize, scope: Scope) -> u64 {
     let p = profiles as u64;
     let typical = if sheet.typical_sds().is_some() { p } else { 0 };

@@ -120,7 +120,9 @@ impl Parameter {
     /// figure has no physical sense for an IMU the method describes (its
     /// small-error filter would not apply): 1 g of accelerometer bias,
     /// 100 deg/s of gyro bias, 10 % scale factor or cross-axis, 1 deg/s/g,
-    /// 10 mg/rtHz, 1 deg/s/rtHz.
+    /// 10 mg/rtHz, 1 deg/s/rtHz. An engineering choice (interface.md,
+    /// `capped_by: "physical limit"`): each is past every sensor class the
+    /// shipped datasheets span by an order of magnitude or more.
     pub fn physical_max(self) -> f64 {
         match self {
             Parameter::AccelBias => G_0,

@@ -1,6 +1,11 @@
 //! A Monte Carlo point: the SDs of every IMU error (method.md §1, §3), the
 //! filter tuning a designer who knows those SDs would choose (method.md §1
 //! "Tuning"), and the per-run draw of the errors.
+//!
+//! Over 500 lines on purpose: the point is one specification (its SDs,
+//! their levels, the tuning derived from them and the draw that uses
+//! both), and the tuning rule and the draw read the same fields; split,
+//! each half would restate the other's.
 
 use nalgebra::{Matrix3, Vector3};
 use rand::Rng;

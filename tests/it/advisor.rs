@@ -464,7 +464,7 @@ fn verdict(pass: bool) -> imucheck::advisor::Judgement {
         worst_state: "bg_z",
         diverged_runs: 0,
         spread: None,
-        method: "monte-carlo",
+        method: imucheck::advisor::Method::MonteCarlo,
         table_marginal: false,
         note: None,
     }
@@ -834,7 +834,7 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
         worst_state: "bg_z",
         diverged_runs: diverged,
         spread,
-        method: "monte-carlo",
+        method: imucheck::advisor::Method::MonteCarlo,
         table_marginal: false,
         note: None,
     };

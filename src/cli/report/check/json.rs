@@ -12,7 +12,7 @@ use super::notes::*;
 use super::view::CheckView;
 use super::written::*;
 use super::{Renderer, RunInfo};
-use crate::advisor::{Advice, Cap, Judgement, PlanStep, Scope, SensorReport};
+use crate::advisor::{Advice, Cap, Judgement, Method, PlanStep, Scope, SensorReport};
 use crate::cli::report::{JsonFilter, finite, reported_score, verdict};
 use crate::error::{Error, Result};
 use crate::fmt::{clean, sig2, sig2_down};
@@ -64,10 +64,10 @@ impl JsonResult {
             score_spread: j.spread,
             marginal: j.marginal(),
             confidence: if j.marginal() { "marginal" } else { "confident" },
-            method: j.method,
+            method: j.method.name(),
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
-            diverged_runs: (j.method != "table").then_some(j.diverged_runs),
+            diverged_runs: (j.method != Method::Table).then_some(j.diverged_runs),
             rerun: crate::cli::report::point::simulate_command(p, sds, info.runs, info.seed, tuning),
             note: j.note.clone(),
         }

@@ -9,7 +9,7 @@ use super::RunInfo;
 use super::lines::*;
 use super::notes::*;
 use super::written::*;
-use crate::advisor::{Judgement, SensorReport};
+use crate::advisor::{Judgement, Method, SensorReport};
 use crate::fmt::g;
 
 /// A whole report.
@@ -94,7 +94,7 @@ impl<'a> CheckView<'a> {
         header.extend(info.tables.iter().map(|t| format!("boundary table {t}")));
         let any_typical = reports.iter().any(|r| r.typical.is_some());
         let diverged_cell = |j: &Judgement| {
-            if j.method == "table" {
+            if j.method == Method::Table {
                 "unknown (table answer)".to_string()
             } else {
                 format!("{} of {}", j.diverged_runs, info.runs)
