@@ -4,7 +4,7 @@
 //! back to the identical double); for people four or three significant
 //! digits ([`g`], [`g3`]); for advice two, rounded towards passing
 //! ([`sig2_down`], [`sig2`]); [`clean`] for a datasheet's figure after unit
-//! round trips.
+//! round trips; [`concat`] for the constant lists of names.
 
 /// Format `x` with the shortest digits that round-trip, `%g` style.
 pub fn fmt_g(x: f64) -> String {
@@ -93,6 +93,29 @@ pub fn clip(s: &str, n: usize) -> String {
     }
 }
 
+/// Three arrays one after the other, in a constant: the lists of names
+/// (table columns, datasheet keys) that share a run of them.
+pub const fn concat<T: Copy, const A: usize, const B: usize, const C: usize, const N: usize>(
+    a: [T; A],
+    b: [T; B],
+    c: [T; C],
+) -> [T; N] {
+    assert!(A + B + C == N && A > 0, "concat: N must be A + B + C, A above 0");
+    let mut out = [a[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < A {
+            a[i]
+        } else if i < A + B {
+            b[i - A]
+        } else {
+            c[i - A - B]
+        };
+        i += 1;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::{clean, fmt_g, g, sig2, sig2_down};
@@ -129,5 +152,11 @@ mod tests {
         assert_eq!(sig2(1.96), 2.0);
         assert_eq!(clean(20.000000000000004), 20.0);
         assert_eq!(clean(0.1 + 0.2), 0.3);
+    }
+
+    #[test]
+    fn concat_keeps_the_order() {
+        const X: [u8; 6] = super::concat([1], [2, 3], [4, 5, 6]);
+        assert_eq!(X, [1, 2, 3, 4, 5, 6]);
     }
 }

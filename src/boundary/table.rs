@@ -29,21 +29,10 @@ pub struct TableSpec {
     pub grid: Grid,
 }
 
+/// The outcome columns of a row and of a refinement row.
+const OUTCOME: [&str; 5] = ["score", "score_se", "exceed_fraction", "worst_state", "diverged_runs"];
 /// The columns of a row.
-pub const COLUMNS: [&str; 12] = [
-    "index",
-    AXIS_NAMES[0],
-    AXIS_NAMES[1],
-    AXIS_NAMES[2],
-    AXIS_NAMES[3],
-    AXIS_NAMES[4],
-    AXIS_NAMES[5],
-    "score",
-    "score_se",
-    "exceed_fraction",
-    "worst_state",
-    "diverged_runs",
-];
+pub const COLUMNS: [&str; 12] = crate::fmt::concat(["index"], AXIS_NAMES, OUTCOME);
 
 impl TableSpec {
     /// The header lines (without a shard line).
@@ -102,16 +91,7 @@ pub fn checksum_line(text: &str) -> String {
 }
 
 /// The columns of a refinement row.
-pub const REFINE_COLUMNS: [&str; 8] = [
-    "lower_index",
-    "step",
-    AXIS_NAMES[5],
-    "score",
-    "score_se",
-    "exceed_fraction",
-    "worst_state",
-    "diverged_runs",
-];
+pub const REFINE_COLUMNS: [&str; 8] = crate::fmt::concat(["lower_index", "step"], [AXIS_NAMES[5]], OUTCOME);
 
 /// One refinement point: the outcome at gyro bias `gyro_bias` (deg/h),
 /// `step` rungs of the ladder above grid point `lower` (`row.index`).

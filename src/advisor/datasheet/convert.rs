@@ -8,7 +8,7 @@ use std::path::Path;
 
 use super::sections::Figures;
 use super::{Datasheet, Grade, LeftOut, Missing};
-use crate::mc::point::{ACCEL_QUANT, AccelHigherOrder, ErrorSds, GYRO_QUANT, GyroHigherOrder};
+use crate::mc::point::{ACCEL_QUANT, ErrorSds, GYRO_QUANT, Level};
 
 /// A checked file's figures as a [`Datasheet`].
 pub(super) fn to_datasheet(f: Figures, path: &Path) -> Datasheet {
@@ -47,15 +47,9 @@ pub(super) fn to_datasheet(f: Figures, path: &Path) -> Datasheet {
         gyro_bias,
         accel_noise: f.accel_noise.max(),
         gyro_noise: f.gyro_noise.max(),
-        accel_ho: AccelHigherOrder {
-            scale_factor: 0.0,
-            cross_axis: 0.0,
-        },
-        gyro_ho: GyroHigherOrder {
-            scale_factor: 0.0,
-            cross_axis: 0.0,
-            g_sensitivity: 0.0,
-        },
+        // Each higher-order figure is set below, given or left out.
+        accel_ho: Level::Tactical.accel(),
+        gyro_ho: Level::Tactical.gyro(),
         accel_quant: ACCEL_QUANT,
         gyro_quant: GYRO_QUANT,
     };

@@ -20,31 +20,25 @@ pub(super) const TOP: [(&str, bool); 9] = [
     ("gyroscope", true),
     ("array", false),
 ];
-pub(super) const ACCEL: [(&str, bool); 10] = [
-    ("bias", false),
-    ("turn_on_bias", false),
-    ("zero_g_offset", false),
+/// The keys both sections have, after their offset key.
+const SHARED: [(&str, bool); 6] = [
     ("bias_over_temperature", false),
     ("in_run_bias_stability", false),
     ("bias_instability", false),
     ("noise", true),
     ("scale_factor", false),
     ("cross_axis", false),
-    ("range", false),
 ];
-pub(super) const GYRO: [(&str, bool); 11] = [
-    ("bias", false),
-    ("turn_on_bias", false),
-    ("zero_rate_offset", false),
-    ("bias_over_temperature", false),
-    ("in_run_bias_stability", false),
-    ("bias_instability", false),
-    ("noise", true),
-    ("scale_factor", false),
-    ("cross_axis", false),
-    ("g_sensitivity", false),
-    ("range", false),
-];
+pub(super) const ACCEL: [(&str, bool); 10] = crate::fmt::concat(
+    [("bias", false), ("turn_on_bias", false), ("zero_g_offset", false)],
+    SHARED,
+    [("range", false)],
+);
+pub(super) const GYRO: [(&str, bool); 11] = crate::fmt::concat(
+    [("bias", false), ("turn_on_bias", false), ("zero_rate_offset", false)],
+    SHARED,
+    [("g_sensitivity", false), ("range", false)],
+);
 
 /// What a bias key of a datasheet stands for (docs/method.md §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
