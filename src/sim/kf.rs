@@ -6,6 +6,10 @@
 //! States, in Groves' order: attitude error (ECEF), velocity error (ECEF),
 //! position error (ECEF), accelerometer bias, gyro bias (body). Errors are
 //! INS minus truth.
+//!
+//! Over 500 lines on purpose: one step of Groves' code (`LC_KF_Epoch`),
+//! its equations in his order, so that the file reads against the book
+//! and groves-model.md §8.
 #![allow(non_snake_case)]
 
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -169,7 +173,9 @@ pub struct KfInput<const L: usize> {
 }
 
 /// How often (in filter epochs) the Monte Carlo driver checks that P is
-/// positive definite; finiteness is checked at every epoch.
+/// positive definite; finiteness is checked at every epoch. Engineering
+/// choice (method.md §2, a blow-up is a result): a lost P is caught within
+/// 16 filter epochs, at 1/16 of the check's cost.
 pub const CHECK_PD_EVERY: usize = 16;
 
 /// 3 x 3 blocks, row-major, one per lane.

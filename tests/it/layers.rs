@@ -64,13 +64,11 @@ fn module_path(rel: &Path) -> Vec<String> {
 }
 
 /// The text with comments, string and char literals blanked (newlines
-/// kept, so line numbers hold) and everything from a `#[cfg(test)]` on
-/// dropped (the unit tests sit at the end of a file, after the code).
+/// kept, so line numbers hold) and everything from the unit-test module
+/// (`#[cfg(test)]` then `mod`) on dropped: it sits at the end of a file,
+/// after the code.
 fn production_text(src: &str) -> String {
-    let src = match src.find("#[cfg(test)]") {
-        Some(i) => &src[..i],
-        None => src,
-    };
+    let src = &src[..test_module_start(src)];
     let b = src.as_bytes();
     let mut out = String::with_capacity(src.len());
     let mut i = 0;
@@ -162,6 +160,20 @@ fn production_text(src: &str) -> String {
         }
     }
     out
+}
+
+/// Where a file's unit-test module begins (its length if it has none).
+pub fn test_module_start(src: &str) -> usize {
+    let mut from = 0;
+    while let Some(i) = src[from..].find("#[cfg(test)]") {
+        let at = from + i;
+        let rest = src[at + "#[cfg(test)]".len()..].trim_start();
+        if rest.starts_with("mod ") {
+            return at;
+        }
+        from = at + 1;
+    }
+    src.len()
 }
 
 fn ident_byte(b: &[u8], i: usize) -> bool {

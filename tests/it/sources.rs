@@ -67,12 +67,10 @@ fn every_numeric_constant_in_src_cites_its_source() {
     let mut counted = 0;
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
-        let lines: Vec<&str> = text.lines().collect();
         // The unit tests at the end of a file are not the product.
-        let end = lines
-            .iter()
-            .position(|l| l.starts_with("#[cfg(test)]"))
-            .unwrap_or(lines.len());
+        let text = &text[..crate::layers::test_module_start(&text)];
+        let lines: Vec<&str> = text.lines().collect();
+        let end = lines.len();
         for (i, l) in lines[..end].iter().enumerate() {
             let Some(name) = numeric_const(l) else { continue };
             counted += 1;
