@@ -64,20 +64,11 @@ pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> boo
     profiles.iter().all(|p| judge.search(p, sds).pass)
 }
 
-/// [`limit_factor`], its answer checked by the judge's verdicts: for a
-/// failing sensor, a limit the verdicts do not pass at is searched again
-/// on them (a remedy the report offers must hold as the report judges).
-/// A passing sensor's margins stay the search's.
-pub fn checked_limit_factor(
-    judge: &dyn Judge,
-    profiles: &[String],
-    sds: &ErrorSds,
-    param: Parameter,
-    passes_now: bool,
-) -> Option<f64> {
-    if passes_now {
-        return limit_factor(judge, profiles, sds, param, true);
-    }
+/// [`limit_factor`] of a failing sensor, its answer checked by the judge's
+/// verdicts: a limit they do not pass at is searched again on them (a
+/// remedy the report offers must hold as the report judges). A passing
+/// sensor's margins are the search's ([`limit_factor`] itself).
+pub fn checked_limit_factor(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> Option<f64> {
     checked(
         judge,
         profiles,
@@ -338,7 +329,11 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
         .map(|&p| {
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
-            let found = checked_limit_factor(judge, profiles, sds, p, passes_now);
+            let found = if passes_now {
+                limit_factor(judge, profiles, sds, p, true)
+            } else {
+                checked_limit_factor(judge, profiles, sds, p)
+            };
             let (ceiling, cap) = verdict_ceiling(judge, profiles, sds, p);
             // Confirmed at other seeds, tightened a step at a time until it
             // holds: a limit down to the search's least, a margin down to

@@ -277,6 +277,9 @@ impl Scenario {
         let deg = |field: &str, v: Option<f64>, dflt: f64| -> Result<f64> {
             v.map_or(Ok(dflt), |x| c.finite(field, x).map(|x| x * DEG_TO_RAD))
         };
+        // A field given, else the demo's, checked.
+        let nn = |field: &str, v: Option<f64>, dflt: f64| c.non_negative(field, v.unwrap_or(dflt));
+        let fin = |field: &str, v: Option<f64>, dflt: f64| c.finite(field, v.unwrap_or(dflt));
         let gnss = GnssConfig {
             epoch_interval: c.positive("gnss.epoch_interval", g.epoch_interval.unwrap_or(d.epoch_interval))?,
             init_est_r_ea_e: c.vec3("gnss.init_est_r_ea_e", g.init_est_r_ea_e, d.init_est_r_ea_e)?,
@@ -288,27 +291,15 @@ impl Scenario {
                 g.const_delta_lambda_deg,
                 d.const_delta_lambda,
             )?,
-            const_delta_t: c.finite("gnss.const_delta_t", g.const_delta_t.unwrap_or(d.const_delta_t))?,
+            const_delta_t: fin("gnss.const_delta_t", g.const_delta_t, d.const_delta_t)?,
             mask_angle: deg("gnss.mask_angle_deg", g.mask_angle_deg, d.mask_angle)?,
-            sis_err_sd: c.non_negative("gnss.sis_err_sd", g.sis_err_sd.unwrap_or(d.sis_err_sd))?,
-            zenith_iono_err_sd: c.non_negative(
-                "gnss.zenith_iono_err_sd",
-                g.zenith_iono_err_sd.unwrap_or(d.zenith_iono_err_sd),
-            )?,
-            zenith_trop_err_sd: c.non_negative(
-                "gnss.zenith_trop_err_sd",
-                g.zenith_trop_err_sd.unwrap_or(d.zenith_trop_err_sd),
-            )?,
-            code_track_err_sd: c.non_negative(
-                "gnss.code_track_err_sd",
-                g.code_track_err_sd.unwrap_or(d.code_track_err_sd),
-            )?,
-            rate_track_err_sd: c.non_negative(
-                "gnss.rate_track_err_sd",
-                g.rate_track_err_sd.unwrap_or(d.rate_track_err_sd),
-            )?,
-            rx_clock_offset: c.finite("gnss.rx_clock_offset", g.rx_clock_offset.unwrap_or(d.rx_clock_offset))?,
-            rx_clock_drift: c.finite("gnss.rx_clock_drift", g.rx_clock_drift.unwrap_or(d.rx_clock_drift))?,
+            sis_err_sd: nn("gnss.sis_err_sd", g.sis_err_sd, d.sis_err_sd)?,
+            zenith_iono_err_sd: nn("gnss.zenith_iono_err_sd", g.zenith_iono_err_sd, d.zenith_iono_err_sd)?,
+            zenith_trop_err_sd: nn("gnss.zenith_trop_err_sd", g.zenith_trop_err_sd, d.zenith_trop_err_sd)?,
+            code_track_err_sd: nn("gnss.code_track_err_sd", g.code_track_err_sd, d.code_track_err_sd)?,
+            rate_track_err_sd: nn("gnss.rate_track_err_sd", g.rate_track_err_sd, d.rate_track_err_sd)?,
+            rx_clock_offset: fin("gnss.rx_clock_offset", g.rx_clock_offset, d.rx_clock_offset)?,
+            rx_clock_drift: fin("gnss.rx_clock_drift", g.rx_clock_drift, d.rx_clock_drift)?,
             range_rate_los: match g.range_rate_los {
                 None | Some(RawLos::Unrotated) => RangeRateLos::Unrotated,
                 Some(RawLos::Rotated) => RangeRateLos::Rotated,

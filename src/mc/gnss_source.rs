@@ -27,26 +27,22 @@ use crate::sim::gnss::{
     GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, gnss_ls_position_velocity, satellite_positions_and_velocities,
 };
 
+/// A fix, or why none could be made (the run then fails: method.md §2).
+pub type FixResult = Result<GnssFix, String>;
+
 /// A supplier of GNSS fixes to the filter driver.
 pub trait GnssSource {
     /// The fix at t = 0 (truth epoch 0), drawing any per-run errors.
-    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String>;
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> FixResult;
     /// The fix at truth epoch `k`, given the previous one.
-    fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, prev: &GnssFix, rng: &mut R)
-    -> Result<GnssFix, String>;
+    fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, prev: &GnssFix, rng: &mut R) -> FixResult;
 }
 
 impl<G: GnssSource> GnssSource for &mut G {
-    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> FixResult {
         (**self).initial_fix(truth, rng)
     }
-    fn fix<R: Rng + ?Sized>(
-        &mut self,
-        truth: &Truth,
-        k: usize,
-        prev: &GnssFix,
-        rng: &mut R,
-    ) -> Result<GnssFix, String> {
+    fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, prev: &GnssFix, rng: &mut R) -> FixResult {
         (**self).fix(truth, k, prev, rng)
     }
 }
@@ -94,19 +90,13 @@ impl SimulatedGnss {
 }
 
 impl GnssSource for SimulatedGnss {
-    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> FixResult {
         let n = self.measure(truth, 0, rng);
         gnss_ls_position_velocity(&self.meas, n, &self.config.init_est_r_ea_e, &Vector3::zeros())
             .map_err(|e| format!("initial GNSS fix: {e}"))
     }
 
-    fn fix<R: Rng + ?Sized>(
-        &mut self,
-        truth: &Truth,
-        k: usize,
-        prev: &GnssFix,
-        rng: &mut R,
-    ) -> Result<GnssFix, String> {
+    fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, prev: &GnssFix, rng: &mut R) -> FixResult {
         let n = self.measure(truth, k, rng);
         gnss_ls_position_velocity(&self.meas, n, &prev.r_ea_e, &prev.v_ea_e).map_err(|e| format!("GNSS fix: {e}"))
     }
@@ -255,7 +245,7 @@ impl<'a> LinearizedGnss<'a> {
         LinearizedGnss { geometry, next: 0 }
     }
 
-    fn solve<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, rng: &mut R) -> Result<GnssFix, String> {
+    fn solve<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, rng: &mut R) -> FixResult {
         let e = self
             .geometry
             .epochs
@@ -290,18 +280,12 @@ impl<'a> LinearizedGnss<'a> {
 }
 
 impl GnssSource for LinearizedGnss<'_> {
-    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> Result<GnssFix, String> {
+    fn initial_fix<R: Rng + ?Sized>(&mut self, truth: &Truth, rng: &mut R) -> FixResult {
         self.next = 0;
         self.solve(truth, 0, rng)
     }
 
-    fn fix<R: Rng + ?Sized>(
-        &mut self,
-        truth: &Truth,
-        k: usize,
-        _prev: &GnssFix,
-        rng: &mut R,
-    ) -> Result<GnssFix, String> {
+    fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, _prev: &GnssFix, rng: &mut R) -> FixResult {
         self.solve(truth, k, rng)
     }
 }

@@ -180,6 +180,20 @@ macro_rules! simd_copies {
             }
         }
     };
+    // The kernel defined here too (`#[inline(always)]`), then its dispatch
+    // `$name`: one parameter list for both.
+    ($(#[$kmeta:meta])* $kvis:vis fn $kernel:ident<const L: usize>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+     $(#[$meta:meta])* dispatch $vis:vis fn $name:ident) => {
+        $(#[$kmeta])*
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        $kvis fn $kernel<const L: usize>($($arg: $ty),*) $(-> $ret)? $body
+
+        $crate::sim::lanes::simd_copies! {
+            $(#[$meta])*
+            $vis fn $name<const L: usize>($($arg: $ty),*) $(-> $ret)? => $kernel
+        }
+    };
 }
 pub(crate) use simd_copies;
 
@@ -194,8 +208,11 @@ simd_copies! {
 }
 
 simd_copies! {
-    /// [`imu_nav_epoch`] through the copy for `simd`.
-    pub fn imu_nav_epoch_dispatch<const L: usize>(
+    /// One IMU epoch of `L` runs in one kernel: the IMU outputs
+    /// ([`ImuLanes::sample`]), less the filter's bias estimates `b_a`, `b_g`,
+    /// into `f`, `w`, and the navigation equations with them
+    /// ([`nav_equations_lanes`]).
+    pub fn imu_nav_epoch<const L: usize>(
         imu: &mut ImuLanes<L>,
         tau_i: f64,
         true_f_ib_b: &Vector3<f64>,
@@ -206,35 +223,18 @@ simd_copies! {
         nav: &mut NavLanes<L>,
         f: &mut [[f64; L]; 3],
         w: &mut [[f64; L]; 3],
-    ) => imu_nav_epoch
-}
-
-/// One IMU epoch of `L` runs in one kernel: the IMU outputs
-/// ([`ImuLanes::sample`]), less the filter's bias estimates `b_a`, `b_g`,
-/// into `f`, `w`, and the navigation equations with them
-/// ([`nav_equations_lanes`]).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub fn imu_nav_epoch<const L: usize>(
-    imu: &mut ImuLanes<L>,
-    tau_i: f64,
-    true_f_ib_b: &Vector3<f64>,
-    true_omega_ib_b: &Vector3<f64>,
-    z: &[[f64; L]; 6],
-    b_a: &[[f64; L]; 3],
-    b_g: &[[f64; L]; 3],
-    nav: &mut NavLanes<L>,
-    f: &mut [[f64; L]; 3],
-    w: &mut [[f64; L]; 3],
-) {
-    imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w);
-    for i in 0..3 {
-        for l in 0..L {
-            f[i][l] -= b_a[i][l];
-            w[i][l] -= b_g[i][l];
+    ) {
+        imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w);
+        for i in 0..3 {
+            for l in 0..L {
+                f[i][l] -= b_a[i][l];
+                w[i][l] -= b_g[i][l];
+            }
         }
+        nav_equations_lanes(tau_i, nav, f, w);
     }
-    nav_equations_lanes(tau_i, nav, f, w);
+    /// [`imu_nav_epoch`] through the copy for `simd`.
+    dispatch pub fn imu_nav_epoch_dispatch
 }
 
 /// `a * b + c` with one rounding (`f64::mul_add`): one instruction in the

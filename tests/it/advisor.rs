@@ -958,7 +958,7 @@ fn a_remedy_steered_by_best_guesses_holds_by_the_verdicts() {
     let profiles = j.profiles();
     let alone = limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias, false).unwrap();
     assert!((0.2 / RESOLUTION..=0.2).contains(&alone), "{alone}");
-    let checked = checked_limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias, false).unwrap();
+    let checked = checked_limit_factor(&j, &profiles, &sheet.sds, Parameter::GyroBias).unwrap();
     assert!((0.1 / RESOLUTION..=0.1).contains(&checked), "{checked}");
     assert_eq!(array_needed(&j, &profiles, &sheet.sds, &[]), Some(25));
     // No Monte Carlo behind these verdicts: the size comes back
