@@ -6,21 +6,19 @@
 //! the default tuning; per point, seeds 1-20. Two intervals from the
 //! grouped jackknife's standard error `se` (mc::score::score_spread):
 //! normal, `score ± 1.96 se`; log-normal, `score · exp(±1.96 se /
-//! score)`; and Student's, `score ± t(0.975, 9) se` (the se comes from 10
-//! jackknife groups). Prints one line per point and the coverage of each.
+//! score)`; and Student's, `score ± t(0.975, 9) se`
+//! (`mc::score::score_interval`: the se comes from 10 jackknife groups). Prints one line per point and the coverage of each.
 //!
 //!     cargo run --release --example score_coverage > docs/score-coverage.txt
 use imucheck::advisor::datasheet::Datasheet;
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds};
+use imucheck::mc::score::score_interval;
 use imucheck::motion::builtin;
 
 const SEEDS: u64 = 20;
 const RUNS: usize = 100;
 const Z: f64 = 1.959_963_984_540_054;
-/// Student's t, 97.5 % quantile, 9 degrees of freedom: the jackknife's
-/// se comes from 10 groups (mc::score::JACKKNIFE_GROUPS).
-const T9: f64 = 2.262_157_162_740_992;
 
 fn main() {
     let profiles: Vec<PreparedProfile> = ["car", "quadcopter"]
@@ -99,7 +97,7 @@ fn main() {
                 .count();
             let student = all
                 .iter()
-                .filter(|(s, se, _)| (s - mean).abs() <= T9 * se.unwrap())
+                .filter(|(s, se, _)| score_interval(*s, *se).is_some_and(|(lo, hi)| lo <= mean && mean <= hi))
                 .count();
             cover_t += student;
             cover_n += normal;

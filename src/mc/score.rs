@@ -175,6 +175,21 @@ pub fn score_spread(
     var.is_finite().then(|| var.sqrt())
 }
 
+/// Student's t, 97.5 % quantile, at [`JACKKNIFE_GROUPS`] - 1 = 9 degrees
+/// of freedom: the half-width of a score's 95 % interval in standard
+/// errors. The jackknife's SE comes from 10 groups, so the normal 1.96 is
+/// too narrow: measured (`examples/score_coverage`, docs/score-coverage.txt),
+/// one seed's interval holds the 20-seed mean in 94.5 % of 200 cases with
+/// this quantile and 92.0 % with 1.96.
+pub const T_975_9: f64 = 2.262_157_162_740_992;
+
+/// A score's 95 % interval from its standard error (`se`, None where a
+/// run diverged or runs are too few: no interval).
+pub fn score_interval(score: f64, se: Option<f64>) -> Option<(f64, f64)> {
+    let se = se.filter(|s| s.is_finite() && score.is_finite())?;
+    Some(((score - T_975_9 * se).max(0.0), score + T_975_9 * se))
+}
+
 /// States scoring at least the worst divided by this are recomputed by
 /// [`score_spread`].
 /// Engineering choice (method.md §3 "Spread"): a state scoring less than 2/3 of the worst cannot

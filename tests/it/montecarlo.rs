@@ -260,6 +260,16 @@ fn the_score_spread_matches_the_scatter_over_seeds() {
     // mean jackknife SE. With 11 degrees of freedom the sample SD lies
     // within [0.5, 2] of the true SD with probability above 99 %; the
     // bound below is that, widened to [0.45, 2.2] for the SE's own scatter.
+    //
+    // The same 36 cases check the score's 95 % interval
+    // (`mc::score::score_interval`, Student's t at 9 degrees of freedom):
+    // measured to hold the mean over seeds in 94.5 % of cases
+    // (docs/score-coverage.txt). At least 29 of the 36 must hold their
+    // point's 12-seed mean; were each case independent with coverage
+    // 0.945, fewer than 29 would come with probability 0.06 % (the
+    // false-alarm rate); an SE half its true size would cover about 74 %
+    // and fail it.
+    let mut covered = 0;
     for (name, accel_mg, gyro_dph) in [
         ("car", 10.0, 300.0),
         ("car", 10.0, 5400.0),
@@ -284,5 +294,15 @@ fn the_score_spread_matches_the_scatter_over_seeds() {
             (0.45..=2.2).contains(&(sd / se)),
             "{name}: SD over seeds {sd} vs jackknife SE {se}"
         );
+        covered += scores
+            .iter()
+            .zip(&ses)
+            .filter(|(s, se)| {
+                let (lo, hi) = imucheck::mc::score::score_interval(**s, Some(**se)).unwrap();
+                lo <= mean && mean <= hi
+            })
+            .count();
     }
+    eprintln!("the score's 95 % interval holds its point's 12-seed mean in {covered} of 36 cases");
+    assert!(covered >= 29, "{covered} of 36 intervals hold the mean over seeds");
 }
