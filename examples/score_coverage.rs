@@ -1,9 +1,10 @@
 //! Issue 22 §4, the measurement behind a score's interval: how often the
 //! 95 % interval of one seed's score contains the mean score over 20
-//! independent seeds. Points with seed-1 scores from 1.5 to 3 on both
-//! profiles (the shipped datasheets, alone and as arrays of 4, 16 and 64,
-//! and the study's tactical level with its gyro bias scaled), 100 runs,
-//! the default tuning; per point, seeds 1-20. Two intervals from the
+//! independent seeds. Up to 8 points per profile with seed-1 scores from
+//! 1.5 to 3, at most two of a kind (the shipped datasheets alone and as
+//! arrays of 4, 16 and 64; the study's tactical level with its gyro bias
+//! scaled; the study's low, medium and high levels at 10 mg along gyro
+//! bias), 100 runs, the default tuning; per point, seeds 1-20. Two intervals from the
 //! grouped jackknife's standard error `se` (mc::score::score_spread):
 //! normal, `score ± 1.96 se`; log-normal, `score · exp(±1.96 se /
 //! score)`; and Student's, `score ± t(0.975, 9) se`
@@ -12,9 +13,10 @@
 //!     cargo run --release --example score_coverage > docs/score-coverage.txt
 use imucheck::advisor::datasheet::Datasheet;
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
-use imucheck::mc::point::{BiasPsdTuning, ErrorSds};
+use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 use imucheck::mc::score::score_interval;
 use imucheck::motion::builtin;
+use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 const SEEDS: u64 = 20;
 const RUNS: usize = 100;
@@ -59,15 +61,38 @@ fn main() {
         s.gyro_bias *= f;
         candidates.push((format!("tactical, gyro bias x{f:.0}"), s));
     }
+    // The study's grid: 10 mg accelerometer bias, gyro bias from 10 deg/h
+    // in steps of 2^(1/4), at the low, medium and high levels.
+    for level in [Level::Low, Level::Medium, Level::High] {
+        for k in 0..40 {
+            let gyro_dph = 10.0 * 2f64.powf(k as f64 / 4.0);
+            let s = ErrorSds::from_levels(
+                10e-3 * G_0,
+                gyro_dph * DEG_TO_RAD / 3600.0,
+                100e-6 * G_0,
+                0.01 * DEG_TO_RAD / 60.0,
+                level,
+                level,
+            );
+            candidates.push((format!("{} levels, 10 mg, {gyro_dph:.0} deg/h", level.name()), s));
+        }
+    }
     println!(
         "# point\tprofile\tseed-1 score\t20-seed mean\tseed-to-seed SD\tmean jackknife se\tnormal covers\tlog-normal covers\tt(9) covers"
     );
     let (mut points, mut cover_n, mut cover_l, mut cover_t, mut cases) = (0, 0, 0, 0, 0);
     for p in &profiles {
         let mut taken = 0;
+        let mut families: Vec<String> = Vec::new();
         for (name, sds) in &candidates {
             if taken >= 8 {
                 break;
+            }
+            // At most two points of one family (the text before the first
+            // comma or " x"), so the points spread over kinds of sensor.
+            let family = name.split([',', 'x']).next().unwrap_or(name);
+            if families.iter().filter(|f| *f == family).count() >= 2 {
+                continue;
             }
             let (s1, _, d1) = score(p, sds, 1);
             if d1 > 0 || !(1.5..=3.0).contains(&s1) {
@@ -80,6 +105,7 @@ fn main() {
             }
             taken += 1;
             points += 1;
+            families.push(family.to_string());
             let n = all.len() as f64;
             let mean = all.iter().map(|a| a.0).sum::<f64>() / n;
             let sd = (all.iter().map(|a| (a.0 - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();

@@ -179,8 +179,8 @@ pub fn score_spread(
 /// of freedom: the half-width of a score's 95 % interval in standard
 /// errors. The jackknife's SE comes from 10 groups, so the normal 1.96 is
 /// too narrow: measured (`examples/score_coverage`, docs/score-coverage.txt),
-/// one seed's interval holds the 20-seed mean in 94.5 % of 200 cases with
-/// this quantile and 92.0 % with 1.96.
+/// one seed's interval holds the 20-seed mean in 93.8 % of 320 cases with
+/// this quantile and 90.6 % with 1.96.
 pub const T_975_9: f64 = 2.262_157_162_740_992;
 
 /// A score's 95 % interval from its standard error (`se`, None where a
