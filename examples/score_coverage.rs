@@ -4,11 +4,12 @@
 //! 1.5 to 3, at most two of a kind (the shipped datasheets alone and as
 //! arrays of 4, 16 and 64; the study's tactical level with its gyro bias
 //! scaled; the study's low, medium and high levels at 10 mg along gyro
-//! bias), 100 runs, the default tuning; per point, seeds 1-20. Two intervals from the
-//! grouped jackknife's standard error `se` (mc::score::score_spread):
-//! normal, `score ± 1.96 se`; log-normal, `score · exp(±1.96 se /
-//! score)`; and Student's, `score ± t(0.975, 9) se`
-//! (`mc::score::score_interval`: the se comes from 10 jackknife groups). Prints one line per point and the coverage of each.
+//! bias), 100 runs, the default tuning; per point, seeds 1-20. Three
+//! intervals from the grouped jackknife's standard error `se`
+//! (mc::score::score_spread): normal, `score ± 1.96 se`; log-normal,
+//! `score · exp(±1.96 se / score)`; Student's, `score ± t(0.975, 9) se`
+//! (`mc::score::score_interval`: the se comes from 10 jackknife groups).
+//! Prints one line per point and the coverage of each.
 //!
 //!     cargo run --release --example score_coverage > docs/score-coverage.txt
 use imucheck::advisor::datasheet::Datasheet;
