@@ -4,7 +4,7 @@
 //! back to the identical double); for people four or three significant
 //! digits ([`g`], [`g3`]); for advice two, rounded towards passing
 //! ([`sig2_down`], [`sig2`]); [`clean`] for a datasheet's figure after unit
-//! round trips; [`concat`] for the constant lists of names.
+//! round trips; [`concat()`] for the constant lists of names.
 
 /// Format `x` with the shortest digits that round-trip, `%g` style.
 pub fn fmt_g(x: f64) -> String {

@@ -110,7 +110,7 @@ pub struct SensorReport {
     /// when calibrating one parameter suffices).
     pub plan: Option<Vec<PlanStep>>,
     /// The worst score over every profile at the plan's point (at most
-    /// [`super::search::PLAN_SCORE`]; lower where confirmation deepened it;
+    /// [`super::plan::PLAN_SCORE`]; lower where confirmation deepened it;
     /// the (at most five) negligible reductions dropped).
     pub plan_score: Option<f64>,
     /// How the plan was confirmed at other seeds.
@@ -180,20 +180,12 @@ pub fn evaluate_sizes(
         .typical_sds()
         .map(|typical| checked_array_needed(judge, &judge.profiles(), &typical, &[]));
     for r in &mut reports {
-        (r.array_needed, r.array_confirmation) = split(needed.clone());
+        (r.array_needed, r.array_confirmation) = needed.clone().unzip();
         if let Some(t) = &mut r.typical {
-            (t.array_needed, t.array_confirmation) = split(typical_needed.clone().flatten());
+            (t.array_needed, t.array_confirmation) = typical_needed.clone().flatten().unzip();
         }
     }
     reports
-}
-
-/// A confirmed size as its two fields.
-fn split(found: Option<(u32, super::remedy::Confirmation)>) -> (Option<u32>, Option<super::remedy::Confirmation>) {
-    match found {
-        Some((n, c)) => (Some(n), Some(c)),
-        None => (None, None),
-    }
 }
 
 /// The verdict with the missing figures at their typical values, and
@@ -272,10 +264,8 @@ fn typical_outcome(
             .collect();
         (edges, confirmation)
     });
-    let (pass_only_if, pass_only_if_confirmation) = match pass_only_if {
-        Some((e, c)) => (Some(e), c),
-        None => (None, None),
-    };
+    let (pass_only_if, pass_only_if_confirmation) = pass_only_if.unzip();
+    let pass_only_if_confirmation = pass_only_if_confirmation.flatten();
     Some(TypicalOutcome {
         results,
         pass_only_if,

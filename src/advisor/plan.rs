@@ -183,21 +183,16 @@ pub(super) fn plan_remedy(judge: &dyn Judge, profiles: &[String], binding: &[Str
         }
         plan.map(|p| (p, score))
     };
-    let found = super::remedy::checked(judge, profiles, &search, &|(p, _)| plan_point(sds, p), false);
-    let (mut plan, mut score) = match found {
-        Some((p, s)) => (Some(p), s),
-        None => (None, None),
-    };
+    let (mut plan, score) =
+        super::remedy::checked(judge, profiles, &search, &|(p, _)| plan_point(sds, p), false).unzip();
+    let mut score = score.flatten();
     // Confirmed at other seeds: every reduction asked for deepened a
     // resolution step at a time until the plan holds there.
     let mut confirmation = None;
     if let Some(p) = plan.clone() {
-        // Steps of 10 %, growing after the fourth, as the limits'.
-        let steps = std::cell::Cell::new(0i32);
-        let deepen = |f: f64| {
-            steps.set(steps.get() + 1);
-            (f > 1e-3).then_some(f / super::search::RESOLUTION.powi((steps.get() - 3).max(1)))
-        };
+        // Steps as the limits' (down to 1/1000 of the plan's factors).
+        let tighten = super::remedy::Tighten::default();
+        let deepen = |f: f64| (f > 1e-3).then(|| tighten.next(f));
         match super::search::hold(judge, profiles, 1.0, &|f| plan_point(sds, &deepened(&p, f)), &deepen) {
             Ok((f, c)) => {
                 let q = deepened(&p, f);

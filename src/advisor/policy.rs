@@ -51,22 +51,18 @@ pub struct Policy {
 }
 
 impl Policy {
-    /// The policy for `profiles` with the tables `given` (`--table`).
-    /// Tables only with other options than the tables' is refused here;
-    /// a profile without a table, by [`Policy::refusal`] once the
-    /// datasheets are read (their problems come first).
+    /// The policy for `profiles` with the tables `given` (`--table`) and
+    /// the embedded ones where the tables answer. What it cannot follow is
+    /// asked of [`Policy::refusal`].
     pub fn new(
         source: Source,
         (runs, seed, tuning): (usize, u64, &BiasPsdTuning),
         profiles: &[&str],
         given: Vec<Table>,
-    ) -> Result<std::result::Result<Policy, Refusal>> {
+    ) -> Result<Policy> {
         let defaults = runs == crate::boundary::TABLE_RUNS
             && seed == crate::boundary::TABLE_SEED
             && *tuning == BiasPsdTuning::default();
-        if source == Source::Table && !defaults {
-            return Ok(Err(Refusal::TablesHoldDefaultsOnly));
-        }
         let mut tables = given;
         if defaults && source != Source::Fresh {
             for n in profiles {
@@ -77,17 +73,22 @@ impl Policy {
                 }
             }
         }
-        Ok(Ok(Policy {
+        Ok(Policy {
             source,
             defaults,
             tables,
-        }))
+        })
     }
 
-    /// A profile the tables-only policy has no table for.
+    /// Why the tables-only policy cannot be followed: other options than
+    /// the tables', else a profile in `profiles` without a table (None:
+    /// nothing to refuse, or another source).
     pub fn refusal(&self, profiles: &[&str]) -> Option<Refusal> {
         if self.source != Source::Table {
             return None;
+        }
+        if !self.defaults {
+            return Some(Refusal::TablesHoldDefaultsOnly);
         }
         profiles
             .iter()

@@ -25,6 +25,21 @@ pub const RESOLUTION: f64 = 1.1;
 /// (method.md §5 "Confirmation").
 pub const MAX_TIGHTEN: usize = 12;
 
+/// The tightening of [`hold`]: each step a resolution step (10 %), growing
+/// after the fourth (x1.1, x1.1, x1.1, x1.21, x1.33, ...), so that
+/// [`MAX_TIGHTEN`] steps reach a factor of about 100. One per remedy: it
+/// counts its steps.
+#[derive(Default)]
+pub struct Tighten(std::cell::Cell<i32>);
+
+impl Tighten {
+    /// `k` divided by the next step's factor.
+    pub fn next(&self, k: f64) -> f64 {
+        self.0.set(self.0.get() + 1);
+        k / RESOLUTION.powi((self.0.get() - 3).max(1))
+    }
+}
+
 /// Passes on every profile by the judge's verdicts, the answers a report
 /// gives (a fresh Monte Carlo wherever a table is unsure, in `--mode
 /// auto`)?

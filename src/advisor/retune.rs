@@ -53,8 +53,8 @@ const GYRO_LADDER_DEG_H: [f64; 9] = [10.0, 30.35, 92.12, 279.6, 848.5, 2575.0, 7
 const ACCEL_LADDER_MG: [f64; 9] = [1.0, 2.154, 4.642, 10.0, 21.54, 46.42, 100.0, 215.4, 464.2];
 /// Candidates whose worse sensor passes that are simulated at most (each
 /// costs a Monte Carlo per profile).
-/// Engineering choice (method.md §5 "Retuning"): it bounds a retuning search to about eight Monte
-/// Carlo points per profile.
+/// Engineering choice (method.md §5 "Retuning"): with [`MAX_TRIED_RELAXED`] it bounds a retuning
+/// search to eight candidates simulated.
 const MAX_TRIED: usize = 6;
 /// Then at most this many from the most relaxed end.
 const MAX_TRIED_RELAXED: usize = 2;

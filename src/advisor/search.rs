@@ -48,7 +48,7 @@ impl Parameter {
     }
 }
 
-pub use super::remedy::{MAX_TIGHTEN, RESOLUTION, Verdicts, checked, edge_on_verdicts, hold, verdicts_pass};
+pub use super::remedy::{MAX_TIGHTEN, RESOLUTION, Tighten, Verdicts, checked, edge_on_verdicts, hold, verdicts_pass};
 
 /// How far down a limit is sought (factor 1e-4 of the current value).
 /// Engineering choice (interface.md, `limit` null): a sensor 10,000x better in one figure is no
@@ -342,13 +342,10 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 let top = if passes_now { ceiling } else { 1.0 };
                 edge_on_verdicts(judge, profiles, k, &|k| p.scaled(sds, k), top, true)
             });
-            // Steps of 10 %, growing after the fourth (x1.1, then x1.21,
-            // ...), so that [`MAX_TIGHTEN`] steps reach a factor of about 100.
-            let steps = std::cell::Cell::new(0i32);
+            let tighten = Tighten::default();
             let held = found.and_then(|k| {
                 hold(judge, profiles, k, &|k| p.scaled(sds, k), &|k| {
-                    steps.set(steps.get() + 1);
-                    let next = k / RESOLUTION.powi((steps.get() - 3).max(1));
+                    let next = tighten.next(k);
                     if passes_now {
                         (k > 1.0).then_some(next.max(1.0))
                     } else {

@@ -114,10 +114,7 @@ impl Rule {
     /// widened by 1 % and rounded outward. A table of another motion gets
     /// the wider of the two.
     pub fn spread(self, profile: &str) -> Spread {
-        let m = MEASURED
-            .iter()
-            .find(|m| m.rule == self)
-            .expect("every rule is measured");
+        let m = self.measurement();
         match profile {
             "car" => m.car,
             "quadcopter" => m.quadcopter,
@@ -130,11 +127,15 @@ impl Rule {
 
     /// The measurement file a rule's rows are recorded in.
     pub fn record(self) -> &'static str {
+        self.measurement().record
+    }
+
+    /// Its entry in [`MEASURED`].
+    pub fn measurement(self) -> &'static Measurement {
         MEASURED
             .iter()
             .find(|m| m.rule == self)
             .expect("every rule is measured")
-            .record
     }
 }
 

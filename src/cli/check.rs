@@ -215,7 +215,12 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         ProfileChoice::Quadcopter => vec!["quadcopter"],
         ProfileChoice::Both => vec!["car", "quadcopter"],
     };
-    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning), &names, given)?.map_err(refused)?;
+    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning), &names, given)?;
+    // Refused options come before the datasheets' problems; a missing
+    // table after them.
+    if let Some(r @ Refusal::TablesHoldDefaultsOnly) = policy.refusal(&names) {
+        return Err(refused(r));
+    }
     let sheets = read_sheets(&args.files)?;
     let scope = if args.no_advice {
         Scope::VerdictsOnly

@@ -4,9 +4,11 @@
 //! circle.
 //!
 //! Why a test and not a Cargo workspace whose crates are the layers: the
-//! project is one crate by the user's choice (library and binary), and the
-//! hot loop (`sim` -> `mc`) inlines across what would become crate
-//! boundaries, which the test profile (no LTO) would not do. The test reads
+//! project is one crate by the user's choice (library and binary). (A
+//! second, unmeasured reason: the lockstep kernels are generic and would
+//! still inline across crates, but the non-generic helpers the hot loop
+//! calls would need `#[inline]` to, in the test profile without LTO.) The
+//! test reads
 //! every production line of `src/` (comments, strings and the trailing
 //! `#[cfg(test)]` module left out), resolves each `crate::` and `super::`
 //! path to the file it names, and fails with the file, the line and the

@@ -85,9 +85,6 @@ impl Grade {
             Grade::Tactical => (Level::Tactical.accel(), Level::Tactical.gyro()),
         }
     }
-}
-
-impl Grade {
     /// The grade of a sensor and whether the file gave it: `grade:`, else
     /// `calibrated:` (true: industrial, false: consumer), else inferred
     /// from the gyro bias SD ([`Grade::from_gyro_bias`]).

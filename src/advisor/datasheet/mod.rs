@@ -3,8 +3,8 @@
 //! here (once) to the SDs of a Monte Carlo point.
 //!
 //! In stages, one file each: [`schema`] (the keys, their synonyms, example
-//! values and physical limits), [`reader`] (one value checked: a figure
-//! with its unit, a ratio, sigma, the array), [`sections`] (the file's
+//! values and physical limits), `reader` (one value checked: a figure
+//! with its unit, a ratio, sigma, the array), `sections` (the file's
 //! structure: its sections and which bias figure stands for the turn-on
 //! bias), [`convert`] (the figures as read to 1-sigma SDs, the figures
 //! left out and what is assumed for them) and [`grade`] (the grade policy
@@ -74,6 +74,17 @@ impl LeftOut {
             LeftOut::GyroScaleFactor => "gyroscope.scale_factor",
             LeftOut::GyroCrossAxis => "gyroscope.cross_axis",
             LeftOut::GyroGSensitivity => "gyroscope.g_sensitivity",
+        }
+    }
+
+    /// What its figure is read as (docs/interface.md, "The datasheet
+    /// file"): a ratio; a cross-axis error may be an angle.
+    pub fn dimension(self) -> crate::units::Dimension {
+        use crate::units::Dimension;
+        match self {
+            LeftOut::AccelScaleFactor | LeftOut::GyroScaleFactor => Dimension::Ratio,
+            LeftOut::AccelCrossAxis | LeftOut::GyroCrossAxis => Dimension::RatioOrAngle,
+            LeftOut::GyroGSensitivity => Dimension::GSensitivity,
         }
     }
 

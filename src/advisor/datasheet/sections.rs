@@ -6,10 +6,10 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use super::Written;
 use super::grade::Grade;
 use super::reader::Reader;
 use super::schema::{ACCEL, BiasKind, GYRO, TOP, bias_kind, example, field_name};
+use super::{LeftOut, Written};
 use crate::error::{Error, Result};
 use crate::sim::earth::{DEG_TO_RAD, G_0};
 use crate::units::Dimension;
@@ -28,7 +28,7 @@ pub struct Figures {
     pub accel_noise: Vector3<f64>,
     pub gyro_bias: Vector3<f64>,
     pub gyro_noise: Vector3<f64>,
-    /// The higher-order figures given, in [`super::LeftOut::ALL`] order.
+    /// The higher-order figures given, in [`LeftOut::ALL`] order.
     pub higher_order: [Option<f64>; 5],
     /// The gyro bias figure is the in-run bias stability.
     pub gyro_bias_in_run: bool,
@@ -306,11 +306,8 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
             },
         }
     };
-    let a_sf = opt(&mut r, "accelerometer.scale_factor", Dimension::Ratio);
-    let a_cross = opt(&mut r, "accelerometer.cross_axis", Dimension::RatioOrAngle);
-    let g_sf = opt(&mut r, "gyroscope.scale_factor", Dimension::Ratio);
-    let g_cross = opt(&mut r, "gyroscope.cross_axis", Dimension::RatioOrAngle);
-    let g_g = opt(&mut r, "gyroscope.g_sensitivity", Dimension::GSensitivity);
+    // The figures a datasheet may leave out, in `LeftOut`'s order.
+    let higher_order = LeftOut::ALL.map(|figure| opt(&mut r, figure.field(), figure.dimension()));
     let mut errors = std::mem::take(&mut r.errors);
     errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
     if let Some(e) = Error::all(errors) {
@@ -327,21 +324,13 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
         Some(Some(accel_noise)),
         Some(Some(gyro_bias)),
         Some(Some(gyro_noise)),
-        Some(a_sf),
-        Some(a_cross),
-        Some(g_sf),
-        Some(g_cross),
-        Some(g_g),
+        Some(higher_order),
     ) = (
         accel_bias,
         accel_noise,
         gyro_bias,
         gyro_noise,
-        a_sf,
-        a_cross,
-        g_sf,
-        g_cross,
-        g_g,
+        higher_order.into_iter().collect::<Option<Vec<_>>>(),
     )
     else {
         return Err(Error::new(path, "internal: a figure was neither read nor refused"));
@@ -357,7 +346,7 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
         accel_noise,
         gyro_bias,
         gyro_noise,
-        higher_order: [a_sf, a_cross, g_sf, g_cross, g_g],
+        higher_order: higher_order.try_into().expect("one per LeftOut"),
         gyro_bias_in_run: bias_kinds.contains(&("gyroscope.bias", BiasKind::InRun)),
         notes: r.notes,
         written: r.written,

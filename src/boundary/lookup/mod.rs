@@ -33,8 +33,8 @@
 //!   uses disagree, where one of them diverged or is not computed, or
 //!   where the point is outside the grid.
 //!
-//! In parts: [`store`] (the table in memory), [`place`] (a sensor on the
-//! levels and axes), [`interpolate`] (the score between grid points and
+//! In parts: `store` (the table in memory), [`place`] (a sensor on the
+//! levels and axes), `interpolate` (the score between grid points and
 //! how sure it is); the edge rules' measured spreads are data in
 //! [`super::rules`]. A marginal answer carries its [`Reason`].
 

@@ -7,7 +7,7 @@ pub mod point;
 
 use serde::Serialize;
 
-pub use crate::fmt::{g, g3};
+use crate::fmt::g3;
 
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds};
 
@@ -43,7 +43,7 @@ pub fn finite(v: f64) -> Option<f64> {
 /// The score a report states: none when any run diverged, so that "pass
 /// iff score <= 2" holds in every report (a point with diverged runs
 /// fails whatever its surviving runs score); the survivors' score is
-/// reported beside it ([`surviving_text`], JSON `surviving_score`).
+/// reported beside it (`score_text`, JSON `surviving_score`).
 pub fn reported_score(score: f64, diverged_runs: usize) -> Option<f64> {
     if diverged_runs > 0 { None } else { finite(score) }
 }

@@ -7,7 +7,8 @@ use super::RunInfo;
 use super::written::*;
 use crate::advisor::datasheet::MAX_ARRAY;
 use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, PlanStep, Scope, SensorReport};
-use crate::cli::report::{g, g3, score_text, verdict};
+use crate::cli::report::{score_text, verdict};
+use crate::fmt::{g, g3};
 use crate::fmt::{sig2, sig2_down};
 use crate::mc::score::state_words;
 

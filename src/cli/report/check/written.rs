@@ -5,7 +5,7 @@
 
 use crate::advisor::datasheet::Datasheet;
 use crate::advisor::{Parameter, PlanStep, SensorReport};
-use crate::cli::report::g;
+use crate::fmt::g;
 use crate::fmt::{clean, sig2_down};
 
 /// A value of `param` (in its JSON display unit) in the unit the datasheet
