@@ -4,7 +4,11 @@
 //! For each: the table's answer (as `--mode table` gives it) and a fresh
 //! Monte Carlo (100 runs, seed 1, the default tuning). Prints the
 //! agreement among the table's confident answers, the share it marks
-//! marginal, and every disagreement.
+//! marginal, and every disagreement. Then, as `check` decides a verdict
+//! (issue 22, method.md §2 "Runs that adapt"): each marginal point run
+//! again with early stops and growth up to 800 runs, with how many the
+//! 100 runs already decide, how many more runs decide, how many stay
+//! undecided, and the time each way.
 //!
 //!     cargo run --release --example table_agreement [POINTS_PER_PROFILE]
 use imucheck::advisor::datasheet::Datasheet;
@@ -12,6 +16,7 @@ use imucheck::boundary::lookup::{Confidence, lookup};
 use imucheck::boundary::{embedded, table_spec};
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{AccelHigherOrder, ErrorSds, GyroHigherOrder, Level};
+use imucheck::mc::sequential::{Decision, Schedule, run_scheduled, sure_side};
 use imucheck::motion::builtin;
 use rand::{Rng, SeedableRng};
 
@@ -69,6 +74,8 @@ fn main() {
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(2026);
     let (mut confident, mut agree, mut marginal, mut total) = (0, 0, 0, 0);
     let mut disagreements = Vec::new();
+    // Per marginal point: (decided at 100 runs, decision grown, runs, s at 100, s grown).
+    let mut grown: Vec<(bool, Decision, usize, f64, f64)> = Vec::new();
     for name in ["car", "quadcopter"] {
         let spec = table_spec(name).unwrap();
         let table = embedded::table(name).unwrap().expect("an embedded table");
@@ -85,15 +92,15 @@ fn main() {
                 ("random".to_string(), random_point(&mut rng))
             };
             let a = lookup(&table, &s);
-            let r = run_point(
-                &prep,
-                &PointSpec {
-                    sds: s,
-                    tuning: spec.tuning,
-                    runs: 100,
-                    seed: 1,
-                },
-            );
+            let point = PointSpec {
+                sds: s,
+                tuning: spec.tuning,
+                runs: 100,
+                seed: 1,
+            };
+            let t0 = std::time::Instant::now();
+            let r = run_point(&prep, &point);
+            let fixed_secs = t0.elapsed().as_secs_f64();
             total += 1;
             let line = format!(
                 "{name} {what}: accel bias {:.4} mg, gyro bias {:.4} deg/h, accel noise {:.1} ug/rtHz, gyro noise {:.4} deg/rth, levels {:?}/{:?}: table {} {:.3}, Monte Carlo {} {:.3} ({} diverged)",
@@ -121,6 +128,23 @@ fn main() {
                 Confidence::Marginal(why) => {
                     marginal += 1;
                     println!("  marginal ({why}): {line}");
+                    let schedule = Schedule {
+                        runs: 100,
+                        early: true,
+                        max_runs: 800,
+                    };
+                    let t0 = std::time::Instant::now();
+                    let d = run_scheduled(&prep, &point, &schedule);
+                    let secs = t0.elapsed().as_secs_f64();
+                    println!(
+                        "    decided as check does: {} at {} runs, score {:.3} ({:.2} s; 100 fixed runs {:.2} s)",
+                        d.decision.name(),
+                        d.result.runs,
+                        d.result.score,
+                        secs,
+                        fixed_secs
+                    );
+                    grown.push((sure_side(&r).is_some(), d.decision, d.result.runs, fixed_secs, secs));
                 }
             }
         }
@@ -133,4 +157,17 @@ fn main() {
     for d in &disagreements {
         println!("  disagreement: {d}");
     }
+    let sure_at_100 = grown.iter().filter(|g| g.0).count();
+    let more = grown.iter().filter(|g| !g.0 && g.1 != Decision::Undecided).count();
+    let undecided = grown.iter().filter(|g| g.1 == Decision::Undecided).count();
+    let early = grown.iter().filter(|g| g.2 < 100).count();
+    let (t100, tg) = grown.iter().fold((0.0, 0.0), |(a, b), g| (a + g.3, b + g.4));
+    let runs: usize = grown.iter().map(|g| g.2).sum();
+    println!(
+        "{} marginal points decided as check decides them: {early} stop early, {sure_at_100} are decided by their 100 runs' interval, {more} more by growing up to 800 runs, {undecided} stay undecided; {runs} runs in all against {} fixed ({:.1} s against {:.1} s)",
+        grown.len(),
+        100 * grown.len(),
+        tg,
+        t100
+    );
 }

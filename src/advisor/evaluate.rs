@@ -35,12 +35,17 @@ pub struct TypicalOutcome {
     /// how it was confirmed.
     pub array_needed: Option<u32>,
     pub array_confirmation: Option<super::remedy::Confirmation>,
+    /// The interval (95 %, sensors) in which the smallest passing size
+    /// lies at the report's seed ([`super::remedy::array_edge`]).
+    pub array_edge: Option<(f64, f64)>,
     /// Where it fails at typical values: the combined pre-calibration plan
     /// that passes there (as [`SensorReport::plan`], with its worst score
     /// and confirmation), so a designer who cannot measure the figures
     /// left out knows what calibrating instead would take.
     pub plan: Option<Vec<PlanStep>>,
     pub plan_score: Option<f64>,
+    /// Its 95 % interval ([`plan_interval`]).
+    pub plan_interval: Option<(f64, f64)>,
     pub plan_confirmation: Option<super::retune::Confirmation>,
     /// Where its own tuning fails at typical values: the filter retuned as
     /// for a worse sensor, as for the figures as given (the first remedy),
@@ -105,6 +110,9 @@ pub struct SensorReport {
     /// confirmed at other seeds.
     pub array_needed: Option<u32>,
     pub array_confirmation: Option<super::remedy::Confirmation>,
+    /// The interval (95 %, sensors) in which the smallest passing size
+    /// lies at the report's seed ([`super::remedy::array_edge`]).
+    pub array_edge: Option<(f64, f64)>,
     /// For a failing sensor no single calibratable parameter rescues: the
     /// combined pre-calibration plan (None when noise alone fails it, or
     /// when calibrating one parameter suffices).
@@ -113,6 +121,8 @@ pub struct SensorReport {
     /// [`super::plan::PLAN_SCORE`]; lower where confirmation deepened it;
     /// the (at most five) negligible reductions dropped).
     pub plan_score: Option<f64>,
+    /// Its 95 % interval: that of the profile scoring it ([`plan_interval`]).
+    pub plan_interval: Option<(f64, f64)>,
     /// How the plan was confirmed at other seeds.
     pub plan_confirmation: Option<super::retune::Confirmation>,
     /// For a datasheet that leaves figures out (and is not tactical grade):
@@ -148,6 +158,26 @@ impl SensorReport {
     pub fn headline_pass(&self) -> bool {
         self.pass() || self.retuning.as_ref().is_some_and(|t| t.pass())
     }
+
+    /// The verdict with its own tuning in one word: a pass on every
+    /// profile; undecided where no profile fails for sure but some verdict
+    /// is undecided at the most runs allowed; else a fail.
+    pub fn own_decision(&self) -> crate::mc::sequential::Decision {
+        use crate::mc::sequential::Decision;
+        if self.pass() {
+            Decision::Pass
+        } else if self.results.iter().all(|(_, j)| j.pass || j.undecided) {
+            Decision::Undecided
+        } else {
+            Decision::Fail
+        }
+    }
+
+    /// Undecided with its own tuning and no retuning passes: the headline
+    /// says UNDECIDED (exit status 5).
+    pub fn undecided(&self) -> bool {
+        !self.headline_pass() && self.own_decision() == crate::mc::sequential::Decision::Undecided
+    }
 }
 
 /// Judge `sheet` at each array size in `sizes` (with its advice), then the
@@ -179,10 +209,21 @@ pub fn evaluate_sizes(
     let typical_needed = sheet
         .typical_sds()
         .map(|typical| checked_array_needed(judge, &judge.profiles(), &typical, &[]));
+    let profiles = judge.profiles();
+    let edge = |sds: &ErrorSds, n: Option<u32>| {
+        n.and_then(|n| super::remedy::array_edge(judge, &profiles, sds, n))
+            .map(|e| e.scaled(1.0))
+    };
+    let needed_edge = edge(&sheet.sds, needed.as_ref().map(|n| n.0));
+    let typical_edge = sheet
+        .typical_sds()
+        .and_then(|t| edge(&t, typical_needed.clone().flatten().map(|n| n.0)));
     for r in &mut reports {
         (r.array_needed, r.array_confirmation) = needed.clone().unzip();
+        r.array_edge = needed_edge;
         if let Some(t) = &mut r.typical {
             (t.array_needed, t.array_confirmation) = typical_needed.clone().flatten().unzip();
+            t.array_edge = typical_edge;
         }
     }
     reports
@@ -203,7 +244,10 @@ fn typical_outcome(
 ) -> Option<TypicalOutcome> {
     let typical = sheet.typical_sds()?.array(n);
     let profiles = judge.profiles();
-    let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &typical))).collect();
+    let results: Vec<(String, Judgement)> = profiles
+        .iter()
+        .map(|p| (p.clone(), judge.decide(p, &typical)))
+        .collect();
     let own_passes = results.iter().all(|(_, j)| j.pass);
     // Its own tuning failing there: the first remedy, a retuning, found
     // as for the figures as given and judged at those too.
@@ -272,8 +316,10 @@ fn typical_outcome(
         pass_only_if_confirmation,
         array_needed: None,
         array_confirmation: None,
+        array_edge: None,
         plan: None,
         plan_score: None,
+        plan_interval: None,
         plan_confirmation: None,
         retuning,
     })
@@ -284,7 +330,8 @@ fn typical_outcome(
 pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> SensorReport {
     let profiles = judge.profiles();
     let sds = sheet.sds.array(n);
-    let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &sds))).collect();
+    // The report's own verdicts: grown by more runs where they straddle 2.
+    let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.decide(p, &sds))).collect();
     let pass = results.iter().all(|(_, j)| j.pass);
     // A failing sensor: first the remedy that costs no hardware. An array
     // tries its single sensor's biases first.
@@ -304,8 +351,10 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             advice: Vec::new(),
             array_needed: None,
             array_confirmation: None,
+            array_edge: None,
             plan: None,
             plan_score: None,
+            plan_interval: None,
             plan_confirmation: None,
             typical,
             retuning,
@@ -350,14 +399,11 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     // the plan as given first).
     let mut typical = typical;
     if let Some(t) = typical.as_mut().filter(|t| !t.headline_pass()) {
-        (t.plan, t.plan_score, t.plan_confirmation) = typical_plan(
-            judge,
-            &profiles,
-            t,
-            &sheet.typical_sds().unwrap_or(sheet.sds).array(n),
-            plan.as_deref(),
-        );
+        let at = sheet.typical_sds().unwrap_or(sheet.sds).array(n);
+        (t.plan, t.plan_score, t.plan_confirmation) = typical_plan(judge, &profiles, t, &at, plan.as_deref());
+        t.plan_interval = plan_interval(judge, &profiles, &at, t.plan.as_deref(), t.plan_score);
     }
+    let plan_interval = plan_interval(judge, &profiles, &sds, plan.as_deref(), plan_score);
     SensorReport {
         sheet: sheet.clone(),
         array: n,
@@ -365,12 +411,33 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         advice,
         array_needed: None,
         array_confirmation: None,
+        array_edge: None,
         plan,
         plan_score,
+        plan_interval,
         plan_confirmation,
         typical,
         retuning,
     }
+}
+
+/// The 95 % interval of a plan's score: that of the profile scoring
+/// worst at the plan's point (the verdicts its score came from), where
+/// that profile's score is the plan's.
+fn plan_interval(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    plan: Option<&[PlanStep]>,
+    score: Option<f64>,
+) -> Option<(f64, f64)> {
+    let point = plan_point(sds, plan?);
+    let mc = monte_carlo_or(judge);
+    let worst = profiles
+        .iter()
+        .map(|p| mc.judge(p, &point))
+        .max_by(|a, b| a.score.total_cmp(&b.score))?;
+    (Some(worst.score) == score).then_some(worst.interval).flatten()
 }
 
 /// The combined pre-calibration at typical values (`typical`, the SDs

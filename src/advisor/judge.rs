@@ -6,12 +6,30 @@
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
+use crate::mc::sequential::{Decision, Schedule, run_scheduled};
 
 /// One verdict.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Judgement {
+    /// Passes (false where [`Judgement::undecided`]: not a pass to build on).
     pub pass: bool,
     pub score: f64,
+    /// The score's 95 % interval: from a Monte Carlo, score ± t(0.975, 9)
+    /// standard errors ([`crate::mc::score::score_interval`]); from a
+    /// table, the score times the measured spread of the reading and the
+    /// band of a 100-run score ([`crate::boundary::lookup::TableAnswer::interval`]).
+    /// None where unknown (a run diverged, no score).
+    pub interval: Option<(f64, f64)>,
+    /// The runs behind it: those a Monte Carlo used (fewer than asked
+    /// where it stopped early, more where it grew), the table's per grid
+    /// point for a table answer.
+    pub runs: usize,
+    /// Grown by more runs until its interval cleared 2 or the budget
+    /// (`--max-runs`) was spent: a settled verdict is decided, or
+    /// [`Judgement::undecided`].
+    pub settled: bool,
+    /// Its interval still holds 2 at the most runs allowed.
+    pub undecided: bool,
     pub worst_state: &'static str,
     pub diverged_runs: usize,
     /// The score's standard error over runs, where known (None when a run
@@ -28,9 +46,10 @@ pub struct Judgement {
 }
 
 /// Where a verdict came from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Method {
     /// A fresh Monte Carlo.
+    #[default]
     MonteCarlo,
     /// A boundary table's answer.
     Table,
@@ -47,9 +66,24 @@ impl Method {
 }
 
 impl Judgement {
-    /// Whether another seed could turn it ([`crate::mc::score::is_marginal`]).
+    /// Whether another seed could turn it: a table answer the table is
+    /// unsure of, an undecided verdict, or one not grown whose score lies
+    /// within two standard errors of 2 ([`crate::mc::score::is_marginal`]).
     pub fn marginal(&self) -> bool {
-        self.table_marginal || crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs)
+        self.table_marginal
+            || self.undecided
+            || (!self.settled && crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs))
+    }
+
+    /// The verdict in one word: "pass", "fail" or "undecided".
+    pub fn decision(&self) -> Decision {
+        if self.undecided {
+            Decision::Undecided
+        } else if self.pass {
+            Decision::Pass
+        } else {
+            Decision::Fail
+        }
     }
 }
 
@@ -71,36 +105,12 @@ impl Judge for TableJudge<'_> {
     }
 
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        use crate::boundary::lookup::{Confidence, lookup};
-        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
-            return match self.fallback {
-                Some(f) => Judgement {
-                    note: Some(format!("fresh Monte Carlo: no table for {profile}")),
-                    ..f.judge(profile, sds)
-                },
-                None => unreachable_table(profile),
-            };
-        };
-        let a = lookup(table, sds);
-        let worst_state = a.worst_state;
-        let from_table = |note: Option<String>| Judgement {
-            pass: a.pass,
-            score: a.score,
-            worst_state,
-            diverged_runs: 0,
-            spread: None,
-            method: Method::Table,
-            table_marginal: note.is_some(),
-            note,
-        };
-        match (&a.confidence, self.fallback) {
-            (Confidence::Confident, _) => from_table(None),
-            (Confidence::Marginal(why), Some(f)) => Judgement {
-                note: Some(format!("fresh Monte Carlo: the table is unsure here ({why})")),
-                ..f.judge(profile, sds)
-            },
-            (Confidence::Marginal(why), None) => from_table(Some(format!("the table is unsure here: {why}"))),
-        }
+        self.answer(profile, sds, false)
+    }
+
+    /// As [`Judge::judge`], the fallback growing its runs where needed.
+    fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        self.answer(profile, sds, true)
     }
 
     /// A search step: the table's best guess (its interpolated score,
@@ -130,6 +140,42 @@ impl Judge for TableJudge<'_> {
 }
 
 impl TableJudge<'_> {
+    /// The table's answer where it is sure, else the fallback's (deciding,
+    /// with `decide`: [`Judge::decide`]) or the table's marked marginal.
+    fn answer(&self, profile: &str, sds: &ErrorSds, decide: bool) -> Judgement {
+        use crate::boundary::lookup::{Confidence, lookup};
+        let fallback = |f: &dyn Judge| {
+            if decide {
+                f.decide(profile, sds)
+            } else {
+                f.judge(profile, sds)
+            }
+        };
+        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
+            return match self.fallback {
+                Some(f) => Judgement {
+                    note: Some(format!("fresh Monte Carlo: no table for {profile}")),
+                    ..fallback(f)
+                },
+                None => unreachable_table(profile),
+            };
+        };
+        let a = lookup(table, sds);
+        let from_table = |note: Option<String>| Judgement {
+            table_marginal: note.is_some(),
+            note,
+            ..table_judgement(table, &a)
+        };
+        match (&a.confidence, self.fallback) {
+            (Confidence::Confident, _) => from_table(None),
+            (Confidence::Marginal(why), Some(f)) => Judgement {
+                note: Some(format!("fresh Monte Carlo: the table is unsure here ({why})")),
+                ..fallback(f)
+            },
+            (Confidence::Marginal(why), None) => from_table(Some(format!("the table is unsure here: {why}"))),
+        }
+    }
+
     /// The table's best guess at `sds` (its interpolated answer, sure or
     /// not); the fallback (or the marginal answer) only where the table has
     /// no score (outside the grid, not computed).
@@ -140,18 +186,26 @@ impl TableJudge<'_> {
         let a = crate::boundary::lookup::lookup(table, sds);
         if a.score.is_finite() {
             Judgement {
-                pass: a.pass,
-                score: a.score,
-                worst_state: a.worst_state,
-                diverged_runs: 0,
-                spread: None,
-                method: Method::Table,
                 table_marginal: a.confidence != crate::boundary::lookup::Confidence::Confident,
-                note: None,
+                ..table_judgement(table, &a)
             }
         } else {
             self.judge(profile, sds)
         }
+    }
+}
+
+/// A table's answer as a verdict (sure: not marginal; the caller says
+/// otherwise).
+fn table_judgement(table: &crate::boundary::lookup::Table, a: &crate::boundary::lookup::TableAnswer) -> Judgement {
+    Judgement {
+        pass: a.pass,
+        score: a.score,
+        interval: a.interval(),
+        runs: table.spec.runs,
+        worst_state: a.worst_state,
+        method: Method::Table,
+        ..Judgement::default()
     }
 }
 
@@ -162,11 +216,10 @@ fn unreachable_table(profile: &str) -> Judgement {
         pass: false,
         score: f64::NAN,
         worst_state: "-",
-        diverged_runs: 0,
-        spread: None,
         method: Method::Table,
         table_marginal: true,
         note: Some(format!("no table for {profile}")),
+        ..Judgement::default()
     }
 }
 
@@ -176,6 +229,12 @@ pub trait Judge: Sync {
     fn profiles(&self) -> Vec<String>;
     /// The verdict at `sds` on `profile`.
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement;
+    /// The verdict a report heads with: a Monte Carlo's grown by more
+    /// runs where its interval holds 2 (`--max-runs`, method.md §2 "Runs
+    /// that adapt"); by default [`Judge::judge`]'s.
+    fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        self.judge(profile, sds)
+    }
     /// The verdict a search step uses (limits, plans, array sizes): by
     /// default the same. The boundary tables give their interpolated
     /// answer here even where they are unsure, so that a search costs
@@ -201,9 +260,9 @@ pub trait Judge: Sync {
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything
 /// else a verdict depends on (runs, seed, tuning), so a judge copied with
 /// another seed cannot answer from the first one's memory.
-type PointKey = (String, [u64; 29]);
+type PointKey = (String, [u64; 31]);
 
-fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, runs: usize, seed: u64) -> PointKey {
+fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, schedule: &Schedule, seed: u64) -> PointKey {
     let f = s.figures();
     let tail = [
         tuning.time,
@@ -218,30 +277,41 @@ fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, runs: usize, s
         tuning.tune_gyro_bias.map_or(-1.0, |v| v.z),
         tuning.sigma_floor[0],
         tuning.sigma_floor[1],
-        runs as f64,
+        schedule.runs as f64,
+        f64::from(u8::from(schedule.early)),
+        schedule.max_runs as f64,
         f64::from_bits(seed),
     ];
-    let mut v = [0u64; 29];
+    let mut v = [0u64; 31];
     for (k, x) in f.iter().chain(&tail).enumerate() {
         v[k] = x.to_bits();
     }
     (profile.to_string(), v)
 }
 
-/// Verdicts from a fresh Monte Carlo of `runs` runs. A point asked for
-/// again (the searches re-check limits and plans on every profile) is
-/// answered from memory: the same seed gives the same verdict.
+/// Verdicts from a fresh Monte Carlo of `runs` runs (fewer where the
+/// verdict is clear early, with `early`; a report's own verdicts grown up
+/// to `max_runs` where their interval holds 2: [`Judge::decide`]). A point
+/// asked for again (the searches re-check limits and plans on every
+/// profile) is answered from memory: the same seed gives the same verdict.
 pub struct MonteCarloJudge {
     /// The profiles, each prepared (truth and noise-free IMU rendered)
     /// when first simulated: a check the boundary table answers never
     /// pays for it.
     pub prepared: Vec<ProfileSlot>,
     pub runs: usize,
+    /// Stop a point early where its verdict is clear
+    /// ([`crate::mc::sequential::EARLY_LOOKS`]).
+    pub early: bool,
+    /// The most runs a report's own verdict grows to (`runs` or less:
+    /// never grown).
+    pub max_runs: usize,
     pub seed: u64,
     /// How the bias random-walk PSDs follow from each point's SDs.
     pub tuning: BiasPsdTuning,
     /// Called after every point simulated (for progress reporting).
-    pub on_point: Option<Box<dyn Fn() + Sync>>,
+    /// Called with its runs (grown or stopped early).
+    pub on_point: Option<Box<dyn Fn(usize) + Sync>>,
     /// Verdicts already simulated, with the biases' final knowledge.
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, (Judgement, BiasKnowledge)>>,
     /// Points simulated so far (the memo's answers not counted).
@@ -296,6 +366,8 @@ impl MonteCarloJudge {
         MonteCarloJudge {
             prepared,
             runs,
+            early: false,
+            max_runs: runs,
             seed,
             tuning,
             on_point: None,
@@ -312,6 +384,29 @@ impl Judge for MonteCarloJudge {
 
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         self.judge_with(profile, sds, &self.tuning, self.seed).0
+    }
+
+    /// The search step's verdict where it is sure (stopped early, or its
+    /// interval clear of 2 at `runs`): the same answer as growing, which
+    /// starts from the same runs; else grown ([`run_scheduled`]).
+    fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        let first = self.judge(profile, sds);
+        let sure = first.runs < self.runs
+            || first.diverged_runs > 0
+            || first
+                .interval
+                .is_some_and(|(lo, hi)| hi <= crate::mc::score::THRESHOLD || lo > crate::mc::score::THRESHOLD);
+        if self.max_runs <= self.runs || sure {
+            return Judgement {
+                settled: self.max_runs > self.runs,
+                ..first
+            };
+        }
+        let schedule = Schedule {
+            max_runs: self.max_runs,
+            ..self.schedule()
+        };
+        self.scheduled(profile, sds, &self.tuning, self.seed, &schedule).0
     }
 
     fn fresh(&self) -> Option<&MonteCarloJudge> {
@@ -360,8 +455,61 @@ impl MonteCarloJudge {
         tuning: &BiasPsdTuning,
         seed: u64,
     ) -> (Judgement, BiasKnowledge) {
-        let key = point_key(profile, sds, tuning, self.runs, seed);
-        if let Some(j) = self.memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
+        self.scheduled(profile, sds, tuning, seed, &self.schedule())
+    }
+
+    /// As [`MonteCarloJudge::judge_with`] at exactly `runs` runs, never
+    /// stopped early: what a confirmation uses, so that "none of N runs
+    /// diverged" counts every run a remedy's promise rests on.
+    pub fn judge_full(&self, profile: &str, sds: &ErrorSds, tuning: &BiasPsdTuning, seed: u64) -> Judgement {
+        self.scheduled(profile, sds, tuning, seed, &Schedule::fixed(self.runs))
+            .0
+    }
+
+    /// The judge's runs for a search step: `runs`, fewer where clear
+    /// early (with `early`), never grown.
+    pub fn schedule(&self) -> Schedule {
+        Schedule {
+            runs: self.runs,
+            early: self.early,
+            max_runs: self.runs,
+        }
+    }
+
+    /// [`MonteCarloJudge::judge_with`] by `schedule`, memoized.
+    fn scheduled(
+        &self,
+        profile: &str,
+        sds: &ErrorSds,
+        tuning: &BiasPsdTuning,
+        seed: u64,
+        schedule: &Schedule,
+    ) -> (Judgement, BiasKnowledge) {
+        let key = point_key(profile, sds, tuning, schedule, seed);
+        // A fixed count's answer is the early schedule's where that ran
+        // every run (never the other way: a search step's answer must not
+        // depend on what was asked before it).
+        let early_key = (!schedule.early && self.early && schedule.max_runs == schedule.runs).then(|| {
+            point_key(
+                profile,
+                sds,
+                tuning,
+                &Schedule {
+                    early: true,
+                    ..*schedule
+                },
+                seed,
+            )
+        });
+        if let Some(j) = self.memo.lock().ok().and_then(|m| {
+            m.get(&key)
+                .or_else(|| {
+                    early_key
+                        .and_then(|k| m.get(&k))
+                        .filter(|(j, _)| j.runs == schedule.runs)
+                })
+                .cloned()
+        }) {
             return j;
         }
         let prep = self
@@ -370,18 +518,17 @@ impl MonteCarloJudge {
             .find(|p| p.name == profile)
             .expect("known profile")
             .get();
-        let r = run_point(
-            prep,
-            &PointSpec {
-                sds: *sds,
-                tuning: *tuning,
-                runs: self.runs,
-                seed,
-            },
-        );
+        let spec = PointSpec {
+            sds: *sds,
+            tuning: *tuning,
+            runs: schedule.runs,
+            seed,
+        };
+        let done = run_scheduled(prep, &spec, schedule);
+        let r = &done.result;
         self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         if let Some(f) = &self.on_point {
-            f();
+            f(r.runs);
         }
         let last = |v: &[[f64; crate::sim::kf::N_STATES]], from: usize| -> [f64; 3] {
             v.last().map_or([f64::NAN; 3], |e| [e[from], e[from + 1], e[from + 2]])
@@ -394,8 +541,14 @@ impl MonteCarloJudge {
         };
         let j = (
             Judgement {
-                pass: r.pass,
+                pass: done.decision == Decision::Pass,
                 score: r.score,
+                interval: (r.diverged_runs == 0)
+                    .then(|| crate::mc::score::score_interval(r.score, r.score_se))
+                    .flatten(),
+                runs: r.runs,
+                settled: schedule.max_runs > schedule.runs,
+                undecided: done.decision == Decision::Undecided,
                 worst_state: r.worst.name,
                 diverged_runs: r.diverged_runs,
                 spread: r.score_se,

@@ -63,6 +63,9 @@ impl Judge for Verdicts<'_> {
     fn search(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
         self.0.judge(profile, sds)
     }
+    fn decide(&self, profile: &str, sds: &ErrorSds) -> super::judge::Judgement {
+        self.0.decide(profile, sds)
+    }
     fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
         self.0.search_ceiling(profile, sds, param)
     }
@@ -164,6 +167,101 @@ pub fn edge_on_verdicts(
     }
     let good = rung(good);
     Some(good)
+}
+
+/// The interval in which the pass/fail edge along a line of points lies
+/// (95 %), from the verdicts at two adjacent points of it: `x_pass`,
+/// which passes every profile, and `x_fail`, which fails one (method.md §5
+/// "Edges"). On the profile that turns (the one scoring worst at
+/// `x_fail`), ln(score) is taken as linear in ln(x) between the two; the
+/// edge is where that line crosses ln 2, and its interval where the line
+/// moved by the score's own interval (each end's ln half-width, averaged
+/// over the two points) crosses it. None where a run diverged at either
+/// point, the scores do not rise towards `x_fail`, or either has no
+/// interval.
+pub fn edge_interval(
+    judge: &dyn Judge,
+    profiles: &[String],
+    x_pass: f64,
+    x_fail: f64,
+    at: &dyn Fn(f64) -> ErrorSds,
+) -> Option<Edge> {
+    if !(x_pass > 0.0 && x_fail > 0.0) || x_pass == x_fail {
+        return None;
+    }
+    let (pass_sds, fail_sds) = (at(x_pass), at(x_fail));
+    if !verdicts_pass(judge, profiles, &pass_sds) {
+        return None;
+    }
+    let (jp, jf) = profiles
+        .iter()
+        .map(|p| (judge.judge(p, &pass_sds), judge.judge(p, &fail_sds)))
+        .filter(|(_, f)| !f.pass)
+        .max_by(|a, b| a.1.score.total_cmp(&b.1.score))?;
+    if jp.diverged_runs > 0 || jf.diverged_runs > 0 {
+        return None;
+    }
+    let (lp, lf) = (jp.score.ln(), jf.score.ln());
+    let (ip, if_) = (jp.interval?, jf.interval?);
+    if !lp.is_finite() || !lf.is_finite() || lf <= lp {
+        return None;
+    }
+    // ln half-widths of the score's interval, above and below.
+    let w_hi = 0.5 * ((ip.1 / jp.score).ln() + (if_.1 / jf.score).ln());
+    let w_lo = 0.5 * ((jp.score / ip.0.max(f64::MIN_POSITIVE)).ln() + (jf.score / if_.0.max(f64::MIN_POSITIVE)).ln());
+    let (up, uf) = (x_pass.ln(), x_fail.ln());
+    let crossing = |target: f64| (up + (target - lp) * (uf - up) / (lf - lp)).exp();
+    let ln2 = crate::mc::score::THRESHOLD.ln();
+    let (a, b) = (crossing(ln2 - w_hi), crossing(ln2 + w_lo));
+    let edge = Edge {
+        lo: a.min(b),
+        at: crossing(ln2),
+        hi: a.max(b),
+    };
+    (edge.lo.is_finite() && edge.hi.is_finite()).then_some(edge)
+}
+
+/// Where a pass/fail edge lies along a line of points: its estimate `at`
+/// and 95 % interval `lo`..`hi` ([`edge_interval`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Edge {
+    pub lo: f64,
+    pub at: f64,
+    pub hi: f64,
+}
+
+impl Edge {
+    /// The interval, scaled by `k` (into a display unit).
+    pub fn scaled(self, k: f64) -> (f64, f64) {
+        (k * self.lo, k * self.hi)
+    }
+}
+
+/// The interval (95 %, in sensors) in which the smallest passing array
+/// size of `sds` lies, from the verdicts on the fixed ladder of
+/// [`edge_on_verdicts`] below `n` (the size that holds): the first rung
+/// down that fails, and the one above it ([`edge_interval`]). None where
+/// no rung down to one sensor fails within [`MAX_TIGHTEN`] rungs.
+pub fn array_edge(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, n: u32) -> Option<Edge> {
+    let at = |k: f64| sds.array(k.round().max(1.0) as u32);
+    let rung = |i: i64| RESOLUTION.powf(i as f64).round();
+    let mut i = (f64::from(n).ln() / RESOLUTION.ln()).round() as i64;
+    let mut above = f64::from(n);
+    for _ in 0..=MAX_TIGHTEN {
+        let below = rung(i - 1);
+        i -= 1;
+        if below < 1.0 || below >= above {
+            if below < 1.0 {
+                return None;
+            }
+            continue;
+        }
+        if !verdicts_pass(judge, profiles, &at(below)) {
+            return edge_interval(judge, profiles, above, below, &at);
+        }
+        above = below;
+    }
+    None
 }
 
 /// A remedy that holds: the first value of `k` (from `k0`, then each
@@ -296,7 +394,7 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
         let mut logs = Vec::with_capacity(seeds.len() + 1);
         let mut rel_se: f64 = 0.0;
         for &seed in std::iter::once(&mc.seed).chain(&seeds) {
-            let (j, _) = mc.judge_with(p, sds, &tuning, seed);
+            let j = mc.judge_full(p, sds, &tuning, seed);
             if !j.pass {
                 return Confirmation::Failed {
                     seed,

@@ -286,6 +286,12 @@ pub struct Advice {
     /// How the limit or margin was confirmed at other seeds (None: no
     /// limit to confirm).
     pub confirmation: Option<super::remedy::Confirmation>,
+    /// The interval (95 %, display unit) in which the pass/fail edge of
+    /// the report's seed lies ([`super::remedy::edge_interval`]); the
+    /// `limit` that holds may lie below it (confirmed at other seeds,
+    /// tightened where it did not hold). None: no edge found (no limit, a
+    /// margin at its ceiling, a diverged run beside the edge).
+    pub edge: Option<(f64, f64)>,
 }
 
 /// Which of a higher-order parameter's two errors binds at its limit
@@ -342,6 +348,11 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 let top = if passes_now { ceiling } else { 1.0 };
                 edge_on_verdicts(judge, profiles, k, &|k| p.scaled(sds, k), top, true)
             });
+            // Where the edge lies: between the rung found and the next.
+            let edge = found
+                .filter(|&k| !(passes_now && k >= ceiling))
+                .and_then(|k| super::remedy::edge_interval(judge, profiles, k, k * RESOLUTION, &|k| p.scaled(sds, k)))
+                .map(|e| e.scaled(current));
             let tighten = Tighten::default();
             let held = found.and_then(|k| {
                 hold(judge, profiles, k, &|k| p.scaled(sds, k), &|k| {
@@ -372,6 +383,7 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 capped,
                 binding_profile,
                 confirmation: held.map(|(_, c)| c),
+                edge,
                 binding: match k {
                     Some(k) if !passes_now => binding_component(judge, profiles, sds, p, k),
                     _ => None,

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use crate::advisor::datasheet::Datasheet;
 use crate::advisor::policy::{Policy, Refusal, Source};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
-use crate::cli::options::{RunOptions, array_size};
+use crate::cli::options::{MAX_RUNS, RunOptions, array_size};
 use crate::cli::report::check::{RunInfo, render};
 use crate::error::{Error, Result};
 
@@ -64,6 +64,48 @@ pub struct CheckArgs {
     /// A boundary table to answer from (boundary/PROFILE.tsv; once per profile).
     #[arg(long)]
     pub table: Vec<PathBuf>,
+    /// Most runs a Monte Carlo verdict grows to where its 95 % score interval holds 2 (doubling
+    /// from --runs); still holding 2 there, it is UNDECIDED [default: 8 x --runs].
+    #[arg(long)]
+    pub max_runs: Option<String>,
+    /// Every Monte Carlo point at exactly --runs runs, as the study ran them: no early stop where a
+    /// verdict is clear, no growth where it is not.
+    #[arg(long)]
+    pub fixed_runs: bool,
+}
+
+/// Runs the report's own verdicts may grow to by default: `--runs` times this.
+/// Engineering choice (method.md §2 "Runs that adapt"): 100 runs doubled three times, 800, shrink
+/// a score's interval by about sqrt(8) = 2.8.
+pub const GROWTH: usize = 8;
+
+/// `--max-runs` validated against `--runs` and `--fixed-runs`: the most
+/// runs a verdict grows to (`runs`: never grown).
+fn max_runs(args: &CheckArgs, runs: usize) -> Result<usize> {
+    let Some(text) = &args.max_runs else {
+        return Ok(if args.fixed_runs {
+            runs
+        } else {
+            (GROWTH * runs).min(MAX_RUNS).max(runs)
+        });
+    };
+    if args.fixed_runs {
+        return Err(Error::flag(
+            "--max-runs",
+            "is not allowed with --fixed-runs (which never grows a verdict); drop one",
+        ));
+    }
+    let n: usize = text
+        .trim()
+        .parse()
+        .map_err(|_| Error::flag("--max-runs", format!("`{text}` is not a whole number")))?;
+    if n < runs || n > MAX_RUNS {
+        return Err(Error::flag(
+            "--max-runs",
+            format!("found {n}; allowed --runs ({runs}) to {MAX_RUNS}"),
+        ));
+    }
+    Ok(n)
 }
 
 /// Read a boundary table file; its header names its profile.
@@ -200,6 +242,7 @@ fn refused(r: Refusal) -> Error {
 /// Run `check`: exit 0 when every sensor passes every profile, else 1.
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let (runs, seed, tuning) = args.run.validate()?;
+    let max_runs = max_runs(args, runs)?;
     let arrays: Option<Vec<u32>> = match &args.array {
         None => None,
         Some(list) => Some(
@@ -242,6 +285,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // runs of the first sensor.
     let fresh_only = !policy.uses_tables();
     let mut judge = MonteCarloJudge::builtin(&names, runs, seed, tuning).expect("built-in profile names");
+    judge.early = !args.fixed_runs;
+    judge.max_runs = max_runs;
     // Timed on the judge itself, so its profile is prepared once.
     let expected_secs = match (fresh_only, names.first(), sheets.first()) {
         (true, Some(name), Some(sheet)) => judge
@@ -259,7 +304,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     }
     let bar = indicatif::ProgressBar::new(estimate.max(1));
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({per_sec}), {elapsed}, about {eta} left",
+        "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({prefix}, {per_sec}), {elapsed}, about {eta} left",
     ) {
         bar.set_style(style);
     }
@@ -274,14 +319,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     };
     let started = std::time::Instant::now();
     let last_line = std::sync::Mutex::new(started);
-    judge.on_point = Some(Box::new(move || {
+    let runs_done = std::sync::atomic::AtomicUsize::new(0);
+    judge.on_point = Some(Box::new(move |point_runs| {
+        // The runs so far: a point stopped early adds fewer, a verdict
+        // grown more (method.md §2 "Runs that adapt").
+        let total = runs_done.fetch_add(point_runs, std::sync::atomic::Ordering::Relaxed) + point_runs;
+        counter.set_prefix(format!("{total} runs"));
         if lines
             && let Ok(mut last) = last_line.lock()
             && last.elapsed().as_secs() >= 30
         {
             *last = std::time::Instant::now();
             eprintln!(
-                "imucheck: {}/~{} Monte Carlo points, {} so far",
+                "imucheck: {}/~{} Monte Carlo points ({total} runs), {} so far",
                 counter.position() + 1,
                 counter.length().unwrap_or(0),
                 duration_text(started.elapsed().as_secs_f64())
@@ -308,6 +358,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     bar.finish_and_clear();
     let info = RunInfo {
         runs,
+        max_runs,
+        early: !args.fixed_runs,
         seed,
         mode: Source::from(args.mode).name(),
         method,
@@ -329,10 +381,15 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let fails_at_typical = reports
         .iter()
         .any(|r| r.typical.as_ref().is_some_and(|t| !t.headline_pass()));
-    Ok(if !reports.iter().all(SensorReport::headline_pass) {
+    // 5 where no sensor fails for sure but some verdict stayed undecided
+    // at --max-runs (its score's interval still holds 2).
+    let undecided = reports.iter().any(SensorReport::undecided);
+    Ok(if reports.iter().any(|r| !r.headline_pass() && !r.undecided()) {
         1
     } else if fails_at_typical {
         4
+    } else if undecided {
+        5
     } else if unsure {
         3
     } else {

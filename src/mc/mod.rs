@@ -10,3 +10,5 @@ pub mod parameter;
 pub mod point;
 pub mod run;
 pub mod score;
+pub mod sequential;
+pub mod tally;

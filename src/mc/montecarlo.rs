@@ -17,7 +17,9 @@ use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
 use crate::mc::noise::{NormalLanes, splitmix64_mix};
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds, ErrorVariates, tune};
 use crate::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
-use crate::mc::score::{StateScore, score_states, worst};
+use crate::mc::score::StateScore;
+use crate::mc::tally::Tally;
+pub use crate::mc::tally::{RunRecord, SAMPLE_RUNS};
 use crate::motion::profile::Profile;
 use crate::motion::stats::MotionStats;
 use crate::motion::truth::Truth;
@@ -114,16 +116,6 @@ pub fn noise_key(seed: u64, run: u64) -> u64 {
 /// Attitude errors at or beyond this angle count as a blown-up run
 /// (method.md §2: "attitude error past pi").
 pub const DIVERGED_ATTITUDE: f64 = 0.99 * std::f64::consts::PI;
-
-/// What one run leaves for the statistics: the 15 errors (estimate minus
-/// truth, in the frames of P) and filter sigmas at every filter epoch.
-#[derive(Clone, Debug, Default)]
-pub struct RunRecord {
-    pub errors: Vec<[f64; N_STATES]>,
-    pub sigmas: Vec<[f64; N_STATES]>,
-    /// Why and when the run blew up, if it did.
-    pub diverged: Option<(f64, String)>,
-}
 
 struct Recorder {
     rec: RunRecord,
@@ -277,8 +269,8 @@ pub struct PointResult {
     /// The worst state's score (infinite if no run completed).
     pub score: f64,
     /// Its standard error over runs (grouped jackknife,
-    /// [`crate::mc::score::score_spread`]); None when a run diverged or
-    /// there are fewer than 10 runs.
+    /// [`crate::mc::tally::Tally`]); None when a run diverged or there are
+    /// fewer than 10 runs.
     pub score_se: Option<f64>,
     pub worst: StateScore,
     pub states: [StateScore; N_STATES],
@@ -298,67 +290,34 @@ pub struct PointResult {
     pub psds: BiasPsds,
 }
 
-/// How many runs' individual errors a result keeps for plotting.
-/// Engineering choice (interface.md, `simulate --format json` `sample_runs`).
-pub const SAMPLE_RUNS: usize = 5;
-
 /// Run and score one point.
 pub fn run_point(prep: &PreparedProfile, spec: &PointSpec) -> PointResult {
-    // Lockstep groups in parallel, collected in run order; lanes are
-    // independent, so the grouping does not change any run's numbers.
-    let records: Vec<RunRecord> = lane_groups(spec.runs, rayon::current_num_threads())
-        .into_par_iter()
-        .flat_map_iter(|g| simulate_group(prep, spec, g))
-        .collect();
-    aggregate(prep, spec, &records)
+    let mut tally = Tally::new(prep.filter_epochs());
+    extend(prep, spec, &mut tally, spec.runs);
+    result(prep, spec, &tally)
 }
 
-/// Aggregate runs in run order (bit-identical at any thread count).
-pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]) -> PointResult {
-    let k = prep.filter_epochs();
-    let mut sum_sq = vec![[0.0; N_STATES]; k];
-    let mut sum_sigma = vec![[0.0; N_STATES]; k];
-    let mut completed = 0usize;
-    let mut diverged_runs = 0usize;
-    let mut sample_runs = Vec::new();
+/// Simulate runs `tally.runs()..to` of a point and add them to `tally`:
+/// lockstep groups in parallel, added in run order. Lanes are independent
+/// and each run's streams depend on (seed, run index) alone, so neither
+/// the grouping nor how the runs are cut into calls changes any number.
+pub fn extend(prep: &PreparedProfile, spec: &PointSpec, tally: &mut Tally, to: usize) {
+    let first = tally.runs();
+    if to <= first {
+        return;
+    }
+    let records: Vec<RunRecord> = lane_groups(to - first, rayon::current_num_threads())
+        .into_par_iter()
+        .flat_map_iter(|(start, width)| simulate_group(prep, spec, (first + start, width)))
+        .collect();
     for r in records {
-        if r.diverged.is_some() || r.errors.len() != k {
-            diverged_runs += 1;
-            continue;
-        }
-        completed += 1;
-        for (e, s2) in r.errors.iter().zip(sum_sq.iter_mut()) {
-            for i in 0..N_STATES {
-                s2[i] += e[i] * e[i];
-            }
-        }
-        for (s, ss) in r.sigmas.iter().zip(sum_sigma.iter_mut()) {
-            for i in 0..N_STATES {
-                ss[i] += s[i];
-            }
-        }
-        if sample_runs.len() < SAMPLE_RUNS {
-            sample_runs.push(r.errors.clone());
-        }
+        tally.add(r);
     }
-    let n = completed.max(1) as f64;
-    let rmse: Vec<[f64; N_STATES]> = sum_sq.iter().map(|s| s.map(|v| (v / n).sqrt())).collect();
-    let sigma: Vec<[f64; N_STATES]> = sum_sigma.iter().map(|s| s.map(|v| v / n)).collect();
-    let mut states = score_states(&rmse, &sigma);
-    if completed == 0 {
-        for s in &mut states {
-            s.score = f64::INFINITY;
-            s.exceed_fraction = 1.0;
-        }
-    }
-    let w = worst(&states);
-    let score_se = if diverged_runs == 0 {
-        let errors: Vec<&[[f64; N_STATES]]> = records.iter().map(|r| r.errors.as_slice()).collect();
-        let sigmas: Vec<&[[f64; N_STATES]]> = records.iter().map(|r| r.sigmas.as_slice()).collect();
-        crate::mc::score::score_spread(&errors, &sigmas, &states)
-    } else {
-        None
-    };
+}
+
+/// The result of the runs in `tally` (its run count, not `spec.runs`).
+pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointResult {
+    let t = tally.score();
     let times = prep
         .geometry
         .epoch_indices()
@@ -367,18 +326,18 @@ pub fn aggregate(prep: &PreparedProfile, spec: &PointSpec, records: &[RunRecord]
         .collect();
     PointResult {
         profile: prep.name.clone(),
-        runs: spec.runs,
+        runs: t.runs,
         seed: spec.seed,
-        pass: diverged_runs == 0 && w.score <= crate::mc::score::THRESHOLD,
-        score: w.score,
-        score_se,
-        worst: w,
-        states,
-        diverged_runs,
+        pass: t.diverged_runs == 0 && t.worst.score <= crate::mc::score::THRESHOLD,
+        score: t.worst.score,
+        score_se: t.score_se,
+        worst: t.worst,
+        states: t.states,
+        diverged_runs: t.diverged_runs,
         times,
-        rmse,
-        sigma,
-        sample_runs,
+        rmse: t.rmse,
+        sigma: t.sigma,
+        sample_runs: tally.sample_runs(),
         sds: spec.sds,
         tuning: spec.tuning,
         psds: spec.tuning.psds(&spec.sds),

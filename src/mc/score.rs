@@ -101,7 +101,8 @@ pub fn is_marginal(score: f64, spread: Option<f64>, diverged_runs: usize) -> boo
     }
 }
 
-/// Groups of the delete-a-group jackknife behind [`score_spread`].
+/// Groups of the delete-a-group jackknife behind [`score_spread`]
+/// (contiguous in run index over the runs so far: [`crate::mc::tally`]).
 /// method.md §3 "Spread" (checked against 12 seeds in tests/it/montecarlo.rs).
 pub const JACKKNIFE_GROUPS: usize = 10;
 

@@ -10,7 +10,7 @@ use imucheck::mc::montecarlo::PreparedProfile;
 use imucheck::mc::point::{BiasPsdTuning, Level};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
-fn root() -> PathBuf {
+pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
@@ -136,7 +136,7 @@ fn the_advised_limit_is_the_pass_fail_edge() {
 
 /// `imucheck` with `args`, its tables 400 columns wide so that a phrase
 /// the tests look for is not wrapped inside a cell.
-fn check(args: &[&str]) -> std::process::Output {
+pub fn check(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_imucheck"))
         .args(args)
         .current_dir(root())
@@ -261,7 +261,7 @@ fn report_formats_and_exit_status() {
     assert_eq!(v["filter"]["bias_psd_time_s"], 1000.0);
     let md = String::from_utf8(check(&[&common[..], &["--format", "markdown"]].concat()).stdout).unwrap();
     assert!(
-        md.contains("| sensor | array | profile | verdict | score | diverged runs | limiting state |")
+        md.contains("| sensor | array | profile | verdict | score (95 %) | runs | diverged runs | limiting state |")
             && md.contains("## InvenSense MPU-9150")
     );
     // Issue 20 §1: what a reviewer signs. Prose is wrapped at 100 columns.
@@ -277,9 +277,11 @@ fn report_formats_and_exit_status() {
         "| gyroscope.bias | 20 deg/s | given |",
         "| accelerometer.cross_axis | 0.025 % | assumed (not given): the tactical value; also judged at the typical consumer 1 % |",
         "binding profile |",
-        "| 0 of 30 |",
+        // The runs a result used (stopped early, grown or 30) and none
+        // diverged.
+        "| 0 of ",
         "Re-run each result bit for bit:",
-        "imucheck simulate --profile car --runs 30 --seed 1",
+        "imucheck simulate --profile car --runs ",
         "What a verdict does not say (docs/method.md §6): two motions",
         "Headline: the verdict at the figures as given",
         // The MPU-9150 gives its accelerometer scale factor (3 %) and
@@ -303,7 +305,7 @@ fn report_formats_and_exit_status() {
             })
     );
     let made = format!(
-        "imucheck {}: fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only), 30 runs per point, seed 1, --mode auto, profiles car",
+        "imucheck {}: fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only), 30 runs per point (a Monte Carlo's fewer where its verdict is clear early, grown up to 240 where its interval holds 2), seed 1, --mode auto, profiles car",
         env!("CARGO_PKG_VERSION")
     );
     let tuning = "filter tuning: designer's rule (method.md §1): bias-state sigma = RSS(bias SD, higher-order share) of the largest axis, on every axis, at least 1 mg and 10 deg/h, for P0 and the random walk sigma^2 / T_b, T_b = 1000 s";
@@ -467,6 +469,7 @@ fn verdict(pass: bool) -> imucheck::advisor::Judgement {
         method: imucheck::advisor::Method::MonteCarlo,
         table_marginal: false,
         note: None,
+        ..Default::default()
     }
 }
 
@@ -808,9 +811,13 @@ fn g_sensitivity_is_advised_on_its_own_line() {
     ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = &v["sensors"][0];
-    // Its own tuning fails it (a retuning may rescue it: the headline);
-    // the pre-calibration advice is for the own tuning.
-    assert_eq!(s["verdict_own_tuning"], "fail");
+    // Its own tuning does not pass it (it fails, or stays undecided at
+    // 8 x 30 runs: issue 22; a retuning may rescue it: the headline); the
+    // pre-calibration advice is for the own tuning.
+    assert!(
+        ["fail", "undecided"].contains(&s["verdict_own_tuning"].as_str().unwrap()),
+        "{s}"
+    );
     let advice = s["advice"].as_array().unwrap();
     let line = |p: &str| advice.iter().find(|a| a["parameter"] == p).unwrap();
     let g = line("gyro_g_sensitivity");
@@ -837,6 +844,7 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
         method: imucheck::advisor::Method::MonteCarlo,
         table_marginal: false,
         note: None,
+        ..Default::default()
     };
     assert!(j(1.85, Some(0.08), 0).marginal() && j(2.15, Some(0.08), 0).marginal());
     assert!(!j(1.83, Some(0.08), 0).marginal() && !j(2.17, Some(0.08), 0).marginal());

@@ -1288,3 +1288,48 @@ mod rules {
         assert_eq!(checked, Rule::ALL.len());
     }
 }
+
+#[test]
+fn a_table_answer_is_sure_exactly_where_its_interval_clears_2() {
+    // Invariant (issue 22 §1): a table answer's 95 % interval is the
+    // score times the reading's measured spread and the 100-run band; a
+    // confident answer's interval lies on one side of 2 and holds the
+    // score, and an answer marginal only for being near 2 holds 2.
+    use imucheck::boundary::lookup::{Confidence, MARGINAL_BAND, Reason, lookup};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut checked = (0, 0);
+    for profile in ["car", "quadcopter"] {
+        let Some(table) = imucheck::boundary::embedded::table(profile).unwrap() else {
+            continue;
+        };
+        for f in std::fs::read_dir(root.join("datasheets")).unwrap() {
+            let path = f.unwrap().path();
+            if path.extension().is_none_or(|x| x != "yaml") {
+                continue;
+            }
+            let sheet = imucheck::advisor::datasheet::Datasheet::read(&path).unwrap();
+            for n in [1, 2, 4, 9, 16, 64, 256] {
+                let a = lookup(&table, &sheet.sds.array(n));
+                let Some((lo, hi)) = a.interval() else {
+                    assert!(!a.score.is_finite());
+                    continue;
+                };
+                assert!(lo <= a.score && a.score <= hi);
+                assert!((hi / a.score / (a.spread.hi * MARGINAL_BAND) - 1.0).abs() < 1e-12);
+                match &a.confidence {
+                    Confidence::Confident => {
+                        assert!(hi < 2.0 || lo > 2.0, "{profile} {} x{n}: {lo}-{hi}", sheet.name);
+                        assert_eq!(a.pass, hi < 2.0);
+                        checked.0 += 1;
+                    }
+                    Confidence::Marginal(Reason::NearTwo { .. } | Reason::NearTwoBetweenLevels { .. }) => {
+                        assert!(lo <= 2.0 && 2.0 <= hi, "{profile} {} x{n}: {lo}-{hi}", sheet.name);
+                        checked.1 += 1;
+                    }
+                    Confidence::Marginal(_) => {}
+                }
+            }
+        }
+    }
+    assert!(checked.0 >= 20, "{checked:?}");
+}

@@ -2,6 +2,7 @@
 // Oracle values are quoted to the 17 digits the oracle prints.
 #![allow(clippy::excessive_precision)]
 
+mod adaptive;
 mod advisor;
 mod bias_psd;
 mod boundary;

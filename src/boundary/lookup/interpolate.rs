@@ -46,6 +46,7 @@ pub(super) fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer>
         score,
         confidence: near.confidence,
         worst_state: near.worst_state,
+        spread: Rule::BetweenLevels.spread(&table.spec.profile),
     })
 }
 
@@ -170,6 +171,7 @@ pub(super) fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize
         score,
         confidence,
         worst_state: nearest.map_or("-", |(r, _)| r.worst_state),
+        spread,
     }
 }
 

@@ -199,6 +199,25 @@ pub struct TableAnswer {
     pub confidence: Confidence,
     /// The worst state of the nearest corner.
     pub worst_state: &'static str,
+    /// The range by which the true score may differ from the one read (the
+    /// edge rules applied, interpolation, placing between levels;
+    /// measured, [`super::rules`]).
+    pub spread: Spread,
+}
+
+impl TableAnswer {
+    /// The score's 95 % interval: the score times the reading's
+    /// [`Spread`] and [`MARGINAL_BAND`] either way (about two standard
+    /// errors of a 100-run score, which the table's points are). An answer
+    /// is sure exactly where 2 lies outside it. None without a score.
+    pub fn interval(&self) -> Option<(f64, f64)> {
+        self.score.is_finite().then(|| {
+            (
+                self.score * self.spread.lo / MARGINAL_BAND,
+                self.score * self.spread.hi * MARGINAL_BAND,
+            )
+        })
+    }
 }
 
 /// The table's answer at `s`.
@@ -266,6 +285,7 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
             score: best.score,
             confidence,
             worst_state: above.worst_state,
+            spread,
         };
     }
     TableAnswer {
@@ -286,6 +306,7 @@ fn outside(why: Reason) -> TableAnswer {
         score: f64::NAN,
         confidence: Confidence::Marginal(why),
         worst_state: "-",
+        spread: Spread::NONE,
     }
 }
 

@@ -29,6 +29,15 @@ struct JsonResult {
     surviving_score: Option<f64>,
     /// The score's standard error over runs (null where unknown).
     score_spread: Option<f64>,
+    /// The score's 95 % interval (null where unknown: a run diverged):
+    /// a Monte Carlo's score ± t(0.975, 9) standard errors, a table's the
+    /// score times the reading's measured error and a 100-run score's.
+    score_low: Option<f64>,
+    score_high: Option<f64>,
+    /// Runs behind the verdict: a Monte Carlo's (fewer than `run.runs`
+    /// where it stopped early, more where it grew), or the table's per
+    /// grid point.
+    runs: usize,
     /// Whether another seed could turn the verdict.
     marginal: bool,
     /// "marginal" where the verdict could turn (another seed; or, from the
@@ -58,17 +67,20 @@ impl JsonResult {
     fn tuned(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo, tuning: &BiasPsdTuning) -> Self {
         JsonResult {
             profile: p.to_string(),
-            verdict: verdict(j.pass),
+            verdict: j.decision().name(),
             score: reported_score(j.score, j.diverged_runs),
             surviving_score: finite(j.score),
             score_spread: j.spread,
+            score_low: j.interval.map(|i| i.0),
+            score_high: j.interval.map(|i| i.1),
+            runs: j.runs,
             marginal: j.marginal(),
             confidence: if j.marginal() { "marginal" } else { "confident" },
             method: j.method.name(),
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
             diverged_runs: (j.method != Method::Table).then_some(j.diverged_runs),
-            rerun: crate::cli::report::point::simulate_command(p, sds, info.runs, info.seed, tuning),
+            rerun: crate::cli::report::point::simulate_command(p, sds, j.runs, info.seed, tuning),
             note: j.note.clone(),
         }
     }
@@ -81,6 +93,11 @@ struct JsonAdvice {
     current: f64,
     /// Two significant digits, rounded down.
     limit: Option<f64>,
+    /// The interval (95 %, in `unit`, two significant digits) in which the
+    /// pass/fail edge of the report's seed lies; `limit` (what holds at the
+    /// confirmation seeds) may lie below it. Null where no edge was found.
+    edge_low: Option<f64>,
+    edge_high: Option<f64>,
     unit: &'static str,
     factor: Option<f64>,
     /// The same in the unit the datasheet used.
@@ -155,10 +172,16 @@ struct JsonTypical {
     /// The smallest array that passes at these values (null if none up
     /// to 1024, or with --no-advice).
     array_needed: Option<u32>,
+    /// The interval (95 %, sensors) in which its edge lies.
+    array_edge_low: Option<f64>,
+    array_edge_high: Option<f64>,
     /// Where it fails at these values: the combined pre-calibration plan
     /// that passes there (null otherwise, or with --no-advice).
     plan: Option<Vec<JsonPlanStep>>,
     plan_score: Option<f64>,
+    /// The plan score's 95 % interval (null where unknown).
+    plan_score_low: Option<f64>,
+    plan_score_high: Option<f64>,
     plan_confirmation: Option<String>,
 }
 
@@ -187,11 +210,18 @@ struct JsonSensor {
     per: &'static str,
     advice: Vec<JsonAdvice>,
     array_needed: Option<u32>,
+    /// The interval (95 %, sensors) in which the smallest passing size's
+    /// edge lies (null: not found).
+    array_edge_low: Option<f64>,
+    array_edge_high: Option<f64>,
     /// When no single parameter suffices: the combined pre-calibration plan.
     plan: Option<Vec<JsonPlanStep>>,
     /// The worst score over every profile at the plan's point (plans keep
     /// at most 1.8, room below the pass line of 2).
     plan_score: Option<f64>,
+    /// The plan score's 95 % interval (null where unknown).
+    plan_score_low: Option<f64>,
+    plan_score_high: Option<f64>,
     /// How the plan was confirmed at other seeds (null: no plan).
     plan_confirmation: Option<String>,
     sigma: f64,
@@ -290,7 +320,7 @@ impl JsonRetuning {
             simulate: t
                 .results
                 .first()
-                .map(|(p, _)| crate::cli::report::point::simulate_command(p, sds, info.runs, info.seed, &t.tuning))
+                .map(|(p, j)| crate::cli::report::point::simulate_command(p, sds, j.runs, info.seed, &t.tuning))
                 .unwrap_or_default(),
         }
     }
@@ -321,6 +351,11 @@ struct JsonRun {
     /// the tables answered everything).
     monte_carlo_points: u64,
     runs: usize,
+    /// The most runs a Monte Carlo verdict grows to where its interval
+    /// holds 2 (`runs`: never grown).
+    max_runs: usize,
+    /// Whether a Monte Carlo point stops early where its verdict is clear.
+    early_stop: bool,
     seed: u64,
     profiles: Vec<String>,
     advice: bool,
@@ -343,6 +378,8 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
         parameter: a.parameter.name(),
         current,
         limit,
+        edge_low: a.edge.map(|e| sig2(per_sensor(e.0, r.array))),
+        edge_high: a.edge.map(|e| sig2(per_sensor(e.1, r.array))),
         unit: a.parameter.unit().0,
         factor: a.factor.map(sig2),
         unit_as_written,
@@ -387,6 +424,8 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             method: info.method.clone(),
             monte_carlo_points: info.simulated,
             runs: info.runs,
+            max_runs: info.max_runs,
+            early_stop: info.early,
             seed: info.seed,
             profiles: info.profiles.clone(),
             advice: info.scope == Scope::Full,
@@ -399,8 +438,12 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 file: r.sheet.file.display().to_string(),
                 source: r.sheet.source.clone(),
                 array: r.array,
-                verdict: verdict(r.headline_pass()),
-                verdict_own_tuning: verdict(r.pass()),
+                verdict: if r.undecided() {
+                    "undecided"
+                } else {
+                    verdict(r.headline_pass())
+                },
+                verdict_own_tuning: r.own_decision().name(),
                 retuning: r
                     .retuning
                     .as_ref()
@@ -416,7 +459,11 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 per: "sensor",
                 advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
                 array_needed: r.array_needed,
+                array_edge_low: r.array_edge.map(|e| sig2(e.0)),
+                array_edge_high: r.array_edge.map(|e| sig2(e.1)),
                 plan_score: r.plan_score,
+                plan_score_low: r.plan_interval.map(|i| i.0),
+                plan_score_high: r.plan_interval.map(|i| i.1),
                 plan_confirmation: r.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                 plan: r.plan.as_ref().map(|p| json_plan(p, r)),
                 sigma: r.sheet.sigma,
@@ -461,8 +508,12 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                                 .collect(),
                         }),
                     array_needed: t.array_needed,
+                    array_edge_low: t.array_edge.map(|e| sig2(e.0)),
+                    array_edge_high: t.array_edge.map(|e| sig2(e.1)),
                     plan: t.plan.as_ref().map(|p| json_plan(p, r)),
                     plan_score: t.plan_score,
+                    plan_score_low: t.plan_interval.map(|i| i.0),
+                    plan_score_high: t.plan_interval.map(|i| i.1),
                     plan_confirmation: t.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                     results: t
                         .results

@@ -12,12 +12,26 @@ use crate::fmt::{g, g3};
 use crate::fmt::{sig2, sig2_down};
 use crate::mc::score::state_words;
 
-/// The score with its spread, or "diverged ...".
+/// The score with its 95 % interval, or "diverged ...".
 pub(super) fn score_cell(j: &Judgement) -> String {
-    match (j.diverged_runs, j.spread) {
-        (0, Some(se)) => format!("{} ± {}", g3(j.score), g(sig2(se))),
+    match (j.diverged_runs, j.interval) {
+        (0, Some(i)) => format!("{} {}", g3(j.score), interval_text(i)),
         (0, None) => g3(j.score),
         (d, _) => score_text(j.score, d),
+    }
+}
+
+/// An interval, compactly: "(1.67-2.17)".
+pub(super) fn interval_text((lo, hi): (f64, f64)) -> String {
+    format!("({}-{})", g3(lo), g3(hi))
+}
+
+/// The runs behind a verdict: "32", "800", "100 (table)" (the table's per
+/// grid point).
+pub(super) fn runs_cell(j: &Judgement) -> String {
+    match j.method {
+        crate::advisor::Method::Table => format!("{} (table)", j.runs),
+        crate::advisor::Method::MonteCarlo => j.runs.to_string(),
     }
 }
 
@@ -29,13 +43,15 @@ pub(super) fn verdict_cell(j: &Judgement) -> String {
 /// rests on figures the datasheet leaves out.
 pub(super) fn qualified(j: &Judgement, assumed: bool) -> String {
     let mut q = Vec::new();
-    if j.marginal() {
+    if j.undecided {
+        q.push("at the most runs allowed");
+    } else if j.marginal() {
         q.push("marginal");
     }
     if assumed && j.pass {
         q.push("at assumed figures");
     }
-    let v = verdict(j.pass).to_uppercase();
+    let v = j.decision().name().to_uppercase();
     if q.is_empty() {
         v
     } else {
@@ -53,12 +69,12 @@ pub(super) fn typical_cell(r: &SensorReport, i: usize) -> String {
             .filter(|x| x.retuning.pass())
             .and_then(|x| x.retuning.results.get(i))
             .map_or(String::new(), |(_, j)| {
-                format!("; retuned {} {}", verdict_cell(j), score_text(j.score, j.diverged_runs))
+                format!("; retuned {} {}", verdict_cell(j), score_cell(j))
             });
         format!(
             "{} {} ({} grade){retuned}",
             verdict_cell(tj),
-            score_text(tj.score, tj.diverged_runs),
+            score_cell(tj),
             r.sheet.grade.name()
         )
     })
@@ -77,14 +93,25 @@ pub(super) fn headline(r: &SensorReport) -> String {
             .map(|t| {
                 t.results
                     .iter()
-                    .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+                    .map(|(p, j)| format!("{p} {}", score_cell(j)))
                     .collect::<Vec<_>>()
                     .join(", ")
             })
             .unwrap_or_default();
         return format!(
-            "PASS with the filter retuned as for a worse sensor ({scores}; see below); FAIL with the filter tuned for its own SDs"
+            "PASS with the filter retuned as for a worse sensor ({scores}; see below); {} with the filter tuned for its own SDs",
+            r.own_decision().name().to_uppercase()
         );
+    }
+    if r.undecided() {
+        let scores = r
+            .results
+            .iter()
+            .filter(|(_, j)| j.undecided)
+            .map(|(p, j)| format!("{p} at {} runs: score {}", j.runs, score_cell(j)))
+            .collect::<Vec<_>>()
+            .join("; ");
+        return format!("UNDECIDED ({scores}): the score's interval still holds 2; more --max-runs may decide it");
     }
     let v = verdict(r.pass()).to_uppercase();
     let marginal = r.results.iter().any(|(_, j)| j.marginal());
@@ -122,7 +149,7 @@ pub(super) fn typical_scores(t: &crate::advisor::TypicalOutcome) -> String {
         t.results
             .iter()
             .filter(|(_, j)| j.pass == pass)
-            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .map(|(p, j)| format!("{p} {}", score_cell(j)))
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -179,6 +206,23 @@ pub(super) fn binding_profile(a: &Advice, r: &SensorReport) -> String {
     }
 }
 
+/// Where a limit's pass/fail edge lies, compactly: " (edge 2.1-2.6, 95 %)"
+/// in the limit's unit as written, per sensor; empty where unknown.
+pub(super) fn edge_text(a: &Advice, r: &SensorReport) -> String {
+    a.edge.map_or(String::new(), |(lo, hi)| {
+        let (lo, _) = as_written(a.parameter, per_sensor(lo, r.array), &r.sheet);
+        let (hi, _) = as_written(a.parameter, per_sensor(hi, r.array), &r.sheet);
+        format!(" (edge {}-{}, 95 %)", g(sig2(lo)), g(sig2(hi)))
+    })
+}
+
+/// Where the smallest passing array size lies: " (edge 160-230, 95 %)".
+pub(super) fn array_edge_text(edge: Option<(f64, f64)>) -> String {
+    edge.map_or(String::new(), |(lo, hi)| {
+        format!(" (edge {}-{}, 95 %)", lo.floor().max(1.0), hi.ceil())
+    })
+}
+
 pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
     let sheet = &r.sheet;
     let current = current_cell(a.parameter, per_sensor(a.current, r.array), r);
@@ -197,9 +241,10 @@ pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, Stri
             (
                 current,
                 format!(
-                    "{}{}",
+                    "{}{}{}",
                     if a.capped.is_some() { ">= " } else { "" },
-                    limit_text(a.parameter, per_sensor(l, r.array), sheet)
+                    limit_text(a.parameter, per_sensor(l, r.array), sheet),
+                    edge_text(a, r)
                 ),
                 match a.capped {
                     None if k < 1.05 => "no margin: at its limit".to_string(),
@@ -218,7 +263,11 @@ pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, Stri
         }
         (Some(l), Some(_)) => (
             current,
-            limit_text(a.parameter, per_sensor(l, r.array), sheet),
+            format!(
+                "{}{}",
+                limit_text(a.parameter, per_sensor(l, r.array), sheet),
+                edge_text(a, r)
+            ),
             format!(
                 "reduce {}x{}: {}",
                 g(sig2(1.0 / shown_ratio(l))),
@@ -239,10 +288,19 @@ pub(super) fn plan_how(s: &PlanStep) -> String {
     }
 }
 
+/// A plan's worst score with its interval: "1.45 (1.31-1.59)".
+pub(super) fn plan_score_text(score: Option<f64>, interval: Option<(f64, f64)>) -> String {
+    match (score, interval) {
+        (Some(s), Some(i)) => format!("{} {}", g3(s), interval_text(i)),
+        (Some(s), None) => g3(s),
+        (None, _) => "-".into(),
+    }
+}
+
 pub(super) fn plan_intro(r: &SensorReport) -> String {
     format!(
         "No single parameter suffices; a combined pre-calibration that passes with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
-        r.plan_score.map_or("-".into(), g3)
+        plan_score_text(r.plan_score, r.plan_interval)
     )
 }
 
@@ -258,7 +316,7 @@ pub(super) fn typical_plan(r: &SensorReport) -> Option<(String, &[PlanStep])> {
         format!(
             "At typical {} values of the figures left out it fails; a combined pre-calibration that passes there with margin (worst score {}, at most {PLAN_SCORE}, targets per sensor):",
             r.sheet.grade.name(),
-            t.plan_score.map_or("-".into(), g3)
+            plan_score_text(t.plan_score, t.plan_interval)
         ),
         plan,
     ))
@@ -295,7 +353,7 @@ pub(super) fn no_typical_plan_line(r: &SensorReport) -> Option<String> {
         return Some(format!(
             "At typical {} values of the figures left out the same combined pre-calibration passes too (worst score {}).",
             r.sheet.grade.name(),
-            t.plan_score.map_or("-".into(), g3)
+            plan_score_text(t.plan_score, t.plan_interval)
         ));
     }
     match (&t.plan, &t.plan_confirmation) {
@@ -315,7 +373,10 @@ pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
     let typical = r.typical.as_ref().filter(|t| !t.headline_pass()).map(|t| {
         let grade = r.sheet.grade.name();
         match t.array_needed {
-            Some(n) => format!("at typical {grade} values of the figures left out, an array of {n} would pass"),
+            Some(n) => format!(
+                "at typical {grade} values of the figures left out, an array of {n} would pass{}",
+                array_edge_text(t.array_edge)
+            ),
             None => format!("at typical {grade} values of the figures left out, no array up to {MAX_ARRAY} passes"),
         }
     });
@@ -325,7 +386,10 @@ pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
         (false, t) => Some(format!(
             "{}{}.",
             match r.array_needed {
-                Some(n) => format!("An array of {n} such sensors (averaged) would pass"),
+                Some(n) => format!(
+                    "An array of {n} such sensors (averaged) would pass{}",
+                    array_edge_text(r.array_edge)
+                ),
                 None => format!("No array up to {MAX_ARRAY} sensors passes"),
             },
             t.map_or(String::new(), |t| format!("; {t}"))

@@ -44,16 +44,16 @@ impl Renderer for Markdown {
             out.push_str(&wrap(&format!("- {l}"), WIDTH, "  "));
             out.push('\n');
         }
-        out.push_str("\n| sensor | array | profile | verdict | score | diverged runs | limiting state |");
+        out.push_str("\n| sensor | array | profile | verdict | score (95 %) | runs | diverged runs | limiting state |");
         out.push_str(if v.any_typical {
-            " at typical values of the figures left out |\n|---|---|---|---|---|---|---|---|\n"
+            " at typical values of the figures left out |\n|---|---|---|---|---|---|---|---|---|\n"
         } else {
-            "\n|---|---|---|---|---|---|---|\n"
+            "\n|---|---|---|---|---|---|---|---|\n"
         });
         for r in &v.results {
             out.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} |",
-                r.sensor, r.array, r.profile, r.verdict, r.score, r.diverged, r.state
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                r.sensor, r.array, r.profile, r.verdict, r.score, r.runs, r.diverged, r.state
             ));
             if let Some(t) = &r.typical {
                 out.push_str(&format!(" {t} |"));

@@ -57,6 +57,10 @@ pub fn render(format: crate::cli::check::ReportFormat, reports: &[SensorReport],
 #[derive(Clone, Debug)]
 pub struct RunInfo {
     pub runs: usize,
+    /// The most runs a Monte Carlo verdict grows to (`runs`: never).
+    pub max_runs: usize,
+    /// Whether a Monte Carlo point stops early where its verdict is clear.
+    pub early: bool,
     pub seed: u64,
     /// The `--mode` asked for.
     pub mode: &'static str,
@@ -77,10 +81,11 @@ impl RunInfo {
     pub(super) fn lines(&self) -> Vec<String> {
         vec![
             format!(
-                "imucheck {}: {}, {} runs per point, seed {}, --mode {}, profiles {}{}",
+                "imucheck {}: {}, {} runs per point{}, seed {}, --mode {}, profiles {}{}",
                 env!("CARGO_PKG_VERSION"),
                 self.method,
                 self.runs,
+                self.runs_text(),
                 self.seed,
                 self.mode,
                 self.profiles.join(", "),
@@ -92,10 +97,28 @@ impl RunInfo {
             ),
             format!("filter tuning: {}", psd_rule_text(&self.tuning)),
             "score: the worst state's 95th-percentile (over filter epochs) of RMSE/sigma; a point passes iff score <= 2. \
-             ± is the score's standard error over runs; a verdict is marginal when 2 lies within two of them \
-             (another seed may turn it)"
+             In brackets its 95 % interval (a Monte Carlo's: ± t(0.975, 9) jackknife standard errors over runs; \
+             a table's: the measured error of reading the table and a 100-run score's); a verdict is marginal \
+             when 2 lies within it (another seed may turn it) and UNDECIDED when it still does at the most runs allowed \
+             (docs/method.md §2)"
                 .into(),
         ]
+    }
+
+    /// How a Monte Carlo's runs adapt, for the header.
+    fn runs_text(&self) -> String {
+        if self.mode == "table" {
+            return String::new();
+        }
+        match (self.early, self.max_runs > self.runs) {
+            (true, true) => format!(
+                " (a Monte Carlo's fewer where its verdict is clear early, grown up to {} where its interval holds 2)",
+                self.max_runs
+            ),
+            (true, false) => " (a Monte Carlo's fewer where its verdict is clear early)".into(),
+            (false, true) => format!(" (grown up to {} where a verdict's interval holds 2)", self.max_runs),
+            (false, false) => " (--fixed-runs: exactly)".into(),
+        }
     }
 }
 

@@ -8,7 +8,7 @@ use super::RunInfo;
 use super::lines::*;
 use super::written::*;
 use crate::advisor::{Judgement, Parameter, Scope, SensorReport};
-use crate::cli::report::{psd_rule_text, psd_values_text, score_text};
+use crate::cli::report::{psd_rule_text, psd_values_text};
 use crate::fmt::g;
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
@@ -101,7 +101,7 @@ pub(super) fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
         let scores = x
             .at_given
             .iter()
-            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .map(|(p, j)| format!("{p} {}", score_cell(j)))
             .collect::<Vec<_>>()
             .join(", ");
         let confirmed = x
@@ -134,7 +134,7 @@ pub(super) fn retuning_text(
     let psds = t.tuning.psds(&sds);
     let scores = |v: &[(String, Judgement)]| {
         v.iter()
-            .map(|(p, j)| format!("{p} {}", score_text(j.score, j.diverged_runs)))
+            .map(|(p, j)| format!("{p} {}", score_cell(j)))
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -169,10 +169,10 @@ pub(super) fn retuning_text(
             worst(&without.gyro_rmse) * 3600.0 / DEG_TO_RAD,
         ));
     }
-    if let Some((p, _)) = t.results.first() {
+    if let Some((p, j)) = t.results.first() {
         lines.push(format!(
             "re-run: {}",
-            crate::cli::report::point::simulate_command(p, &sds, info.runs, info.seed, &t.tuning)
+            crate::cli::report::point::simulate_command(p, &sds, j.runs, info.seed, &t.tuning)
         ));
     }
     lines

@@ -28,7 +28,15 @@ impl Renderer for Terminal {
             out.push_str(&para(l, "", "  "));
         }
         let mut t = text_table();
-        let mut header = vec!["sensor", "array", "profile", "verdict", "score", "limiting state"];
+        let mut header = vec![
+            "sensor",
+            "array",
+            "profile",
+            "verdict",
+            "score (95 %)",
+            "runs",
+            "limiting state",
+        ];
         if v.any_typical {
             header.push("at typical values of the figures left out");
         }
@@ -40,6 +48,7 @@ impl Renderer for Terminal {
                 r.profile.clone(),
                 r.verdict.clone(),
                 r.score.clone(),
+                r.runs.clone(),
                 r.state.clone(),
             ];
             row.extend(r.typical.clone());

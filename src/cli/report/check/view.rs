@@ -36,6 +36,8 @@ pub struct ResultRow {
     pub profile: String,
     pub verdict: String,
     pub score: String,
+    /// The runs behind the verdict.
+    pub runs: String,
     /// Runs diverged ("unknown (table answer)" for a table answer).
     pub diverged: String,
     pub state: String,
@@ -97,7 +99,7 @@ impl<'a> CheckView<'a> {
             if j.method == Method::Table {
                 "unknown (table answer)".to_string()
             } else {
-                format!("{} of {}", j.diverged_runs, info.runs)
+                format!("{} of {}", j.diverged_runs, j.runs)
             }
         };
         let results = reports
@@ -109,6 +111,7 @@ impl<'a> CheckView<'a> {
                     profile: p.clone(),
                     verdict: qualified(j, r.typical.is_some()),
                     score: score_cell(j),
+                    runs: runs_cell(j),
                     diverged: diverged_cell(j),
                     state: state_cell(j),
                     typical: any_typical.then(|| typical_cell(r, i)),
@@ -196,8 +199,8 @@ impl SensorView {
             reruns: r
                 .results
                 .iter()
-                .map(|(p, _)| {
-                    crate::cli::report::point::simulate_command(p, &r.sds(), info.runs, info.seed, &info.tuning)
+                .map(|(p, j)| {
+                    crate::cli::report::point::simulate_command(p, &r.sds(), j.runs, info.seed, &info.tuning)
                 })
                 .collect(),
         }
