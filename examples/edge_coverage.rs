@@ -3,9 +3,13 @@
 //! 95 % interval of one seed's pass/fail edge contains the edge over 20
 //! seeds (the geometric mean of their 20 estimates). Limits along one
 //! parameter with the others as the datasheet gives them, each on one
-//! profile: the tactical datasheet's gyro-bias and accelerometer-bias
-//! margins on the car and the quadcopter, and the ICM-42688-P's gyro-bias
-//! and accelerometer-bias limits on the car. Per seed, a fresh Monte Carlo
+//! profile: the tactical datasheet's and the HG1700's gyro-bias margins on
+//! the car and the quadcopter, the ICM-42688-P's gyro-bias margins on both
+//! and its accelerometer-bias margin on the car (the HG1700's margins
+//! reach the search's 1000x, and the tactical accelerometer bias's the
+//! physical limit, 1 g, before any edge: no edge to measure; the
+//! ICM-42688-P's accelerometer bias turns through diverged runs at most
+//! seeds, where no interval is given). Per seed, a fresh Monte Carlo
 //! of 100 fixed runs, the search as `check` runs it (log bisection to 10 %,
 //! then the edge on the 1.1^i ladder), and the interval from the two rungs
 //! beside the edge.
@@ -22,13 +26,15 @@ const SEEDS: u64 = 20;
 fn main() {
     let sheet = |f: &str| Datasheet::read(std::path::Path::new(f)).expect("run from the repository root");
     let tactical = sheet("datasheets/tactical.yaml");
+    let hg1700 = sheet("datasheets/hg1700.yaml");
     let icm = sheet("datasheets/icm42688p.yaml");
     let limits = [
         (&tactical, Parameter::GyroBias, "car"),
         (&tactical, Parameter::GyroBias, "quadcopter"),
-        (&tactical, Parameter::AccelBias, "car"),
-        (&tactical, Parameter::AccelBias, "quadcopter"),
+        (&hg1700, Parameter::GyroBias, "car"),
+        (&hg1700, Parameter::GyroBias, "quadcopter"),
         (&icm, Parameter::GyroBias, "car"),
+        (&icm, Parameter::GyroBias, "quadcopter"),
         (&icm, Parameter::AccelBias, "car"),
     ];
     println!("# limit\tprofile\tseed\tedge (x the datasheet)\tinterval lo\tinterval hi");
@@ -62,6 +68,14 @@ fn main() {
             }
         }
         let n = edges.len() as f64;
+        if edges.is_empty() {
+            summary.push(format!(
+                "# {} {} on {profile}: no edge at any seed",
+                sheet.name,
+                param.words()
+            ));
+            continue;
+        }
         let mean = (edges.iter().map(|e| e.at.ln()).sum::<f64>() / n).exp();
         let sd = (edges.iter().map(|e| (e.at.ln() - mean.ln()).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
         let hits = edges.iter().filter(|e| e.lo <= mean && mean <= e.hi).count();

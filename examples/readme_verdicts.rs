@@ -14,8 +14,21 @@ fn score(r: &Value) -> String {
         .or(r["score"].as_f64())
         .unwrap_or(f64::NAN);
     let mut out = format!("{v} {}", imucheck::fmt::fmt_g(sig3(s)));
+    if let (Some(lo), Some(hi)) = (r["score_low"].as_f64(), r["score_high"].as_f64()) {
+        out.push_str(&format!(
+            " ({}-{})",
+            imucheck::fmt::fmt_g(sig3(lo)),
+            imucheck::fmt::fmt_g(sig3(hi))
+        ));
+    }
     if let Some(d) = r["diverged_runs"].as_u64().filter(|&d| d > 0) {
         out.push_str(&format!(" ({d} div)"));
+    }
+    // The runs a Monte Carlo used where not 100 (stopped early or grown).
+    if r["method"].as_str() == Some("monte-carlo")
+        && let Some(n) = r["runs"].as_u64().filter(|&n| n != 100)
+    {
+        out.push_str(&format!(" [{n}]"));
     }
     if r["marginal"].as_bool() == Some(true) {
         out.push_str(" m");
@@ -76,9 +89,13 @@ fn main() {
             .map(|&n| by(n).and_then(|s| s["verdict"].as_str()).unwrap_or("-").to_string())
             .collect();
         let single = by(1);
+        let edge = |s: &Value| match (s["array_edge_low"].as_f64(), s["array_edge_high"].as_f64()) {
+            (Some(lo), Some(hi)) => format!(" (edge {}-{})", lo.floor().max(1.0), hi.ceil()),
+            _ => String::new(),
+        };
         let needed = single
-            .and_then(|s| s["array_needed"].as_u64())
-            .map_or("none up to 1024".to_string(), |n| n.to_string());
+            .and_then(|s| s["array_needed"].as_u64().map(|n| format!("{n}{}", edge(s))))
+            .unwrap_or_else(|| "none up to 1024".to_string());
         let typical = single
             .and_then(|s| s["typical"].as_object())
             .map_or("-".to_string(), |t| {
@@ -111,7 +128,10 @@ fn main() {
                     "{verdict} ({}): {}; {}",
                     t["grade"].as_str().unwrap_or("?"),
                     scores.join(", "),
-                    t["array_needed"].as_u64().map_or("none".to_string(), |n| n.to_string())
+                    t["array_needed"].as_u64().map_or("none".to_string(), |n| format!(
+                        "{n}{}",
+                        edge(&Value::Object(t.clone()))
+                    ))
                 )
             });
         println!(
@@ -138,11 +158,51 @@ fn main() {
                     )
                 })
                 .collect();
+            let s = single.unwrap();
+            let interval = match (s["plan_score_low"].as_f64(), s["plan_score_high"].as_f64()) {
+                (Some(lo), Some(hi)) => format!(
+                    " ({}-{})",
+                    imucheck::fmt::fmt_g(sig3(lo)),
+                    imucheck::fmt::fmt_g(sig3(hi))
+                ),
+                _ => String::new(),
+            };
             plans.push(format!(
-                "- {name}: {} (worst score {})",
+                "- {name}: {} (worst score {}{interval})",
                 steps.join(", "),
-                imucheck::fmt::fmt_g(sig3(single.unwrap()["plan_score"].as_f64().unwrap_or(f64::NAN)))
+                imucheck::fmt::fmt_g(sig3(s["plan_score"].as_f64().unwrap_or(f64::NAN)))
             ));
+        }
+    }
+    // The limits with their edges, per single sensor that fails.
+    println!();
+    println!("Limits of the single sensors that fail (edge: where the pass/fail line lies at seed 1, 95 %):");
+    for s in sensors
+        .iter()
+        .filter(|s| s["array"].as_u64() == Some(1) && s["verdict"] == "fail")
+    {
+        let limits: Vec<String> = s["advice"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|a| a["sufficient"] == true)
+            .map(|a| {
+                let edge = match (a["edge_low"].as_f64(), a["edge_high"].as_f64()) {
+                    (Some(lo), Some(hi)) => {
+                        format!(" (edge {}-{})", imucheck::fmt::fmt_g(lo), imucheck::fmt::fmt_g(hi))
+                    }
+                    _ => String::new(),
+                };
+                format!(
+                    "{} {} {}{edge}",
+                    a["parameter"].as_str().unwrap_or("?"),
+                    imucheck::fmt::fmt_g(a["limit"].as_f64().unwrap_or(f64::NAN)),
+                    a["unit"].as_str().unwrap_or("")
+                )
+            })
+            .collect();
+        if !limits.is_empty() {
+            println!("- {}: {}", s["name"].as_str().unwrap_or("?"), limits.join("; "));
         }
     }
     println!();

@@ -4,7 +4,7 @@
 use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
-use super::search::{Advice, Parameter, Verdicts, advise, checked_array_needed, passes_all, worst_score};
+use super::search::{Advice, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score};
 use crate::mc::point::ErrorSds;
 
 /// How much of the advice to work out.
@@ -46,6 +46,8 @@ pub struct TypicalOutcome {
     pub plan_score: Option<f64>,
     /// Its 95 % interval ([`plan_interval`]).
     pub plan_interval: Option<(f64, f64)>,
+    /// Where the plan's pass/fail edge lies ([`plan_edge`]).
+    pub plan_edge: Option<(f64, f64)>,
     pub plan_confirmation: Option<super::retune::Confirmation>,
     /// Where its own tuning fails at typical values: the filter retuned as
     /// for a worse sensor, as for the figures as given (the first remedy),
@@ -123,6 +125,9 @@ pub struct SensorReport {
     pub plan_score: Option<f64>,
     /// Its 95 % interval: that of the profile scoring it ([`plan_interval`]).
     pub plan_interval: Option<(f64, f64)>,
+    /// Where its pass/fail edge lies along the plan's line, as multipliers
+    /// of its targets (95 %, [`plan_edge`]).
+    pub plan_edge: Option<(f64, f64)>,
     /// How the plan was confirmed at other seeds.
     pub plan_confirmation: Option<super::retune::Confirmation>,
     /// For a datasheet that leaves figures out (and is not tactical grade):
@@ -204,20 +209,20 @@ pub fn evaluate_sizes(
     each(&format!("{} (smallest passing array)", sheet.name));
     // Searched the same way whatever sizes were asked (issue 18 §5): the
     // asked sizes' verdicts are not used as its steps.
-    let needed = checked_array_needed(judge, &judge.profiles(), &sheet.sds, &[]);
-    // And with the missing figures at their typical values, when known.
-    let typical_needed = sheet
-        .typical_sds()
-        .map(|typical| checked_array_needed(judge, &judge.profiles(), &typical, &[]));
-    let profiles = judge.profiles();
-    let edge = |sds: &ErrorSds, n: Option<u32>| {
-        n.and_then(|n| super::remedy::array_edge(judge, &profiles, sds, n))
-            .map(|e| e.scaled(1.0))
+    let split = |found: Option<(u32, super::remedy::Confirmation, Option<super::remedy::Edge>)>| {
+        found.map_or((None, None), |(n, c, e)| (Some((n, c)), e.map(|e| e.scaled(1.0))))
     };
-    let needed_edge = edge(&sheet.sds, needed.as_ref().map(|n| n.0));
-    let typical_edge = sheet
+    let (needed, needed_edge) = split(checked_array_needed_with_edge(
+        judge,
+        &judge.profiles(),
+        &sheet.sds,
+        &[],
+    ));
+    // And with the missing figures at their typical values, when known.
+    let (typical_needed, typical_edge) = sheet
         .typical_sds()
-        .and_then(|t| edge(&t, typical_needed.clone().flatten().map(|n| n.0)));
+        .map(|typical| split(checked_array_needed_with_edge(judge, &judge.profiles(), &typical, &[])))
+        .map_or((None, None), |(n, e)| (Some(n), e));
     for r in &mut reports {
         (r.array_needed, r.array_confirmation) = needed.clone().unzip();
         r.array_edge = needed_edge;
@@ -320,6 +325,7 @@ fn typical_outcome(
         plan: None,
         plan_score: None,
         plan_interval: None,
+        plan_edge: None,
         plan_confirmation: None,
         retuning,
     })
@@ -355,6 +361,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             plan: None,
             plan_score: None,
             plan_interval: None,
+            plan_edge: None,
             plan_confirmation: None,
             typical,
             retuning,
@@ -402,8 +409,10 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         let at = sheet.typical_sds().unwrap_or(sheet.sds).array(n);
         (t.plan, t.plan_score, t.plan_confirmation) = typical_plan(judge, &profiles, t, &at, plan.as_deref());
         t.plan_interval = plan_interval(judge, &profiles, &at, t.plan.as_deref(), t.plan_score);
+        t.plan_edge = t.plan.as_deref().and_then(|p| plan_edge(judge, &profiles, &at, p));
     }
     let plan_interval = plan_interval(judge, &profiles, &sds, plan.as_deref(), plan_score);
+    let plan_edge = plan.as_deref().and_then(|p| plan_edge(judge, &profiles, &sds, p));
     SensorReport {
         sheet: sheet.clone(),
         array: n,
@@ -415,10 +424,37 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         plan,
         plan_score,
         plan_interval,
+        plan_edge,
         plan_confirmation,
         typical,
         retuning,
     }
+}
+
+/// Where a plan's pass/fail edge lies along its own line: every target it
+/// sets (the parameters it reduces) times a common m, m = 1 the plan
+/// itself, up to the m at which the first reduced figure is back at its
+/// datasheet value. The verdicts' edge on the 1.1^i ladder of m
+/// ([`super::remedy::edge_on_verdicts`]) and its 95 % interval
+/// ([`super::remedy::edge_interval`]), as multipliers of the targets. None
+/// where the plan passes up to that m, or no interval is known there.
+fn plan_edge(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, plan: &[PlanStep]) -> Option<(f64, f64)> {
+    let mc = monte_carlo_or(judge);
+    let reduced: Vec<&PlanStep> = plan.iter().filter(|s| s.factor > 1.0 + 1e-9).collect();
+    let ceiling = reduced.iter().map(|s| s.factor).fold(f64::INFINITY, f64::min);
+    if !ceiling.is_finite() {
+        return None;
+    }
+    let at = |m: f64| {
+        reduced
+            .iter()
+            .fold(*sds, |s, step| step.parameter.scaled(&s, m / step.factor))
+    };
+    let m = super::remedy::edge_on_verdicts(mc, profiles, 1.0, &at, ceiling, true)?;
+    if m >= ceiling {
+        return None;
+    }
+    super::remedy::edge_interval(mc, profiles, m, m * super::remedy::RESOLUTION, &at).map(|e| (e.lo, e.hi))
 }
 
 /// The 95 % interval of a plan's score: that of the profile scoring

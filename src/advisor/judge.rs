@@ -316,6 +316,8 @@ pub struct MonteCarloJudge {
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, (Judgement, BiasKnowledge)>>,
     /// Points simulated so far (the memo's answers not counted).
     pub simulated: std::sync::atomic::AtomicU64,
+    /// Runs simulated so far (stopped early, grown or full).
+    pub simulated_runs: std::sync::atomic::AtomicU64,
 }
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
@@ -373,6 +375,7 @@ impl MonteCarloJudge {
             on_point: None,
             memo: Default::default(),
             simulated: Default::default(),
+            simulated_runs: Default::default(),
         }
     }
 }
@@ -527,6 +530,8 @@ impl MonteCarloJudge {
         let done = run_scheduled(prep, &spec, schedule);
         let r = &done.result;
         self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.simulated_runs
+            .fetch_add(r.runs as u64, std::sync::atomic::Ordering::Relaxed);
         if let Some(f) = &self.on_point {
             f(r.runs);
         }

@@ -237,33 +237,6 @@ impl Edge {
     }
 }
 
-/// The interval (95 %, in sensors) in which the smallest passing array
-/// size of `sds` lies, from the verdicts on the fixed ladder of
-/// [`edge_on_verdicts`] below `n` (the size that holds): the first rung
-/// down that fails, and the one above it ([`edge_interval`]). None where
-/// no rung down to one sensor fails within [`MAX_TIGHTEN`] rungs.
-pub fn array_edge(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, n: u32) -> Option<Edge> {
-    let at = |k: f64| sds.array(k.round().max(1.0) as u32);
-    let rung = |i: i64| RESOLUTION.powf(i as f64).round();
-    let mut i = (f64::from(n).ln() / RESOLUTION.ln()).round() as i64;
-    let mut above = f64::from(n);
-    for _ in 0..=MAX_TIGHTEN {
-        let below = rung(i - 1);
-        i -= 1;
-        if below < 1.0 || below >= above {
-            if below < 1.0 {
-                return None;
-            }
-            continue;
-        }
-        if !verdicts_pass(judge, profiles, &at(below)) {
-            return edge_interval(judge, profiles, above, below, &at);
-        }
-        above = below;
-    }
-    None
-}
-
 /// A remedy that holds: the first value of `k` (from `k0`, then each
 /// `step`) at which the point `at(k)` passes every profile by the judge's
 /// verdicts and at the confirmation seeds ([`confirm`]).
@@ -394,6 +367,9 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
         let mut logs = Vec::with_capacity(seeds.len() + 1);
         let mut rel_se: f64 = 0.0;
         for &seed in std::iter::once(&mc.seed).chain(&seeds) {
+            // Every seed at its full count, the report's too: a score
+            // stopped early scatters more (its standard error would widen
+            // the margin asked for, and no run after it is counted).
             let j = mc.judge_full(p, sds, &tuning, seed);
             if !j.pass {
                 return Confirmation::Failed {

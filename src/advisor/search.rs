@@ -88,6 +88,20 @@ pub fn checked_array_needed(
     sds: &ErrorSds,
     known: &[(u32, bool)],
 ) -> Option<(u32, super::remedy::Confirmation)> {
+    checked_array_needed_with_edge(judge, profiles, sds, known).map(|(n, c, _)| (n, c))
+}
+
+/// [`checked_array_needed`], with the interval (95 %, sensors) in which the
+/// pass/fail edge of the report's seed lies: from the least size on the
+/// ladder the verdicts pass and the next rung down
+/// ([`super::remedy::edge_interval`]; None at one sensor, or where a run
+/// diverged there).
+pub fn checked_array_needed_with_edge(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    known: &[(u32, bool)],
+) -> Option<(u32, super::remedy::Confirmation, Option<super::remedy::Edge>)> {
     // On best guesses first; where they find no size, or one the verdicts
     // fail, on the verdicts themselves (the table's best guess can fail
     // every size where the Monte Carlo passes: issue 18, the ICM-20948 at
@@ -108,9 +122,14 @@ pub fn checked_array_needed(
     let n = edge_on_verdicts(judge, profiles, f64::from(n), &at, 1.0, false)?
         .round()
         .max(1.0);
+    // The rung below, as a distinct size.
+    let below = (n / RESOLUTION).round().min(n - 1.0);
+    let edge = (below >= 1.0)
+        .then(|| super::remedy::edge_interval(judge, profiles, n, below, &at))
+        .flatten();
     hold(judge, profiles, n, &at, &grow)
         .ok()
-        .map(|(k, c)| (k.round() as u32, c))
+        .map(|(k, c)| (k.round() as u32, c, edge))
 }
 
 /// Why a margin search stopped short: the multiplier it reached is a

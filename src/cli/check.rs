@@ -367,6 +367,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         tuning,
         scope,
         simulated: judge.simulated.load(std::sync::atomic::Ordering::Relaxed),
+        simulated_runs: judge.simulated_runs.load(std::sync::atomic::Ordering::Relaxed),
         tables: table_names,
     };
     crate::out!("{}", render(args.format, &reports, &info)?);

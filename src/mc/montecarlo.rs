@@ -164,30 +164,65 @@ pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> Run
 /// arithmetic overlap (measured 5-10 % faster per run than eight).
 pub const LANES: usize = 16;
 
+/// Cost per run of a lockstep group by width (16, 8, 4, 1 lanes), in
+/// ms: measured (README "Speed", `cargo bench` on 2026-12-17:
+/// `mc_runs_car_lanes/16`, `/8`, `/4`, `mc_run_car`). Only their ratios
+/// matter: they choose the grouping in [`lane_groups`].
+const LANE_COST: [(usize, f64); 4] = [(LANES, 0.63), (8, 0.70), (4, 1.24), (1, 2.11)];
+
 /// The lockstep groups of `runs` runs on `threads` threads, in run order:
-/// (first run, width). The widest width (16, 8 or 4) that still gives
-/// every thread three groups to share, then narrower ones for the
-/// remainder (a 100-run point on two threads: six groups of 16 and one of
-/// 4, measured 9 % faster than twelve of 8). Any grouping gives every run the same numbers (tested), and
-/// runs are aggregated in run order, so the thread count changes nothing
-/// in the results.
+/// (first run, width). For each widest width (16, 8 or 4), groups of it
+/// and narrower ones for the remainder; of those, the grouping whose
+/// groups, dealt longest first to the least loaded thread, finish first
+/// at [`LANE_COST`] (ties to the wider). A 100-run point on two threads:
+/// six groups of 16 and one of 4 (measured 9 % faster than twelve of 8);
+/// the small batches of runs that adapt (`mc::sequential`): 16 runs two
+/// of 8, 32 two of 16, 36 (64 to 100) 16 + 16 + 4, where four-lane groups
+/// would cost twice as much a run. Any grouping gives every run the same
+/// numbers (tested), and runs are aggregated in run order, so the thread
+/// count changes nothing in the results.
 pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
-    let widest = [LANES, 8, 4]
-        .into_iter()
-        .find(|&w| runs / w >= 3 * threads.max(1))
-        .unwrap_or(4);
-    let mut groups = Vec::new();
-    let mut first = 0;
-    for width in [LANES, 8, 4, 1] {
-        if width > widest {
-            continue;
+    let threads = threads.max(1);
+    let grouping = |widest: usize| {
+        let mut groups = Vec::new();
+        let mut first = 0;
+        for (width, _) in LANE_COST {
+            if width > widest {
+                continue;
+            }
+            while runs - first >= width {
+                groups.push((first, width));
+                first += width;
+            }
         }
-        while runs - first >= width {
-            groups.push((first, width));
-            first += width;
+        groups
+    };
+    let cost = |width: usize| {
+        LANE_COST
+            .iter()
+            .find(|(w, _)| *w == width)
+            .map_or(f64::INFINITY, |c| c.1)
+            * width as f64
+    };
+    // Longest first to the least loaded thread (groups are already longest first).
+    let makespan = |groups: &[(usize, usize)]| {
+        let mut load = vec![0.0f64; threads];
+        for &(_, w) in groups {
+            let least = (0..threads).min_by(|&a, &b| load[a].total_cmp(&load[b])).unwrap_or(0);
+            load[least] += cost(w);
+        }
+        load.into_iter().fold(0.0, f64::max)
+    };
+    let mut best = grouping(LANES);
+    let mut best_time = makespan(&best);
+    for widest in [8, 4] {
+        let g = grouping(widest);
+        let t = makespan(&g);
+        if t < best_time {
+            (best, best_time) = (g, t);
         }
     }
-    groups
+    best
 }
 
 /// The runs of one lockstep group.

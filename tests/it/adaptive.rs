@@ -260,3 +260,38 @@ fn an_undecided_verdict_heads_the_report_and_exits_5() {
     assert!(err.contains("--max-runs") && err.contains("--fixed-runs"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_limit_edge_interval_holds_the_edge_over_seeds() {
+    // Issue 22 §4, kept cheap: the tactical datasheet's gyro-bias margin
+    // on the car at 6 seeds (100 runs each, the search `check` runs); the
+    // geometric mean of their edge estimates lies in at least 4 of their
+    // 6 intervals. Measured (examples/edge_coverage, docs/edge-coverage.txt)
+    // one seed's interval holds the 20-seed edge in 80 of 83 cases (96.4 %);
+    // at a coverage of 0.96 the chance of 3 or fewer of 6 is 0.1 %
+    // (binomial), the false-alarm rate of this test (at 0.9, 1.6 %).
+    use imucheck::advisor::MonteCarloJudge;
+    use imucheck::advisor::remedy::{RESOLUTION, edge_interval, edge_on_verdicts};
+    use imucheck::advisor::search::{Parameter, limit_factor, margin_ceiling};
+    let sheet = imucheck::advisor::datasheet::Datasheet::read(&crate::advisor::root().join("datasheets/tactical.yaml"))
+        .unwrap();
+    let profiles = vec!["car".to_string()];
+    let edges: Vec<_> = (1..=6u64)
+        .map(|seed| {
+            let judge = MonteCarloJudge::builtin(&["car"], 100, seed, BiasPsdTuning::default()).unwrap();
+            let at = |k: f64| Parameter::GyroBias.scaled(&sheet.sds, k);
+            let (ceiling, _) = margin_ceiling(&judge, &profiles, &sheet.sds, Parameter::GyroBias);
+            let k = limit_factor(&judge, &profiles, &sheet.sds, Parameter::GyroBias, true).unwrap();
+            let k = edge_on_verdicts(&judge, &profiles, k, &at, ceiling, true).unwrap();
+            edge_interval(&judge, &profiles, k, k * RESOLUTION, &at).expect("an edge")
+        })
+        .collect();
+    let mean = (edges.iter().map(|e| e.at.ln()).sum::<f64>() / 6.0).exp();
+    let held = edges.iter().filter(|e| e.lo <= mean && mean <= e.hi).count();
+    assert!(held >= 4, "{held} of 6 hold the 6-seed edge {mean}: {edges:?}");
+    // Each interval holds its own estimate, and is narrower than the
+    // factor 2 a single rung stride spans.
+    for e in &edges {
+        assert!(e.lo <= e.at && e.at <= e.hi && e.hi / e.lo < 2.0, "{e:?}");
+    }
+}

@@ -166,6 +166,12 @@ fn lane_groups_cover_every_run_once_in_order() {
     assert_eq!(lane_groups(100, 2)[0].1, 16);
     assert!(lane_groups(100, 2).len() >= 6);
     assert_eq!(lane_groups(48, 2)[0].1, 8);
+    // Small batches (runs that adapt): every thread one group, the widest
+    // that does: 16 runs on two threads two of 8, 32 two of 16, 36 (64 to
+    // 100) 16 + 16 + 4.
+    assert_eq!(lane_groups(16, 2), vec![(0, 8), (8, 8)]);
+    assert_eq!(lane_groups(32, 2), vec![(0, 16), (16, 16)]);
+    assert_eq!(lane_groups(36, 2), vec![(0, 16), (16, 16), (32, 4)]);
 }
 
 #[test]

@@ -128,6 +128,11 @@ struct JsonPlanStep {
     parameter: &'static str,
     current: f64,
     target: f64,
+    /// Where the plan's pass/fail edge lies for this target (95 %, the
+    /// plan's targets scaled together; null where it asks for nothing or
+    /// no edge was found).
+    target_edge_low: Option<f64>,
+    target_edge_high: Option<f64>,
     unit: &'static str,
     factor: f64,
     how: &'static str,
@@ -350,6 +355,9 @@ struct JsonRun {
     /// Points simulated by a fresh Monte Carlo for this report (0 when
     /// the tables answered everything).
     monte_carlo_points: u64,
+    /// The runs those points took (fewer than points x runs where they
+    /// stopped early, more where a verdict grew).
+    monte_carlo_runs: u64,
     runs: usize,
     /// The most runs a Monte Carlo verdict grows to where its interval
     /// holds 2 (`runs`: never grown).
@@ -397,9 +405,15 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
 }
 
 /// A plan's steps for the JSON report (values per sensor, SI).
-fn json_plan(plan: &[PlanStep], r: &SensorReport) -> Vec<JsonPlanStep> {
+fn json_plan(plan: &[PlanStep], r: &SensorReport, edge: Option<(f64, f64)>) -> Vec<JsonPlanStep> {
     plan.iter()
         .map(|s| JsonPlanStep {
+            target_edge_low: edge
+                .filter(|_| s.factor > 1.0 + 1e-9)
+                .map(|e| sig2(per_sensor(s.target * e.0, r.array))),
+            target_edge_high: edge
+                .filter(|_| s.factor > 1.0 + 1e-9)
+                .map(|e| sig2(per_sensor(s.target * e.1, r.array))),
             parameter: s.parameter.name(),
             current: clean(per_sensor(s.current, r.array)),
             target: if s.factor > 1.0 + 1e-9 {
@@ -423,6 +437,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             mode: info.mode,
             method: info.method.clone(),
             monte_carlo_points: info.simulated,
+            monte_carlo_runs: info.simulated_runs,
             runs: info.runs,
             max_runs: info.max_runs,
             early_stop: info.early,
@@ -465,7 +480,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 plan_score_low: r.plan_interval.map(|i| i.0),
                 plan_score_high: r.plan_interval.map(|i| i.1),
                 plan_confirmation: r.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
-                plan: r.plan.as_ref().map(|p| json_plan(p, r)),
+                plan: r.plan.as_ref().map(|p| json_plan(p, r, r.plan_edge)),
                 sigma: r.sheet.sigma,
                 grade: r.sheet.grade.name(),
                 grade_given: r.sheet.grade_given,
@@ -510,7 +525,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                     array_needed: t.array_needed,
                     array_edge_low: t.array_edge.map(|e| sig2(e.0)),
                     array_edge_high: t.array_edge.map(|e| sig2(e.1)),
-                    plan: t.plan.as_ref().map(|p| json_plan(p, r)),
+                    plan: t.plan.as_ref().map(|p| json_plan(p, r, t.plan_edge)),
                     plan_score: t.plan_score,
                     plan_score_low: t.plan_interval.map(|i| i.0),
                     plan_score_high: t.plan_interval.map(|i| i.1),

@@ -326,6 +326,11 @@ pub(super) fn typical_plan(r: &SensorReport) -> Option<(String, &[PlanStep])> {
 /// marked assumed, or typical for the plan at typical values), target,
 /// how.
 pub(super) fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -> Vec<[String; 4]> {
+    let edge = if at_typical {
+        r.typical.as_ref().and_then(|t| t.plan_edge)
+    } else {
+        r.plan_edge
+    };
     plan.iter()
         .map(|s| {
             let v = per_sensor(s.current, r.array);
@@ -333,7 +338,19 @@ pub(super) fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -
                 Some(mark) => format!("{} {mark}", current_text(s.parameter, v, &r.sheet)),
                 None => current_cell(s.parameter, v, r),
             };
-            [s.parameter.words().to_string(), current, target_text(s, r), plan_how(s)]
+            let target = match edge.filter(|_| s.factor > 1.0 + 1e-9) {
+                Some((lo, hi)) => {
+                    let w = |m: f64| as_written(s.parameter, per_sensor(s.target * m, r.array), &r.sheet).0;
+                    format!(
+                        "{} (edge {}-{}, 95 %)",
+                        target_text(s, r),
+                        g(sig2(w(lo))),
+                        g(sig2(w(hi)))
+                    )
+                }
+                None => target_text(s, r),
+            };
+            [s.parameter.words().to_string(), current, target, plan_how(s)]
         })
         .collect()
 }

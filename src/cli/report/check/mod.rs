@@ -71,6 +71,8 @@ pub struct RunInfo {
     pub scope: Scope,
     /// Points simulated by a fresh Monte Carlo for this report.
     pub simulated: u64,
+    /// Runs they took.
+    pub simulated_runs: u64,
     /// The boundary tables that answered, each named by where it came
     /// from and its checksum (empty for a fresh Monte Carlo).
     pub tables: Vec<String>,
