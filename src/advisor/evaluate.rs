@@ -30,6 +30,10 @@ pub struct TypicalOutcome {
     pub pass_only_if: Option<Vec<(Missing, f64)>>,
     /// How the "pass only if" figures were confirmed at other seeds.
     pub pass_only_if_confirmation: Option<super::remedy::Confirmation>,
+    /// Where their pass/fail edge lies (95 %), as the common step from
+    /// favourable (0) towards typical (1): each figure left out at
+    /// `sheet.missing_at(m, t)` for t in this interval.
+    pub pass_only_if_edge: Option<(f64, f64)>,
     /// The smallest array that passes every profile with the missing
     /// figures at their typical values (set by [`evaluate_sizes`]), and
     /// how it was confirmed.
@@ -297,6 +301,11 @@ fn typical_outcome(
                 hi = mid;
             }
         }
+        // Where the edge lies between the last pass and the last fail: the
+        // step t is a log-space fraction, so x = e^t is the line's value.
+        let at_x = |x: f64| sheet.sds_with_missing(x.ln()).array(n);
+        let edge = super::remedy::edge_interval(steps, &profiles, lo.exp(), hi.exp(), &at_x)
+            .map(|e| (e.lo.ln().clamp(0.0, 1.0), e.hi.ln().clamp(0.0, 1.0)));
         // Confirmed at other seeds, stepped back towards the favourable
         // figures until it holds.
         let step = |t: f64| (t > 0.0).then_some((t - 1.0 / 32.0).max(0.0));
@@ -311,14 +320,17 @@ fn typical_outcome(
             .filter(|m| m.typical != m.favourable)
             .map(|m| (*m, sheet.missing_at(m, lo)))
             .collect();
-        (edges, confirmation)
+        (edges, (confirmation, edge))
     });
-    let (pass_only_if, pass_only_if_confirmation) = pass_only_if.unzip();
-    let pass_only_if_confirmation = pass_only_if_confirmation.flatten();
+    let (pass_only_if, found) = pass_only_if.unzip();
+    let (pass_only_if_confirmation, pass_only_if_edge) = found.unzip();
+    let (pass_only_if_confirmation, pass_only_if_edge) =
+        (pass_only_if_confirmation.flatten(), pass_only_if_edge.flatten());
     Some(TypicalOutcome {
         results,
         pass_only_if,
         pass_only_if_confirmation,
+        pass_only_if_edge,
         array_needed: None,
         array_confirmation: None,
         array_edge: None,

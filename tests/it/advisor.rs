@@ -1047,6 +1047,20 @@ fn auto_and_fresh_give_the_same_pass_only_if_edges() {
     for (a, f) in auto.iter().zip(&fresh) {
         assert!((a / f - 1.0).abs() <= 0.1, "auto {auto:?}, fresh {fresh:?}");
     }
+    // Issue 22 §1: each carries where its pass/fail edge lies; the value
+    // that holds (confirmed at seeds 2-5, stepped back where it did not)
+    // lies at or below the edge's upper end, on the safe side.
+    for m in car_json("datasheets/icm42688p.yaml", "fresh")["sensors"][0]["missing"]
+        .as_array()
+        .unwrap()
+    {
+        let (lo, hi, at_most) = (
+            m["pass_only_if_edge_low"].as_f64().expect("an edge"),
+            m["pass_only_if_edge_high"].as_f64().expect("an edge"),
+            m["pass_only_if_at_most"].as_f64().unwrap(),
+        );
+        assert!(lo <= hi && at_most <= hi * (1.0 + 1e-9), "{m}");
+    }
 }
 
 /// The JSON report of `sheet` on the car profile in `mode`.

@@ -147,6 +147,9 @@ struct JsonMissing {
     /// The largest value that still passes (null unless the verdict is
     /// "pass only if").
     pass_only_if_at_most: Option<f64>,
+    /// Where its pass/fail edge lies (95 %, SI; null where unknown).
+    pass_only_if_edge_low: Option<f64>,
+    pass_only_if_edge_high: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -404,6 +407,15 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
     }
 }
 
+/// Where a "pass only if" figure's edge lies (its low or `high` end, SI),
+/// for a figure the verdict asks about.
+fn edge_at(r: &SensorReport, m: &crate::advisor::datasheet::Missing, high: bool) -> Option<f64> {
+    let t = r.typical.as_ref()?;
+    t.pass_only_if.as_ref()?.iter().find(|(x, _)| x.field() == m.field())?;
+    let (lo, hi) = t.pass_only_if_edge?;
+    Some(r.sheet.missing_at(m, if high { hi } else { lo }))
+}
+
 /// A plan's steps for the JSON report (values per sensor, SI).
 fn json_plan(plan: &[PlanStep], r: &SensorReport, edge: Option<(f64, f64)>) -> Vec<JsonPlanStep> {
     plan.iter()
@@ -502,6 +514,8 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                             .and_then(|t| t.pass_only_if.as_ref())
                             .and_then(|e| e.iter().find(|(x, _)| x.field() == m.field()))
                             .map(|(_, v)| *v),
+                        pass_only_if_edge_low: edge_at(r, m, false),
+                        pass_only_if_edge_high: edge_at(r, m, true),
                     })
                     .collect(),
                 typical: r.typical.as_ref().map(|t| JsonTypical {

@@ -173,21 +173,32 @@ pub(super) fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
     let Some(edge) = &t.pass_only_if else {
         return Vec::new();
     };
+    // A figure in its unit (g-sensitivity in deg/h/g below 0.01 deg/s/g,
+    // the rest in %), rounded by `round`.
+    let figure = |field: &str, v: f64, round: fn(f64) -> f64| {
+        if field.ends_with("g_sensitivity") {
+            let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
+            if dps_g < 0.01 {
+                (round(dps_g * 3600.0), "deg/h/g")
+            } else {
+                (round(dps_g), "deg/s/g")
+            }
+        } else {
+            (round(v * 100.0), "%")
+        }
+    };
     edge.iter()
         .map(|(m, v)| {
-            let shown = if m.field().ends_with("g_sensitivity") {
-                let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
-                if dps_g < 0.01 {
-                    format!("{} deg/h/g", g(sig2_down(dps_g * 3600.0)))
-                } else {
-                    format!("{} deg/s/g", g(sig2_down(dps_g)))
-                }
-            } else {
-                format!("{} %", g(sig2_down(v * 100.0)))
-            };
+            let (x, unit) = figure(m.field(), *v, sig2_down);
+            let interval = t.pass_only_if_edge.map_or(String::new(), |(lo, hi)| {
+                let (a, _) = figure(m.field(), r.sheet.missing_at(m, lo), sig2);
+                let (b, _) = figure(m.field(), r.sheet.missing_at(m, hi), sig2);
+                format!(" (edge {}-{}, 95 %)", g(a), g(b))
+            });
             format!(
-                "{} at most {shown} (assumed {}; typical {} {})",
+                "{} at most {} {unit}{interval} (assumed {}; typical {} {})",
                 m.field(),
+                g(x),
                 m.favourable_text(),
                 r.sheet.grade.name(),
                 m.typical_text()
