@@ -298,7 +298,13 @@ pub fn confirm_seeds(seed: u64) -> Vec<u64> {
 pub enum Confirmation {
     /// Passed on every profile at each of `seeds` (besides the report's),
     /// no run diverged; `worst` is the largest score seen.
-    Confirmed { seeds: Vec<u64>, worst: f64, runs: usize },
+    Confirmed {
+        seeds: Vec<u64>,
+        worst: f64,
+        /// The 95 % interval of `worst`, where known.
+        worst_interval: Option<(f64, f64)>,
+        runs: usize,
+    },
     /// Failed at `seed` on `profile` with `score` (diverged runs included).
     Failed {
         seed: u64,
@@ -326,11 +332,17 @@ impl Confirmation {
     /// In words, for reports.
     pub fn text(&self) -> String {
         match self {
-            Confirmation::Confirmed { seeds, worst, runs } => format!(
-                "confirmed at seeds {} ({} more runs per profile, none diverged; worst score {:.2})",
+            Confirmation::Confirmed {
+                seeds,
+                worst,
+                worst_interval,
+                runs,
+            } => format!(
+                "confirmed at seeds {} ({} more runs per profile, none diverged; worst score {:.2}{})",
                 seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
                 runs,
-                worst
+                worst,
+                worst_interval.map_or(String::new(), |(lo, hi)| format!(" ({lo:.2}-{hi:.2})"))
             ),
             Confirmation::Failed {
                 seed,
@@ -362,6 +374,7 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
     let tuning = tuning.copied().unwrap_or(mc.tuning);
     let seeds = confirm_seeds(mc.seed);
     let mut worst: f64 = 0.0;
+    let mut worst_interval = None;
     for p in profiles {
         // The report's seed and the confirmation seeds: ln(score) each.
         let mut logs = Vec::with_capacity(seeds.len() + 1);
@@ -379,7 +392,9 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
                     diverged_runs: j.diverged_runs,
                 };
             }
-            worst = worst.max(j.score);
+            if j.score > worst {
+                (worst, worst_interval) = (j.score, j.interval);
+            }
             logs.push(j.score.ln());
             rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
         }
@@ -404,6 +419,7 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
     Confirmation::Confirmed {
         seeds,
         worst,
+        worst_interval,
         runs: mc.runs * CONFIRM_SEEDS as usize,
     }
 }
