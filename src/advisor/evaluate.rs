@@ -40,7 +40,7 @@ pub struct TypicalOutcome {
     pub array_needed: Option<u32>,
     pub array_confirmation: Option<super::remedy::Confirmation>,
     /// The interval (95 %, sensors) in which the smallest passing size
-    /// lies at the report's seed ([`super::remedy::array_edge`]).
+    /// lies at the report's seed ([`super::search::checked_array_needed_with_edge`]).
     pub array_edge: Option<(f64, f64)>,
     /// Where it fails at typical values: the combined pre-calibration plan
     /// that passes there (as [`SensorReport::plan`], with its worst score
@@ -48,9 +48,10 @@ pub struct TypicalOutcome {
     /// left out knows what calibrating instead would take.
     pub plan: Option<Vec<PlanStep>>,
     pub plan_score: Option<f64>,
-    /// Its 95 % interval ([`plan_interval`]).
+    /// Its 95 % interval: that of the profile scoring it.
     pub plan_interval: Option<(f64, f64)>,
-    /// Where the plan's pass/fail edge lies ([`plan_edge`]).
+    /// Where the plan's pass/fail edge lies along its line, as multipliers
+    /// of its targets (95 %, method.md §5 "Edges").
     pub plan_edge: Option<(f64, f64)>,
     pub plan_confirmation: Option<super::retune::Confirmation>,
     /// Where its own tuning fails at typical values: the filter retuned as
@@ -117,7 +118,7 @@ pub struct SensorReport {
     pub array_needed: Option<u32>,
     pub array_confirmation: Option<super::remedy::Confirmation>,
     /// The interval (95 %, sensors) in which the smallest passing size
-    /// lies at the report's seed ([`super::remedy::array_edge`]).
+    /// lies at the report's seed ([`super::search::checked_array_needed_with_edge`]).
     pub array_edge: Option<(f64, f64)>,
     /// For a failing sensor no single calibratable parameter rescues: the
     /// combined pre-calibration plan (None when noise alone fails it, or
@@ -127,10 +128,10 @@ pub struct SensorReport {
     /// [`super::plan::PLAN_SCORE`]; lower where confirmation deepened it;
     /// the (at most five) negligible reductions dropped).
     pub plan_score: Option<f64>,
-    /// Its 95 % interval: that of the profile scoring it ([`plan_interval`]).
+    /// Its 95 % interval: that of the profile scoring it.
     pub plan_interval: Option<(f64, f64)>,
     /// Where its pass/fail edge lies along the plan's line, as multipliers
-    /// of its targets (95 %, [`plan_edge`]).
+    /// of its targets (95 %, method.md §5 "Edges").
     pub plan_edge: Option<(f64, f64)>,
     /// How the plan was confirmed at other seeds.
     pub plan_confirmation: Option<super::retune::Confirmation>,

@@ -168,7 +168,7 @@ pub const LANES: usize = 16;
 /// ms: measured (README "Speed", `cargo bench` on 2026-12-17:
 /// `mc_runs_car_lanes/16`, `/8`, `/4`, `mc_run_car`). Only their ratios
 /// matter: they choose the grouping in [`lane_groups`].
-const LANE_COST: [(usize, f64); 4] = [(LANES, 0.63), (8, 0.70), (4, 1.24), (1, 2.11)];
+pub const LANE_COST: [(usize, f64); 4] = [(LANES, 0.63), (8, 0.70), (4, 1.24), (1, 2.11)];
 
 /// The lockstep groups of `runs` runs on `threads` threads, in run order:
 /// (first run, width). For each widest width (16, 8 or 4), groups of it
