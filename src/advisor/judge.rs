@@ -393,17 +393,18 @@ impl Judge for MonteCarloJudge {
     /// interval clear of 2 at `runs`): the same answer as growing, which
     /// starts from the same runs; else grown ([`run_scheduled`]).
     fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        let first = self.judge(profile, sds);
-        let sure = first.runs < self.runs
-            || first.diverged_runs > 0
-            || first
-                .interval
-                .is_some_and(|(lo, hi)| hi <= crate::mc::score::THRESHOLD || lo > crate::mc::score::THRESHOLD);
-        if self.max_runs <= self.runs || sure {
-            return Judgement {
-                settled: self.max_runs > self.runs,
-                ..first
-            };
+        if self.max_runs <= self.runs {
+            return self.judge(profile, sds);
+        }
+        // A search step's answer already known and sure (stopped early,
+        // or its interval clear of 2) is what growing would give: growing
+        // starts from the same runs.
+        let key = point_key(profile, sds, &self.tuning, &self.schedule(), self.seed);
+        let known = self.memo.lock().ok().and_then(|m| m.get(&key).map(|(j, _)| j.clone()));
+        if let Some(j) = known.filter(|j| {
+            j.runs < self.runs || j.diverged_runs > 0 || j.interval.and_then(crate::mc::score::interval_side).is_some()
+        }) {
+            return Judgement { settled: true, ..j };
         }
         let schedule = Schedule {
             max_runs: self.max_runs,
@@ -535,37 +536,67 @@ impl MonteCarloJudge {
         if let Some(f) = &self.on_point {
             f(r.runs);
         }
-        let last = |v: &[[f64; crate::sim::kf::N_STATES]], from: usize| -> [f64; 3] {
-            v.last().map_or([f64::NAN; 3], |e| [e[from], e[from + 1], e[from + 2]])
+        let grows = schedule.max_runs > schedule.runs;
+        let j = judgement_of(r, done.decision, grows);
+        // Growing passed through the same schedule's answer without growth
+        // (stopped early, or at its runs before growing): kept for the
+        // searches, so no run is simulated twice.
+        let without_growth = Schedule {
+            max_runs: schedule.runs,
+            ..*schedule
         };
-        let knowledge = BiasKnowledge {
-            accel_rmse: last(&r.rmse, 9),
-            accel_sigma: last(&r.sigma, 9),
-            gyro_rmse: last(&r.rmse, 12),
-            gyro_sigma: last(&r.sigma, 12),
-        };
-        let j = (
-            Judgement {
-                pass: done.decision == Decision::Pass,
-                score: r.score,
-                interval: (r.diverged_runs == 0)
-                    .then(|| crate::mc::score::score_interval(r.score, r.score_se))
-                    .flatten(),
-                runs: r.runs,
-                settled: schedule.max_runs > schedule.runs,
-                undecided: done.decision == Decision::Undecided,
-                worst_state: r.worst.name,
-                diverged_runs: r.diverged_runs,
-                spread: r.score_se,
-                method: Method::MonteCarlo,
-                table_marginal: false,
-                note: None,
-            },
-            knowledge,
-        );
+        let also = grows.then(|| {
+            if done.early {
+                judgement_of(r, done.decision, false)
+            } else {
+                let first = done.at_runs.as_ref().unwrap_or(r);
+                let by_criterion = if first.pass { Decision::Pass } else { Decision::Fail };
+                judgement_of(first, by_criterion, false)
+            }
+        });
         if let Ok(mut m) = self.memo.lock() {
+            if let Some(a) = also {
+                m.insert(point_key(profile, sds, tuning, &without_growth, seed), a);
+            }
             m.insert(key, j.clone());
         }
         j
     }
+}
+
+/// A Monte Carlo result as a verdict (`settled`: grown as needed), with
+/// the biases' final knowledge.
+fn judgement_of(
+    r: &crate::mc::montecarlo::PointResult,
+    decision: Decision,
+    settled: bool,
+) -> (Judgement, BiasKnowledge) {
+    let last = |v: &[[f64; crate::sim::kf::N_STATES]], from: usize| -> [f64; 3] {
+        v.last().map_or([f64::NAN; 3], |e| [e[from], e[from + 1], e[from + 2]])
+    };
+    let knowledge = BiasKnowledge {
+        accel_rmse: last(&r.rmse, 9),
+        accel_sigma: last(&r.sigma, 9),
+        gyro_rmse: last(&r.rmse, 12),
+        gyro_sigma: last(&r.sigma, 12),
+    };
+    (
+        Judgement {
+            pass: decision == Decision::Pass,
+            score: r.score,
+            interval: (r.diverged_runs == 0)
+                .then(|| crate::mc::score::score_interval(r.score, r.score_se))
+                .flatten(),
+            runs: r.runs,
+            settled,
+            undecided: decision == Decision::Undecided,
+            worst_state: r.worst.name,
+            diverged_runs: r.diverged_runs,
+            spread: r.score_se,
+            method: Method::MonteCarlo,
+            table_marginal: false,
+            note: None,
+        },
+        knowledge,
+    )
 }

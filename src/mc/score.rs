@@ -184,6 +184,18 @@ pub fn score_spread(
 /// this quantile and 90.6 % with 1.96.
 pub const T_975_9: f64 = 2.262_157_162_740_992;
 
+/// The side of 2 an interval lies on: Some(true) at or below, Some(false)
+/// above, None where it holds 2.
+pub fn interval_side((lo, hi): (f64, f64)) -> Option<bool> {
+    if hi <= THRESHOLD {
+        Some(true)
+    } else if lo > THRESHOLD {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// A score's 95 % interval from its standard error (`se`, None where a
 /// run diverged or runs are too few: no interval).
 pub fn score_interval(score: f64, se: Option<f64>) -> Option<(f64, f64)> {

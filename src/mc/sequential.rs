@@ -19,7 +19,7 @@
 //! ([`crate::mc::tally`]).
 
 use crate::mc::montecarlo::{PointResult, PointSpec, PreparedProfile, extend, result};
-use crate::mc::score::{THRESHOLD, score_interval};
+use crate::mc::score::{THRESHOLD, interval_side, score_interval};
 use crate::mc::tally::Tally;
 
 /// Where a point may stop early: after 16, 32 and 64 runs (one, two and
@@ -88,6 +88,9 @@ pub struct Scheduled {
     pub decision: Decision,
     /// Stopped at an early look (fewer runs than the schedule's).
     pub early: bool,
+    /// Where it grew: the result at the schedule's runs before growing
+    /// (the answer of the same schedule without growth).
+    pub at_runs: Option<PointResult>,
 }
 
 /// The side of 2 a look decides early, if it does: a diverged run decides
@@ -108,14 +111,7 @@ pub fn sure_side(r: &PointResult) -> Option<bool> {
     if r.diverged_runs > 0 {
         return Some(false);
     }
-    let (lo, hi) = score_interval(r.score, r.score_se)?;
-    if hi <= THRESHOLD {
-        Some(true)
-    } else if lo > THRESHOLD {
-        Some(false)
-    } else {
-        None
-    }
+    interval_side(score_interval(r.score, r.score_se)?)
 }
 
 /// Run a point by `schedule` (its runs from the schedule; `spec.runs` is
@@ -136,11 +132,13 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
                     result: r,
                     decision,
                     early: true,
+                    at_runs: None,
                 };
             }
         }
     }
     extend(prep, &spec, &mut tally, schedule.runs);
+    let mut at_runs = None;
     loop {
         let r = result(prep, &spec, &tally);
         let by_criterion = if r.pass { Decision::Pass } else { Decision::Fail };
@@ -149,6 +147,7 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
                 result: r,
                 decision: by_criterion,
                 early: false,
+                at_runs: None,
             };
         }
         let decision = match sure_side(&r) {
@@ -157,6 +156,7 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
             None if tally.runs() >= schedule.max_runs => Decision::Undecided,
             None => {
                 let next = (2 * tally.runs()).min(schedule.max_runs);
+                at_runs.get_or_insert_with(|| r.clone());
                 extend(prep, &spec, &mut tally, next);
                 continue;
             }
@@ -165,6 +165,7 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
             result: r,
             decision,
             early: false,
+            at_runs,
         };
     }
 }
