@@ -94,6 +94,7 @@ fn tactical_point(
             tuning: BiasPsdTuning::default(),
             runs,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         },
     )
 }
@@ -118,14 +119,11 @@ fn mc_run_car_variant(bencher: divan::Bencher, name: &str) {
     use imucheck::sim::kf_terms::FilterVariant;
     let (prep, spec) = tactical_point(1);
     let v = FilterVariant::parse(name).unwrap();
+    let spec = imucheck::mc::montecarlo::PointSpec { filter: v, ..spec };
     let mut i = 0;
     bencher.bench_local(|| {
         i += 1;
-        match v {
-            FilterVariant::Sf => imucheck::mc::variant::simulate_run_variant::<21>(&prep, &spec, v, i),
-            FilterVariant::Sfc => imucheck::mc::variant::simulate_run_variant::<33>(&prep, &spec, v, i),
-            _ => imucheck::mc::variant::simulate_run_variant::<42>(&prep, &spec, v, i),
-        }
+        imucheck::mc::montecarlo::simulate_run(&prep, &spec, i)
     });
 }
 

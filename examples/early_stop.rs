@@ -105,6 +105,7 @@ fn main() {
                 tuning: BiasPsdTuning::default(),
                 runs: 100,
                 seed: *seed,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             };
             let mut tally = Tally::new(prep.filter_epochs());
             let looks: Looks = LOOKS

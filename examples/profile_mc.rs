@@ -21,6 +21,7 @@ fn main() {
         tuning: BiasPsdTuning::default(),
         runs: 1,
         seed: 1,
+        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
     };
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(300);
     let mode = std::env::args().nth(2).unwrap_or_default();

@@ -34,6 +34,7 @@ fn limit(prep: &PreparedProfile, tuning: BiasPsdTuning, seed: u64, accel_mg: f64
                 tuning,
                 runs: 100,
                 seed,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             },
         )
         .pass

@@ -36,6 +36,7 @@ fn main() {
                 tuning: BiasPsdTuning::default(),
                 runs: RUNS,
                 seed,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             },
         );
         (r.score, r.score_se, r.diverged_runs)

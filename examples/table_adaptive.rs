@@ -33,6 +33,7 @@ fn main() {
                 tuning: spec.tuning,
                 runs: spec.runs,
                 seed: spec.seed,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             };
             let t0 = std::time::Instant::now();
             let d = run_scheduled(&prep, &point, &schedule);

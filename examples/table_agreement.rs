@@ -97,6 +97,7 @@ fn main() {
                 tuning: spec.tuning,
                 runs: 100,
                 seed: 1,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             };
             let t0 = std::time::Instant::now();
             let r = run_point(&prep, &point);

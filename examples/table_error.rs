@@ -83,6 +83,7 @@ fn main() {
                         tuning: spec.tuning,
                         runs: 100,
                         seed: 1,
+                        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
                     },
                 );
                 if a.confidence == Confidence::Confident {

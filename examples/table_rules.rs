@@ -55,6 +55,7 @@ fn main() {
                     tuning: spec.tuning,
                     runs: 100,
                     seed: 1,
+                    filter: imucheck::sim::kf_terms::FilterVariant::Basic,
                 },
             );
             if r.diverged_runs == 0 { r.score } else { f64::INFINITY }

@@ -66,6 +66,7 @@ fn main() {
                                         tuning: *tuning,
                                         runs: 100,
                                         seed: 1,
+                                        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
                                     },
                                 )
                                 .pass

@@ -1,18 +1,17 @@
-//! Issue 24 §4 (a first reading, in progress): the study's prediction that
-//! estimating the higher-order errors does not raise the tolerable gyro
-//! bias at tactical higher-order errors, but lets the richer filters pass
-//! with medium and high ones. For each profile, higher-order level and
-//! filter variant: the gyro biases of a doubling ladder (1 to 65,536
-//! deg/h) that pass at 1 mg, 100 ug/rtHz, 0.01 deg/rth, 100 runs, seed 1,
-//! the designer's tuning, each variant scored on the 15 basic states
-//! (the per-state criterion; the observable-combination criterion of
-//! issue 24 §2 is still to come). Prints the largest passing bias and the
-//! ladder's pass pattern (P pass, . fail).
+//! Issue 24 §4: the study's prediction that estimating the higher-order
+//! errors does not raise the tolerable gyro bias at tactical higher-order
+//! errors, but lets the richer filters pass with medium and high ones. For
+//! each profile, higher-order level and filter variant: the gyro biases of
+//! a doubling ladder (1 to 65,536 deg/h) that pass at 1 mg, 100 ug/rtHz,
+//! 0.01 deg/rth, 100 runs, seed 1, the designer's tuning, on the 15 basic
+//! states, under the verdict's criterion (a richer filter's bias states as
+//! the observable combinations, docs/method.md §1) and, beside, per state.
+//! Prints the largest passing bias and the ladder's pass pattern (P pass,
+//! . fail) for each.
 //! `cargo run --release --example variant_prediction > docs/variant-prediction.txt`
 
-use imucheck::mc::montecarlo::{PointSpec, PreparedProfile};
+use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
-use imucheck::mc::variant::run_point_variant;
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 use imucheck::sim::kf_terms::FilterVariant;
 
@@ -22,7 +21,7 @@ fn main() {
         "# largest passing gyro bias (deg/h) at 1 mg, per variant; ladder 1, 2, 4, ... 65536 deg/h (P pass, . fail)"
     );
     println!(
-        "# imucheck {}, 100 runs, seed 1, designer's tuning, per-state criterion on the 15 basic states",
+        "# imucheck {}, 100 runs, seed 1, designer's tuning, on the 15 basic states: the verdict's criterion (each bias as the observable combination b + M f_mean) and, beside, the per-state one",
         env!("CARGO_PKG_VERSION")
     );
     let started = std::time::Instant::now();
@@ -30,7 +29,7 @@ fn main() {
         let prep = PreparedProfile::new(name, &imucheck::motion::builtin::builtin(name).unwrap().render()).unwrap();
         for level in Level::ALL {
             for v in FilterVariant::ALL {
-                let passes: Vec<bool> = ladder
+                let verdicts: Vec<(bool, bool)> = ladder
                     .iter()
                     .map(|&gb| {
                         let sds = ErrorSds::from_levels(
@@ -46,22 +45,36 @@ fn main() {
                             tuning: BiasPsdTuning::default(),
                             runs: 100,
                             seed: 1,
+                            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
                         };
-                        run_point_variant(&prep, &spec, v).pass
+                        let r = run_point(&prep, &PointSpec { filter: v, ..spec });
+                        // The per-state criterion: each bias alone (the
+                        // basic filter's is its verdict).
+                        let per_state = r.per_state.map_or(r.pass, |p| r.diverged_runs == 0 && p.score <= 2.0);
+                        (r.pass, per_state)
                     })
                     .collect();
-                let largest = ladder
-                    .iter()
-                    .zip(&passes)
-                    .filter(|(_, p)| **p)
-                    .map(|(g, _)| *g)
-                    .fold(None, |_, g| Some(g));
-                let pattern: String = passes.iter().map(|&p| if p { 'P' } else { '.' }).collect();
+                let largest = |passes: &[bool]| {
+                    ladder
+                        .iter()
+                        .zip(passes)
+                        .filter(|(_, p)| **p)
+                        .map(|(g, _)| *g)
+                        .fold(None, |_, g| Some(g))
+                        .map_or("none".to_string(), |g| format!("{g}"))
+                };
+                let pattern =
+                    |passes: &[bool]| -> String { passes.iter().map(|&p| if p { 'P' } else { '.' }).collect() };
+                let combined: Vec<bool> = verdicts.iter().map(|v| v.0).collect();
+                let per_state: Vec<bool> = verdicts.iter().map(|v| v.1).collect();
                 println!(
-                    "{name:10} {:9} {:5} largest {:>8} {pattern}",
+                    "{name:10} {:9} {:5} combination {:>6} {}  per-state {:>6} {}",
                     level.name(),
                     v.name(),
-                    largest.map_or("none".to_string(), |g| format!("{g}"))
+                    largest(&combined),
+                    pattern(&combined),
+                    largest(&per_state),
+                    pattern(&per_state)
                 );
             }
         }

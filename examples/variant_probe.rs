@@ -4,9 +4,8 @@
 //! profiles; each variant's score on the 15 basic states and its time.
 //! `cargo run --release --example variant_probe`.
 
-use imucheck::mc::montecarlo::{PointSpec, PreparedProfile};
+use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
-use imucheck::mc::variant::run_point_variant;
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 use imucheck::sim::kf_terms::FilterVariant;
 
@@ -31,12 +30,13 @@ fn main() {
                     tuning: BiasPsdTuning::default(),
                     runs: 40,
                     seed: 1,
+                    filter: imucheck::sim::kf_terms::FilterVariant::Basic,
                 };
                 let line: Vec<String> = FilterVariant::ALL
                     .iter()
                     .map(|&v| {
                         let t = std::time::Instant::now();
-                        let r = run_point_variant(&prep, &spec, v);
+                        let r = run_point(&prep, &PointSpec { filter: v, ..spec });
                         format!(
                             "{} {:.2}{} ({:.2}s)",
                             v.name(),

@@ -105,6 +105,15 @@ impl TypicalOutcome {
 /// method.md §4 "Figures left out" (the limits' resolution).
 const TYPICAL_STEPS: usize = 5;
 
+/// One richer filter's answer for a sensor.
+#[derive(Clone, Debug)]
+pub struct FilterRemedy {
+    pub filter: crate::sim::kf_terms::FilterVariant,
+    /// The sensor (at the same array size) judged and advised with it:
+    /// its verdicts, limits, plan and smallest array.
+    pub report: SensorReport,
+}
+
 /// One sensor (or array) judged on every profile asked for.
 #[derive(Clone, Debug)]
 pub struct SensorReport {
@@ -142,6 +151,12 @@ pub struct SensorReport {
     /// a worse sensor that passes, where that rescues it (the first remedy:
     /// it costs no hardware), or the best one tried.
     pub retuning: Option<super::retune::Retuning>,
+    /// The filter the verdicts and advice were made with.
+    pub filter: crate::sim::kf_terms::FilterVariant,
+    /// For a sensor that fails: the third remedy, the sensor judged and
+    /// advised with each richer filter asked for, smallest first
+    /// ([`super::filters::filter_remedies`]; empty where none was asked).
+    pub filters: Vec<FilterRemedy>,
 }
 
 impl SensorReport {
@@ -187,6 +202,12 @@ impl SensorReport {
     /// says UNDECIDED (exit status 5).
     pub fn undecided(&self) -> bool {
         !self.headline_pass() && self.own_decision() == crate::mc::sequential::Decision::Undecided
+    }
+
+    /// The smallest richer filter asked for that passes the sensor
+    /// without any pre-calibration (its headline verdict), if one does.
+    pub fn passing_filter(&self) -> Option<&FilterRemedy> {
+        self.filters.iter().find(|f| f.report.headline_pass())
     }
 }
 
@@ -378,6 +399,8 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             plan_confirmation: None,
             typical,
             retuning,
+            filter: judge.filter(),
+            filters: Vec::new(),
         };
     }
     // Limits must hold on every profile. A failing sensor's are searched on
@@ -441,6 +464,8 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         plan_confirmation,
         typical,
         retuning,
+        filter: judge.filter(),
+        filters: Vec::new(),
     }
 }
 

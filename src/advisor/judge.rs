@@ -7,6 +7,7 @@ use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
 use crate::mc::sequential::{Decision, Schedule, run_scheduled};
+use crate::sim::kf_terms::FilterVariant;
 
 /// One verdict.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -126,6 +127,10 @@ impl Judge for TableJudge<'_> {
     /// "at least as it is".
     fn fresh(&self) -> Option<&MonteCarloJudge> {
         self.fallback.and_then(|f| f.fresh())
+    }
+
+    fn filter(&self) -> FilterVariant {
+        self.tables.first().map_or(FilterVariant::Basic, |t| t.spec.filter)
     }
 
     fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
@@ -255,14 +260,26 @@ pub trait Judge: Sync {
     fn fresh(&self) -> Option<&MonteCarloJudge> {
         None
     }
+    /// The filter its verdicts are made with (docs/method.md §1 "Richer
+    /// filters").
+    fn filter(&self) -> FilterVariant {
+        self.fresh().map_or(FilterVariant::Basic, |mc| mc.filter)
+    }
 }
 
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything
 /// else a verdict depends on (runs, seed, tuning), so a judge copied with
 /// another seed cannot answer from the first one's memory.
-type PointKey = (String, [u64; 31]);
+type PointKey = (String, [u64; 32]);
 
-fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, schedule: &Schedule, seed: u64) -> PointKey {
+fn point_key(
+    profile: &str,
+    s: &ErrorSds,
+    tuning: &BiasPsdTuning,
+    schedule: &Schedule,
+    seed: u64,
+    filter: FilterVariant,
+) -> PointKey {
     let f = s.figures();
     let tail = [
         tuning.time,
@@ -281,8 +298,9 @@ fn point_key(profile: &str, s: &ErrorSds, tuning: &BiasPsdTuning, schedule: &Sch
         f64::from(u8::from(schedule.early)),
         schedule.max_runs as f64,
         f64::from_bits(seed),
+        filter.n_states() as f64,
     ];
-    let mut v = [0u64; 31];
+    let mut v = [0u64; 32];
     for (k, x) in f.iter().chain(&tail).enumerate() {
         v[k] = x.to_bits();
     }
@@ -309,6 +327,9 @@ pub struct MonteCarloJudge {
     pub seed: u64,
     /// How the bias random-walk PSDs follow from each point's SDs.
     pub tuning: BiasPsdTuning,
+    /// The filter every run uses (`--filter`; docs/method.md §1 "Richer
+    /// filters"): the basic 15 states unless a richer variant is judged.
+    pub filter: FilterVariant,
     /// Called after every point simulated (for progress reporting).
     /// Called with its runs (grown or stopped early).
     pub on_point: Option<Box<dyn Fn(usize) + Sync>>,
@@ -401,6 +422,7 @@ impl MonteCarloJudge {
             max_runs: runs,
             seed,
             tuning,
+            filter: FilterVariant::Basic,
             on_point: None,
             memo: Default::default(),
             simulated: Default::default(),
@@ -428,7 +450,7 @@ impl Judge for MonteCarloJudge {
         // A search step's answer already known and sure (stopped early,
         // or its interval clear of 2) is what growing would give: growing
         // starts from the same runs.
-        let key = point_key(profile, sds, &self.tuning, &self.schedule(), self.seed);
+        let key = point_key(profile, sds, &self.tuning, &self.schedule(), self.seed, self.filter);
         let known = self.memo.lock().ok().and_then(|m| m.get(&key).map(|(j, _)| j.clone()));
         if let Some(j) = known.filter(|j| {
             j.runs < self.runs || j.diverged_runs > 0 || j.interval.and_then(crate::mc::score::interval_side).is_some()
@@ -471,6 +493,7 @@ impl MonteCarloJudge {
             tuning: self.tuning,
             runs,
             seed: self.seed,
+            filter: self.filter,
         };
         let t = std::time::Instant::now();
         run_point(prep, &spec);
@@ -518,7 +541,7 @@ impl MonteCarloJudge {
         seed: u64,
         schedule: &Schedule,
     ) -> (Judgement, BiasKnowledge) {
-        let key = point_key(profile, sds, tuning, schedule, seed);
+        let key = point_key(profile, sds, tuning, schedule, seed, self.filter);
         // A fixed count's answer is the early schedule's where that ran
         // every run (never the other way: a search step's answer must not
         // depend on what was asked before it).
@@ -532,6 +555,7 @@ impl MonteCarloJudge {
                     ..*schedule
                 },
                 seed,
+                self.filter,
             )
         });
         if let Some(j) = self.memo.lock().ok().and_then(|m| {
@@ -556,6 +580,7 @@ impl MonteCarloJudge {
             tuning: *tuning,
             runs: schedule.runs,
             seed,
+            filter: self.filter,
         };
         let done = run_scheduled(prep, &spec, schedule);
         let r = &done.result;
@@ -585,7 +610,7 @@ impl MonteCarloJudge {
         });
         if let Ok(mut m) = self.memo.lock() {
             if let Some(a) = also {
-                m.insert(point_key(profile, sds, tuning, &without_growth, seed), a);
+                m.insert(point_key(profile, sds, tuning, &without_growth, seed, self.filter), a);
             }
             m.insert(key, j.clone());
         }

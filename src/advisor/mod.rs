@@ -10,6 +10,7 @@
 
 pub mod datasheet;
 pub mod evaluate;
+pub mod filters;
 pub mod judge;
 pub mod plan;
 pub mod policy;
@@ -17,7 +18,8 @@ pub mod remedy;
 pub mod retune;
 pub mod search;
 
-pub use evaluate::{Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
+pub use evaluate::{FilterRemedy, Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
+pub use filters::filter_remedies;
 pub use judge::{BiasKnowledge, Judge, Judgement, Method, MonteCarloJudge, TableJudge};
 pub use plan::{CALIBRATABLE, PLAN_SCORE, PlanStep, combined_plan, plan_point};
 pub use remedy::{Confirmation, confirm};

@@ -9,6 +9,7 @@ use super::judge::{Judge, TableJudge};
 use crate::boundary::lookup::Table;
 use crate::error::Result;
 use crate::mc::point::BiasPsdTuning;
+use crate::sim::kf_terms::FilterVariant;
 
 /// Where verdicts come from, as asked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,6 +46,9 @@ pub enum Refusal {
 /// profiles none was given for).
 pub struct Policy {
     pub source: Source,
+    /// The filter the verdicts are made with: the embedded tables hold the
+    /// basic one only.
+    pub filter: FilterVariant,
     /// Runs, seed and tuning are the tables' (only then do they answer).
     pub defaults: bool,
     pub tables: Vec<Table>,
@@ -56,7 +60,7 @@ impl Policy {
     /// asked of [`Policy::refusal`].
     pub fn new(
         source: Source,
-        (runs, seed, tuning): (usize, u64, &BiasPsdTuning),
+        (runs, seed, tuning, filter): (usize, u64, &BiasPsdTuning, FilterVariant),
         profiles: &[&str],
         given: Vec<Table>,
     ) -> Result<Policy> {
@@ -64,7 +68,7 @@ impl Policy {
             && seed == crate::boundary::TABLE_SEED
             && *tuning == BiasPsdTuning::default();
         let mut tables = given;
-        if defaults && source != Source::Fresh {
+        if defaults && source != Source::Fresh && filter == FilterVariant::Basic {
             for n in profiles {
                 if !tables.iter().any(|t| t.spec.profile == *n)
                     && let Some(t) = crate::boundary::embedded::table(n)?
@@ -75,6 +79,7 @@ impl Policy {
         }
         Ok(Policy {
             source,
+            filter,
             defaults,
             tables,
         })
@@ -144,6 +149,10 @@ impl Policy {
             (Source::Auto, false) if !self.defaults => {
                 "fresh Monte Carlo (the boundary tables hold 100 runs, seed 1 and the default tuning only)".into()
             }
+            (Source::Auto, false) if self.filter != FilterVariant::Basic => format!(
+                "fresh Monte Carlo (the shipped boundary tables hold the basic filter, not {})",
+                self.filter.name()
+            ),
             (Source::Auto, false) => "fresh Monte Carlo (no boundary table for these profiles)".into(),
         }
     }

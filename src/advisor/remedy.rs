@@ -72,6 +72,9 @@ impl Judge for Verdicts<'_> {
     fn fresh(&self) -> Option<&super::judge::MonteCarloJudge> {
         self.0.fresh()
     }
+    fn filter(&self) -> crate::sim::kf_terms::FilterVariant {
+        self.0.filter()
+    }
 }
 
 /// A remedy's search checked by the verdicts: `search` run on the judge

@@ -22,6 +22,7 @@ pub fn compute_point(prep: &PreparedProfile, spec: &TableSpec, index: usize, gyr
             tuning: spec.tuning,
             runs: spec.runs,
             seed: spec.seed,
+            filter: spec.filter,
         },
     );
     Row {

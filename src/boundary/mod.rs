@@ -79,6 +79,7 @@ pub fn table_spec_of(motion: &crate::motion::source::Motion) -> TableSpec {
         _ => TableSpec {
             profile: motion.name.clone(),
             motion: Some(fingerprint(&motion.profile)),
+            filter: crate::sim::kf_terms::FilterVariant::Basic,
             runs: TABLE_RUNS,
             seed: TABLE_SEED,
             tuning: crate::mc::point::BiasPsdTuning::default(),
@@ -90,6 +91,23 @@ pub fn table_spec_of(motion: &crate::motion::source::Motion) -> TableSpec {
 /// The spec a table file's header names: a built-in profile's, or a user
 /// motion's with the fingerprint on its `# motion:` line.
 pub fn table_spec_from_header(text: &str) -> Result<TableSpec, String> {
+    let header = || text.lines().take_while(|l| l.starts_with('#'));
+    let filter = match header().find_map(|l| l.strip_prefix(table::FILTER_PREFIX)) {
+        None => crate::sim::kf_terms::FilterVariant::Basic,
+        Some(rest) => {
+            let name = rest.split_whitespace().next().unwrap_or("");
+            crate::sim::kf_terms::FilterVariant::parse(name)
+                .ok_or_else(|| format!("`# filter: {rest}`: `{name}` is not a filter; allowed: sf, sfc, full"))?
+        }
+    };
+    Ok(TableSpec {
+        filter,
+        ..table_spec_from_header_motion(text)?
+    })
+}
+
+/// [`table_spec_from_header`] but for the filter.
+fn table_spec_from_header_motion(text: &str) -> Result<TableSpec, String> {
     let header = || text.lines().take_while(|l| l.starts_with('#'));
     let profile = header()
         .find_map(|l| l.strip_prefix("# profile: "))
@@ -106,6 +124,7 @@ pub fn table_spec_from_header(text: &str) -> Result<TableSpec, String> {
             Ok(TableSpec {
                 profile: profile.to_string(),
                 motion: Some(fp),
+                filter: crate::sim::kf_terms::FilterVariant::Basic,
                 runs: TABLE_RUNS,
                 seed: TABLE_SEED,
                 tuning: crate::mc::point::BiasPsdTuning::default(),
@@ -123,6 +142,7 @@ pub fn table_spec(profile: &str) -> Result<TableSpec, NotBuiltIn> {
     Ok(TableSpec {
         profile: profile.to_string(),
         motion: None,
+        filter: crate::sim::kf_terms::FilterVariant::Basic,
         runs: TABLE_RUNS,
         seed: TABLE_SEED,
         tuning: crate::mc::point::BiasPsdTuning::default(),

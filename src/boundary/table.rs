@@ -27,6 +27,10 @@ pub struct TableSpec {
     /// ([`super::fingerprint`]): a table is used
     /// with the motion it was built on only.
     pub motion: Option<u64>,
+    /// The filter its points were judged with (issue 24; the shipped
+    /// tables' the basic one, and only a richer one is named in the header:
+    /// [`FILTER_PREFIX`]).
+    pub filter: crate::sim::kf_terms::FilterVariant,
     pub runs: usize,
     pub seed: u64,
     pub tuning: BiasPsdTuning,
@@ -48,6 +52,13 @@ impl TableSpec {
         if let Some(fp) = self.motion {
             h.push(format!("{MOTION_PREFIX}{fp:016x} (its truth as Groves CSV text)"));
         }
+        if self.filter != crate::sim::kf_terms::FilterVariant::Basic {
+            h.push(format!(
+                "{FILTER_PREFIX}{} ({} states; docs/method.md §1 \"Richer filters\")",
+                self.filter.name(),
+                self.filter.n_states()
+            ));
+        }
         h.extend([
             format!("# runs: {}", self.runs),
             format!("# seed: {}", self.seed),
@@ -58,22 +69,37 @@ impl TableSpec {
         ]);
         h.extend(self.grid.header_lines());
         h.push(format!("# points: {}", self.grid.len()));
-        h.push(if self.motion.is_some() {
+        let regenerate = if self.motion.is_some() {
             "# regenerate: imucheck boundary build --profile MOTION_FILE --out FILE (MOTION_FILE: the motion named above, unchanged; with --grid GRID if the grid is not the shipped one)".to_string()
-        } else if self.grid == Grid::shipped() {
+        } else if self.grid == Grid::shipped() && self.filter == crate::sim::kf_terms::FilterVariant::Basic {
             format!(
                 "# regenerate: imucheck boundary build --profile {} --out boundary/{}.tsv",
                 self.profile, self.profile
+            )
+        } else if self.grid == Grid::shipped() {
+            format!(
+                "# regenerate: imucheck boundary build --profile {} --out {}-{}.tsv",
+                self.profile,
+                self.profile,
+                self.filter.name()
             )
         } else {
             format!(
                 "# regenerate: imucheck boundary build --profile {} --grid GRID --out FILE (GRID: a file of the six `# grid` lines above)",
                 self.profile
             )
+        };
+        h.push(if self.filter == crate::sim::kf_terms::FilterVariant::Basic {
+            regenerate
+        } else {
+            format!("{regenerate} --filter {}", self.filter.name())
         });
         h
     }
 }
+
+/// The header line naming a richer filter (`boundary build --filter`).
+pub const FILTER_PREFIX: &str = "# filter: ";
 
 /// The header line naming a user motion's fingerprint (FNV-1a 64, hex).
 pub const MOTION_PREFIX: &str = "# motion: fnv1a-64 ";

@@ -31,6 +31,10 @@ pub enum BoundaryCommand {
         /// lines (default: the shipped grid, boundary/README.md).
         #[arg(long)]
         grid: Option<PathBuf>,
+        /// The filter the points are judged with: basic (the shipped tables'), sf, sfc or full
+        /// (docs/method.md §1 "Richer filters"; a richer filter costs 3.6-14x per run).
+        #[arg(long, default_value = "basic")]
+        filter: String,
     },
     /// Coverage, pass fraction per slice, and the largest passing gyro bias per accel bias.
     Show {
@@ -90,6 +94,9 @@ pub enum BoundaryCommand {
         /// The grid the shards were built on, if not the shipped one.
         #[arg(long)]
         grid: Option<PathBuf>,
+        /// The filter the shards were built with, as given to build.
+        #[arg(long, default_value = "basic")]
+        filter: String,
     },
 }
 
@@ -101,8 +108,9 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             resume,
             shard,
             grid,
+            filter,
         } => {
-            let (spec, motion) = spec_with(profile, grid.as_deref())?;
+            let (spec, motion) = spec_with(profile, grid.as_deref(), filter)?;
             let shard = shard
                 .as_deref()
                 .map(|s| {
@@ -181,8 +189,9 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
             out,
             shards,
             grid,
+            filter,
         } => {
-            let (spec, _) = spec_with(profile, grid.as_deref())?;
+            let (spec, _) = spec_with(profile, grid.as_deref(), filter)?;
             let paths: Vec<&std::path::Path> = shards.iter().map(PathBuf::as_path).collect();
             merge(&spec, &paths, out)?;
             eprintln!("{}: merged {} shards", out.display(), shards.len());
@@ -338,13 +347,19 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
 }
 
 /// The motion `profile` names (a built-in one or a motion file) and the
-/// spec of its table on the shipped grid or the one in `grid`.
+/// spec of its table on the shipped grid or the one in `grid`, judged
+/// with the filter `filter` names.
 fn spec_with(
     profile: &str,
     grid: Option<&std::path::Path>,
+    filter: &str,
 ) -> Result<(crate::boundary::TableSpec, crate::motion::source::Motion)> {
+    let filter = crate::cli::options::filter_variant(filter)?;
     let motion = crate::motion::source::load_motion(profile)?;
-    let spec = crate::boundary::table_spec_of(&motion);
+    let spec = crate::boundary::TableSpec {
+        filter,
+        ..crate::boundary::table_spec_of(&motion)
+    };
     Ok(match grid {
         None => (spec, motion),
         Some(p) => (

@@ -12,6 +12,7 @@ use crate::cli::options::{MAX_RUNS, RunOptions, array_size};
 use crate::cli::report::check::{MotionInfo, RunInfo, render};
 use crate::error::{Error, Result};
 use crate::motion::source::{Motion, MotionKind, load_motion};
+use crate::sim::kf_terms::FilterVariant;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum JudgeMode {
@@ -68,6 +69,57 @@ pub struct CheckArgs {
     /// verdict is clear, no growth where it is not.
     #[arg(long)]
     pub fixed_runs: bool,
+    /// Filters to judge with (comma-separated): basic (the study's 15 states), sf (21: + scale
+    /// factors), sfc (33: + cross-coupling), full (42: + gyro g-dependence), or all. The verdicts are
+    /// the smallest's; for a sensor failing with it, each richer one is the third remedy: its verdict
+    /// without pre-calibration, what it still needs pre-calibrated, its smallest array (a fresh Monte
+    /// Carlo; docs/interface.md "Richer filters").
+    #[arg(long, value_delimiter = ',', default_value = "basic")]
+    pub filter: Vec<String>,
+}
+
+/// The filters `--filter` names, each once, smallest first (`all`: the
+/// four).
+fn filters(args: &[String]) -> Result<Vec<FilterVariant>> {
+    let mut out: Vec<FilterVariant> = Vec::new();
+    for a in args {
+        let named: Vec<FilterVariant> = if a.trim() == "all" {
+            FilterVariant::ALL.to_vec()
+        } else {
+            vec![crate::cli::options::filter_variant(a)?]
+        };
+        for v in named {
+            if !out.contains(&v) {
+                out.push(v);
+            }
+        }
+    }
+    out.sort_by_key(|v| v.n_states());
+    Ok(out)
+}
+
+/// A table given must hold the filter the verdicts are made with.
+fn tables_match_filter(
+    tables: &[crate::boundary::lookup::Table],
+    filter: FilterVariant,
+    paths: &[PathBuf],
+) -> Result<()> {
+    for (t, path) in tables.iter().zip(paths) {
+        if t.spec.filter != filter {
+            return Err(Error::new(
+                path,
+                format!(
+                    "the table was built with the {} filter and the verdicts are the {} filter's (the smallest --filter): give --filter {} or a table built with `boundary build --filter {}`",
+                    t.spec.filter.name(),
+                    filter.name(),
+                    t.spec.filter.name(),
+                    filter.name()
+                ),
+            )
+            .in_field("--table"));
+        }
+    }
+    Ok(())
 }
 
 /// Runs the report's own verdicts may grow to by default: `--runs` times this.
@@ -331,16 +383,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
                 .and_then(distinct_sizes)?,
         ),
     };
+    let filters = filters(&args.filter)?;
+    let filter = filters[0];
     let motions = load_motions(&args.profile)?;
     let names: Vec<&str> = motions.iter().map(|m| m.name.as_str()).collect();
     let given = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
     tables_match_motions(&given, &motions, &args.table)?;
+    tables_match_filter(&given, filter, &args.table)?;
     for m in &motions {
         for w in &m.warnings {
             eprintln!("imucheck: warning: motion {}: {w}", m.name);
         }
     }
-    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning), &names, given)?;
+    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning, filter), &names, given)?;
     // Refused options come before the datasheets' problems; a missing
     // table after them.
     if let Some(r @ Refusal::TablesHoldDefaultsOnly) = policy.refusal(&names) {
@@ -366,9 +421,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // Carlo's points times its runs at the rate measured here, on a few
     // runs of the first sensor.
     let fresh_only = !policy.uses_tables();
-    let mut judge = MonteCarloJudge::on_motions(&motions, runs, seed, tuning)?;
-    judge.early = !args.fixed_runs;
-    judge.max_runs = max_runs;
+    let judge_with = |filter: FilterVariant| -> Result<MonteCarloJudge> {
+        let mut judge = MonteCarloJudge::on_motions(&motions, runs, seed, tuning)?;
+        judge.early = !args.fixed_runs;
+        judge.max_runs = max_runs;
+        judge.filter = filter;
+        Ok(judge)
+    };
+    let mut judge = judge_with(filter)?;
+    // The third remedy's: a judge (and memory) per richer filter.
+    let mut richer = filters[1..]
+        .iter()
+        .map(|&v| judge_with(v))
+        .collect::<Result<Vec<_>>>()?;
     // Timed on the judge itself, so its profile is prepared once.
     let expected_secs = match (fresh_only, names.first(), sheets.first()) {
         (true, Some(name), Some(sheet)) => judge
@@ -382,6 +447,14 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             if estimate == 1 { "" } else { "s" },
             duration_text(secs),
             rayon::current_num_threads()
+        );
+    }
+    if !richer.is_empty() && scope == Scope::Full {
+        // Long work is announced (issue 20 §5): measured, the MPU-9150's
+        // third remedy with the three richer filters (README "Speed").
+        eprintln!(
+            "imucheck: the third remedy (--filter {}) is a fresh Monte Carlo search per richer filter for each failing sensor: minutes each on a small machine",
+            filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(",")
         );
     }
     let bar = indicatif::ProgressBar::new(estimate.max(1));
@@ -400,30 +473,16 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         expected_secs.is_some_and(|s| s > 60.0) && !std::io::stderr().is_terminal()
     };
     let started = std::time::Instant::now();
-    let last_line = std::sync::Mutex::new(started);
-    let runs_done = std::sync::atomic::AtomicUsize::new(0);
-    judge.on_point = Some(Box::new(move |point_runs| {
-        // The runs so far: a point stopped early adds fewer, a verdict
-        // grown more (method.md §2 "Runs that adapt").
-        let total = runs_done.fetch_add(point_runs, std::sync::atomic::Ordering::Relaxed) + point_runs;
-        counter.set_prefix(format!("{total} runs"));
-        if lines
-            && let Ok(mut last) = last_line.lock()
-            && last.elapsed().as_secs() >= 30
-        {
-            *last = std::time::Instant::now();
-            eprintln!(
-                "imucheck: {}/~{} Monte Carlo points ({total} runs), {} so far",
-                counter.position() + 1,
-                counter.length().unwrap_or(0),
-                duration_text(started.elapsed().as_secs_f64())
-            );
-        }
-        counter.inc(1);
-        if counter.length().is_some_and(|l| counter.position() >= l) {
-            counter.inc_length(counter.position() / 10 + 1);
-        }
-    }));
+    let last_line = std::sync::Arc::new(std::sync::Mutex::new(started));
+    let runs_done = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let progress = || -> Box<dyn Fn(usize) + Sync> {
+        let (counter, last_line, runs_done) = (counter.clone(), last_line.clone(), runs_done.clone());
+        progress_callback(counter, lines, started, last_line, runs_done)
+    };
+    judge.on_point = Some(progress());
+    for j in &mut richer {
+        j.on_point = Some(progress());
+    }
     if let Some(r) = policy.refusal(&names) {
         return Err(refused(r));
     }
@@ -437,7 +496,19 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             bar.set_message(stage.to_string())
         }));
     }
+    // The third remedy: for a sensor the smallest filter fails, each
+    // richer one asked for (issue 24 §3).
+    let richer_judges: Vec<&dyn crate::advisor::Judge> =
+        richer.iter().map(|j| j as &dyn crate::advisor::Judge).collect();
+    if !richer_judges.is_empty() {
+        for r in reports.iter_mut().filter(|r| !r.headline_pass()) {
+            r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &|stage| {
+                bar.set_message(stage.to_string())
+            });
+        }
+    }
     bar.finish_and_clear();
+    let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
     let info = RunInfo {
         runs,
         max_runs,
@@ -449,8 +520,9 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         motions: motions.iter().map(MotionInfo::of).collect(),
         tuning,
         scope,
-        simulated: judge.simulated.load(std::sync::atomic::Ordering::Relaxed),
-        simulated_runs: judge.simulated_runs.load(std::sync::atomic::Ordering::Relaxed),
+        simulated: count(|j| j.simulated.load(std::sync::atomic::Ordering::Relaxed)),
+        simulated_runs: count(|j| j.simulated_runs.load(std::sync::atomic::Ordering::Relaxed)),
+        filters: filters.clone(),
         tables: table_names,
     };
     crate::out!("{}", render(args.format, &reports, &info)?);
@@ -478,5 +550,39 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         3
     } else {
         0
+    })
+}
+
+/// The progress bar's callback after each Monte Carlo point (its runs):
+/// counts the runs, and where stderr is no terminal (`lines`) prints a
+/// line every 30 s.
+fn progress_callback(
+    counter: indicatif::ProgressBar,
+    lines: bool,
+    started: std::time::Instant,
+    last_line: std::sync::Arc<std::sync::Mutex<std::time::Instant>>,
+    runs_done: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+) -> Box<dyn Fn(usize) + Sync> {
+    Box::new(move |point_runs| {
+        // The runs so far: a point stopped early adds fewer, a verdict
+        // grown more (method.md §2 "Runs that adapt").
+        let total = runs_done.fetch_add(point_runs, std::sync::atomic::Ordering::Relaxed) + point_runs;
+        counter.set_prefix(format!("{total} runs"));
+        if lines
+            && let Ok(mut last) = last_line.lock()
+            && last.elapsed().as_secs() >= 30
+        {
+            *last = std::time::Instant::now();
+            eprintln!(
+                "imucheck: {}/~{} Monte Carlo points ({total} runs), {} so far",
+                counter.position() + 1,
+                counter.length().unwrap_or(0),
+                duration_text(started.elapsed().as_secs_f64())
+            );
+        }
+        counter.inc(1);
+        if counter.length().is_some_and(|l| counter.position() >= l) {
+            counter.inc_length(counter.position() / 10 + 1);
+        }
     })
 }

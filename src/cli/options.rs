@@ -135,3 +135,13 @@ pub fn array_size(s: &str) -> Result<u32> {
         )),
     }
 }
+
+/// The filter variant `--filter` names (docs/method.md §1 "Richer filters").
+pub fn filter_variant(text: &str) -> Result<crate::sim::kf_terms::FilterVariant> {
+    crate::sim::kf_terms::FilterVariant::parse(text.trim()).ok_or_else(|| {
+        Error::flag(
+            "--filter",
+            format!("`{text}` is not a filter; allowed: basic, sf, sfc, full"),
+        )
+    })
+}

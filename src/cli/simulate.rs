@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use crate::cli::options::{RunOptions, level, quantity};
 use crate::cli::report::point::{JsonPoint, table};
 use crate::error::{Error, Result};
-use crate::mc::montecarlo::{PointSpec, PreparedProfile};
+use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::point::{AccelHigherOrder, ErrorSds, GyroHigherOrder};
 use crate::motion::source::ProfileSource;
 use crate::units::Dimension;
@@ -258,6 +258,7 @@ impl SimulateArgs {
                 tuning,
                 runs,
                 seed,
+                filter: crate::sim::kf_terms::FilterVariant::Basic,
             },
         ))
     }
@@ -299,15 +300,14 @@ pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
         ProfileSource::BuiltIn(n) => n.clone(),
         ProfileSource::File(p) => p.display().to_string(),
     };
-    let variant = crate::sim::kf_terms::FilterVariant::parse(args.filter.trim()).ok_or_else(|| {
-        Error::flag(
-            "--filter",
-            format!("`{}` is not a filter; allowed: basic, sf, sfc, full", args.filter),
-        )
-    })?;
+    let variant = crate::cli::options::filter_variant(&args.filter)?;
     let prep = PreparedProfile::new(&name, &profile)?;
     let start = Instant::now();
-    let result = crate::mc::variant::run_point_variant(&prep, &spec, variant);
+    let spec = PointSpec {
+        filter: variant,
+        ..spec
+    };
+    let result = run_point(&prep, &spec);
     let elapsed = start.elapsed().as_secs_f64();
     match args.format {
         SimFormat::Table => crate::out!("{}", table(&result, elapsed)),

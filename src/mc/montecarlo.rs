@@ -26,6 +26,7 @@ use crate::motion::truth::Truth;
 use crate::sim::frames::attitude_error_vector;
 use crate::sim::gnss::{GnssConfig, RangeRateLos};
 use crate::sim::kf::{BA, BG, N_STATES, POS, VEL};
+use crate::sim::kf_terms::FilterVariant;
 
 /// GNSS of method.md §1: tracking noise only (1 m, 0.02 m/s), no range
 /// biases, exact (rotated) line of sight, 2 Hz, Groves' constellation.
@@ -87,6 +88,10 @@ pub struct PointSpec {
     pub tuning: BiasPsdTuning,
     pub runs: usize,
     pub seed: u64,
+    /// The filter the runs use (issue 24, docs/method.md §1 "Richer
+    /// filters"): the basic 15 states on the lockstep lanes, a richer
+    /// variant run by run ([`simulate_run_variant`]).
+    pub filter: FilterVariant,
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014), one step: decorrelates keys.
@@ -189,10 +194,96 @@ impl Observer for Recorder {
     }
 }
 
-/// Simulate run `run` of a point.
+/// Simulate run `run` of a point (with its filter variant).
 pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
-    let [r] = simulate_runs::<1>(prep, spec, [run]);
-    r
+    match spec.filter {
+        FilterVariant::Basic => {
+            let [r] = simulate_runs::<1>(prep, spec, [run]);
+            r
+        }
+        FilterVariant::Sf => simulate_run_variant::<21>(prep, spec, run),
+        FilterVariant::Sfc => simulate_run_variant::<33>(prep, spec, run),
+        FilterVariant::Full => simulate_run_variant::<42>(prep, spec, run),
+    }
+}
+
+/// Run `run` of a point with a richer filter (`spec.filter`, N its state
+/// count; docs/method.md §1 "Richer filters"), recorded as the basic
+/// engine records its runs but for the bias states: their errors and
+/// sigmas are those of the observable combinations b + M f̄ (the verdict's
+/// criterion, [`crate::mc::variant::combination_weights`]), and the
+/// biases state by state (the per-state criterion, reported beside) and
+/// the extra states (estimate minus the drawn M_a, M_g, G_g) go to
+/// [`RunRecord::aux_errors`] in that order. The drawn errors and streams
+/// are those of the basic engine's run `run`.
+pub fn simulate_run_variant<const N: usize>(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
+    use crate::mc::variant::{VariantRun, combination_weights, extra_errors, run_lc_variant, unestimated_part};
+    let variant = spec.filter;
+    let mut rng = run_rng(spec.seed, run as u64);
+    let (imu, init) = ErrorVariates::draw(&mut rng).scale(&spec.sds);
+    let (kf, ho) = crate::mc::variant::variant_tuning(&spec.sds, &prep.stats, &spec.tuning, variant);
+    // method.md §2: a bias state's truth is the effective bias over the
+    // errors the filter does not estimate.
+    let (m_a, m_g, g_g) = unestimated_part(&imu, variant);
+    let b_a_eff = imu.b_a + m_a * prep.stats.f_mean;
+    let b_g_eff = imu.b_g + m_g * prep.stats.w_mean + g_g * prep.stats.f_mean;
+    let weights = combination_weights(variant, &prep.stats.f_mean, &prep.stats.w_mean);
+    let cfg = VariantRun {
+        variant,
+        imu: &imu,
+        init: &init,
+        kf: &kf,
+        ho: &ho,
+        epoch_interval: prep.gnss.epoch_interval,
+    };
+    let k = prep.filter_epochs();
+    let mut rec = RunRecord {
+        errors: Vec::with_capacity(k),
+        sigmas: Vec::with_capacity(k),
+        aux_errors: Vec::with_capacity(k),
+        aux_sigmas: Vec::with_capacity(k),
+        diverged: None,
+    };
+    let outcome = run_lc_variant::<N, _, _>(
+        &prep.truth,
+        &cfg,
+        &mut LinearizedGnss::new(&prep.geometry),
+        &mut NormalLanes::new([noise_key(spec.seed, run as u64)]),
+        &mut rng,
+        &mut |e| {
+            if e.k == 0 {
+                return;
+            }
+            let mut err = record_errors(&mut rec, e.nav, e.bias, e.truth, &b_a_eff, &b_g_eff);
+            let mut sig: [f64; N_STATES] = std::array::from_fn(|i| e.p[(i, i)].sqrt());
+            let extra = extra_errors(variant, e.est, &imu);
+            let x = |i: usize| if i < N_STATES { err[i] } else { extra[i - N_STATES] };
+            let mut aux_e: Vec<f64> = err[BA..BA + 6].to_vec();
+            let mut aux_s: Vec<f64> = sig[BA..BA + 6].to_vec();
+            aux_e.extend_from_slice(&extra);
+            aux_s.extend((N_STATES..N).map(|i| e.p[(i, i)].sqrt()));
+            // The combinations' errors and sigmas (a^T P a).
+            let comb: [(f64, f64); 6] = std::array::from_fn(|r| {
+                let row = &weights[r];
+                let value = row.iter().map(|&(i, w)| w * x(i)).sum::<f64>();
+                let var = row
+                    .iter()
+                    .flat_map(|&(i, wi)| row.iter().map(move |&(j, wj)| (i, j, wi * wj)))
+                    .map(|(i, j, w)| w * e.p[(i, j)])
+                    .sum::<f64>();
+                (value, var.max(0.0).sqrt())
+            });
+            for (r, (value, sigma)) in comb.into_iter().enumerate() {
+                err[BA + r] = value;
+                sig[BA + r] = sigma;
+            }
+            rec.errors.push(err);
+            rec.sigmas.push(sig);
+            rec.aux_errors.push(aux_e);
+            rec.aux_sigmas.push(aux_s);
+        },
+    );
+    finish_record(rec, outcome)
 }
 
 /// The widest lockstep group (see [`crate::sim::lanes`]): sixteen runs,
@@ -264,6 +355,9 @@ pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
 /// The runs of one lockstep group.
 pub fn simulate_group(prep: &PreparedProfile, spec: &PointSpec, (first, width): (usize, usize)) -> Vec<RunRecord> {
     let ids = |l: usize| first + l;
+    if spec.filter != FilterVariant::Basic {
+        return (first..first + width).map(|i| simulate_run(prep, spec, i)).collect();
+    }
     match width {
         LANES => simulate_runs::<LANES>(prep, spec, std::array::from_fn(ids)).into(),
         8 => simulate_runs::<8>(prep, spec, std::array::from_fn(ids)).into(),
@@ -290,7 +384,7 @@ pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, r
             rec: RunRecord {
                 errors: Vec::with_capacity(k),
                 sigmas: Vec::with_capacity(k),
-                diverged: None,
+                ..RunRecord::default()
             },
             b_a_eff: i.b_a + i.m_a * prep.stats.f_mean,
             b_g_eff: i.b_g + i.m_g * prep.stats.w_mean + i.g_g * prep.stats.f_mean,
@@ -346,7 +440,12 @@ pub struct PointResult {
     pub tuning: BiasPsdTuning,
     pub psds: BiasPsds,
     /// The filter the runs used (issue 24: `mc::variant`).
-    pub filter: crate::sim::kf_terms::FilterVariant,
+    pub filter: FilterVariant,
+    /// A richer filter's verdict scores its bias states as the observable
+    /// combinations b + M f̄ (docs/method.md §1 "What the motion makes
+    /// observable"); this is its worst state scored with the biases state
+    /// by state instead (None for the basic filter, where the two are one).
+    pub per_state: Option<StateScore>,
     /// A richer filter's extra states, scored as the basic ones are
     /// (RMSE over completed runs against the drawn truth, over the mean
     /// sigma) but reported beside the verdict, not in it (empty for the
@@ -370,10 +469,19 @@ pub fn extend(prep: &PreparedProfile, spec: &PointSpec, tally: &mut Tally, to: u
     if to <= first {
         return;
     }
-    let records: Vec<RunRecord> = lane_groups(to - first, rayon::current_num_threads())
-        .into_par_iter()
-        .flat_map_iter(|(start, width)| simulate_group(prep, spec, (first + start, width)))
-        .collect();
+    let records: Vec<RunRecord> = if spec.filter == FilterVariant::Basic {
+        lane_groups(to - first, rayon::current_num_threads())
+            .into_par_iter()
+            .flat_map_iter(|(start, width)| simulate_group(prep, spec, (first + start, width)))
+            .collect()
+    } else {
+        // A richer filter runs one run at a time (issue 24: no lockstep
+        // copy yet), so its runs are dealt one by one.
+        (first..to)
+            .into_par_iter()
+            .map(|i| simulate_run(prep, spec, i))
+            .collect()
+    };
     for r in records {
         tally.add(r);
     }
@@ -382,6 +490,7 @@ pub fn extend(prep: &PreparedProfile, spec: &PointSpec, tally: &mut Tally, to: u
 /// The result of the runs in `tally` (its run count, not `spec.runs`).
 pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointResult {
     let t = tally.score();
+    let (per_state, extra) = (aux_per_state(&t), aux_extra(spec.filter, &t));
     let times = prep
         .geometry
         .epoch_indices()
@@ -404,8 +513,57 @@ pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointR
         sample_runs: tally.sample_runs(),
         sds: spec.sds,
         tuning: spec.tuning,
-        psds: spec.tuning.psds(&spec.sds),
-        filter: crate::sim::kf_terms::FilterVariant::Basic,
-        extra: Vec::new(),
+        // The PSDs the 15 states were tuned with (a richer filter's on the
+        // errors it does not estimate: `mc::variant::variant_tuning`).
+        psds: spec
+            .tuning
+            .psds(&crate::mc::variant::unestimated(&spec.sds, spec.filter)),
+        filter: spec.filter,
+        per_state,
+        extra,
     }
+}
+
+/// The worst state with the biases scored state by state: the 15 with
+/// the bias columns taken from the runs' further quantities (None where
+/// there are none: the basic filter).
+fn aux_per_state(t: &crate::mc::tally::TallyScore) -> Option<StateScore> {
+    if t.aux_rmse.first().is_none_or(|a| a.len() < 6) {
+        return None;
+    }
+    let swap = |v: &[[f64; N_STATES]], aux: &[Vec<f64>]| -> Vec<[f64; N_STATES]> {
+        v.iter()
+            .zip(aux)
+            .map(|(row, a)| {
+                let mut r = *row;
+                r[BA..BA + 6].copy_from_slice(&a[..6]);
+                r
+            })
+            .collect()
+    };
+    let states = crate::mc::score::score_states(&swap(&t.rmse, &t.aux_rmse), &swap(&t.sigma, &t.aux_sigma));
+    Some(crate::mc::score::worst(&states))
+}
+
+/// The extra states' scores by name (RMSE per epoch over the mean sigma,
+/// the 95 % order statistic, as a basic state's).
+fn aux_extra(filter: FilterVariant, t: &crate::mc::tally::TallyScore) -> Vec<(String, f64)> {
+    let names = filter.extra_state_names();
+    if t.aux_rmse.first().is_none_or(|a| a.len() != 6 + names.len()) {
+        // No run completed: nothing to score.
+        return names.into_iter().map(|n| (n, f64::INFINITY)).collect();
+    }
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let mut ratios: Vec<f64> = t
+                .aux_rmse
+                .iter()
+                .zip(&t.aux_sigma)
+                .map(|(r, s)| crate::mc::score::ratio(r[6 + i], s[6 + i]))
+                .collect();
+            (name, crate::mc::score::order_statistic_95(&mut ratios))
+        })
+        .collect()
 }

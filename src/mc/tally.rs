@@ -21,6 +21,12 @@ pub struct RunRecord {
     pub sigmas: Vec<[f64; N_STATES]>,
     /// Why and when the run blew up, if it did.
     pub diverged: Option<(f64, String)>,
+    /// A richer filter's further quantities per filter epoch (errors,
+    /// sigmas), scored as the 15 are but beside the verdict
+    /// (`mc::montecarlo::simulate_run_variant`: the biases state by state,
+    /// then the extra states); empty for the basic filter.
+    pub aux_errors: Vec<Vec<f64>>,
+    pub aux_sigmas: Vec<Vec<f64>>,
 }
 
 /// How many runs' individual errors a result keeps for plotting.
@@ -36,6 +42,9 @@ pub struct Tally {
     diverged: usize,
     sum_sq: Vec<[f64; N_STATES]>,
     sum_sigma: Vec<[f64; N_STATES]>,
+    /// The same sums of the runs' further quantities ([`RunRecord::aux_errors`]).
+    sum_sq_aux: Vec<Vec<f64>>,
+    sum_sigma_aux: Vec<Vec<f64>>,
     /// Every run added, in run order (a diverged one too: it keeps its
     /// place in the jackknife's groups).
     records: Vec<RunRecord>,
@@ -53,6 +62,10 @@ pub struct TallyScore {
     pub score_se: Option<f64>,
     pub rmse: Vec<[f64; N_STATES]>,
     pub sigma: Vec<[f64; N_STATES]>,
+    /// The further quantities' RMSE and mean sigma per epoch (empty for
+    /// the basic filter).
+    pub aux_rmse: Vec<Vec<f64>>,
+    pub aux_sigma: Vec<Vec<f64>>,
 }
 
 impl Tally {
@@ -64,6 +77,8 @@ impl Tally {
             diverged: 0,
             sum_sq: vec![[0.0; N_STATES]; epochs],
             sum_sigma: vec![[0.0; N_STATES]; epochs],
+            sum_sq_aux: Vec::new(),
+            sum_sigma_aux: Vec::new(),
             records: Vec::new(),
         }
     }
@@ -109,6 +124,18 @@ impl Tally {
                     ss[i] += s[i];
                 }
             }
+            if self.sum_sq_aux.is_empty() && r.aux_errors.len() == self.epochs {
+                let n = r.aux_errors.first().map_or(0, Vec::len);
+                self.sum_sq_aux = vec![vec![0.0; n]; self.epochs];
+                self.sum_sigma_aux = vec![vec![0.0; n]; self.epochs];
+            }
+            let sums = self.sum_sq_aux.iter_mut().zip(self.sum_sigma_aux.iter_mut());
+            for ((e, s), (s2, ss)) in r.aux_errors.iter().zip(&r.aux_sigmas).zip(sums) {
+                for (i, (e, s)) in e.iter().zip(s).enumerate() {
+                    s2[i] += e * e;
+                    ss[i] += s;
+                }
+            }
         }
         self.records.push(r);
     }
@@ -119,6 +146,16 @@ impl Tally {
         let n = self.completed.max(1) as f64;
         let rmse: Vec<[f64; N_STATES]> = self.sum_sq.iter().map(|s| s.map(|v| (v / n).sqrt())).collect();
         let sigma: Vec<[f64; N_STATES]> = self.sum_sigma.iter().map(|s| s.map(|v| v / n)).collect();
+        let aux_rmse = self
+            .sum_sq_aux
+            .iter()
+            .map(|s| s.iter().map(|v| (v / n).sqrt()).collect())
+            .collect();
+        let aux_sigma = self
+            .sum_sigma_aux
+            .iter()
+            .map(|s| s.iter().map(|v| v / n).collect())
+            .collect();
         let mut states = score_states(&rmse, &sigma);
         if self.completed == 0 {
             for s in &mut states {
@@ -141,6 +178,8 @@ impl Tally {
             score_se,
             rmse,
             sigma,
+            aux_rmse,
+            aux_sigma,
         }
     }
 }

@@ -12,15 +12,10 @@
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use rand::Rng;
 
-use crate::mc::gnss_source::{GnssSource, LinearizedGnss};
-use crate::mc::montecarlo::{
-    PointResult, PointSpec, PreparedProfile, RunRecord, finish_record, noise_key, record_errors, result, run_point,
-    run_rng,
-};
+use crate::mc::gnss_source::GnssSource;
 use crate::mc::noise::NormalLanes;
-use crate::mc::point::{BiasPsdTuning, ErrorSds, ErrorVariates, tune};
+use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
 use crate::mc::run::{InitErrors, RunOutcome, initial_nav, kf_error_reason, nav_blown_up};
-use crate::mc::tally::Tally;
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::frames::ecef_to_ned;
 use crate::sim::imu::ImuErrors;
@@ -214,9 +209,9 @@ pub fn variant_tuning(
 }
 
 /// The part of the drawn M_a, M_g, G_g a variant does not estimate: what
-/// its bias states absorb, so their truth is the effective bias of
+/// its bias states absorb, so that their truth is the effective bias of
 /// method.md §2 over that part only.
-fn unestimated_part(imu: &ImuErrors, variant: FilterVariant) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+pub fn unestimated_part(imu: &ImuErrors, variant: FilterVariant) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
     let mut m_a = imu.m_a;
     let mut m_g = imu.m_g;
     for &(i, j) in variant.m_elements() {
@@ -231,140 +226,52 @@ fn unestimated_part(imu: &ImuErrors, variant: FilterVariant) -> (Matrix3<f64>, M
     (m_a, m_g, g_g)
 }
 
-/// Run `run` of a point with `variant`'s filter, recorded as the basic
-/// engine records its runs (the 15 states' errors and sigmas at every
-/// filter epoch after t = 0), N the variant's state count.
-pub fn simulate_run_variant<const N: usize>(
-    prep: &PreparedProfile,
-    spec: &PointSpec,
-    variant: FilterVariant,
-    run: usize,
-) -> RunRecord {
-    simulate_run_variant_extra::<N>(prep, spec, variant, run).0
-}
-
-/// The extra states' errors (estimate minus drawn truth) and sigmas of one
-/// run, per filter epoch after t = 0, in state order.
-pub type ExtraRecord = Vec<(Vec<f64>, Vec<f64>)>;
-
-/// [`simulate_run_variant`] and the extra states' record.
-pub fn simulate_run_variant_extra<const N: usize>(
-    prep: &PreparedProfile,
-    spec: &PointSpec,
-    variant: FilterVariant,
-    run: usize,
-) -> (RunRecord, ExtraRecord) {
-    let mut rng = run_rng(spec.seed, run as u64);
-    let (imu, init) = ErrorVariates::draw(&mut rng).scale(&spec.sds);
-    let (kf, ho) = variant_tuning(&spec.sds, &prep.stats, &spec.tuning, variant);
-    let (m_a, m_g, g_g) = unestimated_part(&imu, variant);
-    let b_a_eff = imu.b_a + m_a * prep.stats.f_mean;
-    let b_g_eff = imu.b_g + m_g * prep.stats.w_mean + g_g * prep.stats.f_mean;
-    let cfg = VariantRun {
-        variant,
-        imu: &imu,
-        init: &init,
-        kf: &kf,
-        ho: &ho,
-        epoch_interval: prep.gnss.epoch_interval,
-    };
-    let mut rec = RunRecord {
-        errors: Vec::with_capacity(prep.filter_epochs()),
-        sigmas: Vec::with_capacity(prep.filter_epochs()),
-        diverged: None,
-    };
-    let mut extra: ExtraRecord = Vec::with_capacity(prep.filter_epochs());
-    let estimates_g_g = variant.estimates_g_dependence();
-    let outcome = run_lc_variant::<N, _, _>(
-        &prep.truth,
-        &cfg,
-        &mut LinearizedGnss::new(&prep.geometry),
-        &mut NormalLanes::new([noise_key(spec.seed, run as u64)]),
-        &mut rng,
-        &mut |e| {
-            if e.k == 0 {
-                return;
-            }
-            let err = record_errors(&mut rec, e.nav, e.bias, e.truth, &b_a_eff, &b_g_eff);
-            rec.errors.push(err);
-            rec.sigmas.push(std::array::from_fn(|i| e.p[(i, i)].sqrt()));
-            let mut x_err = Vec::with_capacity(N - 15);
-            for &(i, j) in variant.m_elements() {
-                x_err.push(e.est.m_a[(i, j)] - imu.m_a[(i, j)]);
-            }
-            for &(i, j) in variant.m_elements() {
-                x_err.push(e.est.m_g[(i, j)] - imu.m_g[(i, j)]);
-            }
-            if estimates_g_g {
-                for k in 0..9 {
-                    x_err.push(e.est.g_g[(k / 3, k % 3)] - imu.g_g[(k / 3, k % 3)]);
-                }
-            }
-            let x_sig = (15..N).map(|i| e.p[(i, i)].sqrt()).collect();
-            extra.push((x_err, x_sig));
-        },
-    );
-    (finish_record(rec, outcome), extra)
-}
-
-/// One point with `variant`'s filter, scored as the basic engine scores
-/// (method.md §2) on the 15 basic states: runs in parallel, tallied in run
-/// order (the same seed gives the same result at any thread count). The
-/// basic variant is the basic engine itself.
-pub fn run_point_variant(prep: &PreparedProfile, spec: &PointSpec, variant: FilterVariant) -> PointResult {
-    use rayon::prelude::*;
-    if variant == FilterVariant::Basic {
-        return run_point(prep, spec);
+/// The extra states' errors (estimate minus the drawn truth), in state
+/// order (M_a's elements, M_g's, then G_g's row by row).
+pub fn extra_errors(variant: FilterVariant, est: &HigherOrderEstimates, imu: &ImuErrors) -> Vec<f64> {
+    let mut x = Vec::with_capacity(variant.n_states() - 15);
+    for &(i, j) in variant.m_elements() {
+        x.push(est.m_a[(i, j)] - imu.m_a[(i, j)]);
     }
-    let records: Vec<(RunRecord, ExtraRecord)> = (0..spec.runs)
-        .into_par_iter()
-        .map(|run| match variant {
-            FilterVariant::Sf => simulate_run_variant_extra::<21>(prep, spec, variant, run),
-            FilterVariant::Sfc => simulate_run_variant_extra::<33>(prep, spec, variant, run),
-            _ => simulate_run_variant_extra::<42>(prep, spec, variant, run),
-        })
-        .collect();
-    // The extra states over the completed runs, in run order: RMSE per
-    // epoch over the mean sigma, scored as the basic states (method.md §2).
-    let names = variant.extra_state_names();
-    let epochs = prep.filter_epochs();
-    let mut sq = vec![vec![0.0; names.len()]; epochs];
-    let mut sig = vec![vec![0.0; names.len()]; epochs];
-    let mut completed = 0usize;
-    for (r, x) in &records {
-        if r.diverged.is_some() || x.len() != epochs {
-            continue;
-        }
-        completed += 1;
-        for (k, (err, s)) in x.iter().enumerate() {
-            for i in 0..names.len() {
-                sq[k][i] += err[i] * err[i];
-                sig[k][i] += s[i];
-            }
+    for &(i, j) in variant.m_elements() {
+        x.push(est.m_g[(i, j)] - imu.m_g[(i, j)]);
+    }
+    if variant.estimates_g_dependence() {
+        for k in 0..9 {
+            x.push(est.g_g[(k / 3, k % 3)] - imu.g_g[(k / 3, k % 3)]);
         }
     }
-    let extra = names
-        .into_iter()
-        .enumerate()
-        .map(|(i, name)| {
-            let mut ratios: Vec<f64> = (0..epochs)
-                .map(|k| {
-                    let n = completed.max(1) as f64;
-                    crate::mc::score::ratio((sq[k][i] / n).sqrt(), sig[k][i] / n)
-                })
-                .collect();
-            (name, crate::mc::score::order_statistic_95(&mut ratios))
-        })
-        .collect();
-    let mut tally = Tally::new(prep.filter_epochs());
-    for (r, _) in records {
-        tally.add(r);
-    }
-    PointResult {
-        filter: variant,
-        extra,
-        // The PSDs the variant's 15 states were tuned with.
-        psds: spec.tuning.psds(&unestimated(&spec.sds, variant)),
-        ..result(prep, spec, &tally)
-    }
+    x
+}
+
+/// What the motion lets the filter know of each bias (docs/method.md §1
+/// "Richer filters", "What the motion makes observable"): per axis the
+/// error the IMU output carries at the motion's mean specific force f̄
+/// and angular rate w̄, b_a + M_a f̄ for the accelerometer and
+/// b_g + M_g w̄ + G_g f̄ for the gyro, over the elements `variant`
+/// estimates, as weights on the state vector: six rows (ba_x.., bg_x..)
+/// of (state index, weight). With no extra states each row is its bias
+/// state alone, and the combination is the basic filter's effective bias
+/// (method.md §2).
+pub fn combination_weights(
+    variant: FilterVariant,
+    f_mean: &Vector3<f64>,
+    w_mean: &Vector3<f64>,
+) -> [Vec<(usize, f64)>; 6] {
+    let (ma, mg, gg) = crate::sim::kf_ext::offsets(variant);
+    std::array::from_fn(|r| {
+        let (axis, gyro) = (r % 3, r >= 3);
+        let mut row = vec![(crate::sim::kf::BA + r, 1.0)];
+        for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
+            if i == axis {
+                row.push(if gyro { (mg + k, w_mean[j]) } else { (ma + k, f_mean[j]) });
+            }
+        }
+        if let (Some(gg), true) = (gg, gyro) {
+            for j in 0..3 {
+                row.push((gg + 3 * axis + j, f_mean[j]));
+            }
+        }
+        row
+    })
 }

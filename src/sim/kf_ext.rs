@@ -125,38 +125,40 @@ pub fn lc_kf_epoch_ext<const N: usize>(
     assert_eq!(N, variant.n_states(), "the matrix size is the variant's");
     let c_b_e = nav.c_b_e;
     let omega = skew(&omega_ie_e());
-    // 1. Transition, first order. Groves (14.50).
-    let mut phi = SMatrix::<f64, N, N>::identity();
-    let set = |phi: &mut SMatrix<f64, N, N>, r: usize, c: usize, b: &Matrix3<f64>| {
+    // 1. Transition, first order. Groves (14.50): Phi = I + D, D non-zero
+    // in the attitude, velocity and position rows only (the biases and the
+    // higher-order states are random walks), so D is kept as those 9 rows.
+    let mut d = SMatrix::<f64, 9, N>::zeros();
+    let set = |d: &mut SMatrix<f64, 9, N>, r: usize, c: usize, b: &Matrix3<f64>| {
         for i in 0..3 {
             for j in 0..3 {
-                phi[(r + i, c + j)] += b[(i, j)];
+                d[(r + i, c + j)] += b[(i, j)];
             }
         }
     };
-    set(&mut phi, ATT, ATT, &(-omega * tau_s));
-    set(&mut phi, ATT, BG, &(c_b_e * tau_s));
-    set(&mut phi, VEL, ATT, &(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
-    set(&mut phi, VEL, VEL, &(-2.0 * omega * tau_s));
+    set(&mut d, ATT, ATT, &(-omega * tau_s));
+    set(&mut d, ATT, BG, &(c_b_e * tau_s));
+    set(&mut d, VEL, ATT, &(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
+    set(&mut d, VEL, VEL, &(-2.0 * omega * tau_s));
     let r = nav.r_eb_e;
     let g = gravity_ecef(&r);
     // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
     let vp = (-tau_s * 2.0 / geocentric_radius(est_l_b_old)) * g * r.transpose() / r.norm();
-    set(&mut phi, VEL, POS, &vp);
-    set(&mut phi, VEL, BA, &(c_b_e * tau_s));
-    set(&mut phi, POS, VEL, &(Matrix3::identity() * tau_s));
+    set(&mut d, VEL, POS, &vp);
+    set(&mut d, VEL, BA, &(c_b_e * tau_s));
+    set(&mut d, POS, VEL, &(Matrix3::identity() * tau_s));
     // The higher-order columns (kf_terms).
     let (ma, mg, gg) = offsets(variant);
     for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
         for row in 0..3 {
-            phi[(VEL + row, ma + k)] += blocks.vel_m_a[(row, 3 * i + j)];
-            phi[(ATT + row, mg + k)] += blocks.att_m_g[(row, 3 * i + j)];
+            d[(VEL + row, ma + k)] += blocks.vel_m_a[(row, 3 * i + j)];
+            d[(ATT + row, mg + k)] += blocks.att_m_g[(row, 3 * i + j)];
         }
     }
     if let Some(gg) = gg {
         for k in 0..9 {
             for row in 0..3 {
-                phi[(ATT + row, gg + k)] += blocks.att_g_g[(row, k)];
+                d[(ATT + row, gg + k)] += blocks.att_g_g[(row, k)];
             }
         }
     }
@@ -177,17 +179,34 @@ pub fn lc_kf_epoch_ext<const N: usize>(
             q[gg + k] = ho.g_g_psd * tau_s;
         }
     }
-    let q_half = SMatrix::<f64, N, N>::from_diagonal(&(q * 0.5));
-    // 3-4. Propagate, Groves (3.46): P- = Phi (P+ + Q/2) Phi' + Q/2.
-    let mut p_minus = phi * (*p + q_half) * phi.transpose() + q_half;
-    p_minus = 0.5 * (p_minus + p_minus.transpose());
-    // 5. H = [0 0 -I3 0 0 ...; 0 -I3 0 0 0 ...] (14.115), R.
-    let mut h = SMatrix::<f64, 6, N>::zeros();
-    for i in 0..3 {
-        h[(i, POS + i)] = -1.0;
-        h[(3 + i, VEL + i)] = -1.0;
+    // 3-4. Propagate, Groves (3.46): P- = Phi (P+ + Q/2) Phi' + Q/2. With
+    // Phi = I + D and M = P+ + Q/2: Phi M Phi' = M + D M + (D M)' + D M D',
+    // where D M is 9 x N: 9 N^2 operations instead of 2 N^3.
+    let mut m = *p;
+    for i in 0..N {
+        m[(i, i)] += 0.5 * q[i];
     }
-    let mut s = h * p_minus * h.transpose();
+    let dm = d * m;
+    let dmd = dm * d.transpose();
+    let mut p_minus = m;
+    for i in 0..N {
+        p_minus[(i, i)] += 0.5 * q[i];
+    }
+    for r in 0..9 {
+        for c in 0..N {
+            p_minus[(r, c)] += dm[(r, c)];
+            p_minus[(c, r)] += dm[(r, c)];
+        }
+        for c in 0..9 {
+            p_minus[(r, c)] += dmd[(r, c)];
+        }
+    }
+    p_minus = 0.5 * (p_minus + p_minus.transpose());
+    // 5. H = [0 0 -I3 0 0 ...; 0 -I3 0 0 0 ...] (14.115), R: P- H' is
+    // minus P-'s position and velocity columns, H P- H' their rows of it.
+    const MEASURED: [usize; 6] = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    let pht = SMatrix::<f64, N, 6>::from_fn(|r, c| -p_minus[(r, MEASURED[c])]);
+    let mut s = SMatrix::<f64, 6, 6>::from_fn(|a, b| -pht[(MEASURED[a], b)]);
     for i in 0..3 {
         s[(i, i)] += config.pos_meas_sd * config.pos_meas_sd;
         s[(3 + i, 3 + i)] += config.vel_meas_sd * config.vel_meas_sd;
@@ -197,7 +216,7 @@ pub fn lc_kf_epoch_ext<const N: usize>(
     }
     // 7. Gain, Groves (3.21), through S's Cholesky factor.
     let s_inv = s.cholesky().ok_or(KfError::SingularInnovation)?.inverse();
-    let k_gain = p_minus * h.transpose() * s_inv;
+    let k_gain = pht * s_inv;
     // 8. Innovation, Groves (14.102), zero lever arm.
     let mut dz = SVector::<f64, 6>::zeros();
     for i in 0..3 {
@@ -206,7 +225,8 @@ pub fn lc_kf_epoch_ext<const N: usize>(
     }
     // 9-10. Update, Groves (3.24), (3.25).
     let x = k_gain * dz;
-    let mut p_plus = (SMatrix::<f64, N, N>::identity() - k_gain * h) * p_minus;
+    // (I - K H) P- = P- - K (P- H')', P- symmetric: 6 N^2 operations.
+    let mut p_plus = p_minus - k_gain * pht.transpose();
     p_plus = 0.5 * (p_plus + p_plus.transpose());
     if !p_plus.iter().all(|v| v.is_finite()) || !x.iter().all(|v| v.is_finite()) {
         return Err(KfError::NonFinite);

@@ -22,6 +22,7 @@ fn spec(accel_bias_mg: f64, gyro_bias_dph: f64, level: Level, runs: usize) -> Po
         tuning: BiasPsdTuning::default(),
         runs,
         seed: 1,
+        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
     }
 }
 
@@ -169,6 +170,7 @@ fn an_undecided_verdict_heads_the_report_and_exits_5() {
                 tuning: BiasPsdTuning::default(),
                 runs,
                 seed: 1,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             },
         );
         sure_side(&r).is_none() && r.diverged_runs == 0

@@ -17,6 +17,7 @@ fn small() -> TableSpec {
     TableSpec {
         profile: "car".into(),
         motion: None,
+        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         runs: 100,
         seed: 1,
         tuning: BiasPsdTuning::default(),
@@ -1154,6 +1155,7 @@ mod rules {
                 tuning: spec.tuning,
                 runs: 100,
                 seed: 1,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             },
         );
         if r.diverged_runs == 0 { r.score } else { f64::INFINITY }

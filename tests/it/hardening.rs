@@ -51,6 +51,7 @@ fn small_table(name: &str) -> (PathBuf, String) {
     let spec = TableSpec {
         profile: "car".into(),
         motion: None,
+        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         runs: 100,
         seed: 1,
         tuning: BiasPsdTuning::default(),

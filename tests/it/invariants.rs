@@ -250,6 +250,7 @@ mod faults {
                 tuning,
                 runs: 16,
                 seed: 1,
+                filter: imucheck::sim::kf_terms::FilterVariant::Basic,
             },
         )
     }

@@ -491,7 +491,6 @@ mod driver {
     }
 
     use imucheck::mc::montecarlo::{PointSpec, run_point};
-    use imucheck::mc::variant::run_point_variant;
 
     #[test]
     fn with_every_higher_order_error_zero_each_variant_scores_as_the_basic_filter() {
@@ -510,10 +509,11 @@ mod driver {
             tuning: BiasPsdTuning::default(),
             runs: 12,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
         let basic = run_point(&prep, &spec);
         for v in [FilterVariant::Sf, FilterVariant::Sfc, FilterVariant::Full] {
-            let r = run_point_variant(&prep, &spec, v);
+            let r = run_point(&prep, &PointSpec { filter: v, ..spec });
             assert_eq!(r.pass, basic.pass, "{v:?}");
             assert!(
                 (r.score / basic.score - 1.0).abs() < 1e-6,
@@ -540,9 +540,16 @@ mod driver {
             tuning: BiasPsdTuning::default(),
             runs: 40,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
         let basic = run_point(&prep, &spec);
-        let sf = run_point_variant(&prep, &spec, FilterVariant::Sf);
+        let sf = run_point(
+            &prep,
+            &PointSpec {
+                filter: FilterVariant::Sf,
+                ..spec
+            },
+        );
         assert!(!basic.pass && basic.score > 2.5, "basic {}", basic.score);
         assert!(sf.pass && sf.score < 1.5, "sf {}", sf.score);
         // Its six scale-factor states are reported beside, named, and
@@ -557,8 +564,97 @@ mod driver {
         assert!(basic.extra.is_empty());
         // The same seed gives the same variant result at any thread count.
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-        let again = one.install(|| run_point_variant(&prep, &spec, FilterVariant::Sf));
+        let again = one.install(|| {
+            run_point(
+                &prep,
+                &PointSpec {
+                    filter: FilterVariant::Sf,
+                    ..spec
+                },
+            )
+        });
         assert_eq!(again.score, sf.score);
+    }
+
+    #[test]
+    fn on_the_car_the_vertical_bias_is_scored_as_the_combination_the_filter_knows() {
+        // Groves (4.16): the vertical accelerometer reads b_az + (1 + s_az)
+        // f_z with f_z ~ -g throughout a car run, so the filter learns
+        // b_az - g s_az and neither term alone. Closed form for two states
+        // known only through c = b + f s: their P becomes nearly singular
+        // along c, so the combination's sigma sqrt(a^T P a), a = (1, f),
+        // falls far below either state's own sigma. The weights are those
+        // of docs/method.md §1 "What the motion makes observable".
+        use imucheck::mc::montecarlo::simulate_run;
+        use imucheck::mc::variant::combination_weights;
+        let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+        let f = prep.stats.f_mean;
+        let w = prep.stats.w_mean;
+        let rows = combination_weights(FilterVariant::Sf, &f, &w);
+        // ba_z: its bias state and sa_z (state 15 + 2) weighted by f_z.
+        assert_eq!(rows[2], vec![(11, 1.0), (17, f.z)]);
+        // bg_x: its bias state and sg_x (state 15 + 3 + 0) weighted by w_x.
+        assert_eq!(rows[3], vec![(12, 1.0), (18, w.x)]);
+        assert!((f.z + 9.80).abs() < 0.05, "f_z {}", f.z);
+        // The full variant adds the gyro's g-dependence row by row.
+        let full = combination_weights(FilterVariant::Full, &f, &w);
+        assert_eq!(full[5].len(), 1 + 3 + 3);
+        assert_eq!(
+            full[5][4..],
+            [(15 + 18 + 6, f.x), (15 + 18 + 7, f.y), (15 + 18 + 8, f.z)]
+        );
+
+        let spec = PointSpec {
+            sds: sds(Level::Tactical, 4096.0),
+            tuning: BiasPsdTuning::default(),
+            runs: 1,
+            seed: 1,
+            filter: FilterVariant::Sf,
+        };
+        let rec = simulate_run(&prep, &spec, 0);
+        assert!(rec.diverged.is_none());
+        let (sig, aux) = (rec.sigmas.last().unwrap(), rec.aux_sigmas.last().unwrap());
+        // aux: the biases' own sigmas (ba_x.., bg_x..), then the extra states.
+        let (combined, alone) = (sig[11], aux[2]);
+        // (Measured: a fifth, 1.6e-3 against 8.1e-3 m/s^2.)
+        assert!(combined < 0.3 * alone, "ba_z: combination {combined} vs alone {alone}");
+        // The horizontal axes see f_x, f_y ~ 0 on average: their
+        // combination is (nearly) the bias alone.
+        assert!((sig[9] / aux[0] - 1.0).abs() < 0.05, "ba_x {} vs {}", sig[9], aux[0]);
+        // The combination's error is the bias error plus f_z times the
+        // scale-factor error, both recorded.
+        let (e, a) = (rec.errors.last().unwrap(), rec.aux_errors.last().unwrap());
+        assert!((e[11] - (a[2] + f.z * a[6 + 2])).abs() < 1e-12 * (1.0 + e[11].abs()));
+    }
+
+    #[test]
+    fn the_verdict_names_its_criterion_and_gives_the_per_state_score_beside() {
+        // Tactical higher-order errors, 1 mg, 4096 deg/h on the car: the
+        // 21-state filter's bias states pass one by one (its ba_z sigma is
+        // swollen by the scale factor it cannot separate) while the
+        // combination it really knows is overconfident: the verdict is the
+        // combination's (docs/method.md §1; issue 24 §2, as the
+        // independent implementation found).
+        let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+        let spec = PointSpec {
+            sds: sds(Level::Tactical, 4096.0),
+            tuning: BiasPsdTuning::default(),
+            runs: 40,
+            seed: 1,
+            filter: FilterVariant::Sf,
+        };
+        let r = run_point(&prep, &spec);
+        let p = r.per_state.expect("a richer filter reports the per-state score");
+        assert!(!r.pass && r.worst.name == "ba_z", "{} on {}", r.score, r.worst.name);
+        assert!(p.score <= 2.0, "per state {} on {}", p.score, p.name);
+        let basic = run_point(
+            &prep,
+            &PointSpec {
+                filter: FilterVariant::Basic,
+                ..spec
+            },
+        );
+        assert!(basic.per_state.is_none());
     }
 
     #[test]
@@ -609,8 +705,15 @@ mod driver {
             tuning: BiasPsdTuning::default(),
             runs: 12,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
-        let r = run_point_variant(&prep, &spec, FilterVariant::Sfc);
+        let r = run_point(
+            &prep,
+            &PointSpec {
+                filter: FilterVariant::Sfc,
+                ..spec
+            },
+        );
         // (The command line's SDs are parsed from their units: last-digit
         // differences only.)
         let score = json["surviving_score"].as_f64().unwrap();

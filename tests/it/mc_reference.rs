@@ -48,6 +48,7 @@ fn profile_2_points_match_the_independent_implementation() {
             tuning: BiasPsdTuning::demo(),
             runs: 100,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
         let r = run_point(&prep, &spec);
         let what = format!("{ab} mg, {gb} deg/h, {}/{}", ah.name(), gh.name());

@@ -18,6 +18,7 @@ fn spec(accel_bias_mg: f64, gyro_bias_dph: f64, runs: usize, seed: u64) -> Point
         tuning: BiasPsdTuning::default(),
         runs,
         seed,
+        filter: imucheck::sim::kf_terms::FilterVariant::Basic,
     }
 }
 

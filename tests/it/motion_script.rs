@@ -511,6 +511,7 @@ fn a_profile_written_out_and_read_back_gives_the_same_verdict() {
             tuning: BiasPsdTuning::default(),
             runs: 20,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
         let ra = run_point(&PreparedProfile::new("a", &a.profile).unwrap(), &spec);
         let rb = run_point(&PreparedProfile::new("b", &b.profile).unwrap(), &spec);

@@ -25,6 +25,7 @@ fn point(prep: &PreparedProfile, sds: ErrorSds, tuning: BiasPsdTuning) -> PointR
             tuning,
             runs: 100,
             seed: 1,
+            filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         },
     )
 }

@@ -128,6 +128,15 @@ pub struct JsonPoint {
     /// A richer filter's extra states and their scores (not in the
     /// verdict; empty for `basic`).
     extra_states: Vec<JsonExtraState>,
+    /// How the bias states were scored (docs/method.md §1 "What the
+    /// motion makes observable"): `per-state` (the basic filter: each
+    /// against its effective bias) or `observable-combination` (a richer
+    /// filter: b + M f̄ per axis, its sigma from P).
+    criterion: &'static str,
+    /// A richer filter's score with the biases scored state by state
+    /// instead, and its worst state (null for `basic`).
+    per_state_score: Option<f64>,
+    per_state_worst_state: Option<&'static str>,
     runs: usize,
     seed: u64,
     pass: bool,
@@ -162,6 +171,9 @@ impl JsonPoint {
                     score: finite(*score),
                 })
                 .collect(),
+            criterion: criterion_name(r),
+            per_state_score: r.per_state.and_then(|s| finite(s.score)),
+            per_state_worst_state: r.per_state.map(|s| s.name),
             runs: r.runs,
             seed: r.seed,
             pass: r.pass,
@@ -188,6 +200,15 @@ impl JsonPoint {
     }
 }
 
+/// The criterion's name as the JSON gives it.
+fn criterion_name(r: &PointResult) -> &'static str {
+    if r.filter == crate::sim::kf_terms::FilterVariant::Basic {
+        "per-state"
+    } else {
+        "observable-combination"
+    }
+}
+
 /// The human-readable report of one point.
 pub fn table(r: &PointResult, elapsed_s: f64) -> String {
     let mut out = String::new();
@@ -205,10 +226,28 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
     ));
     if r.filter != crate::sim::kf_terms::FilterVariant::Basic {
         out.push_str(&format!(
-            "filter: {} ({} states; scored on the 15 basic states; docs/method.md §1 \"Richer filters\")\n",
+            "filter: {} ({} states; scored on the 15 basic states, each bias as the observable combination b + M f̄ \
+             at the motion's mean specific force and rate; docs/method.md §1 \"What the motion makes observable\")\n",
             r.filter.name(),
             r.filter.n_states()
         ));
+        if let Some(p) = r.per_state {
+            let differs = (p.score <= crate::mc::score::THRESHOLD) != r.pass;
+            out.push_str(&format!(
+                "per state instead (each bias alone, as the basic filter's): score {} on {}{}\n",
+                crate::fmt::g3(p.score),
+                p.name,
+                if differs && r.diverged_runs == 0 {
+                    if p.score > crate::mc::score::THRESHOLD {
+                        " (would fail)"
+                    } else {
+                        " (would pass)"
+                    }
+                } else {
+                    ""
+                }
+            ));
+        }
         let cells: Vec<String> = r
             .extra
             .iter()

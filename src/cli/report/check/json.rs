@@ -243,8 +243,27 @@ struct JsonSensor {
     depends_on_assumptions: bool,
     missing: Vec<JsonMissing>,
     typical: Option<JsonTypical>,
+    /// The filter variant the verdicts and advice were made with
+    /// (`--filter`, the smallest asked; docs/method.md §1 "Richer filters").
+    filter_variant: &'static str,
+    /// The third remedy (a sensor the verdicts' filter fails, with richer
+    /// filters asked for): per richer filter, smallest first, the sensor
+    /// judged and advised with it.
+    filters: Vec<JsonFilterRemedy>,
     /// The bias random-walk PSDs at this sensor's (or array's) point.
     filter: JsonFilter,
+}
+
+/// One richer filter's answer for a sensor (interface.md, `filters`).
+#[derive(Serialize)]
+struct JsonFilterRemedy {
+    filter: &'static str,
+    states: usize,
+    /// Its headline verdict passes with no pre-calibration.
+    passes_without_precalibration: bool,
+    /// The sensor judged and advised with it: its verdicts, limits
+    /// (what it still needs pre-calibrated), plan and smallest array.
+    report: JsonSensor,
 }
 
 /// A retuning (interface.md, `retuning`): the bias SDs the filter is
@@ -486,115 +505,129 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
             advice: info.scope == Scope::Full,
             criterion: "pass iff score <= 2: the worst state's 95th-percentile over filter epochs of RMSE/sigma",
         },
-        sensors: reports
-            .iter()
-            .map(|r| JsonSensor {
-                name: r.sheet.name.clone(),
-                file: r.sheet.file.display().to_string(),
-                source: r.sheet.source.clone(),
-                array: r.array,
-                verdict: if r.undecided() {
-                    "undecided"
-                } else {
-                    verdict(r.headline_pass())
-                },
-                verdict_own_tuning: r.own_decision().name(),
-                retuning: r
-                    .retuning
-                    .as_ref()
-                    .filter(|t| t.pass())
-                    .map(|t| JsonRetuning::new(t, &r.sds(), info)),
-                marginal: r.results.iter().any(|(_, j)| j.marginal()),
-                verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.headline_pass())),
-                results: r
-                    .results
-                    .iter()
-                    .map(|(p, j)| JsonResult::new(p, j, &r.sds(), info))
-                    .collect(),
-                per: "sensor",
-                advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
-                array_needed: r.array_needed,
-                array_edge_low: r.array_edge.map(|e| sig2(e.0)),
-                array_edge_high: r.array_edge.map(|e| sig2(e.1)),
-                plan_score: r.plan_score,
-                plan_score_low: r.plan_interval.map(|i| i.0),
-                plan_score_high: r.plan_interval.map(|i| i.1),
-                plan_confirmation: r.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
-                plan: r.plan.as_ref().map(|p| json_plan(p, r, r.plan_edge)),
-                sigma: r.sheet.sigma,
-                grade: r.sheet.grade.name(),
-                grade_given: r.sheet.grade_given,
-                calibrated: r.sheet.calibrated,
-                assumptions: r.sheet.assumptions.clone(),
-                notes: r.sheet.notes.clone(),
-                depends_on_assumptions: verdict_depends(r),
-                missing: r
-                    .sheet
-                    .missing
-                    .iter()
-                    .map(|m| JsonMissing {
-                        field: m.field(),
-                        assumed: m.favourable,
-                        typical: m.typical,
-                        pass_only_if_at_most: r
-                            .typical
-                            .as_ref()
-                            .and_then(|t| t.pass_only_if.as_ref())
-                            .and_then(|e| e.iter().find(|(x, _)| x.field() == m.field()))
-                            .map(|(_, v)| *v),
-                        pass_only_if_edge_low: edge_at(r, m, false),
-                        pass_only_if_edge_high: edge_at(r, m, true),
-                    })
-                    .collect(),
-                typical: r.typical.as_ref().map(|t| JsonTypical {
-                    grade: r.sheet.grade.name(),
-                    verdict: verdict(t.headline_pass()),
-                    verdict_own_tuning: verdict(t.pass()),
-                    retuning: t
-                        .retuning
-                        .as_ref()
-                        .filter(|x| x.retuning.pass())
-                        .map(|x| JsonTypicalRetuning {
-                            retuning: JsonRetuning::new(&x.retuning, &r.typical_sds(), info),
-                            passes_at_given: x.covers_both(),
-                            given_confirmation: x.given_confirmation.as_ref().map(crate::advisor::Confirmation::text),
-                            at_given: x
-                                .at_given
-                                .iter()
-                                .map(|(p, j)| JsonResult::tuned(p, j, &r.sds(), info, &x.retuning.tuning))
-                                .collect(),
-                        }),
-                    array_needed: t.array_needed,
-                    array_edge_low: t.array_edge.map(|e| sig2(e.0)),
-                    array_edge_high: t.array_edge.map(|e| sig2(e.1)),
-                    plan: t.plan.as_ref().map(|p| json_plan(p, r, t.plan_edge)),
-                    plan_score: t.plan_score,
-                    plan_score_low: t.plan_interval.map(|i| i.0),
-                    plan_score_high: t.plan_interval.map(|i| i.1),
-                    plan_confirmation: t.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
-                    results: t
-                        .results
-                        .iter()
-                        .map(|(p, j)| {
-                            let typical = r.typical_sds();
-                            JsonResult::new(p, j, &typical, info)
-                        })
-                        .collect(),
-                }),
-                filter: {
-                    let mut f = JsonFilter::new(tuning, &r.sds());
-                    f.accel_bias_psd = f.accel_bias_psd.map(clean);
-                    f.gyro_bias_psd = f.gyro_bias_psd.map(clean);
-                    f
-                },
-            })
-            .collect(),
+        sensors: reports.iter().map(|r| json_sensor(r, info)).collect(),
         filter: JsonTuning {
             tuning_rule: tuning.rule.name(),
             bias_psd_rule: tuning.rule_name(),
             bias_psd_time_s: tuning.uses_rule().then_some(tuning.time),
             accel_bias_psd_fixed: tuning.accel,
             gyro_bias_psd_fixed: tuning.gyro,
+        },
+    }
+}
+
+/// One sensor's (or array's) JSON: its verdicts, advice and, for one the
+/// verdicts' filter fails, the third remedy per richer filter.
+fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
+    JsonSensor {
+        name: r.sheet.name.clone(),
+        file: r.sheet.file.display().to_string(),
+        source: r.sheet.source.clone(),
+        array: r.array,
+        verdict: if r.undecided() {
+            "undecided"
+        } else {
+            verdict(r.headline_pass())
+        },
+        verdict_own_tuning: r.own_decision().name(),
+        retuning: r
+            .retuning
+            .as_ref()
+            .filter(|t| t.pass())
+            .map(|t| JsonRetuning::new(t, &r.sds(), info)),
+        marginal: r.results.iter().any(|(_, j)| j.marginal()),
+        verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.headline_pass())),
+        results: r
+            .results
+            .iter()
+            .map(|(p, j)| JsonResult::new(p, j, &r.sds(), info))
+            .collect(),
+        per: "sensor",
+        advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
+        array_needed: r.array_needed,
+        array_edge_low: r.array_edge.map(|e| sig2(e.0)),
+        array_edge_high: r.array_edge.map(|e| sig2(e.1)),
+        plan_score: r.plan_score,
+        plan_score_low: r.plan_interval.map(|i| i.0),
+        plan_score_high: r.plan_interval.map(|i| i.1),
+        plan_confirmation: r.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
+        plan: r.plan.as_ref().map(|p| json_plan(p, r, r.plan_edge)),
+        sigma: r.sheet.sigma,
+        grade: r.sheet.grade.name(),
+        grade_given: r.sheet.grade_given,
+        calibrated: r.sheet.calibrated,
+        assumptions: r.sheet.assumptions.clone(),
+        notes: r.sheet.notes.clone(),
+        depends_on_assumptions: verdict_depends(r),
+        missing: r
+            .sheet
+            .missing
+            .iter()
+            .map(|m| JsonMissing {
+                field: m.field(),
+                assumed: m.favourable,
+                typical: m.typical,
+                pass_only_if_at_most: r
+                    .typical
+                    .as_ref()
+                    .and_then(|t| t.pass_only_if.as_ref())
+                    .and_then(|e| e.iter().find(|(x, _)| x.field() == m.field()))
+                    .map(|(_, v)| *v),
+                pass_only_if_edge_low: edge_at(r, m, false),
+                pass_only_if_edge_high: edge_at(r, m, true),
+            })
+            .collect(),
+        typical: r.typical.as_ref().map(|t| JsonTypical {
+            grade: r.sheet.grade.name(),
+            verdict: verdict(t.headline_pass()),
+            verdict_own_tuning: verdict(t.pass()),
+            retuning: t
+                .retuning
+                .as_ref()
+                .filter(|x| x.retuning.pass())
+                .map(|x| JsonTypicalRetuning {
+                    retuning: JsonRetuning::new(&x.retuning, &r.typical_sds(), info),
+                    passes_at_given: x.covers_both(),
+                    given_confirmation: x.given_confirmation.as_ref().map(crate::advisor::Confirmation::text),
+                    at_given: x
+                        .at_given
+                        .iter()
+                        .map(|(p, j)| JsonResult::tuned(p, j, &r.sds(), info, &x.retuning.tuning))
+                        .collect(),
+                }),
+            array_needed: t.array_needed,
+            array_edge_low: t.array_edge.map(|e| sig2(e.0)),
+            array_edge_high: t.array_edge.map(|e| sig2(e.1)),
+            plan: t.plan.as_ref().map(|p| json_plan(p, r, t.plan_edge)),
+            plan_score: t.plan_score,
+            plan_score_low: t.plan_interval.map(|i| i.0),
+            plan_score_high: t.plan_interval.map(|i| i.1),
+            plan_confirmation: t.plan_confirmation.as_ref().map(crate::advisor::Confirmation::text),
+            results: t
+                .results
+                .iter()
+                .map(|(p, j)| {
+                    let typical = r.typical_sds();
+                    JsonResult::new(p, j, &typical, info)
+                })
+                .collect(),
+        }),
+        filter_variant: r.filter.name(),
+        filters: r
+            .filters
+            .iter()
+            .map(|f| JsonFilterRemedy {
+                filter: f.filter.name(),
+                states: f.filter.n_states(),
+                passes_without_precalibration: f.report.headline_pass(),
+                report: json_sensor(&f.report, info),
+            })
+            .collect(),
+        filter: {
+            let mut f = JsonFilter::new(&info.tuning, &crate::mc::variant::unestimated(&r.sds(), r.filter));
+            f.accel_bias_psd = f.accel_bias_psd.map(clean);
+            f.gyro_bias_psd = f.gyro_bias_psd.map(clean);
+            f
         },
     }
 }

@@ -111,6 +111,9 @@ impl Renderer for Markdown {
             for l in [&s.no_plan, &s.array_line].into_iter().flatten() {
                 out.push_str(&block(l));
             }
+            if let Some(f) = &s.filters {
+                out.push_str(&introduced(f));
+            }
             if let Some(plan) = &s.typical_plan {
                 out.push_str(&introduced(plan));
             }

@@ -17,6 +17,7 @@
 //! resolve 10 %) and rounded down (towards passing); values per sensor, in
 //! the unit the datasheet used.
 
+mod filters;
 pub mod json;
 mod lines;
 pub mod markdown;
@@ -78,6 +79,9 @@ pub struct RunInfo {
     /// The boundary tables that answered, each named by where it came
     /// from and its checksum (empty for a fresh Monte Carlo).
     pub tables: Vec<String>,
+    /// The filters asked for, smallest first: the verdicts are the
+    /// first's, the others the third remedy's (`--filter`).
+    pub filters: Vec<crate::sim::kf_terms::FilterVariant>,
 }
 
 impl RunInfo {
@@ -104,6 +108,7 @@ impl RunInfo {
                 self.motions.iter().map(MotionInfo::line).collect::<Vec<_>>().join("; ")
             ),
             format!("filter tuning: {}", psd_rule_text(&self.tuning)),
+            self.filters_line(),
             "score: the worst state's 95th-percentile (over filter epochs) of RMSE/sigma; a point passes iff score <= 2. \
              In brackets its 95 % interval (a Monte Carlo's: ± t(0.975, 9) jackknife standard errors over runs; \
              a table's: the measured error of reading the table and a 100-run score's); a verdict is marginal \
@@ -131,6 +136,30 @@ impl RunInfo {
             Some(f) => format!("'{}'", f.replace('\'', "'\\''")),
             None => name.to_string(),
         }
+    }
+
+    /// The filters, for the header.
+    fn filters_line(&self) -> String {
+        let named = |v: &crate::sim::kf_terms::FilterVariant| format!("{} ({} states)", v.name(), v.n_states());
+        let Some((first, richer)) = self.filters.split_first() else {
+            return "filter: basic (15 states)".into();
+        };
+        let mut line = format!(
+            "filter: {}{}",
+            named(first),
+            if first.n_states() == 15 {
+                ", the study's"
+            } else {
+                "; bias states scored as the observable combinations b + M f̄ (docs/method.md §1)"
+            }
+        );
+        if !richer.is_empty() {
+            line.push_str(&format!(
+                "; the third remedy for a sensor it fails, a fresh Monte Carlo with each of: {} (docs/method.md §5 \"A richer filter\")",
+                richer.iter().map(named).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        line
     }
 
     /// How a Monte Carlo's runs adapt, for the header.

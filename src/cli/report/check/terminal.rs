@@ -85,6 +85,10 @@ impl Renderer for Terminal {
             for l in [&s.no_plan, &s.array_line].into_iter().flatten() {
                 out.push_str(&para(l, "", "  "));
             }
+            if let Some(f) = &s.filters {
+                out.push_str(&para(&f.intro, "", "  "));
+                out.push_str(&table(f, 4));
+            }
             if let Some(plan) = &s.typical_plan {
                 out.push_str(&para(&plan.intro, "", "  "));
                 out.push_str(&table(plan, 4));

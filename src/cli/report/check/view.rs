@@ -82,6 +82,9 @@ pub struct SensorView {
     pub limiting_state: Option<String>,
     pub no_plan: Option<String>,
     pub array_line: Option<String>,
+    /// The third remedy: per richer filter asked for, its verdict, what
+    /// it still needs pre-calibrated, its smallest array.
+    pub filters: Option<TableView<4>>,
     pub typical_plan: Option<TableView<4>>,
     pub no_typical_plan: Option<String>,
     pub confirmation: Option<String>,
@@ -192,6 +195,11 @@ impl SensorView {
             limiting_state: r.plan.as_ref().and_then(|_| limiting_state_note(r)),
             no_plan: no_plan_line(r),
             array_line: array_line(r, info),
+            filters: super::filters::filters_table(r).map(|(intro, rows)| TableView {
+                intro,
+                header: super::filters::FILTERS_HEADER.map(String::from),
+                rows,
+            }),
             typical_plan: typical_plan(r).map(|(intro, p)| plan_table(intro, p, true)),
             no_typical_plan: no_typical_plan_line(r),
             confirmation: confirmation_line(r, info),
