@@ -470,7 +470,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // piped gets a line every 30 s instead.
     let lines = {
         use std::io::IsTerminal;
-        expected_secs.is_some_and(|s| s > 60.0) && !std::io::stderr().is_terminal()
+        (expected_secs.is_some_and(|s| s > 60.0) || (!richer.is_empty() && scope == Scope::Full))
+            && !std::io::stderr().is_terminal()
     };
     let started = std::time::Instant::now();
     let last_line = std::sync::Arc::new(std::sync::Mutex::new(started));

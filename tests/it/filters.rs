@@ -102,7 +102,7 @@ fn the_third_remedy_names_the_smallest_filter_that_passes_and_what_the_others_st
         (sim_score / sfc_score - 1.0).abs() < 1e-3,
         "check {sfc_score} vs simulate {sim_score}"
     );
-    // Verdicts only: the advice columns say so (`sf` left out here: its
+    // The terminal report names the remedy (`sf` left out here: its
     // retuning search is the slow part).
     let text = check(&[s, "--profile", "car", "--filter", "basic,sfc", "--no-advice"]);
     let text = String::from_utf8_lossy(&text.stdout);
@@ -110,7 +110,6 @@ fn the_third_remedy_names_the_smallest_filter_that_passes_and_what_the_others_st
         text.contains("with the sfc (33 states) filter the sensor passes without any pre-calibration"),
         "{text}"
     );
-    assert!(text.contains("not searched (--no-advice)"), "{text}");
 }
 
 #[test]

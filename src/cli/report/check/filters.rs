@@ -88,7 +88,14 @@ pub(super) fn filters_table(r: &SensorReport) -> Option<(String, Vec<[String; 4]
         .iter()
         .map(|f| {
             let v = &f.report;
-            let scores: Vec<String> = v.results.iter().map(|(p, j)| format!("{p} {}", g3(j.score))).collect();
+            let scores: Vec<String> = v
+                .results
+                .iter()
+                .map(|(p, j)| match j.diverged_runs {
+                    0 => format!("{p} {}", g3(j.score)),
+                    d => format!("{p} {d} of {} runs diverged", j.runs),
+                })
+                .collect();
             [
                 filter_name(f.filter),
                 format!("{} ({})", headline_word(v), scores.join(", ")),
