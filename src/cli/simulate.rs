@@ -92,7 +92,8 @@ pub struct SimulateArgs {
     pub plot: Option<PathBuf>,
     /// The filter: basic (the study's 15 states), sf (21: + scale factors), sfc (33: + the full
     /// scale-factor and cross-coupling matrices), full (42: + the gyro g-dependence); scored on
-    /// the 15 basic states (docs/method.md §1 "Richer filters", in progress).
+    /// the 15 basic states, a richer filter's bias states as the observable combinations
+    /// (docs/method.md §1 "Richer filters").
     #[arg(long, default_value = "basic")]
     pub filter: String,
 }

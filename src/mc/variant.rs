@@ -1,13 +1,14 @@
-//! One loosely-coupled run with a richer filter (issue 24, in progress):
-//! the single-run driver of [`crate::sim::kf_ext`], with the timing of
+//! One loosely-coupled run with a richer filter (issue 24; one run at a
+//! time, no lockstep copy yet), its tuning and what its states make
+//! observable: the single-run driver of [`crate::sim::kf_ext`], with the timing of
 //! [`crate::mc::run::run_lc_lanes`] (groves-model.md §8.6). The IMU outputs
 //! are corrected for the biases and for the estimated M_a, M_g, G_g; the
 //! higher-order transition blocks are summed over each filter interval's
 //! IMU steps ([`HigherOrderBlocks`]) and handed to the filter epoch.
 //!
 //! With no extra uncertainty its runs are the basic engine's to roundoff
-//! (tests/it/kf_terms.rs), so the basic filter's numbers stay the
-//! reference while the variants are built.
+//! (tests/it/kf_terms.rs): the basic filter's numbers are the reference
+//! the variants are checked against.
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use rand::Rng;
