@@ -108,12 +108,15 @@ pub(super) fn filters_table(r: &SensorReport) -> Option<(String, Vec<[String; 4]
             ]
         })
         .collect();
+    const PER_FILTER: &str = "Per filter, the sensor as it is: its verdict, what it still needs pre-calibrated and its smallest array (a fresh Monte Carlo, bias states scored as the observable combinations; docs/method.md §5 \"A richer filter\"):";
     let intro = match r.passing_filter() {
         Some(f) => format!(
-            "A richer filter (the third remedy): with the {} filter the sensor passes without any pre-calibration, the smallest asked for that does. What each filter still needs, without a richer one (a fresh Monte Carlo, bias states scored as the observable combinations; docs/method.md §5):",
+            "A richer filter (the third remedy): with the {} filter the sensor passes without any pre-calibration (the smallest filter asked for that does). {PER_FILTER}",
             filter_name(f.filter)
         ),
-        None => "A richer filter (the third remedy): none asked for passes without pre-calibration. What each still needs pre-calibrated (a fresh Monte Carlo, bias states scored as the observable combinations; docs/method.md §5):".into(),
+        None => {
+            format!("A richer filter (the third remedy): none asked for passes without pre-calibration. {PER_FILTER}")
+        }
     };
     Some((intro, rows))
 }
