@@ -99,7 +99,13 @@ pub fn run_lc_variant<const N: usize, R: Rng, G: GnssSource>(
         let (f_ib_b, omega_ib_b) = est.correct(&f_b, &w_b);
         let old_c = nav.c_b_e;
         nav = nav_equations_ecef(truth.tau_i[k], &nav, &f_ib_b, &omega_ib_b);
-        blocks.add(truth.tau_i[k], &(0.5 * (old_c + nav.c_b_e)), &f_ib_b, &omega_ib_b);
+        blocks.add_for(
+            cfg.variant,
+            truth.tau_i[k],
+            &(0.5 * (old_c + nav.c_b_e)),
+            &f_ib_b,
+            &omega_ib_b,
+        );
         if t_k - time_last_gnss >= cfg.epoch_interval {
             let te = &truth.epochs[k];
             let tau_s = t_k - time_last_gnss;

@@ -138,15 +138,36 @@ impl HigherOrderBlocks {
     /// Add one IMU step of `tau_i` with attitude `c_b_e`, specific force
     /// `f_ib_b` and angular rate `omega_ib_b` (the step's means).
     pub fn add(&mut self, tau_i: f64, c_b_e: &Matrix3<f64>, f_ib_b: &Vector3<f64>, omega_ib_b: &Vector3<f64>) {
-        for i in 0..3 {
-            let col = c_b_e.column(i) * tau_i;
-            for j in 0..3 {
-                self.vel_m_a
-                    .set_column(3 * i + j, &(self.vel_m_a.column(3 * i + j) + col * f_ib_b[j]));
-                self.att_m_g
-                    .set_column(3 * i + j, &(self.att_m_g.column(3 * i + j) + col * omega_ib_b[j]));
-                self.att_g_g
-                    .set_column(3 * i + j, &(self.att_g_g.column(3 * i + j) + col * f_ib_b[j]));
+        self.add_for(FilterVariant::Full, tau_i, c_b_e, f_ib_b, omega_ib_b);
+    }
+
+    /// [`HigherOrderBlocks::add`] for the columns `variant`'s states use
+    /// only (its [`FilterVariant::m_elements`], and G_g's for `full`): the
+    /// others stay zero. Per IMU step this is the richer filters' largest
+    /// cost after the navigation equations: `sf` needs 6 of the 27 columns.
+    pub fn add_for(
+        &mut self,
+        variant: FilterVariant,
+        tau_i: f64,
+        c_b_e: &Matrix3<f64>,
+        f_ib_b: &Vector3<f64>,
+        omega_ib_b: &Vector3<f64>,
+    ) {
+        let cols: [Vector3<f64>; 3] = std::array::from_fn(|i| c_b_e.column(i) * tau_i);
+        for &(i, j) in variant.m_elements() {
+            let k = 3 * i + j;
+            for r in 0..3 {
+                self.vel_m_a[(r, k)] += cols[i][r] * f_ib_b[j];
+                self.att_m_g[(r, k)] += cols[i][r] * omega_ib_b[j];
+            }
+        }
+        if variant.estimates_g_dependence() {
+            for i in 0..3 {
+                for j in 0..3 {
+                    for r in 0..3 {
+                        self.att_g_g[(r, 3 * i + j)] += cols[i][r] * f_ib_b[j];
+                    }
+                }
             }
         }
     }

@@ -107,6 +107,45 @@ fn the_higher_order_blocks_match_a_finite_difference_linearisation() {
 }
 
 #[test]
+fn a_variant_sums_the_columns_its_states_use_and_only_those() {
+    // HigherOrderBlocks::add_for(variant) is `add` (checked against the
+    // finite-difference linearisation above) on the columns of the
+    // variant's states, and leaves the others zero.
+    let truth = Truth::from_profile(&imucheck::motion::builtin::quadcopter().render());
+    let mut all = HigherOrderBlocks::default();
+    let mut parts: Vec<(FilterVariant, HigherOrderBlocks)> =
+        [FilterVariant::Sf, FilterVariant::Sfc, FilterVariant::Full]
+            .map(|v| (v, HigherOrderBlocks::default()))
+            .to_vec();
+    for k in 1..200 {
+        let c = truth.epochs[k].nav.c_b_e;
+        all.add(truth.tau_i[k], &c, &truth.f_ib_b[k], &truth.omega_ib_b[k]);
+        for (v, b) in &mut parts {
+            b.add_for(*v, truth.tau_i[k], &c, &truth.f_ib_b[k], &truth.omega_ib_b[k]);
+        }
+    }
+    for (v, b) in &parts {
+        for col in 0..9 {
+            let used = v.m_elements().iter().any(|&(i, j)| 3 * i + j == col);
+            for (mine, full) in [(&b.vel_m_a, &all.vel_m_a), (&b.att_m_g, &all.att_m_g)] {
+                let want = if used {
+                    full.column(col).into_owned()
+                } else {
+                    nalgebra::Vector3::zeros()
+                };
+                assert_eq!(mine.column(col), want.column(0), "{v:?} column {col}");
+            }
+            let want = if v.estimates_g_dependence() {
+                all.att_g_g.column(col).into_owned()
+            } else {
+                nalgebra::Vector3::zeros()
+            };
+            assert_eq!(b.att_g_g.column(col), want.column(0), "{v:?} g column {col}");
+        }
+    }
+}
+
+#[test]
 fn one_sample_times_the_interval_is_not_the_block() {
     // The caution, on the quadcopter: the blocks from the sample at
     // the update times tau_s differ from the summed ones by a large part
