@@ -156,16 +156,16 @@ impl HigherOrderBlocks {
         let cols: [Vector3<f64>; 3] = std::array::from_fn(|i| c_b_e.column(i) * tau_i);
         for &(i, j) in variant.m_elements() {
             let k = 3 * i + j;
-            for r in 0..3 {
-                self.vel_m_a[(r, k)] += cols[i][r] * f_ib_b[j];
-                self.att_m_g[(r, k)] += cols[i][r] * omega_ib_b[j];
+            for (r, c) in cols[i].iter().enumerate() {
+                self.vel_m_a[(r, k)] += c * f_ib_b[j];
+                self.att_m_g[(r, k)] += c * omega_ib_b[j];
             }
         }
         if variant.estimates_g_dependence() {
-            for i in 0..3 {
-                for j in 0..3 {
-                    for r in 0..3 {
-                        self.att_g_g[(r, 3 * i + j)] += cols[i][r] * f_ib_b[j];
+            for (i, col) in cols.iter().enumerate() {
+                for (j, f_j) in f_ib_b.iter().enumerate() {
+                    for (r, c) in col.iter().enumerate() {
+                        self.att_g_g[(r, 3 * i + j)] += c * f_j;
                     }
                 }
             }
