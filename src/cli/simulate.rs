@@ -259,7 +259,7 @@ impl SimulateArgs {
                 tuning,
                 runs,
                 seed,
-                filter: crate::sim::kf_terms::FilterVariant::Basic,
+                filter: crate::cli::options::filter_variant(&self.filter)?,
             },
         ))
     }
@@ -301,13 +301,8 @@ pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
         ProfileSource::BuiltIn(n) => n.clone(),
         ProfileSource::File(p) => p.display().to_string(),
     };
-    let variant = crate::cli::options::filter_variant(&args.filter)?;
     let prep = PreparedProfile::new(&name, &profile)?;
     let start = Instant::now();
-    let spec = PointSpec {
-        filter: variant,
-        ..spec
-    };
     let result = run_point(&prep, &spec);
     let elapsed = start.elapsed().as_secs_f64();
     match args.format {

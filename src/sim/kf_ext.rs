@@ -11,7 +11,6 @@
 //! [`FilterVariant::m_elements`] order) and, for `full`, G_g's nine row by
 //! row. With every extra state's initial uncertainty and noise zero it is
 //! the 15-state epoch ([`super::kf::lc_kf_epoch`]) to roundoff (test).
-#![allow(non_snake_case)]
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 

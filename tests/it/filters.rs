@@ -98,6 +98,15 @@ fn the_third_remedy_names_the_smallest_filter_that_passes_and_what_the_others_st
         .unwrap();
     let sim: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
     let sim_score = sim["score"].as_f64().unwrap();
+    // The report's own re-run command names the filter and gives the
+    // same score bit for bit (the same SDs, runs, seed and filter).
+    let rerun = filters[1]["report"]["results"][0]["rerun"].as_str().unwrap();
+    assert!(rerun.ends_with(" --filter sfc"), "{rerun}");
+    let again = crate::rerun::rerun_json(rerun);
+    assert_eq!(again["filter_variant"], "sfc");
+    assert_eq!(again["score"].as_f64(), Some(sfc_score), "{rerun}");
+    let basic_rerun = sensor["results"][0]["rerun"].as_str().unwrap();
+    assert!(!basic_rerun.contains("--filter"), "{basic_rerun}");
     assert!(
         (sim_score / sfc_score - 1.0).abs() < 1e-3,
         "check {sfc_score} vs simulate {sim_score}"

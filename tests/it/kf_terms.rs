@@ -441,22 +441,14 @@ mod driver {
     }
 
     /// The RMSE over `runs` runs of the six scale-factor estimates (accel
-    /// x, y, z, gyro x, y, z) at t = 0 and at the end, with `variant` told
-    /// the high level's SDs (P0 twice the SD, as the other states; a random
-    /// walk of SD^2 / 1000 s).
+    /// x, y, z, gyro x, y, z) at t = 0 and at the end, with `variant` tuned
+    /// as the Monte Carlo tunes it for the high level's SDs
+    /// (`mc::variant::variant_tuning`: P0 twice the SD, a random walk of
+    /// SD^2 / 1000 s).
     fn scale_factor_rmse<const N: usize>(variant: FilterVariant, runs: u64) -> ([f64; 6], [f64; 6]) {
         let prep = PreparedProfile::new("quadcopter", &imucheck::motion::builtin::quadcopter().render()).unwrap();
         let sds = sds(Level::High, 10.0);
-        let kf = tune(&sds, &prep.stats, &BiasPsdTuning::default());
-        let (a, g) = (&sds.accel_ho, &sds.gyro_ho);
-        let ho = HigherOrderConfig {
-            init_m_a_unc: 2.0 * a.scale_factor.max(a.cross_axis),
-            init_m_g_unc: 2.0 * g.scale_factor.max(g.cross_axis),
-            init_g_g_unc: 2.0 * g.g_sensitivity,
-            m_a_psd: a.scale_factor.powi(2) / 1000.0,
-            m_g_psd: g.scale_factor.powi(2) / 1000.0,
-            g_g_psd: g.g_sensitivity.powi(2) / 1000.0,
-        };
+        let (kf, ho) = imucheck::mc::variant::variant_tuning(&sds, &prep.stats, &BiasPsdTuning::default(), variant);
         let (mut first, mut last) = ([0.0f64; 6], [0.0f64; 6]);
         for run in 0..runs {
             let mut rng = run_rng(1, run);
@@ -505,7 +497,7 @@ mod driver {
         // spread by the end); the accelerometer's y does not, as the
         // flight gives no lasting f_y to see it by. With sf (cross-coupling
         // left out) the y estimate absorbs the unestimated cross-coupling
-        // and drifts off (measured 1.9e-2 -> 2.9e-2); with sfc it stays.
+        // and drifts off (measured 1.9e-2 -> 4.1e-2); with sfc it stays.
         for (variant, (start, end)) in [
             (FilterVariant::Sf, scale_factor_rmse::<21>(FilterVariant::Sf, 12)),
             (FilterVariant::Sfc, scale_factor_rmse::<33>(FilterVariant::Sfc, 12)),

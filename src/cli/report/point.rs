@@ -65,13 +65,15 @@ fn exact_in(x: f64, factor: f64) -> String {
 }
 
 /// The `imucheck simulate` command that re-runs a point exactly: every SD
-/// in SI with the shortest digits that round-trip, so the same bits go in.
+/// in SI with the shortest digits that round-trip, so the same bits go in,
+/// with the filter it was judged with (`--filter`, a richer one only).
 pub fn simulate_command(
     profile: &str,
     s: &crate::mc::point::ErrorSds,
     runs: usize,
     seed: u64,
     tuning: &crate::mc::point::BiasPsdTuning,
+    filter: crate::sim::kf_terms::FilterVariant,
 ) -> String {
     use crate::fmt::fmt_g;
     let v3 =
@@ -108,6 +110,9 @@ pub fn simulate_command(
     }
     if let Some(g) = tuning.tune_gyro_bias {
         c.push_str(&format!(" --tune-gyro-bias {}", v3(&g, "rad/s")));
+    }
+    if filter != crate::sim::kf_terms::FilterVariant::Basic {
+        c.push_str(&format!(" --filter {}", filter.name()));
     }
     c
 }
@@ -232,20 +237,17 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
             r.filter.n_states()
         ));
         if let Some(p) = r.per_state {
-            let differs = (p.score <= crate::mc::score::THRESHOLD) != r.pass;
+            // Where the per-state criterion alone would turn the verdict.
+            let per_state_pass = p.score <= crate::mc::score::THRESHOLD;
+            let turns = match (r.diverged_runs == 0 && per_state_pass != r.pass, per_state_pass) {
+                (false, _) => "",
+                (true, true) => " (would pass)",
+                (true, false) => " (would fail)",
+            };
             out.push_str(&format!(
-                "per state instead (each bias alone, as the basic filter's): score {} on {}{}\n",
+                "per state instead (each bias alone, as the basic filter's): score {} on {}{turns}\n",
                 crate::fmt::g3(p.score),
-                p.name,
-                if differs && r.diverged_runs == 0 {
-                    if p.score > crate::mc::score::THRESHOLD {
-                        " (would fail)"
-                    } else {
-                        " (would pass)"
-                    }
-                } else {
-                    ""
-                }
+                p.name
             ));
         }
         let cells: Vec<String> = r
@@ -255,7 +257,11 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
                 format!(
                     "{n} {}{}",
                     crate::fmt::g3(*s),
-                    if *s > 2.0 { " (overconfident)" } else { "" }
+                    if *s > crate::mc::score::THRESHOLD {
+                        " (overconfident)"
+                    } else {
+                        ""
+                    }
                 )
             })
             .collect();

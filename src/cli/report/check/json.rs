@@ -18,6 +18,7 @@ use crate::error::{Error, Result};
 use crate::fmt::{clean, sig2, sig2_down};
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
+use crate::sim::kf_terms::FilterVariant;
 
 #[derive(Serialize)]
 struct JsonResult {
@@ -58,13 +59,20 @@ struct JsonResult {
 }
 
 impl JsonResult {
-    fn new(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo) -> Self {
-        Self::tuned(p, j, sds, info, &info.tuning)
+    fn new(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo, filter: FilterVariant) -> Self {
+        Self::tuned(p, j, sds, info, &info.tuning, filter)
     }
 
     /// A result judged with the filter tuned by `tuning` (a retuning):
     /// its `rerun` command carries that tuning.
-    fn tuned(p: &str, j: &Judgement, sds: &crate::mc::point::ErrorSds, info: &RunInfo, tuning: &BiasPsdTuning) -> Self {
+    fn tuned(
+        p: &str,
+        j: &Judgement,
+        sds: &crate::mc::point::ErrorSds,
+        info: &RunInfo,
+        tuning: &BiasPsdTuning,
+        filter: FilterVariant,
+    ) -> Self {
         JsonResult {
             profile: p.to_string(),
             verdict: j.decision().name(),
@@ -80,7 +88,14 @@ impl JsonResult {
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
             diverged_runs: (j.method != Method::Table).then_some(j.diverged_runs),
-            rerun: crate::cli::report::point::simulate_command(&info.motion_arg(p), sds, j.runs, info.seed, tuning),
+            rerun: crate::cli::report::point::simulate_command(
+                &info.motion_arg(p),
+                sds,
+                j.runs,
+                info.seed,
+                tuning,
+                filter,
+            ),
             note: j.note.clone(),
         }
     }
@@ -313,7 +328,12 @@ impl JsonKnowledge {
 }
 
 impl JsonRetuning {
-    fn new(t: &crate::advisor::Retuning, sds: &crate::mc::point::ErrorSds, info: &RunInfo) -> Self {
+    fn new(
+        t: &crate::advisor::Retuning,
+        sds: &crate::mc::point::ErrorSds,
+        info: &RunInfo,
+        filter: FilterVariant,
+    ) -> Self {
         let worse = crate::mc::point::ErrorSds {
             accel_bias: t.accel_bias,
             gyro_bias: t.gyro_bias,
@@ -322,13 +342,17 @@ impl JsonRetuning {
         JsonRetuning {
             tuned_for_accel_bias: t.accel_bias.into(),
             tuned_for_gyro_bias: t.gyro_bias.into(),
-            filter: JsonFilter::new(&t.tuning, sds),
+            filter: JsonFilter::new(&t.tuning, &crate::mc::variant::unestimated(sds, filter)),
             results: t
                 .results
                 .iter()
-                .map(|(p, j)| JsonResult::tuned(p, j, sds, info, &t.tuning))
+                .map(|(p, j)| JsonResult::tuned(p, j, sds, info, &t.tuning, filter))
                 .collect(),
-            worse_sensor_results: t.own.iter().map(|(p, j)| JsonResult::new(p, j, &worse, info)).collect(),
+            worse_sensor_results: t
+                .own
+                .iter()
+                .map(|(p, j)| JsonResult::new(p, j, &worse, info, filter))
+                .collect(),
             confirmed: t.confirmation.holds(),
             confirmation: t.confirmation.text(),
             confirmation_seeds: match &t.confirmation {
@@ -348,7 +372,14 @@ impl JsonRetuning {
                 .results
                 .first()
                 .map(|(p, j)| {
-                    crate::cli::report::point::simulate_command(&info.motion_arg(p), sds, j.runs, info.seed, &t.tuning)
+                    crate::cli::report::point::simulate_command(
+                        &info.motion_arg(p),
+                        sds,
+                        j.runs,
+                        info.seed,
+                        &t.tuning,
+                        filter,
+                    )
                 })
                 .unwrap_or_default(),
         }
@@ -534,13 +565,13 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
             .retuning
             .as_ref()
             .filter(|t| t.pass())
-            .map(|t| JsonRetuning::new(t, &r.sds(), info)),
+            .map(|t| JsonRetuning::new(t, &r.sds(), info, r.filter)),
         marginal: r.results.iter().any(|(_, j)| j.marginal()),
         verdict_if_typical: r.typical.as_ref().map(|t| verdict(t.headline_pass())),
         results: r
             .results
             .iter()
-            .map(|(p, j)| JsonResult::new(p, j, &r.sds(), info))
+            .map(|(p, j)| JsonResult::new(p, j, &r.sds(), info, r.filter))
             .collect(),
         per: "sensor",
         advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
@@ -586,13 +617,13 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
                 .as_ref()
                 .filter(|x| x.retuning.pass())
                 .map(|x| JsonTypicalRetuning {
-                    retuning: JsonRetuning::new(&x.retuning, &r.typical_sds(), info),
+                    retuning: JsonRetuning::new(&x.retuning, &r.typical_sds(), info, r.filter),
                     passes_at_given: x.covers_both(),
                     given_confirmation: x.given_confirmation.as_ref().map(crate::advisor::Confirmation::text),
                     at_given: x
                         .at_given
                         .iter()
-                        .map(|(p, j)| JsonResult::tuned(p, j, &r.sds(), info, &x.retuning.tuning))
+                        .map(|(p, j)| JsonResult::tuned(p, j, &r.sds(), info, &x.retuning.tuning, r.filter))
                         .collect(),
                 }),
             array_needed: t.array_needed,
@@ -608,7 +639,7 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
                 .iter()
                 .map(|(p, j)| {
                     let typical = r.typical_sds();
-                    JsonResult::new(p, j, &typical, info)
+                    JsonResult::new(p, j, &typical, info, r.filter)
                 })
                 .collect(),
         }),

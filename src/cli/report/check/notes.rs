@@ -75,7 +75,7 @@ pub(super) fn verdict_depends(r: &SensorReport) -> bool {
 /// confirmed, and the command that re-runs it.
 pub(super) fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
     let mut lines = match r.retuning.as_ref().filter(|t| t.pass()) {
-        Some(t) => retuning_text(t, &r.sds(), info),
+        Some(t) => retuning_text(t, &r.sds(), info, r.filter),
         None => Vec::new(),
     };
     if !lines.is_empty() {
@@ -91,7 +91,10 @@ pub(super) fn retuning_lines(r: &SensorReport, info: &RunInfo) -> Vec<String> {
     {
         let typical = r.typical_sds();
         let grade = r.sheet.grade.name();
-        for (i, l) in retuning_text(&x.retuning, &typical, info).into_iter().enumerate() {
+        for (i, l) in retuning_text(&x.retuning, &typical, info, r.filter)
+            .into_iter()
+            .enumerate()
+        {
             lines.push(if i == 0 {
                 format!("at typical {grade} values of the figures left out (its own tuning fails there), {l}")
             } else {
@@ -126,12 +129,15 @@ pub(super) fn retuning_text(
     t: &crate::advisor::Retuning,
     sds: &crate::mc::point::ErrorSds,
     info: &RunInfo,
+    filter: crate::sim::kf_terms::FilterVariant,
 ) -> Vec<String> {
     let mg = |v: &nalgebra::Vector3<f64>| axes(&(v * (1e3 / G_0)), "mg");
     let dph = |v: &nalgebra::Vector3<f64>| axes(&(v * (3600.0 / DEG_TO_RAD)), "deg/h");
     let sds = *sds;
     let (p0_a, p0_g) = t.tuning.bias_sigmas(&sds);
-    let psds = t.tuning.psds(&sds);
+    // The PSDs its 15 states get (a richer filter's on the errors it does
+    // not estimate, `mc::variant::variant_tuning`).
+    let psds = t.tuning.psds(&crate::mc::variant::unestimated(&sds, filter));
     let scores = |v: &[(String, Judgement)]| {
         v.iter()
             .map(|(p, j)| format!("{p} {}", score_cell(j)))
@@ -172,7 +178,14 @@ pub(super) fn retuning_text(
     if let Some((p, j)) = t.results.first() {
         lines.push(format!(
             "re-run: {}",
-            crate::cli::report::point::simulate_command(&info.motion_arg(p), &sds, j.runs, info.seed, &t.tuning)
+            crate::cli::report::point::simulate_command(
+                &info.motion_arg(p),
+                &sds,
+                j.runs,
+                info.seed,
+                &t.tuning,
+                filter
+            )
         ));
     }
     lines

@@ -208,7 +208,14 @@ impl SensorView {
                 .results
                 .iter()
                 .map(|(p, j)| {
-                    crate::cli::report::point::simulate_command(&info.motion_arg(p), &r.sds(), j.runs, info.seed, &info.tuning)
+                    crate::cli::report::point::simulate_command(
+                        &info.motion_arg(p),
+                        &r.sds(),
+                        j.runs,
+                        info.seed,
+                        &info.tuning,
+                        r.filter,
+                    )
                 })
                 .collect(),
         }
