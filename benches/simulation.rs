@@ -111,7 +111,7 @@ fn mc_run_car(bencher: divan::Bencher) {
 }
 
 /// One Monte Carlo run of the car point with a richer filter (issue 24:
-/// the single-run reference driver, `mc::variant`), beside `mc_run_car`
+/// its lockstep driver with one lane, `mc::variant`), beside `mc_run_car`
 /// (the basic filter's single run) in the same `cargo bench`: the per-run
 /// cost of 21, 33 and 42 states.
 #[divan::bench(args = ["sf", "sfc", "full"])]
@@ -183,6 +183,29 @@ fn mc_runs_car_lanes<const L: usize>(bencher: divan::Bencher) {
     bencher.bench_local(|| {
         g += 1;
         imucheck::mc::montecarlo::simulate_runs::<L>(&prep, &spec, std::array::from_fn(|l| L * g + l))
+    });
+}
+
+/// L Monte Carlo runs of the car point with a richer filter in lockstep on
+/// one thread (issue 24, `mc::variant::run_lc_variant_lanes`): the per-run
+/// cost is this time / L, against `mc_run_car_variant` (one lane) and
+/// `mc_runs_car_lanes` (the basic filter) in the same `cargo bench`.
+#[divan::bench(consts = [4, 8, 16], args = ["sf", "sfc", "full"])]
+fn mc_runs_car_variant_lanes<const L: usize>(bencher: divan::Bencher, name: &str) {
+    use imucheck::mc::montecarlo::{PointSpec, simulate_runs_variant};
+    use imucheck::sim::kf_terms::FilterVariant;
+    let (prep, spec) = tactical_point(L);
+    let v = FilterVariant::parse(name).unwrap();
+    let spec = PointSpec { filter: v, ..spec };
+    let mut g = 0;
+    bencher.bench_local(|| {
+        g += 1;
+        let runs = std::array::from_fn(|l| L * g + l);
+        match v {
+            FilterVariant::Sf => simulate_runs_variant::<21, L>(&prep, &spec, runs),
+            FilterVariant::Sfc => simulate_runs_variant::<33, L>(&prep, &spec, runs),
+            _ => simulate_runs_variant::<42, L>(&prep, &spec, runs),
+        }
     });
 }
 

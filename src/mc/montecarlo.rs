@@ -89,8 +89,9 @@ pub struct PointSpec {
     pub runs: usize,
     pub seed: u64,
     /// The filter the runs use (issue 24, docs/method.md §1 "Richer
-    /// filters"): the basic 15 states on the lockstep lanes, a richer
-    /// variant run by run ([`simulate_run_variant`]).
+    /// filters"): the basic 15 states on the lockstep lanes
+    /// ([`simulate_runs`]), a richer variant on its own
+    /// ([`simulate_runs_variant`]).
     pub filter: FilterVariant,
 }
 
@@ -196,94 +197,126 @@ impl Observer for Recorder {
 
 /// Simulate run `run` of a point (with its filter variant).
 pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
-    match spec.filter {
-        FilterVariant::Basic => {
-            let [r] = simulate_runs::<1>(prep, spec, [run]);
-            r
+    let [r] = match spec.filter {
+        FilterVariant::Basic => simulate_runs::<1>(prep, spec, [run]),
+        FilterVariant::Sf => simulate_runs_variant::<21, 1>(prep, spec, [run]),
+        FilterVariant::Sfc => simulate_runs_variant::<33, 1>(prep, spec, [run]),
+        FilterVariant::Full => simulate_runs_variant::<42, 1>(prep, spec, [run]),
+    };
+    r
+}
+
+/// One richer-filter run's record in the making, with what scoring it
+/// needs: the drawn errors and the effective biases of its bias states.
+struct VariantRecorder {
+    rec: RunRecord,
+    imu: crate::sim::imu::ImuErrors,
+    b_a_eff: Vector3<f64>,
+    b_g_eff: Vector3<f64>,
+}
+
+impl VariantRecorder {
+    /// Record one filter epoch (see [`simulate_runs_variant`]).
+    fn record<const N: usize, const L: usize>(
+        &mut self,
+        e: &crate::mc::variant::VariantEpoch<'_, N, L>,
+        weights: &[Vec<(usize, f64)>; 6],
+        variant: FilterVariant,
+    ) {
+        let rec = &mut self.rec;
+        let mut err = record_errors(rec, &e.nav, &e.bias, e.truth, &self.b_a_eff, &self.b_g_eff);
+        let mut sig: [f64; N_STATES] = std::array::from_fn(|i| e.p(i, i).sqrt());
+        let extra = crate::mc::variant::extra_errors(variant, &e.est, &self.imu);
+        let x = |i: usize| if i < N_STATES { err[i] } else { extra[i - N_STATES] };
+        let mut aux_e: Vec<f64> = err[BA..BA + 6].to_vec();
+        let mut aux_s: Vec<f64> = sig[BA..BA + 6].to_vec();
+        aux_e.extend_from_slice(&extra);
+        aux_s.extend((N_STATES..N).map(|i| e.p(i, i).sqrt()));
+        // The combinations' errors and sigmas (a^T P a).
+        let comb: [(f64, f64); 6] = std::array::from_fn(|r| {
+            let row = &weights[r];
+            let value = row.iter().map(|&(i, w)| w * x(i)).sum::<f64>();
+            let var = row
+                .iter()
+                .flat_map(|&(i, wi)| row.iter().map(move |&(j, wj)| (i, j, wi * wj)))
+                .map(|(i, j, w)| w * e.p(i, j))
+                .sum::<f64>();
+            (value, var.max(0.0).sqrt())
+        });
+        for (r, (value, sigma)) in comb.into_iter().enumerate() {
+            err[BA + r] = value;
+            sig[BA + r] = sigma;
         }
-        FilterVariant::Sf => simulate_run_variant::<21>(prep, spec, run),
-        FilterVariant::Sfc => simulate_run_variant::<33>(prep, spec, run),
-        FilterVariant::Full => simulate_run_variant::<42>(prep, spec, run),
+        rec.errors.push(err);
+        rec.sigmas.push(sig);
+        rec.aux_errors.push(aux_e);
+        rec.aux_sigmas.push(aux_s);
     }
 }
 
-/// Run `run` of a point with a richer filter (`spec.filter`, N its state
-/// count; docs/method.md §1 "Richer filters"), recorded as the basic
-/// engine records its runs but for the bias states: their errors and
+/// Runs `runs` of a point with a richer filter (`spec.filter`, N its state
+/// count; docs/method.md §1 "Richer filters") in lockstep
+/// ([`crate::mc::variant::run_lc_variant_lanes`]), each recorded as the
+/// basic engine records its runs but for the bias states: their errors and
 /// sigmas are those of the observable combinations b + M f̄ (the verdict's
 /// criterion, [`crate::mc::variant::combination_weights`]), and the
 /// biases state by state (the per-state criterion, reported beside) and
 /// the extra states (estimate minus the drawn M_a, M_g, G_g) go to
 /// [`RunRecord::aux_errors`] in that order. The drawn errors and streams
-/// are those of the basic engine's run `run`.
-pub fn simulate_run_variant<const N: usize>(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> RunRecord {
-    use crate::mc::variant::{VariantRun, combination_weights, extra_errors, run_lc_variant, unestimated_part};
+/// are those of the basic engine's runs; each lane's record is the same as
+/// [`simulate_run`]'s for that run.
+pub fn simulate_runs_variant<const N: usize, const L: usize>(
+    prep: &PreparedProfile,
+    spec: &PointSpec,
+    runs: [usize; L],
+) -> [RunRecord; L] {
+    use crate::mc::variant::{VariantRun, combination_weights, run_lc_variant_lanes, unestimated_part};
     let variant = spec.filter;
-    let mut rng = run_rng(spec.seed, run as u64);
-    let (imu, init) = ErrorVariates::draw(&mut rng).scale(&spec.sds);
+    let mut rngs: [_; L] = std::array::from_fn(|l| run_rng(spec.seed, runs[l] as u64));
     let (kf, ho) = crate::mc::variant::variant_tuning(&spec.sds, &prep.stats, &spec.tuning, variant);
-    // method.md §2: a bias state's truth is the effective bias over the
-    // errors the filter does not estimate.
-    let (m_a, m_g, g_g) = unestimated_part(&imu, variant);
-    let b_a_eff = imu.b_a + m_a * prep.stats.f_mean;
-    let b_g_eff = imu.b_g + m_g * prep.stats.w_mean + g_g * prep.stats.f_mean;
+    let k = prep.filter_epochs();
+    let draws: [_; L] = std::array::from_fn(|l| ErrorVariates::draw(&mut rngs[l]).scale(&spec.sds));
+    let mut recorders: [VariantRecorder; L] = std::array::from_fn(|l| {
+        let imu = draws[l].0;
+        // method.md §2: a bias state's truth is the effective bias over the
+        // errors the filter does not estimate.
+        let (m_a, m_g, g_g) = unestimated_part(&imu, variant);
+        VariantRecorder {
+            rec: RunRecord {
+                errors: Vec::with_capacity(k),
+                sigmas: Vec::with_capacity(k),
+                aux_errors: Vec::with_capacity(k),
+                aux_sigmas: Vec::with_capacity(k),
+                diverged: None,
+            },
+            imu,
+            b_a_eff: imu.b_a + m_a * prep.stats.f_mean,
+            b_g_eff: imu.b_g + m_g * prep.stats.w_mean + g_g * prep.stats.f_mean,
+        }
+    });
     let weights = combination_weights(variant, &prep.stats.f_mean, &prep.stats.w_mean);
-    let cfg = VariantRun {
+    let cfg: [VariantRun<'_>; L] = std::array::from_fn(|l| VariantRun {
         variant,
-        imu: &imu,
-        init: &init,
+        imu: &draws[l].0,
+        init: &draws[l].1,
         kf: &kf,
         ho: &ho,
         epoch_interval: prep.gnss.epoch_interval,
-    };
-    let k = prep.filter_epochs();
-    let mut rec = RunRecord {
-        errors: Vec::with_capacity(k),
-        sigmas: Vec::with_capacity(k),
-        aux_errors: Vec::with_capacity(k),
-        aux_sigmas: Vec::with_capacity(k),
-        diverged: None,
-    };
-    let outcome = run_lc_variant::<N, _, _>(
+    });
+    let outcomes = run_lc_variant_lanes::<N, L, _, _>(
         &prep.truth,
         &cfg,
-        &mut LinearizedGnss::new(&prep.geometry),
-        &mut NormalLanes::new([noise_key(spec.seed, run as u64)]),
-        &mut rng,
+        &mut std::array::from_fn(|_| LinearizedGnss::new(&prep.geometry)),
+        &mut NormalLanes::new(std::array::from_fn(|l| noise_key(spec.seed, runs[l] as u64))),
+        &mut rngs,
         &mut |e| {
-            if e.k == 0 {
-                return;
+            if e.k > 0 {
+                recorders[e.lane].record(e, &weights, variant);
             }
-            let mut err = record_errors(&mut rec, e.nav, e.bias, e.truth, &b_a_eff, &b_g_eff);
-            let mut sig: [f64; N_STATES] = std::array::from_fn(|i| e.p[(i, i)].sqrt());
-            let extra = extra_errors(variant, e.est, &imu);
-            let x = |i: usize| if i < N_STATES { err[i] } else { extra[i - N_STATES] };
-            let mut aux_e: Vec<f64> = err[BA..BA + 6].to_vec();
-            let mut aux_s: Vec<f64> = sig[BA..BA + 6].to_vec();
-            aux_e.extend_from_slice(&extra);
-            aux_s.extend((N_STATES..N).map(|i| e.p[(i, i)].sqrt()));
-            // The combinations' errors and sigmas (a^T P a).
-            let comb: [(f64, f64); 6] = std::array::from_fn(|r| {
-                let row = &weights[r];
-                let value = row.iter().map(|&(i, w)| w * x(i)).sum::<f64>();
-                let var = row
-                    .iter()
-                    .flat_map(|&(i, wi)| row.iter().map(move |&(j, wj)| (i, j, wi * wj)))
-                    .map(|(i, j, w)| w * e.p[(i, j)])
-                    .sum::<f64>();
-                (value, var.max(0.0).sqrt())
-            });
-            for (r, (value, sigma)) in comb.into_iter().enumerate() {
-                err[BA + r] = value;
-                sig[BA + r] = sigma;
-            }
-            rec.errors.push(err);
-            rec.sigmas.push(sig);
-            rec.aux_errors.push(aux_e);
-            rec.aux_sigmas.push(aux_s);
         },
     );
-    finish_record(rec, outcome)
+    let mut outcomes = outcomes.into_iter();
+    recorders.map(|r| finish_record(r.rec, outcomes.next().unwrap_or(RunOutcome::Completed)))
 }
 
 /// The widest lockstep group (see [`crate::sim::lanes`]): sixteen runs,
@@ -297,23 +330,53 @@ pub const LANES: usize = 16;
 /// matter: they choose the grouping in [`lane_groups`].
 pub const LANE_COST: [(usize, f64); 4] = [(LANES, 0.63), (8, 0.70), (4, 1.24), (1, 2.11)];
 
-/// The lockstep groups of `runs` runs on `threads` threads, in run order:
-/// (first run, width). For each widest width (16, 8 or 4), groups of it
-/// and narrower ones for the remainder; of those, the grouping whose
-/// groups, dealt longest first to the least loaded thread, finish first
-/// at [`LANE_COST`] (ties to the wider). A 100-run point on two threads:
-/// six groups of 16 and one of 4 (measured 9 % faster than twelve of 8);
-/// the small batches of runs that adapt (`mc::sequential`): 16 runs two
-/// of 8, 32 two of 16, 36 (64 to 100) 16 + 16 + 4, where four-lane groups
-/// would cost twice as much a run. Any grouping gives every run the same
+/// The richer filters' cost per run by width (8, 4, 1 lanes), in ms:
+/// measured side by side (`cargo bench` on 2026-12-17,
+/// `mc_runs_car_variant_lanes/8`, `/4` and `mc_run_car_variant`). Their
+/// groups are at most eight wide: sixteen lanes cost the same per run
+/// (1.02, 1.58, 2.31 ms) with twice the memory (`full`'s P alone is 226 KB
+/// at 16 lanes).
+#[allow(clippy::approx_constant)] // 3.14 ms is a measurement, not pi
+pub const VARIANT_LANE_COST: [(FilterVariant, [(usize, f64); 3]); 3] = [
+    (FilterVariant::Sf, [(8, 1.04), (4, 1.44), (1, 3.14)]),
+    (FilterVariant::Sfc, [(8, 1.74), (4, 1.99), (1, 3.99)]),
+    (FilterVariant::Full, [(8, 2.29), (4, 2.64), (1, 5.39)]),
+];
+
+/// The widths a filter's runs are grouped in, widest first, with their
+/// cost per run ([`LANE_COST`], [`VARIANT_LANE_COST`]).
+fn lane_cost(filter: FilterVariant) -> &'static [(usize, f64)] {
+    VARIANT_LANE_COST
+        .iter()
+        .find(|(f, _)| *f == filter)
+        .map_or(&LANE_COST[..], |(_, c)| &c[..])
+}
+
+/// [`lane_groups_for`] the basic filter.
+pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
+    lane_groups_for(runs, threads, FilterVariant::Basic)
+}
+
+/// The lockstep groups of `runs` runs of `filter` on `threads` threads, in
+/// run order: (first run, width). For each widest width (for the basic
+/// filter 16, 8 or 4; for a richer one 8 or 4), groups of it and narrower
+/// ones for the remainder; of those, the grouping whose groups, dealt
+/// longest first to the least loaded thread, finish first at the
+/// filter's cost per width ([`LANE_COST`], [`VARIANT_LANE_COST`]; ties to
+/// the wider). A 100-run point of the basic filter on two threads: six
+/// groups of 16 and one of 4 (measured 9 % faster than twelve of 8); the
+/// small batches of runs that adapt (`mc::sequential`): 16 runs two of 8,
+/// 32 two of 16, 36 (64 to 100) 16 + 16 + 4, where four-lane groups would
+/// cost twice as much a run. Any grouping gives every run the same
 /// numbers (tested), and runs are aggregated in run order, so the thread
 /// count changes nothing in the results.
-pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
+pub fn lane_groups_for(runs: usize, threads: usize, filter: FilterVariant) -> Vec<(usize, usize)> {
+    let table = lane_cost(filter);
     let threads = threads.max(1);
     let grouping = |widest: usize| {
         let mut groups = Vec::new();
         let mut first = 0;
-        for (width, _) in LANE_COST {
+        for &(width, _) in table {
             if width > widest {
                 continue;
             }
@@ -324,13 +387,7 @@ pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
         }
         groups
     };
-    let cost = |width: usize| {
-        LANE_COST
-            .iter()
-            .find(|(w, _)| *w == width)
-            .map_or(f64::INFINITY, |c| c.1)
-            * width as f64
-    };
+    let cost = |width: usize| table.iter().find(|(w, _)| *w == width).map_or(f64::INFINITY, |c| c.1) * width as f64;
     // Longest first to the least loaded thread (groups are already longest first).
     let makespan = |groups: &[(usize, usize)]| {
         let mut load = vec![0.0f64; threads];
@@ -340,9 +397,12 @@ pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
         }
         load.into_iter().fold(0.0, f64::max)
     };
-    let mut best = grouping(LANES);
+    let mut best = grouping(table[0].0);
     let mut best_time = makespan(&best);
-    for widest in [8, 4] {
+    for &(widest, _) in &table[1..] {
+        if widest == 1 {
+            continue;
+        }
         let g = grouping(widest);
         let t = makespan(&g);
         if t < best_time {
@@ -355,14 +415,18 @@ pub fn lane_groups(runs: usize, threads: usize) -> Vec<(usize, usize)> {
 /// The runs of one lockstep group.
 pub fn simulate_group(prep: &PreparedProfile, spec: &PointSpec, (first, width): (usize, usize)) -> Vec<RunRecord> {
     let ids = |l: usize| first + l;
-    if spec.filter != FilterVariant::Basic {
-        return (first..first + width).map(|i| simulate_run(prep, spec, i)).collect();
-    }
-    match width {
-        LANES => simulate_runs::<LANES>(prep, spec, std::array::from_fn(ids)).into(),
-        8 => simulate_runs::<8>(prep, spec, std::array::from_fn(ids)).into(),
-        4 => simulate_runs::<4>(prep, spec, std::array::from_fn(ids)).into(),
-        _ => (first..first + width).map(|i| simulate_run(prep, spec, i)).collect(),
+    let one_by_one = || (first..first + width).map(|i| simulate_run(prep, spec, i)).collect();
+    match (spec.filter, width) {
+        (FilterVariant::Basic, LANES) => simulate_runs::<LANES>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Basic, 8) => simulate_runs::<8>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Basic, 4) => simulate_runs::<4>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Sf, 8) => simulate_runs_variant::<21, 8>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Sf, 4) => simulate_runs_variant::<21, 4>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Sfc, 8) => simulate_runs_variant::<33, 8>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Sfc, 4) => simulate_runs_variant::<33, 4>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Full, 8) => simulate_runs_variant::<42, 8>(prep, spec, std::array::from_fn(ids)).into(),
+        (FilterVariant::Full, 4) => simulate_runs_variant::<42, 4>(prep, spec, std::array::from_fn(ids)).into(),
+        _ => one_by_one(),
     }
 }
 
@@ -469,19 +533,10 @@ pub fn extend(prep: &PreparedProfile, spec: &PointSpec, tally: &mut Tally, to: u
     if to <= first {
         return;
     }
-    let records: Vec<RunRecord> = if spec.filter == FilterVariant::Basic {
-        lane_groups(to - first, rayon::current_num_threads())
-            .into_par_iter()
-            .flat_map_iter(|(start, width)| simulate_group(prep, spec, (first + start, width)))
-            .collect()
-    } else {
-        // A richer filter runs one run at a time (issue 24: no lockstep
-        // copy yet), so its runs are dealt one by one.
-        (first..to)
-            .into_par_iter()
-            .map(|i| simulate_run(prep, spec, i))
-            .collect()
-    };
+    let records: Vec<RunRecord> = lane_groups_for(to - first, rayon::current_num_threads(), spec.filter)
+        .into_par_iter()
+        .flat_map_iter(|(start, width)| simulate_group(prep, spec, (first + start, width)))
+        .collect();
     for r in records {
         tally.add(r);
     }

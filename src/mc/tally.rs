@@ -23,7 +23,7 @@ pub struct RunRecord {
     pub diverged: Option<(f64, String)>,
     /// A richer filter's further quantities per filter epoch (errors,
     /// sigmas), scored as the 15 are but beside the verdict
-    /// (`mc::montecarlo::simulate_run_variant`: the biases state by state,
+    /// (`mc::montecarlo::simulate_runs_variant`: the biases state by state,
     /// then the extra states); empty for the basic filter.
     pub aux_errors: Vec<Vec<f64>>,
     pub aux_sigmas: Vec<Vec<f64>>,

@@ -1,16 +1,17 @@
-//! One loosely-coupled run with a richer filter (issue 24; one run at a
-//! time, no lockstep copy yet), its tuning and what its states make
-//! observable: the single-run driver of [`crate::sim::kf_ext`], with the timing of
+//! Runs with a richer filter (issue 24), its tuning and what its states
+//! make observable: the driver of `L` runs in lockstep
+//! ([`crate::sim::ext_lanes`]), with the timing of
 //! [`crate::mc::run::run_lc_lanes`] (groves-model.md §8.6). The IMU outputs
 //! are corrected for the biases and for the estimated M_a, M_g, G_g; the
 //! higher-order transition blocks are summed over each filter interval's
-//! IMU steps ([`HigherOrderBlocks`]) and handed to the filter epoch.
+//! IMU steps ([`crate::sim::kf_terms::HigherOrderBlocks`]) and handed to
+//! the filter epoch.
 //!
 //! With no extra uncertainty its runs are the basic engine's to roundoff
 //! (tests/it/kf_terms.rs): the basic filter's numbers are the reference
 //! the variants are checked against.
 
-use nalgebra::{Matrix3, SMatrix, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 
 use crate::mc::gnss_source::GnssSource;
@@ -18,24 +19,38 @@ use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
 use crate::mc::run::{InitErrors, RunOutcome, initial_nav, kf_error_reason, nav_blown_up};
 use crate::motion::truth::{Truth, TruthEpoch};
-use crate::sim::frames::ecef_to_ned;
+use crate::sim::ext_lanes::{
+    HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,
+};
+use crate::sim::frames::geocentric_radius_below;
+use crate::sim::gnss::GnssFix;
 use crate::sim::imu::ImuErrors;
-use crate::sim::kf::{ImuBias, KfConfig};
-use crate::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
-use crate::sim::kf_terms::{FilterVariant, HigherOrderBlocks};
-use crate::sim::lanes::{ImuLanes, Simd};
-use crate::sim::nav::{NavState, nav_equations_ecef};
+use crate::sim::kf::{CHECK_PD_EVERY, ImuBias, KfConfig, KfInput};
+use crate::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates};
+use crate::sim::kf_terms::FilterVariant;
+use crate::sim::lanes::{Aligned, ImuLanes, NavLanes, Simd};
+use crate::sim::nav::NavState;
 
-/// What one filter epoch (or t = 0) of a variant run exposes.
-#[derive(Clone, Copy, Debug)]
-pub struct VariantEpoch<'a, const N: usize> {
+/// What one filter epoch (or t = 0) of lane `lane` of a variant run
+/// exposes: its solution and estimates, and its P through [`Self::p`].
+#[derive(Clone, Copy)]
+pub struct VariantEpoch<'a, const N: usize, const L: usize> {
     /// Truth epoch index (0 for the initial state).
     pub k: usize,
-    pub nav: &'a NavState,
-    pub bias: &'a ImuBias,
-    pub est: &'a HigherOrderEstimates,
-    pub p: &'a SMatrix<f64, N, N>,
+    pub lane: usize,
+    pub nav: NavState,
+    pub bias: ImuBias,
+    pub est: HigherOrderEstimates,
     pub truth: &'a TruthEpoch,
+    filter: &'a KfExtLanes<N, L>,
+}
+
+impl<const N: usize, const L: usize> VariantEpoch<'_, N, L> {
+    /// The lane's P(i, j).
+    #[inline]
+    pub fn p(&self, i: usize, j: usize) -> f64 {
+        self.filter.p_entry(i, j, self.lane)
+    }
 }
 
 /// The configuration of one variant run.
@@ -49,111 +64,184 @@ pub struct VariantRun<'a> {
     pub epoch_interval: f64,
 }
 
-/// One run along `truth` with `cfg.variant`'s filter, N its state count.
-/// The IMU noise comes from `noise`, the GNSS errors from `rng`, as in a
-/// basic single run ([`crate::mc::run::run_lc_with`]).
+/// One run along `truth` with `cfg.variant`'s filter, N its state count:
+/// [`run_lc_variant_lanes`] with one lane. The IMU noise comes from
+/// `noise`, the GNSS errors from `rng`, as in a basic single run
+/// ([`crate::mc::run::run_lc_with`]).
 pub fn run_lc_variant<const N: usize, R: Rng, G: GnssSource>(
     truth: &Truth,
     cfg: &VariantRun<'_>,
     gnss: &mut G,
     noise: &mut NormalLanes<1>,
     rng: &mut R,
-    on_epoch: &mut dyn FnMut(&VariantEpoch<'_, N>),
+    on_epoch: &mut dyn FnMut(&VariantEpoch<'_, N, 1>),
 ) -> RunOutcome {
+    let [outcome] = run_lc_variant_lanes::<N, 1, _, _>(
+        truth,
+        std::array::from_ref(cfg),
+        std::array::from_mut(gnss),
+        noise,
+        std::array::from_mut(rng),
+        &mut |e| on_epoch(e),
+    );
+    outcome
+}
+
+/// The driver of `L` runs of one richer filter in lockstep
+/// ([`crate::sim::ext_lanes`]), N its state count: the timing of
+/// [`crate::mc::run::run_lc_lanes`] (covariance propagated only at GNSS
+/// epochs, `>=` epoch test, the filter fed the interval's last corrected
+/// f_ib_b and the previous epoch's geocentric radius; groves-model.md
+/// §8.6), the higher-order blocks summed over each interval's IMU steps
+/// ([`crate::sim::kf_terms::HigherOrderBlocks`]). Lane l's IMU noise comes
+/// from its stream in `noise`, its GNSS errors from `rngs[l]`; its numbers
+/// are the same in any group (tests/it/kf_terms.rs). `on_epoch` sees every
+/// lane's t = 0 and each filter epoch it survives.
+pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSource>(
+    truth: &Truth,
+    cfg: &[VariantRun<'_>; L],
+    gnss: &mut [G; L],
+    noise: &mut NormalLanes<L>,
+    rngs: &mut [R; L],
+    on_epoch: &mut dyn FnMut(&VariantEpoch<'_, N, L>),
+) -> [RunOutcome; L] {
+    let variant = cfg[0].variant;
+    assert!(cfg.iter().all(|c| c.variant == variant), "one filter per group");
     let e0 = &truth.epochs[0];
-    let mut fix = match gnss.initial_fix(truth, rng) {
-        Ok(f) => f,
-        Err(reason) => return RunOutcome::Diverged { t: e0.t, reason },
+    let epoch_interval = cfg[0].epoch_interval;
+    let kf: [KfConfig; L] = std::array::from_fn(|l| *cfg[l].kf);
+    let ho: [HigherOrderConfig; L] = std::array::from_fn(|l| *cfg[l].ho);
+    let mut outcome: [RunOutcome; L] = std::array::from_fn(|_| RunOutcome::Completed);
+    let mut alive = [true; L];
+    let mut fix = [GnssFix {
+        r_ea_e: Vector3::zeros(),
+        v_ea_e: Vector3::zeros(),
+        clock: [0.0; 2],
+    }; L];
+    let mut states = [NavState {
+        r_eb_e: Vector3::zeros(),
+        v_eb_e: Vector3::zeros(),
+        c_b_e: Matrix3::identity(),
+    }; L];
+    let mut filter = KfExtLanes::<N, L>::new(variant, &kf, &ho);
+    let mut epoch = |k: usize, lane: usize, nav: NavState, filter: &KfExtLanes<N, L>, truth: &TruthEpoch| {
+        let e = VariantEpoch {
+            k,
+            lane,
+            nav,
+            bias: filter.est.bias(lane),
+            est: filter.est.higher_order(lane),
+            truth,
+            filter,
+        };
+        on_epoch(&e)
     };
-    let mut nav = initial_nav(&fix, cfg.init, e0);
-    let mut bias = ImuBias::default();
-    let mut est = HigherOrderEstimates::default();
-    let mut p = initialize_p_ext::<N>(cfg.variant, cfg.kf, cfg.ho);
-    on_epoch(&VariantEpoch {
-        k: 0,
-        nav: &nav,
-        bias: &bias,
-        est: &est,
-        p: &p,
-        truth: e0,
-    });
-    let mut imu = ImuLanes::new(&[*cfg.imu]);
+    for l in 0..L {
+        match gnss[l].initial_fix(truth, &mut rngs[l]) {
+            Ok(f) => fix[l] = f,
+            Err(reason) => {
+                outcome[l] = RunOutcome::Diverged { t: e0.t, reason };
+                alive[l] = false;
+                continue;
+            }
+        }
+        states[l] = initial_nav(&fix[l], cfg[l].init, e0);
+        epoch(0, l, states[l], &filter, e0);
+    }
+    let mut nav = NavLanes::from_states(&states);
+    let imu: [ImuErrors; L] = std::array::from_fn(|l| *cfg[l].imu);
+    let mut imu_lanes = ImuLanes::new(&imu);
     let simd = Simd::detect();
-    let mut blocks = HigherOrderBlocks::default();
+    let mut blocks = HigherOrderBlocksLanes::<L>::default();
     let mut time_last_gnss = e0.t;
-    let (mut f, mut w) = ([[0.0; 1]; 3], [[0.0; 1]; 3]);
+    let mut kf_epochs = 0usize;
+    let mut f_ib_b = Aligned([[0.0; L]; 3]);
+    let mut omega_ib_b = Aligned([[0.0; L]; 3]);
     for k in 1..truth.len() {
         let t_k = truth.t[k];
         let z = noise.epoch(simd);
-        let prev_r = nav.r_eb_e;
-        imu.sample(
+        let prev_r = if t_k - time_last_gnss >= epoch_interval {
+            Some(nav.r)
+        } else {
+            None
+        };
+        imu_nav_epoch_ext_dispatch(
+            simd,
+            &mut imu_lanes,
             truth.tau_i[k],
             &truth.f_ib_b[k],
             &truth.omega_ib_b[k],
             z,
-            &mut f,
-            &mut w,
+            &filter.est,
+            &mut nav,
+            &mut f_ib_b,
+            &mut omega_ib_b,
+            &mut blocks,
+            variant,
         );
-        let f_b = Vector3::new(f[0][0], f[1][0], f[2][0]) - bias.b_a;
-        let w_b = Vector3::new(w[0][0], w[1][0], w[2][0]) - bias.b_g;
-        let (f_ib_b, omega_ib_b) = est.correct(&f_b, &w_b);
-        let old_c = nav.c_b_e;
-        nav = nav_equations_ecef(truth.tau_i[k], &nav, &f_ib_b, &omega_ib_b);
-        blocks.add_for(
-            cfg.variant,
-            truth.tau_i[k],
-            &(0.5 * (old_c + nav.c_b_e)),
-            &f_ib_b,
-            &omega_ib_b,
-        );
-        if t_k - time_last_gnss >= cfg.epoch_interval {
+        if let Some(prev_r) = prev_r {
             let te = &truth.epochs[k];
             let tau_s = t_k - time_last_gnss;
             time_last_gnss = t_k;
-            fix = match gnss.fix(truth, k, &fix, rng) {
-                Ok(x) => x,
-                Err(reason) => return RunOutcome::Diverged { t: te.t, reason },
+            kf_epochs += 1;
+            let mut input = KfInput {
+                r_ea_e: [[0.0; L]; 3],
+                v_ea_e: [[0.0; L]; 3],
+                meas_f_ib_b: *f_ib_b,
+                est_r_es_old: [0.0; L],
+                check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
             };
-            // The previous IMU epoch's latitude (the reference's est_L_b).
-            let lat_old = ecef_to_ned(&prev_r, &Vector3::zeros(), &Matrix3::identity()).lat;
-            let result = lc_kf_epoch_ext::<N>(
-                cfg.variant,
-                &fix,
-                tau_s,
-                &mut nav,
-                &mut bias,
-                &mut est,
-                &mut p,
-                &f_ib_b,
-                lat_old,
-                &blocks,
-                cfg.kf,
-                cfg.ho,
-            );
-            blocks = HigherOrderBlocks::default();
-            if let Some(reason) = result.err().map(kf_error_reason).or_else(|| nav_blown_up(&nav)) {
-                return RunOutcome::Diverged {
-                    t: te.t,
-                    reason: reason.into(),
-                };
+            for l in 0..L {
+                if !alive[l] {
+                    continue;
+                }
+                match gnss[l].fix(truth, k, &fix[l], &mut rngs[l]) {
+                    Ok(f) => fix[l] = f,
+                    Err(reason) => {
+                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
+                        alive[l] = false;
+                        continue;
+                    }
+                }
+                for i in 0..3 {
+                    input.r_ea_e[i][l] = fix[l].r_ea_e[i];
+                    input.v_ea_e[i][l] = fix[l].v_ea_e[i];
+                }
+                // The reference's est_L_b: the previous IMU epoch's latitude.
+                input.est_r_es_old[l] =
+                    geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
             }
-            on_epoch(&VariantEpoch {
-                k,
-                nav: &nav,
-                bias: &bias,
-                est: &est,
-                p: &p,
-                truth: te,
-            });
+            let results = lc_kf_epoch_ext_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, &blocks, &kf, &ho);
+            blocks = HigherOrderBlocksLanes::default();
+            for l in 0..L {
+                if !alive[l] {
+                    continue;
+                }
+                let state = nav.get(l);
+                match results[l].err().map(kf_error_reason).or_else(|| nav_blown_up(&state)) {
+                    None => epoch(k, l, state, &filter, te),
+                    Some(reason) => {
+                        outcome[l] = RunOutcome::Diverged {
+                            t: te.t,
+                            reason: reason.into(),
+                        };
+                        alive[l] = false;
+                    }
+                }
+            }
         }
     }
-    if let Some(reason) = nav_blown_up(&nav) {
-        return RunOutcome::Diverged {
-            t: truth.t[truth.len() - 1],
-            reason: reason.into(),
-        };
+    for l in 0..L {
+        if alive[l]
+            && let Some(reason) = nav_blown_up(&nav.get(l))
+        {
+            outcome[l] = RunOutcome::Diverged {
+                t: truth.t[truth.len() - 1],
+                reason: reason.into(),
+            };
+        }
     }
-    RunOutcome::Completed
+    outcome
 }
 
 /// The SDs as the 15-state part of `variant`'s filter sees them: the

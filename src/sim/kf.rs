@@ -237,7 +237,7 @@ fn mirror_lower<const L: usize>(p: &mut [[f64; L]]) {
 /// l's is not positive definite.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
-fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) -> [[f64; L]; 36] {
+pub(crate) fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) -> [[f64; L]; 36] {
     let mut lo = [[[0.0f64; L]; 6]; 6];
     for j in 0..6 {
         let mut d = s[j + 6 * j];

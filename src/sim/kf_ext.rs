@@ -1,6 +1,8 @@
 //! The loosely-coupled filter epoch with the higher-order error states of
-//! a [`FilterVariant`] (issue 24; one run at a time, no lockstep copy
-//! yet). Groves' `LC_KF_Epoch` (groves-model.md §8) on
+//! a [`FilterVariant`] (issue 24), one run, the equations as written with
+//! nalgebra: the reference the Monte Carlo's lockstep copy
+//! ([`super::ext_lanes`]) is tested against. Groves' `LC_KF_Epoch`
+//! (groves-model.md §8) on
 //! N = 15 + extra states: the transition (14.50) with the blocks of
 //! [`super::kf_terms`], system noise (14.82), propagation (3.46),
 //! measurement matrix (14.115), gain and update (3.21), (3.24), (3.25),

@@ -146,23 +146,25 @@ impl Simd {
 /// a [`Simd`] names. Each copy is a function of its own with the kernel's
 /// parameters (so the compiler keeps knowing that `&mut` arguments do not
 /// alias, which vectorization needs). The caller's `Simd` comes from
-/// [`Simd::detect`] (or [`Simd::available`]), so the CPU has it.
+/// [`Simd::detect`] (or [`Simd::available`]), so the CPU has it. The
+/// kernel's const generics (`L`, and `N` for the richer filters' epoch)
+/// are the copies' too.
 macro_rules! simd_copies {
-    ($(#[$meta:meta])* $vis:vis fn $name:ident<const L: usize>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $kernel:path) => {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident<$(const $g:ident: usize),+>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $kernel:path) => {
         $(#[$meta])*
         #[inline]
         #[allow(clippy::too_many_arguments)]
-        $vis fn $name<const L: usize>(simd: $crate::sim::lanes::Simd, $($arg: $ty),*) $(-> $ret)? {
+        $vis fn $name<$(const $g: usize),+>(simd: $crate::sim::lanes::Simd, $($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx2,fma")]
                 #[allow(clippy::too_many_arguments)]
-                fn avx2<const L: usize>($($arg: $ty),*) $(-> $ret)? {
+                fn avx2<$(const $g: usize),+>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
                 }
                 #[target_feature(enable = "avx512f,avx512vl,avx512dq,fma")]
                 #[allow(clippy::too_many_arguments)]
-                fn avx512<const L: usize>($($arg: $ty),*) $(-> $ret)? {
+                fn avx512<$(const $g: usize),+>($($arg: $ty),*) $(-> $ret)? {
                     $kernel($($arg),*)
                 }
                 match simd {
@@ -182,16 +184,16 @@ macro_rules! simd_copies {
     };
     // The kernel defined here too (`#[inline(always)]`), then its dispatch
     // `$name`: one parameter list for both.
-    ($(#[$kmeta:meta])* $kvis:vis fn $kernel:ident<const L: usize>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+    ($(#[$kmeta:meta])* $kvis:vis fn $kernel:ident<$(const $g:ident: usize),+>($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
      $(#[$meta:meta])* dispatch $vis:vis fn $name:ident) => {
         $(#[$kmeta])*
         #[inline(always)]
         #[allow(clippy::too_many_arguments)]
-        $kvis fn $kernel<const L: usize>($($arg: $ty),*) $(-> $ret)? $body
+        $kvis fn $kernel<$(const $g: usize),+>($($arg: $ty),*) $(-> $ret)? $body
 
         $crate::sim::lanes::simd_copies! {
             $(#[$meta])*
-            $vis fn $name<const L: usize>($($arg: $ty),*) $(-> $ret)? => $kernel
+            $vis fn $name<$(const $g: usize),+>($($arg: $ty),*) $(-> $ret)? => $kernel
         }
     };
 }

@@ -424,9 +424,9 @@ mod driver {
             &mut NormalLanes::new([noise_key(seed, run)]),
             &mut rng,
             &mut |e| {
-                last = Some(*e.nav);
+                last = Some(e.nav);
                 epochs += 1;
-                p_diag = std::array::from_fn(|i| e.p[(i, i)]);
+                p_diag = std::array::from_fn(|i| e.p(i, i));
             },
         );
         assert_eq!(outcome, RunOutcome::Completed);

@@ -8,6 +8,7 @@ mod bias_psd;
 mod boundary;
 mod cli;
 mod datasheet_input;
+mod ext_lanes;
 mod filters;
 mod fuzz_corpus;
 mod gnss_linear;

@@ -173,6 +173,20 @@ fn lane_groups_cover_every_run_once_in_order() {
     assert_eq!(lane_groups(16, 2), vec![(0, 8), (8, 8)]);
     assert_eq!(lane_groups(32, 2), vec![(0, 16), (16, 16)]);
     assert_eq!(lane_groups(36, 2), vec![(0, 16), (16, 16), (32, 4)]);
+    // A richer filter's groups are at most eight wide (issue 24): 100 runs
+    // on two threads twelve of 8 and one of 4; 16 runs two of 8.
+    use imucheck::mc::montecarlo::lane_groups_for;
+    use imucheck::sim::kf_terms::FilterVariant;
+    for f in [FilterVariant::Sf, FilterVariant::Sfc, FilterVariant::Full] {
+        for (runs, threads) in [(100, 1), (100, 2), (7, 2), (1, 1), (33, 2)] {
+            let g = lane_groups_for(runs, threads, f);
+            assert!(g.iter().all(|&(_, w)| [1, 4, 8].contains(&w)), "{f:?}: {g:?}");
+            assert_eq!(g.iter().map(|&(_, w)| w).sum::<usize>(), runs);
+        }
+        let g = lane_groups_for(100, 2, f);
+        assert_eq!((g.len(), g[0].1, g[12]), (13, 8, (96, 4)), "{f:?}: {g:?}");
+        assert_eq!(lane_groups_for(16, 2, f), vec![(0, 8), (8, 8)]);
+    }
 }
 
 #[test]

@@ -1,0 +1,671 @@
+//! The richer filters ([`super::kf_ext`], issue 24) for `L` runs in
+//! lockstep, structure of arrays as [`super::lanes`] and the 15-state
+//! [`super::kf::lc_kf_epoch_lanes`]: one IMU step (outputs, corrections for
+//! the estimated biases and M_a, M_g, G_g, navigation equations, the
+//! higher-order blocks summed) and one filter epoch of N states, every
+//! step across the lanes so that the SIMD copies handle several runs per
+//! instruction. Each lane's arithmetic is the same whatever `L` is (and in
+//! every copy: products and sums fused with `f64::mul_add`), so a run's
+//! numbers do not depend on the group it ran in. The one-run driver of
+//! the Monte Carlo is this with one lane; [`super::kf_ext::lc_kf_epoch_ext`]
+//! (nalgebra, the equations as written) is the reference it is tested
+//! against (tests/it/kf_terms.rs).
+//!
+//! P is N x N per lane, column-major (`p[j][i][l]` = lane l's P(i, j)),
+//! kept on the heap (42 x 42 x 16 lanes is 226 KB). The transition is
+//! Phi = I + D with D non-zero in the attitude, velocity and position rows
+//! only (Groves (14.50), the higher-order columns of
+//! [`super::kf_terms::HigherOrderBlocks`]), so that
+//! Phi M Phi' = M + D M + (D M)' + D M D' changes only those 9 rows and
+//! columns of M = P+ + Q/2: 9 N^2 products for D M, with D applied to each
+//! column as in the 15-state epoch.
+
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+use super::earth::{gravity_ecef, omega_ie_e};
+use super::frames::skew;
+use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL, inverse_spd6_lanes};
+use super::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, offsets};
+use super::kf_terms::{FilterVariant, HigherOrderBlocks};
+use super::lanes::{ImuLanes, NavLanes, fma, nav_equations_lanes, rows_not_lanes, simd_copies};
+
+/// A 3 x 9 block per lane: `[row][column][lane]`.
+pub type Block39<const L: usize> = [[[f64; L]; 9]; 3];
+
+/// [`HigherOrderBlocks`] of `L` runs: column 3 i + j of each block is the
+/// sum over the interval's IMU steps of C_b_e e_i x_j tau_i.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub struct HigherOrderBlocksLanes<const L: usize> {
+    pub vel_m_a: Block39<L>,
+    pub att_m_g: Block39<L>,
+    pub att_g_g: Block39<L>,
+}
+
+impl<const L: usize> Default for HigherOrderBlocksLanes<L> {
+    fn default() -> Self {
+        HigherOrderBlocksLanes {
+            vel_m_a: [[[0.0; L]; 9]; 3],
+            att_m_g: [[[0.0; L]; 9]; 3],
+            att_g_g: [[[0.0; L]; 9]; 3],
+        }
+    }
+}
+
+impl<const L: usize> HigherOrderBlocksLanes<L> {
+    /// Lane `l`'s blocks.
+    pub fn get(&self, l: usize) -> HigherOrderBlocks {
+        let m = |b: &Block39<L>| SMatrix::<f64, 3, 9>::from_fn(|r, c| b[r][c][l]);
+        HigherOrderBlocks {
+            vel_m_a: m(&self.vel_m_a),
+            att_m_g: m(&self.att_m_g),
+            att_g_g: m(&self.att_g_g),
+        }
+    }
+}
+
+/// The filter's running estimates of `L` runs: biases (body) and M_a,
+/// M_g, G_g row-major (zero where the variant does not estimate them).
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub struct EstimatesLanes<const L: usize> {
+    pub b_a: [[f64; L]; 3],
+    pub b_g: [[f64; L]; 3],
+    pub m_a: [[f64; L]; 9],
+    pub m_g: [[f64; L]; 9],
+    pub g_g: [[f64; L]; 9],
+}
+
+impl<const L: usize> EstimatesLanes<L> {
+    /// Lane `l`'s bias estimates.
+    pub fn bias(&self, l: usize) -> ImuBias {
+        ImuBias {
+            b_a: Vector3::new(self.b_a[0][l], self.b_a[1][l], self.b_a[2][l]),
+            b_g: Vector3::new(self.b_g[0][l], self.b_g[1][l], self.b_g[2][l]),
+        }
+    }
+
+    /// Lane `l`'s higher-order estimates.
+    pub fn higher_order(&self, l: usize) -> HigherOrderEstimates {
+        let m = |a: &[[f64; L]; 9]| Matrix3::from_fn(|i, j| a[3 * i + j][l]);
+        HigherOrderEstimates {
+            m_a: m(&self.m_a),
+            m_g: m(&self.m_g),
+            g_g: m(&self.g_g),
+        }
+    }
+}
+
+/// A zeroed `[T; N]` made on the heap (a large P would not fit a thread's
+/// stack in every width).
+fn boxed<T: Copy, const N: usize>(v: T) -> Box<[T; N]> {
+    match vec![v; N].into_boxed_slice().try_into() {
+        Ok(b) => b,
+        Err(_) => unreachable!("a vector of N elements is an array of N"),
+    }
+}
+
+/// The working arrays of one epoch, allocated once per group of runs.
+struct Scratch<const N: usize, const L: usize> {
+    /// D M, 9 x N: `dm[r][c]`.
+    dm: Box<[[[f64; L]; N]; 9]>,
+    /// P-'s position and velocity columns (P- H' = -w).
+    w: Box<[[[f64; L]; N]; 6]>,
+    /// The gain, N x 6 by columns.
+    gain: Box<[[[f64; L]; N]; 6]>,
+    /// The Cholesky factor of the positive-definiteness check, by rows.
+    chol: Box<[[[f64; L]; N]; N]>,
+}
+
+/// The state of `L` runs of one richer filter in lockstep: P and the
+/// estimates.
+pub struct KfExtLanes<const N: usize, const L: usize> {
+    variant: FilterVariant,
+    /// Column-major: `p[j][i][l]` is lane l's P(i, j).
+    p: Box<[[[f64; L]; N]; N]>,
+    pub est: EstimatesLanes<L>,
+    scratch: Scratch<N, L>,
+}
+
+impl<const N: usize, const L: usize> KfExtLanes<N, L> {
+    /// P0 of each lane's tuning ([`initialize_p_ext`]), zero estimates.
+    pub fn new(variant: FilterVariant, kf: &[KfConfig; L], ho: &[HigherOrderConfig; L]) -> Self {
+        assert_eq!(N, variant.n_states(), "the matrix size is the variant's");
+        let mut p = boxed::<[[f64; L]; N], N>([[0.0; L]; N]);
+        for l in 0..L {
+            let p0 = initialize_p_ext::<N>(variant, &kf[l], &ho[l]);
+            for (j, col) in p.iter_mut().enumerate() {
+                for (i, v) in col.iter_mut().enumerate() {
+                    v[l] = p0[(i, j)];
+                }
+            }
+        }
+        KfExtLanes {
+            variant,
+            p,
+            est: EstimatesLanes {
+                b_a: [[0.0; L]; 3],
+                b_g: [[0.0; L]; 3],
+                m_a: [[0.0; L]; 9],
+                m_g: [[0.0; L]; 9],
+                g_g: [[0.0; L]; 9],
+            },
+            scratch: Scratch {
+                dm: boxed([[0.0; L]; N]),
+                w: boxed([[0.0; L]; N]),
+                gain: boxed([[0.0; L]; N]),
+                chol: boxed([[0.0; L]; N]),
+            },
+        }
+    }
+
+    pub fn variant(&self) -> FilterVariant {
+        self.variant
+    }
+
+    /// Lane `l`'s P(i, j).
+    #[inline]
+    pub fn p_entry(&self, i: usize, j: usize, l: usize) -> f64 {
+        self.p[j][i][l]
+    }
+
+    /// Lane `l`'s P.
+    pub fn p(&self, l: usize) -> SMatrix<f64, N, N> {
+        SMatrix::from_fn(|i, j| self.p[j][i][l])
+    }
+
+    /// Whether each lane's P is finite everywhere (as
+    /// [`super::kf::KfLanes::finite_lanes`]).
+    #[inline(always)]
+    fn finite_lanes(&self) -> [bool; L] {
+        let mut acc = [0.0f64; L];
+        for col in self.p.iter() {
+            for v in col {
+                rows_not_lanes();
+                for l in 0..L {
+                    acc[l] += v[l] * 0.0;
+                }
+            }
+        }
+        acc.map(|a| a == 0.0)
+    }
+}
+
+simd_copies! {
+    /// One IMU epoch of `L` runs of `variant`'s filter: the IMU outputs
+    /// ([`ImuLanes::sample`]) less the estimated biases and corrected for
+    /// the estimated M_a, M_g, G_g (first order, Groves (4.16), (4.17)
+    /// inverted, as [`HigherOrderEstimates::correct`]) into `f`, `w`; the
+    /// navigation equations with them ([`nav_equations_lanes`]); and the
+    /// step added to `blocks` at the step's mean attitude (the columns the
+    /// variant uses only, as [`HigherOrderBlocks::add_for`]).
+    pub fn imu_nav_epoch_ext<const L: usize>(
+        imu: &mut ImuLanes<L>,
+        tau_i: f64,
+        true_f_ib_b: &Vector3<f64>,
+        true_omega_ib_b: &Vector3<f64>,
+        z: &[[f64; L]; 6],
+        est: &EstimatesLanes<L>,
+        nav: &mut NavLanes<L>,
+        f: &mut [[f64; L]; 3],
+        w: &mut [[f64; L]; 3],
+        blocks: &mut HigherOrderBlocksLanes<L>,
+        variant: FilterVariant,
+    ) {
+        imu.sample(tau_i, true_f_ib_b, true_omega_ib_b, z, f, w);
+        // (Loops, not `std::array::from_fn`: its closures are compiled
+        // outside the SIMD copy, and `mul_add` there is a library call.)
+        for l in 0..L {
+            let (mut fb, mut wb, mut fc) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for i in 0..3 {
+                fb[i] = f[i][l] - est.b_a[i][l];
+                wb[i] = w[i][l] - est.b_g[i][l];
+            }
+            let row = |m: &[[f64; L]; 9], i: usize, v: &[f64; 3]| {
+                fma(m[3 * i][l], v[0], fma(m[3 * i + 1][l], v[1], m[3 * i + 2][l] * v[2]))
+            };
+            for i in 0..3 {
+                fc[i] = fb[i] - row(&est.m_a, i, &fb);
+            }
+            for i in 0..3 {
+                f[i][l] = fc[i];
+                w[i][l] = wb[i] - row(&est.m_g, i, &wb) - row(&est.g_g, i, &fc);
+            }
+        }
+        let old_c = nav.c;
+        nav_equations_lanes(tau_i, nav, f, w);
+        let half_tau = 0.5 * tau_i;
+        // Column i of the mean C_b_e times tau_i: ct[3 r + i].
+        let mut ct = [[0.0; L]; 9];
+        for k in 0..9 {
+            for l in 0..L {
+                ct[k][l] = (old_c[k][l] + nav.c[k][l]) * half_tau;
+            }
+        }
+        for &(i, j) in variant.m_elements() {
+            let k = 3 * i + j;
+            for r in 0..3 {
+                for l in 0..L {
+                    let c = ct[3 * r + i][l];
+                    blocks.vel_m_a[r][k][l] = fma(c, f[j][l], blocks.vel_m_a[r][k][l]);
+                    blocks.att_m_g[r][k][l] = fma(c, w[j][l], blocks.att_m_g[r][k][l]);
+                }
+            }
+        }
+        if variant.estimates_g_dependence() {
+            for k in 0..9 {
+                let (i, j) = (k / 3, k % 3);
+                for r in 0..3 {
+                    for l in 0..L {
+                        blocks.att_g_g[r][k][l] = fma(ct[3 * r + i][l], f[j][l], blocks.att_g_g[r][k][l]);
+                    }
+                }
+            }
+        }
+    }
+    /// [`imu_nav_epoch_ext`] through the copy for `simd`.
+    dispatch pub fn imu_nav_epoch_ext_dispatch
+}
+
+/// D of Phi = I + D for one epoch (Groves (14.50)), the 15 states' blocks
+/// per lane (the constant Earth-rate blocks shared) and the interval's
+/// higher-order blocks.
+struct Transition<'a, const L: usize> {
+    /// -Omega_ie tau_s (attitude row) and -2 Omega_ie tau_s (velocity row).
+    aa: [f64; 9],
+    vv: [f64; 9],
+    /// C_b_e tau_s (attitude-gyro bias and velocity-accelerometer bias).
+    c_tau: [[f64; L]; 9],
+    /// -tau_s [C_b_e f x] and the gravity gradient (velocity row).
+    va: [[f64; L]; 9],
+    vp: [[f64; L]; 9],
+    tau_s: f64,
+    blocks: &'a HigherOrderBlocksLanes<L>,
+    variant: FilterVariant,
+}
+
+impl<const L: usize> Transition<'_, L> {
+    /// D x for one N-vector `x` of every lane: its attitude, velocity and
+    /// position rows (the other rows of D are zero).
+    #[inline(always)]
+    fn apply<const N: usize>(&self, x: &[[f64; L]; N]) -> [[f64; L]; 9] {
+        let mut out = [[0.0; L]; 9];
+        for l in 0..L {
+            let v3 = |o: usize| [x[o][l], x[o + 1][l], x[o + 2][l]];
+            let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
+            for i in 0..3 {
+                let r = 3 * i;
+                let dot = |acc: f64, m: [f64; 3], v: [f64; 3]| fma(m[0], v[0], fma(m[1], v[1], fma(m[2], v[2], acc)));
+                let lane = |b: &[[f64; L]; 9]| [b[r][l], b[r + 1][l], b[r + 2][l]];
+                let row = |m: &[f64; 9]| [m[r], m[r + 1], m[r + 2]];
+                out[ATT + i][l] = dot(dot(0.0, lane(&self.c_tau), bg), row(&self.aa), att);
+                out[VEL + i][l] = dot(
+                    dot(
+                        dot(dot(0.0, lane(&self.c_tau), ba), lane(&self.vp), pos),
+                        row(&self.vv),
+                        vel,
+                    ),
+                    lane(&self.va),
+                    att,
+                );
+                out[POS + i][l] = self.tau_s * vel[i];
+            }
+        }
+        let (ma, mg, gg) = offsets(self.variant);
+        let b = self.blocks;
+        for (k, &(i, j)) in self.variant.m_elements().iter().enumerate() {
+            let c = 3 * i + j;
+            for r in 0..3 {
+                rows_not_lanes();
+                for l in 0..L {
+                    out[VEL + r][l] = fma(b.vel_m_a[r][c][l], x[ma + k][l], out[VEL + r][l]);
+                    out[ATT + r][l] = fma(b.att_m_g[r][c][l], x[mg + k][l], out[ATT + r][l]);
+                }
+            }
+        }
+        if let Some(gg) = gg {
+            for k in 0..9 {
+                for r in 0..3 {
+                    rows_not_lanes();
+                    for l in 0..L {
+                        out[ATT + r][l] = fma(b.att_g_g[r][k][l], x[gg + k][l], out[ATT + r][l]);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Whether each lane's symmetric N x N `p` is positive definite on the
+/// states it carries (as [`super::kf_ext::lc_kf_epoch_ext`]: a state with
+/// no uncertainty, a zero row, counts with unit variance): its Cholesky
+/// factorization succeeds with every pivot > 0 (false for NaN). A failing
+/// lane carries on with pivot 1.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
+fn positive_definite_lanes<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    lo: &mut [[[f64; L]; N]; N],
+) -> [bool; L] {
+    let mut ok = [true; L];
+    for j in 0..N {
+        let mut d = p[j][j];
+        for l in 0..L {
+            if d[l] == 0.0 && (0..N).all(|i| p[i][j][l] == 0.0) {
+                d[l] = 1.0;
+            }
+        }
+        for k in 0..j {
+            rows_not_lanes();
+            for l in 0..L {
+                d[l] = fma(-lo[j][k][l], lo[j][k][l], d[l]);
+            }
+        }
+        let mut inv = [0.0; L];
+        for l in 0..L {
+            let good = d[l] > 0.0;
+            ok[l] &= good;
+            let ljj = if good { d[l].sqrt() } else { 1.0 };
+            lo[j][j][l] = ljj;
+            inv[l] = 1.0 / ljj;
+        }
+        for i in (j + 1)..N {
+            rows_not_lanes();
+            let mut v = p[j][i];
+            for k in 0..j {
+                rows_not_lanes();
+                for l in 0..L {
+                    v[l] = fma(-lo[i][k][l], lo[j][k][l], v[l]);
+                }
+            }
+            for l in 0..L {
+                lo[i][j][l] = v[l] * inv[l];
+            }
+        }
+    }
+    ok
+}
+
+/// One filter epoch of `L` runs of the richer filter in `kf` over the same
+/// `tau_s`: [`super::kf_ext::lc_kf_epoch_ext`] lane by lane (transition
+/// (14.50) with the interval's `blocks`, system noise (14.82) and the
+/// extra states' random walks, propagation (3.46), measurement (14.115),
+/// gain and update (3.21), (3.24), (3.25), closed-loop correction
+/// (14.7)-(14.9) and of the estimates). A lane whose innovation covariance
+/// is not finite or not positive definite gets its error and keeps its
+/// navigation state and estimates; so does one whose updated P is not
+/// finite or (where `input` asks, else its diagonal) not positive definite,
+/// after its correction, as [`super::kf::lc_kf_epoch_lanes`].
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // index ranges over rows and lanes read clearest as indices
+pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
+    tau_s: f64,
+    nav: &mut NavLanes<L>,
+    kf: &mut KfExtLanes<N, L>,
+    input: &KfInput<L>,
+    blocks: &HigherOrderBlocksLanes<L>,
+    config: &[KfConfig; L],
+    ho: &[HigherOrderConfig; L],
+) -> [Result<(), KfError>; L] {
+    let variant = kf.variant;
+    let c_b_e = nav.c;
+    // 1. Transition, first order. Groves (14.50).
+    let omega = skew(&omega_ie_e());
+    let mut t = Transition {
+        aa: std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s),
+        vv: std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s),
+        c_tau: std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s)),
+        va: [[0.0; L]; 9],
+        vp: [[0.0; L]; 9],
+        tau_s,
+        blocks,
+        variant,
+    };
+    for l in 0..L {
+        let f = &input.meas_f_ib_b;
+        // -tau_s [C_b_e f x]
+        let cf: [f64; 3] = std::array::from_fn(|i| {
+            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
+        });
+        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
+        for k in 0..9 {
+            t.va[k][l] = -tau_s * sk[k];
+        }
+        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+        let g = gravity_ecef(&r);
+        let norm = r.norm();
+        for i in 0..3 {
+            let a = -tau_s * 2.0 * g[i] / input.est_r_es_old[l];
+            for j in 0..3 {
+                t.vp[3 * i + j][l] = a * r[j] / norm;
+            }
+        }
+    }
+
+    // 2. System noise, Groves (14.82), and the extra states' random walks.
+    let (ma, mg, gg) = offsets(variant);
+    let m = variant.m_elements().len();
+    let mut q_half = [[0.0; L]; N];
+    for (l, (c, h)) in config.iter().zip(ho).enumerate() {
+        for i in 0..3 {
+            q_half[ATT + i][l] = 0.5 * (c.gyro_noise_psd * tau_s);
+            q_half[VEL + i][l] = 0.5 * (c.accel_noise_psd * tau_s);
+            q_half[BA + i][l] = 0.5 * (c.accel_bias_psd[i] * tau_s);
+            q_half[BG + i][l] = 0.5 * (c.gyro_bias_psd[i] * tau_s);
+        }
+        for k in 0..m {
+            q_half[ma + k][l] = 0.5 * (h.m_a_psd * tau_s);
+            q_half[mg + k][l] = 0.5 * (h.m_g_psd * tau_s);
+        }
+        if let Some(gg) = gg {
+            for k in 0..9 {
+                q_half[gg + k][l] = 0.5 * (h.g_g_psd * tau_s);
+            }
+        }
+    }
+
+    // 3-4. Propagate, Groves (3.46): P- = Phi M Phi' + Q/2 with
+    // M = P+ + Q/2 and Phi M Phi' = M + D M + (D M)' + D M D'.
+    let p = &mut *kf.p;
+    let Scratch { dm, w, gain, .. } = &mut kf.scratch;
+    for i in 0..N {
+        rows_not_lanes();
+        for l in 0..L {
+            p[i][i][l] += q_half[i][l];
+        }
+    }
+    for c in 0..N {
+        rows_not_lanes();
+        let col = t.apply(&p[c]);
+        for (r, v) in col.iter().enumerate() {
+            dm[r][c] = *v;
+        }
+    }
+    // D M D', 9 x 9: column s is D times row s of D M.
+    let mut dmd = [[[0.0; L]; 9]; 9];
+    for s in 0..9 {
+        dmd[s] = t.apply(&dm[s]);
+    }
+    for r in 0..9 {
+        for c in 0..N {
+            rows_not_lanes();
+            for l in 0..L {
+                p[c][r][l] += dm[r][c][l];
+            }
+        }
+    }
+    for r in 0..9 {
+        for c in 0..N {
+            rows_not_lanes();
+            for l in 0..L {
+                p[r][c][l] += dm[r][c][l];
+            }
+        }
+    }
+    // The 9 x 9 block: its lower triangle, mirrored onto the upper (P- is
+    // symmetric; outside the block it is so exactly by construction).
+    for s in 0..9 {
+        for r in s..9 {
+            rows_not_lanes();
+            for l in 0..L {
+                p[s][r][l] += dmd[s][r][l];
+            }
+        }
+        for r in (s + 1)..9 {
+            p[r][s] = p[s][r];
+        }
+    }
+    for i in 0..N {
+        rows_not_lanes();
+        for l in 0..L {
+            p[i][i][l] += q_half[i][l];
+        }
+    }
+
+    // 5-6. H = [0 0 -I3 0 ...; 0 -I3 0 0 ...] (14.115): P- H' = -W with W
+    // P-'s position and velocity columns, H P- H' + R = W(sel, :) + R.
+    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    for (c, &j) in sel.iter().enumerate() {
+        w[c] = p[j];
+    }
+    let mut s = [[0.0; L]; 36];
+    for c in 0..6 {
+        for (r, &i) in sel.iter().enumerate() {
+            s[r + 6 * c] = w[c][i];
+        }
+    }
+    for i in 0..3 {
+        for (l, cfg) in config.iter().enumerate() {
+            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
+            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
+        }
+    }
+    // 7. Gain, Groves (3.21): K = -W inv(S), through S's Cholesky factor.
+    let mut finite = [true; L];
+    for x in s.iter() {
+        rows_not_lanes();
+        for l in 0..L {
+            finite[l] &= x[l].is_finite();
+        }
+    }
+    let mut spd = finite;
+    let s_inv = inverse_spd6_lanes(&s, &mut spd);
+    for (c, kc) in gain.iter_mut().enumerate() {
+        *kc = [[0.0; L]; N];
+        for (r, wr) in w.iter().enumerate() {
+            let coef = s_inv[r + 6 * c];
+            for (k, wi) in kc.iter_mut().zip(wr) {
+                rows_not_lanes();
+                for l in 0..L {
+                    k[l] = fma(-wi[l], coef[l], k[l]);
+                }
+            }
+        }
+    }
+    // 8. Innovation, Groves (14.102), zero lever arm.
+    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
+        std::array::from_fn(|l| {
+            if c < 3 {
+                input.r_ea_e[c][l] - nav.r[c][l]
+            } else {
+                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
+            }
+        })
+    });
+    // 9-10. Update, Groves (3.24), (3.25): x = K dz; P+ = P- + K W', its
+    // lower triangle (P+ is symmetric), mirrored.
+    let mut x = [[0.0; L]; N];
+    for (kc, dzc) in gain.iter().zip(&dz) {
+        for (xi, ki) in x.iter_mut().zip(kc) {
+            rows_not_lanes();
+            for l in 0..L {
+                xi[l] = fma(ki[l], dzc[l], xi[l]);
+            }
+        }
+    }
+    for (j, col) in p.iter_mut().enumerate() {
+        for (kc, wc) in gain.iter().zip(w.iter()) {
+            let wj = wc[j];
+            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
+                rows_not_lanes();
+                for l in 0..L {
+                    pi[l] = fma(ki[l], wj[l], pi[l]);
+                }
+            }
+        }
+    }
+    for j in 0..N {
+        for i in (j + 1)..N {
+            rows_not_lanes();
+            p[i][j] = p[j][i];
+        }
+    }
+
+    // Closed-loop correction, Groves (14.7)-(14.9), and of the estimates.
+    let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
+    let est = &mut kf.est;
+    for l in 0..L {
+        if !ok[l] {
+            continue;
+        }
+        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
+        // I - [dpsi x]
+        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
+        for i in 0..3 {
+            for j in 0..3 {
+                nav.c[3 * i + j][l] =
+                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
+            }
+            nav.v[i][l] -= x[VEL + i][l];
+            nav.r[i][l] -= x[POS + i][l];
+            est.b_a[i][l] += x[BA + i][l];
+            est.b_g[i][l] += x[BG + i][l];
+        }
+        for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
+            est.m_a[3 * i + j][l] += x[ma + k][l];
+            est.m_g[3 * i + j][l] += x[mg + k][l];
+        }
+        if let Some(gg) = gg {
+            for k in 0..9 {
+                est.g_g[k][l] += x[gg + k][l];
+            }
+        }
+    }
+    let p_finite = kf.finite_lanes();
+    let p = &*kf.p;
+    let p_pd = if input.check_positive_definite {
+        positive_definite_lanes(p, &mut kf.scratch.chol)
+    } else {
+        // Between the full checks, the necessary condition: no negative
+        // variance, and a zero one only on a state with no uncertainty.
+        std::array::from_fn(|l| {
+            (0..N).all(|i| p[i][i][l] > 0.0 || (p[i][i][l] == 0.0 && (0..N).all(|j| p[i][j][l] == 0.0)))
+        })
+    };
+    std::array::from_fn(|l| {
+        if !finite[l] || !p_finite[l] {
+            Err(KfError::NonFinite)
+        } else if !spd[l] {
+            Err(KfError::SingularInnovation)
+        } else if !p_pd[l] {
+            Err(KfError::NotPositiveDefinite)
+        } else {
+            Ok(())
+        }
+    })
+}
+
+simd_copies! {
+    /// [`lc_kf_epoch_ext_lanes`] through the copy for `simd`.
+    pub fn lc_kf_epoch_ext_lanes_dispatch<const N: usize, const L: usize>(
+        tau_s: f64,
+        nav: &mut NavLanes<L>,
+        kf: &mut KfExtLanes<N, L>,
+        input: &KfInput<L>,
+        blocks: &HigherOrderBlocksLanes<L>,
+        config: &[KfConfig; L],
+        ho: &[HigherOrderConfig; L],
+    ) -> [Result<(), KfError>; L] => lc_kf_epoch_ext_lanes
+}
