@@ -240,3 +240,63 @@ fn kf_epoch_8_lanes(bencher: divan::Bencher) {
         k
     });
 }
+
+/// One filter epoch of eight runs of a richer filter in lockstep (issue
+/// 24: 21, 33 and 42 states; per run: this / 8), against
+/// `kf_epoch_8_lanes` (the basic filter's 15) in the same `cargo bench`:
+/// how the epoch's cost grows with the state count. The epoch runs again
+/// and again on one state (P settles; the work per epoch does not change).
+#[divan::bench(args = ["sf", "sfc", "full"])]
+fn kf_epoch_ext_8_lanes(bencher: divan::Bencher, name: &str) {
+    use imucheck::sim::kf_terms::FilterVariant;
+    match FilterVariant::parse(name).unwrap() {
+        FilterVariant::Sf => ext_epoch::<21>(bencher, FilterVariant::Sf),
+        FilterVariant::Sfc => ext_epoch::<33>(bencher, FilterVariant::Sfc),
+        _ => ext_epoch::<42>(bencher, FilterVariant::Full),
+    }
+}
+
+fn ext_epoch<const N: usize>(bencher: divan::Bencher, variant: imucheck::sim::kf_terms::FilterVariant) {
+    use imucheck::sim::ext_lanes::{HigherOrderBlocksLanes, KfExtLanes, lc_kf_epoch_ext_lanes_dispatch};
+    use imucheck::sim::kf::KfInput;
+    use imucheck::sim::kf_ext::HigherOrderConfig;
+    use imucheck::sim::lanes::{NavLanes, Simd};
+    let cfg = demo3_kf_config();
+    let ho = HigherOrderConfig {
+        init_m_a_unc: 1e-3,
+        init_m_g_unc: 1e-3,
+        init_g_g_unc: 1e-5,
+        m_a_psd: 1e-12,
+        m_g_psd: 1e-12,
+        g_g_psd: 1e-16,
+    };
+    let c = imucheck::sim::frames::c_e_n(0.88, -0.06).transpose();
+    let state = imucheck::sim::nav::NavState {
+        r_eb_e: Vector3::new(3_980_000.0, -250_000.0, 4_970_000.0),
+        v_eb_e: Vector3::new(1.0, 20.0, -0.3),
+        c_b_e: c,
+    };
+    let nav = NavLanes::<8>::from_states(&[state; 8]);
+    let mut kf = KfExtLanes::<N, 8>::new(variant, &[cfg; 8], &[ho; 8]);
+    let mut blocks = HigherOrderBlocksLanes::<8>::default();
+    for r in 0..3 {
+        for k in 0..9 {
+            let v = [0.5 * c[(r, k / 3)] * (k % 3) as f64; 8];
+            (blocks.vel_m_a[r][k], blocks.att_m_g[r][k], blocks.att_g_g[r][k]) = (v, v, v);
+        }
+    }
+    let input = KfInput {
+        r_ea_e: std::array::from_fn(|i| [state.r_eb_e[i] + 1.0; 8]),
+        v_ea_e: std::array::from_fn(|i| [state.v_eb_e[i] + 0.01; 8]),
+        meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
+        est_r_es_old: [imucheck::sim::earth::geocentric_radius(0.88); 8],
+        check_positive_definite: false,
+    };
+    let simd = Simd::detect();
+    bencher.bench_local(|| {
+        let mut n = nav;
+        let r = lc_kf_epoch_ext_lanes_dispatch(simd, 0.5, &mut n, &mut kf, &input, &blocks, &[cfg; 8], &[ho; 8]);
+        assert!(r.iter().all(|x| x.is_ok()));
+        n
+    });
+}

@@ -228,10 +228,11 @@ impl VariantRecorder {
         let mut sig: [f64; N_STATES] = std::array::from_fn(|i| e.p(i, i).sqrt());
         let extra = crate::mc::variant::extra_errors(variant, &e.est, &self.imu);
         let x = |i: usize| if i < N_STATES { err[i] } else { extra[i - N_STATES] };
-        let mut aux_e: Vec<f64> = err[BA..BA + 6].to_vec();
-        let mut aux_s: Vec<f64> = sig[BA..BA + 6].to_vec();
-        aux_e.extend_from_slice(&extra);
-        aux_s.extend((N_STATES..N).map(|i| e.p(i, i).sqrt()));
+        // The biases state by state, then the extra states.
+        rec.aux_errors.extend_from_slice(&err[BA..BA + 6]);
+        rec.aux_sigmas.extend_from_slice(&sig[BA..BA + 6]);
+        rec.aux_errors.extend_from_slice(&extra[..N - N_STATES]);
+        rec.aux_sigmas.extend((N_STATES..N).map(|i| e.p(i, i).sqrt()));
         // The combinations' errors and sigmas (a^T P a).
         let comb: [(f64, f64); 6] = std::array::from_fn(|r| {
             let row = &weights[r];
@@ -249,8 +250,6 @@ impl VariantRecorder {
         }
         rec.errors.push(err);
         rec.sigmas.push(sig);
-        rec.aux_errors.push(aux_e);
-        rec.aux_sigmas.push(aux_s);
     }
 }
 
@@ -285,8 +284,9 @@ pub fn simulate_runs_variant<const N: usize, const L: usize>(
             rec: RunRecord {
                 errors: Vec::with_capacity(k),
                 sigmas: Vec::with_capacity(k),
-                aux_errors: Vec::with_capacity(k),
-                aux_sigmas: Vec::with_capacity(k),
+                aux_width: 6 + N - N_STATES,
+                aux_errors: Vec::with_capacity(k * (6 + N - N_STATES)),
+                aux_sigmas: Vec::with_capacity(k * (6 + N - N_STATES)),
                 diverged: None,
             },
             imu,

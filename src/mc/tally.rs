@@ -24,9 +24,27 @@ pub struct RunRecord {
     /// A richer filter's further quantities per filter epoch (errors,
     /// sigmas), scored as the 15 are but beside the verdict
     /// (`mc::montecarlo::simulate_runs_variant`: the biases state by state,
-    /// then the extra states); empty for the basic filter.
-    pub aux_errors: Vec<Vec<f64>>,
-    pub aux_sigmas: Vec<Vec<f64>>,
+    /// then the extra states), `aux_width` of them an epoch, epoch after
+    /// epoch in one vector (recorded without an allocation per epoch);
+    /// empty for the basic filter.
+    pub aux_width: usize,
+    pub aux_errors: Vec<f64>,
+    pub aux_sigmas: Vec<f64>,
+}
+
+impl RunRecord {
+    /// The further quantities of filter epoch `k` (from 0, after t = 0):
+    /// errors and sigmas, empty where there are none.
+    pub fn aux(&self, k: usize) -> (&[f64], &[f64]) {
+        let w = self.aux_width;
+        let range = (k * w).min(self.aux_errors.len())..((k + 1) * w).min(self.aux_errors.len());
+        (&self.aux_errors[range.clone()], &self.aux_sigmas[range])
+    }
+
+    /// The number of epochs with further quantities.
+    pub fn aux_epochs(&self) -> usize {
+        self.aux_errors.len().checked_div(self.aux_width).unwrap_or(0)
+    }
 }
 
 /// How many runs' individual errors a result keeps for plotting.
@@ -124,13 +142,13 @@ impl Tally {
                     ss[i] += s[i];
                 }
             }
-            if self.sum_sq_aux.is_empty() && r.aux_errors.len() == self.epochs {
-                let n = r.aux_errors.first().map_or(0, Vec::len);
-                self.sum_sq_aux = vec![vec![0.0; n]; self.epochs];
-                self.sum_sigma_aux = vec![vec![0.0; n]; self.epochs];
+            if self.sum_sq_aux.is_empty() && r.aux_width > 0 && r.aux_epochs() == self.epochs {
+                self.sum_sq_aux = vec![vec![0.0; r.aux_width]; self.epochs];
+                self.sum_sigma_aux = vec![vec![0.0; r.aux_width]; self.epochs];
             }
             let sums = self.sum_sq_aux.iter_mut().zip(self.sum_sigma_aux.iter_mut());
-            for ((e, s), (s2, ss)) in r.aux_errors.iter().zip(&r.aux_sigmas).zip(sums) {
+            for (k, (s2, ss)) in sums.enumerate() {
+                let (e, s) = r.aux(k);
                 for (i, (e, s)) in e.iter().zip(s).enumerate() {
                     s2[i] += e * e;
                     ss[i] += s;

@@ -321,19 +321,23 @@ pub fn unestimated_part(imu: &ImuErrors, variant: FilterVariant) -> (Matrix3<f64
     (m_a, m_g, g_g)
 }
 
+/// The most extra states a variant has (`full`: M_a, M_g, G_g, 9 each).
+pub const MAX_EXTRA: usize = 27;
+
 /// The extra states' errors (estimate minus the drawn truth), in state
-/// order (M_a's elements, M_g's, then G_g's row by row).
-pub fn extra_errors(variant: FilterVariant, est: &HigherOrderEstimates, imu: &ImuErrors) -> Vec<f64> {
-    let mut x = Vec::with_capacity(variant.n_states() - 15);
-    for &(i, j) in variant.m_elements() {
-        x.push(est.m_a[(i, j)] - imu.m_a[(i, j)]);
-    }
-    for &(i, j) in variant.m_elements() {
-        x.push(est.m_g[(i, j)] - imu.m_g[(i, j)]);
+/// order (M_a's elements, M_g's, then G_g's row by row): the first
+/// `variant.n_states() - 15` entries (the rest zero; an array, so that the
+/// recorder allocates nothing per epoch).
+pub fn extra_errors(variant: FilterVariant, est: &HigherOrderEstimates, imu: &ImuErrors) -> [f64; MAX_EXTRA] {
+    let mut x = [0.0; MAX_EXTRA];
+    let m = variant.m_elements();
+    for (k, &(i, j)) in m.iter().enumerate() {
+        x[k] = est.m_a[(i, j)] - imu.m_a[(i, j)];
+        x[m.len() + k] = est.m_g[(i, j)] - imu.m_g[(i, j)];
     }
     if variant.estimates_g_dependence() {
         for k in 0..9 {
-            x.push(est.g_g[(k / 3, k % 3)] - imu.g_g[(k / 3, k % 3)]);
+            x[2 * m.len() + k] = est.g_g[(k / 3, k % 3)] - imu.g_g[(k / 3, k % 3)];
         }
     }
     x

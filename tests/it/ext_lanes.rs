@@ -358,6 +358,7 @@ fn each_lane_of_the_lockstep_imu_step_is_the_reference_step_in_every_width_and_c
 fn same(a: &RunRecord, b: &RunRecord) -> bool {
     a.errors == b.errors
         && a.sigmas == b.sigmas
+        && a.aux_width == b.aux_width
         && a.aux_errors == b.aux_errors
         && a.aux_sigmas == b.aux_sigmas
         && format!("{:?}", a.diverged) == format!("{:?}", b.diverged)
@@ -398,7 +399,7 @@ fn each_run_of_a_richer_filter_is_the_same_in_any_group_dead_lanes_included() {
         diverged += usize::from(single.diverged.is_some());
         if single.diverged.is_none() {
             assert_eq!(single.errors.len(), prep.filter_epochs());
-            assert_eq!(single.aux_errors[0].len(), 6 + 18);
+            assert_eq!((single.aux_width, single.aux_epochs()), (6 + 18, prep.filter_epochs()));
         }
     }
     eprintln!("{diverged} of 8 runs diverged");

@@ -644,7 +644,9 @@ mod driver {
         };
         let rec = simulate_run(&prep, &spec, 0);
         assert!(rec.diverged.is_none());
-        let (sig, aux) = (rec.sigmas.last().unwrap(), rec.aux_sigmas.last().unwrap());
+        let last = rec.aux_epochs() - 1;
+        assert_eq!((last + 1, rec.aux_width), (rec.sigmas.len(), 6 + 6));
+        let (sig, aux) = (rec.sigmas.last().unwrap(), rec.aux(last).1);
         // aux: the biases' own sigmas (ba_x.., bg_x..), then the extra states.
         let (combined, alone) = (sig[11], aux[2]);
         // (Measured: a fifth, 1.6e-3 against 8.1e-3 m/s^2.)
@@ -654,7 +656,7 @@ mod driver {
         assert!((sig[9] / aux[0] - 1.0).abs() < 0.05, "ba_x {} vs {}", sig[9], aux[0]);
         // The combination's error is the bias error plus f_z times the
         // scale-factor error, both recorded.
-        let (e, a) = (rec.errors.last().unwrap(), rec.aux_errors.last().unwrap());
+        let (e, a) = (rec.errors.last().unwrap(), rec.aux(last).0);
         assert!((e[11] - (a[2] + f.z * a[6 + 2])).abs() < 1e-12 * (1.0 + e[11].abs()));
     }
 
