@@ -90,7 +90,7 @@ pub struct PointSpec {
     pub seed: u64,
     /// The filter the runs use (issue 24, docs/method.md §1 "Richer
     /// filters"): the basic 15 states on the lockstep lanes
-    /// ([`simulate_runs`]), a richer variant on its own
+    /// ([`simulate_runs`]), a richer variant on its own lockstep copy
     /// ([`simulate_runs_variant`]).
     pub filter: FilterVariant,
 }

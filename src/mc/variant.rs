@@ -95,7 +95,7 @@ pub fn run_lc_variant<const N: usize, R: Rng, G: GnssSource>(
 /// §8.6), the higher-order blocks summed over each interval's IMU steps
 /// ([`crate::sim::kf_terms::HigherOrderBlocks`]). Lane l's IMU noise comes
 /// from its stream in `noise`, its GNSS errors from `rngs[l]`; its numbers
-/// are the same in any group (tests/it/kf_terms.rs). `on_epoch` sees every
+/// are the same in any group (tests/it/ext_lanes.rs). `on_epoch` sees every
 /// lane's t = 0 and each filter epoch it survives.
 pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSource>(
     truth: &Truth,
