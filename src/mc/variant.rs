@@ -321,7 +321,8 @@ pub fn unestimated_part(imu: &ImuErrors, variant: FilterVariant) -> (Matrix3<f64
     (m_a, m_g, g_g)
 }
 
-/// The most extra states a variant has (`full`: M_a, M_g, G_g, 9 each).
+/// The most extra states a variant has (method.md §1 "Richer filters":
+/// `full` adds M_a, M_g and G_g, nine elements each).
 pub const MAX_EXTRA: usize = 27;
 
 /// The extra states' errors (estimate minus the drawn truth), in state
