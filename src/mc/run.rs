@@ -357,34 +357,12 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             let tau_s = t_k - time_last_gnss;
             time_last_gnss = t_k;
             kf_epochs += 1;
-            let mut input = KfInput {
-                r_ea_e: [[0.0; L]; 3],
-                v_ea_e: [[0.0; L]; 3],
-                meas_f_ib_b: *f_ib_b,
-                est_r_es_old: [0.0; L],
-                check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
+            let lanes = LaneState {
+                fix: &mut fix,
+                alive: &mut alive,
+                outcome: &mut outcome,
             };
-            for l in 0..L {
-                if !alive[l] {
-                    continue;
-                }
-                match gnss[l].fix(truth, k, &fix[l], &mut rngs[l]) {
-                    Ok(f) => fix[l] = f,
-                    Err(reason) => {
-                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
-                        alive[l] = false;
-                        continue;
-                    }
-                }
-                for i in 0..3 {
-                    input.r_ea_e[i][l] = fix[l].r_ea_e[i];
-                    input.v_ea_e[i][l] = fix[l].v_ea_e[i];
-                }
-                // At the reference's est_L_b, the latitude of the previous
-                // epoch's solution: the geocentric radius the filter needs.
-                input.est_r_es_old[l] =
-                    geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
-            }
+            let input = filter_input(truth, k, kf_epochs, gnss, rngs, lanes, &f_ib_b, &prev_r);
             let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
             for l in 0..L {
                 if !alive[l] {
@@ -426,6 +404,65 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         }
     }
     outcome
+}
+
+/// The per-lane state of a lockstep driver that a filter epoch's input
+/// changes: each run's last GNSS fix, whether it is still running, and
+/// its outcome.
+pub(crate) struct LaneState<'a, const L: usize> {
+    pub fix: &'a mut [GnssFix; L],
+    pub alive: &'a mut [bool; L],
+    pub outcome: &'a mut [RunOutcome; L],
+}
+
+/// The input of filter epoch `kf_epochs` (from 1) at truth epoch `k` for
+/// `L` runs in lockstep (groves-model.md §8.6): each live lane's next GNSS
+/// fix (a failed fix ends its run, a result), the interval's last
+/// corrected specific force `f_ib_b`, the geocentric radius below the
+/// previous epoch's position `prev_r` (at the reference's est_L_b, the
+/// latitude of the previous epoch's solution), and whether P's positive
+/// definiteness is checked in full ([`CHECK_PD_EVERY`], and at the last
+/// epoch). Shared by the basic and the richer filters' drivers.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn filter_input<R: Rng, G: GnssSource, const L: usize>(
+    truth: &Truth,
+    k: usize,
+    kf_epochs: usize,
+    gnss: &mut [G; L],
+    rngs: &mut [R; L],
+    lanes: LaneState<'_, L>,
+    f_ib_b: &[[f64; L]; 3],
+    prev_r: &[[f64; L]; 3],
+) -> KfInput<L> {
+    let mut input = KfInput {
+        r_ea_e: [[0.0; L]; 3],
+        v_ea_e: [[0.0; L]; 3],
+        meas_f_ib_b: *f_ib_b,
+        est_r_es_old: [0.0; L],
+        check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
+    };
+    for l in 0..L {
+        if !lanes.alive[l] {
+            continue;
+        }
+        match gnss[l].fix(truth, k, &lanes.fix[l], &mut rngs[l]) {
+            Ok(f) => lanes.fix[l] = f,
+            Err(reason) => {
+                lanes.outcome[l] = RunOutcome::Diverged {
+                    t: truth.epochs[k].t,
+                    reason,
+                };
+                lanes.alive[l] = false;
+                continue;
+            }
+        }
+        for i in 0..3 {
+            input.r_ea_e[i][l] = lanes.fix[l].r_ea_e[i];
+            input.v_ea_e[i][l] = lanes.fix[l].v_ea_e[i];
+        }
+        input.est_r_es_old[l] = geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
+    }
+    input
 }
 
 /// Hand lane `l`'s filter state to its observer.

@@ -17,15 +17,14 @@ use rand::Rng;
 use crate::mc::gnss_source::GnssSource;
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
-use crate::mc::run::{InitErrors, RunOutcome, initial_nav, kf_error_reason, nav_blown_up};
+use crate::mc::run::{InitErrors, LaneState, RunOutcome, filter_input, initial_nav, kf_error_reason, nav_blown_up};
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::ext_lanes::{
     HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,
 };
-use crate::sim::frames::geocentric_radius_below;
 use crate::sim::gnss::GnssFix;
 use crate::sim::imu::ImuErrors;
-use crate::sim::kf::{CHECK_PD_EVERY, ImuBias, KfConfig, KfInput};
+use crate::sim::kf::{ImuBias, KfConfig};
 use crate::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates};
 use crate::sim::kf_terms::FilterVariant;
 use crate::sim::lanes::{Aligned, ImuLanes, NavLanes, Simd};
@@ -184,33 +183,12 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
             let tau_s = t_k - time_last_gnss;
             time_last_gnss = t_k;
             kf_epochs += 1;
-            let mut input = KfInput {
-                r_ea_e: [[0.0; L]; 3],
-                v_ea_e: [[0.0; L]; 3],
-                meas_f_ib_b: *f_ib_b,
-                est_r_es_old: [0.0; L],
-                check_positive_definite: kf_epochs.is_multiple_of(CHECK_PD_EVERY) || k + 1 == truth.len(),
+            let lanes = LaneState {
+                fix: &mut fix,
+                alive: &mut alive,
+                outcome: &mut outcome,
             };
-            for l in 0..L {
-                if !alive[l] {
-                    continue;
-                }
-                match gnss[l].fix(truth, k, &fix[l], &mut rngs[l]) {
-                    Ok(f) => fix[l] = f,
-                    Err(reason) => {
-                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
-                        alive[l] = false;
-                        continue;
-                    }
-                }
-                for i in 0..3 {
-                    input.r_ea_e[i][l] = fix[l].r_ea_e[i];
-                    input.v_ea_e[i][l] = fix[l].v_ea_e[i];
-                }
-                // The reference's est_L_b: the previous IMU epoch's latitude.
-                input.est_r_es_old[l] =
-                    geocentric_radius_below(&Vector3::new(prev_r[0][l], prev_r[1][l], prev_r[2][l]));
-            }
+            let input = filter_input(truth, k, kf_epochs, gnss, rngs, lanes, &f_ib_b, &prev_r);
             let results = lc_kf_epoch_ext_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, &blocks, &kf, &ho);
             blocks = HigherOrderBlocksLanes::default();
             for l in 0..L {
