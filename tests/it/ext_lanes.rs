@@ -15,30 +15,16 @@ use imucheck::sim::ext_lanes::{
 };
 use imucheck::sim::gnss::GnssFix;
 use imucheck::sim::imu::ImuErrors;
-use imucheck::sim::kf::{ImuBias, KfConfig, KfInput};
+use imucheck::sim::kf::{ImuBias, KfInput};
 use imucheck::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
 use imucheck::sim::kf_terms::{FilterVariant, HigherOrderBlocks};
 use imucheck::sim::lanes::{ImuLanes, NavLanes, Simd};
 use imucheck::sim::nav::{NavState, nav_equations_ecef};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-const FULL: usize = 42;
+use crate::kf_terms::epoch::config;
 
-fn config() -> KfConfig {
-    KfConfig {
-        init_att_unc: 0.02,
-        init_vel_unc: 0.2,
-        init_pos_unc: 5.0,
-        init_b_a_unc: Vector3::new(0.01, 0.02, 0.03),
-        init_b_g_unc: Vector3::repeat(1e-4),
-        gyro_noise_psd: 1e-10,
-        accel_noise_psd: 1e-6,
-        accel_bias_psd: Vector3::new(1e-7, 2e-7, 3e-7),
-        gyro_bias_psd: Vector3::repeat(2e-12),
-        pos_meas_sd: 2.5,
-        vel_meas_sd: 0.1,
-    }
-}
+const FULL: usize = 42;
 
 const HO: HigherOrderConfig = HigherOrderConfig {
     init_m_a_unc: 1e-3,

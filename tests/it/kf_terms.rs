@@ -185,7 +185,7 @@ fn the_variants_count_their_states() {
     assert_eq!(FilterVariant::Sfc.n_states() - FilterVariant::Basic.n_states() + 9, 27);
 }
 
-mod epoch {
+pub(crate) mod epoch {
     use imucheck::sim::gnss::GnssFix;
     use imucheck::sim::kf::{ImuBias, KfConfig, initialize_p_matrix, lc_kf_epoch};
     use imucheck::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
@@ -193,7 +193,8 @@ mod epoch {
     use imucheck::sim::nav::NavState;
     use nalgebra::{SMatrix, Vector3};
 
-    fn config() -> KfConfig {
+    /// The epoch tests' filter tuning (shared with tests/it/ext_lanes.rs).
+    pub(crate) fn config() -> KfConfig {
         KfConfig {
             init_att_unc: 0.02,
             init_vel_unc: 0.2,
