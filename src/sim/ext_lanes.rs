@@ -22,10 +22,9 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use super::kf::{
-    ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, MEASURED, NavTransition, VEL, correct_nav, epoch_results,
-    finite_lanes, gain_lanes, state_estimate, update_covariance,
-};
+use super::earth::{gravity_ecef, omega_ie_e};
+use super::frames::skew;
+use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL, inverse_spd6_lanes};
 use super::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, offsets};
 use super::kf_terms::{FilterVariant, HigherOrderBlocks};
 use super::lanes::{ImuLanes, NavLanes, fma, nav_equations_lanes, rows_not_lanes, simd_copies};
@@ -174,6 +173,22 @@ impl<const N: usize, const L: usize> KfExtLanes<N, L> {
     pub fn p(&self, l: usize) -> SMatrix<f64, N, N> {
         SMatrix::from_fn(|i, j| self.p[j][i][l])
     }
+
+    /// Whether each lane's P is finite everywhere (as
+    /// [`super::kf::KfLanes::finite_lanes`]).
+    #[inline(always)]
+    fn finite_lanes(&self) -> [bool; L] {
+        let mut acc = [0.0f64; L];
+        for col in self.p.iter() {
+            for v in col {
+                rows_not_lanes();
+                for l in 0..L {
+                    acc[l] += v[l] * 0.0;
+                }
+            }
+        }
+        acc.map(|a| a == 0.0)
+    }
 }
 
 simd_copies! {
@@ -252,10 +267,19 @@ simd_copies! {
     dispatch pub fn imu_nav_epoch_ext_dispatch
 }
 
-/// D of Phi = I + D for one epoch (Groves (14.50)): the 15 states' blocks
-/// (the basic epoch's) and the interval's higher-order blocks.
+/// D of Phi = I + D for one epoch (Groves (14.50)), the 15 states' blocks
+/// per lane (the constant Earth-rate blocks shared) and the interval's
+/// higher-order blocks.
 struct Transition<'a, const L: usize> {
-    nav: NavTransition<L>,
+    /// -Omega_ie tau_s (attitude row) and -2 Omega_ie tau_s (velocity row).
+    aa: [f64; 9],
+    vv: [f64; 9],
+    /// C_b_e tau_s (attitude-gyro bias and velocity-accelerometer bias).
+    c_tau: [[f64; L]; 9],
+    /// -tau_s [C_b_e f x] and the gravity gradient (velocity row).
+    va: [[f64; L]; 9],
+    vp: [[f64; L]; 9],
+    tau_s: f64,
     blocks: &'a HigherOrderBlocksLanes<L>,
     variant: FilterVariant,
 }
@@ -267,9 +291,24 @@ impl<const L: usize> Transition<'_, L> {
     fn apply<const N: usize>(&self, x: &[[f64; L]; N]) -> [[f64; L]; 9] {
         let mut out = [[0.0; L]; 9];
         for l in 0..L {
-            let d = self.nav.apply_lane(l, |o| x[o][l]);
-            for (o, d) in d.iter().enumerate() {
-                out[o][l] = *d;
+            let v3 = |o: usize| [x[o][l], x[o + 1][l], x[o + 2][l]];
+            let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
+            for i in 0..3 {
+                let r = 3 * i;
+                let dot = |acc: f64, m: [f64; 3], v: [f64; 3]| fma(m[0], v[0], fma(m[1], v[1], fma(m[2], v[2], acc)));
+                let lane = |b: &[[f64; L]; 9]| [b[r][l], b[r + 1][l], b[r + 2][l]];
+                let row = |m: &[f64; 9]| [m[r], m[r + 1], m[r + 2]];
+                out[ATT + i][l] = dot(dot(0.0, lane(&self.c_tau), bg), row(&self.aa), att);
+                out[VEL + i][l] = dot(
+                    dot(
+                        dot(dot(0.0, lane(&self.c_tau), ba), lane(&self.vp), pos),
+                        row(&self.vv),
+                        vel,
+                    ),
+                    lane(&self.va),
+                    att,
+                );
+                out[POS + i][l] = self.tau_s * vel[i];
             }
         }
         let (ma, mg, gg) = offsets(self.variant);
@@ -372,11 +411,38 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
     let variant = kf.variant;
     let c_b_e = nav.c;
     // 1. Transition, first order. Groves (14.50).
-    let t = Transition {
-        nav: NavTransition::new(tau_s, nav, input),
+    let omega = skew(&omega_ie_e());
+    let mut t = Transition {
+        aa: std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s),
+        vv: std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s),
+        c_tau: std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s)),
+        va: [[0.0; L]; 9],
+        vp: [[0.0; L]; 9],
+        tau_s,
         blocks,
         variant,
     };
+    for l in 0..L {
+        let f = &input.meas_f_ib_b;
+        // -tau_s [C_b_e f x]
+        let cf: [f64; 3] = std::array::from_fn(|i| {
+            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
+        });
+        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
+        for k in 0..9 {
+            t.va[k][l] = -tau_s * sk[k];
+        }
+        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+        let g = gravity_ecef(&r);
+        let norm = r.norm();
+        for i in 0..3 {
+            let a = -tau_s * 2.0 * g[i] / input.est_r_es_old[l];
+            for j in 0..3 {
+                t.vp[3 * i + j][l] = a * r[j] / norm;
+            }
+        }
+    }
 
     // 2. System noise, Groves (14.82), and the extra states' random walks.
     let (ma, mg, gg) = offsets(variant);
@@ -459,22 +525,101 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
     }
 
     // 5-6. H = [0 0 -I3 0 ...; 0 -I3 0 0 ...] (14.115): P- H' = -W with W
-    // P-'s position and velocity columns.
-    for (c, &j) in MEASURED.iter().enumerate() {
+    // P-'s position and velocity columns, H P- H' + R = W(sel, :) + R.
+    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    for (c, &j) in sel.iter().enumerate() {
         w[c] = p[j];
     }
-    // 7. Gain, Groves (3.21).
-    let (finite, spd) = gain_lanes(w, config, gain);
-    // 8-10. Innovation and update, Groves (14.102), (3.24), (3.25).
-    let x = state_estimate(gain, input, nav);
-    update_covariance(p.as_flattened_mut(), gain, w);
+    let mut s = [[0.0; L]; 36];
+    for c in 0..6 {
+        for (r, &i) in sel.iter().enumerate() {
+            s[r + 6 * c] = w[c][i];
+        }
+    }
+    for i in 0..3 {
+        for (l, cfg) in config.iter().enumerate() {
+            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
+            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
+        }
+    }
+    // 7. Gain, Groves (3.21): K = -W inv(S), through S's Cholesky factor.
+    let mut finite = [true; L];
+    for x in s.iter() {
+        rows_not_lanes();
+        for l in 0..L {
+            finite[l] &= x[l].is_finite();
+        }
+    }
+    let mut spd = finite;
+    let s_inv = inverse_spd6_lanes(&s, &mut spd);
+    for (c, kc) in gain.iter_mut().enumerate() {
+        *kc = [[0.0; L]; N];
+        for (r, wr) in w.iter().enumerate() {
+            let coef = s_inv[r + 6 * c];
+            for (k, wi) in kc.iter_mut().zip(wr) {
+                rows_not_lanes();
+                for l in 0..L {
+                    k[l] = fma(-wi[l], coef[l], k[l]);
+                }
+            }
+        }
+    }
+    // 8. Innovation, Groves (14.102), zero lever arm.
+    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
+        std::array::from_fn(|l| {
+            if c < 3 {
+                input.r_ea_e[c][l] - nav.r[c][l]
+            } else {
+                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
+            }
+        })
+    });
+    // 9-10. Update, Groves (3.24), (3.25): x = K dz; P+ = P- + K W', its
+    // lower triangle (P+ is symmetric), mirrored.
+    let mut x = [[0.0; L]; N];
+    for (kc, dzc) in gain.iter().zip(&dz) {
+        for (xi, ki) in x.iter_mut().zip(kc) {
+            rows_not_lanes();
+            for l in 0..L {
+                xi[l] = fma(ki[l], dzc[l], xi[l]);
+            }
+        }
+    }
+    for (j, col) in p.iter_mut().enumerate() {
+        for (kc, wc) in gain.iter().zip(w.iter()) {
+            let wj = wc[j];
+            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
+                rows_not_lanes();
+                for l in 0..L {
+                    pi[l] = fma(ki[l], wj[l], pi[l]);
+                }
+            }
+        }
+    }
+    for j in 0..N {
+        for i in (j + 1)..N {
+            rows_not_lanes();
+            p[i][j] = p[j][i];
+        }
+    }
 
     // Closed-loop correction, Groves (14.7)-(14.9), and of the estimates.
     let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
-    correct_nav(nav, &c_b_e, &x[..], &ok);
     let est = &mut kf.est;
-    for l in (0..L).filter(|&l| ok[l]) {
+    for l in 0..L {
+        if !ok[l] {
+            continue;
+        }
+        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
+        // I - [dpsi x]
+        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
         for i in 0..3 {
+            for j in 0..3 {
+                nav.c[3 * i + j][l] =
+                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
+            }
+            nav.v[i][l] -= x[VEL + i][l];
+            nav.r[i][l] -= x[POS + i][l];
             est.b_a[i][l] += x[BA + i][l];
             est.b_g[i][l] += x[BG + i][l];
         }
@@ -488,7 +633,7 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
             }
         }
     }
-    let p_finite = finite_lanes(kf.p.as_flattened());
+    let p_finite = kf.finite_lanes();
     let p = &*kf.p;
     let p_pd = if input.check_positive_definite {
         positive_definite_lanes(p, &mut kf.scratch.chol)
@@ -499,7 +644,17 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
             (0..N).all(|i| p[i][i][l] > 0.0 || (p[i][i][l] == 0.0 && (0..N).all(|j| p[i][j][l] == 0.0)))
         })
     };
-    epoch_results(&finite, &p_finite, &spd, &p_pd)
+    std::array::from_fn(|l| {
+        if !finite[l] || !p_finite[l] {
+            Err(KfError::NonFinite)
+        } else if !spd[l] {
+            Err(KfError::SingularInnovation)
+        } else if !p_pd[l] {
+            Err(KfError::NotPositiveDefinite)
+        } else {
+            Ok(())
+        }
+    })
 }
 
 simd_copies! {

@@ -123,10 +123,18 @@ impl<const L: usize> KfLanes<L> {
         std::array::from_fn(|i| self.p[i * (N_STATES + 1)][l])
     }
 
-    /// Whether each lane's P is finite everywhere ([`finite_lanes`]).
+    /// Whether each lane's P is finite everywhere (all lanes in one pass,
+    /// without branches: x * 0 is 0 for a finite x and NaN otherwise).
     #[inline(always)]
     pub fn finite_lanes(&self) -> [bool; L] {
-        finite_lanes(&self.p)
+        let mut acc = [0.0f64; L];
+        for v in &self.p {
+            rows_not_lanes();
+            for l in 0..L {
+                acc[l] += v[l] * 0.0;
+            }
+        }
+        acc.map(|a| a == 0.0)
     }
 
     /// Lane `l`'s bias estimates.
@@ -173,269 +181,55 @@ pub const CHECK_PD_EVERY: usize = 16;
 /// 3 x 3 blocks, row-major, one per lane.
 type Block<const L: usize> = [[f64; L]; 9];
 
-/// D's blocks of the 15 states in Phi = I + D (Groves (14.50)) for `L`
-/// runs over `tau_s`; the richer filters' epoch
-/// ([`crate::sim::ext_lanes`]) adds its own columns to these.
-pub(crate) struct NavTransition<const L: usize> {
-    /// -Omega_ie tau_s (attitude row) and -2 Omega_ie tau_s (velocity
-    /// row), the same in every lane.
-    pub aa: [f64; 9],
-    pub vv: [f64; 9],
-    /// C_b_e tau_s: both the attitude-gyro-bias and velocity-accel-bias blocks.
-    pub c_tau: Block<L>,
-    /// -tau_s [C_b_e f x] (velocity-attitude) and the gravity gradient
-    /// (velocity-position).
-    pub va: Block<L>,
-    pub vp: Block<L>,
-    pub tau_s: f64,
-}
-
-impl<const L: usize> NavTransition<L> {
-    /// The blocks at the epoch's attitude and position and the interval's
-    /// last specific force (`input.meas_f_ib_b`).
-    #[inline(always)]
-    pub(crate) fn new(tau_s: f64, nav: &NavLanes<L>, input: &KfInput<L>) -> Self {
-        let c_b_e = &nav.c;
-        let omega = skew(&omega_ie_e());
-        let mut t = NavTransition {
-            aa: std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s),
-            vv: std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s),
-            c_tau: std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s)),
-            va: [[0.0; L]; 9],
-            vp: [[0.0; L]; 9],
-            tau_s,
-        };
-        for l in 0..L {
-            let f = &input.meas_f_ib_b;
-            // -tau_s [C_b_e f x]
-            let cf: [f64; 3] = std::array::from_fn(|i| {
-                c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
-            });
-            let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
-            for (k, s) in sk.iter().enumerate() {
-                t.va[k][l] = -tau_s * s;
-            }
-            // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-            let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
-            let g = gravity_ecef(&r);
-            let res = input.est_r_es_old[l];
-            let norm = r.norm();
-            for i in 0..3 {
-                let a = -tau_s * 2.0 * g[i] / res;
-                for j in 0..3 {
-                    t.vp[3 * i + j][l] = a * r[j] / norm;
-                }
-            }
-        }
-        t
-    }
-
-    /// D x's attitude, velocity and position rows for the 15 states of
-    /// one vector `x` (entries `x(o)`, o = 0..15) of lane `l`, fused.
-    #[inline(always)]
-    pub(crate) fn apply_lane(&self, l: usize, x: impl Fn(usize) -> f64) -> [f64; 9] {
-        let v3 = |o: usize| [x(o), x(o + 1), x(o + 2)];
+/// One 15-vector of `p` (entries `p[base + stride * o]`, o = 0..15: a
+/// column for stride 1, a row for stride 15) <- Phi times it, in place:
+/// Phi = I + D with D's non-zero blocks of Groves (14.50). Only the
+/// attitude, velocity and position entries change.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn apply_transition<const L: usize>(
+    p: &mut [[f64; L]],
+    base: usize,
+    stride: usize,
+    aa: &[f64; 9],
+    vv: &[f64; 9],
+    c_tau: &Block<L>,
+    va: &Block<L>,
+    vp: &Block<L>,
+    tau_s: f64,
+) {
+    let at = |o: usize| base + stride * o;
+    for l in 0..L {
+        let v3 = |o: usize| [p[at(o)][l], p[at(o + 1)][l], p[at(o + 2)][l]];
         let (att, vel, pos, ba, bg) = (v3(ATT), v3(VEL), v3(POS), v3(BA), v3(BG));
-        let mut out = [0.0; 9];
         for i in 0..3 {
             let r = 3 * i;
             // Row r of each block times its part of x, fused into the sum.
             let dot = |acc: f64, m: [f64; 3], v: [f64; 3]| fma(m[0], v[0], fma(m[1], v[1], fma(m[2], v[2], acc)));
             let lane = |b: &Block<L>| [b[r][l], b[r + 1][l], b[r + 2][l]];
             let row = |m: &[f64; 9]| [m[r], m[r + 1], m[r + 2]];
-            out[ATT + i] = dot(dot(0.0, lane(&self.c_tau), bg), row(&self.aa), att);
-            out[VEL + i] = dot(
-                dot(
-                    dot(dot(0.0, lane(&self.c_tau), ba), lane(&self.vp), pos),
-                    row(&self.vv),
-                    vel,
-                ),
-                lane(&self.va),
+            let d_att = dot(dot(0.0, lane(c_tau), bg), row(aa), att);
+            let d_vel = dot(
+                dot(dot(dot(0.0, lane(c_tau), ba), lane(vp), pos), row(vv), vel),
+                lane(va),
                 att,
             );
-            out[POS + i] = self.tau_s * vel[i];
-        }
-        out
-    }
-}
-
-/// One 15-vector of `p` (entries `p[base + stride * o]`, o = 0..15: a
-/// column for stride 1, a row for stride 15) <- Phi times it, in place:
-/// Phi = I + D with D's non-zero blocks of Groves (14.50). Only the
-/// attitude, velocity and position entries change.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // the lane index reads clearest as an index
-fn apply_transition<const L: usize>(p: &mut [[f64; L]], base: usize, stride: usize, t: &NavTransition<L>) {
-    let at = |o: usize| base + stride * o;
-    for l in 0..L {
-        let vel = [p[at(VEL)][l], p[at(VEL + 1)][l], p[at(VEL + 2)][l]];
-        let d = t.apply_lane(l, |o| p[at(o)][l]);
-        for i in 0..3 {
-            p[at(ATT + i)][l] += d[ATT + i];
-            p[at(VEL + i)][l] += d[VEL + i];
-            // (Position: + tau_s vel, fused into the sum.)
-            p[at(POS + i)][l] = fma(t.tau_s, vel[i], p[at(POS + i)][l]);
+            p[at(ATT + i)][l] += d_att;
+            p[at(VEL + i)][l] += d_vel;
+            p[at(POS + i)][l] = fma(tau_s, vel[i], p[at(POS + i)][l]);
         }
     }
 }
 
-/// Copy the lower triangle of the column-major N x N `p` onto its upper.
+/// Copy the lower triangle of the column-major 15 x 15 `p` onto its upper.
 #[inline(always)]
-pub(crate) fn mirror_lower<const N: usize, const L: usize>(p: &mut [[f64; L]]) {
-    for j in 0..N {
-        for i in (j + 1)..N {
+fn mirror_lower<const L: usize>(p: &mut [[f64; L]]) {
+    for j in 0..N_STATES {
+        for i in (j + 1)..N_STATES {
             rows_not_lanes();
-            p[j + N * i] = p[i + N * j];
+            p[j + N_STATES * i] = p[i + N_STATES * j];
         }
     }
-}
-
-/// The states a GNSS fix measures, in the order of H's rows (Groves
-/// (14.115)): position, then velocity.
-pub(crate) const MEASURED: [usize; 6] = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
-
-/// The gain of an N-state epoch for `L` runs, Groves (3.21): from `w`,
-/// P-'s position and velocity columns (P- H' = -W, (14.115)),
-/// S = H P- H' + R = W(measured rows) + R, inverted through its Cholesky
-/// factor, and K = -W inv(S) into `gain`. Returns per lane whether S is finite and
-/// whether it is positive definite (a failure: the filter has lost P).
-#[inline(always)]
-pub(crate) fn gain_lanes<const N: usize, const L: usize>(
-    w: &[[[f64; L]; N]; 6],
-    config: &[KfConfig; L],
-    gain: &mut [[[f64; L]; N]; 6],
-) -> ([bool; L], [bool; L]) {
-    let mut s = Aligned([[0.0; L]; 36]);
-    for (c, wc) in w.iter().enumerate() {
-        for (r, &i) in MEASURED.iter().enumerate() {
-            s[r + 6 * c] = wc[i];
-        }
-    }
-    for i in 0..3 {
-        for (l, cfg) in config.iter().enumerate() {
-            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
-            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
-        }
-    }
-    let mut finite = [true; L];
-    for x in s.iter() {
-        rows_not_lanes();
-        for l in 0..L {
-            finite[l] &= x[l].is_finite();
-        }
-    }
-    let mut spd = finite;
-    let s_inv = inverse_spd6_lanes(&s, &mut spd);
-    // K(:, c) = -sum_r W(:, r) S^-1(r, c).
-    for (c, kc) in gain.iter_mut().enumerate() {
-        *kc = [[0.0; L]; N];
-        for (r, wr) in w.iter().enumerate() {
-            let coef = s_inv[r + 6 * c];
-            for (k, wi) in kc.iter_mut().zip(wr) {
-                rows_not_lanes();
-                for l in 0..L {
-                    k[l] = fma(-wi[l], coef[l], k[l]);
-                }
-            }
-        }
-    }
-    (finite, spd)
-}
-
-/// The innovation, Groves (14.102) with zero lever arm, and the state
-/// estimate x = K dz (3.24), for `L` runs of an N-state filter.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // the lane index reads clearest as an index
-pub(crate) fn state_estimate<const N: usize, const L: usize>(
-    gain: &[[[f64; L]; N]; 6],
-    input: &KfInput<L>,
-    nav: &NavLanes<L>,
-) -> Aligned<[[f64; L]; N]> {
-    let mut dz = [[0.0; L]; 6];
-    for i in 0..3 {
-        for l in 0..L {
-            dz[i][l] = input.r_ea_e[i][l] - nav.r[i][l];
-            dz[3 + i][l] = input.v_ea_e[i][l] - nav.v[i][l];
-        }
-    }
-    let mut x = Aligned([[0.0; L]; N]);
-    for (kc, dzc) in gain.iter().zip(&dz) {
-        for (xi, ki) in x.iter_mut().zip(kc) {
-            rows_not_lanes();
-            for l in 0..L {
-                xi[l] = fma(ki[l], dzc[l], xi[l]);
-            }
-        }
-    }
-    x
-}
-
-/// P+ = (I - K H) P- = P- + K V, Groves (3.25), with V = W' (P-'s measured
-/// rows), on the column-major N x N `p` of `L` runs.
-/// DEVIATION from Groves (3.25): P+ is symmetric, so only its lower
-/// triangle is computed and mirrored (half the work; the reference's
-/// product differs from its own transpose by roundoff only).
-#[inline(always)]
-pub(crate) fn update_covariance<const N: usize, const L: usize>(
-    p: &mut [[f64; L]],
-    gain: &[[[f64; L]; N]; 6],
-    w: &[[[f64; L]; N]; 6],
-) {
-    for (j, col) in p.chunks_exact_mut(N).enumerate() {
-        for (kc, vc) in gain.iter().zip(w) {
-            let vj = vc[j];
-            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
-                rows_not_lanes();
-                for l in 0..L {
-                    pi[l] = fma(ki[l], vj[l], pi[l]);
-                }
-            }
-        }
-    }
-    mirror_lower::<N, L>(p);
-}
-
-/// The closed-loop correction of the navigation solution, Groves
-/// (14.7)-(14.9), in the lanes `ok`: C_b_e (the epoch's, `c_b_e`) rotated
-/// by x's attitude entries, x's velocity and position subtracted.
-#[inline(always)]
-pub(crate) fn correct_nav<const L: usize>(
-    nav: &mut NavLanes<L>,
-    c_b_e: &[[f64; L]; 9],
-    x: &[[f64; L]],
-    ok: &[bool; L],
-) {
-    for l in 0..L {
-        if !ok[l] {
-            continue;
-        }
-        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
-        // I - [dpsi x]
-        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                nav.c[3 * i + j][l] =
-                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
-            }
-            nav.v[i][l] -= x[VEL + i][l];
-            nav.r[i][l] -= x[POS + i][l];
-        }
-    }
-}
-
-/// Whether each lane's matrix `p` (any length) is finite everywhere (all
-/// lanes in one pass, without branches: x * 0 is 0 for a finite x and NaN
-/// otherwise).
-#[inline(always)]
-pub(crate) fn finite_lanes<const L: usize>(p: &[[f64; L]]) -> [bool; L] {
-    let mut acc = [0.0f64; L];
-    for v in p {
-        rows_not_lanes();
-        for l in 0..L {
-            acc[l] += v[l] * 0.0;
-        }
-    }
-    acc.map(|a| a == 0.0)
 }
 
 /// The inverse of each lane's symmetric positive-definite 6 x 6 `s`
@@ -572,7 +366,35 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
 
     // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
     // D non-zero only in these blocks; P is propagated block by block.
-    let t = NavTransition::new(tau_s, nav, input);
+    let omega = skew(&omega_ie_e());
+    let aa: [f64; 9] = std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s);
+    let vv: [f64; 9] = std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s);
+    // C_b_e tau_s: both the attitude-gyro-bias and velocity-accel-bias blocks.
+    let c_tau: Block<L> = std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s));
+    let mut va: Block<L> = [[0.0; L]; 9];
+    let mut vp: Block<L> = [[0.0; L]; 9];
+    for l in 0..L {
+        let f = &input.meas_f_ib_b;
+        // -tau_s [C_b_e f x]
+        let cf: [f64; 3] = std::array::from_fn(|i| {
+            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
+        });
+        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
+        for k in 0..9 {
+            va[k][l] = -tau_s * sk[k];
+        }
+        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+        let g = gravity_ecef(&r);
+        let res = input.est_r_es_old[l];
+        let norm = r.norm();
+        for i in 0..3 {
+            let a = -tau_s * 2.0 * g[i] / res;
+            for j in 0..3 {
+                vp[3 * i + j][l] = a * r[j] / norm;
+            }
+        }
+    }
 
     // 2. System noise. Groves (14.82)
     let mut q_half = Aligned([[0.0; L]; N_STATES]);
@@ -597,7 +419,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     }
     for col in 0..N_STATES {
         rows_not_lanes();
-        apply_transition(p, N_STATES * col, 1, &t);
+        apply_transition(p, N_STATES * col, 1, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
     // Then P- = A Phi': row i of it is Phi times row i of A (as a column),
     // so each row is transformed in place and no copy of A is needed.
@@ -605,9 +427,9 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // is mirrored onto the upper (which equals it up to roundoff).
     for row in 0..N_STATES {
         rows_not_lanes();
-        apply_transition(p, row, N_STATES, &t);
+        apply_transition(p, row, N_STATES, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
-    mirror_lower::<N_STATES, L>(p);
+    mirror_lower(p);
     for i in 0..N_STATES {
         rows_not_lanes();
         for l in 0..L {
@@ -617,23 +439,104 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
 
     // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
     // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
-    // H P- H' + R = W(sel, :) + R. P- is symmetric (mirrored above), so V = W'.
+    // H P- H' + R = W(sel, :) + R.
+    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    // P- is symmetric (mirrored above), so V = W'.
     let w: Aligned<[[[f64; L]; N_STATES]; 6]> = Aligned(std::array::from_fn(|c| {
-        std::array::from_fn(|i| p[i + N_STATES * MEASURED[c]])
+        std::array::from_fn(|i| p[i + N_STATES * sel[c]])
     }));
-    // 7. Gain. Groves (3.21).
+    let v = &*w;
+    let mut s = Aligned([[0.0; L]; 36]);
+    for (c, wc) in w.iter().enumerate() {
+        for (r, &i) in sel.iter().enumerate() {
+            s[r + 6 * c] = wc[i];
+        }
+    }
+    for i in 0..3 {
+        for (l, cfg) in config.iter().enumerate() {
+            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
+            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
+        }
+    }
+    // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
+    // S is symmetric positive definite: invert through its Cholesky factor
+    // (a failure means the filter has lost positive definiteness).
+    let mut finite = [true; L];
+    for x in s.iter() {
+        rows_not_lanes();
+        for l in 0..L {
+            finite[l] &= x[l].is_finite();
+        }
+    }
+    let mut spd = finite;
+    let s_inv = inverse_spd6_lanes(&s, &mut spd);
+    // K(:, c) = -sum_r W(:, r) S^-1(r, c).
     let mut gain = Aligned([[[0.0; L]; N_STATES]; 6]);
-    let (finite, spd) = gain_lanes(&w, config, &mut gain);
-    // 8-10. Innovation and update. Groves (14.102), (3.24), (3.25).
-    let x = state_estimate(&gain, input, nav);
-    update_covariance(p, &gain, &w);
+    for (c, kc) in gain.iter_mut().enumerate() {
+        for (r, wr) in w.iter().enumerate() {
+            let coef = s_inv[r + 6 * c];
+            for (k, wi) in kc.iter_mut().zip(wr) {
+                rows_not_lanes();
+                for l in 0..L {
+                    k[l] = fma(-wi[l], coef[l], k[l]);
+                }
+            }
+        }
+    }
+    // 8. Innovation. Groves (14.102), zero lever arm.
+    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
+        std::array::from_fn(|l| {
+            if c < 3 {
+                input.r_ea_e[c][l] - nav.r[c][l]
+            } else {
+                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
+            }
+        })
+    });
+    // 9-10. Update. Groves (3.24), (3.25): x = K dz; P+ = (I - K H) P- = P- + K V
+    let mut x = Aligned([[0.0; L]; N_STATES]);
+    for (kc, dzc) in gain.iter().zip(&dz) {
+        for (xi, ki) in x.iter_mut().zip(kc) {
+            rows_not_lanes();
+            for l in 0..L {
+                xi[l] = fma(ki[l], dzc[l], xi[l]);
+            }
+        }
+    }
+    // DEVIATION from Groves (3.25): P+ is symmetric, so only its lower
+    // triangle is computed and mirrored (half the work; the reference's
+    // product differs from its own transpose by roundoff only).
+    for (j, col) in p.chunks_exact_mut(N_STATES).enumerate() {
+        for (kc, vc) in gain.iter().zip(v) {
+            let vj = vc[j];
+            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
+                rows_not_lanes();
+                for l in 0..L {
+                    pi[l] = fma(ki[l], vj[l], pi[l]);
+                }
+            }
+        }
+    }
+    mirror_lower(p);
+
     // Closed-loop correction. Groves (14.7)-(14.9); lanes whose update
     // failed keep their navigation state and bias estimates (their P is
     // left as computed: the run has failed).
     let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
-    correct_nav(nav, &c_b_e, &x[..], &ok);
-    for l in (0..L).filter(|&l| ok[l]) {
+    for l in 0..L {
+        if !ok[l] {
+            continue;
+        }
+        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
+        // I - [dpsi x]
+        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
         for i in 0..3 {
+            for j in 0..3 {
+                nav.c[3 * i + j][l] =
+                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
+            }
+            nav.v[i][l] -= x[VEL + i][l];
+            nav.r[i][l] -= x[POS + i][l];
             kf.b_a[i][l] += x[BA + i][l];
             kf.b_g[i][l] += x[BG + i][l];
         }
@@ -647,19 +550,6 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     } else {
         std::array::from_fn(|l| (0..N_STATES).all(|i| kf.p[i * (N_STATES + 1)][l] > 0.0))
     };
-    epoch_results(&finite, &p_finite, &spd, &p_pd)
-}
-
-/// Each lane's result of a filter epoch from its checks, the first that
-/// fails named: S or P not finite, S not positive definite, P not
-/// positive definite.
-#[inline(always)]
-pub(crate) fn epoch_results<const L: usize>(
-    finite: &[bool; L],
-    p_finite: &[bool; L],
-    spd: &[bool; L],
-    p_pd: &[bool; L],
-) -> [Result<(), KfError>; L] {
     std::array::from_fn(|l| {
         if !finite[l] || !p_finite[l] {
             Err(KfError::NonFinite)
