@@ -453,7 +453,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         // Long work is announced (issue 20 §5): measured, the MPU-9150's
         // third remedy with the three richer filters (README "Speed").
         eprintln!(
-            "imucheck: the third remedy (--filter {}) is a fresh Monte Carlo search per richer filter for each failing sensor: minutes each on a small machine",
+            "imucheck: the third remedy (--filter {}) is a fresh Monte Carlo search per richer filter for each failing sensor: about a minute each on a small machine",
             filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(",")
         );
     }
