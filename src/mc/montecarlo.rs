@@ -206,6 +206,12 @@ pub fn simulate_run(prep: &PreparedProfile, spec: &PointSpec, run: usize) -> Run
     r
 }
 
+/// A richer run's further quantities per epoch ([`RunRecord::aux_errors`]):
+/// first the six bias states (accelerometer x, y, z, gyro x, y, z) scored
+/// state by state, then the extra states in state order (method.md §1
+/// "What the motion makes observable": the per-state score beside).
+const AUX_BIASES: usize = 6;
+
 /// One richer-filter run's record in the making, with what scoring it
 /// needs: the drawn errors and the effective biases of its bias states.
 struct VariantRecorder {
@@ -229,8 +235,8 @@ impl VariantRecorder {
         let extra = crate::mc::variant::extra_errors(variant, &e.est, &self.imu);
         let x = |i: usize| if i < N_STATES { err[i] } else { extra[i - N_STATES] };
         // The biases state by state, then the extra states.
-        rec.aux_errors.extend_from_slice(&err[BA..BA + 6]);
-        rec.aux_sigmas.extend_from_slice(&sig[BA..BA + 6]);
+        rec.aux_errors.extend_from_slice(&err[BA..BA + AUX_BIASES]);
+        rec.aux_sigmas.extend_from_slice(&sig[BA..BA + AUX_BIASES]);
         rec.aux_errors.extend_from_slice(&extra[..N - N_STATES]);
         rec.aux_sigmas.extend((N_STATES..N).map(|i| e.p(i, i).sqrt()));
         // The combinations' errors and sigmas (a^T P a).
@@ -284,9 +290,9 @@ pub fn simulate_runs_variant<const N: usize, const L: usize>(
             rec: RunRecord {
                 errors: Vec::with_capacity(k),
                 sigmas: Vec::with_capacity(k),
-                aux_width: 6 + N - N_STATES,
-                aux_errors: Vec::with_capacity(k * (6 + N - N_STATES)),
-                aux_sigmas: Vec::with_capacity(k * (6 + N - N_STATES)),
+                aux_width: AUX_BIASES + N - N_STATES,
+                aux_errors: Vec::with_capacity(k * (AUX_BIASES + N - N_STATES)),
+                aux_sigmas: Vec::with_capacity(k * (AUX_BIASES + N - N_STATES)),
                 diverged: None,
             },
             imu,
@@ -583,7 +589,7 @@ pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointR
 /// the bias columns taken from the runs' further quantities (None where
 /// there are none: the basic filter).
 fn aux_per_state(t: &crate::mc::tally::TallyScore) -> Option<StateScore> {
-    if t.aux_rmse.first().is_none_or(|a| a.len() < 6) {
+    if t.aux_rmse.first().is_none_or(|a| a.len() < AUX_BIASES) {
         return None;
     }
     let swap = |v: &[[f64; N_STATES]], aux: &[Vec<f64>]| -> Vec<[f64; N_STATES]> {
@@ -591,7 +597,7 @@ fn aux_per_state(t: &crate::mc::tally::TallyScore) -> Option<StateScore> {
             .zip(aux)
             .map(|(row, a)| {
                 let mut r = *row;
-                r[BA..BA + 6].copy_from_slice(&a[..6]);
+                r[BA..BA + AUX_BIASES].copy_from_slice(&a[..AUX_BIASES]);
                 r
             })
             .collect()
@@ -604,7 +610,7 @@ fn aux_per_state(t: &crate::mc::tally::TallyScore) -> Option<StateScore> {
 /// the 95 % order statistic, as a basic state's).
 fn aux_extra(filter: FilterVariant, t: &crate::mc::tally::TallyScore) -> Vec<(String, f64)> {
     let names = filter.extra_state_names();
-    if t.aux_rmse.first().is_none_or(|a| a.len() != 6 + names.len()) {
+    if t.aux_rmse.first().is_none_or(|a| a.len() != AUX_BIASES + names.len()) {
         // No run completed: nothing to score.
         return names.into_iter().map(|n| (n, f64::INFINITY)).collect();
     }
@@ -616,7 +622,7 @@ fn aux_extra(filter: FilterVariant, t: &crate::mc::tally::TallyScore) -> Vec<(St
                 .aux_rmse
                 .iter()
                 .zip(&t.aux_sigma)
-                .map(|(r, s)| crate::mc::score::ratio(r[6 + i], s[6 + i]))
+                .map(|(r, s)| crate::mc::score::ratio(r[AUX_BIASES + i], s[AUX_BIASES + i]))
                 .collect();
             (name, crate::mc::score::order_statistic_95(&mut ratios))
         })
