@@ -9,10 +9,10 @@
 //! numbers do not depend on the group it ran in. The one-run driver of
 //! the Monte Carlo is this with one lane; [`super::kf_ext::lc_kf_epoch_ext`]
 //! (nalgebra, the equations as written) is the reference it is tested
-//! against (tests/it/kf_terms.rs).
+//! against (tests/it/ext_lanes.rs).
 //!
 //! P is N x N per lane, column-major (`p[j][i][l]` = lane l's P(i, j)),
-//! kept on the heap (42 x 42 x 16 lanes is 226 KB). The transition is
+//! kept on the heap (42 x 42 x 8 lanes is 113 KB). The transition is
 //! Phi = I + D with D non-zero in the attitude, velocity and position rows
 //! only (Groves (14.50), the higher-order columns of
 //! [`super::kf_terms::HigherOrderBlocks`]), so that
@@ -96,8 +96,8 @@ impl<const L: usize> EstimatesLanes<L> {
     }
 }
 
-/// A zeroed `[T; N]` made on the heap (a large P would not fit a thread's
-/// stack in every width).
+/// A `[T; N]` of `v` made on the heap, never on the stack (a large P need
+/// not fit a thread's stack).
 fn boxed<T: Copy, const N: usize>(v: T) -> Box<[T; N]> {
     match vec![v; N].into_boxed_slice().try_into() {
         Ok(b) => b,
