@@ -209,28 +209,34 @@ fn mc_runs_car_variant_lanes<const L: usize>(bencher: divan::Bencher, name: &str
     });
 }
 
-/// One filter epoch of eight runs in lockstep (per run: this / 8), against
-/// `kf_epoch` (one run).
-#[divan::bench]
-fn kf_epoch_8_lanes(bencher: divan::Bencher) {
-    use imucheck::sim::kf::{KfInput, KfLanes, lc_kf_epoch_lanes_dispatch};
-    use imucheck::sim::lanes::{NavLanes, Simd};
-    let cfg = demo3_kf_config();
+/// Eight runs' state in the middle of a car run and a filter epoch's input
+/// for them (a fix 1 m and 0.01 m/s off), shared by the epoch benches.
+fn epoch_8_lanes() -> (imucheck::sim::lanes::NavLanes<8>, imucheck::sim::kf::KfInput<8>) {
     let c = imucheck::sim::frames::c_e_n(0.88, -0.06).transpose();
     let state = imucheck::sim::nav::NavState {
         r_eb_e: Vector3::new(3_980_000.0, -250_000.0, 4_970_000.0),
         v_eb_e: Vector3::new(1.0, 20.0, -0.3),
         c_b_e: c,
     };
-    let nav = NavLanes::<8>::from_states(&[state; 8]);
-    let kf = KfLanes::new(&[cfg; 8]);
-    let input = KfInput {
+    let input = imucheck::sim::kf::KfInput {
         r_ea_e: std::array::from_fn(|i| [state.r_eb_e[i] + 1.0; 8]),
         v_ea_e: std::array::from_fn(|i| [state.v_eb_e[i] + 0.01; 8]),
         meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
         est_r_es_old: [imucheck::sim::earth::geocentric_radius(0.88); 8],
         check_positive_definite: false,
     };
+    (imucheck::sim::lanes::NavLanes::<8>::from_states(&[state; 8]), input)
+}
+
+/// One filter epoch of eight runs in lockstep (per run: this / 8), against
+/// `kf_epoch` (one run).
+#[divan::bench]
+fn kf_epoch_8_lanes(bencher: divan::Bencher) {
+    use imucheck::sim::kf::{KfLanes, lc_kf_epoch_lanes_dispatch};
+    use imucheck::sim::lanes::Simd;
+    let cfg = demo3_kf_config();
+    let (nav, input) = epoch_8_lanes();
+    let kf = KfLanes::new(&[cfg; 8]);
     // The copy the engine runs (the filter's; see Simd::filter).
     let simd = Simd::detect();
     bencher.bench_local(|| {
@@ -258,9 +264,8 @@ fn kf_epoch_ext_8_lanes(bencher: divan::Bencher, name: &str) {
 
 fn ext_epoch<const N: usize>(bencher: divan::Bencher, variant: imucheck::sim::kf_terms::FilterVariant) {
     use imucheck::sim::ext_lanes::{HigherOrderBlocksLanes, KfExtLanes, lc_kf_epoch_ext_lanes_dispatch};
-    use imucheck::sim::kf::KfInput;
     use imucheck::sim::kf_ext::HigherOrderConfig;
-    use imucheck::sim::lanes::{NavLanes, Simd};
+    use imucheck::sim::lanes::Simd;
     let cfg = demo3_kf_config();
     let ho = HigherOrderConfig {
         init_m_a_unc: 1e-3,
@@ -270,13 +275,8 @@ fn ext_epoch<const N: usize>(bencher: divan::Bencher, variant: imucheck::sim::kf
         m_g_psd: 1e-12,
         g_g_psd: 1e-16,
     };
-    let c = imucheck::sim::frames::c_e_n(0.88, -0.06).transpose();
-    let state = imucheck::sim::nav::NavState {
-        r_eb_e: Vector3::new(3_980_000.0, -250_000.0, 4_970_000.0),
-        v_eb_e: Vector3::new(1.0, 20.0, -0.3),
-        c_b_e: c,
-    };
-    let nav = NavLanes::<8>::from_states(&[state; 8]);
+    let (nav, input) = epoch_8_lanes();
+    let c = nav.get(0).c_b_e;
     let mut kf = KfExtLanes::<N, 8>::new(variant, &[cfg; 8], &[ho; 8]);
     let mut blocks = HigherOrderBlocksLanes::<8>::default();
     for r in 0..3 {
@@ -285,13 +285,6 @@ fn ext_epoch<const N: usize>(bencher: divan::Bencher, variant: imucheck::sim::kf
             (blocks.vel_m_a[r][k], blocks.att_m_g[r][k], blocks.att_g_g[r][k]) = (v, v, v);
         }
     }
-    let input = KfInput {
-        r_ea_e: std::array::from_fn(|i| [state.r_eb_e[i] + 1.0; 8]),
-        v_ea_e: std::array::from_fn(|i| [state.v_eb_e[i] + 0.01; 8]),
-        meas_f_ib_b: [[0.1; 8], [-0.2; 8], [-9.8; 8]],
-        est_r_es_old: [imucheck::sim::earth::geocentric_radius(0.88); 8],
-        check_positive_definite: false,
-    };
     let simd = Simd::detect();
     bencher.bench_local(|| {
         let mut n = nav;

@@ -294,30 +294,14 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     obs: &mut [O; L],
 ) -> [RunOutcome; L] {
     let e0 = &truth.epochs[0];
-    let mut outcome: [RunOutcome; L] = std::array::from_fn(|_| RunOutcome::Completed);
-    let mut alive = [true; L];
-    let mut fix = [GnssFix {
-        r_ea_e: Vector3::zeros(),
-        v_ea_e: Vector3::zeros(),
-        clock: [0.0; 2],
-    }; L];
-    let mut states = [NavState {
-        r_eb_e: Vector3::zeros(),
-        v_eb_e: Vector3::zeros(),
-        c_b_e: nalgebra::Matrix3::identity(),
-    }; L];
     let mut filter = KfLanes::new(kf);
-    for l in 0..L {
-        // t = 0: the first fix (Groves: from the Earth's centre).
-        match gnss[l].initial_fix(truth, &mut rngs[l]) {
-            Ok(f) => fix[l] = f,
-            Err(reason) => {
-                outcome[l] = RunOutcome::Diverged { t: e0.t, reason };
-                alive[l] = false;
-                continue;
-            }
-        }
-        states[l] = initial_nav(&fix[l], &init[l], e0);
+    let LaneStart {
+        mut fix,
+        states,
+        mut alive,
+        mut outcome,
+    } = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| &init[l]));
+    for l in (0..L).filter(|&l| alive[l]) {
         obs[l].initial(&states[l], e0, None);
         report_kf_epoch(&mut obs[l], 0, &states[l], &filter, l, &fix[l], e0);
     }
@@ -404,6 +388,53 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         }
     }
     outcome
+}
+
+/// The lanes of a lockstep group at t = 0 (see [`start_lanes`]).
+pub(crate) struct LaneStart<const L: usize> {
+    pub fix: [GnssFix; L],
+    pub states: [NavState; L],
+    pub alive: [bool; L],
+    pub outcome: [RunOutcome; L],
+}
+
+/// t = 0 of `L` loosely-coupled runs in lockstep: each lane's first GNSS
+/// fix (Groves: from the Earth's centre; a failed one ends its run, a
+/// result) and its INS solution from it ([`initial_nav`]). Shared by the
+/// basic and the richer filters' drivers.
+pub(crate) fn start_lanes<R: Rng, G: GnssSource, const L: usize>(
+    truth: &Truth,
+    gnss: &mut [G; L],
+    rngs: &mut [R; L],
+    init: &[&InitErrors; L],
+) -> LaneStart<L> {
+    let e0 = &truth.epochs[0];
+    let mut start = LaneStart {
+        fix: [GnssFix {
+            r_ea_e: Vector3::zeros(),
+            v_ea_e: Vector3::zeros(),
+            clock: [0.0; 2],
+        }; L],
+        states: [NavState {
+            r_eb_e: Vector3::zeros(),
+            v_eb_e: Vector3::zeros(),
+            c_b_e: nalgebra::Matrix3::identity(),
+        }; L],
+        alive: [true; L],
+        outcome: std::array::from_fn(|_| RunOutcome::Completed),
+    };
+    for l in 0..L {
+        match gnss[l].initial_fix(truth, &mut rngs[l]) {
+            Ok(f) => start.fix[l] = f,
+            Err(reason) => {
+                start.outcome[l] = RunOutcome::Diverged { t: e0.t, reason };
+                start.alive[l] = false;
+                continue;
+            }
+        }
+        start.states[l] = initial_nav(&start.fix[l], init[l], e0);
+    }
+    start
 }
 
 /// The per-lane state of a lockstep driver that a filter epoch's input

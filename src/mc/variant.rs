@@ -17,12 +17,13 @@ use rand::Rng;
 use crate::mc::gnss_source::GnssSource;
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
-use crate::mc::run::{InitErrors, LaneState, RunOutcome, filter_input, initial_nav, kf_error_reason, nav_blown_up};
+use crate::mc::run::{
+    InitErrors, LaneStart, LaneState, RunOutcome, filter_input, kf_error_reason, nav_blown_up, start_lanes,
+};
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::ext_lanes::{
     HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,
 };
-use crate::sim::gnss::GnssFix;
 use crate::sim::imu::ImuErrors;
 use crate::sim::kf::{ImuBias, KfConfig};
 use crate::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates};
@@ -110,18 +111,12 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
     let epoch_interval = cfg[0].epoch_interval;
     let kf: [KfConfig; L] = std::array::from_fn(|l| *cfg[l].kf);
     let ho: [HigherOrderConfig; L] = std::array::from_fn(|l| *cfg[l].ho);
-    let mut outcome: [RunOutcome; L] = std::array::from_fn(|_| RunOutcome::Completed);
-    let mut alive = [true; L];
-    let mut fix = [GnssFix {
-        r_ea_e: Vector3::zeros(),
-        v_ea_e: Vector3::zeros(),
-        clock: [0.0; 2],
-    }; L];
-    let mut states = [NavState {
-        r_eb_e: Vector3::zeros(),
-        v_eb_e: Vector3::zeros(),
-        c_b_e: Matrix3::identity(),
-    }; L];
+    let LaneStart {
+        mut fix,
+        states,
+        mut alive,
+        mut outcome,
+    } = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| cfg[l].init));
     let mut filter = KfExtLanes::<N, L>::new(variant, &kf, &ho);
     let mut epoch = |k: usize, lane: usize, nav: NavState, filter: &KfExtLanes<N, L>, truth: &TruthEpoch| {
         let e = VariantEpoch {
@@ -135,16 +130,7 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
         };
         on_epoch(&e)
     };
-    for l in 0..L {
-        match gnss[l].initial_fix(truth, &mut rngs[l]) {
-            Ok(f) => fix[l] = f,
-            Err(reason) => {
-                outcome[l] = RunOutcome::Diverged { t: e0.t, reason };
-                alive[l] = false;
-                continue;
-            }
-        }
-        states[l] = initial_nav(&fix[l], cfg[l].init, e0);
+    for l in (0..L).filter(|&l| alive[l]) {
         epoch(0, l, states[l], &filter, e0);
     }
     let mut nav = NavLanes::from_states(&states);
