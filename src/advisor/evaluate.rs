@@ -4,7 +4,9 @@
 use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
-use super::search::{Advice, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score};
+use super::search::{
+    Advice, ArraySearch, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score,
+};
 use crate::mc::point::ErrorSds;
 
 /// How much of the advice to work out.
@@ -42,6 +44,10 @@ pub struct TypicalOutcome {
     /// The interval (95 %, sensors) in which the smallest passing size
     /// lies at the report's seed ([`super::search::checked_array_needed_with_edge`]).
     pub array_edge: Option<(f64, f64)>,
+    /// Where no size is offered but one passes at the report's seed: that
+    /// size, and the last confirmation that failed on the way to the
+    /// largest ([`super::search::ArraySearch::Unconfirmed`]).
+    pub array_unconfirmed: Option<(u32, Option<super::remedy::Confirmation>)>,
     /// Where it fails at typical values: the combined pre-calibration plan
     /// that passes there (as [`SensorReport::plan`], with its worst score
     /// and confirmation), so a designer who cannot measure the figures
@@ -129,6 +135,10 @@ pub struct SensorReport {
     /// The interval (95 %, sensors) in which the smallest passing size
     /// lies at the report's seed ([`super::search::checked_array_needed_with_edge`]).
     pub array_edge: Option<(f64, f64)>,
+    /// Where no size is offered but one passes at the report's seed: that
+    /// size, and the last confirmation that failed on the way to the
+    /// largest ([`super::search::ArraySearch::Unconfirmed`]).
+    pub array_unconfirmed: Option<(u32, Option<super::remedy::Confirmation>)>,
     /// For a failing sensor no single calibratable parameter rescues: the
     /// combined pre-calibration plan (None when noise alone fails it, or
     /// when calibrating one parameter suffices).
@@ -233,28 +243,30 @@ pub fn evaluate_sizes(
         return reports;
     }
     each(&format!("{} (smallest passing array)", sheet.name));
-    // Searched the same way whatever sizes were asked (issue 18 §5): the
-    // asked sizes' verdicts are not used as its steps.
-    let split = |found: Option<(u32, super::remedy::Confirmation, Option<super::remedy::Edge>)>| {
-        found.map_or((None, None), |(n, c, e)| (Some((n, c)), e.map(|e| e.scaled(1.0))))
-    };
-    let (needed, needed_edge) = split(checked_array_needed_with_edge(
-        judge,
-        &judge.profiles(),
-        &sheet.sds,
-        &[],
-    ));
+    // Searched the same way whatever sizes were asked: the asked sizes'
+    // verdicts are not used as its steps.
+    let needed = checked_array_needed_with_edge(judge, &judge.profiles(), &sheet.sds, &[]);
     // And with the missing figures at their typical values, when known.
-    let (typical_needed, typical_edge) = sheet
+    let typical_needed = sheet
         .typical_sds()
-        .map(|typical| split(checked_array_needed_with_edge(judge, &judge.profiles(), &typical, &[])))
-        .map_or((None, None), |(n, e)| (Some(n), e));
+        .map(|typical| checked_array_needed_with_edge(judge, &judge.profiles(), &typical, &[]));
+    type Found = (
+        Option<u32>,
+        Option<super::remedy::Confirmation>,
+        Option<(f64, f64)>,
+        Option<(u32, Option<super::remedy::Confirmation>)>,
+    );
+    let split = |found: &ArraySearch| -> Found {
+        match found {
+            ArraySearch::Held(n, c, e) => (Some(*n), Some(c.clone()), e.map(|e| e.scaled(1.0)), None),
+            ArraySearch::Unconfirmed(n, last) => (None, None, None, Some((*n, last.clone()))),
+            ArraySearch::NonePasses => (None, None, None, None),
+        }
+    };
     for r in &mut reports {
-        (r.array_needed, r.array_confirmation) = needed.clone().unzip();
-        r.array_edge = needed_edge;
-        if let Some(t) = &mut r.typical {
-            (t.array_needed, t.array_confirmation) = typical_needed.clone().flatten().unzip();
-            t.array_edge = typical_edge;
+        (r.array_needed, r.array_confirmation, r.array_edge, r.array_unconfirmed) = split(&needed);
+        if let (Some(t), Some(found)) = (&mut r.typical, &typical_needed) {
+            (t.array_needed, t.array_confirmation, t.array_edge, t.array_unconfirmed) = split(found);
         }
     }
     reports
@@ -356,6 +368,7 @@ fn typical_outcome(
         array_needed: None,
         array_confirmation: None,
         array_edge: None,
+        array_unconfirmed: None,
         plan: None,
         plan_score: None,
         plan_interval: None,
@@ -392,6 +405,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             array_needed: None,
             array_confirmation: None,
             array_edge: None,
+            array_unconfirmed: None,
             plan: None,
             plan_score: None,
             plan_interval: None,
@@ -457,6 +471,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
         array_needed: None,
         array_confirmation: None,
         array_edge: None,
+        array_unconfirmed: None,
         plan,
         plan_score,
         plan_interval,

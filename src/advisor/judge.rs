@@ -270,7 +270,7 @@ pub trait Judge: Sync {
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything
 /// else a verdict depends on (runs, seed, tuning), so a judge copied with
 /// another seed cannot answer from the first one's memory.
-type PointKey = (String, [u64; 32]);
+type PointKey = (String, [u64; 33]);
 
 fn point_key(
     profile: &str,
@@ -294,13 +294,14 @@ fn point_key(
         tuning.tune_gyro_bias.map_or(-1.0, |v| v.z),
         tuning.sigma_floor[0],
         tuning.sigma_floor[1],
+        f64::from(u8::from(tuning.extra_walk)),
         schedule.runs as f64,
         f64::from(u8::from(schedule.early)),
         schedule.max_runs as f64,
         f64::from_bits(seed),
         filter.n_states() as f64,
     ];
-    let mut v = [0u64; 32];
+    let mut v = [0u64; 33];
     for (k, x) in f.iter().chain(&tail).enumerate() {
         v[k] = x.to_bits();
     }
@@ -445,7 +446,23 @@ impl Judge for MonteCarloJudge {
     /// starts from the same runs; else grown ([`run_scheduled`]).
     fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         if self.max_runs <= self.runs {
-            return self.judge(profile, sds);
+            // `--fixed-runs` (no early stop, no growth): the study's
+            // criterion alone, score <= 2.
+            if !self.early {
+                return self.judge(profile, sds);
+            }
+            // No growth allowed: the runs asked are the most allowed, so a
+            // verdict whose interval holds 2 there is UNDECIDED, as at any
+            // other --max-runs (interface.md "Exit status" 5).
+            let j = self.judge(profile, sds);
+            let holds_two =
+                j.diverged_runs == 0 && j.interval.is_some_and(|i| crate::mc::score::interval_side(i).is_none());
+            return Judgement {
+                pass: j.pass && !holds_two,
+                undecided: holds_two,
+                settled: true,
+                ..j
+            };
         }
         // A search step's answer already known and sure (stopped early,
         // or its interval clear of 2) is what growing would give: growing

@@ -38,6 +38,11 @@ impl Tighten {
         self.0.set(self.0.get() + 1);
         k / RESOLUTION.powi((self.0.get() - 3).max(1))
     }
+
+    /// Whether the next step is the last [`hold`] takes.
+    pub fn last_step_next(&self) -> bool {
+        self.0.get() + 1 >= MAX_TIGHTEN as i32
+    }
 }
 
 /// Passes on every profile by the judge's verdicts, the answers a report
@@ -179,9 +184,12 @@ pub fn edge_on_verdicts(
 /// `x_fail`), ln(score) is taken as linear in ln(x) between the two; the
 /// edge is where that line crosses ln 2, and its interval where the line
 /// moved by the score's own interval (each end's ln half-width, averaged
-/// over the two points) crosses it. None where a run diverged at either
-/// point, the scores do not rise towards `x_fail`, or either has no
-/// interval.
+/// over the two points) crosses it, cut to the two points themselves: the
+/// edge lies between the passing and the failing point measured, and an
+/// interval reaching past either would reach a value whose verdict is
+/// known. None where a run diverged at either point, the scores do not
+/// rise towards `x_fail`, or either has no interval ([`edge_interval_why`]
+/// says which).
 pub fn edge_interval(
     judge: &dyn Judge,
     profiles: &[String],
@@ -189,25 +197,44 @@ pub fn edge_interval(
     x_fail: f64,
     at: &dyn Fn(f64) -> ErrorSds,
 ) -> Option<Edge> {
+    edge_interval_why(judge, profiles, x_pass, x_fail, at).ok()
+}
+
+/// [`edge_interval`], or why there is none, in words for the reports.
+pub fn edge_interval_why(
+    judge: &dyn Judge,
+    profiles: &[String],
+    x_pass: f64,
+    x_fail: f64,
+    at: &dyn Fn(f64) -> ErrorSds,
+) -> Result<Edge, &'static str> {
     if !(x_pass > 0.0 && x_fail > 0.0) || x_pass == x_fail {
-        return None;
+        return Err("no rung beside it to bracket the edge");
     }
     let (pass_sds, fail_sds) = (at(x_pass), at(x_fail));
     if !verdicts_pass(judge, profiles, &pass_sds) {
-        return None;
+        return Err(
+            "the value found fails the verdict at --runs runs (it passes only grown to more): the edge lies at it",
+        );
     }
     let (jp, jf) = profiles
         .iter()
         .map(|p| (judge.judge(p, &pass_sds), judge.judge(p, &fail_sds)))
         .filter(|(_, f)| !f.pass)
-        .max_by(|a, b| a.1.score.total_cmp(&b.1.score))?;
-    if jp.diverged_runs > 0 || jf.diverged_runs > 0 {
-        return None;
+        .max_by(|a, b| a.1.score.total_cmp(&b.1.score))
+        .ok_or("the next rung passes too")?;
+    if jf.diverged_runs > 0 {
+        return Err("the next rung ends in diverged runs: the edge lies between the two, its interval unknown");
+    }
+    if jp.diverged_runs > 0 {
+        return Err("runs diverged at its own rung: the edge's interval unknown");
     }
     let (lp, lf) = (jp.score.ln(), jf.score.ln());
-    let (ip, if_) = (jp.interval?, jf.interval?);
+    let (Some(ip), Some(if_)) = (jp.interval, jf.interval) else {
+        return Err("no score interval at its rungs");
+    };
     if !lp.is_finite() || !lf.is_finite() || lf <= lp {
-        return None;
+        return Err("the score does not rise towards the failing rung");
     }
     // ln half-widths of the score's interval, above and below.
     let w_hi = 0.5 * ((ip.1 / jp.score).ln() + (if_.1 / jf.score).ln());
@@ -216,12 +243,19 @@ pub fn edge_interval(
     let crossing = |target: f64| (up + (target - lp) * (uf - up) / (lf - lp)).exp();
     let ln2 = crate::mc::score::THRESHOLD.ln();
     let (a, b) = (crossing(ln2 - w_hi), crossing(ln2 + w_lo));
+    // Cut to the bracket measured: between the passing and failing point.
+    let (lo_x, hi_x) = (x_pass.min(x_fail), x_pass.max(x_fail));
+    let clamp = |x: f64| x.clamp(lo_x, hi_x);
     let edge = Edge {
-        lo: a.min(b),
-        at: crossing(ln2),
-        hi: a.max(b),
+        lo: clamp(a.min(b)),
+        at: clamp(crossing(ln2)),
+        hi: clamp(a.max(b)),
     };
-    (edge.lo.is_finite() && edge.hi.is_finite()).then_some(edge)
+    if edge.lo.is_finite() && edge.hi.is_finite() {
+        Ok(edge)
+    } else {
+        Err("no score interval at its rungs")
+    }
 }
 
 /// Where a pass/fail edge lies along a line of points: its estimate `at`

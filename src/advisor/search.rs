@@ -88,7 +88,33 @@ pub fn checked_array_needed(
     sds: &ErrorSds,
     known: &[(u32, bool)],
 ) -> Option<(u32, super::remedy::Confirmation)> {
-    checked_array_needed_with_edge(judge, profiles, sds, known).map(|(n, c, _)| (n, c))
+    checked_array_needed_with_edge(judge, profiles, sds, known).held()
+}
+
+/// What the array search found: a size that holds at the confirmation
+/// seeds, or one the verdicts pass at the report's seed that no size up
+/// to [`MAX_ARRAY`] held at them (not offered, but not "none passes"
+/// either), or no size the verdicts pass.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ArraySearch {
+    /// The size, how it was confirmed, and the interval (95 %, sensors)
+    /// in which the pass/fail edge of the report's seed lies.
+    Held(u32, super::remedy::Confirmation, Option<super::remedy::Edge>),
+    /// The least size the verdicts pass at the report's seed, and the
+    /// last confirmation that failed on the way up to [`MAX_ARRAY`].
+    Unconfirmed(u32, Option<super::remedy::Confirmation>),
+    /// No size up to [`MAX_ARRAY`] passes the verdicts.
+    NonePasses,
+}
+
+impl ArraySearch {
+    /// The size offered and its confirmation (held only).
+    pub fn held(&self) -> Option<(u32, super::remedy::Confirmation)> {
+        match self {
+            ArraySearch::Held(n, c, _) => Some((*n, c.clone())),
+            _ => None,
+        }
+    }
 }
 
 /// [`checked_array_needed`], with the interval (95 %, sensors) in which the
@@ -101,35 +127,48 @@ pub fn checked_array_needed_with_edge(
     profiles: &[String],
     sds: &ErrorSds,
     known: &[(u32, bool)],
-) -> Option<(u32, super::remedy::Confirmation, Option<super::remedy::Edge>)> {
+) -> ArraySearch {
     // On best guesses first; where they find no size, or one the verdicts
     // fail, on the verdicts themselves (the table's best guess can fail
-    // every size where the Monte Carlo passes: issue 18, the ICM-20948 at
-    // typical values).
-    let n = checked(
+    // every size where the Monte Carlo passes: the ICM-20948 at typical
+    // values).
+    let Some(n) = checked(
         judge,
         profiles,
         &|j, _| array_needed(j, profiles, sds, known),
         &|n| sds.array(*n),
         true,
-    )?;
+    ) else {
+        return ArraySearch::NonePasses;
+    };
+    // Grown until it holds, by the steps of a tightening (10 %, growing
+    // after the fourth: a factor of about 100 in MAX_TIGHTEN steps), the
+    // largest size tried last: a size is "none" only where the largest
+    // fails too.
+    let tighten = Tighten::default();
     let grow = |k: f64| {
-        let next = (k * RESOLUTION).ceil().max(k + 1.0);
-        (next <= f64::from(MAX_ARRAY)).then_some(next)
+        let max = f64::from(MAX_ARRAY);
+        let last = tighten.last_step_next();
+        (k < max).then(|| {
+            let next = (k * k / tighten.next(k)).ceil().max(k + 1.0).min(max);
+            if last { max } else { next }
+        })
     };
     // The least size the verdicts pass near the search's (10 % steps down).
     let at = |k: f64| sds.array(k.round().max(1.0) as u32);
-    let n = edge_on_verdicts(judge, profiles, f64::from(n), &at, 1.0, false)?
-        .round()
-        .max(1.0);
+    let Some(n) = edge_on_verdicts(judge, profiles, f64::from(n), &at, 1.0, false) else {
+        return ArraySearch::NonePasses;
+    };
+    let n = n.round().max(1.0);
     // The rung below, as a distinct size.
     let below = (n / RESOLUTION).round().min(n - 1.0);
     let edge = (below >= 1.0)
         .then(|| super::remedy::edge_interval(judge, profiles, n, below, &at))
         .flatten();
-    hold(judge, profiles, n, &at, &grow)
-        .ok()
-        .map(|(k, c)| (k.round() as u32, c, edge))
+    match hold(judge, profiles, n, &at, &grow) {
+        Ok((k, c)) => ArraySearch::Held(k.round() as u32, c, edge),
+        Err(last) => ArraySearch::Unconfirmed(n as u32, last),
+    }
 }
 
 /// Why a margin search stopped short: the multiplier it reached is a
@@ -311,6 +350,13 @@ pub struct Advice {
     /// tightened where it did not hold). None: no edge found (no limit, a
     /// margin at its ceiling, a diverged run beside the edge).
     pub edge: Option<(f64, f64)>,
+    /// Why a limit or margin found carries no edge (a diverged run at the
+    /// next rung, ...): said in the report.
+    pub edge_note: Option<&'static str>,
+    /// `--mode table` only: the table is unsure at the limit or the rung
+    /// past it, so the limit is not offered as advice (`--mode auto`
+    /// settles it by a Monte Carlo).
+    pub unsure: bool,
 }
 
 /// Which of a higher-order parameter's two errors binds at its limit
@@ -367,11 +413,26 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 let top = if passes_now { ceiling } else { 1.0 };
                 edge_on_verdicts(judge, profiles, k, &|k| p.scaled(sds, k), top, true)
             });
-            // Where the edge lies: between the rung found and the next.
-            let edge = found
-                .filter(|&k| !(passes_now && k >= ceiling))
-                .and_then(|k| super::remedy::edge_interval(judge, profiles, k, k * RESOLUTION, &|k| p.scaled(sds, k)))
-                .map(|e| e.scaled(current));
+            // A passing sensor's margin is at least the sensor itself: its
+            // verdict, grown where it straddled 2, passes; a search step's
+            // (not grown) may not, and then the margin is none (1x).
+            let found = found.map(|k| if passes_now { k.max(1.0) } else { k });
+            // Where the edge lies: between the rung found and the next,
+            // the next no further than the value measured beyond it (the
+            // sensor as it is for a limit, the ceiling for a margin).
+            let top = if passes_now { ceiling } else { 1.0 };
+            let edge_found = found.filter(|&k| !(passes_now && k >= ceiling)).map(|k| {
+                super::remedy::edge_interval_why(judge, profiles, k, (k * RESOLUTION).min(top), &|k| p.scaled(sds, k))
+            });
+            let edge = edge_found.and_then(Result::ok).map(|e| e.scaled(current));
+            // A margin whose verdicts pass up to the ceiling has its edge
+            // beyond it (the margin offered may be tightened below it).
+            let beyond = found.filter(|&k| passes_now && k >= ceiling).map(|_| match cap {
+                Cap::PhysicalLimit => "the verdicts pass up to the physical limit: the edge lies beyond it",
+                Cap::TableEdge => "the table passes up to its edge: the edge lies beyond it",
+                Cap::SearchLimit => "the verdicts pass up to the search limit (1000x): the edge lies beyond it",
+            });
+            let edge_note = edge_found.and_then(Result::err).or(beyond);
             let tighten = Tighten::default();
             let held = found.and_then(|k| {
                 hold(judge, profiles, k, &|k| p.scaled(sds, k), &|k| {
@@ -385,7 +446,19 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 .ok()
             });
             let k = held.as_ref().map(|(k, _)| *k);
+            let (edge, edge_note) = if k.is_some() { (edge, edge_note) } else { (None, None) };
             let capped = (passes_now && k == Some(ceiling)).then_some(cap);
+            // With the table alone (`--mode table`): a limit at which, or
+            // one rung past which, the table is unsure is no advice to
+            // give as found (a Monte Carlo may find none there).
+            let unsure = judge.fresh().is_none()
+                && k.is_some_and(|k| {
+                    let rungs: &[f64] = if capped.is_some() { &[k] } else { &[k, k * RESOLUTION] };
+                    rungs.iter().any(|&x| {
+                        let at = p.scaled(sds, x);
+                        profiles.iter().any(|pr| judge.judge(pr, &at).table_marginal)
+                    })
+                });
             let binding_profile = k.filter(|_| capped.is_none()).and_then(|k| {
                 let past = p.scaled(sds, k * RESOLUTION);
                 profiles
@@ -403,6 +476,8 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 binding_profile,
                 confirmation: held.map(|(_, c)| c),
                 edge,
+                edge_note,
+                unsure,
                 binding: match k {
                     Some(k) if !passes_now => binding_component(judge, profiles, sds, p, k),
                     _ => None,

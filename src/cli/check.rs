@@ -449,14 +449,6 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             rayon::current_num_threads()
         );
     }
-    if !richer.is_empty() && scope == Scope::Full {
-        // Long work is announced (issue 20 §5): measured, the MPU-9150's
-        // third remedy with the three richer filters (README "Speed").
-        eprintln!(
-            "imucheck: the third remedy (--filter {}) is a fresh Monte Carlo search per richer filter for each failing sensor: about a minute each on a small machine",
-            filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(",")
-        );
-    }
     let bar = indicatif::ProgressBar::new(estimate.max(1));
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({prefix}, {per_sec}), {elapsed}, about {eta} left",
@@ -501,8 +493,21 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // richer one asked for (issue 24 §3).
     let richer_judges: Vec<&dyn crate::advisor::Judge> =
         richer.iter().map(|j| j as &dyn crate::advisor::Judge).collect();
+    // Every sensor its own tuning fails gets them, a retuning rescuing it
+    // or not: the report says beside them when one does.
+    let needing = reports.iter().filter(|r| !r.pass()).count();
+    if !richer_judges.is_empty() && needing > 0 && scope == Scope::Full {
+        // Long work is announced when it starts, for the work it is:
+        // measured, the MPU-9150's third remedy with the three richer
+        // filters (README "Speed").
+        eprintln!(
+            "imucheck: the third remedy (--filter {}) for {needing} sensor{} its own tuning fails: a fresh Monte Carlo search per richer filter, about a minute each on a small machine",
+            filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(","),
+            if needing == 1 { "" } else { "s" }
+        );
+    }
     if !richer_judges.is_empty() {
-        for r in reports.iter_mut().filter(|r| !r.headline_pass()) {
+        for r in reports.iter_mut().filter(|r| !r.pass()) {
             r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &|stage| {
                 bar.set_message(stage.to_string())
             });
@@ -527,21 +532,30 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         tables: table_names,
     };
     crate::out!("{}", render(args.format, &reports, &info)?);
-    // interface.md "Exit status": 3 where every sensor passes but some
-    // pass rests on an answer the table is unsure of (`--mode table`).
-    let unsure = reports
-        .iter()
-        .any(|r| r.results.iter().any(|(_, j)| j.pass && j.table_marginal));
+    Ok(exit_status(&reports))
+}
+
+/// The exit status of a check's reports (interface.md "Exit status").
+pub fn exit_status(reports: &[SensorReport]) -> i32 {
+    // A fail for sure: the headline fails, not undecided, and some failing
+    // profile's answer is not one the table is unsure of (`--mode table`:
+    // a marginal fail exits as a marginal pass does, 3).
+    let sure_fail = |r: &SensorReport| {
+        !r.headline_pass() && !r.undecided() && r.results.iter().any(|(_, j)| !j.pass && !j.table_marginal)
+    };
+    // 3 where no sensor fails for sure but some answer rests on one the
+    // table is unsure of.
+    let unsure = reports.iter().any(|r| r.results.iter().any(|(_, j)| j.table_marginal));
     // 4 where every sensor passes at the figures as given (those left out
     // at their favourable values) but some fails with them at its grade's
     // typical values: not a pass to build on until those figures are known.
     let fails_at_typical = reports
         .iter()
-        .any(|r| r.typical.as_ref().is_some_and(|t| !t.headline_pass()));
+        .any(|r| r.headline_pass() && r.typical.as_ref().is_some_and(|t| !t.headline_pass()));
     // 5 where no sensor fails for sure but some verdict stayed undecided
     // at --max-runs (its score's interval still holds 2).
     let undecided = reports.iter().any(SensorReport::undecided);
-    Ok(if reports.iter().any(|r| !r.headline_pass() && !r.undecided()) {
+    if reports.iter().any(sure_fail) {
         1
     } else if fails_at_typical {
         4
@@ -551,7 +565,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         3
     } else {
         0
-    })
+    }
 }
 
 /// The progress bar's callback after each Monte Carlo point (its runs):

@@ -521,6 +521,12 @@ pub struct PointResult {
     /// sigma) but reported beside the verdict, not in it (empty for the
     /// basic filter).
     pub extra: Vec<(String, f64)>,
+    /// Each extra state's final RMSE (the last filter epoch, completed
+    /// runs) over the SD its truth was drawn with: how far the filter
+    /// learnt it (1: no better than not estimating it; None where that SD
+    /// is 0). The sigma-relative score above reads the same for a state
+    /// that converged and one that did not.
+    pub extra_final: Vec<Option<f64>>,
 }
 
 /// Run and score one point.
@@ -552,6 +558,7 @@ pub fn extend(prep: &PreparedProfile, spec: &PointSpec, tally: &mut Tally, to: u
 pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointResult {
     let t = tally.score();
     let (per_state, extra) = (aux_per_state(&t), aux_extra(spec.filter, &t));
+    let extra_final = extra_final(spec, &t);
     let times = prep
         .geometry
         .epoch_indices()
@@ -581,8 +588,34 @@ pub fn result(prep: &PreparedProfile, spec: &PointSpec, tally: &Tally) -> PointR
             .psds(&crate::mc::variant::unestimated(&spec.sds, spec.filter)),
         filter: spec.filter,
         per_state,
+        extra_final,
         extra,
     }
+}
+
+/// [`PointResult::extra_final`]: the last epoch's RMSE of each extra
+/// state over its truth's SD (a diagonal element of M the scale factor's,
+/// an off-diagonal one the cross-axis', G_g's the g-sensitivity's).
+fn extra_final(spec: &PointSpec, t: &crate::mc::tally::TallyScore) -> Vec<Option<f64>> {
+    let v = spec.filter;
+    let m = v.m_elements();
+    let (a, g) = (&spec.sds.accel_ho, &spec.sds.gyro_ho);
+    let m_sd = |(i, j): (usize, usize), sf: f64, cross: f64| if i == j { sf } else { cross };
+    let truth: Vec<f64> = m
+        .iter()
+        .map(|&e| m_sd(e, a.scale_factor, a.cross_axis))
+        .chain(m.iter().map(|&e| m_sd(e, g.scale_factor, g.cross_axis)))
+        .chain((0..if v.estimates_g_dependence() { 9 } else { 0 }).map(|_| g.g_sensitivity))
+        .collect();
+    let last = t.aux_rmse.last();
+    truth
+        .iter()
+        .enumerate()
+        .map(|(i, &sd)| {
+            let rmse = last.and_then(|r| r.get(AUX_BIASES + i)).copied()?;
+            (sd > 0.0 && rmse.is_finite()).then(|| rmse / sd)
+        })
+        .collect()
 }
 
 /// The worst state with the biases scored state by state: the 15 with

@@ -302,6 +302,10 @@ pub struct BiasPsdTuning {
     /// (m/s^2) and gyro (rad/s): [`ACCEL_BIAS_SIGMA_FLOOR`] and
     /// [`GYRO_BIAS_SIGMA_FLOOR`] unless a study of the rule changes them.
     pub sigma_floor: [f64; 2],
+    /// A richer filter's extra states (M_a, M_g, G_g) get a random walk
+    /// of SD^2 / T_b (method.md §1 "Richer filters"); false leaves them
+    /// constant, to see what the walk hides (a study, never a verdict's).
+    pub extra_walk: bool,
 }
 
 impl Default for BiasPsdTuning {
@@ -314,6 +318,7 @@ impl Default for BiasPsdTuning {
             tune_accel_bias: None,
             tune_gyro_bias: None,
             sigma_floor: [ACCEL_BIAS_SIGMA_FLOOR, GYRO_BIAS_SIGMA_FLOOR],
+            extra_walk: true,
         }
     }
 }

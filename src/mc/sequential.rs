@@ -95,13 +95,17 @@ pub struct Scheduled {
 
 /// The side of 2 a look decides early, if it does: a diverged run decides
 /// a fail; else a score more than [`EARLY_Z`] relative standard errors from 2
-/// (in ln) decides its side.
+/// (in ln) whose reported 95 % interval lies on the same side decides its
+/// side (a verdict never reads decided beside an interval that holds 2:
+/// a few wild runs can put a score far from 2 in ln with an interval
+/// reaching below it).
 pub fn early_side(r: &PointResult) -> Option<bool> {
     if r.diverged_runs > 0 {
         return Some(false);
     }
     let se = r.score_se.filter(|s| s.is_finite() && *s > 0.0)?;
-    ((r.score / THRESHOLD).ln().abs() > EARLY_Z * se / r.score).then_some(r.score <= THRESHOLD)
+    let side = ((r.score / THRESHOLD).ln().abs() > EARLY_Z * se / r.score).then_some(r.score <= THRESHOLD)?;
+    (interval_side(score_interval(r.score, r.score_se)?) == Some(side)).then_some(side)
 }
 
 /// The side of 2 a full-count verdict is sure of: a diverged run decides a

@@ -253,16 +253,17 @@ pub fn variant_tuning(
     } else {
         0.0
     };
-    let t_b = tuning.time;
+    // No walk: the extra states constant (a study of what the walk hides).
+    let walk = if tuning.extra_walk { 1.0 / tuning.time } else { 0.0 };
     (
         kf,
         HigherOrderConfig {
             init_m_a_unc: 2.0 * m_a,
             init_m_g_unc: 2.0 * m_g,
             init_g_g_unc: 2.0 * g_g,
-            m_a_psd: m_a * m_a / t_b,
-            m_g_psd: m_g * m_g / t_b,
-            g_g_psd: g_g * g_g / t_b,
+            m_a_psd: m_a * m_a * walk,
+            m_g_psd: m_g * m_g * walk,
+            g_g_psd: g_g * g_g * walk,
         },
     )
 }

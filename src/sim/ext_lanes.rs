@@ -194,7 +194,7 @@ impl<const N: usize, const L: usize> KfExtLanes<N, L> {
 simd_copies! {
     /// One IMU epoch of `L` runs of `variant`'s filter: the IMU outputs
     /// ([`ImuLanes::sample`]) less the estimated biases and corrected for
-    /// the estimated M_a, M_g, G_g (first order, Groves (4.16), (4.17)
+    /// the estimated M_a, M_g, G_g (second order, Groves (4.16), (4.17)
     /// inverted, as [`HigherOrderEstimates::correct`]) into `f`, `w`; the
     /// navigation equations with them ([`nav_equations_lanes`]); and the
     /// step added to `blocks` at the step's mean attitude (the columns the
@@ -224,12 +224,23 @@ simd_copies! {
             let row = |m: &[[f64; L]; 9], i: usize, v: &[f64; 3]| {
                 fma(m[3 * i][l], v[0], fma(m[3 * i + 1][l], v[1], m[3 * i + 2][l] * v[2]))
             };
+            // Second order, as [`HigherOrderEstimates::correct`].
+            let (mut f1, mut v, mut w1) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             for i in 0..3 {
-                fc[i] = fb[i] - row(&est.m_a, i, &fb);
+                f1[i] = fb[i] - row(&est.m_a, i, &fb);
+            }
+            for i in 0..3 {
+                fc[i] = fb[i] - row(&est.m_a, i, &f1);
+            }
+            for i in 0..3 {
+                v[i] = wb[i] - row(&est.g_g, i, &fc);
+            }
+            for i in 0..3 {
+                w1[i] = v[i] - row(&est.m_g, i, &v);
             }
             for i in 0..3 {
                 f[i][l] = fc[i];
-                w[i][l] = wb[i] - row(&est.m_g, i, &wb) - row(&est.g_g, i, &fc);
+                w[i][l] = v[i] - row(&est.m_g, i, &w1);
             }
         }
         let old_c = nav.c;

@@ -57,12 +57,19 @@ impl Default for HigherOrderEstimates {
 }
 
 impl HigherOrderEstimates {
-    /// The IMU outputs corrected for the estimates (first order, Groves
-    /// (4.16), (4.17) inverted): f = f~ - M_a f~, omega = omega~ - M_g
-    /// omega~ - G_g f, the biases already removed.
+    /// The IMU outputs corrected for the estimates, Groves (4.16), (4.17)
+    /// inverted to second order, the biases already removed:
+    /// f = (I + M_a)^-1 f~ ~ f~ - M_a (f~ - M_a f~), and with
+    /// v = omega~ - G_g f, omega = v - M_g (v - M_g v). What is left is of
+    /// order M^3 f (3e-5 m/s^2 at 1.5 % and 1 g), where the first order
+    /// left M^2 f (2-4e-3 m/s^2, 0.2-0.4 mg), which only the extra states'
+    /// random walk absorbed (method.md §1 "Richer filters").
     pub fn correct(&self, f: &Vector3<f64>, omega: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let f_c = f - self.m_a * f;
-        (f_c, omega - self.m_g * omega - self.g_g * f_c)
+        let f_1 = f - self.m_a * f;
+        let f_c = f - self.m_a * f_1;
+        let v = omega - self.g_g * f_c;
+        let w_1 = v - self.m_g * v;
+        (f_c, v - self.m_g * w_1)
     }
 }
 

@@ -385,14 +385,6 @@ mod round_two {
                 "bias_over_temperature",
                 Some("the bias over temperature (5 deg/h) stands for it"),
             ),
-            (
-                "in_run_bias_stability",
-                Some("only the in-run bias stability (5 deg/h) is given"),
-            ),
-            (
-                "bias_instability",
-                Some("only the in-run bias stability (5 deg/h) is given"),
-            ),
         ] {
             let d = parse(&gyro(&format!("  {key}: 5 deg/h\n"))).unwrap_or_else(|e| panic!("{key}: {e}"));
             assert!(rel(d.sds.gyro_bias.x, 5.0 * DPH), "{key}");
@@ -401,12 +393,27 @@ mod round_two {
                 Some(n) => assert!(notes(&d).contains(n), "{key}: {:?}", d.notes),
             }
         }
-        for key in [
-            "turn_on_bias",
-            "zero_g_offset",
-            "bias_over_temperature",
-            "in_run_bias_stability",
-        ] {
+        // The in-run stability alone stands for it only for a
+        // factory-calibrated module; for any other it is refused with the
+        // remedy, never a silent favourable pass (docs/method.md §4).
+        for key in ["in_run_bias_stability", "bias_instability"] {
+            let d = parse(&format!("calibrated: true\n{}", gyro(&format!("  {key}: 5 deg/h\n"))))
+                .unwrap_or_else(|e| panic!("{key}: {e}"));
+            assert!(rel(d.sds.gyro_bias.x, 5.0 * DPH), "{key}");
+            assert!(
+                notes(&d).contains("only the in-run bias stability (5 deg/h) is given"),
+                "{key}"
+            );
+            let m = refusal(&gyro(&format!("  {key}: 5 deg/h\n")));
+            assert!(
+                m[0].starts_with(&format!("x.yaml:7: field `gyroscope.{key}`"))
+                    && m[0].contains("understates the turn-on bias")
+                    && m[0].contains("zero_rate_offset")
+                    && m[0].contains("calibrated: true"),
+                "{key}: {m:?}"
+            );
+        }
+        for key in ["turn_on_bias", "zero_g_offset", "bias_over_temperature"] {
             let d = parse(&sheet(
                 &format!("  {key}: 2 mg\n  noise: 100 ug/rtHz\n"),
                 "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
@@ -442,7 +449,7 @@ mod round_two {
             "{m:?}"
         );
         let m = refusal(&gyro("  bias_instability: 5 deg/h\n  in_run_bias_stability: 6 deg/h\n"));
-        assert!(m[0].contains("both the in-run bias stability"), "{m:?}");
+        assert!(m.iter().any(|x| x.contains("both the in-run bias stability")), "{m:?}");
         let m = refusal(&gyro(""));
         assert!(
             m[0].contains("`gyroscope.bias` is missing") && m[0].contains("in_run_bias_stability"),
@@ -462,14 +469,11 @@ mod round_two {
             "  in_run_bias_stability: 15 ug\n  noise: 60 ug/rtHz\n",
             "  in_run_bias_stability: 8 deg/h\n  noise: 0.01 deg/s/rtHz\n",
         );
-        // Inferred from 8 deg/h: tactical, and the report says why that is shaky.
-        let d = parse(&base).unwrap();
-        assert_eq!((d.grade, d.grade_given), (Grade::Tactical, false));
-        assert!(
-            notes(&d).contains("inferred from the gyro's in-run bias stability"),
-            "{:?}",
-            d.notes
-        );
+        // Not inferred tactical from 8 deg/h of in-run stability (a
+        // favourable pass in silence): refused, both sections, with the remedy.
+        let m = refusal(&base);
+        assert_eq!(m.len(), 2, "{m:?}");
+        assert!(m.iter().all(|x| x.contains("only the in-run bias stability")), "{m:?}");
         let d = parse(&format!("calibrated: true\n{base}")).unwrap();
         assert_eq!(
             (d.grade, d.grade_given, d.calibrated),
@@ -485,8 +489,17 @@ mod round_two {
             t.gyro_ho.scale_factor,
             imucheck::mc::point::Level::Low.gyro().scale_factor
         ));
-        let d = parse(&format!("calibrated: no\n{base}")).unwrap();
+        let d = parse(&format!(
+            "calibrated: no\n{}",
+            sheet(
+                "  bias: 15 mg\n  noise: 60 ug/rtHz\n",
+                "  bias: 1 deg/s\n  noise: 0.01 deg/s/rtHz\n"
+            )
+        ))
+        .unwrap();
         assert_eq!(d.grade, Grade::Consumer);
+        let m = refusal(&format!("calibrated: no\n{base}"));
+        assert!(m[0].contains("only the in-run bias stability"), "{m:?}");
         let m = refusal(&format!("calibrated: false\ngrade: industrial\n{base}"));
         assert!(m[0].contains("contradicts `grade: industrial`"), "{m:?}");
         let m = refusal(&format!("calibrated: maybe\n{base}"));
@@ -550,4 +563,111 @@ fn a_bias_beyond_the_full_scale_range_is_refused() {
             .any(|x| x.contains("gyroscope.zero_rate_offset") && x.contains("(250 deg/s)")),
         "{m:?}"
     );
+}
+
+#[test]
+fn a_sigma_written_beside_a_figure_is_that_figures_own() {
+    // interface.md "The datasheet file": `(2σ)`, `(3 sigma)`, `(1-sigma)`,
+    // `1σ` beside a figure is its sigma, overriding the file's `sigma:`;
+    // the notes say so where the two differ.
+    for (file_sigma, written, k) in [
+        (1.0, "±30 mg (3σ)", 3.0),
+        (1.0, "±30 mg (3 sigma)", 3.0),
+        (1.0, "30 mg typ (2σ)", 2.0),
+        (3.0, "±30 mg (1-sigma)", 1.0),
+        (3.0, "±30 mg 1σ", 1.0),
+        (2.0, "30 mg (2 SD)", 2.0),
+        (3.0, "±1.5 °/s", 3.0),
+    ] {
+        let (accel, gyro) = if written.contains("°/s") {
+            (
+                "  bias: 3 mg\n  noise: 100 ug/rtHz\n".to_string(),
+                format!("  bias: {written}\n  noise: 0.01 deg/rth\n"),
+            )
+        } else {
+            (
+                format!("  bias: {written}\n  noise: 100 ug/rtHz\n"),
+                "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n".to_string(),
+            )
+        };
+        let text = format!("sigma: {file_sigma}\n{}", sheet(&accel, &gyro));
+        let d = parse(&text).unwrap_or_else(|e| panic!("{written}: {e}"));
+        if written.contains("°/s") {
+            assert!(
+                rel(d.sds.gyro_bias.x, 1.5 * DEG_TO_RAD / k),
+                "{written}: {}",
+                d.sds.gyro_bias.x
+            );
+        } else {
+            assert!(
+                rel(d.sds.accel_bias.x, 30e-3 * G_0 / k),
+                "{written}: {}",
+                d.sds.accel_bias.x
+            );
+            // The other sensor keeps the file's sigma.
+            assert!(
+                rel(d.sds.gyro_bias.x, 3.0 * DEG_TO_RAD / 3600.0 / file_sigma),
+                "{written}"
+            );
+            let said = d.notes.iter().any(|n| n.contains("read at the sigma beside it"));
+            assert_eq!(said, k != file_sigma, "{written}: {:?}", d.notes);
+        }
+    }
+    // A bound with a sigma beside it needs no `bound_sigma`.
+    let d = parse(&sheet(
+        "  bias: 3 mg\n  noise: 100 ug/rtHz\n",
+        "  bias: 6 deg/h max (3σ)\n  noise: 0.01 deg/rth\n",
+    ))
+    .unwrap();
+    assert!(rel(d.sds.gyro_bias.x, 2.0 * DEG_TO_RAD / 3600.0));
+    // A noise density is RMS: a sigma other than 1 beside it is refused.
+    let m = refusal(&sheet(
+        "  bias: 3 mg\n  noise: 100 ug/rtHz (3σ)\n",
+        "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+    ));
+    assert!(
+        m[0].contains("accelerometer.noise") && m[0].contains("RMS figure"),
+        "{m:?}"
+    );
+    let d = parse(&sheet(
+        "  bias: 3 mg\n  noise: 100 ug/rtHz (1σ)\n",
+        "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+    ))
+    .unwrap();
+    assert!(rel(d.sds.accel_noise, 100e-6 * G_0));
+}
+
+#[test]
+fn datasheet_names_get_ours_and_figures_not_modelled_say_so() {
+    for (section, key, ours) in [
+        ("accelerometer", "sensitivity_tolerance", "scale_factor"),
+        ("gyroscope", "sensitivity_error", "scale_factor"),
+        ("gyroscope", "linear_acceleration_effect", "g_sensitivity"),
+        ("gyroscope", "angular_random_walk", "noise"),
+    ] {
+        let extra = format!("  {key}: 1 %\n");
+        let (a, g) = if section == "accelerometer" {
+            (
+                format!("  bias: 3 mg\n  noise: 100 ug/rtHz\n{extra}"),
+                "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n".to_string(),
+            )
+        } else {
+            (
+                "  bias: 3 mg\n  noise: 100 ug/rtHz\n".to_string(),
+                format!("  bias: 3 deg/h\n  noise: 0.01 deg/rth\n{extra}"),
+            )
+        };
+        let m = refusal(&sheet(&a, &g));
+        assert!(m[0].contains(&format!("did you mean `{ours}`")), "{key}: {m:?}");
+    }
+    for key in ["nonlinearity", "offset_tempco"] {
+        let m = refusal(&sheet(
+            &format!("  bias: 3 mg\n  noise: 100 ug/rtHz\n  {key}: 0.5 %\n"),
+            "  bias: 3 deg/h\n  noise: 0.01 deg/rth\n",
+        ));
+        assert!(
+            m[0].contains("does not model") && m[0].contains("docs/method.md §6") && !m[0].contains("unknown key"),
+            "{key}: {m:?}"
+        );
+    }
 }

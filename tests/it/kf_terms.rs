@@ -609,6 +609,50 @@ mod driver {
     }
 
     #[test]
+    fn sf_passes_large_scale_factors_with_its_states_held_constant() {
+        // The IMU outputs are corrected to second order in the estimated
+        // M (docs/method.md §1 "Richer filters"): the first order left
+        // M^2 f (0.2-0.4 mg at 1.5 %), which only the scale-factor states'
+        // random walk absorbed. With the walk switched off the states are
+        // constants, as the truth is, and sf must still pass the 1.5 %
+        // point (the car, 1 mg, 10 deg/h, scale factors alone, 40 runs)
+        // where the basic filter fails.
+        let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+        let mut sds = sds(Level::Medium, 10.0);
+        sds.accel_ho.scale_factor = 0.015;
+        sds.gyro_ho.scale_factor = 0.015;
+        sds.accel_ho.cross_axis = 0.0;
+        sds.gyro_ho.cross_axis = 0.0;
+        sds.gyro_ho.g_sensitivity = 0.0;
+        let still = BiasPsdTuning {
+            extra_walk: false,
+            ..BiasPsdTuning::default()
+        };
+        let spec = PointSpec {
+            sds,
+            tuning: still,
+            runs: 40,
+            seed: 1,
+            filter: FilterVariant::Sf,
+        };
+        let sf = run_point(&prep, &spec);
+        let basic = run_point(
+            &prep,
+            &PointSpec {
+                filter: FilterVariant::Basic,
+                tuning: BiasPsdTuning::default(),
+                ..spec
+            },
+        );
+        eprintln!(
+            "1.5 % scale factors: basic {:.3}, sf without walk {:.3}",
+            basic.score, sf.score
+        );
+        assert!(!basic.pass, "basic {}", basic.score);
+        assert!(sf.pass && sf.diverged_runs == 0, "sf without walk {}", sf.score);
+    }
+
+    #[test]
     fn on_the_car_the_vertical_bias_is_scored_as_the_combination_the_filter_knows() {
         // Groves (4.16): the vertical accelerometer reads b_az + (1 + s_az)
         // f_z with f_z ~ -g throughout a car run, so the filter learns
@@ -752,6 +796,29 @@ mod driver {
         // differences only.)
         let score = json["surviving_score"].as_f64().unwrap();
         assert!((score / r.score - 1.0).abs() < 1e-9, "{score} vs {}", r.score);
+        // Its tuning block is the one its 15 states used: the basic rule
+        // on the SDs it leaves unestimated (docs/method.md §1 "Richer
+        // filters"), not the basic filter's, whose bias sigma carries the
+        // higher-order share (issue finding: 2.17e-5 against 1.20e-7).
+        let tuned = run_point(
+            &prep,
+            &PointSpec {
+                sds: imucheck::mc::variant::unestimated(&spec.sds, FilterVariant::Sfc),
+                ..spec
+            },
+        );
+        let psd = json["filter"]["accel_bias_psd"][0].as_f64().unwrap();
+        assert!((psd / tuned.psds.accel[0] - 1.0).abs() < 1e-9, "{psd} vs {:?}", tuned.psds);
+        let basic = run(&[]);
+        let basic: serde_json::Value = serde_json::from_slice(&basic.stdout).unwrap();
+        assert!(basic["filter"]["accel_bias_psd"][0].as_f64().unwrap() > 10.0 * psd);
+        // And each extra state's final error over its truth's SD.
+        assert!(
+            extra
+                .iter()
+                .all(|e| e["final_error_over_truth_sd"].as_f64().is_some_and(|x| x > 0.0 && x.is_finite())),
+            "{extra:?}"
+        );
         let out = run(&["--filter", "kalman"]);
         assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);

@@ -3,6 +3,7 @@
 #![allow(clippy::excessive_precision)]
 
 mod adaptive;
+mod advice;
 mod advisor;
 mod bias_psd;
 mod boundary;

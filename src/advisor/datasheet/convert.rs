@@ -16,12 +16,6 @@ pub(super) fn to_datasheet(f: Figures, path: &Path) -> Datasheet {
     let mut notes = f.notes;
     let gyro_bias = f.gyro_bias / sigma;
     let (grade, grade_given) = Grade::resolve(f.grade, f.calibrated, gyro_bias.max());
-    if !grade_given && f.gyro_bias_in_run {
-        notes.push(format!(
-            "grade {} inferred from the gyro's in-run bias stability, which understates the turn-on bias the grades are drawn on: say `grade:` or `calibrated:` to set it",
-            grade.name()
-        ));
-    }
     // Zero figures: no real sensor has none (judged as given, an ideal
     // sensor).
     for (field, x) in [

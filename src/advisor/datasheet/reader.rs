@@ -73,10 +73,13 @@ impl Reader<'_> {
         for (k, v) in map {
             let key = k.node.text();
             match keys.iter().find(|(name, _)| *name == key) {
-                None => {
-                    let hint = suggestion(&key, &names, section);
-                    self.error(&prefix(&key), k.line, format!("unknown key `{key}`{hint}"));
-                }
+                None => match super::schema::not_modelled(&key) {
+                    Some(why) => self.error(&prefix(&key), k.line, why),
+                    None => {
+                        let hint = suggestion(&key, &names, section);
+                        self.error(&prefix(&key), k.line, format!("unknown key `{key}`{hint}"));
+                    }
+                },
                 Some(&(name, _)) => {
                     if let Some((_, l)) = first_line.iter().find(|(n, _)| *n == name) {
                         let l = *l;
@@ -132,45 +135,86 @@ impl Reader<'_> {
         let noise = matches!(dim, Dimension::AccelNoise | Dimension::RateNoise);
         let one = |r: &mut Self, s: &Spanned, per_axis: bool| -> Option<Quantity> {
             match &s.node {
-                Node::Str(t) => match parse_figure(t, dim, full_scale) {
-                    Ok(q) if q.si < 0.0 && !(signed && per_axis) => {
-                        let why = if noise {
-                            "a noise density is an RMS figure, give its size"
-                        } else {
-                            "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
-                        };
-                        r.error(field, s.line, format!("found `{t}`, which is negative; {why}"));
-                        None
-                    }
-                    Ok(q) if q.bound => match r.bound_sigma {
-                        None => {
-                            r.error(field, s.line, format!("found `{t}`, which {BOUND_HELP}"));
+                Node::Str(written) => {
+                    // A sigma written beside the figure is its own,
+                    // overriding the file's `sigma:` (interface.md).
+                    let (t, beside) = split_sigma(written);
+                    let beside = match beside {
+                        Some(Err(m)) => {
+                            r.error(field, s.line, format!("found `{written}`: {m}"));
+                            return None;
+                        }
+                        Some(Ok(k)) if noise && k != 1.0 => {
+                            r.error(
+                                field,
+                                s.line,
+                                format!("found `{written}`: a noise density is an RMS figure (1 sigma); a sigma of {} beside it has no meaning: give the density as printed", crate::fmt::fmt_g(k)),
+                            );
+                            return None;
+                        }
+                        Some(Ok(k)) => Some(k),
+                        None => None,
+                    };
+                    let t = t.as_str();
+                    match parse_figure(t, dim, full_scale) {
+                        Ok(q) if q.si < 0.0 && !(signed && per_axis) => {
+                            let why = if noise {
+                                "a noise density is an RMS figure, give its size"
+                            } else {
+                                "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
+                            };
+                            r.error(field, s.line, format!("found `{t}`, which is negative; {why}"));
                             None
                         }
-                        Some(k) => {
-                            let mut q = q;
-                            if noise {
-                                r.notes.push(format!(
+                        Ok(q) if q.bound => match beside.or(r.bound_sigma) {
+                            None => {
+                                r.error(field, s.line, format!("found `{t}`, which {BOUND_HELP}"));
+                                None
+                            }
+                            Some(k) => {
+                                let mut q = q;
+                                if noise {
+                                    r.notes.push(format!(
                                     "{field}: `{t}` is a bound; used as it stands (a noise density is not divided by a sigma, and the bound is the worse figure)"
                                 ));
-                            } else {
-                                r.notes.push(format!(
-                                    "{field}: `{t}` is a bound, read as {} SDs (`bound_sigma`)",
-                                    crate::fmt::fmt_g(k)
+                                } else {
+                                    r.notes.push(format!(
+                                        "{field}: `{written}` is a bound, read as {} SDs ({})",
+                                        crate::fmt::fmt_g(k),
+                                        if beside.is_some() {
+                                            "the sigma beside it"
+                                        } else {
+                                            "`bound_sigma`"
+                                        }
+                                    ));
+                                    // The caller divides by `sigma`: scale so
+                                    // that leaves the bound / bound_sigma.
+                                    q.si *= r.sigma / k;
+                                }
+                                Some(q)
+                            }
+                        },
+                        Ok(mut q) => {
+                            if let Some(k) = beside.filter(|_| !noise) {
+                                if k != r.sigma {
+                                    r.notes.push(format!(
+                                    "{field}: `{written}` read at the sigma beside it, {} SDs, not the file's `sigma: {}`",
+                                    crate::fmt::fmt_g(k),
+                                    crate::fmt::fmt_g(r.sigma)
                                 ));
+                                }
                                 // The caller divides by `sigma`: scale so
-                                // that leaves the bound / bound_sigma.
+                                // that leaves the figure / k.
                                 q.si *= r.sigma / k;
                             }
                             Some(q)
                         }
-                    },
-                    Ok(q) => Some(q),
-                    Err(m) => {
-                        r.error(field, s.line, m);
-                        None
+                        Err(m) => {
+                            r.error(field, s.line, m);
+                            None
+                        }
                     }
-                },
+                }
                 Node::Number(x) => {
                     r.error(
                         field,
@@ -362,4 +406,63 @@ impl Reader<'_> {
             }
         }
     }
+}
+
+/// A sigma written beside a figure, as datasheets print it: `(3σ)`,
+/// `(3 sigma)`, `(1-sigma)`, `1σ`, `(2 SD)`, after the value and unit.
+/// Returns the text without it and, where one was written, how many SDs
+/// (a positive number) or why it cannot be read.
+pub(super) fn split_sigma(text: &str) -> (String, Option<std::result::Result<f64, String>>) {
+    let t = text.trim_end();
+    // The annotation: inside trailing parentheses, or the last words.
+    let (head, inner) = match t
+        .strip_suffix(')')
+        .and_then(|x| x.rfind('(').map(|i| (&x[..i], &x[i + 1..])))
+    {
+        Some((head, inner)) => (head, inner),
+        None => ("", t),
+    };
+    let inner = inner.trim();
+    let lower = inner.to_lowercase();
+    if lower.len() != inner.len() {
+        return (text.to_string(), None);
+    }
+    let Some(body) = ["sigma", "σ", "sd"]
+        .iter()
+        .find_map(|w| lower.strip_suffix(w))
+        .map(|b| b.trim_end().trim_end_matches('-').trim_end())
+    else {
+        return (text.to_string(), None);
+    };
+    // The number before the word: the last token of `body`.
+    let cut = body.rfind(|c: char| c.is_whitespace()).map_or(0, |i| i + 1);
+    let number = &body[cut..];
+    if head.is_empty() && cut == 0 {
+        // `1σ` with nothing before it: a figure with no value.
+        return (text.to_string(), None);
+    }
+    let rest = if head.is_empty() {
+        // Without parentheses: the words before the number are the figure
+        // (lower-casing keeps byte offsets for these ASCII and σ words).
+        inner[..cut.min(inner.len())].trim_end().to_string()
+    } else {
+        format!(
+            "{}{}",
+            head.trim_end(),
+            if cut > 0 {
+                format!(" {}", &inner[..cut].trim())
+            } else {
+                String::new()
+            }
+        )
+        .trim_end()
+        .to_string()
+    };
+    let k = match number.parse::<f64>() {
+        Ok(k) if k.is_finite() && k > 0.0 => Ok(k),
+        _ => Err(format!(
+            "`{number}` before `sigma` is not a positive number of SDs; write the sigma as `(3σ)`, `(3 sigma)` or `(1-sigma)`"
+        )),
+    };
+    (rest, Some(k))
 }

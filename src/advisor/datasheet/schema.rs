@@ -62,8 +62,12 @@ pub(super) fn bias_kind(key: &str) -> Option<BiasKind> {
 }
 
 /// Names datasheets use for the keys (a synonym points to its key).
-pub(super) const SYNONYMS: [(&str, &str); 31] = [
+pub(super) const SYNONYMS: [(&str, &str); 35] = [
     ("offset", "bias"),
+    ("sensitivity_tolerance", "scale_factor"),
+    ("sensitivity_error", "scale_factor"),
+    ("linear_acceleration_effect", "g_sensitivity"),
+    ("angular_random_walk", "noise"),
     ("zero_rate", "zero_rate_offset"),
     ("zero_rate_output", "zero_rate_offset"),
     ("zero_rate_level", "zero_rate_offset"),
@@ -95,6 +99,42 @@ pub(super) const SYNONYMS: [(&str, &str); 31] = [
     ("gyros", "gyroscope"),
     ("gyroscopes", "gyroscope"),
 ];
+
+/// Figures datasheets print that the method does not model, and what
+/// each is (docs/method.md §6): refused with that reason, not as unknown.
+const NOT_MODELLED: [(&str, &str); 14] = [
+    ("nonlinearity", "nonlinearity"),
+    ("non_linearity", "nonlinearity"),
+    ("scale_factor_nonlinearity", "nonlinearity"),
+    ("offset_tempco", "temperature effects"),
+    ("bias_tempco", "temperature effects"),
+    ("sensitivity_tempco", "temperature effects"),
+    ("scale_factor_tempco", "temperature effects"),
+    ("tempco", "temperature effects"),
+    ("temperature_coefficient", "temperature effects"),
+    ("zero_g_offset_tempco", "temperature effects"),
+    ("zero_rate_offset_tempco", "temperature effects"),
+    ("vibration_rectification", "vibration rectification"),
+    (
+        "bandwidth",
+        "the sensor's bandwidth (the simulation samples at the motion's rate)",
+    ),
+    (
+        "output_data_rate",
+        "the output data rate (the simulation samples at the motion's rate)",
+    ),
+];
+
+/// Why a key is refused when it names a figure the method does not
+/// model: the message, or None for any other key.
+pub(super) fn not_modelled(key: &str) -> Option<String> {
+    let k = key.trim().to_lowercase().replace(['-', ' '], "_");
+    NOT_MODELLED.iter().find(|(from, _)| *from == k).map(|(_, what)| {
+        format!(
+            "`{key}` is a figure the method does not model ({what}: docs/method.md §6, the IMU errors are constant over a run, linear and at one temperature); leave it out, the report's caveats say what a verdict does not cover"
+        )
+    })
+}
 
 /// "did you mean" for an unknown key in a section with `keys`.
 pub(super) fn suggestion(key: &str, keys: &[&str], section: &str) -> String {

@@ -30,8 +30,6 @@ pub struct Figures {
     pub gyro_noise: Vector3<f64>,
     /// The higher-order figures given, in [`LeftOut::ALL`] order.
     pub higher_order: [Option<f64>; 5],
-    /// The gyro bias figure is the in-run bias stability.
-    pub gyro_bias_in_run: bool,
     pub notes: Vec<String>,
     pub written: Vec<Written>,
 }
@@ -108,10 +106,21 @@ fn choose_bias<'n>(
             "{section}.bias: only the in-run bias stability ({}) is given; for a factory-calibrated module (`calibrated: true`) it stands for the turn-on bias, the offset the maker's calibration leaves being taken as of its order; the bias margin says how much larger a turn-on bias would still pass (docs/method.md §4)",
             shown(node)
         )),
-        BiasKind::InRun => r.notes.push(format!(
-            "{section}.bias: only the in-run bias stability ({}) is given; it stands for the turn-on bias, which it understates unless the module is factory-calibrated (say so with `calibrated: true`); the bias margin says how large a turn-on bias would still pass (docs/method.md §4)",
-            shown(node)
-        )),
+        BiasKind::InRun => {
+            // Not a favourable pass in silence: an uncalibrated part's
+            // turn-on bias is orders above its in-run stability (the
+            // MPU-9150: ±20 deg/s against some deg/h), and it is the
+            // turn-on bias the filter must estimate (docs/method.md §4).
+            r.error(
+                field_name(section, key),
+                node.line,
+                format!(
+                    "only the in-run bias stability ({}) is given, which understates the turn-on bias the filter must estimate (an uncalibrated part's is orders larger); add the datasheet's turn-on figure (`bias`, `turn_on_bias`, `{}` or `bias_over_temperature`), or say `calibrated: true` for a factory-calibrated module, whose residual turn-on bias is taken as of the in-run order (docs/method.md §4)",
+                    shown(node),
+                    if section == "accelerometer" { "zero_g_offset" } else { "zero_rate_offset" }
+                ),
+            );
+        }
     }
     for (k, other, v) in &given {
         if *k == key || *other == kind {
@@ -347,7 +356,6 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
         gyro_bias,
         gyro_noise,
         higher_order: higher_order.try_into().expect("one per LeftOut"),
-        gyro_bias_in_run: bias_kinds.contains(&("gyroscope.bias", BiasKind::InRun)),
         notes: r.notes,
         written: r.written,
     })

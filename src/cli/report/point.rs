@@ -122,6 +122,10 @@ pub fn simulate_command(
 pub struct JsonExtraState {
     name: String,
     score: Option<f64>,
+    /// The final RMSE over the SD its truth was drawn with (how far the
+    /// filter learnt it: 1 is no better than not estimating it; null
+    /// where that SD is 0 or no run completed).
+    final_error_over_truth_sd: Option<f64>,
 }
 
 /// The JSON of interface.md, "imucheck simulate".
@@ -171,9 +175,11 @@ impl JsonPoint {
             extra_states: r
                 .extra
                 .iter()
-                .map(|(name, score)| JsonExtraState {
+                .enumerate()
+                .map(|(i, (name, score))| JsonExtraState {
                     name: name.clone(),
                     score: finite(*score),
+                    final_error_over_truth_sd: r.extra_final.get(i).copied().flatten(),
                 })
                 .collect(),
             criterion: criterion_name(r),
@@ -200,7 +206,9 @@ impl JsonPoint {
                 .collect(),
             diverged_runs: r.diverged_runs,
             elapsed_s,
-            filter: JsonFilter::new(&r.tuning, &r.sds),
+            // A richer filter tunes its 15 states on the SDs it leaves
+            // unestimated (method.md §1 "Richer filters").
+            filter: JsonFilter::new(&r.tuning, &crate::mc::variant::unestimated(&r.sds, r.filter)),
         }
     }
 }
@@ -253,10 +261,15 @@ pub fn table(r: &PointResult, elapsed_s: f64) -> String {
         let cells: Vec<String> = r
             .extra
             .iter()
-            .map(|(n, s)| {
+            .zip(r.extra_final.iter().chain(std::iter::repeat(&None)))
+            .map(|((n, s), fin)| {
                 format!(
-                    "{n} {}{}",
+                    "{n} {}{}{}",
                     crate::fmt::g3(*s),
+                    fin.map_or(String::new(), |f| format!(
+                        " (final error {} of its SD)",
+                        crate::fmt::g3(f)
+                    )),
                     if *s > crate::mc::score::THRESHOLD {
                         " (overconfident)"
                     } else {

@@ -118,5 +118,15 @@ pub(super) fn filters_table(r: &SensorReport) -> Option<(String, Vec<[String; 4]
             format!("A richer filter (the third remedy): none asked for passes without pre-calibration. {PER_FILTER}")
         }
     };
+    // Its own tuning fails; where a retuning rescues it, the two remedies
+    // stand side by side.
+    let intro = if r.headline_pass() {
+        format!(
+            "{intro} (A retuning of the {} filter passes it too: above.)",
+            r.filter.name()
+        )
+    } else {
+        intro
+    };
     Some((intro, rows))
 }

@@ -113,6 +113,12 @@ struct JsonAdvice {
     /// confirmation seeds) may lie below it. Null where no edge was found.
     edge_low: Option<f64>,
     edge_high: Option<f64>,
+    /// Why a limit or margin carries no edge (null: it has one, or there
+    /// is no limit).
+    edge_note: Option<&'static str>,
+    /// `--mode table`: the table is unsure at the limit or the rung past
+    /// it; the limit is not offered as advice (`--mode auto` settles it).
+    unsure: bool,
     unit: &'static str,
     factor: Option<f64>,
     /// The same in the unit the datasheet used.
@@ -198,6 +204,10 @@ struct JsonTypical {
     /// The interval (95 %, sensors) in which its edge lies.
     array_edge_low: Option<f64>,
     array_edge_high: Option<f64>,
+    /// Where no size is offered though one passes at the report's seed
+    /// (none holds at the confirmation seeds up to 1024): why, in words
+    /// (null otherwise).
+    array_note: Option<String>,
     /// Where it fails at these values: the combined pre-calibration plan
     /// that passes there (null otherwise, or with --no-advice).
     plan: Option<Vec<JsonPlanStep>>,
@@ -237,6 +247,10 @@ struct JsonSensor {
     /// edge lies (null: not found).
     array_edge_low: Option<f64>,
     array_edge_high: Option<f64>,
+    /// Where no size is offered though one passes at the report's seed
+    /// (none holds at the confirmation seeds up to 1024): why, in words
+    /// (null otherwise).
+    array_note: Option<String>,
     /// When no single parameter suffices: the combined pre-calibration plan.
     plan: Option<Vec<JsonPlanStep>>,
     /// The worst score over every profile at the plan's point (plans keep
@@ -456,6 +470,8 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
         limit,
         edge_low: a.edge.map(|e| sig2(per_sensor(e.0, r.array))),
         edge_high: a.edge.map(|e| sig2(per_sensor(e.1, r.array))),
+        edge_note: a.edge_note,
+        unsure: a.unsure,
         unit: a.parameter.unit().0,
         factor: a.factor.map(sig2),
         unit_as_written,
@@ -578,6 +594,10 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
         array_needed: r.array_needed,
         array_edge_low: r.array_edge.map(|e| sig2(e.0)),
         array_edge_high: r.array_edge.map(|e| sig2(e.1)),
+        array_note: r
+            .array_unconfirmed
+            .as_ref()
+            .map(|u| super::lines::no_array_text(Some(u))),
         plan_score: r.plan_score,
         plan_score_low: r.plan_interval.map(|i| i.0),
         plan_score_high: r.plan_interval.map(|i| i.1),
@@ -629,6 +649,10 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
             array_needed: t.array_needed,
             array_edge_low: t.array_edge.map(|e| sig2(e.0)),
             array_edge_high: t.array_edge.map(|e| sig2(e.1)),
+            array_note: t
+                .array_unconfirmed
+                .as_ref()
+                .map(|u| super::lines::no_array_text(Some(u))),
             plan: t.plan.as_ref().map(|p| json_plan(p, r, t.plan_edge)),
             plan_score: t.plan_score,
             plan_score_low: t.plan_interval.map(|i| i.0),

@@ -59,6 +59,24 @@ pub(super) fn qualified(j: &Judgement, assumed: bool) -> String {
     }
 }
 
+/// The results table's verdict of result `i` (`j`): with the sensor's own
+/// tuning, and where a retuning is the headline, that verdict beside it,
+/// so that no row reads FAIL where the headline passes without saying
+/// why (the table comes before the headline).
+pub(super) fn row_verdict(r: &SensorReport, i: usize, j: &Judgement) -> String {
+    let own = qualified(j, r.typical.is_some());
+    match r.retuning.as_ref().filter(|t| !r.pass() && t.pass()) {
+        Some(t) => {
+            let retuned = t
+                .results
+                .get(i)
+                .map_or(String::new(), |(_, rj)| format!(", {}", score_cell(rj)));
+            format!("{own} with its own tuning; headline PASS retuned{retuned}")
+        }
+        None => own,
+    }
+}
+
 /// The verdict of result `i` with the missing figures at typical values.
 pub(super) fn typical_cell(r: &SensorReport, i: usize) -> String {
     r.typical.as_ref().map_or("-".into(), |tp| {
@@ -220,6 +238,9 @@ pub(super) fn binding_profile(a: &Advice, r: &SensorReport) -> String {
 /// Where a limit's pass/fail edge lies, compactly: " (edge 2.1-2.6, 95 %)"
 /// in the limit's unit as written, per sensor; empty where unknown.
 pub(super) fn edge_text(a: &Advice, r: &SensorReport) -> String {
+    if let (None, Some(why)) = (a.edge, a.edge_note) {
+        return format!(" (edge not found: {why})");
+    }
     a.edge.map_or(String::new(), |(lo, hi)| {
         let (lo, _) = as_written(a.parameter, per_sensor(lo, r.array), &r.sheet);
         let (hi, _) = as_written(a.parameter, per_sensor(hi, r.array), &r.sheet);
@@ -247,6 +268,11 @@ pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, Stri
         printed / a.current
     };
     match (a.limit, a.factor) {
+        (Some(l), Some(_)) if a.unsure => (
+            current,
+            format!("about {} (the table is unsure)", limit_text(a.parameter, per_sensor(l, r.array), sheet)),
+            "not advised from the table alone: it is unsure at this value or the next; --mode auto settles it by a Monte Carlo".into(),
+        ),
         (Some(l), Some(_)) if r.pass() => {
             let k = shown_ratio(l);
             (
@@ -394,6 +420,20 @@ pub(super) fn no_typical_plan_line(r: &SensorReport) -> Option<String> {
     }
 }
 
+/// Why no array is offered: none up to the largest passes, or one passes
+/// at the report's seed but no size up to the largest holds at the
+/// confirmation seeds (`unconfirmed`).
+pub(super) fn no_array_text(unconfirmed: Option<&(u32, Option<crate::advisor::Confirmation>)>) -> String {
+    match unconfirmed {
+        None => format!("no array up to {MAX_ARRAY} sensors passes"),
+        Some((n, last)) => format!(
+            "an array of {n} passes at the report's seed, but no array up to {MAX_ARRAY} holds at the other seeds{}: none is offered",
+            last.as_ref()
+                .map_or(String::new(), |c| format!(" (the last tried {})", c.text()))
+        ),
+    }
+}
+
 pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
     if info.scope == Scope::VerdictsOnly {
         return None;
@@ -405,7 +445,10 @@ pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
                 "at typical {grade} values of the figures left out, an array of {n} would pass{}",
                 array_edge_text(t.array_edge)
             ),
-            None => format!("at typical {grade} values of the figures left out, no array up to {MAX_ARRAY} passes"),
+            None => format!(
+                "at typical {grade} values of the figures left out, {}",
+                no_array_text(t.array_unconfirmed.as_ref())
+            ),
         }
     });
     match (r.pass(), typical) {
@@ -418,7 +461,10 @@ pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
                     "An array of {n} such sensors (averaged) would pass{}",
                     array_edge_text(r.array_edge)
                 ),
-                None => format!("No array up to {MAX_ARRAY} sensors passes"),
+                None => {
+                    let t = no_array_text(r.array_unconfirmed.as_ref());
+                    format!("{}{}", t[..1].to_uppercase(), &t[1..])
+                }
             },
             t.map_or(String::new(), |t| format!("; {t}"))
         )),

@@ -112,7 +112,7 @@ impl<'a> CheckView<'a> {
                     sensor: r.sheet.name.clone(),
                     array: r.array.to_string(),
                     profile: p.clone(),
-                    verdict: qualified(j, r.typical.is_some()),
+                    verdict: row_verdict(r, i, j),
                     score: score_cell(j),
                     runs: runs_cell(j),
                     diverged: diverged_cell(j),
