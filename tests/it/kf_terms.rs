@@ -808,15 +808,19 @@ mod driver {
             },
         );
         let psd = json["filter"]["accel_bias_psd"][0].as_f64().unwrap();
-        assert!((psd / tuned.psds.accel[0] - 1.0).abs() < 1e-9, "{psd} vs {:?}", tuned.psds);
+        assert!(
+            (psd / tuned.psds.accel[0] - 1.0).abs() < 1e-9,
+            "{psd} vs {:?}",
+            tuned.psds
+        );
         let basic = run(&[]);
         let basic: serde_json::Value = serde_json::from_slice(&basic.stdout).unwrap();
         assert!(basic["filter"]["accel_bias_psd"][0].as_f64().unwrap() > 10.0 * psd);
         // And each extra state's final error over its truth's SD.
         assert!(
-            extra
-                .iter()
-                .all(|e| e["final_error_over_truth_sd"].as_f64().is_some_and(|x| x > 0.0 && x.is_finite())),
+            extra.iter().all(|e| e["final_error_over_truth_sd"]
+                .as_f64()
+                .is_some_and(|x| x > 0.0 && x.is_finite())),
             "{extra:?}"
         );
         let out = run(&["--filter", "kalman"]);
