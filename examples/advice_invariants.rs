@@ -13,7 +13,9 @@
 //! `--motion` is `both` (the study's two), `robot`, `fixed-wing` or `user`
 //! (a delivery robot's motion script); `--filters-every K` runs `--filter
 //! all` on every K-th sensor (minutes each; 0: never); `--seed` draws
-//! another set of sensors.
+//! another set of sensors; `--plain` writes no sigma beside a figure (a
+//! set a build without that syntax reads too); `--only N,N` checks those
+//! sensors of the set alone.
 #[path = "../tests/support/advice_invariants.rs"]
 #[allow(dead_code)]
 mod checker;
@@ -40,6 +42,9 @@ fn main() {
     let count: usize = arg(&args, "--count").map_or(300, |s| s.parse().expect("--count N"));
     let seed: u64 = arg(&args, "--seed").map_or(1, |s| s.parse().expect("--seed S"));
     let motion = arg(&args, "--motion").unwrap_or_else(|| "both".into());
+    // `--only 11,20`: those sensors of the set alone.
+    let only: Option<Vec<usize>> =
+        arg(&args, "--only").map(|s| s.split(',').map(|x| x.trim().parse().expect("--only N,N")).collect());
     let filters_every: usize = arg(&args, "--filters-every").map_or(10, |s| s.parse().expect("--filters-every K"));
     std::fs::create_dir_all(&out).expect("create --out");
     let results = out.join("results.jsonl");
@@ -71,7 +76,7 @@ fn main() {
             println!("# sensor {index}\n{}", sheet.yaml());
             continue;
         }
-        if done.contains(&index) {
+        if only.as_ref().is_some_and(|o| !o.contains(&index)) || done.contains(&index) {
             continue;
         }
         let checker = Checker {

@@ -818,7 +818,12 @@ impl Checker {
             return;
         }
         let results: Vec<&Value> = s["results"].as_array().into_iter().flatten().collect();
-        let failing_now = s["verdict_own_tuning"] == "fail";
+        // Limits for a sensor its own tuning does not pass (fails or is
+        // undecided), margins for one it passes.
+        let failing_now = s["verdict_own_tuning"] != "pass";
+        // Edges are printed to two significant digits: compared within
+        // that rounding (at most 5 %).
+        const ROUNDING: f64 = 1.05;
         // Limits and margins: (g) at unused seeds, (b) edges.
         for a in s["advice"].as_array().into_iter().flatten() {
             let p = a["parameter"].as_str().unwrap_or("");
@@ -835,19 +840,19 @@ impl Checker {
                 v('g', format!("{name} {p} limit {limit}: {e}"));
             }
             if let (Some(lo), Some(hi)) = (a["edge_low"].as_f64(), a["edge_high"].as_f64()) {
-                if failing_now && hi > cur * 1.0001 {
+                if failing_now && hi > cur * ROUNDING {
                     v(
                         'b',
                         format!("{name} {p} edge {lo}-{hi} reaches past the failing value {cur}"),
                     );
                 }
-                if !failing_now && lo < cur * 0.9999 {
+                if !failing_now && lo < cur / ROUNDING {
                     v(
                         'b',
                         format!("{name} {p} margin edge {lo}-{hi} reaches below the passing value {cur}"),
                     );
                 }
-                if limit > hi * 1.0001 {
+                if limit > hi * ROUNDING {
                     v('b', format!("{name} {p} limit {limit} above its edge {lo}-{hi}"));
                 }
                 self.edge_ends(
@@ -911,10 +916,10 @@ impl Checker {
                     v('a', format!("{name} array of {n}: {e}"));
                 }
                 if let (Some(lo), Some(hi)) = (s["array_edge_low"].as_f64(), s["array_edge_high"].as_f64()) {
-                    if hi > n * 1.0001 {
+                    if hi > n * ROUNDING {
                         v('b', format!("{name} array edge {lo}-{hi} above the size offered {n}"));
                     }
-                    if lo < 1.0 - 1e-9 {
+                    if lo < 1.0 / ROUNDING {
                         v('b', format!("{name} array edge {lo}-{hi} below one sensor"));
                     }
                     // One sensor is a measured point: it fails where arrays are asked.
