@@ -109,9 +109,21 @@ pub(super) fn filters_table(r: &SensorReport) -> Option<(String, Vec<[String; 4]
         })
         .collect();
     const PER_FILTER: &str = "Per filter, the sensor as it is: its verdict, what it still needs pre-calibrated and its smallest array (a fresh Monte Carlo, bias states scored as the observable combinations; docs/method.md §5 \"A richer filter\"):";
+    // The smallest that passes with its own tuning, where the smallest
+    // that passes needs a retuning.
+    let own = r
+        .passing_filter()
+        .filter(|f| !f.report.pass())
+        .and_then(|_| r.filters.iter().find(|f| f.report.pass()))
+        .map_or(String::new(), |f| {
+            format!(
+                " (retuned; with its own tuning the {} filter passes it)",
+                filter_name(f.filter)
+            )
+        });
     let intro = match r.passing_filter() {
         Some(f) => format!(
-            "A richer filter (the third remedy): with the {} filter the sensor passes without any pre-calibration (the smallest filter asked for that does). {PER_FILTER}",
+            "A richer filter (the third remedy): with the {} filter the sensor passes without any pre-calibration{own} (the smallest filter asked for that does). {PER_FILTER}",
             filter_name(f.filter)
         ),
         None => {
