@@ -8,7 +8,7 @@
 
 #[path = "../support/advice_invariants.rs"]
 #[allow(dead_code)]
-mod checker;
+pub mod checker;
 
 use checker::{Checker, Generator};
 use rand::SeedableRng;

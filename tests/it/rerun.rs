@@ -4,32 +4,7 @@
 
 use std::process::Command;
 
-/// Split a command line as a POSIX shell would for single-quoted words.
-pub fn shell_words(cmd: &str) -> Vec<String> {
-    let (mut words, mut cur, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
-    for c in cmd.chars() {
-        match c {
-            '\'' => {
-                quoted = !quoted;
-                any = true;
-            }
-            ' ' if !quoted => {
-                if any {
-                    words.push(std::mem::take(&mut cur));
-                    any = false;
-                }
-            }
-            c => {
-                cur.push(c);
-                any = true;
-            }
-        }
-    }
-    if any {
-        words.push(cur);
-    }
-    words
-}
+pub use crate::advice::checker::shell_words;
 
 /// Run `cmd` (an `imucheck ...` line as a report prints it) with
 /// `--format json` and read what it prints.

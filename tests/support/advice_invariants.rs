@@ -413,9 +413,9 @@ pub fn run(bin: &Path, args: &[String]) -> Run {
     }
 }
 
-/// A shell command as the reports print it, split into words (single
-/// quotes group).
-fn words(cmd: &str) -> Vec<String> {
+/// A shell command as the reports print it, split into words as a POSIX
+/// shell splits single-quoted words.
+pub fn shell_words(cmd: &str) -> Vec<String> {
     let (mut out, mut cur, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
     for c in cmd.chars() {
         match c {
@@ -447,7 +447,7 @@ pub struct SimArgs(pub Vec<String>);
 
 impl SimArgs {
     pub fn from_rerun(cmd: &str) -> Option<SimArgs> {
-        let w = words(cmd);
+        let w = shell_words(cmd);
         (w.len() > 2 && w[0] == "imucheck" && w[1] == "simulate").then(|| SimArgs(w[2..].to_vec()))
     }
 
@@ -808,12 +808,7 @@ impl Checker {
     fn check_sensor(&self, s: &Value, v: &mut dyn FnMut(char, String)) {
         let name = format!("x{}{}", s["array"], filter_tag(s));
         undecided_as_documented(s, &name, v);
-        let bases: Vec<SimArgs> = s["results"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|r| r["rerun"].as_str().and_then(SimArgs::from_rerun))
-            .collect();
+        let bases: Vec<SimArgs> = reruns(&s["results"]);
         if bases.is_empty() {
             return;
         }
@@ -967,12 +962,7 @@ impl Checker {
         }
         // The retuning: (g).
         if s["verdict"] == "pass" && s["verdict_own_tuning"] != "pass" {
-            let rb: Vec<SimArgs> = s["retuning"]["results"]
-                .as_array()
-                .into_iter()
-                .flatten()
-                .filter_map(|r| r["rerun"].as_str().and_then(SimArgs::from_rerun))
-                .collect();
+            let rb: Vec<SimArgs> = reruns(&s["retuning"]["results"]);
             if let Err(e) = self.holds(&rb, &|_| {}) {
                 v('g', format!("{name} retuning: {e}"));
             }
@@ -980,12 +970,7 @@ impl Checker {
         // At typical values: the retuning there, the array there.
         let typical = &s["typical"];
         if typical.is_object() {
-            let tb: Vec<SimArgs> = typical["results"]
-                .as_array()
-                .into_iter()
-                .flatten()
-                .filter_map(|r| r["rerun"].as_str().and_then(SimArgs::from_rerun))
-                .collect();
+            let tb: Vec<SimArgs> = reruns(&typical["results"]);
             if let Some(n) = typical["array_needed"].as_f64() {
                 let k = (n_entry / n).sqrt();
                 if let Err(e) = self.holds(&tb, &|x| ARRAY_FLAGS.iter().for_each(|f| x.scale(f, k))) {
@@ -993,12 +978,7 @@ impl Checker {
                 }
             }
             if typical["verdict"] == "pass" && typical["verdict_own_tuning"] != "pass" {
-                let rb: Vec<SimArgs> = typical["retuning"]["results"]
-                    .as_array()
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|r| r["rerun"].as_str().and_then(SimArgs::from_rerun))
-                    .collect();
+                let rb: Vec<SimArgs> = reruns(&typical["retuning"]["results"]);
                 if let Err(e) = self.holds(&rb, &|_| {}) {
                     v('g', format!("{name} retuning at typical values: {e}"));
                 }
@@ -1047,6 +1027,16 @@ impl Checker {
             );
         }
     }
+}
+
+/// The `simulate` commands of a list of results (their `rerun`).
+fn reruns(results: &Value) -> Vec<SimArgs> {
+    results
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|r| r["rerun"].as_str().and_then(SimArgs::from_rerun))
+        .collect()
 }
 
 fn profile_of(a: &SimArgs) -> String {
