@@ -406,33 +406,17 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 checked_limit_factor(judge, profiles, sds, p)
             };
             let (ceiling, cap) = verdict_ceiling(judge, profiles, sds, p);
-            // Confirmed at other seeds, tightened a step at a time until it
-            // holds: a limit down to the search's least, a margin down to
-            // the sensor as it is (1x).
-            let found = found.and_then(|k| {
-                let top = if passes_now { ceiling } else { 1.0 };
-                edge_on_verdicts(judge, profiles, k, &|k| p.scaled(sds, k), top, true)
-            });
+            // The verdicts' edge on the ladder: a limit up to the sensor as
+            // it is, a margin up to its ceiling.
+            let top = if passes_now { ceiling } else { 1.0 };
+            let found = found.and_then(|k| edge_on_verdicts(judge, profiles, k, &|k| p.scaled(sds, k), top, true));
             // A passing sensor's margin is at least the sensor itself: its
             // verdict, grown where it straddled 2, passes; a search step's
             // (not grown) may not, and then the margin is none (1x).
             let found = found.map(|k| if passes_now { k.max(1.0) } else { k });
-            // Where the edge lies: between the rung found and the next,
-            // the next no further than the value measured beyond it (the
-            // sensor as it is for a limit, the ceiling for a margin).
-            let top = if passes_now { ceiling } else { 1.0 };
-            let edge_found = found.filter(|&k| !(passes_now && k >= ceiling)).map(|k| {
-                super::remedy::edge_interval_why(judge, profiles, k, (k * RESOLUTION).min(top), &|k| p.scaled(sds, k))
-            });
-            let edge = edge_found.and_then(Result::ok).map(|e| e.scaled(current));
-            // A margin whose verdicts pass up to the ceiling has its edge
-            // beyond it (the margin offered may be tightened below it).
-            let beyond = found.filter(|&k| passes_now && k >= ceiling).map(|_| match cap {
-                Cap::PhysicalLimit => "the verdicts pass up to the physical limit: the edge lies beyond it",
-                Cap::TableEdge => "the table passes up to its edge: the edge lies beyond it",
-                Cap::SearchLimit => "the verdicts pass up to the search limit (1000x): the edge lies beyond it",
-            });
-            let edge_note = edge_found.and_then(Result::err).or(beyond);
+            // Confirmed at other seeds, tightened a step at a time until it
+            // holds: a limit down to the search's least, a margin down to
+            // the sensor as it is (1x).
             let tighten = Tighten::default();
             let held = found.and_then(|k| {
                 hold(judge, profiles, k, &|k| p.scaled(sds, k), &|k| {
@@ -446,7 +430,23 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
                 .ok()
             });
             let k = held.as_ref().map(|(k, _)| *k);
-            let (edge, edge_note) = if k.is_some() { (edge, edge_note) } else { (None, None) };
+            // Where the edge lies, for a limit or margin offered: between
+            // the rung found and the next, the next no further than the
+            // value measured beyond it (the sensor as it is for a limit,
+            // the ceiling for a margin).
+            let found = found.filter(|_| k.is_some());
+            let edge_found = found.filter(|&k| !(passes_now && k >= ceiling)).map(|k| {
+                super::remedy::edge_interval_why(judge, profiles, k, (k * RESOLUTION).min(top), &|k| p.scaled(sds, k))
+            });
+            let edge = edge_found.and_then(Result::ok).map(|e| e.scaled(current));
+            // A margin whose verdicts pass up to the ceiling has its edge
+            // beyond it (the margin offered may be tightened below it).
+            let beyond = found.filter(|&k| passes_now && k >= ceiling).map(|_| match cap {
+                Cap::PhysicalLimit => "the verdicts pass up to the physical limit: the edge lies beyond it",
+                Cap::TableEdge => "the table passes up to its edge: the edge lies beyond it",
+                Cap::SearchLimit => "the verdicts pass up to the search limit (1000x): the edge lies beyond it",
+            });
+            let edge_note = edge_found.and_then(Result::err).or(beyond);
             let capped = (passes_now && k == Some(ceiling)).then_some(cap);
             // With the table alone (`--mode table`): a limit at which, or
             // one rung past which, the table is unsure is no advice to

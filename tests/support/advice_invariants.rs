@@ -857,7 +857,6 @@ impl Checker {
                     &|x, m| flags_of(p).iter().for_each(|f| x.scale(f, m / cur)),
                     lo,
                     hi,
-                    true,
                     v,
                 );
             } else if a["capped"] != true && a["edge_note"].is_null() {
@@ -899,7 +898,7 @@ impl Checker {
                     st["target_edge_high"].as_f64()? / t,
                 ))
             }) {
-                self.edge_ends(&bases, &name, "plan", &|x, m| apply(x, m), lo, hi, true, v);
+                self.edge_ends(&bases, &name, "plan", &|x, m| apply(x, m), lo, hi, v);
             }
         }
         // The smallest array: (a) and (g), its edge (b).
@@ -932,7 +931,7 @@ impl Checker {
                         ARRAY_FLAGS.iter().for_each(|f| x.scale(f, k));
                     };
                     // Larger arrays pass: the passing side is `hi`.
-                    self.edge_ends(&bases, &name, "array", &at, hi.ceil(), lo.floor().max(1.0), true, v);
+                    self.edge_ends(&bases, &name, "array", &at, hi.ceil(), lo.floor().max(1.0), v);
                 }
             }
             None if s["advice"].as_array().is_some_and(|a| !a.is_empty())
@@ -999,7 +998,6 @@ impl Checker {
         at: &dyn Fn(&mut SimArgs, f64),
         pass_end: f64,
         fail_end: f64,
-        _up: bool,
         v: &mut dyn FnMut(char, String),
     ) {
         let sims = |m: f64| -> Vec<Sim> {
