@@ -15,7 +15,8 @@
 //! all` on every K-th sensor (minutes each; 0: never); `--seed` draws
 //! another set of sensors; `--plain` writes no sigma beside a figure (a
 //! set a build without that syntax reads too); `--only N,N` checks those
-//! sensors of the set alone.
+//! sensors of the set alone; `--label L` writes L (the build checked) on
+//! every result.
 #[path = "../tests/support/advice_invariants.rs"]
 #[allow(dead_code)]
 mod checker;
@@ -45,6 +46,9 @@ fn main() {
     // `--only 11,20`: those sensors of the set alone.
     let only: Option<Vec<usize>> =
         arg(&args, "--only").map(|s| s.split(',').map(|x| x.trim().parse().expect("--only N,N")).collect());
+    // `--label L`: written on every result (the build checked, e.g. its
+    // commit), so results of several builds in one file stay apart.
+    let label = arg(&args, "--label");
     let filters_every: usize = arg(&args, "--filters-every").map_or(10, |s| s.parse().expect("--filters-every K"));
     std::fs::create_dir_all(&out).expect("create --out");
     let results = out.join("results.jsonl");
@@ -103,6 +107,7 @@ fn main() {
             "filters": checker.filters,
             "seconds": (o.seconds * 10.0).round() / 10.0,
             "simulations": o.sims,
+            "label": label,
         });
         let mut f = std::fs::OpenOptions::new()
             .create(true)

@@ -75,6 +75,16 @@ pub fn sig2(x: f64) -> f64 {
     format!("{x:.1e}").parse().unwrap_or(x)
 }
 
+/// `x` to three significant digits (an edge's end: two digits move a
+/// value by up to 5 %, half a rung of the 1.1x ladder the edge lies
+/// between, enough to carry a passing end onto a failing value).
+pub fn sig3(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.2e}").parse().unwrap_or(x)
+}
+
 /// `x` without float noise (15 significant digits): the datasheet's own
 /// figures after unit round trips, e.g. 20.000000000000004 -> 20.
 pub fn clean(x: f64) -> f64 {
@@ -118,7 +128,7 @@ pub const fn concat<T: Copy, const A: usize, const B: usize, const C: usize, con
 
 #[cfg(test)]
 mod tests {
-    use super::{clean, fmt_g, g, sig2, sig2_down};
+    use super::{clean, fmt_g, g, sig2, sig2_down, sig3};
 
     #[test]
     fn round_trips_and_layout() {
@@ -150,6 +160,8 @@ mod tests {
         assert_eq!(sig2_down(2.0), 2.0);
         assert_eq!(sig2(10.46), 10.0);
         assert_eq!(sig2(1.96), 2.0);
+        assert_eq!(sig3(1.1649), 1.16);
+        assert_eq!(sig3(0.0012345), 0.00123);
         assert_eq!(clean(20.000000000000004), 20.0);
         assert_eq!(clean(0.1 + 0.2), 0.3);
     }

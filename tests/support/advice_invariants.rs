@@ -816,9 +816,9 @@ impl Checker {
         // Limits for a sensor its own tuning does not pass (fails or is
         // undecided), margins for one it passes.
         let failing_now = s["verdict_own_tuning"] != "pass";
-        // Edges are printed to two significant digits: compared within
-        // that rounding (at most 5 %).
-        const ROUNDING: f64 = 1.05;
+        // Edges are printed to three significant digits: compared within
+        // that rounding (at most 0.5 %).
+        const ROUNDING: f64 = 1.005;
         // Limits and margins: (g) at unused seeds, (b) edges.
         for a in s["advice"].as_array().into_iter().flatten() {
             let p = a["parameter"].as_str().unwrap_or("");

@@ -15,7 +15,7 @@ use super::{Renderer, RunInfo};
 use crate::advisor::{Advice, Cap, Judgement, Method, PlanStep, Scope, SensorReport};
 use crate::cli::report::{JsonFilter, finite, reported_score, verdict};
 use crate::error::{Error, Result};
-use crate::fmt::{clean, sig2, sig2_down};
+use crate::fmt::{clean, sig2, sig2_down, sig3};
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
 use crate::sim::kf_terms::FilterVariant;
@@ -468,8 +468,8 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
         parameter: a.parameter.name(),
         current,
         limit,
-        edge_low: a.edge.map(|e| sig2(per_sensor(e.0, r.array))),
-        edge_high: a.edge.map(|e| sig2(per_sensor(e.1, r.array))),
+        edge_low: a.edge.map(|e| sig3(per_sensor(e.0, r.array))),
+        edge_high: a.edge.map(|e| sig3(per_sensor(e.1, r.array))),
         edge_note: a.edge_note,
         unsure: a.unsure,
         unit: a.parameter.unit().0,
@@ -503,10 +503,10 @@ fn json_plan(plan: &[PlanStep], r: &SensorReport, edge: Option<(f64, f64)>) -> V
         .map(|s| JsonPlanStep {
             target_edge_low: edge
                 .filter(|_| s.factor > 1.0 + 1e-9)
-                .map(|e| sig2(per_sensor(s.target * e.0, r.array))),
+                .map(|e| sig3(per_sensor(s.target * e.0, r.array))),
             target_edge_high: edge
                 .filter(|_| s.factor > 1.0 + 1e-9)
-                .map(|e| sig2(per_sensor(s.target * e.1, r.array))),
+                .map(|e| sig3(per_sensor(s.target * e.1, r.array))),
             parameter: s.parameter.name(),
             current: clean(per_sensor(s.current, r.array)),
             target: if s.factor > 1.0 + 1e-9 {
@@ -592,8 +592,8 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
         per: "sensor",
         advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
         array_needed: r.array_needed,
-        array_edge_low: r.array_edge.map(|e| sig2(e.0)),
-        array_edge_high: r.array_edge.map(|e| sig2(e.1)),
+        array_edge_low: r.array_edge.map(|e| e.0.floor().max(1.0)),
+        array_edge_high: r.array_edge.map(|e| e.1.ceil()),
         array_note: r
             .array_unconfirmed
             .as_ref()
@@ -647,8 +647,8 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
                         .collect(),
                 }),
             array_needed: t.array_needed,
-            array_edge_low: t.array_edge.map(|e| sig2(e.0)),
-            array_edge_high: t.array_edge.map(|e| sig2(e.1)),
+            array_edge_low: t.array_edge.map(|e| e.0.floor().max(1.0)),
+            array_edge_high: t.array_edge.map(|e| e.1.ceil()),
             array_note: t
                 .array_unconfirmed
                 .as_ref()

@@ -9,7 +9,7 @@ use crate::advisor::datasheet::MAX_ARRAY;
 use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, PlanStep, Scope, SensorReport};
 use crate::cli::report::{score_text, verdict};
 use crate::fmt::{g, g3};
-use crate::fmt::{sig2, sig2_down};
+use crate::fmt::{sig2, sig2_down, sig3};
 use crate::mc::score::state_words;
 
 /// The score with its 95 % interval, or "diverged ...".
@@ -209,8 +209,8 @@ pub(super) fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
         .map(|(m, v)| {
             let (x, unit) = figure(m.field(), *v, sig2_down);
             let interval = t.pass_only_if_edge.map_or(String::new(), |(lo, hi)| {
-                let (a, _) = figure(m.field(), r.sheet.missing_at(m, lo), sig2);
-                let (b, _) = figure(m.field(), r.sheet.missing_at(m, hi), sig2);
+                let (a, _) = figure(m.field(), r.sheet.missing_at(m, lo), sig3);
+                let (b, _) = figure(m.field(), r.sheet.missing_at(m, hi), sig3);
                 format!(" (edge {}-{}, 95 %)", g(a), g(b))
             });
             format!(
@@ -244,7 +244,7 @@ pub(super) fn edge_text(a: &Advice, r: &SensorReport) -> String {
     a.edge.map_or(String::new(), |(lo, hi)| {
         let (lo, _) = as_written(a.parameter, per_sensor(lo, r.array), &r.sheet);
         let (hi, _) = as_written(a.parameter, per_sensor(hi, r.array), &r.sheet);
-        format!(" (edge {}-{}, 95 %)", g(sig2(lo)), g(sig2(hi)))
+        format!(" (edge {}-{}, 95 %)", g(sig3(lo)), g(sig3(hi)))
     })
 }
 
@@ -381,8 +381,8 @@ pub(super) fn plan_rows(plan: &[PlanStep], r: &SensorReport, at_typical: bool) -
                     format!(
                         "{} (edge {}-{}, 95 %)",
                         target_text(s, r),
-                        g(sig2(w(lo))),
-                        g(sig2(w(hi)))
+                        g(sig3(w(lo))),
+                        g(sig3(w(hi)))
                     )
                 }
                 None => target_text(s, r),
