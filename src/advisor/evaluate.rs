@@ -1,6 +1,7 @@
 //! A sensor (or array) judged on every profile, with its advice: the
 //! advisor's answer as a value, rendered by the command line's reports.
 
+use super::cost::{Phase, enter};
 use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
@@ -245,8 +246,10 @@ pub fn evaluate_sizes(
     each(&format!("{} (smallest passing array)", sheet.name));
     // Searched the same way whatever sizes were asked: the asked sizes'
     // verdicts are not used as its steps.
+    enter(judge, Phase::Array);
     let needed = checked_array_needed_with_edge(judge, &judge.profiles(), &sheet.sds, &[]);
     // And with the missing figures at their typical values, when known.
+    enter(judge, Phase::TypicalArray);
     let typical_needed = sheet
         .typical_sds()
         .map(|typical| checked_array_needed_with_edge(judge, &judge.profiles(), &typical, &[]));
@@ -287,6 +290,7 @@ fn typical_outcome(
 ) -> Option<TypicalOutcome> {
     let typical = sheet.typical_sds()?.array(n);
     let profiles = judge.profiles();
+    enter(judge, Phase::Typical);
     let results: Vec<(String, Judgement)> = profiles
         .iter()
         .map(|p| (p.clone(), judge.decide(p, &typical)))
@@ -384,10 +388,12 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let profiles = judge.profiles();
     let sds = sheet.sds.array(n);
     // The report's own verdicts: grown by more runs where they straddle 2.
+    enter(judge, Phase::Verdicts);
     let results: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.decide(p, &sds))).collect();
     let pass = results.iter().all(|(_, j)| j.pass);
     // A failing sensor: first the remedy that costs no hardware. An array
     // tries its single sensor's biases first.
+    enter(judge, Phase::Retuning);
     let retuning = (!pass)
         .then(|| {
             let single = (n > 1).then_some((sheet.sds.accel_bias, sheet.sds.gyro_bias));
@@ -434,6 +440,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     // checked on every profile, and where one fails there, all are searched
     // again on every profile.
     let holds_everywhere = |k: f64, p: Parameter| passes_all(judge, &profiles, &p.scaled(&sds, k));
+    enter(judge, Phase::Everywhere);
     if binding.len() < profiles.len()
         && advice
             .iter()
@@ -447,6 +454,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let calibration_suffices = advice
         .iter()
         .any(|a| a.limit.is_some() && CALIBRATABLE.contains(&a.parameter));
+    enter(judge, Phase::Plan);
     let (plan, plan_score, plan_confirmation) = if pass || calibration_suffices {
         (None, None, None)
     } else {
@@ -457,10 +465,12 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
     let mut typical = typical;
     if let Some(t) = typical.as_mut().filter(|t| !t.headline_pass()) {
         let at = sheet.typical_sds().unwrap_or(sheet.sds).array(n);
+        enter(judge, Phase::TypicalPlan);
         (t.plan, t.plan_score, t.plan_confirmation) = typical_plan(judge, &profiles, t, &at, plan.as_deref());
         t.plan_interval = plan_interval(judge, &profiles, &at, t.plan.as_deref(), t.plan_score);
         t.plan_edge = t.plan.as_deref().and_then(|p| plan_edge(judge, &profiles, &at, p));
     }
+    enter(judge, Phase::Plan);
     let plan_interval = plan_interval(judge, &profiles, &sds, plan.as_deref(), plan_score);
     let plan_edge = plan.as_deref().and_then(|p| plan_edge(judge, &profiles, &sds, p));
     SensorReport {

@@ -95,6 +95,42 @@ impl Judgement {
 pub struct TableJudge<'a> {
     pub tables: Vec<crate::boundary::lookup::Table>,
     pub fallback: Option<&'a dyn Judge>,
+    /// The table's answers given so far (interface.md JSON `run.cost`).
+    pub answers: TableAnswers,
+}
+
+/// How often a table answered: sure answers given as verdicts, best
+/// guesses given to a search step, and answers it was unsure of (a Monte
+/// Carlo judged instead, or, in `--mode table`, given marked marginal).
+#[derive(Debug, Default)]
+pub struct TableAnswers {
+    pub sure: std::sync::atomic::AtomicU64,
+    pub guesses: std::sync::atomic::AtomicU64,
+    pub unsure: std::sync::atomic::AtomicU64,
+}
+
+impl TableAnswers {
+    fn count(n: &std::sync::atomic::AtomicU64) {
+        n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// (sure, guesses, unsure) so far.
+    pub fn counts(&self) -> (u64, u64, u64) {
+        let get = |n: &std::sync::atomic::AtomicU64| n.load(std::sync::atomic::Ordering::Relaxed);
+        (get(&self.sure), get(&self.guesses), get(&self.unsure))
+    }
+}
+
+impl<'a> TableJudge<'a> {
+    /// A judge on `tables`, a Monte Carlo `fallback` where they are unsure
+    /// (`--mode auto`) or none (`--mode table`).
+    pub fn new(tables: Vec<crate::boundary::lookup::Table>, fallback: Option<&'a dyn Judge>) -> Self {
+        TableJudge {
+            tables,
+            fallback,
+            answers: TableAnswers::default(),
+        }
+    }
 }
 
 impl Judge for TableJudge<'_> {
@@ -171,6 +207,10 @@ impl TableJudge<'_> {
             note,
             ..table_judgement(table, &a)
         };
+        match &a.confidence {
+            Confidence::Confident => TableAnswers::count(&self.answers.sure),
+            Confidence::Marginal(_) => TableAnswers::count(&self.answers.unsure),
+        }
         match (&a.confidence, self.fallback) {
             (Confidence::Confident, _) => from_table(None),
             (Confidence::Marginal(why), Some(f)) => Judgement {
@@ -190,6 +230,7 @@ impl TableJudge<'_> {
         };
         let a = crate::boundary::lookup::lookup(table, sds);
         if a.score.is_finite() {
+            TableAnswers::count(&self.answers.guesses);
             Judgement {
                 table_marginal: a.confidence != crate::boundary::lookup::Confidence::Confident,
                 ..table_judgement(table, &a)
@@ -340,6 +381,8 @@ pub struct MonteCarloJudge {
     pub simulated: std::sync::atomic::AtomicU64,
     /// Runs simulated so far (stopped early, grown or full).
     pub simulated_runs: std::sync::atomic::AtomicU64,
+    /// Where the points went, by phase and purpose ([`super::cost`]).
+    pub cost: super::cost::CostBook,
 }
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
@@ -428,6 +471,7 @@ impl MonteCarloJudge {
             memo: Default::default(),
             simulated: Default::default(),
             simulated_runs: Default::default(),
+            cost: Default::default(),
         }
     }
 }
@@ -472,6 +516,7 @@ impl Judge for MonteCarloJudge {
         if let Some(j) = known.filter(|j| {
             j.runs < self.runs || j.diverged_runs > 0 || j.interval.and_then(crate::mc::score::interval_side).is_some()
         }) {
+            self.cost.book(super::cost::Purpose::Reused, 0, 0.0);
             return Judgement { settled: true, ..j };
         }
         let schedule = Schedule {
@@ -584,6 +629,7 @@ impl MonteCarloJudge {
                 })
                 .cloned()
         }) {
+            self.cost.book(super::cost::Purpose::Reused, 0, 0.0);
             return j;
         }
         let prep = self
@@ -599,8 +645,19 @@ impl MonteCarloJudge {
             seed,
             filter: self.filter,
         };
+        let started = std::time::Instant::now();
         let done = run_scheduled(prep, &spec, schedule);
         let r = &done.result;
+        let purpose = if seed != self.seed {
+            super::cost::Purpose::Confirmation
+        } else if *tuning != self.tuning {
+            super::cost::Purpose::Retuning
+        } else if schedule.max_runs > schedule.runs {
+            super::cost::Purpose::Verdict
+        } else {
+            super::cost::Purpose::Step
+        };
+        self.cost.book(purpose, r.runs, started.elapsed().as_secs_f64());
         self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         self.simulated_runs
             .fetch_add(r.runs as u64, std::sync::atomic::Ordering::Relaxed);

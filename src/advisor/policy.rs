@@ -182,10 +182,10 @@ impl Policy {
     /// fallback in auto mode), or `fresh` itself.
     pub fn judge(self, fresh: &dyn Judge) -> Chosen<'_> {
         if self.uses_tables() {
-            Chosen::Tables(TableJudge {
-                tables: self.tables,
-                fallback: (self.source == Source::Auto).then_some(fresh),
-            })
+            Chosen::Tables(TableJudge::new(
+                self.tables,
+                (self.source == Source::Auto).then_some(fresh),
+            ))
         } else {
             Chosen::Fresh(fresh)
         }

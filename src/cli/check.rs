@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use crate::advisor::datasheet::Datasheet;
+use crate::advisor::policy::Chosen;
 use crate::advisor::policy::{Policy, Refusal, Source};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::{MAX_RUNS, RunOptions, array_size};
-use crate::cli::report::check::{MotionInfo, RunInfo, render};
+use crate::cli::report::check::{Cost, MotionInfo, RunInfo, render};
 use crate::error::{Error, Result};
 use crate::motion::source::{Motion, MotionKind, load_motion};
 use crate::sim::kf_terms::FilterVariant;
@@ -76,6 +77,11 @@ pub struct CheckArgs {
     /// Carlo; docs/interface.md "Richer filters").
     #[arg(long, value_delimiter = ',', default_value = "basic")]
     pub filter: Vec<String>,
+    /// After the report, where the work went on stderr: Monte Carlo points, runs and seconds per
+    /// phase (verdicts, retuning, each limit or margin, plan, array) and purpose (search step,
+    /// verdict, confirmation, retuning, reused), and the table's answers (also JSON `run.cost`).
+    #[arg(long, short)]
+    pub verbose: bool,
 }
 
 /// The filters `--filter` names, each once, smallest first (`all`: the
@@ -515,6 +521,17 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     }
     bar.finish_and_clear();
     let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
+    let cost = Cost {
+        elapsed_s: started.elapsed().as_secs_f64(),
+        rows: std::iter::once(&judge)
+            .chain(&richer)
+            .flat_map(|j| j.cost.rows().into_iter().map(|r| (j.filter, r)))
+            .collect(),
+        table: match &chosen {
+            Chosen::Tables(t) => Some(t.answers.counts()),
+            Chosen::Fresh(_) => None,
+        },
+    };
     let info = RunInfo {
         runs,
         max_runs,
@@ -530,8 +547,12 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         simulated_runs: count(|j| j.simulated_runs.load(std::sync::atomic::Ordering::Relaxed)),
         filters: filters.clone(),
         tables: table_names,
+        cost,
     };
     crate::out!("{}", render(args.format, &reports, &info)?);
+    if args.verbose {
+        eprintln!("{}", info.cost.table_text());
+    }
     Ok(exit_status(&reports))
 }
 

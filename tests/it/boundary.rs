@@ -521,10 +521,7 @@ mod lookup {
         use imucheck::advisor::{Cap, Parameter, TableJudge, advise};
         let spec = small();
         let t = table(&spec, "lookup_margins.tsv", |_| true);
-        let judge = TableJudge {
-            tables: vec![t],
-            fallback: None,
-        };
+        let judge = TableJudge::new(vec![t], None);
         let s = sds(1.0, 10.0, 100.0, Level::Tactical);
         let advice = advise(&judge, &["car".into()], &s, true);
         let of = |p: Parameter| advice.iter().find(|a| a.parameter == p).unwrap();

@@ -436,7 +436,15 @@ fn check_output_is_identical_at_1_2_and_8_threads() {
         for t in ["2", "8"] {
             let other = run(t, args);
             assert_eq!(one.status.code(), other.status.code(), "{args:?}");
-            assert!(one.stdout == other.stdout, "{args:?}: {t} threads differ");
+            // The JSON's timings (`elapsed_s`) aside.
+            let same = |o: &std::process::Output| {
+                String::from_utf8_lossy(&o.stdout)
+                    .lines()
+                    .filter(|l| !l.contains("\"elapsed_s\""))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            };
+            assert!(same(&one) == same(&other), "{args:?}: {t} threads differ");
         }
     }
 }

@@ -8,6 +8,7 @@ mod advisor;
 mod bias_psd;
 mod boundary;
 mod cli;
+mod cost;
 mod datasheet_input;
 mod ext_lanes;
 mod filters;

@@ -17,6 +17,7 @@
 //! resolve 10 %) and rounded down (towards passing); values per sensor, in
 //! the unit the datasheet used.
 
+pub mod cost;
 mod filters;
 pub mod json;
 mod lines;
@@ -30,6 +31,7 @@ use crate::advisor::{Scope, SensorReport};
 use crate::cli::report::psd_rule_text;
 use crate::error::Result;
 use crate::mc::point::BiasPsdTuning;
+pub use cost::Cost;
 pub use view::CheckView;
 
 /// One report format: lays out a view built once for every format.
@@ -82,6 +84,8 @@ pub struct RunInfo {
     /// The filters asked for, smallest first: the verdicts are the
     /// first's, the others the third remedy's (`--filter`).
     pub filters: Vec<crate::sim::kf_terms::FilterVariant>,
+    /// Where the work went (JSON `run.cost`, `--verbose`).
+    pub cost: Cost,
 }
 
 impl RunInfo {
