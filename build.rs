@@ -24,6 +24,7 @@ fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=IMUCHECK_PROFILES");
     println!("cargo::rerun-if-env-changed=IMUCHECK_ORACLE");
+    engine_revision();
     let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
     let candidates = [
         std::env::var_os("IMUCHECK_PROFILES").map(PathBuf::from),
@@ -40,4 +41,42 @@ fn main() {
         }
         println!("cargo::rustc-cfg=groves_profiles");
     }
+}
+
+/// `IMUCHECK_ENGINE`: FNV-1a 64 of every file under `src/` (paths and
+/// contents, in path order) and of `Cargo.lock`, the revision the result
+/// cache keys its entries by (src/advisor/cache.rs): any change of the
+/// code or its dependencies invalidates every entry.
+fn engine_revision() {
+    println!("cargo::rerun-if-changed=src");
+    println!("cargo::rerun-if-changed=Cargo.lock");
+    fn walk(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
+    let mut files = Vec::new();
+    walk(&manifest.join("src"), &mut files);
+    files.push(manifest.join("Cargo.lock"));
+    files.sort();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for f in &files {
+        eat(f.strip_prefix(&manifest).unwrap_or(f).to_string_lossy().as_bytes());
+        eat(&std::fs::read(f).unwrap_or_default());
+    }
+    println!("cargo::rustc-env=IMUCHECK_ENGINE={h:016x}");
 }

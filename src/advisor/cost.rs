@@ -7,9 +7,8 @@
 //!
 //! The evaluation is sequential at this level (a point's runs are what run
 //! in parallel), so the phase is one value the evaluator sets as it goes
-//! ([`enter`]) and every point simulated is booked to it.
+//! ([`super::judge::enter`]) and every point simulated is booked to it.
 
-use super::judge::Judge;
 use crate::mc::parameter::Parameter;
 
 /// A phase of one sensor's evaluation.
@@ -70,6 +69,9 @@ pub enum Purpose {
     Retuning,
     /// Asked again and answered from memory (no runs).
     Reused,
+    /// Read from the result cache (its runs simulated by an earlier
+    /// check, [`super::cache`]).
+    Cached,
 }
 
 impl Purpose {
@@ -80,6 +82,7 @@ impl Purpose {
             Purpose::Confirmation => "confirmation",
             Purpose::Retuning => "retuning",
             Purpose::Reused => "reused",
+            Purpose::Cached => "cached",
         }
     }
 }
@@ -138,14 +141,6 @@ impl CostBook {
     /// The rows so far, in the order first booked.
     pub fn rows(&self) -> Vec<Row> {
         self.0.lock().map(|b| b.rows.clone()).unwrap_or_default()
-    }
-}
-
-/// Book what `judge` simulates next to `phase` (nothing where it has no
-/// Monte Carlo behind it).
-pub fn enter(judge: &dyn Judge, phase: Phase) {
-    if let Some(mc) = judge.fresh() {
-        mc.cost.enter(phase);
     }
 }
 

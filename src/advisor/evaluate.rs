@@ -1,9 +1,9 @@
 //! A sensor (or array) judged on every profile, with its advice: the
 //! advisor's answer as a value, rendered by the command line's reports.
 
-use super::cost::{Phase, enter};
+use super::cost::Phase;
 use super::datasheet::{Datasheet, Missing};
-use super::judge::{Judge, Judgement};
+use super::judge::{Judge, Judgement, enter};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
 use super::search::{
     Advice, ArraySearch, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score,

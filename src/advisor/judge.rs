@@ -308,6 +308,14 @@ pub trait Judge: Sync {
     }
 }
 
+/// Book what `judge` simulates next to `phase` ([`super::cost`]; nothing
+/// where it has no Monte Carlo behind it).
+pub fn enter(judge: &dyn Judge, phase: super::cost::Phase) {
+    if let Some(mc) = judge.fresh() {
+        mc.cost.enter(phase);
+    }
+}
+
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything
 /// else a verdict depends on (runs, seed, tuning), so a judge copied with
 /// another seed cannot answer from the first one's memory.
@@ -377,12 +385,16 @@ pub struct MonteCarloJudge {
     pub on_point: Option<Box<dyn Fn(usize) + Sync>>,
     /// Verdicts already simulated, with the biases' final knowledge.
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, (Judgement, BiasKnowledge)>>,
-    /// Points simulated so far (the memo's answers not counted).
+    /// Points so far, simulated or read from the cache (the memo's
+    /// answers not counted): the same with the cache or without.
     pub simulated: std::sync::atomic::AtomicU64,
-    /// Runs simulated so far (stopped early, grown or full).
+    /// Their runs (stopped early, grown or full).
     pub simulated_runs: std::sync::atomic::AtomicU64,
     /// Where the points went, by phase and purpose ([`super::cost`]).
     pub cost: super::cost::CostBook,
+    /// Points computed before, by this or another process
+    /// ([`super::cache`]); None: every point simulated.
+    pub cache: Option<std::sync::Arc<super::cache::DiskCache>>,
 }
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
@@ -390,6 +402,10 @@ pub struct MonteCarloJudge {
 pub struct ProfileSlot {
     pub name: String,
     prep: std::sync::OnceLock<PreparedProfile>,
+    /// What identifies the motion in the result cache: 0 for a built-in
+    /// one (its name and the engine's revision identify it), a user
+    /// motion's fingerprint; None where unknown (never cached).
+    motion: Option<u64>,
 }
 
 impl ProfileSlot {
@@ -411,6 +427,7 @@ impl MonteCarloJudge {
             .map(|p| ProfileSlot {
                 name: p.name.clone(),
                 prep: std::sync::OnceLock::from(p),
+                motion: None,
             })
             .collect();
         Self::with_slots(prepared, runs, seed, tuning)
@@ -425,6 +442,7 @@ impl MonteCarloJudge {
                 crate::motion::builtin::builtin(n).map(|_| ProfileSlot {
                     name: n.to_string(),
                     prep: std::sync::OnceLock::new(),
+                    motion: Some(0),
                 })
             })
             .collect::<Option<Vec<_>>>()?;
@@ -445,13 +463,19 @@ impl MonteCarloJudge {
             .iter()
             .map(|m| {
                 let prep = std::sync::OnceLock::new();
-                if m.kind != crate::motion::source::MotionKind::BuiltIn {
+                let built_in = m.kind == crate::motion::source::MotionKind::BuiltIn;
+                if !built_in {
                     let p = PreparedProfile::new(&m.name, &m.profile)?;
                     let _ = prep.set(p);
                 }
                 Ok(ProfileSlot {
                     name: m.name.clone(),
                     prep,
+                    motion: Some(if built_in {
+                        0
+                    } else {
+                        crate::boundary::fingerprint(&m.profile)
+                    }),
                 })
             })
             .collect::<crate::error::Result<Vec<_>>>()?;
@@ -472,6 +496,7 @@ impl MonteCarloJudge {
             simulated: Default::default(),
             simulated_runs: Default::default(),
             cost: Default::default(),
+            cache: None,
         }
     }
 }
@@ -632,12 +657,53 @@ impl MonteCarloJudge {
             self.cost.book(super::cost::Purpose::Reused, 0, 0.0);
             return j;
         }
-        let prep = self
-            .prepared
-            .iter()
-            .find(|p| p.name == profile)
-            .expect("known profile")
-            .get();
+        let slot = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
+        let started = std::time::Instant::now();
+        // The result cache: keyed by the engine, the motion and the point.
+        let cache = self.cache.as_deref().zip(slot.motion);
+        let cache_key = |key: &PointKey| {
+            cache.map(|(_, motion)| {
+                let bits: String = key.1.iter().map(|b| format!(" {b:016x}")).collect();
+                format!("{} {motion:016x} {}{bits}", super::cache::ENGINE, key.0)
+            })
+        };
+        // A verdict grown is stored with the same point's answer before
+        // growth (written first, so it is there when this is): both are
+        // read back and remembered, as when simulated, so that a check
+        // asks and counts the same points whatever the cache held.
+        let without_growth = Schedule {
+            max_runs: schedule.runs,
+            ..*schedule
+        };
+        let also_key = point_key(profile, sds, tuning, &without_growth, seed, self.filter);
+        let grows = schedule.max_runs > schedule.runs;
+        let read = |k: &PointKey| {
+            cache
+                .zip(cache_key(k))
+                .and_then(|((c, _), k)| c.get(&k, from_cache_text))
+        };
+        // Both or neither: one without the other (damaged, or removed when
+        // the cache was trimmed) is simulated again.
+        let found = read(&key).and_then(|j| match grows {
+            true => read(&also_key).map(|a| (j, Some(a))),
+            false => Some((j, None)),
+        });
+        if let Some((found, also)) = found {
+            self.count_point(found.0.runs);
+            self.cost.book(
+                super::cost::Purpose::Cached,
+                found.0.runs,
+                started.elapsed().as_secs_f64(),
+            );
+            if let Ok(mut m) = self.memo.lock() {
+                if let Some(a) = also {
+                    m.insert(also_key, a);
+                }
+                m.insert(key, found.clone());
+            }
+            return found;
+        }
+        let prep = slot.get();
         let spec = PointSpec {
             sds: *sds,
             tuning: *tuning,
@@ -645,7 +711,6 @@ impl MonteCarloJudge {
             seed,
             filter: self.filter,
         };
-        let started = std::time::Instant::now();
         let done = run_scheduled(prep, &spec, schedule);
         let r = &done.result;
         let purpose = if seed != self.seed {
@@ -658,21 +723,11 @@ impl MonteCarloJudge {
             super::cost::Purpose::Step
         };
         self.cost.book(purpose, r.runs, started.elapsed().as_secs_f64());
-        self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.simulated_runs
-            .fetch_add(r.runs as u64, std::sync::atomic::Ordering::Relaxed);
-        if let Some(f) = &self.on_point {
-            f(r.runs);
-        }
-        let grows = schedule.max_runs > schedule.runs;
+        self.count_point(r.runs);
         let j = judgement_of(r, done.decision, grows);
         // Growing passed through the same schedule's answer without growth
         // (stopped early, or at its runs before growing): kept for the
         // searches, so no run is simulated twice.
-        let without_growth = Schedule {
-            max_runs: schedule.runs,
-            ..*schedule
-        };
         let also = grows.then(|| {
             if done.early {
                 judgement_of(r, done.decision, false)
@@ -682,14 +737,123 @@ impl MonteCarloJudge {
                 judgement_of(first, by_criterion, false)
             }
         });
+        if let Some((c, _)) = cache {
+            let store = |k: &PointKey, v: &(Judgement, BiasKnowledge)| {
+                if let (Some(k), Some(text)) = (cache_key(k), cache_text(&v.0, &v.1)) {
+                    c.put(&k, &text);
+                }
+            };
+            if let Some(a) = &also {
+                store(&also_key, a);
+            }
+            store(&key, &j);
+        }
         if let Ok(mut m) = self.memo.lock() {
             if let Some(a) = also {
-                m.insert(point_key(profile, sds, tuning, &without_growth, seed, self.filter), a);
+                m.insert(also_key, a);
             }
             m.insert(key, j.clone());
         }
         j
     }
+
+    /// One point the report rests on (simulated now or read from the
+    /// cache), of `runs` runs: counted, and the progress told.
+    fn count_point(&self, runs: usize) {
+        self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.simulated_runs
+            .fetch_add(runs as u64, std::sync::atomic::Ordering::Relaxed);
+        if let Some(f) = &self.on_point {
+            f(runs);
+        }
+    }
+}
+
+/// A float as its bits, exactly.
+fn bits(x: f64) -> String {
+    format!("{:016x}", x.to_bits())
+}
+
+fn unbits(s: &str) -> Option<f64> {
+    u64::from_str_radix(s, 16).ok().map(f64::from_bits)
+}
+
+fn opt_bits(x: Option<f64>) -> String {
+    x.map_or_else(|| "-".into(), bits)
+}
+
+fn unopt_bits(s: &str) -> Option<Option<f64>> {
+    if s == "-" { Some(None) } else { unbits(s).map(Some) }
+}
+
+/// A verdict as the result cache stores it ([`super::cache`]): one line
+/// of words, every float as its bits (read back exactly).
+fn cache_text(j: &Judgement, k: &BiasKnowledge) -> Option<String> {
+    // Only a Monte Carlo's own verdict is cached: a table answer or a
+    // note comes from elsewhere.
+    if j.method != Method::MonteCarlo || j.table_marginal || j.note.is_some() {
+        return None;
+    }
+    let mut w = vec![
+        u8::from(j.pass).to_string(),
+        bits(j.score),
+        opt_bits(j.interval.map(|i| i.0)),
+        opt_bits(j.interval.map(|i| i.1)),
+        j.runs.to_string(),
+        u8::from(j.settled).to_string(),
+        u8::from(j.undecided).to_string(),
+        j.worst_state.to_string(),
+        j.diverged_runs.to_string(),
+        opt_bits(j.spread),
+    ];
+    for v in [k.accel_rmse, k.accel_sigma, k.gyro_rmse, k.gyro_sigma] {
+        w.extend(v.iter().map(|&x| bits(x)));
+    }
+    Some(w.join(" "))
+}
+
+/// A worst state's name as the static name the scores use.
+fn state_name(s: &str) -> Option<&'static str> {
+    crate::mc::score::STATE_NAMES.iter().copied().find(|n| *n == s)
+}
+
+fn from_cache_text(line: &str) -> Option<(Judgement, BiasKnowledge)> {
+    let w: Vec<&str> = line.split(' ').collect();
+    if w.len() != 10 + 12 {
+        return None;
+    }
+    let flag = |s: &str| match s {
+        "0" => Some(false),
+        "1" => Some(true),
+        _ => None,
+    };
+    let interval = match (unopt_bits(w[2])?, unopt_bits(w[3])?) {
+        (Some(a), Some(b)) => Some((a, b)),
+        (None, None) => None,
+        _ => return None,
+    };
+    let f3 = |at: usize| -> Option<[f64; 3]> { Some([unbits(w[at])?, unbits(w[at + 1])?, unbits(w[at + 2])?]) };
+    let j = Judgement {
+        pass: flag(w[0])?,
+        score: unbits(w[1])?,
+        interval,
+        runs: w[4].parse().ok()?,
+        settled: flag(w[5])?,
+        undecided: flag(w[6])?,
+        worst_state: state_name(w[7])?,
+        diverged_runs: w[8].parse().ok()?,
+        spread: unopt_bits(w[9])?,
+        method: Method::MonteCarlo,
+        table_marginal: false,
+        note: None,
+    };
+    let k = BiasKnowledge {
+        accel_rmse: f3(10)?,
+        accel_sigma: f3(13)?,
+        gyro_rmse: f3(16)?,
+        gyro_sigma: f3(19)?,
+    };
+    Some((j, k))
 }
 
 /// A Monte Carlo result as a verdict (`settled`: grown as needed), with
@@ -727,4 +891,78 @@ fn judgement_of(
         },
         knowledge,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BiasKnowledge, Judgement, Method, cache_text, from_cache_text};
+
+    #[test]
+    fn a_verdict_reads_back_from_its_cache_text_bit_for_bit() {
+        let j = Judgement {
+            pass: true,
+            score: 1.234_567_890_123_456_7,
+            interval: Some((0.9, 1.6)),
+            runs: 32,
+            settled: true,
+            undecided: false,
+            worst_state: "bg_z",
+            diverged_runs: 0,
+            spread: Some(0.1),
+            method: Method::MonteCarlo,
+            table_marginal: false,
+            note: None,
+        };
+        let k = BiasKnowledge {
+            accel_rmse: [1e-3, 2e-3, f64::NAN],
+            accel_sigma: [1.0; 3],
+            gyro_rmse: [1e-5; 3],
+            gyro_sigma: [f64::INFINITY; 3],
+        };
+        let bits = |x: &BiasKnowledge| {
+            [x.accel_rmse, x.accel_sigma, x.gyro_rmse, x.gyro_sigma]
+                .concat()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        let (j2, k2) = from_cache_text(&cache_text(&j, &k).unwrap()).unwrap();
+        assert_eq!(j2, j);
+        assert_eq!(bits(&k2), bits(&k));
+        // A diverged point (no interval, no spread) too.
+        let d = Judgement {
+            pass: false,
+            interval: None,
+            spread: None,
+            diverged_runs: 3,
+            ..j.clone()
+        };
+        assert_eq!(from_cache_text(&cache_text(&d, &k).unwrap()).unwrap().0, d);
+        // A table answer or a noted one is never stored; a word short, an
+        // unknown state or a bad flag is not read.
+        assert!(
+            cache_text(
+                &Judgement {
+                    method: Method::Table,
+                    ..j.clone()
+                },
+                &k
+            )
+            .is_none()
+        );
+        assert!(
+            cache_text(
+                &Judgement {
+                    note: Some("x".into()),
+                    ..j.clone()
+                },
+                &k
+            )
+            .is_none()
+        );
+        let text = cache_text(&j, &k).unwrap();
+        assert!(from_cache_text(text.rsplit_once(' ').unwrap().0).is_none());
+        assert!(from_cache_text(&text.replace("bg_z", "bg_q")).is_none());
+        assert!(from_cache_text(&format!("2{}", &text[1..])).is_none());
+    }
 }

@@ -8,6 +8,7 @@
 //! parameter with the others unchanged; common random numbers make the
 //! score smooth along such a line (tests/it/montecarlo.rs).
 
+pub mod cache;
 pub mod cost;
 pub mod datasheet;
 pub mod evaluate;

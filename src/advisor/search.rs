@@ -398,7 +398,7 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
     let mut out: Vec<Advice> = Parameter::ALL
         .iter()
         .map(|&p| {
-            super::cost::enter(judge, super::cost::Phase::Limit(p, passes_now));
+            super::judge::enter(judge, super::cost::Phase::Limit(p, passes_now));
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
             let found = if passes_now {

@@ -79,9 +79,14 @@ pub struct CheckArgs {
     pub filter: Vec<String>,
     /// After the report, where the work went on stderr: Monte Carlo points, runs and seconds per
     /// phase (verdicts, retuning, each limit or margin, plan, array) and purpose (search step,
-    /// verdict, confirmation, retuning, reused), and the table's answers (also JSON `run.cost`).
+    /// verdict, confirmation, retuning, reused, cached), and the table's answers (also in the JSON
+    /// report, `run.cost`).
     #[arg(long, short)]
     pub verbose: bool,
+    /// Simulate every Monte Carlo point, reading nothing from the result cache and writing nothing to
+    /// it (docs/interface.md "The result cache").
+    #[arg(long)]
+    pub no_cache: bool,
 }
 
 /// The filters `--filter` names, each once, smallest first (`all`: the
@@ -427,8 +432,10 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     // Carlo's points times its runs at the rate measured here, on a few
     // runs of the first sensor.
     let fresh_only = !policy.uses_tables();
+    let cache = if args.no_cache { None } else { crate::cli::open_cache()? };
     let judge_with = |filter: FilterVariant| -> Result<MonteCarloJudge> {
         let mut judge = MonteCarloJudge::on_motions(&motions, runs, seed, tuning)?;
+        judge.cache = cache.clone();
         judge.early = !args.fixed_runs;
         judge.max_runs = max_runs;
         judge.filter = filter;
@@ -521,7 +528,9 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     }
     bar.finish_and_clear();
     let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
-    let cost = Cost {
+    // Only with --verbose: the report itself is the same whatever the
+    // cache held and however long it took.
+    let cost = args.verbose.then(|| Cost {
         elapsed_s: started.elapsed().as_secs_f64(),
         rows: std::iter::once(&judge)
             .chain(&richer)
@@ -531,7 +540,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             Chosen::Tables(t) => Some(t.answers.counts()),
             Chosen::Fresh(_) => None,
         },
-    };
+    });
     let info = RunInfo {
         runs,
         max_runs,
@@ -550,8 +559,8 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         cost,
     };
     crate::out!("{}", render(args.format, &reports, &info)?);
-    if args.verbose {
-        eprintln!("{}", info.cost.table_text());
+    if let Some(cost) = &info.cost {
+        eprintln!("{}", cost.table_text());
     }
     Ok(exit_status(&reports))
 }

@@ -74,6 +74,11 @@ pub enum Command {
     },
     /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
     Simulate(Box<crate::cli::simulate::SimulateArgs>),
+    /// The result cache of Monte Carlo points already computed: its size, or clear it.
+    Cache {
+        #[arg(value_enum)]
+        action: CacheAction,
+    },
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
     Trace {
         /// Scenario file (YAML, SI units, Groves' configuration names).
@@ -84,13 +89,23 @@ pub enum Command {
     },
 }
 
+/// `imucheck cache ...`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum CacheAction {
+    /// Where the cache is, its entries and size, and its bound.
+    Stats,
+    /// Remove every entry.
+    Clear,
+}
+
 /// The subcommands, for "did you mean".
-pub const COMMANDS: [&str; 7] = [
+pub const COMMANDS: [&str; 8] = [
     "profile",
     "trace",
     "simulate",
     "check",
     "boundary",
+    "cache",
     "completions",
     "help",
 ];
@@ -114,12 +129,48 @@ pub fn run(cli: Cli) -> Result<Status> {
         Command::Simulate(args) => crate::cli::simulate::cmd_simulate(&args),
         Command::Check(args) => crate::cli::check::cmd_check(&args),
         Command::Boundary { action } => crate::cli::boundary::cmd_boundary(&action),
+        Command::Cache { action } => cmd_cache(action),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "imucheck", &mut std::io::stdout());
             Ok(0)
         }
     }
+}
+
+/// The result cache of this environment (interface.md "The result
+/// cache"), or None where it is off; an unreadable size bound is an
+/// error.
+pub fn open_cache() -> Result<Option<std::sync::Arc<crate::advisor::cache::DiskCache>>> {
+    let max = crate::advisor::cache::max_bytes().map_err(|e| Error::new("<environment>", e))?;
+    Ok(crate::advisor::cache::default_dir()
+        .map(|d| std::sync::Arc::new(crate::advisor::cache::DiskCache::new(&d, max))))
+}
+
+fn cmd_cache(action: CacheAction) -> Result<Status> {
+    let Some(cache) = open_cache()? else {
+        crate::outln!("the result cache is off (IMUCHECK_CACHE=off, or no home folder known)");
+        return Ok(0);
+    };
+    let dir = cache.dir().display().to_string();
+    match action {
+        CacheAction::Stats => {
+            let s = cache.stats();
+            crate::outln!("folder   {dir}");
+            crate::outln!("entries  {}", s.entries);
+            crate::outln!("size     {:.1} MB", s.bytes as f64 / (1 << 20) as f64);
+            crate::outln!(
+                "bound    {:.1} MB (IMUCHECK_CACHE_MAX_MB; the least recently used go first)",
+                crate::advisor::cache::max_bytes().unwrap_or(0) as f64 / (1 << 20) as f64
+            );
+            crate::outln!("engine   {}", crate::advisor::cache::ENGINE);
+        }
+        CacheAction::Clear => {
+            let n = cache.clear().map_err(|e| Error::io(Path::new(&dir), &e))?;
+            crate::outln!("removed {n} entries from {dir}");
+        }
+    }
+    Ok(0)
 }
 
 fn cmd_profile(which: &str, script: bool, out: Option<&Path>, stats: bool) -> Result<Status> {

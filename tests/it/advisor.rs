@@ -2,7 +2,6 @@
 //! formats, exit status, and the advice's limits at the pass/fail edge.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, Scope, limit_factor};
@@ -96,11 +95,7 @@ fn broken_datasheets_are_refused_with_file_and_exit_2() {
     files.push(big);
     for f in &files {
         let t = std::time::Instant::now();
-        let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
-            .arg(f)
-            .args(["--runs", "2"])
-            .output()
-            .unwrap();
+        let out = crate::imucheck().arg(f).args(["--runs", "2"]).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{}: {err}", f.display());
         assert!(
@@ -137,7 +132,7 @@ fn the_advised_limit_is_the_pass_fail_edge() {
 /// `imucheck` with `args`, its tables 400 columns wide so that a phrase
 /// the tests look for is not wrapped inside a cell.
 pub fn check(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    crate::imucheck()
         .args(args)
         .current_dir(root())
         .env("COLUMNS", "400")
@@ -151,7 +146,7 @@ fn the_terminal_report_fits_100_columns_when_piped() {
     // Piped (not a terminal) without $COLUMNS the tables wrap to 100;
     // with it, to its width.
     for (columns, width) in [(None, 100), (Some("80"), 80)] {
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_imucheck"));
+        let mut cmd = crate::imucheck();
         cmd.args([
             "datasheets/mpu9150.yaml",
             "datasheets/tactical.yaml",

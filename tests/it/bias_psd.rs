@@ -6,7 +6,7 @@
 //! trend it exists to reproduce (the gyro-bias limit rises with the
 //! accelerometer bias).
 
-use std::process::{Command, Output};
+use std::process::Output;
 
 use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, limit_factor};
 use imucheck::mc::montecarlo::PreparedProfile;
@@ -16,10 +16,7 @@ const G_0: f64 = 9.80665;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn imucheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
-        .args(args)
-        .output()
-        .unwrap()
+    crate::imucheck().args(args).output().unwrap()
 }
 
 /// A car point at 3 mg, 30 deg/h, tactical higher-order errors (biases

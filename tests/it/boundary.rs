@@ -271,12 +271,7 @@ fn committed_points_regenerate_identically() {
 
 #[test]
 fn bad_build_options_are_refused_naming_them() {
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
-            .args(args)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| crate::imucheck().args(args).output().unwrap();
     for (args, needle) in [
         (
             vec!["boundary", "build", "--profile", "helicopter", "--out", "x.tsv"],
@@ -690,13 +685,7 @@ fn check_answers_from_a_table_where_it_is_sure() {
     // answers with that row's score; `--mode table` refuses non-default
     // runs and a missing table; `auto` says where it fell back.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
-            .args(args)
-            .current_dir(root)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| crate::imucheck().args(args).current_dir(root).output().unwrap();
     let spec = imucheck::boundary::table_spec("car").unwrap();
     let t = imucheck::boundary::table::read_table(&root.join("boundary/car.tsv"), &spec).unwrap();
     let row = t.rows.iter().find(|r| r.index == 24).expect("point 24 is computed");
@@ -801,7 +790,7 @@ fn the_summary_counts_and_finds_the_largest_passing_gyro_bias() {
 const PROCESS_GRID: &str = "# grid accel_ho: 0\n# grid gyro_ho: 0\n# grid accel_noise_ug_rthz: 100\n# grid gyro_noise_deg_rth: 0.01\n# grid accel_bias_mg: 1 100\n# grid gyro_bias_deg_h: 10 1000 30000\n";
 
 fn imucheck(args: &[&str]) -> std::process::Command {
-    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"));
+    let mut c = crate::imucheck();
     c.args(args);
     c
 }
@@ -971,7 +960,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     // in each sensor's colour, the refined edge as a path, a legend.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = tmp("fig16.svg");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let o = crate::imucheck()
         .current_dir(root)
         .args([
             "boundary",
@@ -1014,7 +1003,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
         ),
         ("datasheets/xsens-mti-g.yaml", "Xsens MTi-G"),
     ] {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let o = crate::imucheck()
             .current_dir(root)
             .args([
                 file,
@@ -1044,7 +1033,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     // tactical reference sits on the default slice, so its own slice is
     // that one (with the refined edge); the MPU-9150's is not.
     let slice_of = |sensor: &str, own: bool| {
-        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"));
+        let mut c = crate::imucheck();
         c.current_dir(root)
             .args(["boundary", "plot", "--x", "accel_bias", "--y", "gyro_bias"])
             .args(["--sensors", sensor, "--out", out.to_str().unwrap()]);
@@ -1091,7 +1080,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
             "--own-slice",
         ),
     ] {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let o = crate::imucheck()
             .current_dir(root)
             .args(["boundary", "plot", "--out", out.to_str().unwrap()])
             .args(&args)

@@ -5,10 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn imucheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
-        .args(args)
-        .output()
-        .unwrap()
+    crate::imucheck().args(args).output().unwrap()
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -168,7 +165,7 @@ fn malformed_scenarios_are_refused_with_file_and_line_or_field() {
     // the scenario, its field and both paths tried.
     let sc = write("relprofile.yaml", "profile: no_such_prof.csv\nmode: ins\nimu: {}\n");
     let beside = sc.parent().unwrap().join("no_such_prof.csv");
-    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let out = crate::imucheck()
         .args(["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()])
         .current_dir(std::env::temp_dir())
         .output()
@@ -200,7 +197,7 @@ fn resource_bombs_are_refused_at_once_with_a_message() {
     // a generous 5 s against hangs; measured, each takes milliseconds.
     let check = |args: &[&str], needles: &[&str]| {
         let t = std::time::Instant::now();
-        let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let out = crate::imucheck()
             .args(args)
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
@@ -268,7 +265,7 @@ fn ctrl_c_stops_long_work_without_a_partial_file() {
     // may start it) inherits SIGINT ignored, so SIGINT would not stop it.
     let svg = tmp("interrupted.svg");
     let _ = std::fs::remove_file(&svg);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let mut child = crate::imucheck()
         .arg("simulate")
         .args(TACTICAL)
         .args(["--runs", "20000", "--plot", svg.to_str().unwrap()])
@@ -358,7 +355,7 @@ const TACTICAL: [&str; 12] = [
 ];
 
 fn simulate(extra: &[&str], threads: Option<&str>) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_imucheck"));
+    let mut cmd = crate::imucheck();
     cmd.arg("simulate").args(TACTICAL).args(extra);
     if let Some(t) = threads {
         cmd.env("RAYON_NUM_THREADS", t);
@@ -393,7 +390,7 @@ fn check_output_is_identical_at_1_2_and_8_threads() {
     // count, in JSON and on the terminal.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let run = |threads: &str, args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        crate::imucheck()
             .args(args)
             .current_dir(root)
             .env("RAYON_NUM_THREADS", threads)
@@ -557,7 +554,7 @@ fn simulate_refuses_bad_values_naming_the_option() {
         );
     }
     // A missing parameter is named.
-    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let out = crate::imucheck()
         .args(["simulate", "--gyro-bias", "1 deg/h"])
         .output()
         .unwrap();
@@ -632,7 +629,7 @@ fn a_closed_pipe_ends_the_output_quietly() {
     // reader closes the pipe before the report is written (the Monte Carlo
     // takes longer than the spawn); the command ends with its verdict's
     // status (0: the tactical IMU passes), nothing on stderr.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let mut child = crate::imucheck()
         .args([
             "simulate",
             "--runs",
@@ -719,7 +716,7 @@ fn long_work_is_announced_before_it_starts() {
     // and, piped, nothing. The estimate (points x runs x a measured rate)
     // comes first, on stderr, piped or not; the run is then stopped.
     use std::io::{BufRead, BufReader};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let mut child = crate::imucheck()
         .args([
             "datasheets/hg1700.yaml",
             "--runs",

@@ -1,24 +1,13 @@
 //! Where a check's work went (interface.md JSON `run.cost`, `--verbose`):
 //! every point simulated is booked once, to a phase and purpose.
 
-use std::process::Command;
-
 fn check(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    crate::imucheck()
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("COLUMNS", "120")
         .output()
         .unwrap()
-}
-
-/// The JSON without its timings (the one field that differs run to run).
-fn without_timing(stdout: &[u8]) -> String {
-    String::from_utf8_lossy(stdout)
-        .lines()
-        .filter(|l| !l.contains("\"elapsed_s\""))
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 #[test]
@@ -81,14 +70,28 @@ fn every_point_simulated_is_booked_once_and_verbose_says_the_same() {
         .find(|l| l.contains("simulated ("))
         .unwrap_or_else(|| panic!("no total row: {err}"));
     assert!(total.contains(&format!(" {points} ")), "{total}");
+    // Without --verbose: the same report, without `run.cost`.
     let plain = check(&args);
-    assert_eq!(without_timing(&plain.stdout), without_timing(&out.stdout));
+    let mut verbose = v.clone();
+    verbose["run"].as_object_mut().unwrap().remove("cost");
+    assert_eq!(
+        serde_json::from_slice::<serde_json::Value>(&plain.stdout).unwrap(),
+        verbose
+    );
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("\"cost\""));
     assert!(!String::from_utf8_lossy(&plain.stderr).contains("where the work went"));
 }
 
 #[test]
 fn the_table_alone_simulates_nothing_and_counts_its_answers() {
-    let out = check(&["datasheets/mpu9150.yaml", "--mode", "table", "--format", "json"]);
+    let out = check(&[
+        "datasheets/mpu9150.yaml",
+        "--mode",
+        "table",
+        "--format",
+        "json",
+        "--verbose",
+    ]);
     assert!(
         matches!(out.status.code(), Some(1 | 3)),
         "{}",

@@ -3,7 +3,6 @@
 //! line, what was found and how to fix it, all problems of a file at once.
 
 use std::path::Path;
-use std::process::Command;
 
 use imucheck::advisor::datasheet::{Datasheet, Grade};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
@@ -228,7 +227,7 @@ fn the_grade_sets_the_typical_figures_and_is_checked() {
 
 #[test]
 fn a_mistyped_command_is_named_as_one() {
-    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let out = crate::imucheck()
         .args(["chek", "datasheets/tactical.yaml"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

@@ -407,7 +407,7 @@ fn every_simd_copy_gives_a_richer_filter_the_same_bits() {
     // (IMUCHECK_SIMD caps the pick): the JSON reports agree byte for byte,
     // timing aside.
     let run = |simd: &str| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let out = crate::imucheck()
             .args(["simulate", "--profile", "quadcopter", "--runs", "12", "--seed", "4"])
             .args([
                 "--filter",

@@ -69,7 +69,7 @@ fn the_third_remedy_names_the_smallest_filter_that_passes_and_what_the_others_st
     assert_eq!(filters[1]["report"]["filter_variant"], "sfc");
     // The same verdict as simulate's at the point, to the printed digits.
     let sfc_score = filters[1]["report"]["results"][0]["score"].as_f64().unwrap();
-    let sim = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let sim = crate::imucheck()
         .args([
             "simulate",
             "--profile",

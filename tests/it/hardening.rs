@@ -10,10 +10,7 @@ use imucheck::boundary::{Grid, Row, TableSpec, build};
 use imucheck::mc::point::BiasPsdTuning;
 
 fn imucheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
-        .args(args)
-        .output()
-        .unwrap()
+    crate::imucheck().args(args).output().unwrap()
 }
 
 fn tmp(name: &str) -> PathBuf {

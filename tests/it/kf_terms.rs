@@ -756,12 +756,7 @@ mod driver {
             "--format",
             "json",
         ];
-        let run = |extra: &[&str]| {
-            std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
-                .args(base.iter().chain(extra))
-                .output()
-                .unwrap()
-        };
+        let run = |extra: &[&str]| crate::imucheck().args(base.iter().chain(extra)).output().unwrap();
         let out = run(&["--filter", "sfc"]);
         assert!(
             out.status.code().is_some_and(|c| c <= 1),

@@ -7,6 +7,7 @@ mod advice;
 mod advisor;
 mod bias_psd;
 mod boundary;
+mod cache;
 mod cli;
 mod cost;
 mod datasheet_input;
@@ -29,3 +30,12 @@ mod profiles;
 mod rerun;
 mod sources;
 mod tuning;
+
+/// The binary under test with the result cache off: a test sees what
+/// this build computes, never a point an earlier check left behind
+/// (tests/it/cache.rs turns it on in a folder of its own).
+pub fn imucheck() -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"));
+    c.env("IMUCHECK_CACHE", "off");
+    c
+}

@@ -91,7 +91,7 @@ fn every_simd_copy_gives_the_same_bits() {
     // 4) through each copy the CPU has: the JSON reports agree byte for
     // byte, timing aside, down to every state's score.
     let run = |simd: &str| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let out = crate::imucheck()
             .args([
                 "simulate",
                 "--profile",

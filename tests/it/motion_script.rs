@@ -485,7 +485,7 @@ fn a_profile_written_out_and_read_back_gives_the_same_verdict() {
     // a Groves CSV; the Monte Carlo on it and on the definition agree.
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("motions/drive-groves.csv");
     std::fs::create_dir_all(out.parent().unwrap()).unwrap();
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let status = crate::imucheck()
         .args(["profile", drive_csv().to_str().unwrap(), "--out", out.to_str().unwrap()])
         .output()
         .unwrap();
@@ -539,7 +539,7 @@ fn a_table_built_on_a_users_motion_answers_for_it_and_no_other() {
     );
     let dir = script.parent().unwrap().to_path_buf();
     let run = |args: &[&str]| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_imucheck"))
+        let o = crate::imucheck()
             .args(args)
             .current_dir(crate::advisor::root())
             .output()

@@ -2,8 +2,6 @@
 //! `rerun`, a retuning's `simulate`): split as a POSIX shell would, run
 //! from the repository root, the JSON it prints.
 
-use std::process::Command;
-
 pub use crate::advice::checker::shell_words;
 
 /// Run `cmd` (an `imucheck ...` line as a report prints it) with
@@ -11,7 +9,7 @@ pub use crate::advice::checker::shell_words;
 pub fn rerun_json(cmd: &str) -> serde_json::Value {
     let words = shell_words(cmd);
     assert_eq!(words.first().map(String::as_str), Some("imucheck"), "{cmd}");
-    let out = Command::new(env!("CARGO_BIN_EXE_imucheck"))
+    let out = crate::imucheck()
         .args(&words[1..])
         .args(["--format", "json"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))

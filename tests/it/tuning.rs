@@ -4,7 +4,7 @@
 //! low-bias corner, its figures 10-13), and the retuning remedy's
 //! invariants.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
 use imucheck::mc::montecarlo::{PointResult, PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{AccelHigherOrder, BiasPsdTuning, ErrorSds, GyroHigherOrder, Level};
@@ -31,10 +31,7 @@ fn point(prep: &PreparedProfile, sds: ErrorSds, tuning: BiasPsdTuning) -> PointR
 }
 
 fn imucheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imucheck"))
-        .args(args)
-        .output()
-        .unwrap()
+    crate::imucheck().args(args).output().unwrap()
 }
 
 /// Every figure zero: no bias, noise, higher-order error or quantization.

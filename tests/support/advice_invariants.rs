@@ -405,7 +405,12 @@ pub struct Run {
 
 /// Runs `imucheck` with `args`.
 pub fn run(bin: &Path, args: &[String]) -> Run {
-    let out = Command::new(bin).args(args).output().expect("run imucheck");
+    // The cache off: the check computes what this build computes.
+    let out = Command::new(bin)
+        .args(args)
+        .env("IMUCHECK_CACHE", "off")
+        .output()
+        .expect("run imucheck");
     Run {
         status: out.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),

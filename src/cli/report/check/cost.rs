@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use crate::advisor::cost::Row;
+use crate::advisor::cost::{Purpose, Row};
 use crate::sim::kf_terms::FilterVariant;
 
 /// A check's cost.
@@ -43,11 +43,14 @@ pub struct JsonTableAnswers {
 /// JSON `run.cost`.
 #[derive(Serialize)]
 pub struct JsonCost {
-    /// Monte Carlo points simulated (reused ones not counted) and their runs.
+    /// Monte Carlo points simulated now (reused and cached ones not
+    /// counted) and their runs.
     points: u64,
     runs: u64,
     /// Points asked again and answered from memory.
     reused: u64,
+    /// Points read from the result cache.
+    cached: u64,
     elapsed_s: f64,
     phases: Vec<JsonCostRow>,
     table: Option<JsonTableAnswers>,
@@ -59,34 +62,40 @@ fn ms(s: f64) -> f64 {
 }
 
 impl Cost {
+    /// The rows of points simulated now (not reused, not cached).
     fn simulated(&self) -> impl Iterator<Item = &Row> {
         self.rows
             .iter()
             .map(|(_, r)| r)
-            .filter(|r| r.purpose != crate::advisor::cost::Purpose::Reused)
+            .filter(|r| !matches!(r.purpose, Purpose::Reused | Purpose::Cached))
     }
 
-    /// (points, runs, reused points) over every filter.
-    pub fn totals(&self) -> (u64, u64, u64) {
-        let reused = self
-            .rows
+    fn points_of(&self, purpose: Purpose) -> u64 {
+        self.rows
             .iter()
-            .filter(|(_, r)| r.purpose == crate::advisor::cost::Purpose::Reused)
+            .filter(|(_, r)| r.purpose == purpose)
             .map(|(_, r)| r.points)
-            .sum();
+            .sum()
+    }
+
+    /// (points simulated, their runs, points reused, points read from
+    /// the cache) over every filter.
+    pub fn totals(&self) -> (u64, u64, u64, u64) {
         (
             self.simulated().map(|r| r.points).sum(),
             self.simulated().map(|r| r.runs).sum(),
-            reused,
+            self.points_of(Purpose::Reused),
+            self.points_of(Purpose::Cached),
         )
     }
 
     pub fn json(&self) -> JsonCost {
-        let (points, runs, reused) = self.totals();
+        let (points, runs, reused, cached) = self.totals();
         JsonCost {
             points,
             runs,
             reused,
+            cached,
             elapsed_s: ms(self.elapsed_s),
             phases: self
                 .rows
@@ -120,12 +129,12 @@ impl Cost {
                 format!("{:.2}", r.seconds),
             ]);
         }
-        let (points, runs, reused) = self.totals();
+        let (points, runs, reused, cached) = self.totals();
         let busy: f64 = self.simulated().map(|r| r.seconds).sum();
         t.add_row(vec![
             "all".to_string(),
             "all".to_string(),
-            format!("simulated ({reused} reused)"),
+            format!("simulated ({reused} reused, {cached} cached)"),
             points.to_string(),
             runs.to_string(),
             format!("{busy:.2}"),

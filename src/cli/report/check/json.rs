@@ -438,8 +438,10 @@ struct JsonRun {
     motions: Vec<JsonMotion>,
     advice: bool,
     criterion: &'static str,
-    /// Where the work went, by phase and purpose (interface.md).
-    cost: super::cost::JsonCost,
+    /// Where the work went, by phase and purpose (interface.md), with
+    /// `--verbose` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cost: Option<super::cost::JsonCost>,
 }
 
 /// A motion judged on (interface.md, JSON `run.motions`).
@@ -553,7 +555,7 @@ pub fn json_report(reports: &[SensorReport], info: &RunInfo) -> JsonReport {
                 .collect(),
             advice: info.scope == Scope::Full,
             criterion: "pass iff score <= 2: the worst state's 95th-percentile over filter epochs of RMSE/sigma",
-            cost: info.cost.json(),
+            cost: info.cost.as_ref().map(super::cost::Cost::json),
         },
         sensors: reports.iter().map(|r| json_sensor(r, info)).collect(),
         filter: JsonTuning {

@@ -84,8 +84,8 @@ pub struct RunInfo {
     /// The filters asked for, smallest first: the verdicts are the
     /// first's, the others the third remedy's (`--filter`).
     pub filters: Vec<crate::sim::kf_terms::FilterVariant>,
-    /// Where the work went (JSON `run.cost`, `--verbose`).
-    pub cost: Cost,
+    /// Where the work went (`--verbose`: on stderr and JSON `run.cost`).
+    pub cost: Option<Cost>,
 }
 
 impl RunInfo {
