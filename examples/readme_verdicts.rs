@@ -5,6 +5,10 @@
 //! Markdown table, then the combined plans, as the README carries them.
 //!
 //!     cargo build --release && cargo run --release --example readme_verdicts
+//!
+//! `-- --json FILE` reads that report instead (one made with `--verbose`,
+//! whose `run.cost.elapsed_s` is the time printed), e.g. the one a timing
+//! run of the same command left.
 use serde_json::Value;
 
 fn score(r: &Value) -> String {
@@ -54,14 +58,25 @@ fn main() {
         .filter(|p| p.ends_with(".yaml"))
         .collect();
     files.sort();
-    let start = std::time::Instant::now();
-    let out = std::process::Command::new("target/release/imucheck")
-        .args(&files)
-        .args(["--array", "1,4,64", "--format", "json"])
-        .output()
-        .expect("build the release binary first: cargo build --release");
-    let secs = start.elapsed().as_secs_f64();
-    let d: Value = serde_json::from_slice(&out.stdout).expect("JSON report");
+    let args: Vec<String> = std::env::args().collect();
+    let given = args.iter().position(|a| a == "--json").and_then(|i| args.get(i + 1));
+    let (d, secs): (Value, f64) = match given {
+        Some(f) => {
+            let d: Value = serde_json::from_slice(&std::fs::read(f).expect("--json FILE")).expect("JSON report");
+            let secs = d["run"]["cost"]["elapsed_s"].as_f64().unwrap_or(f64::NAN);
+            (d, secs)
+        }
+        None => {
+            let start = std::time::Instant::now();
+            let out = std::process::Command::new("target/release/imucheck")
+                .args(&files)
+                .args(["--array", "1,4,64", "--format", "json", "--no-cache"])
+                .output()
+                .expect("build the release binary first: cargo build --release");
+            let secs = start.elapsed().as_secs_f64();
+            (serde_json::from_slice(&out.stdout).expect("JSON report"), secs)
+        }
+    };
     println!(
         "<!-- examples/readme_verdicts.rs: `imucheck datasheets/*.yaml --array 1,4,64 --format json`, mode {}, {:.0} s -->",
         d["run"]["mode"].as_str().unwrap_or("?"),
