@@ -613,21 +613,31 @@ fn progress_callback(
         // grown more (method.md §2 "Runs that adapt").
         let total = runs_done.fetch_add(point_runs, std::sync::atomic::Ordering::Relaxed) + point_runs;
         counter.set_prefix(format!("{total} runs"));
+        let estimate = counter.length().unwrap_or(0);
+        let done = counter.position() + 1;
         if lines
             && let Ok(mut last) = last_line.lock()
             && last.elapsed().as_secs() >= 30
         {
             *last = std::time::Instant::now();
-            eprintln!(
-                "imucheck: {}/~{} Monte Carlo points ({total} runs), {} so far",
-                counter.position() + 1,
-                counter.length().unwrap_or(0),
-                duration_text(started.elapsed().as_secs_f64())
-            );
+            let so_far = duration_text(started.elapsed().as_secs_f64());
+            if done <= estimate {
+                eprintln!("imucheck: {done}/~{estimate} Monte Carlo points ({total} runs), {so_far} so far");
+            } else {
+                eprintln!(
+                    "imucheck: {done} Monte Carlo points ({total} runs), past the estimate of {estimate}, {so_far} so far"
+                );
+            }
+        }
+        // Past the estimate the bar shows no total (a total that grew with
+        // the count would say nothing): the points so far, the time.
+        if done == estimate + 1
+            && let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+                "{{spinner}} {{msg}}: {{pos}} Monte Carlo points ({{prefix}}), past the estimate of {estimate}, {{elapsed}}"
+            ))
+        {
+            counter.set_style(style);
         }
         counter.inc(1);
-        if counter.length().is_some_and(|l| counter.position() >= l) {
-            counter.inc_length(counter.position() / 10 + 1);
-        }
     })
 }
