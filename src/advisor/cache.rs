@@ -33,9 +33,12 @@ pub const DEFAULT_MAX_BYTES: u64 = 100 << 20;
 /// is rare. Engineering choice.
 const TRIM_TO: f64 = 0.8;
 
-/// Writes between two checks of the size bound (a check lists the
-/// folder). Engineering choice.
-const CHECK_EVERY: u64 = 256;
+/// Entries a process writes before it first lists the folder to learn
+/// its size (a listing of 200,000 entries takes a few tenths of a
+/// second: a small check should not pay it, and overshoots the bound by
+/// at most this many entries, trimmed by the next large one); from then
+/// on the size is tracked as written. Engineering choice.
+const CHECK_AFTER: u64 = 256;
 
 /// The cache folder and its bound.
 #[derive(Debug)]
@@ -43,6 +46,9 @@ pub struct DiskCache {
     dir: PathBuf,
     max_bytes: u64,
     writes: AtomicU64,
+    /// The folder's size as last listed plus what this process wrote
+    /// since (an overestimate where entries were overwritten).
+    size: std::sync::Mutex<Option<u64>>,
     /// Entries read back and entries written, this process.
     pub hits: AtomicU64,
     pub stored: AtomicU64,
@@ -116,6 +122,7 @@ impl DiskCache {
             dir: dir.to_path_buf(),
             max_bytes,
             writes: AtomicU64::new(0),
+            size: std::sync::Mutex::new(None),
             hits: AtomicU64::new(0),
             stored: AtomicU64::new(0),
             damaged: AtomicU64::new(0),
@@ -177,14 +184,29 @@ impl DiskCache {
             std::process::id(),
             NEXT.fetch_add(1, Ordering::Relaxed)
         ));
-        if std::fs::write(&tmp, entry_text(key, value)).is_ok() && std::fs::rename(&tmp, &path).is_ok() {
+        let text = entry_text(key, value);
+        if std::fs::write(&tmp, &text).is_ok() && std::fs::rename(&tmp, &path).is_ok() {
             self.stored.fetch_add(1, Ordering::Relaxed);
         } else {
             let _ = std::fs::remove_file(&tmp);
+            return;
         }
-        if self.writes.fetch_add(1, Ordering::Relaxed) % CHECK_EVERY == CHECK_EVERY - 1 {
-            self.trim();
+        let written = self.writes.fetch_add(1, Ordering::Relaxed) + 1;
+        if written < CHECK_AFTER {
+            return;
         }
+        let Ok(mut size) = self.size.lock() else {
+            return;
+        };
+        let known = match *size {
+            Some(s) => s + text.len() as u64,
+            None => self.stats().bytes,
+        };
+        *size = Some(if known > self.max_bytes {
+            self.trim_listed().1
+        } else {
+            known
+        });
     }
 
     /// Every entry file with its size and last use.
@@ -219,10 +241,15 @@ impl DiskCache {
     /// Over the bound: the least recently used entries removed until the
     /// rest fill [`TRIM_TO`] of it. Returns the entries removed.
     pub fn trim(&self) -> u64 {
+        self.trim_listed().0
+    }
+
+    /// [`DiskCache::trim`], and the size left.
+    fn trim_listed(&self) -> (u64, u64) {
         let mut files = self.files();
         let mut total: u64 = files.iter().map(|f| f.1).sum();
         if total <= self.max_bytes {
-            return 0;
+            return (0, total);
         }
         files.sort_by_key(|f| f.2);
         let goal = (self.max_bytes as f64 * TRIM_TO) as u64;
@@ -236,7 +263,7 @@ impl DiskCache {
                 removed += 1;
             }
         }
-        removed
+        (removed, total)
     }
 
     /// Remove every entry (`imucheck cache clear`). Returns how many.
@@ -303,6 +330,27 @@ mod tests {
         }
         assert_eq!(cache.clear().unwrap(), 8);
         assert_eq!(cache.stats().entries, 0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn writing_past_the_bound_trims_as_it_goes() {
+        let dir = std::env::temp_dir().join(format!("imucheck-cache-bound-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let one = entry_text("key 100", VALUE).len() as u64;
+        let cache = DiskCache::new(&dir, 20 * one);
+        for i in 100..(100 + CHECK_AFTER + 50) {
+            cache.put(&format!("key {i}"), VALUE);
+        }
+        let s = cache.stats();
+        assert!(s.bytes <= 20 * one, "{s:?}");
+        assert!(s.entries >= 16, "{s:?}");
+        // The last written stays.
+        assert!(
+            cache
+                .get(&format!("key {}", 100 + CHECK_AFTER + 49), |v| Some(v.len()))
+                .is_some()
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
