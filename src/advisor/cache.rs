@@ -50,23 +50,28 @@ pub struct DiskCache {
     /// since (an overestimate where entries were overwritten).
     size: std::sync::Mutex<Option<u64>>,
     /// Entries read back and entries written, this process.
-    pub hits: AtomicU64,
-    pub stored: AtomicU64,
+    hits: AtomicU64,
+    stored: AtomicU64,
     /// Entries found damaged (ignored) this process.
-    pub damaged: AtomicU64,
+    damaged: AtomicU64,
 }
 
 /// Where the cache lives: `$IMUCHECK_CACHE_DIR`, else
 /// `$XDG_CACHE_HOME/imucheck`, else `~/.cache/imucheck`; None where
-/// `IMUCHECK_CACHE=off` or no home is known.
-pub fn default_dir() -> Option<PathBuf> {
-    if std::env::var("IMUCHECK_CACHE").is_ok_and(|v| v.trim().eq_ignore_ascii_case("off")) {
-        return None;
+/// `IMUCHECK_CACHE=off` or no home is known. An `IMUCHECK_CACHE` that is
+/// neither on nor off is an error for the caller to report.
+pub fn default_dir() -> Result<Option<PathBuf>, String> {
+    match std::env::var("IMUCHECK_CACHE").map(|v| v.trim().to_ascii_lowercase()) {
+        Ok(v) if ["off", "0", "no", "false"].contains(&v.as_str()) => return Ok(None),
+        Ok(v) if !["", "on", "1", "yes", "true"].contains(&v.as_str()) => {
+            return Err(format!("IMUCHECK_CACHE is `{v}`; allowed: on or off"));
+        }
+        _ => {}
     }
     let nonempty = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
-    nonempty("IMUCHECK_CACHE_DIR")
+    Ok(nonempty("IMUCHECK_CACHE_DIR")
         .or_else(|| nonempty("XDG_CACHE_HOME").map(|d| d.join("imucheck")))
-        .or_else(|| nonempty("HOME").map(|d| d.join(".cache").join("imucheck")))
+        .or_else(|| nonempty("HOME").map(|d| d.join(".cache").join("imucheck"))))
 }
 
 /// The size bound: `IMUCHECK_CACHE_MAX_MB` (a number of megabytes), else
@@ -131,6 +136,12 @@ impl DiskCache {
 
     pub fn dir(&self) -> &Path {
         &self.dir
+    }
+
+    /// This process's (entries read back, written, found damaged).
+    pub fn traffic(&self) -> (u64, u64, u64) {
+        let get = |n: &AtomicU64| n.load(Ordering::Relaxed);
+        (get(&self.hits), get(&self.stored), get(&self.damaged))
     }
 
     /// The entries' folder (one per entry format).

@@ -540,6 +540,7 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             Chosen::Tables(t) => Some(t.answers.counts()),
             Chosen::Fresh(_) => None,
         },
+        cache: cache.as_ref().map(|c| c.traffic()),
     });
     let info = RunInfo {
         runs,

@@ -142,8 +142,10 @@ pub fn run(cli: Cli) -> Result<Status> {
 /// cache"), or None where it is off; an unreadable size bound is an
 /// error.
 pub fn open_cache() -> Result<Option<std::sync::Arc<crate::advisor::cache::DiskCache>>> {
-    let max = crate::advisor::cache::max_bytes().map_err(|e| Error::new("<environment>", e))?;
+    let env = |e: String| Error::new("<environment>", e);
+    let max = crate::advisor::cache::max_bytes().map_err(env)?;
     Ok(crate::advisor::cache::default_dir()
+        .map_err(env)?
         .map(|d| std::sync::Arc::new(crate::advisor::cache::DiskCache::new(&d, max))))
 }
 

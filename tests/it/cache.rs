@@ -80,6 +80,9 @@ fn a_report_is_identical_without_with_a_cold_a_warm_and_a_damaged_cache() {
     assert_eq!(warm, none);
     assert_eq!(warm_cost["points"], 0);
     assert_eq!(warm_cost["cached"], none["run"]["monte_carlo_points"]);
+    assert_eq!(warm_cost["cache"]["written"], 0);
+    assert!(warm_cost["cache"]["read"].as_u64() >= warm_cost["cached"].as_u64());
+    assert_eq!(none_cost["cache"], serde_json::Value::Null, "--no-cache: off");
     assert_eq!(text(Some(&dir)), none_text);
     // Damaged: one entry in three with a byte changed, cut short or
     // replaced by garbage; none is trusted, each is simulated again and
@@ -104,6 +107,8 @@ fn a_report_is_identical_without_with_a_cold_a_warm_and_a_damaged_cache() {
     // so at most `damaged` points are simulated again, at least one.
     let again = mended_cost["points"].as_u64().unwrap();
     assert!(again >= 1 && again <= damaged, "{again} of {damaged}");
+    let found = mended_cost["cache"]["damaged"].as_u64().unwrap();
+    assert!(found >= 1 && found <= damaged, "{found} of {damaged} found damaged");
     assert_eq!(text(Some(&dir)), none_text);
     let (_, after) = with_json(Some(&dir));
     assert_eq!(after["points"], 0, "the damaged entries were written whole again");
@@ -167,5 +172,18 @@ fn cache_stats_counts_the_entries_and_clear_removes_them() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("IMUCHECK_CACHE_MAX_MB") && err.contains("lots"), "{err}");
+    // So is a switch that is neither on nor off.
+    let mut c = crate::imucheck();
+    let bad = c
+        .env("IMUCHECK_CACHE", "sometimes")
+        .args(["cache", "stats"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("IMUCHECK_CACHE") && err.contains("sometimes") && err.contains("on or off"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -19,6 +19,9 @@ pub struct Cost {
     /// The table's (sure answers, best guesses to a search, unsure
     /// answers); None without a table.
     pub table: Option<(u64, u64, u64)>,
+    /// The result cache's (entries read, written, found damaged); None
+    /// where it is off.
+    pub cache: Option<(u64, u64, u64)>,
 }
 
 /// One line of JSON `run.cost.phases`.
@@ -40,6 +43,14 @@ pub struct JsonTableAnswers {
     unsure: u64,
 }
 
+/// JSON `run.cost.cache`.
+#[derive(Serialize)]
+pub struct JsonCacheTraffic {
+    read: u64,
+    written: u64,
+    damaged: u64,
+}
+
 /// JSON `run.cost`.
 #[derive(Serialize)]
 pub struct JsonCost {
@@ -54,6 +65,7 @@ pub struct JsonCost {
     elapsed_s: f64,
     phases: Vec<JsonCostRow>,
     table: Option<JsonTableAnswers>,
+    cache: Option<JsonCacheTraffic>,
 }
 
 /// Seconds as the JSON gives them: to the millisecond.
@@ -112,6 +124,9 @@ impl Cost {
             table: self
                 .table
                 .map(|(sure, guesses, unsure)| JsonTableAnswers { sure, guesses, unsure }),
+            cache: self
+                .cache
+                .map(|(read, written, damaged)| JsonCacheTraffic { read, written, damaged }),
         }
     }
 
@@ -144,8 +159,15 @@ impl Cost {
                 "\nboundary table: {sure} sure answers, {guesses} best guesses to search steps, {unsure} unsure (a Monte Carlo judged instead, or marked)"
             )
         });
+        let cache = self
+            .cache
+            .map_or("\nresult cache: off".to_string(), |(read, written, damaged)| {
+                format!(
+                    "\nresult cache: {read} entries read, {written} written, {damaged} found damaged (simulated again)"
+                )
+            });
         format!(
-            "imucheck: where the work went ({:.1} s in all):\n{t}{table}",
+            "imucheck: where the work went ({:.1} s in all):\n{t}{table}{cache}",
             self.elapsed_s
         )
     }
