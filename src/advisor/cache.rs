@@ -355,13 +355,9 @@ mod tests {
         }
         let s = cache.stats();
         assert!(s.bytes <= 20 * one, "{s:?}");
+        // Trimmed to 80 % of the bound at most each time, then filled again
+        // (which of equally old entries goes depends on the file system).
         assert!(s.entries >= 16, "{s:?}");
-        // The last written stays.
-        assert!(
-            cache
-                .get(&format!("key {}", 100 + CHECK_AFTER + 49), |v| Some(v.len()))
-                .is_some()
-        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
