@@ -23,7 +23,9 @@ fn check(dir: Option<&Path>, args: &[&str]) -> std::process::Output {
     c.current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap()
 }
 
-const SENSOR: [&str; 7] = [
+/// A cheap fresh check of the MPU-9150 (one profile, 16 runs), which
+/// tests/it/cost.rs uses too.
+pub const SENSOR: [&str; 7] = [
     "datasheets/mpu9150.yaml",
     "--profile",
     "car",

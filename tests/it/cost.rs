@@ -12,17 +12,7 @@ fn check(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn every_point_simulated_is_booked_once_and_verbose_says_the_same() {
-    let args = [
-        "datasheets/mpu9150.yaml",
-        "--profile",
-        "car",
-        "--mode",
-        "fresh",
-        "--runs",
-        "16",
-        "--format",
-        "json",
-    ];
+    let args: Vec<&str> = [&crate::cache::SENSOR[..], &["--format", "json"]].concat();
     let out = check(&[&args[..], &["--verbose"]].concat());
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -597,8 +597,8 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
         per: "sensor",
         advice: r.advice.iter().map(|a| json_advice(a, r)).collect(),
         array_needed: r.array_needed,
-        array_edge_low: r.array_edge.map(|e| e.0.floor().max(1.0)),
-        array_edge_high: r.array_edge.map(|e| e.1.ceil()),
+        array_edge_low: r.array_edge.map(|e| super::lines::array_edge_shown(e).0),
+        array_edge_high: r.array_edge.map(|e| super::lines::array_edge_shown(e).1),
         array_note: r
             .array_unconfirmed
             .as_ref()
@@ -652,8 +652,8 @@ fn json_sensor(r: &SensorReport, info: &RunInfo) -> JsonSensor {
                         .collect(),
                 }),
             array_needed: t.array_needed,
-            array_edge_low: t.array_edge.map(|e| e.0.floor().max(1.0)),
-            array_edge_high: t.array_edge.map(|e| e.1.ceil()),
+            array_edge_low: t.array_edge.map(|e| super::lines::array_edge_shown(e).0),
+            array_edge_high: t.array_edge.map(|e| super::lines::array_edge_shown(e).1),
             array_note: t
                 .array_unconfirmed
                 .as_ref()

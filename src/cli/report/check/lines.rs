@@ -248,11 +248,16 @@ pub(super) fn edge_text(a: &Advice, r: &SensorReport) -> String {
     })
 }
 
+/// An array size's edge as every report shows it: rounded outwards to
+/// whole sensors, at least one.
+pub(super) fn array_edge_shown((lo, hi): (f64, f64)) -> (f64, f64) {
+    (lo.floor().max(1.0), hi.ceil())
+}
+
 /// Where the smallest passing array size lies: " (edge 160-230, 95 %)".
 pub(super) fn array_edge_text(edge: Option<(f64, f64)>) -> String {
-    edge.map_or(String::new(), |(lo, hi)| {
-        format!(" (edge {}-{}, 95 %)", lo.floor().max(1.0), hi.ceil())
-    })
+    edge.map(array_edge_shown)
+        .map_or(String::new(), |(lo, hi)| format!(" (edge {lo}-{hi}, 95 %)"))
 }
 
 pub(super) fn advice_text(a: &Advice, r: &SensorReport) -> (String, String, String) {
