@@ -6,7 +6,8 @@
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
-use crate::mc::sequential::{Decision, Schedule, run_scheduled};
+use crate::mc::sequential::{Decision, Schedule, run_scheduled_from};
+use crate::mc::tally::Tally;
 use crate::sim::kf_terms::FilterVariant;
 
 /// One verdict.
@@ -319,7 +320,7 @@ pub fn enter(judge: &dyn Judge, phase: super::cost::Phase) {
 /// The memo key of [`MonteCarloJudge`]: the point's bits and everything
 /// else a verdict depends on (runs, seed, tuning), so a judge copied with
 /// another seed cannot answer from the first one's memory.
-type PointKey = (String, [u64; 33]);
+pub type PointKey = (String, [u64; 33]);
 
 fn point_key(
     profile: &str,
@@ -395,7 +396,20 @@ pub struct MonteCarloJudge {
     /// Points computed before, by this or another process
     /// ([`super::cache`]); None: every point simulated.
     pub cache: Option<std::sync::Arc<super::cache::DiskCache>>,
+    /// The profile that last failed a test on every profile
+    /// ([`super::remedy::on_every_profile`]): tried first in the next.
+    pub binding: std::sync::Mutex<Option<String>>,
+    /// The runs of the last few points stopped early, kept so that the
+    /// same point asked at its full count (a confirmation at the report's
+    /// seed after the search stopped there early) runs only the rest.
+    pub partial: std::sync::Mutex<std::collections::VecDeque<(PointKey, Tally)>>,
 }
+
+/// How many points stopped early keep their runs ([`MonteCarloJudge`]):
+/// a remedy's point is confirmed right after its verdict on every
+/// profile, so a few cover it (a tally of 32 runs of the car is about
+/// 5 MB). Engineering choice.
+const PARTIAL_KEPT: usize = 4;
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
 /// one prepared on first use.
@@ -497,6 +511,8 @@ impl MonteCarloJudge {
             simulated_runs: Default::default(),
             cost: Default::default(),
             cache: None,
+            binding: Default::default(),
+            partial: Default::default(),
         }
     }
 }
@@ -711,7 +727,30 @@ impl MonteCarloJudge {
             seed,
             filter: self.filter,
         };
-        let done = run_scheduled(prep, &spec, schedule);
+        // The point's runs so far where it stopped early before: the
+        // rest of its count is run on from them.
+        let identity = point_key(profile, sds, tuning, &Schedule::fixed(0), seed, self.filter);
+        let start = self
+            .partial
+            .lock()
+            .ok()
+            .and_then(|mut kept| {
+                let at = kept.iter().position(|(k, _)| *k == identity)?;
+                kept.remove(at)
+            })
+            .map(|(_, t)| t)
+            .filter(|t| !schedule.early && t.runs() <= schedule.runs)
+            .unwrap_or_else(|| Tally::new(prep.filter_epochs()));
+        let run_before = start.runs();
+        let (done, tally) = run_scheduled_from(prep, &spec, schedule, start);
+        if done.early
+            && let Ok(mut kept) = self.partial.lock()
+        {
+            if kept.len() >= PARTIAL_KEPT {
+                kept.pop_front();
+            }
+            kept.push_back((identity, tally));
+        }
         let r = &done.result;
         let purpose = if seed != self.seed {
             super::cost::Purpose::Confirmation
@@ -722,7 +761,8 @@ impl MonteCarloJudge {
         } else {
             super::cost::Purpose::Step
         };
-        self.cost.book(purpose, r.runs, started.elapsed().as_secs_f64());
+        self.cost
+            .book(purpose, r.runs - run_before, started.elapsed().as_secs_f64());
         self.count_point(r.runs);
         let j = judgement_of(r, done.decision, grows);
         // Growing passed through the same schedule's answer without growth
@@ -755,6 +795,21 @@ impl MonteCarloJudge {
             m.insert(key, j.clone());
         }
         j
+    }
+
+    /// `profiles` in the order a test on every profile tries them: the
+    /// one that failed the last such test first, the rest as given.
+    pub fn binding_first<'p>(&self, profiles: &'p [String]) -> Vec<&'p String> {
+        let first = self.binding.lock().ok().and_then(|b| b.clone());
+        let (lead, rest): (Vec<&String>, Vec<&String>) = profiles.iter().partition(|p| Some(*p) == first.as_ref());
+        lead.into_iter().chain(rest).collect()
+    }
+
+    /// `profile` failed a test on every profile: try it first next time.
+    pub fn note_binding(&self, profile: &str) {
+        if let Ok(mut b) = self.binding.lock() {
+            *b = Some(profile.to_string());
+        }
     }
 
     /// One point the report rests on (simulated now or read from the

@@ -65,7 +65,7 @@ pub fn plan_point(sds: &ErrorSds, plan: &[PlanStep]) -> ErrorSds {
 /// noise alone fails: a quieter sensor or an array is needed).
 pub fn combined_plan(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> Option<Vec<PlanStep>> {
     let score = |k: &[f64; NC]| worst_score(judge, profiles, &scaled_all(sds, k));
-    let ok = |k: &[f64; NC]| score(k) <= PLAN_SCORE;
+    let ok = |k: &[f64; NC]| super::search::all_at_most(judge, profiles, &scaled_all(sds, k), PLAN_SCORE);
     // Common factor c: the largest of 0.1, 0.01, ... [`MIN_FACTOR`] that
     // passes, then bisected to RESOLUTION. Not "smallest first": passing
     // is not monotone in c at the smallest biases (the filter's bias

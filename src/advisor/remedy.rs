@@ -49,7 +49,24 @@ impl Tighten {
 /// gives (a fresh Monte Carlo wherever a table is unsure, in `--mode
 /// auto`)?
 pub fn verdicts_pass(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
-    profiles.iter().all(|p| judge.judge(p, sds).pass)
+    on_every_profile(judge, profiles, &mut |p| judge.judge(p, sds).pass)
+}
+
+/// Whether `ok` holds on every profile. The answer is the same in any
+/// order; the order only decides the points simulated. The profile that
+/// failed such a test last is tried first (along a search it is mostly
+/// the same one that binds), and the first failure ends it.
+pub fn on_every_profile(judge: &dyn Judge, profiles: &[String], ok: &mut dyn FnMut(&str) -> bool) -> bool {
+    let Some(mc) = judge.fresh() else {
+        return profiles.iter().all(|p| ok(p));
+    };
+    for p in mc.binding_first(profiles) {
+        if !ok(p) {
+            mc.note_binding(p);
+            return false;
+        }
+    }
+    true
 }
 
 /// A judge whose search steps are its verdicts. A search steered by a
@@ -356,6 +373,10 @@ pub enum Confirmation {
         profile: String,
         geometric_mean: f64,
         predicted: f64,
+        /// The seeds simulated on `profile` when it was certain (all of
+        /// them, the report's included, or fewer: `predicted` is then the
+        /// least any scores of the rest could give, [`margin_floor`]).
+        simulated: usize,
     },
     /// Not confirmed: no Monte Carlo to do it with (`--mode table`).
     Unconfirmed,
@@ -391,8 +412,19 @@ impl Confirmation {
                 profile,
                 geometric_mean,
                 predicted,
-            } => format!(
+                simulated,
+            } if *simulated > CONFIRM_SEEDS as usize => format!(
                 "passes every seed on {profile} (geometric mean {geometric_mean:.2}) but another seed may fail it (three spreads up: {predicted:.2})"
+            ),
+            Confirmation::NoMargin {
+                profile,
+                geometric_mean,
+                predicted,
+                simulated,
+            } => format!(
+                "passes the {simulated} seed{} simulated on {profile} (geometric mean {geometric_mean:.2}), but whatever the other {} give, another seed may fail it (three spreads up: at least {predicted:.2})",
+                if *simulated == 1 { "" } else { "s" },
+                CONFIRM_SEEDS as usize + 1 - simulated
             ),
             Confirmation::Unconfirmed => {
                 "unconfirmed (the table cannot simulate other seeds; use --mode auto or fresh)".into()
@@ -404,19 +436,36 @@ impl Confirmation {
 /// Confirm that `sds`, with the filter tuned by `tuning` (None: the
 /// judge's own), passes every profile at the report's seed and the seeds
 /// of [`confirm_seeds`], with a margin for another seed.
+///
+/// Whether it holds is the rule of method.md §5 "Confirmation" on all
+/// five seeds of every profile; the order of the work only decides how
+/// soon a remedy that does not hold is given up. The report's seed goes
+/// first on every profile (the search simulated it), then each further
+/// seed on every profile, the profile nearest failing first, and the
+/// confirmation stops as soon as no scores the seeds still to come could
+/// give would keep the margin ([`margin_floor`]): a remedy that holds is
+/// simulated in full, one that does not stops where it is certain to.
 pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: Option<&BiasPsdTuning>) -> Confirmation {
     let Some(mc) = judge.fresh() else {
         return Confirmation::Unconfirmed;
     };
     let tuning = tuning.copied().unwrap_or(mc.tuning);
     let seeds = confirm_seeds(mc.seed);
+    let all_seeds: Vec<u64> = std::iter::once(mc.seed).chain(seeds.iter().copied()).collect();
     let mut worst: f64 = 0.0;
     let mut worst_interval = None;
-    for p in profiles {
-        // The report's seed and the confirmation seeds: ln(score) each.
-        let mut logs = Vec::with_capacity(seeds.len() + 1);
-        let mut rel_se: f64 = 0.0;
-        for &seed in std::iter::once(&mc.seed).chain(&seeds) {
+    // Per profile: ln(score) at each seed so far, and the largest relative
+    // standard error of a score among them.
+    let mut seen: Vec<(Vec<f64>, f64)> = vec![(Vec::with_capacity(all_seeds.len()), 0.0); profiles.len()];
+    let mut order: Vec<usize> = (0..profiles.len()).collect();
+    for (round, &seed) in all_seeds.iter().enumerate() {
+        if round == 1 {
+            // Nearest failing first (its report-seed score highest): where
+            // a remedy does not hold, that profile most often shows it.
+            order.sort_by(|&a, &b| seen[b].0[0].total_cmp(&seen[a].0[0]));
+        }
+        for &i in &order {
+            let p = &profiles[i];
             // Every seed at its full count, the report's too: a score
             // stopped early scatters more (its standard error would widen
             // the margin asked for, and no run after it is counted).
@@ -432,25 +481,19 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
             if j.score > worst {
                 (worst, worst_interval) = (j.score, j.interval);
             }
+            let (logs, rel_se) = &mut seen[i];
             logs.push(j.score.ln());
-            rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
-        }
-        // A margin for the next seed: its ln(score) is predicted as the
-        // mean of these, give or take the seed-to-seed spread (the larger
-        // of their sample SD and the runs' own relative standard error);
-        // MARGIN_SPREADS of it must stay below ln 2 (method.md §5
-        // "Confirmation").
-        let n = logs.len() as f64;
-        let mean = logs.iter().sum::<f64>() / n;
-        let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        let spread = sd.max(rel_se);
-        let predicted = (mean + MARGIN_SPREADS * spread).exp();
-        if predicted > crate::mc::score::THRESHOLD {
-            return Confirmation::NoMargin {
-                profile: p.clone(),
-                geometric_mean: mean.exp(),
-                predicted,
-            };
+            *rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
+            let floor = margin_floor(logs, *rel_se, all_seeds.len());
+            if floor > crate::mc::score::THRESHOLD.ln() {
+                let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+                return Confirmation::NoMargin {
+                    profile: p.clone(),
+                    geometric_mean: mean.exp(),
+                    predicted: floor.exp(),
+                    simulated: logs.len(),
+                };
+            }
         }
     }
     Confirmation::Confirmed {
@@ -458,5 +501,112 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
         worst,
         worst_interval,
         runs: mc.runs * CONFIRM_SEEDS as usize,
+    }
+}
+
+/// ln of the margin rule's prediction for another seed (method.md §5
+/// "Confirmation"): the mean of the `total` seeds' ln-scores plus
+/// [`MARGIN_SPREADS`] times the larger of their sample SD and `rel_se`,
+/// at its least over every ln-score the seeds not yet simulated could
+/// give while passing (at most ln 2), `logs` those simulated. With every
+/// seed simulated it is the rule's prediction itself; above ln 2, no
+/// outcome of the seeds to come confirms the remedy.
+///
+/// The prediction is convex in the ln-scores to come (a mean plus the
+/// larger of a norm and a constant) and symmetric in them, so its least
+/// value has them all equal: a convex function of one value t, minimised
+/// by ternary search over t from below the lowest score seen to ln 2.
+pub fn margin_floor(logs: &[f64], rel_se: f64, total: usize) -> f64 {
+    let m = logs.len();
+    let n = total.max(m);
+    if m == 0 || n < 2 {
+        return f64::NEG_INFINITY;
+    }
+    let predicted = |t: f64| {
+        let r = (n - m) as f64;
+        let mean = (logs.iter().sum::<f64>() + r * t) / n as f64;
+        let ss = logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() + r * (t - mean).powi(2);
+        let sd = (ss / (n - 1) as f64).sqrt();
+        mean + MARGIN_SPREADS * sd.max(rel_se)
+    };
+    if m == n {
+        return predicted(0.0);
+    }
+    let ln2 = crate::mc::score::THRESHOLD.ln();
+    let lowest = logs.iter().copied().fold(ln2, f64::min);
+    // Below the lowest score seen by more than every spread it could
+    // have, the prediction only rises: the mean falls by r/n per unit of
+    // t, MARGIN_SPREADS times the SD rises faster for n <= 5.
+    let (mut lo, mut hi) = (lowest - 10.0, ln2);
+    for _ in 0..200 {
+        let (a, b) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if predicted(a) <= predicted(b) {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    // The search's end, less a hair for rounding: never above the least.
+    predicted(0.5 * (lo + hi)) - 1e-9
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::RngExt;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use rand_xoshiro::rand_core::SeedableRng;
+
+    /// The rule itself, on all five ln-scores (method.md §5).
+    fn rule(logs: &[f64], rel_se: f64) -> f64 {
+        let n = logs.len() as f64;
+        let mean = logs.iter().sum::<f64>() / n;
+        let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        mean + MARGIN_SPREADS * sd.max(rel_se)
+    }
+
+    #[test]
+    fn with_every_seed_simulated_the_floor_is_the_rule() {
+        let logs = [0.1, 0.3, -0.2, 0.25, 0.05];
+        assert!((margin_floor(&logs, 0.02, 5) - rule(&logs, 0.02)).abs() < 1e-12);
+        assert!((margin_floor(&logs, 0.4, 5) - rule(&logs, 0.4)).abs() < 1e-12);
+    }
+
+    /// The floor never exceeds the rule on any completion of the seeds
+    /// still to come (else a remedy that holds could be given up), and it
+    /// is attained: a completion on a fine grid comes within 1e-3 of it.
+    #[test]
+    fn the_floor_lies_below_every_passing_completion_and_is_reached() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let ln2 = crate::mc::score::THRESHOLD.ln();
+        for _ in 0..400 {
+            let m = rng.random_range(1..5usize);
+            let logs: Vec<f64> = (0..m).map(|_| rng.random_range(-1.5..ln2)).collect();
+            let rel_se = rng.random_range(0.0..0.3);
+            let floor = margin_floor(&logs, rel_se, 5);
+            // Random completions, each future ln-score at most ln 2.
+            for _ in 0..50 {
+                let mut all = logs.clone();
+                all.extend((m..5).map(|_| rng.random_range(-3.0..ln2)));
+                assert!(
+                    floor <= rule(&all, rel_se),
+                    "{logs:?} {rel_se}: {floor} above {}",
+                    rule(&all, rel_se)
+                );
+            }
+            // Equal completions on a grid: the least is the floor.
+            let best = (0..=4000)
+                .map(|k| -4.0 + (ln2 + 4.0) * k as f64 / 4000.0)
+                .map(|t| {
+                    let mut all = logs.clone();
+                    all.resize(5, t);
+                    rule(&all, rel_se)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                best - floor < 1e-3 && best >= floor,
+                "{logs:?}: grid {best}, floor {floor}"
+            );
+        }
     }
 }

@@ -132,7 +132,7 @@ pub fn find_retuning(
             gyro_bias: gb,
             ..*sds
         };
-        if !profiles.iter().all(|p| judge.search(p, &worse).pass) {
+        if !super::search::passes_all(judge, profiles, &worse) {
             continue;
         }
         let own: Vec<(String, Judgement)> = profiles.iter().map(|p| (p.clone(), judge.judge(p, &worse))).collect();

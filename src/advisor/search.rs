@@ -61,7 +61,7 @@ pub use crate::mc::point::MAX_ARRAY;
 
 /// Passes on every profile (a search step's answer)?
 pub fn passes_all(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> bool {
-    profiles.iter().all(|p| judge.search(p, sds).pass)
+    super::remedy::on_every_profile(judge, profiles, &mut |p| judge.search(p, sds).pass)
 }
 
 /// [`limit_factor`] of a failing sensor, its answer checked by the judge's
@@ -503,12 +503,20 @@ pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, p
 /// fails (diverged runs included; the other profiles are not simulated).
 pub fn worst_score(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds) -> f64 {
     let mut worst: f64 = 0.0;
-    for p in profiles {
+    let all_pass = super::remedy::on_every_profile(judge, profiles, &mut |p| {
         let j = judge.search(p, sds);
-        if !j.pass {
-            return f64::INFINITY;
-        }
         worst = worst.max(j.score);
-    }
-    worst
+        j.pass
+    });
+    if all_pass { worst } else { f64::INFINITY }
+}
+
+/// Whether every profile passes at `sds` with a score of at most `limit`
+/// (`worst_score(..) <= limit`, the profiles after the first above it not
+/// simulated).
+pub fn all_at_most(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, limit: f64) -> bool {
+    super::remedy::on_every_profile(judge, profiles, &mut |p| {
+        let j = judge.search(p, sds);
+        j.pass && j.score <= limit
+    })
 }

@@ -121,7 +121,26 @@ pub fn sure_side(r: &PointResult) -> Option<bool> {
 /// Run a point by `schedule` (its runs from the schedule; `spec.runs` is
 /// not read).
 pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedule) -> Scheduled {
-    let mut tally = Tally::new(prep.filter_epochs());
+    run_scheduled_from(prep, spec, schedule, Tally::new(prep.filter_epochs())).0
+}
+
+/// [`run_scheduled`] from `start`, the same point's first runs at the
+/// same seed, and the tally it ends with. Without early looks the answer
+/// is the one from no runs: every run's streams depend on (seed, run
+/// index) alone and the tally sums its runs in run order, whatever
+/// reached them. With early looks `start` is not used (a look before its
+/// runs could have stopped the point).
+pub fn run_scheduled_from(
+    prep: &PreparedProfile,
+    spec: &PointSpec,
+    schedule: &Schedule,
+    start: Tally,
+) -> (Scheduled, Tally) {
+    let mut tally = if schedule.early || start.runs() > schedule.runs {
+        Tally::new(prep.filter_epochs())
+    } else {
+        start
+    };
     let spec = PointSpec {
         runs: schedule.runs,
         ..*spec
@@ -132,12 +151,13 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
             let r = result(prep, &spec, &tally);
             if let Some(pass) = early_side(&r) {
                 let decision = if pass { Decision::Pass } else { Decision::Fail };
-                return Scheduled {
+                let done = Scheduled {
                     result: r,
                     decision,
                     early: true,
                     at_runs: None,
                 };
+                return (done, tally);
             }
         }
     }
@@ -147,12 +167,13 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
         let r = result(prep, &spec, &tally);
         let by_criterion = if r.pass { Decision::Pass } else { Decision::Fail };
         if schedule.max_runs <= schedule.runs {
-            return Scheduled {
+            let done = Scheduled {
                 result: r,
                 decision: by_criterion,
                 early: false,
                 at_runs: None,
             };
+            return (done, tally);
         }
         let decision = match sure_side(&r) {
             Some(true) => Decision::Pass,
@@ -165,11 +186,12 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
                 continue;
             }
         };
-        return Scheduled {
+        let done = Scheduled {
             result: r,
             decision,
             early: false,
             at_runs,
         };
+        return (done, tally);
     }
 }

@@ -6,7 +6,9 @@
 
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, extend, result, run_point};
 use imucheck::mc::point::{BiasPsdTuning, Level};
-use imucheck::mc::sequential::{Decision, EARLY_LOOKS, EARLY_Z, Schedule, run_scheduled, sure_side};
+use imucheck::mc::sequential::{
+    Decision, EARLY_LOOKS, EARLY_Z, Schedule, run_scheduled, run_scheduled_from, sure_side,
+};
 use imucheck::mc::tally::Tally;
 
 use crate::mc_reference::sds;
@@ -46,6 +48,37 @@ fn a_tally_scores_the_same_however_its_runs_arrive() {
     assert_eq!(whole.rmse, pieces.rmse);
     assert_eq!(whole.sigma, pieces.sigma);
     assert_eq!(whole.sample_runs, pieces.sample_runs);
+}
+
+#[test]
+fn a_point_run_on_from_its_early_stop_is_its_full_count_bit_for_bit() {
+    // A confirmation at the report's seed runs on from the search step's
+    // runs that stopped early: its answer must be the full count's, the
+    // same as from no runs (a far pass stops at the first look).
+    let p = prepared("car");
+    let s = spec(1.0, 10.0, Level::Tactical, 100);
+    let early = Schedule {
+        runs: 100,
+        early: true,
+        max_runs: 100,
+    };
+    let (stopped, tally) = run_scheduled_from(&p, &s, &early, Tally::new(p.filter_epochs()));
+    assert!(
+        stopped.early && tally.runs() == EARLY_LOOKS[0],
+        "a far pass stops at the first look"
+    );
+    let fresh = run_point(&p, &s);
+    let (on, _) = run_scheduled_from(&p, &s, &Schedule::fixed(100), tally.clone());
+    assert_eq!(on.result.runs, 100);
+    assert_eq!(on.result.score.to_bits(), fresh.score.to_bits());
+    assert_eq!(on.result.score_se.map(f64::to_bits), fresh.score_se.map(f64::to_bits));
+    assert_eq!(on.result.rmse, fresh.rmse);
+    assert_eq!(on.result.sigma, fresh.sigma);
+    // An early schedule given a start starts over: a look before the
+    // start's runs could have stopped it.
+    let (again, t) = run_scheduled_from(&p, &s, &early, tally);
+    assert_eq!((again.result.runs, t.runs()), (EARLY_LOOKS[0], EARLY_LOOKS[0]));
+    assert_eq!(again.result.score.to_bits(), stopped.result.score.to_bits());
 }
 
 #[test]

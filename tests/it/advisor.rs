@@ -1063,3 +1063,43 @@ fn car_json(sheet: &str, mode: &str) -> serde_json::Value {
     let out = check(&[sheet, "--profile", "car", "--mode", mode, "--format", "json"]);
     serde_json::from_slice(&out.stdout).unwrap()
 }
+
+#[test]
+fn a_confirmation_that_stops_early_decides_as_the_rule_on_every_seed() {
+    // method.md §5 "Confirmation": a remedy holds iff every profile passes
+    // at the report's seed and the four after it, and exp(mean + 3 s) of
+    // each profile's five ln-scores is at most 2 (s the larger of their
+    // SD and largest relative standard error). `confirm` stops a remedy
+    // that cannot hold early; its answer must be the rule's, computed
+    // here on all ten points, along a gyro-bias line through the edge.
+    let car = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
+    let quad = PreparedProfile::new("quadcopter", &imucheck::motion::builtin::quadcopter().render()).unwrap();
+    let j = MonteCarloJudge::new(vec![car, quad], 32, 1, BiasPsdTuning::default());
+    let profiles = j.profiles();
+    let (mut held, mut not) = (0, 0);
+    for gyro_dph in [400.0, 1000.0, 1600.0, 2000.0, 2400.0, 2800.0, 3600.0] {
+        let s = crate::mc_reference::sds(1.0, gyro_dph, Level::Tactical, Level::Tactical);
+        let before = j.simulated.load(std::sync::atomic::Ordering::Relaxed);
+        let c = imucheck::advisor::confirm(&j, &profiles, &s, None);
+        let spent = j.simulated.load(std::sync::atomic::Ordering::Relaxed) - before;
+        let rule = profiles.iter().all(|p| {
+            let js: Vec<_> = (1..=5).map(|seed| j.judge_full(p, &s, &j.tuning, seed)).collect();
+            if js.iter().any(|x| !x.pass) {
+                return false;
+            }
+            let logs: Vec<f64> = js.iter().map(|x| x.score.ln()).collect();
+            let mean = logs.iter().sum::<f64>() / 5.0;
+            let sd = (logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / 4.0).sqrt();
+            let rel = js.iter().map(|x| x.spread.unwrap_or(0.0) / x.score).fold(0.0, f64::max);
+            (mean + 3.0 * sd.max(rel)).exp() <= 2.0
+        });
+        assert_eq!(c.holds(), rule, "{gyro_dph} deg/h: {}", c.text());
+        if rule {
+            held += 1;
+            assert_eq!(spent, 10, "{gyro_dph} deg/h: a remedy that holds is simulated in full");
+        } else {
+            not += 1;
+        }
+    }
+    assert!(held > 0 && not > 0, "the line crosses the edge: {held} held, {not} not");
+}
