@@ -10,6 +10,7 @@ use crate::advisor::policy::Chosen;
 use crate::advisor::policy::{Policy, Refusal, Source};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::{MAX_RUNS, RunOptions, array_size};
+use crate::cli::progress;
 use crate::cli::report::check::{Cost, MotionInfo, RunInfo, render};
 use crate::error::{Error, Result};
 use crate::motion::source::{Motion, MotionKind, load_motion};
@@ -267,36 +268,6 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
 /// above a minute (interface.md, "long work").
 const PROBE_RUNS: usize = 4;
 
-/// A duration for people: seconds, minutes or hours.
-fn duration_text(secs: f64) -> String {
-    if secs < 90.0 {
-        format!("{secs:.0} s")
-    } else if secs < 5400.0 {
-        format!("{:.0} min", secs / 60.0)
-    } else {
-        format!("{:.1} h", secs / 3600.0)
-    }
-}
-
-/// Monte Carlo points a sensor's evaluation at one array size is expected
-/// to take, for the progress bar's estimate: the verdict, the verdict at
-/// typical values of missing figures, and, with advice, about seven
-/// points per parameter and profile, the binding checks and the plan. An
-/// engineering estimate for the progress bar only (it grows the bar when
-/// the work runs past it): the MPU-9150's check is estimated at 156 points.
-fn points_estimate(profiles: usize, sheet: &Datasheet, sizes: usize, scope: Scope) -> u64 {
-    let p = profiles as u64;
-    let typical = if sheet.typical_sds().is_some() { p } else { 0 };
-    let per_size = p
-        + typical
-        + match scope {
-            Scope::Full => 7 * 7 * p + 4 * p + 30,
-            Scope::VerdictsOnly => 0,
-        };
-    let array = if scope == Scope::Full { 8 * p } else { 0 };
-    per_size * sizes as u64 + array
-}
-
 /// Read every datasheet, reporting the problems of all of them at once.
 /// A name that is no file but close to a command (`imucheck chek x.yaml`)
 /// is said to be a mistyped command.
@@ -418,20 +389,41 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     } else {
         Scope::Full
     };
-    // The number of points bisection needs is known only roughly: the bar
-    // shows an estimate (and its ETA), grown if the work runs past it.
-    // indicatif hides it when stderr is not a terminal.
-    let estimate: u64 = sheets
+    // Long work is announced (interface.md "Progress"): the points
+    // expected of each sensor and size (and of the third remedy for each
+    // the basic filter may fail), at the rate this check runs at.
+    let sizes = arrays.as_ref().map_or(1, Vec::len) as u64;
+    let basic_points: u64 = sheets
         .iter()
-        .map(|s| {
-            let sizes = arrays.as_ref().map_or(1, Vec::len);
-            points_estimate(names.len(), s, sizes, scope)
-        })
+        .map(|s| sizes * progress::expected_points(names.len(), s.typical_sds().is_some(), scope))
         .sum();
-    // Long work is announced before it starts (issue 20 §5): a fresh Monte
-    // Carlo's points times its runs at the rate measured here, on a few
-    // runs of the first sensor.
-    let fresh_only = !policy.uses_tables();
+    // The third remedy is searched for a sensor the basic filter fails:
+    // where a table answers every profile, those its best guess fails.
+    let may_fail = |sds: &crate::mc::point::ErrorSds| {
+        names.iter().any(|n| {
+            policy
+                .tables
+                .iter()
+                .find(|t| t.spec.profile == *n)
+                .map(|t| crate::boundary::lookup::lookup(t, sds))
+                .is_none_or(|a| !a.score.is_finite() || !a.pass)
+        })
+    };
+    let filter_points: u64 = match scope {
+        Scope::Full if filters.len() > 1 => {
+            sheets
+                .iter()
+                .flat_map(|s| {
+                    let sizes = arrays.clone().unwrap_or_else(|| vec![s.array]);
+                    sizes.into_iter().map(move |n| s.sds.array(n))
+                })
+                .filter(|sds| may_fail(sds))
+                .count() as u64
+                * progress::expected_filter_points(names.len())
+        }
+        _ => 0,
+    };
+    let expected = progress::expected(basic_points, filter_points, &filters[1..], runs, args.fixed_runs);
     let cache = if args.no_cache { None } else { crate::cli::open_cache()? };
     let judge_with = |filter: FilterVariant| -> Result<MonteCarloJudge> {
         let mut judge = MonteCarloJudge::on_motions(&motions, runs, seed, tuning)?;
@@ -447,86 +439,81 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         .iter()
         .map(|&v| judge_with(v))
         .collect::<Result<Vec<_>>>()?;
-    // Timed on the judge itself, so its profile is prepared once.
-    let expected_secs = match (fresh_only, names.first(), sheets.first()) {
-        (true, Some(name), Some(sheet)) => judge
-            .seconds_per_run(name, &sheet.sds, PROBE_RUNS)
-            .map(|per_run| estimate as f64 * runs as f64 * per_run),
-        _ => None,
-    };
-    if let Some(secs) = expected_secs.filter(|&s| s > 60.0) {
-        eprintln!(
-            "imucheck: about {estimate} Monte Carlo point{} of {runs} runs ahead: about {} at the rate measured on this machine ({} threads); fewer --runs, or --mode auto with the defaults, answer sooner",
-            if estimate == 1 { "" } else { "s" },
-            duration_text(secs),
-            rayon::current_num_threads()
-        );
-    }
-    let bar = indicatif::ProgressBar::new(estimate.max(1));
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} {msg}: {pos}/~{len} Monte Carlo points ({prefix}, {per_sec}), {elapsed}, about {eta} left",
-    ) {
-        bar.set_style(style);
-    }
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    bar.set_message("Monte Carlo points");
-    let counter = bar.clone();
-    // indicatif draws nothing when stderr is not a terminal: long work
-    // piped gets a line every 30 s instead.
-    let lines = {
-        use std::io::IsTerminal;
-        (expected_secs.is_some_and(|s| s > 60.0) || (!richer.is_empty() && scope == Scope::Full))
-            && !std::io::stderr().is_terminal()
-    };
-    let started = std::time::Instant::now();
-    let last_line = std::sync::Arc::new(std::sync::Mutex::new(started));
-    let runs_done = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    let progress = || -> Box<dyn Fn(usize) + Sync> {
-        let (counter, last_line, runs_done) = (counter.clone(), last_line.clone(), runs_done.clone());
-        progress_callback(counter, lines, started, last_line, runs_done)
-    };
-    judge.on_point = Some(progress());
+    let fresh_only = !policy.uses_tables();
+    let progress = progress::Progress::new(expected, runs);
+    let bar = progress.bar().clone();
+    judge.on_point = Some(progress.callback(judge.filter));
     for j in &mut richer {
-        j.on_point = Some(progress());
+        j.on_point = Some(progress.callback(j.filter));
     }
+    let started = std::time::Instant::now();
     if let Some(r) = policy.refusal(&names) {
         return Err(refused(r));
     }
     let method = policy.method_text(&names);
     let table_names = policy.table_names(&names);
     let chosen = policy.judge(&judge);
+    let hint = if fresh_only {
+        "; fewer --runs, or --mode auto with the defaults, answer sooner"
+    } else {
+        ""
+    };
+    // A fresh Monte Carlo's point may take longer than the wait before
+    // the announcement: a few runs of the first sensor timed first.
+    let probe = match (fresh_only, names.first(), sheets.first()) {
+        (true, Some(name), Some(sheet)) => judge.seconds_per_run(name, &sheet.sds, PROBE_RUNS),
+        _ => None,
+    };
     let mut reports = Vec::new();
-    for sheet in &sheets {
-        let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-        reports.extend(evaluate_sizes(chosen.as_judge(), sheet, &sizes, scope, &|stage| {
-            bar.set_message(stage.to_string())
-        }));
-    }
-    // The third remedy: for a sensor the smallest filter fails, each
-    // richer one asked for (issue 24 §3).
-    let richer_judges: Vec<&dyn crate::advisor::Judge> =
-        richer.iter().map(|j| j as &dyn crate::advisor::Judge).collect();
-    // Every sensor its own tuning fails gets them, a retuning rescuing it
-    // or not: the report says beside them when one does.
-    let needing = reports.iter().filter(|r| !r.pass()).count();
-    if !richer_judges.is_empty() && needing > 0 && scope == Scope::Full {
-        // Long work is announced when it starts, for the work it is:
-        // measured, the MPU-9150's third remedy with the three richer
-        // filters (README "Speed").
-        eprintln!(
-            "imucheck: the third remedy (--filter {}) for {needing} sensor{} its own tuning fails: a fresh Monte Carlo search per richer filter, about a minute each on a small machine",
-            filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(","),
-            if needing == 1 { "" } else { "s" }
-        );
-    }
-    if !richer_judges.is_empty() {
-        for r in reports.iter_mut().filter(|r| !r.pass()) {
-            r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &|stage| {
+    std::thread::scope(|s| {
+        s.spawn(|| progress.announce_when_due(probe, hint));
+        for sheet in &sheets {
+            let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
+            reports.extend(evaluate_sizes(chosen.as_judge(), sheet, &sizes, scope, &|stage| {
                 bar.set_message(stage.to_string())
-            });
+            }));
         }
-    }
-    bar.finish_and_clear();
+        // The third remedy: for a sensor the smallest filter fails, each
+        // richer one asked for (method.md §1 "Richer filters").
+        let richer_judges: Vec<&dyn crate::advisor::Judge> =
+            richer.iter().map(|j| j as &dyn crate::advisor::Judge).collect();
+        // Every sensor its own tuning fails gets them, a retuning rescuing
+        // it or not: said when they start, with what they are expected to
+        // take at the rate so far.
+        let needing = reports.iter().filter(|r| !r.pass()).count() as u64;
+        if !richer_judges.is_empty() && needing > 0 && scope == Scope::Full {
+            let more = progress::expected(
+                0,
+                needing * progress::expected_filter_points(names.len()),
+                &filters[1..],
+                runs,
+                args.fixed_runs,
+            );
+            let time = progress
+                .seconds_per_run()
+                .map(|s| {
+                    format!(
+                        ", about {} at the rate so far",
+                        progress::duration_text(s * more.weighted_runs)
+                    )
+                })
+                .unwrap_or_default();
+            progress.say(&format!(
+                "imucheck: the third remedy (--filter {}) for {needing} sensor{} its own tuning fails: about {} Monte Carlo points more{time}",
+                filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(","),
+                if needing == 1 { "" } else { "s" },
+                more.points
+            ));
+        }
+        if !richer_judges.is_empty() {
+            for r in reports.iter_mut().filter(|r| !r.pass()) {
+                r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &|stage| {
+                    bar.set_message(stage.to_string())
+                });
+            }
+        }
+        progress.finish();
+    });
     let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
     // Only with --verbose: the report itself is the same whatever the
     // cache held and however long it took.
@@ -541,6 +528,10 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
             Chosen::Fresh(_) => None,
         },
         cache: cache.as_ref().map(|c| c.traffic()),
+        expected: {
+            let (e, secs) = progress.expectation();
+            (e.points, secs)
+        },
     });
     let info = RunInfo {
         runs,
@@ -597,48 +588,4 @@ pub fn exit_status(reports: &[SensorReport]) -> i32 {
     } else {
         0
     }
-}
-
-/// The progress bar's callback after each Monte Carlo point (its runs):
-/// counts the runs, and where stderr is no terminal (`lines`) prints a
-/// line every 30 s.
-fn progress_callback(
-    counter: indicatif::ProgressBar,
-    lines: bool,
-    started: std::time::Instant,
-    last_line: std::sync::Arc<std::sync::Mutex<std::time::Instant>>,
-    runs_done: std::sync::Arc<std::sync::atomic::AtomicUsize>,
-) -> Box<dyn Fn(usize) + Sync> {
-    Box::new(move |point_runs| {
-        // The runs so far: a point stopped early adds fewer, a verdict
-        // grown more (method.md §2 "Runs that adapt").
-        let total = runs_done.fetch_add(point_runs, std::sync::atomic::Ordering::Relaxed) + point_runs;
-        counter.set_prefix(format!("{total} runs"));
-        let estimate = counter.length().unwrap_or(0);
-        let done = counter.position() + 1;
-        if lines
-            && let Ok(mut last) = last_line.lock()
-            && last.elapsed().as_secs() >= 30
-        {
-            *last = std::time::Instant::now();
-            let so_far = duration_text(started.elapsed().as_secs_f64());
-            if done <= estimate {
-                eprintln!("imucheck: {done}/~{estimate} Monte Carlo points ({total} runs), {so_far} so far");
-            } else {
-                eprintln!(
-                    "imucheck: {done} Monte Carlo points ({total} runs), past the estimate of {estimate}, {so_far} so far"
-                );
-            }
-        }
-        // Past the estimate the bar shows no total (a total that grew with
-        // the count would say nothing): the points so far, the time.
-        if done == estimate + 1
-            && let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
-                "{{spinner}} {{msg}}: {{pos}} Monte Carlo points ({{prefix}}), past the estimate of {estimate}, {{elapsed}}"
-            ))
-        {
-            counter.set_style(style);
-        }
-        counter.inc(1);
-    })
 }

@@ -5,6 +5,7 @@ pub mod boundary;
 pub mod check;
 pub mod options;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod scenario;
 pub mod simulate;

@@ -712,15 +712,17 @@ fn a_pass_that_fails_at_typical_values_of_the_figures_left_out_exits_4() {
 
 #[test]
 fn long_work_is_announced_before_it_starts() {
-    // Issue 20 §5: `--runs 100000` showed "0/~2 points, about 0 s left"
-    // and, piped, nothing. The estimate (points x runs x a measured rate)
-    // comes first, on stderr, piped or not; the run is then stopped.
+    // A point of 100,000 full runs: its estimate (points x runs x a rate
+    // measured on a few runs first) is the first line on stderr, piped or
+    // not, a second into the work (interface.md "Progress"); the run is
+    // then stopped.
     use std::io::{BufRead, BufReader};
     let mut child = crate::imucheck()
         .args([
             "datasheets/hg1700.yaml",
             "--runs",
             "100000",
+            "--fixed-runs",
             "--profile",
             "car",
             "--no-advice",

@@ -22,6 +22,9 @@ pub struct Cost {
     /// The result cache's (entries read, written, found damaged); None
     /// where it is off.
     pub cache: Option<(u64, u64, u64)>,
+    /// The points the check was expected to take, and the seconds its
+    /// announcement expected (None: over, or not yet long, when due).
+    pub expected: (u64, Option<f64>),
 }
 
 /// One line of JSON `run.cost.phases`.
@@ -66,6 +69,15 @@ pub struct JsonCost {
     phases: Vec<JsonCostRow>,
     table: Option<JsonTableAnswers>,
     cache: Option<JsonCacheTraffic>,
+    expected: JsonExpected,
+}
+
+/// JSON `run.cost.expected`: what the progress expected
+/// (interface.md "Progress").
+#[derive(Serialize)]
+pub struct JsonExpected {
+    points: u64,
+    seconds: Option<f64>,
 }
 
 /// Seconds as the JSON gives them: to the millisecond.
@@ -127,6 +139,10 @@ impl Cost {
             cache: self
                 .cache
                 .map(|(read, written, damaged)| JsonCacheTraffic { read, written, damaged }),
+            expected: JsonExpected {
+                points: self.expected.0,
+                seconds: self.expected.1.map(ms),
+            },
         }
     }
 
