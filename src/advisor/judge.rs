@@ -575,7 +575,7 @@ impl Judge for MonteCarloJudge {
 /// How well the biases are known when a run ends (the last filter epoch):
 /// their RMSE over the runs that completed and the filter's mean sigma,
 /// per body axis, accelerometer (m/s^2) and gyro (rad/s). What a retuning
-/// costs (issue 18): a filter told of larger biases ends less sure of them.
+/// costs (method.md §5 "Retuning"): a filter told of larger biases ends less sure of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BiasKnowledge {
     pub accel_rmse: [f64; 3],

@@ -118,7 +118,7 @@ pub fn checked<T>(
 }
 
 /// The edge by the judge's verdicts from `k`, a value a search on best
-/// guesses found (issue 18 §3: the table brackets, the verdicts decide,
+/// guesses found (method.md §5: the table brackets, the verdicts decide,
 /// so `--mode auto` and `--mode fresh` give the same remedy to the
 /// search's resolution). `up` means a larger `k` is the better remedy (a
 /// limit or margin: the largest value that passes; an array: the smallest,
@@ -439,12 +439,14 @@ impl Confirmation {
 ///
 /// Whether it holds is the rule of method.md §5 "Confirmation" on all
 /// five seeds of every profile; the order of the work only decides how
-/// soon a remedy that does not hold is given up. The report's seed goes
-/// first on every profile (the search simulated it), then each further
-/// seed on every profile, the profile nearest failing first, and the
-/// confirmation stops as soon as no scores the seeds still to come could
-/// give would keep the margin ([`margin_floor`]): a remedy that holds is
-/// simulated in full, one that does not stops where it is certain to.
+/// soon a remedy that does not hold is given up. Profile by profile, the
+/// one that last failed a test on every profile first (the binding one,
+/// [`MonteCarloJudge::binding_first`]), the report's seed and then each
+/// further seed, the confirmation stops as soon as no scores the seeds
+/// still to come could give would keep the margin ([`margin_floor`]): a
+/// remedy that holds is simulated in full.
+///
+/// [`MonteCarloJudge::binding_first`]: super::judge::MonteCarloJudge::binding_first
 pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: Option<&BiasPsdTuning>) -> Confirmation {
     let Some(mc) = judge.fresh() else {
         return Confirmation::Unconfirmed;
@@ -454,23 +456,17 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
     let all_seeds: Vec<u64> = std::iter::once(mc.seed).chain(seeds.iter().copied()).collect();
     let mut worst: f64 = 0.0;
     let mut worst_interval = None;
-    // Per profile: ln(score) at each seed so far, and the largest relative
-    // standard error of a score among them.
-    let mut seen: Vec<(Vec<f64>, f64)> = vec![(Vec::with_capacity(all_seeds.len()), 0.0); profiles.len()];
-    let mut order: Vec<usize> = (0..profiles.len()).collect();
-    for (round, &seed) in all_seeds.iter().enumerate() {
-        if round == 1 {
-            // Nearest failing first (its report-seed score highest): where
-            // a remedy does not hold, that profile most often shows it.
-            order.sort_by(|&a, &b| seen[b].0[0].total_cmp(&seen[a].0[0]));
-        }
-        for &i in &order {
-            let p = &profiles[i];
+    for p in mc.binding_first(profiles) {
+        // ln(score) at each seed so far, and the largest relative
+        // standard error of a score among them.
+        let (mut logs, mut rel_se) = (Vec::with_capacity(all_seeds.len()), 0.0f64);
+        for &seed in &all_seeds {
             // Every seed at its full count, the report's too: a score
             // stopped early scatters more (its standard error would widen
             // the margin asked for, and no run after it is counted).
             let j = mc.judge_full(p, sds, &tuning, seed);
             if !j.pass {
+                mc.note_binding(p);
                 return Confirmation::Failed {
                     seed,
                     profile: p.clone(),
@@ -481,11 +477,11 @@ pub fn confirm(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, tuning: O
             if j.score > worst {
                 (worst, worst_interval) = (j.score, j.interval);
             }
-            let (logs, rel_se) = &mut seen[i];
             logs.push(j.score.ln());
-            *rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
-            let floor = margin_floor(logs, *rel_se, all_seeds.len());
+            rel_se = rel_se.max(j.spread.unwrap_or(0.0) / j.score);
+            let floor = margin_floor(&logs, rel_se, all_seeds.len());
             if floor > crate::mc::score::THRESHOLD.ln() {
+                mc.note_binding(p);
                 let mean = logs.iter().sum::<f64>() / logs.len() as f64;
                 return Confirmation::NoMargin {
                     profile: p.clone(),

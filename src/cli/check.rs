@@ -263,10 +263,16 @@ fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> 
     crate::cli::boundary::read_table_file(path).map_err(|e| if e.field.is_none() { e.in_field("--table") } else { e })
 }
 
-/// Runs timed to estimate a long fresh Monte Carlo before it starts.
-/// Engineering choice: a rough rate in a fraction of a second, for an estimate announced only
-/// above a minute (interface.md, "long work").
+/// Runs timed before the work starts where a point has more runs than
+/// [`PROBE_FIRST_ABOVE`], in case no point is done when the announcement
+/// is due. Engineering choice: a rough rate in a fraction of a second
+/// (interface.md "Progress").
 const PROBE_RUNS: usize = 4;
+
+/// Above this many runs a point, [`PROBE_RUNS`] are timed before the work
+/// starts. Engineering choice: a point of 1,000 runs takes about half a
+/// second, well inside the wait before the announcement.
+const PROBE_FIRST_ABOVE: usize = 1000;
 
 /// Read every datasheet, reporting the problems of all of them at once.
 /// A name that is no file but close to a command (`imucheck chek x.yaml`)
@@ -458,10 +464,10 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     } else {
         ""
     };
-    // A fresh Monte Carlo's point may take longer than the wait before
-    // the announcement: a few runs of the first sensor timed first.
-    let probe = match (fresh_only, names.first(), sheets.first()) {
-        (true, Some(name), Some(sheet)) => judge.seconds_per_run(name, &sheet.sds, PROBE_RUNS),
+    // A point of very many runs may outlast the wait before the
+    // announcement: a few runs of the first sensor timed first.
+    let probe = match (names.first(), sheets.first()) {
+        (Some(name), Some(sheet)) if runs > PROBE_FIRST_ABOVE => judge.seconds_per_run(name, &sheet.sds, PROBE_RUNS),
         _ => None,
     };
     let mut reports = Vec::new();

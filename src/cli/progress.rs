@@ -18,13 +18,19 @@ use crate::advisor::Scope;
 use crate::sim::kf_terms::FilterVariant;
 
 /// Work expected to take longer than this is announced (seconds).
-/// Engineering choice (interface.md "Progress"): a user waiting longer wants to know for how long.
-pub const ANNOUNCE_ABOVE_S: f64 = 10.0;
+/// Engineering choice (interface.md "Progress"): a user waiting over 10 s
+/// wants to know for how long, and the estimates run 0.5-1.8x what the
+/// work takes (benches/results/2026-12-22-cost.txt), so work expected
+/// above 8 s is announced.
+pub const ANNOUNCE_ABOVE_S: f64 = 8.0;
 
 /// How long into the work the announcement is made (seconds): long enough
-/// for a rate measured on the check's own points, short beside the work
-/// announced. Engineering choice.
-pub const ANNOUNCE_AT_S: f64 = 1.0;
+/// for a rate measured on the check's own points (the first second's are
+/// mostly early-stopped search steps, slower per run than the check's
+/// average: fewer lockstep groups than threads; a point timed one second
+/// in, beside the work, gave estimates 1.2-2.6x long on random sensors,
+/// benches/results/2026-12-22-cost.txt), short beside the work announced.
+pub const ANNOUNCE_AT_S: f64 = 3.0;
 
 /// A line this often when stderr is no terminal (seconds). Engineering
 /// choice: interface.md "Progress".
@@ -39,25 +45,28 @@ pub const RUNS_PER_POINT: f64 = 0.8;
 
 /// The Monte Carlo points one sensor at one array size is expected to
 /// take on `profiles` motions. Measured on the shipped datasheets one at a
-/// time at one size (benches/results/2026-12-22-cost.txt): 173-363 points
-/// with advice on the study's two motions, whether the sensor passes
-/// (margins) or fails (limits, plans, arrays), about 120 per motion; the
-/// verdicts alone, one per motion (two with figures left out, whose
-/// typical values are judged too), fewer where a table answers.
+/// time at one size (benches/results/2026-12-22-cost.txt): with advice,
+/// 180-341 points on the study's two motions where figures are left out
+/// (their typical values get their own plan and array), 107-240 where
+/// none is, about 130 and 90 per motion; the verdicts alone, one per
+/// motion (two with figures left out), fewer where a table answers.
 pub fn expected_points(profiles: usize, has_typical: bool, scope: Scope) -> u64 {
     let p = profiles as u64;
-    match scope {
-        Scope::Full => 120 * p,
-        Scope::VerdictsOnly => p * if has_typical { 2 } else { 1 },
+    match (scope, has_typical) {
+        (Scope::Full, true) => 130 * p,
+        (Scope::Full, false) => 90 * p,
+        (Scope::VerdictsOnly, true) => 2 * p,
+        (Scope::VerdictsOnly, false) => p,
     }
 }
 
 /// The third remedy's points for one failing sensor and one richer
 /// filter, on `profiles` motions. Measured (`--filter all` on the
-/// MPU-9150, benches/results/2026-12-22-cost.txt): 150-190 per filter on
-/// the two motions.
+/// MPU-9150, benches/results/2026-12-22-cost.txt): 246-328 per richer
+/// filter on the two motions, the larger the filter the fewer (its
+/// searches end sooner); about 110 per motion.
 pub fn expected_filter_points(profiles: usize) -> u64 {
-    85 * profiles as u64
+    110 * profiles as u64
 }
 
 /// What a run of `filter` costs beside one of the basic filter's.
@@ -103,6 +112,9 @@ pub struct Progress {
     runs_done: AtomicU64,
     /// Runs done, weighted by their filter, in thousandths.
     weighted_milli: AtomicU64,
+    /// When the first point was done, and the weighted runs then: the
+    /// rate is measured from there, past the motions' preparation.
+    first: Mutex<Option<(Instant, f64)>>,
     expected: Expected,
     runs: usize,
     /// The seconds announced (the whole check's, as expected then).
@@ -130,6 +142,7 @@ impl Progress {
             last_line: Mutex::new(Instant::now()),
             runs_done: AtomicU64::new(0),
             weighted_milli: AtomicU64::new(0),
+            first: Mutex::new(None),
             expected,
             runs,
             announced: Mutex::new(None),
@@ -160,8 +173,15 @@ impl Progress {
         // The runs so far: a point stopped early adds fewer, a verdict
         // grown more (method.md §2 "Runs that adapt").
         let total = self.runs_done.fetch_add(point_runs as u64, Ordering::Relaxed) + point_runs as u64;
-        self.weighted_milli
-            .fetch_add((point_runs as f64 * weight * 1000.0) as u64, Ordering::Relaxed);
+        let weighted_milli = self
+            .weighted_milli
+            .fetch_add((point_runs as f64 * weight * 1000.0) as u64, Ordering::Relaxed)
+            + (point_runs as f64 * weight * 1000.0) as u64;
+        if let Ok(mut first) = self.first.lock()
+            && first.is_none()
+        {
+            *first = Some((Instant::now(), weighted_milli as f64 / 1000.0));
+        }
         self.bar.set_prefix(format!("{total} runs"));
         let estimate = self.expected.points.max(1);
         let done = self.bar.position() + 1;
@@ -193,10 +213,10 @@ impl Progress {
     }
 
     /// Waits [`ANNOUNCE_AT_S`] (or until [`Progress::finish`]); if the
-    /// work goes on, says what it is expected to take, at the rate so far
-    /// or, with no point done yet, `probe`'s seconds per run of the basic
-    /// filter (timed before the work started), or else once the first
-    /// point is done; announced where above [`ANNOUNCE_ABOVE_S`]. `hint`
+    /// work goes on, says what it is expected to take at the rate so far
+    /// (with no point done yet, `probe`'s seconds per run of the basic
+    /// filter, timed before the work started, or else once the first
+    /// point is done); announced where above [`ANNOUNCE_ABOVE_S`]. `hint`
     /// follows the estimate.
     pub fn announce_when_due(&self, probe: Option<f64>, hint: &str) {
         let mut wait = Duration::from_secs_f64(ANNOUNCE_AT_S);
@@ -204,9 +224,8 @@ impl Progress {
             if self.wait_finished(wait) {
                 return;
             }
-            let weighted = self.weighted_milli.load(Ordering::Relaxed) as f64 / 1000.0;
-            if weighted >= 1.0 {
-                break self.started.elapsed().as_secs_f64() / weighted;
+            if let Some(rate) = self.seconds_per_run() {
+                break rate;
             }
             if let Some(p) = probe {
                 break p;
@@ -216,7 +235,9 @@ impl Progress {
             wait = Duration::from_millis(250);
         };
         let elapsed = self.started.elapsed().as_secs_f64();
-        let secs = (self.expected.weighted_runs * per_run).max(elapsed);
+        // What is done took what it took; the rest at the rate measured.
+        let done = self.weighted_milli.load(Ordering::Relaxed) as f64 / 1000.0;
+        let secs = elapsed + (self.expected.weighted_runs - done).max(0.0) * per_run;
         if let Ok(mut a) = self.announced.lock() {
             *a = Some(secs);
         }
@@ -252,10 +273,22 @@ impl Progress {
         }
     }
 
-    /// The seconds per basic-filter run spent so far (None: no run done).
+    /// The seconds per basic-filter run spent so far (None: no run done):
+    /// since the first point was done where as many runs again have been
+    /// done since (the motions' preparation before it is paid once), else
+    /// since the start.
     pub fn seconds_per_run(&self) -> Option<f64> {
         let weighted = self.weighted_milli.load(Ordering::Relaxed) as f64 / 1000.0;
-        (weighted >= 1.0).then(|| self.started.elapsed().as_secs_f64() / weighted)
+        if weighted < 1.0 {
+            return None;
+        }
+        if let Ok(first) = self.first.lock()
+            && let Some((at, then)) = *first
+            && weighted >= 2.0 * then
+        {
+            return Some(at.elapsed().as_secs_f64() / (weighted - then));
+        }
+        Some(self.started.elapsed().as_secs_f64() / weighted)
     }
 
     /// The work is over: the bar cleared, an announcement not yet made
