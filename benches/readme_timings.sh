@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# The timings the README quotes, measured on this machine in one run
-# (issue 20 §4): whole-process wall times of the commands a user types.
+# The timings README.md and docs/ quote, measured on this machine in one run: whole-process wall times of the commands a user types.
 # These machines drift by tens of percent and share their cores: quote
 # the machine (printed first) and the date with every figure, and compare
 # only figures from one run of this script.
@@ -13,13 +12,13 @@
 #   BUILD=1 benches/readme_timings.sh   # also a first release build in a
 #                                       # fresh clone, then its test build
 #                                       # (minutes)
-#   SPEED=1 benches/readme_timings.sh   # also the README's Speed section:
+#   SPEED=1 benches/readme_timings.sh   # also benches/README.md:
 #                                       # benches/vs_naive.sh (needs
 #                                       # ../shared/bench-naive) and
 #                                       # `cargo bench` (divan)
 #
-# Everything the README quotes as a time comes from one run of this
-# script, recorded in benches/results/ (the README names the file).
+# Everything README.md and docs/ quote as a time comes from one run of
+# this script, recorded in benches/results/ (the text names the file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPS=${REPS:-3}

@@ -3,7 +3,7 @@
 # harness (examples/profile_mc.rs: one 400-run tactical car point through
 # the engine's own path, lanes of up to 16, one thread), its symbols by
 # share of the samples. The
-# README's "Where the time goes" quotes one run of this script.
+# benches/README.md's "Where the time goes" quotes one run of this script.
 #
 #   benches/where_time_goes.sh          # needs perf (linux-tools)
 #   RUNS=800 benches/where_time_goes.sh

@@ -1,5 +1,5 @@
-//! The README's table of published gyro-bias limits (issue 18 "Must
-//! show"): the largest passing gyro-bias SD (deg/h) at tactical
+//! The table of published gyro-bias limits in docs/guide.md ("Filter
+//! tuning"): the largest passing gyro-bias SD (deg/h) at tactical
 //! higher-order errors, 100 ug/rtHz and 0.01 deg/rth, with an
 //! accelerometer bias of 1 and 100 mg, on each profile, for seeds 1, 2 and
 //! 3, by log-space bisection to 5 % (100 runs), under the designer's rule,

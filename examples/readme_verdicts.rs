@@ -1,8 +1,8 @@
-//! The README's table of the shipped sensors' verdicts, regenerated from
+//! docs/guide.md's table of the shipped sensors' verdicts, regenerated from
 //! the default mode (`--mode auto`, the embedded tables with a fresh
 //! Monte Carlo where they are unsure): runs the release binary on
 //! `datasheets/*.yaml --array 1,4,64 --format json` and prints the
-//! Markdown table, then the combined plans, as the README carries them.
+//! Markdown table, then the combined plans, as docs/guide.md carries them.
 //!
 //!     cargo build --release && cargo run --release --example readme_verdicts
 //!

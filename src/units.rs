@@ -132,7 +132,7 @@ impl fmt::Display for Dimension {
 }
 
 /// Every accepted unit word and how words combine, for `--help` and the
-/// README (a test checks the README carries it verbatim).
+/// docs/guide.md (a test checks the guide carries it verbatim).
 pub const UNITS_HELP: &str = "\
 Units (a number, then a unit; case and spaces do not matter):
   length        m, mm, um (µm, micron), cm, km, ft (foot, feet)
@@ -836,7 +836,7 @@ mod tests {
 
     #[test]
     fn datasheet_spellings_are_read_as_meant() {
-        // Every spelling issue 9 saw refused, and the forms around them.
+        // Spellings datasheets print, and the forms around them.
         let d2r = std::f64::consts::PI / 180.0;
         let g0 = 9.80665;
         use Dimension::*;
@@ -874,7 +874,7 @@ mod tests {
             ("±0.1 deg", RatioOrAngle, (0.1 * d2r).sin()),
             ("6 arcmin", RatioOrAngle, (0.1 * d2r).sin()),
             ("0.1 µrad", RatioOrAngle, (1e-7f64).sin()),
-            // Issue 20 §3: `x` for times, flattened superscripts, µm.
+            // `x` for times, flattened superscripts, µm.
             ("120 µg x Hz-1/2", AccelNoise, 120e-6 * g0),
             ("120 ug x Hz^-1/2", AccelNoise, 120e-6 * g0),
             ("0.005 dps/Hz1/2", RateNoise, 0.005 * d2r),

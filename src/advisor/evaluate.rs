@@ -325,7 +325,7 @@ fn typical_outcome(
     // retuning, it passes only if ...").
     let pass_only_if = (pass && !own_passes && scope == Scope::Full).then(|| {
         // Bisected on the verdicts where a Monte Carlo stands behind them
-        // (issue 18 §3: on the table's best guesses, auto's edges lay up
+        // (method.md §5: on the table's best guesses, auto's edges lay up
         // to 3x from fresh's: ICM-42688-P, LSM6DSOX), else on the table's.
         let verdicts = super::search::Verdicts(judge);
         let steps: &dyn Judge = if judge.fresh().is_some() { &verdicts } else { judge };

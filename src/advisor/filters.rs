@@ -1,4 +1,4 @@
-//! The third remedy (issue 24 §3; docs/method.md §5 "A richer filter"):
+//! The third remedy (docs/method.md §5 "A richer filter"):
 //! a filter that estimates the higher-order errors as states. For a
 //! sensor the basic filter fails, each richer variant asked for judges the
 //! sensor afresh, without any pre-calibration, and advises as for the

@@ -161,7 +161,7 @@ pub(super) fn monte_carlo_or(judge: &dyn Judge) -> &dyn Judge {
 /// (plan, worst score at its point, how it was confirmed); no plan where
 /// none passes or none holds.
 pub(super) fn plan_remedy(judge: &dyn Judge, profiles: &[String], binding: &[String], sds: &ErrorSds) -> PlanOutcome {
-    // Issue 18 §3: a plan moves every calibratable error at once, far
+    // A plan (method.md §5) moves every calibratable error at once, far
     // from any point the table is sure of, and a plan steered by its
     // best guesses differed from the Monte Carlo's (the MPU-9150's
     // failed to confirm where the Monte Carlo's held). Where a Monte

@@ -101,7 +101,7 @@ pub fn find_retuning(
     // Cheapest first; then, where none of those rescues, from the most
     // relaxed end: a retuning that rescues a worse sensor (more error, a
     // smaller array) is one of the relaxed ones, and a better sensor must
-    // not be left without it (issue 18 §1: the headline never punishes a
+    // not be left without it (method.md §5 "Retuning": the headline never punishes a
     // better sensor; examples/monotone_pairs found arrays of 16 failing
     // where their single sensor passed retuned).
     let relaxed: Vec<(Vector3<f64>, Vector3<f64>)> = candidates.iter().rev().copied().collect();

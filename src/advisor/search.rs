@@ -284,7 +284,7 @@ pub fn limit_factor(
 ///
 /// Sizes are bracketed by factors of 4 from 1 and the bracket bisected to
 /// one sensor. The answer is the edge found: every size the search tried
-/// above it passed (issue 18 §2; a smaller size that happens to pass below
+/// above it passed (method.md §5; a smaller size that happens to pass below
 /// a failing one is no size a user can rely on).
 pub fn array_needed(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, known: &[(u32, bool)]) -> Option<u32> {
     let mut seen: std::collections::BTreeMap<u32, bool> = known.iter().copied().collect();

@@ -1,4 +1,4 @@
-//! The precomputed pass/fail boundary (issue 10): a grid over the study's
+//! The precomputed pass/fail boundary (method.md §3): a grid over the study's
 //! six dimensions, each point a fresh Monte Carlo with the default runs,
 //! seed and tuning, kept as text tables in `boundary/`.
 

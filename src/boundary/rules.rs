@@ -1,4 +1,4 @@
-//! The table's edge rules and the measurement behind each (issue 18 §4).
+//! The table's edge rules and the measurement behind each (boundary/README.md).
 //!
 //! Where the table reads a sensor somewhere it did not compute (a noise,
 //! bias or higher-order figure below the grid's least, a finer
@@ -45,7 +45,7 @@ impl Spread {
 }
 
 /// One way of reading a sensor the table did not compute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Rule {
     /// Accelerometer noise below the grid's least, read at the least.
     LowAccelNoise,
@@ -114,15 +114,7 @@ impl Rule {
     /// widened by 1 % and rounded outward. A table of another motion gets
     /// the wider of the two.
     pub fn spread(self, profile: &str) -> Spread {
-        let m = self.measurement();
-        match profile {
-            "car" => m.car,
-            "quadcopter" => m.quadcopter,
-            _ => Spread {
-                lo: m.car.lo.min(m.quadcopter.lo),
-                hi: m.car.hi.max(m.quadcopter.hi),
-            },
-        }
+        Spreads::SHIPPED.of(self, profile)
     }
 
     /// The measurement file a rule's rows are recorded in.
@@ -148,6 +140,32 @@ pub struct Measurement {
     pub record: &'static str,
     pub car: Spread,
     pub quadcopter: Spread,
+}
+
+/// The spreads a lookup applies, one [`Measurement`] per rule: the
+/// shipped ones ([`Spreads::SHIPPED`]), or others fitted on part of a
+/// record, to test how well a fit carries to the points it was not
+/// fitted on.
+#[derive(Clone, Copy, Debug)]
+pub struct Spreads<'a>(pub &'a [Measurement]);
+
+impl Spreads<'_> {
+    /// The spreads measured on the records ([`MEASURED`]).
+    pub const SHIPPED: Spreads<'static> = Spreads(&MEASURED);
+
+    /// `rule`'s spread on a table of `profile` (the wider of the two
+    /// built-in profiles' on another motion's).
+    pub fn of(&self, rule: Rule, profile: &str) -> Spread {
+        let m = self.0.iter().find(|m| m.rule == rule).expect("every rule is measured");
+        match profile {
+            "car" => m.car,
+            "quadcopter" => m.quadcopter,
+            _ => Spread {
+                lo: m.car.lo.min(m.quadcopter.lo),
+                hi: m.car.hi.max(m.quadcopter.hi),
+            },
+        }
+    }
 }
 
 const EDGE_RULES: &str = "boundary/edge-rules.tsv (examples/table_rules.rs)";

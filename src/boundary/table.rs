@@ -27,7 +27,7 @@ pub struct TableSpec {
     /// ([`super::fingerprint`]): a table is used
     /// with the motion it was built on only.
     pub motion: Option<u64>,
-    /// The filter its points were judged with (issue 24; the shipped
+    /// The filter its points were judged with (method.md §1 "Richer filters"; the shipped
     /// tables' the basic one, and only a richer one is named in the header:
     /// [`FILTER_PREFIX`]).
     pub filter: crate::sim::kf_terms::FilterVariant,

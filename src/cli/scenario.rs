@@ -5,7 +5,7 @@
 //! Numbers are SI (rad, m, s); keys follow Groves' configuration names.
 //! `profile`, `mode` and `imu` are required. Within `imu`, an omitted
 //! error is zero (an error-free sensor). `init`, `gnss` and `kf` default,
-//! key by key, to Groves' INS_GNSS_Demo_3 values (README, "trace").
+//! key by key, to Groves' INS_GNSS_Demo_3 values (docs/guide.md, "`trace` scenario files").
 
 use std::path::Path;
 

@@ -88,7 +88,7 @@ pub struct PointSpec {
     pub tuning: BiasPsdTuning,
     pub runs: usize,
     pub seed: u64,
-    /// The filter the runs use (issue 24, docs/method.md §1 "Richer
+    /// The filter the runs use (docs/method.md §1 "Richer
     /// filters"): the basic 15 states on the lockstep lanes
     /// ([`simulate_runs`]), a richer variant on its own lockstep copy
     /// ([`simulate_runs_variant`]).
@@ -331,7 +331,7 @@ pub fn simulate_runs_variant<const N: usize, const L: usize>(
 pub const LANES: usize = 16;
 
 /// Cost per run of a lockstep group by width (16, 8, 4, 1 lanes), in
-/// ms: measured (README "Speed", `cargo bench` on 2026-12-17:
+/// ms: measured (benches/README.md, `cargo bench` on 2026-12-17:
 /// `mc_runs_car_lanes/16`, `/8`, `/4`, `mc_run_car`). Only their ratios
 /// matter: they choose the grouping in [`lane_groups`].
 pub const LANE_COST: [(usize, f64); 4] = [(LANES, 0.63), (8, 0.70), (4, 1.24), (1, 2.11)];
@@ -509,7 +509,7 @@ pub struct PointResult {
     /// The rule the PSDs came from, and the values it gave at this point.
     pub tuning: BiasPsdTuning,
     pub psds: BiasPsds,
-    /// The filter the runs used (issue 24: `mc::variant`).
+    /// The filter the runs used (`mc::variant`).
     pub filter: FilterVariant,
     /// A richer filter's verdict scores its bias states as the observable
     /// combinations b + M f̄ (docs/method.md §1 "What the motion makes

@@ -254,7 +254,7 @@ pub enum TuningRule {
     /// study's least figures (1 mg, 10 deg/h); S_b = sigma^2 / T_b.
     #[default]
     Designer,
-    /// The study's, as reproduced before issue 18: P0 from the RSS, the
+    /// The study's (method.md §1 "Tuning"): P0 from the RSS, the
     /// random walk S_b = (bias SD)^2 / T_b from the bias SD alone, no floor.
     /// It makes smaller biases fail (the study's "low-bias corner").
     Study,
@@ -381,7 +381,8 @@ impl BiasPsdTuning {
             // The largest axis's on every axis: a sensor whose biases
             // differ by axis is tuned as for the largest, so that a
             // smaller bias on one axis never tightens the filter there
-            // (issue 18 §4: per axis, the score rose up to 3.5x).
+            // (per axis, the score rose up to 3.5x: boundary/README.md,
+            // "Edges of the grid").
             TuningRule::Designer => (
                 Vector3::repeat(a.max().max(self.sigma_floor[0])),
                 Vector3::repeat(g.max().max(self.sigma_floor[1])),

@@ -1,4 +1,4 @@
-//! Runs with a richer filter (issue 24), its tuning and what its states
+//! Runs with a richer filter (method.md §1 "Richer filters"), its tuning and what its states
 //! make observable: the driver of `L` runs in lockstep
 //! ([`crate::sim::ext_lanes`]), with the timing of
 //! [`crate::mc::run::run_lc_lanes`] (groves-model.md §8.6). The IMU outputs
@@ -229,7 +229,7 @@ pub fn unestimated(sds: &ErrorSds, variant: FilterVariant) -> ErrorSds {
     s
 }
 
-/// `variant`'s tuning in the study's spirit (issue 24 §1): the 15 states
+/// `variant`'s tuning in the study's spirit (method.md §1 "Richer filters"): the 15 states
 /// tuned by the basic rule on [`unestimated`] SDs; each extra state's
 /// initial SD twice the drawn SD (the factor the attitude's P0 takes, method.md
 /// §1) and a random walk of SD^2 / T_b, as the designer's rule gives the

@@ -1,4 +1,4 @@
-//! The richer filters ([`super::kf_ext`], issue 24) for `L` runs in
+//! The richer filters ([`super::kf_ext`], method.md §1 "Richer filters") for `L` runs in
 //! lockstep, structure of arrays as [`super::lanes`] and the 15-state
 //! [`super::kf::lc_kf_epoch_lanes`]: one IMU step (outputs, corrections for
 //! the estimated biases and M_a, M_g, G_g, navigation equations, the

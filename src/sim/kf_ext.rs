@@ -1,5 +1,5 @@
 //! The loosely-coupled filter epoch with the higher-order error states of
-//! a [`FilterVariant`] (issue 24), one run, the equations as written with
+//! a [`FilterVariant`] (method.md §1 "Richer filters"), one run, the equations as written with
 //! nalgebra: the reference the Monte Carlo's lockstep copy
 //! ([`super::ext_lanes`]) is tested against. Groves' `LC_KF_Epoch`
 //! (groves-model.md §8) on

@@ -1,4 +1,4 @@
-//! The higher-order IMU errors as filter states (issue 24):
+//! The higher-order IMU errors as filter states (method.md §1 "Richer filters"):
 //! the filter variants and the system-matrix blocks their extra states add
 //! to Groves' error-state formulation (docs/method.md §1 "Richer
 //! filters").

@@ -1224,31 +1224,66 @@ mod rules {
         }
     }
 
-    #[test]
-    fn no_confident_table_answer_in_the_record_disagrees_with_its_monte_carlo() {
-        // boundary/table-error.tsv: random points off the grid, each read
-        // from the embedded table and simulated; with the spreads in the
-        // code, every confident answer agrees.
+    /// The table's confident answers against a fresh Monte Carlo, on
+    /// points the spreads were not fitted on: boundary/table-error.tsv's
+    /// random points off the grid, each (rule, profile)'s rows alternately
+    /// in one half or the other (record order), the per-profile spreads
+    /// (interpolation, between levels) fitted on one half as the shipped
+    /// ones are on all (range widened 1 %, `Spread::from_measured`) and the
+    /// other half read with them; then the halves swapped. The other
+    /// rules' spreads come from another record (boundary/edge-rules.tsv).
+    /// Returns (confident answers, those the Monte Carlo contradicts).
+    fn held_out_confident_errors() -> (usize, Vec<String>) {
+        use imucheck::boundary::rules::{MEASURED, Spreads};
         let (_, rows) = record("boundary/table-error.tsv");
-        let (mut confident, mut n) = (0, 0);
-        for r in &rows {
-            let t = embedded(&r.profile);
-            let a = imucheck::boundary::lookup::lookup(t, &r.sensor);
-            n += 1;
-            if a.confidence == imucheck::boundary::lookup::Confidence::Confident {
-                confident += 1;
-                let truth = r.truth.is_finite() && r.truth <= 2.0;
-                assert_eq!(
-                    a.pass,
-                    truth,
-                    "{} {}: table {a:?}, Monte Carlo {}",
-                    r.profile,
-                    r.rule.name(),
-                    r.truth
-                );
+        let mut confident = 0;
+        let mut wrong = Vec::new();
+        for held in [0, 1] {
+            let mut count = std::collections::HashMap::new();
+            let (fit, test): (Vec<&Measured>, Vec<&Measured>) = rows.iter().partition(|r| {
+                let k = count.entry((r.rule, r.profile.clone())).or_insert(0usize);
+                *k += 1;
+                *k % 2 != held
+            });
+            let fit: Vec<Measured> = fit.into_iter().cloned().collect();
+            let mut spreads = MEASURED;
+            for m in spreads.iter_mut().filter(|m| m.rule.per_profile()) {
+                let (lo, hi, ..) = measured_range(&fit, m.rule, Some("car"));
+                m.car = Spread::from_measured(lo, hi);
+                let (lo, hi, ..) = measured_range(&fit, m.rule, Some("quadcopter"));
+                m.quadcopter = Spread::from_measured(lo, hi);
+            }
+            for r in test {
+                let a = imucheck::boundary::lookup::lookup_with(embedded(&r.profile), &r.sensor, &Spreads(&spreads));
+                if a.confidence == imucheck::boundary::lookup::Confidence::Confident {
+                    confident += 1;
+                    let truth = r.truth.is_finite() && r.truth <= 2.0;
+                    if a.pass != truth {
+                        wrong.push(format!(
+                            "{} {}: table {:?} {}, Monte Carlo {}",
+                            r.profile,
+                            r.rule.name(),
+                            a.pass,
+                            a.score,
+                            r.truth
+                        ));
+                    }
+                }
             }
         }
-        assert!(n >= 500 && confident >= 250, "{confident} confident of {n}");
+        (confident, wrong)
+    }
+
+    #[test]
+    fn no_confident_table_answer_disagrees_with_its_monte_carlo_where_its_spreads_were_not_fitted() {
+        let (confident, wrong) = held_out_confident_errors();
+        eprintln!("held out: {confident} confident answers, {} wrong", wrong.len());
+        assert!(confident >= 250, "only {confident} confident answers held out");
+        assert!(
+            wrong.is_empty(),
+            "confident answers the Monte Carlo contradicts:\n{}",
+            wrong.join("\n")
+        );
     }
 
     #[test]

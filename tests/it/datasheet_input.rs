@@ -239,11 +239,11 @@ fn a_mistyped_command_is_named_as_one() {
 }
 
 #[test]
-fn the_readme_lists_the_units_help_verbatim() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+fn the_guide_lists_the_units_help_verbatim() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide.md")).unwrap();
     assert!(
         readme.contains(imucheck::units::UNITS_HELP),
-        "README's unit list differs from --help's"
+        "docs/guide.md's unit list differs from --help's"
     );
     // And every example the list gives reads as its dimension.
     use imucheck::units::{Dimension::*, parse_quantity};

@@ -27,6 +27,7 @@ mod oracle_stochastic;
 mod oracle_trace;
 mod oracle_units;
 mod profiles;
+mod readme;
 mod rerun;
 mod sources;
 mod tuning;

@@ -9,7 +9,7 @@ use std::path::Path;
 use imucheck::advisor::datasheet::{Datasheet, Grade};
 
 /// Words that name a source.
-const SOURCES: [&str; 14] = [
+const SOURCES: [&str; 13] = [
     "method.md",
     "interface.md",
     "Groves",
@@ -20,11 +20,46 @@ const SOURCES: [&str; 14] = [
     "oracle",
     "Engineering choice",
     "engineering choice",
-    "issue ",
     "measured",
     "Marsaglia",
     "IEEE 754",
 ];
+
+/// A comment says what and why in the present: it cites docs, never an
+/// issue (which no file of the repository defines) or an earlier state
+/// of the code (git log and CHANGELOG.md hold the history).
+#[test]
+fn no_source_file_names_an_issue() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut bad = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let lower = line.to_lowercase();
+            let named = ["issue ", "issues "].iter().any(|w| {
+                lower
+                    .match_indices(w)
+                    .any(|(at, _)| lower[at + w.len()..].starts_with(|c: char| c.is_ascii_digit()))
+            });
+            if named {
+                bad.push(format!(
+                    "{}:{}: {}",
+                    f.strip_prefix(&src).unwrap().display(),
+                    i + 1,
+                    line.trim()
+                ));
+            }
+        }
+    }
+    assert!(
+        files.len() > 50,
+        "only {} files found: is the scan broken?",
+        files.len()
+    );
+    assert!(bad.is_empty(), "source lines naming an issue:\n{}", bad.join("\n"));
+}
 
 fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap() {

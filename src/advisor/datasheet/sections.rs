@@ -285,7 +285,7 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
     let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
     let gyro_noise = vec_of(&mut r, "gyroscope.noise", Dimension::RateNoise, false);
     // A bias beyond the full-scale range, where the datasheet gives
-    // it, is no sensor of that kind (issue 19 §7).
+    // it, is no sensor of that kind (interface.md "The datasheet file").
     for (f, bias, range) in [
         ("accelerometer.bias", &accel_bias, r.accel_range),
         ("gyroscope.bias", &gyro_bias, r.gyro_range),

@@ -6,7 +6,7 @@
 
 use super::place::{AXIS_SLACK, FLOAT_SLACK, bracket, level_position, place};
 use super::{Confidence, MARGINAL_BAND, Outside, Reason, Table, TableAnswer, outside};
-use crate::boundary::rules::{Rule, Spread};
+use crate::boundary::rules::{Rule, Spread, Spreads};
 use crate::boundary::table::Row;
 use crate::mc::point::{ACCEL_QUANT, ErrorSds, GYRO_QUANT};
 use crate::mc::score::THRESHOLD;
@@ -15,7 +15,7 @@ use crate::mc::score::THRESHOLD;
 /// and as the score of a marginal answer: the score interpolated in log
 /// space between the levels around its [`level_position`]s (bilinear over
 /// accelerometer and gyro levels). None where a corner has no score.
-pub(super) fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer> {
+pub(super) fn between_levels(table: &Table, s: &ErrorSds, spreads: &Spreads) -> Option<TableAnswer> {
     let (pa, pg) = (level_position(s, false)?, level_position(s, true)?);
     let (fa, fg) = (pa.floor() as usize, pg.floor() as usize);
     let (ta, tg) = (pa - fa as f64, pg - fg as f64);
@@ -27,7 +27,7 @@ pub(super) fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer>
             if w == 0.0 {
                 continue;
             }
-            let a = lookup_at_levels(table, s, (fa + da).min(5), (fg + dg).min(5), Spread::NONE);
+            let a = lookup_at_levels(table, s, (fa + da).min(5), (fg + dg).min(5), Spread::NONE, spreads);
             if !a.score.is_finite() {
                 return None;
             }
@@ -46,15 +46,23 @@ pub(super) fn between_levels(table: &Table, s: &ErrorSds) -> Option<TableAnswer>
         score,
         confidence: near.confidence,
         worst_state: near.worst_state,
-        spread: Rule::BetweenLevels.spread(&table.spec.profile),
+        spread: spreads.of(Rule::BetweenLevels, &table.spec.profile),
     })
 }
 
 /// The table's answer at `s` with the higher-order errors read at levels
 /// `la` (accel) and `lg` (gyro), the true score within `spread` of the
 /// one read (and of the other edge rules it applies). A grid of one's own
-/// may hold only some levels: a level it lacks is outside it.
-pub(super) fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize, spread: Spread) -> TableAnswer {
+/// may hold only some levels: a level it lacks is outside it. `spreads`:
+/// the edge rules' ([`Spreads::SHIPPED`] but in tests).
+pub(super) fn lookup_at_levels(
+    table: &Table,
+    s: &ErrorSds,
+    la: usize,
+    lg: usize,
+    spread: Spread,
+    spreads: &Spreads,
+) -> TableAnswer {
     let grid = &table.spec.grid;
     let position = |k: usize, level: usize| grid.axes[k].values.iter().position(|&v| v == level as f64);
     let (Some(la), Some(lg)) = (position(0, la), position(1, lg)) else {
@@ -66,7 +74,7 @@ pub(super) fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize
         return outside(Reason::Outside(Outside::CoarserQuantization));
     }
     if s.accel_quant < ACCEL_QUANT * (1.0 - AXIS_SLACK) || s.gyro_quant < GYRO_QUANT * (1.0 - AXIS_SLACK) {
-        spread = spread.and(Rule::FinerQuant.spread(&table.spec.profile));
+        spread = spread.and(spreads.of(Rule::FinerQuant, &table.spec.profile));
     }
     let mut x = place(s);
     for (k, rule) in [
@@ -78,13 +86,13 @@ pub(super) fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize
         let least = grid.axes[k + 2].values[0];
         if x[k] < least * (1.0 - AXIS_SLACK) {
             x[k] = least;
-            spread = spread.and(rule.spread(&table.spec.profile));
+            spread = spread.and(spreads.of(rule, &table.spec.profile));
         }
     }
     // Biases that differ by axis are read as isotropic at the largest.
     let anisotropic = |v: &nalgebra::Vector3<f64>| v.min() < v.max() * (1.0 - AXIS_SLACK);
     if anisotropic(&s.accel_bias) || anisotropic(&s.gyro_bias) {
-        spread = spread.and(Rule::PerAxisBias.spread(&table.spec.profile));
+        spread = spread.and(spreads.of(Rule::PerAxisBias, &table.spec.profile));
     }
     let mut br = [(0usize, 0.0f64); 4];
     for (k, axis) in (2..6).enumerate() {
@@ -151,7 +159,7 @@ pub(super) fn lookup_at_levels(table: &Table, s: &ErrorSds, la: usize, lg: usize
     let score = log_score.exp();
     let pass = !diverged && score <= THRESHOLD;
     if interpolated {
-        spread = spread.and(Rule::Interpolation.spread(&table.spec.profile));
+        spread = spread.and(spreads.of(Rule::Interpolation, &table.spec.profile));
     }
     let confidence = if any_pass && any_fail {
         Confidence::Marginal(Reason::CornersDisagree)

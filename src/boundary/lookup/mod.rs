@@ -48,7 +48,7 @@ use interpolate::{between_levels, lookup_at_levels, near_the_line};
 pub use place::{Bound, headroom, level_at_least, level_bound, level_position};
 pub use store::Table;
 
-use super::rules::{Rule, Spread};
+use super::rules::{Rule, Spread, Spreads};
 use crate::mc::point::{ErrorSds, Level};
 
 /// A score within this factor of 2 (either way) is marginal: about twice
@@ -224,13 +224,19 @@ impl TableAnswer {
 ///
 /// A sensor between levels (or below tactical in some figure) is read at
 /// the level above and at the level below: only where both are sure and
-/// agree does that answer stand (issue 18 §4). The score is not monotone in
+/// agree does that answer stand (method.md §5 "Edges"). The score is not monotone in
 /// the higher-order errors (the filter's Q grows with them: in the tables
 /// built with the study's rule, 25,049 car and 59,712 quadcopter pairs of
 /// adjacent levels had the lower level scoring higher), so a pass above is
 /// no pass below, nor a fail below a fail above. Otherwise the answer is
 /// marginal, its score the best guess between the levels.
 pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
+    lookup_with(table, s, &Spreads::SHIPPED)
+}
+
+/// [`lookup`] with the edge rules' spreads `spreads`: the shipped ones,
+/// or in a test others fitted on part of a record.
+pub fn lookup_with(table: &Table, s: &ErrorSds, spreads: &Spreads) -> TableAnswer {
     let (Some(ha), Some(hg)) = (
         level_bound(s, false, Bound::AtLeast),
         level_bound(s, true, Bound::AtLeast),
@@ -245,19 +251,19 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     // that rule's spread.
     let spread_if = |below: bool| {
         if below {
-            Rule::BelowTactical.spread(&table.spec.profile)
+            spreads.of(Rule::BelowTactical, &table.spec.profile)
         } else {
             Spread::NONE
         }
     };
     let above_spread = spread_if((ha == 0 && la.is_none()) || (hg == 0 && lg.is_none()));
-    let above = lookup_at_levels(table, s, ha, hg, above_spread);
+    let above = lookup_at_levels(table, s, ha, hg, above_spread, spreads);
     if (la, lg) == (Some(ha), Some(hg)) || (ha, hg) == (0, 0) {
         return above;
     }
     // Between levels the score is always the best guess between them
     // (what `examples/table_error.rs` measures), however sure the answer.
-    let best = between_levels(table, s).unwrap_or_else(|| above.clone());
+    let best = between_levels(table, s, spreads).unwrap_or_else(|| above.clone());
     if above.confidence != Confidence::Confident {
         return TableAnswer {
             confidence: above.confidence,
@@ -266,12 +272,12 @@ pub fn lookup(table: &Table, s: &ErrorSds) -> TableAnswer {
     }
     let below_tactical = spread_if(la.is_none() || lg.is_none());
     let (la, lg) = (la.unwrap_or(0), lg.unwrap_or(0));
-    let below = lookup_at_levels(table, s, la, lg, below_tactical);
+    let below = lookup_at_levels(table, s, la, lg, below_tactical, spreads);
     if below.confidence == Confidence::Confident && below.pass == above.pass {
         // Both levels agree: the answer is theirs, its score the best
         // guess between them, sure only where 2 lies outside that guess's
         // measured error (times the band).
-        let spread = Rule::BetweenLevels.spread(&table.spec.profile);
+        let spread = spreads.of(Rule::BetweenLevels, &table.spec.profile);
         let confidence = if near_the_line(best.score, spread) {
             Confidence::Marginal(Reason::NearTwoBetweenLevels {
                 score: best.score,

@@ -117,7 +117,7 @@ pub fn simulate_command(
     c
 }
 
-/// A richer filter's extra state and its score (issue 24).
+/// A richer filter's extra state and its score (method.md §1 "Richer filters").
 #[derive(Serialize)]
 pub struct JsonExtraState {
     name: String,

@@ -1,4 +1,4 @@
-//! The third remedy in words (issue 24 §3; docs/method.md §5 "A richer
+//! The third remedy in words (docs/method.md §5 "A richer
 //! filter"): per richer filter asked for, its verdict on the sensor as it
 //! is, what it still needs pre-calibrated, and its smallest array.
 

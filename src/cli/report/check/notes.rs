@@ -236,8 +236,8 @@ pub(super) fn headline_basis(r: &SensorReport) -> Option<String> {
 }
 
 /// Where a combined plan was searched but none holds at the confirmation
-/// seeds: say so, and why (issue 18 §2: no remedy is offered that fails
-/// another seed).
+/// seeds: say so, and why (method.md §5 "Confirmation": no remedy is
+/// offered that fails another seed).
 pub(super) fn no_plan_line(r: &SensorReport) -> Option<String> {
     match (&r.plan, &r.plan_confirmation) {
         (None, Some(c)) => Some(format!(
@@ -248,7 +248,7 @@ pub(super) fn no_plan_line(r: &SensorReport) -> Option<String> {
     }
 }
 
-/// How the remedies of a report were confirmed (issue 18 §2), one line.
+/// How the remedies of a report were confirmed (method.md §5 "Confirmation"), one line.
 pub(super) fn confirmation_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
     if info.scope == Scope::VerdictsOnly {
         return None;
