@@ -473,6 +473,9 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let mut reports = Vec::new();
     std::thread::scope(|s| {
         s.spawn(|| progress.announce_when_due(probe, hint));
+        // However the work ends, the announcer is told (else the scope
+        // would wait for it).
+        let _finish = progress::FinishOnDrop(&progress);
         for sheet in &sheets {
             let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
             reports.extend(evaluate_sizes(chosen.as_judge(), sheet, &sizes, scope, &|stage| {
@@ -518,7 +521,6 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
                 });
             }
         }
-        progress.finish();
     });
     let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
     // Only with --verbose: the report itself is the same whatever the

@@ -302,6 +302,16 @@ impl Progress {
     }
 }
 
+/// Calls [`Progress::finish`] when dropped: the work is over however it
+/// ends, a panic included.
+pub struct FinishOnDrop<'a>(pub &'a Progress);
+
+impl Drop for FinishOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.finish();
+    }
+}
+
 /// The expected work of `points` points of the basic filter and
 /// `filter_points` of each richer filter in `richer`, at `runs` runs
 /// (`fixed`: every point at exactly `runs`, `--fixed-runs`).

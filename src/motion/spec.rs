@@ -70,11 +70,6 @@ impl Segment {
         self.d_climb = d_climb;
         self
     }
-    /// The same segment with a speed change added.
-    pub const fn accelerating(mut self, d_speed: f64) -> Segment {
-        self.d_speed = d_speed;
-        self
-    }
 }
 
 /// How attitude follows from motion.
