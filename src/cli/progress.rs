@@ -156,8 +156,8 @@ impl Progress {
         &self.bar
     }
 
-    /// What was expected, and the seconds announced (None: the work was
-    /// over, or expected shorter than [`ANNOUNCE_ABOVE_S`], when due).
+    /// What was expected, and the seconds expected when the announcement
+    /// was due, announced or not (None: the work was over by then).
     pub fn expectation(&self) -> (Expected, Option<f64>) {
         (self.expected, self.announced.lock().ok().and_then(|a| *a))
     }

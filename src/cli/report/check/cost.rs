@@ -22,8 +22,8 @@ pub struct Cost {
     /// The result cache's (entries read, written, found damaged); None
     /// where it is off.
     pub cache: Option<(u64, u64, u64)>,
-    /// The points the check was expected to take, and the seconds its
-    /// announcement expected (None: over, or not yet long, when due).
+    /// The points the check was expected to take, and the seconds
+    /// expected when the announcement was due (None: over by then).
     pub expected: (u64, Option<f64>),
 }
 
