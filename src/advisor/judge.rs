@@ -6,7 +6,7 @@
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
-use crate::mc::sequential::{Decision, Schedule, run_scheduled_from};
+use crate::mc::sequential::{Decision, Schedule, can_run_on, run_scheduled_from};
 use crate::mc::tally::Tally;
 use crate::sim::kf_terms::FilterVariant;
 
@@ -381,8 +381,10 @@ pub struct MonteCarloJudge {
     /// The filter every run uses (`--filter`; docs/method.md §1 "Richer
     /// filters"): the basic 15 states unless a richer variant is judged.
     pub filter: FilterVariant,
-    /// Called after every point simulated (for progress reporting).
-    /// Called with its runs (grown or stopped early).
+    /// Called after every point the report rests on (for progress
+    /// reporting), with the runs simulated for it now: its runs (grown or
+    /// stopped early), fewer where it ran on from runs kept, none where
+    /// the cache held it.
     pub on_point: Option<Box<dyn Fn(usize) + Sync>>,
     /// Verdicts already simulated, with the biases' final knowledge.
     pub memo: std::sync::Mutex<std::collections::HashMap<PointKey, (Judgement, BiasKnowledge)>>,
@@ -407,8 +409,9 @@ pub struct MonteCarloJudge {
 
 /// How many points stopped early keep their runs ([`MonteCarloJudge`]):
 /// a remedy's point is confirmed right after its verdict on every
-/// profile, so a few cover it (a tally of 32 runs of the car is about
-/// 5 MB). Engineering choice.
+/// profile, so a few cover it (a run of the car keeps 350 filter epochs
+/// of 15 errors and sigmas, about 84 kB: a tally of 64 runs about
+/// 5.4 MB). Engineering choice.
 const PARTIAL_KEPT: usize = 4;
 
 /// A profile of a [`MonteCarloJudge`]: prepared already, or a built-in
@@ -705,7 +708,7 @@ impl MonteCarloJudge {
             false => Some((j, None)),
         });
         if let Some((found, also)) = found {
-            self.count_point(found.0.runs);
+            self.count_point(found.0.runs, 0);
             self.cost.book(
                 super::cost::Purpose::Cached,
                 found.0.runs,
@@ -739,7 +742,7 @@ impl MonteCarloJudge {
                 kept.remove(at)
             })
             .map(|(_, t)| t)
-            .filter(|t| !schedule.early && t.runs() <= schedule.runs)
+            .filter(|t| can_run_on(schedule, t))
             .unwrap_or_else(|| Tally::new(prep.filter_epochs()));
         let run_before = start.runs();
         let (done, tally) = run_scheduled_from(prep, &spec, schedule, start);
@@ -763,7 +766,7 @@ impl MonteCarloJudge {
         };
         self.cost
             .book(purpose, r.runs - run_before, started.elapsed().as_secs_f64());
-        self.count_point(r.runs);
+        self.count_point(r.runs, r.runs - run_before);
         let j = judgement_of(r, done.decision, grows);
         // Growing passed through the same schedule's answer without growth
         // (stopped early, or at its runs before growing): kept for the
@@ -813,13 +816,14 @@ impl MonteCarloJudge {
     }
 
     /// One point the report rests on (simulated now or read from the
-    /// cache), of `runs` runs: counted, and the progress told.
-    fn count_point(&self, runs: usize) {
+    /// cache), of `runs` runs, `now` of them simulated now: counted, and
+    /// the progress told.
+    fn count_point(&self, runs: usize, now: usize) {
         self.simulated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         self.simulated_runs
             .fetch_add(runs as u64, std::sync::atomic::Ordering::Relaxed);
         if let Some(f) = &self.on_point {
-            f(runs);
+            f(now);
         }
     }
 }

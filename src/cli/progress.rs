@@ -38,9 +38,10 @@ pub const LINE_EVERY_S: u64 = 30;
 
 /// The mean runs of a Monte Carlo point of a check with advice, as a
 /// fraction of `--runs`: early stops lower it, confirmations at the full
-/// count and grown verdicts raise it. As measured (`benches/advice_cost.sh`,
-/// benches/results/2026-12-22-cost.txt): 0.74-0.82 for the shipped
-/// datasheets one at a time, alone and as arrays of 4 and 64.
+/// count and grown verdicts raise it. As measured
+/// (benches/results/2026-12-22-cost.txt, runs / points): 0.73-0.98, mean
+/// 0.81, for the shipped datasheets one at a time; 0.78 for the shipped
+/// set at `--array 1,4,64`.
 pub const RUNS_PER_POINT: f64 = 0.8;
 
 /// The Monte Carlo points one sensor at one array size is expected to
@@ -63,15 +64,17 @@ pub fn expected_points(profiles: usize, has_typical: bool, scope: Scope) -> u64 
 /// The third remedy's points for one failing sensor and one richer
 /// filter, on `profiles` motions. Measured (`--filter all` on the
 /// MPU-9150, benches/results/2026-12-22-cost.txt): 246-328 per richer
-/// filter on the two motions, the larger the filter the fewer (its
-/// searches end sooner); about 110 per motion.
+/// filter on the two motions (sf 328, sfc and full 246); about 110 per
+/// motion.
 pub fn expected_filter_points(profiles: usize) -> u64 {
     110 * profiles as u64
 }
 
 /// What a run of `filter` costs beside one of the basic filter's.
 /// Measured (`--filter all` on the MPU-9150, benches/results/2026-12-22-cost.txt:
-/// seconds per run of each filter's searches): 1.8 (sf, 21 states), 2.8 (sfc, 33), 4.0 (full, 42).
+/// seconds per run of each filter's phases against the basic filter's):
+/// 1.8 (sf, 21 states), 2.8 (sfc, 33), 4.0 (full, 42) before the
+/// confirmations stopped early, 1.83, 2.58 and 3.60 after.
 pub fn run_weight(filter: FilterVariant) -> f64 {
     match filter {
         FilterVariant::Basic => 1.0,
@@ -162,7 +165,8 @@ impl Progress {
         (self.expected, self.announced.lock().ok().and_then(|a| *a))
     }
 
-    /// The callback after each point of a judge running `filter`.
+    /// The callback after each point of a judge running `filter`, with
+    /// the runs simulated for it now.
     pub fn callback(self: &Arc<Self>, filter: FilterVariant) -> Box<dyn Fn(usize) + Sync> {
         let me = self.clone();
         let weight = run_weight(filter);
@@ -170,8 +174,9 @@ impl Progress {
     }
 
     fn point_done(&self, point_runs: usize, weight: f64) {
-        // The runs so far: a point stopped early adds fewer, a verdict
-        // grown more (method.md §2 "Runs that adapt").
+        // The runs simulated so far: a point stopped early adds fewer, a
+        // verdict grown more (method.md §2 "Runs that adapt"), one read
+        // from the cache none, so that the rate is the simulation's.
         let total = self.runs_done.fetch_add(point_runs as u64, Ordering::Relaxed) + point_runs as u64;
         let weighted_milli = self
             .weighted_milli

@@ -124,6 +124,13 @@ pub fn run_scheduled(prep: &PreparedProfile, spec: &PointSpec, schedule: &Schedu
     run_scheduled_from(prep, spec, schedule, Tally::new(prep.filter_epochs())).0
 }
 
+/// Whether a point by `schedule` may run on from `start`, its own first
+/// runs: only without early looks (a look before `start`'s runs could
+/// have stopped it) and within the schedule's count.
+pub fn can_run_on(schedule: &Schedule, start: &Tally) -> bool {
+    !schedule.early && start.runs() <= schedule.runs
+}
+
 /// [`run_scheduled`] from `start`, the same point's first runs at the
 /// same seed, and the tally it ends with. Without early looks the answer
 /// is the one from no runs: every run's streams depend on (seed, run
@@ -136,10 +143,10 @@ pub fn run_scheduled_from(
     schedule: &Schedule,
     start: Tally,
 ) -> (Scheduled, Tally) {
-    let mut tally = if schedule.early || start.runs() > schedule.runs {
-        Tally::new(prep.filter_epochs())
-    } else {
+    let mut tally = if can_run_on(schedule, &start) {
         start
+    } else {
+        Tally::new(prep.filter_epochs())
     };
     let spec = PointSpec {
         runs: schedule.runs,

@@ -30,12 +30,9 @@ const SOURCES: [&str; 13] = [
 /// of the code (git log and CHANGELOG.md hold the history).
 #[test]
 fn no_source_file_names_an_issue() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
+    let files = src_files();
     let mut bad = Vec::new();
-    for f in &files {
-        let text = std::fs::read_to_string(f).unwrap();
+    for (name, text) in &files {
         for (i, line) in text.lines().enumerate() {
             let lower = line.to_lowercase();
             let named = ["issue ", "issues "].iter().any(|w| {
@@ -44,12 +41,7 @@ fn no_source_file_names_an_issue() {
                     .any(|(at, _)| lower[at + w.len()..].starts_with(|c: char| c.is_ascii_digit()))
             });
             if named {
-                bad.push(format!(
-                    "{}:{}: {}",
-                    f.strip_prefix(&src).unwrap().display(),
-                    i + 1,
-                    line.trim()
-                ));
+                bad.push(format!("{name}:{}: {}", i + 1, line.trim()));
             }
         }
     }
@@ -59,6 +51,20 @@ fn no_source_file_names_an_issue() {
         files.len()
     );
     assert!(bad.is_empty(), "source lines naming an issue:\n{}", bad.join("\n"));
+}
+
+/// Every source file under `src/`: its path there, and its text.
+fn src_files() -> Vec<(String, String)> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    files
+        .iter()
+        .map(|f| {
+            let name = f.strip_prefix(&src).unwrap().display().to_string();
+            (name, std::fs::read_to_string(f).unwrap())
+        })
+        .collect()
 }
 
 fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
@@ -95,15 +101,11 @@ fn numeric_const(line: &str) -> Option<&str> {
 
 #[test]
 fn every_numeric_constant_in_src_cites_its_source() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
     let mut bad = Vec::new();
     let mut counted = 0;
-    for f in &files {
-        let text = std::fs::read_to_string(f).unwrap();
+    for (file, text) in &src_files() {
         // The unit tests at the end of a file are not the product.
-        let text = &text[..crate::layers::test_module_start(&text)];
+        let text = &text[..crate::layers::test_module_start(text)];
         let lines: Vec<&str> = text.lines().collect();
         let end = lines.len();
         for (i, l) in lines[..end].iter().enumerate() {
@@ -125,7 +127,7 @@ fn every_numeric_constant_in_src_cites_its_source() {
             }
             let said = said.join(" ");
             if !SOURCES.iter().any(|s| said.contains(s)) {
-                bad.push(format!("{}:{}: {name}", f.strip_prefix(&src).unwrap().display(), i + 1));
+                bad.push(format!("{file}:{}: {name}", i + 1));
             }
         }
     }
