@@ -17,7 +17,7 @@
 //! differs from the 100-run verdict.
 //!
 //!     cargo run --release --example early_stop [RANDOM_POINTS_PER_PROFILE] > docs/early-stop.txt
-use imucheck::advisor::datasheet::Datasheet;
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, extend, result};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 use imucheck::mc::tally::Tally;

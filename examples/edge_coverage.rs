@@ -16,9 +16,9 @@
 //!
 //!     cargo run --release --example edge_coverage > docs/edge-coverage.txt
 use imucheck::advisor::MonteCarloJudge;
-use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::remedy::{RESOLUTION, edge_interval, edge_on_verdicts};
 use imucheck::advisor::search::{Parameter, limit_factor, margin_ceiling, passes_all};
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::point::BiasPsdTuning;
 
 const SEEDS: u64 = 20;

@@ -6,9 +6,9 @@
 //! retunings. Prints one line per remedy and the count that hold.
 //!
 //!     cargo run --release --example remedy_seeds [datasheets/FILE.yaml ...]
-use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::retune::CONFIRM_SEEDS;
 use imucheck::advisor::{Judge, MonteCarloJudge, Scope, evaluate_sizes, plan_point};
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::montecarlo::PreparedProfile;
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds};
 use imucheck::motion::builtin;

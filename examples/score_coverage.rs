@@ -12,7 +12,7 @@
 //! Prints one line per point and the coverage of each.
 //!
 //!     cargo run --release --example score_coverage > docs/score-coverage.txt
-use imucheck::advisor::datasheet::Datasheet;
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
 use imucheck::mc::score::score_interval;

@@ -11,9 +11,9 @@
 //! undecided, and the time each way.
 //!
 //!     cargo run --release --example table_agreement [POINTS_PER_PROFILE]
-use imucheck::advisor::datasheet::Datasheet;
 use imucheck::boundary::lookup::{Confidence, lookup};
 use imucheck::boundary::{embedded, table_spec};
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{AccelHigherOrder, ErrorSds, GyroHigherOrder, Level};
 use imucheck::mc::sequential::{Decision, Schedule, run_scheduled, sure_side};

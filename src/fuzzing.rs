@@ -14,7 +14,7 @@ fn text(data: &[u8]) -> Option<&str> {
 /// A datasheet file (YAML with units).
 pub fn datasheet(data: &[u8]) {
     if let Some(t) = text(data) {
-        let _ = crate::advisor::datasheet::Datasheet::parse(t, Path::new("fuzz.yaml"));
+        let _ = crate::datasheet::Datasheet::parse(t, Path::new("fuzz.yaml"));
     }
 }
 

@@ -14,16 +14,20 @@
 //! in e, `f_ib_b`, `omega_ib_b`); errors (`delta_*`) are **estimate minus
 //! truth**.
 
-// The folders follow the data: sim -> motion -> mc -> boundary -> advisor
-// -> cli, with error and fmt below all, units and yaml above sim. A module
-// imports only from lower layers; tests/it/layers.rs fails on an upward
-// import and on a circle between the files of a folder
-// (docs/architecture.md).
+// The folders in the order of their layers (docs/architecture.md): the
+// simulation (sim, motion, mc), the datasheet read and converted, the
+// verdict's table (boundary), the advice (advisor, with the judge), the
+// report (report), the command line (cli); error and fmt below all, units
+// and yaml above sim. A module imports only from lower layers;
+// tests/it/layers.rs fails on an upward import and on any circle of
+// imports between files.
 pub mod advisor;
 pub mod boundary;
 pub mod cli;
+pub mod datasheet;
 pub mod mc;
 pub mod motion;
+pub mod report;
 pub mod sim;
 
 pub mod error;

@@ -2,12 +2,12 @@
 //! advisor's answer as a value, rendered by the command line's reports.
 
 use super::cost::Phase;
-use super::datasheet::{Datasheet, Missing};
 use super::judge::{Judge, Judgement, enter};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
 use super::search::{
     Advice, ArraySearch, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score,
 };
+use crate::datasheet::{Datasheet, Missing};
 use crate::mc::point::ErrorSds;
 
 /// How much of the advice to work out.

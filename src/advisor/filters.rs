@@ -10,9 +10,9 @@
 //! tables hold the basic filter), each variant with its own judge (and
 //! memory), confirmed at other seeds as every remedy is.
 
-use super::datasheet::Datasheet;
 use super::evaluate::{FilterRemedy, Scope, evaluate_sizes};
 use super::judge::Judge;
+use crate::datasheet::Datasheet;
 
 /// The sensor `sheet` at array size `n` judged with each judge of
 /// `judges` (a richer filter's each, smallest first), with advice in

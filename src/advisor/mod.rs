@@ -10,7 +10,6 @@
 
 pub mod cache;
 pub mod cost;
-pub mod datasheet;
 pub mod evaluate;
 pub mod filters;
 pub mod judge;

@@ -7,8 +7,9 @@
 
 use super::judge::{Judge, TableJudge};
 use crate::boundary::lookup::Table;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::mc::point::BiasPsdTuning;
+use crate::motion::source::{Motion, MotionKind};
 use crate::sim::kf_terms::FilterVariant;
 
 /// Where verdicts come from, as asked.
@@ -205,4 +206,57 @@ impl Chosen<'_> {
             Chosen::Fresh(f) => *f,
         }
     }
+}
+/// A table given must hold the filter the verdicts are made with.
+pub fn tables_match_filter(tables: &[Table], filter: FilterVariant, paths: &[std::path::PathBuf]) -> Result<()> {
+    for (t, path) in tables.iter().zip(paths) {
+        if t.spec.filter != filter {
+            return Err(Error::new(
+                path,
+                format!(
+                    "the table was built with the {} filter and the verdicts are the {} filter's (the smallest --filter): give --filter {} or a table built with `boundary build --filter {}`",
+                    t.spec.filter.name(),
+                    filter.name(),
+                    t.spec.filter.name(),
+                    filter.name()
+                ),
+            )
+            .in_field("--table"));
+        }
+    }
+    Ok(())
+}
+
+/// A table given for a user motion must have been built on that motion:
+/// its `# motion:` fingerprint is the motion's.
+pub fn tables_match_motions(tables: &[Table], motions: &[Motion], paths: &[std::path::PathBuf]) -> Result<()> {
+    for (t, path) in tables.iter().zip(paths) {
+        let Some(fp) = t.spec.motion else {
+            continue;
+        };
+        let Some(m) = motions.iter().find(|m| m.name == t.spec.profile) else {
+            return Err(Error::new(
+                path,
+                format!(
+                    "the table is for the motion `{}`, which no --profile names: add --profile with that motion's file",
+                    t.spec.profile
+                ),
+            )
+            .in_field("--table"));
+        };
+        let own = crate::boundary::fingerprint(&m.profile);
+        if m.kind == MotionKind::BuiltIn || own != fp {
+            return Err(Error::new(
+                path,
+                format!(
+                    "the table was built on another motion named `{}` (fingerprint {fp:016x}; this motion's is {own:016x}): the motion file changed since; rebuild the table with `imucheck boundary build --profile {} --out {}`",
+                    t.spec.profile,
+                    m.file.as_ref().map_or(m.name.clone(), |f| f.display().to_string()),
+                    path.display()
+                ),
+            )
+            .in_field("--table"));
+        }
+    }
+    Ok(())
 }

@@ -6,7 +6,6 @@ pub mod build;
 pub mod embedded;
 pub mod grid;
 pub mod lookup;
-pub mod plot;
 pub mod refine;
 pub mod rules;
 pub mod summary;

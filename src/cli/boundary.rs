@@ -254,11 +254,11 @@ struct PlotArgs<'a> {
 const PARAM_LIST: &str = "accel_bias, gyro_bias, accel_noise, gyro_noise, accel_ho, gyro_ho";
 
 fn cmd_plot(a: &PlotArgs) -> Result<i32> {
-    use crate::boundary::plot::{DEFAULT_FIXED, Marker, param_axis, slice_svg};
+    use crate::report::boundary_plot::{DEFAULT_FIXED, Marker, param_axis, slice_svg};
     if a.table.is_none() {
         table_spec(a.profile).map_err(|m| Error::flag("--profile", m.to_string()))?;
     }
-    crate::cli::plot::check_plot_path("--out", a.out)?;
+    crate::report::svg::check_plot_path("--out", a.out)?;
     let axis = |flag: &str, name: &str| {
         param_axis(name).ok_or_else(|| Error::flag(flag, format!("`{name}` is not a parameter; allowed: {PARAM_LIST}")))
     };
@@ -276,7 +276,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
         .collect::<Result<Vec<u32>>>()?;
     let mut markers = Vec::new();
     for (k, path) in a.sensors.iter().enumerate() {
-        let sheet = crate::advisor::datasheet::Datasheet::read(path)?;
+        let sheet = crate::datasheet::Datasheet::read(path)?;
         for &n in &sizes {
             markers.push(Marker {
                 label: format!("{} x{n}", sheet.name),
@@ -296,7 +296,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
                 "needs a sensor to take the slice from: give --sensors FILE",
             )
         })?;
-        fixed = crate::boundary::plot::coords_of(&first.sds);
+        fixed = crate::report::boundary_plot::coords_of(&first.sds);
     }
     for f in a.fix {
         let (name, value) = f
@@ -322,7 +322,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
                         "--fix",
                         format!(
                             "`{value}` for {name} is not a positive number in the axis' unit ({})",
-                            crate::boundary::plot::PARAMS[k].1
+                            crate::report::boundary_plot::PARAMS[k].1
                         ),
                     ));
                 }

@@ -5,15 +5,16 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use crate::advisor::datasheet::Datasheet;
 use crate::advisor::policy::Chosen;
-use crate::advisor::policy::{Policy, Refusal, Source};
+use crate::advisor::policy::{self, Policy, Refusal, Source};
 use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 use crate::cli::options::{MAX_RUNS, RunOptions, array_size};
 use crate::cli::progress;
-use crate::cli::report::check::{Cost, MotionInfo, RunInfo, render};
+use crate::datasheet::Datasheet;
 use crate::error::{Error, Result};
-use crate::motion::source::{Motion, MotionKind, load_motion};
+use crate::motion::source::{Motion, load_motion};
+use crate::report::ReportFormat;
+use crate::report::check::{Cost, MotionInfo, RunInfo, render};
 use crate::sim::kf_terms::FilterVariant;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -24,14 +25,6 @@ pub enum JudgeMode {
     Table,
     /// A fresh Monte Carlo for every point.
     Fresh,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum ReportFormat {
-    Table,
-    Markdown,
-    Json,
-    Yaml,
 }
 
 /// Options of `imucheck [check]`.
@@ -108,30 +101,6 @@ fn filters(args: &[String]) -> Result<Vec<FilterVariant>> {
     }
     out.sort_by_key(|v| v.n_states());
     Ok(out)
-}
-
-/// A table given must hold the filter the verdicts are made with.
-fn tables_match_filter(
-    tables: &[crate::boundary::lookup::Table],
-    filter: FilterVariant,
-    paths: &[PathBuf],
-) -> Result<()> {
-    for (t, path) in tables.iter().zip(paths) {
-        if t.spec.filter != filter {
-            return Err(Error::new(
-                path,
-                format!(
-                    "the table was built with the {} filter and the verdicts are the {} filter's (the smallest --filter): give --filter {} or a table built with `boundary build --filter {}`",
-                    t.spec.filter.name(),
-                    filter.name(),
-                    t.spec.filter.name(),
-                    filter.name()
-                ),
-            )
-            .in_field("--table"));
-        }
-    }
-    Ok(())
 }
 
 /// Runs the report's own verdicts may grow to by default: `--runs` times this.
@@ -220,44 +189,6 @@ fn load_motions(args: &[String]) -> Result<Vec<Motion>> {
     Ok(motions)
 }
 
-/// A table given for a user motion must have been built on that motion:
-/// its `# motion:` fingerprint is the motion's.
-fn tables_match_motions(
-    tables: &[crate::boundary::lookup::Table],
-    motions: &[Motion],
-    paths: &[PathBuf],
-) -> Result<()> {
-    for (t, path) in tables.iter().zip(paths) {
-        let Some(fp) = t.spec.motion else {
-            continue;
-        };
-        let Some(m) = motions.iter().find(|m| m.name == t.spec.profile) else {
-            return Err(Error::new(
-                path,
-                format!(
-                    "the table is for the motion `{}`, which no --profile names: add --profile with that motion's file",
-                    t.spec.profile
-                ),
-            )
-            .in_field("--table"));
-        };
-        let own = crate::boundary::fingerprint(&m.profile);
-        if m.kind == MotionKind::BuiltIn || own != fp {
-            return Err(Error::new(
-                path,
-                format!(
-                    "the table was built on another motion named `{}` (fingerprint {fp:016x}; this motion's is {own:016x}): the motion file changed since; rebuild the table with `imucheck boundary build --profile {} --out {}`",
-                    t.spec.profile,
-                    m.file.as_ref().map_or(m.name.clone(), |f| f.display().to_string()),
-                    path.display()
-                ),
-            )
-            .in_field("--table"));
-        }
-    }
-    Ok(())
-}
-
 /// Read a boundary table file (once); its header names its motion.
 fn load_table(path: &std::path::Path) -> Result<crate::boundary::lookup::Table> {
     crate::cli::boundary::read_table_file(path).map_err(|e| if e.field.is_none() { e.in_field("--table") } else { e })
@@ -283,7 +214,7 @@ fn read_sheets(files: &[PathBuf]) -> Result<Vec<Datasheet>> {
     for f in files {
         if !f.exists() {
             let name = f.to_string_lossy();
-            let command = crate::cli::COMMANDS
+            let command = crate::cli::options::COMMANDS
                 .iter()
                 .find(|c| f.extension().is_none() && strsim::damerau_levenshtein(&name, c) <= 2);
             errors.push(Error::new(
@@ -291,7 +222,7 @@ fn read_sheets(files: &[PathBuf]) -> Result<Vec<Datasheet>> {
                 match command {
                     Some(c) => format!(
                         "there is no such datasheet file, nor a command `{name}`; did you mean `imucheck {c}`? (commands: {})",
-                        crate::cli::COMMANDS.join(", ")
+                        crate::cli::options::COMMANDS.join(", ")
                     ),
                     None => "there is no such datasheet file (give the path of a YAML datasheet, e.g. datasheets/mpu9150.yaml)".into(),
                 },
@@ -358,116 +289,194 @@ fn refused(r: Refusal) -> Error {
     }
 }
 
-/// Run `check`: exit 0 when every sensor passes every profile, else 1.
-pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
-    let (runs, seed, tuning) = args.run.validate()?;
-    let max_runs = max_runs(args, runs)?;
-    let arrays: Option<Vec<u32>> = match &args.array {
-        None => None,
-        Some(list) => Some(
-            list.iter()
-                .map(|s| array_size(s))
-                .collect::<Result<Vec<u32>>>()
-                .and_then(distinct_sizes)?,
-        ),
-    };
-    let filters = filters(&args.filter)?;
-    let filter = filters[0];
-    let motions = load_motions(&args.profile)?;
-    let names: Vec<&str> = motions.iter().map(|m| m.name.as_str()).collect();
-    let given = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
-    tables_match_motions(&given, &motions, &args.table)?;
-    tables_match_filter(&given, filter, &args.table)?;
-    for m in &motions {
-        for w in &m.warnings {
-            eprintln!("imucheck: warning: motion {}: {w}", m.name);
+/// A check as validated from its arguments: every option read and every
+/// file loaded, before any simulation.
+pub struct CheckConfig {
+    pub runs: usize,
+    pub seed: u64,
+    pub tuning: crate::mc::point::BiasPsdTuning,
+    /// The most runs a verdict grows to.
+    pub max_runs: usize,
+    /// `--array` sizes, else each datasheet's own.
+    pub arrays: Option<Vec<u32>>,
+    /// The filters asked, smallest first: the first makes the verdicts.
+    pub filters: Vec<FilterVariant>,
+    pub motions: Vec<Motion>,
+    pub policy: Policy,
+    pub sheets: Vec<Datasheet>,
+    pub scope: Scope,
+    pub mode: JudgeMode,
+    pub fixed_runs: bool,
+    pub no_cache: bool,
+    pub verbose: bool,
+}
+
+impl CheckConfig {
+    /// Read and check every option and file of `args`: a refused option
+    /// comes before the datasheets' problems (all of them at once), a
+    /// missing table after them ([`judge_all`]).
+    pub fn from_args(args: &CheckArgs) -> Result<CheckConfig> {
+        let (runs, seed, tuning) = args.run.validate()?;
+        let max_runs = max_runs(args, runs)?;
+        let arrays: Option<Vec<u32>> = match &args.array {
+            None => None,
+            Some(list) => Some(
+                list.iter()
+                    .map(|s| array_size(s))
+                    .collect::<Result<Vec<u32>>>()
+                    .and_then(distinct_sizes)?,
+            ),
+        };
+        let filters = filters(&args.filter)?;
+        let motions = load_motions(&args.profile)?;
+        let names: Vec<&str> = motions.iter().map(|m| m.name.as_str()).collect();
+        let given = args.table.iter().map(|p| load_table(p)).collect::<Result<Vec<_>>>()?;
+        policy::tables_match_motions(&given, &motions, &args.table)?;
+        policy::tables_match_filter(&given, filters[0], &args.table)?;
+        for m in &motions {
+            for w in &m.warnings {
+                eprintln!("imucheck: warning: motion {}: {w}", m.name);
+            }
         }
-    }
-    let policy = Policy::new(args.mode.into(), (runs, seed, &tuning, filter), &names, given)?;
-    // Refused options come before the datasheets' problems; a missing
-    // table after them.
-    if let Some(r @ Refusal::TablesHoldDefaultsOnly) = policy.refusal(&names) {
-        return Err(refused(r));
-    }
-    let sheets = read_sheets(&args.files)?;
-    let scope = if args.no_advice {
-        Scope::VerdictsOnly
-    } else {
-        Scope::Full
-    };
-    // Long work is announced (interface.md "Progress"): the points
-    // expected of each sensor and size (and of the third remedy for each
-    // the basic filter may fail), at the rate this check runs at.
-    let sizes = arrays.as_ref().map_or(1, Vec::len) as u64;
-    let basic_points: u64 = sheets
-        .iter()
-        .map(|s| sizes * progress::expected_points(names.len(), s.typical_sds().is_some(), scope))
-        .sum();
-    // The third remedy is searched for a sensor the basic filter fails:
-    // where a table answers every profile, those its best guess fails.
-    let may_fail = |sds: &crate::mc::point::ErrorSds| {
-        names.iter().any(|n| {
-            policy
-                .tables
-                .iter()
-                .find(|t| t.spec.profile == *n)
-                .map(|t| crate::boundary::lookup::lookup(t, sds))
-                .is_none_or(|a| !a.score.is_finite() || !a.pass)
+        let policy = Policy::new(args.mode.into(), (runs, seed, &tuning, filters[0]), &names, given)?;
+        if let Some(r @ Refusal::TablesHoldDefaultsOnly) = policy.refusal(&names) {
+            return Err(refused(r));
+        }
+        let sheets = read_sheets(&args.files)?;
+        Ok(CheckConfig {
+            runs,
+            seed,
+            tuning,
+            max_runs,
+            arrays,
+            filters,
+            motions,
+            policy,
+            sheets,
+            scope: if args.no_advice {
+                Scope::VerdictsOnly
+            } else {
+                Scope::Full
+            },
+            mode: args.mode,
+            fixed_runs: args.fixed_runs,
+            no_cache: args.no_cache,
+            verbose: args.verbose,
         })
+    }
+
+    fn names(&self) -> Vec<&str> {
+        self.motions.iter().map(|m| m.name.as_str()).collect()
+    }
+
+    /// The array sizes a datasheet is judged at.
+    fn sizes(&self, sheet: &Datasheet) -> Vec<u32> {
+        self.arrays.clone().unwrap_or_else(|| vec![sheet.array])
+    }
+
+    /// The work expected before it starts (interface.md "Progress"): the
+    /// points of each sensor and size, and of the third remedy for each
+    /// the basic filter may fail.
+    fn expected(&self) -> progress::Expected {
+        let names = self.names();
+        let sizes = self.arrays.as_ref().map_or(1, Vec::len) as u64;
+        let basic_points: u64 = self
+            .sheets
+            .iter()
+            .map(|s| sizes * progress::expected_points(names.len(), s.typical_sds().is_some(), self.scope))
+            .sum();
+        // The third remedy is searched for a sensor the basic filter
+        // fails: where a table answers every profile, those its best guess
+        // fails.
+        let may_fail = |sds: &crate::mc::point::ErrorSds| {
+            names.iter().any(|n| {
+                self.policy
+                    .tables
+                    .iter()
+                    .find(|t| t.spec.profile == *n)
+                    .map(|t| crate::boundary::lookup::lookup(t, sds))
+                    .is_none_or(|a| !a.score.is_finite() || !a.pass)
+            })
+        };
+        let filter_points: u64 = match self.scope {
+            Scope::Full if self.filters.len() > 1 => {
+                self.sheets
+                    .iter()
+                    .flat_map(|s| self.sizes(s).into_iter().map(move |n| s.sds.array(n)))
+                    .filter(|sds| may_fail(sds))
+                    .count() as u64
+                    * progress::expected_filter_points(names.len())
+            }
+            _ => 0,
+        };
+        progress::expected(
+            basic_points,
+            filter_points,
+            &self.filters[1..],
+            self.runs,
+            self.fixed_runs,
+        )
+    }
+}
+
+/// A check's reports and what the report says of the run.
+pub struct Checked {
+    pub reports: Vec<SensorReport>,
+    pub info: RunInfo,
+}
+
+/// Judge every datasheet of `config` at every size, the third remedy for
+/// those the basic filter fails, with progress on stderr.
+pub fn judge_all(config: CheckConfig) -> Result<Checked> {
+    let expected = config.expected();
+    let sizes: Vec<Vec<u32>> = config.sheets.iter().map(|s| config.sizes(s)).collect();
+    let names: Vec<String> = config.motions.iter().map(|m| m.name.clone()).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let method = config.policy.method_text(&names);
+    let table_names = config.policy.table_names(&names);
+    let scope = config.scope;
+    let filters = &config.filters;
+    let cache = if config.no_cache {
+        None
+    } else {
+        crate::cli::cache::open_cache()?
     };
-    let filter_points: u64 = match scope {
-        Scope::Full if filters.len() > 1 => {
-            sheets
-                .iter()
-                .flat_map(|s| {
-                    let sizes = arrays.clone().unwrap_or_else(|| vec![s.array]);
-                    sizes.into_iter().map(move |n| s.sds.array(n))
-                })
-                .filter(|sds| may_fail(sds))
-                .count() as u64
-                * progress::expected_filter_points(names.len())
-        }
-        _ => 0,
-    };
-    let expected = progress::expected(basic_points, filter_points, &filters[1..], runs, args.fixed_runs);
-    let cache = if args.no_cache { None } else { crate::cli::open_cache()? };
     let judge_with = |filter: FilterVariant| -> Result<MonteCarloJudge> {
-        let mut judge = MonteCarloJudge::on_motions(&motions, runs, seed, tuning)?;
+        let mut judge = MonteCarloJudge::on_motions(&config.motions, config.runs, config.seed, config.tuning)?;
         judge.cache = cache.clone();
-        judge.early = !args.fixed_runs;
-        judge.max_runs = max_runs;
+        judge.early = !config.fixed_runs;
+        judge.max_runs = config.max_runs;
         judge.filter = filter;
         Ok(judge)
     };
-    let mut judge = judge_with(filter)?;
+    let mut judge = judge_with(filters[0])?;
     // The third remedy's: a judge (and memory) per richer filter.
     let mut richer = filters[1..]
         .iter()
         .map(|&v| judge_with(v))
         .collect::<Result<Vec<_>>>()?;
-    let fresh_only = !policy.uses_tables();
-    let progress = progress::Progress::new(expected, runs);
+    let progress = progress::Progress::new(expected, config.runs);
     let bar = progress.bar().clone();
     judge.on_point = Some(progress.callback(judge.filter));
     for j in &mut richer {
         j.on_point = Some(progress.callback(j.filter));
     }
     let started = std::time::Instant::now();
-    if let Some(r) = policy.refusal(&names) {
+    if let Some(r) = config.policy.refusal(&names) {
         return Err(refused(r));
     }
-    let method = policy.method_text(&names);
-    let table_names = policy.table_names(&names);
-    let chosen = policy.judge(&judge);
-    let hint = if fresh_only {
-        "; fewer --runs, or --mode auto with the defaults, answer sooner"
-    } else {
+    let hint = if config.policy.uses_tables() {
         ""
+    } else {
+        "; fewer --runs, or --mode auto with the defaults, answer sooner"
     };
+    let chosen = config.policy.judge(&judge);
     // A point of very many runs may outlast the wait before the
     // announcement: a few runs of the first sensor timed first.
-    let probe = match (names.first(), sheets.first()) {
-        (Some(name), Some(sheet)) if runs > PROBE_FIRST_ABOVE => judge.seconds_per_run(name, &sheet.sds, PROBE_RUNS),
+    let probe = match (names.first(), config.sheets.first()) {
+        (Some(name), Some(sheet)) if config.runs > PROBE_FIRST_ABOVE => {
+            judge.seconds_per_run(name, &sheet.sds, PROBE_RUNS)
+        }
         _ => None,
     };
     let mut reports = Vec::new();
@@ -476,56 +485,36 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         // However the work ends, the announcer is told (else the scope
         // would wait for it).
         let _finish = progress::FinishOnDrop(&progress);
-        for sheet in &sheets {
-            let sizes = arrays.clone().unwrap_or_else(|| vec![sheet.array]);
-            reports.extend(evaluate_sizes(chosen.as_judge(), sheet, &sizes, scope, &|stage| {
-                bar.set_message(stage.to_string())
-            }));
+        let stage = |stage: &str| bar.set_message(stage.to_string());
+        for (sheet, sizes) in config.sheets.iter().zip(&sizes) {
+            reports.extend(evaluate_sizes(chosen.as_judge(), sheet, sizes, scope, &stage));
         }
         // The third remedy: for a sensor the smallest filter fails, each
-        // richer one asked for (method.md §1 "Richer filters").
+        // richer one asked for (method.md §1 "Richer filters"). Every
+        // sensor its own tuning fails gets them, a retuning rescuing it or
+        // not.
         let richer_judges: Vec<&dyn crate::advisor::Judge> =
             richer.iter().map(|j| j as &dyn crate::advisor::Judge).collect();
-        // Every sensor its own tuning fails gets them, a retuning rescuing
-        // it or not: said when they start, with what they are expected to
-        // take at the rate so far.
-        let needing = reports.iter().filter(|r| !r.pass()).count() as u64;
-        if !richer_judges.is_empty() && needing > 0 && scope == Scope::Full {
-            let more = progress::expected(
-                0,
-                needing * progress::expected_filter_points(names.len()),
-                &filters[1..],
-                runs,
-                args.fixed_runs,
-            );
-            let time = progress
-                .seconds_per_run()
-                .map(|s| {
-                    format!(
-                        ", about {} at the rate so far",
-                        progress::duration_text(s * more.weighted_runs)
-                    )
-                })
-                .unwrap_or_default();
-            progress.say(&format!(
-                "imucheck: the third remedy (--filter {}) for {needing} sensor{} its own tuning fails: about {} Monte Carlo points more{time}",
-                filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(","),
-                if needing == 1 { "" } else { "s" },
-                more.points
-            ));
+        if richer_judges.is_empty() {
+            return;
         }
-        if !richer_judges.is_empty() {
-            for r in reports.iter_mut().filter(|r| !r.pass()) {
-                r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &|stage| {
-                    bar.set_message(stage.to_string())
-                });
-            }
+        let needing = reports.iter().filter(|r| !r.pass()).count() as u64;
+        if needing > 0 && scope == Scope::Full {
+            announce_third_remedy(
+                &progress,
+                filters,
+                (config.motions.len(), config.runs, config.fixed_runs),
+                needing,
+            );
+        }
+        for r in reports.iter_mut().filter(|r| !r.pass()) {
+            r.filters = crate::advisor::filter_remedies(&richer_judges, &r.sheet, r.array, scope, &stage);
         }
     });
     let count = |f: fn(&MonteCarloJudge) -> u64| f(&judge) + richer.iter().map(f).sum::<u64>();
     // Only with --verbose: the report itself is the same whatever the
     // cache held and however long it took.
-    let cost = args.verbose.then(|| Cost {
+    let cost = config.verbose.then(|| Cost {
         elapsed_s: started.elapsed().as_secs_f64(),
         rows: std::iter::once(&judge)
             .chain(&richer)
@@ -542,15 +531,15 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         },
     });
     let info = RunInfo {
-        runs,
-        max_runs,
-        early: !args.fixed_runs,
-        seed,
-        mode: Source::from(args.mode).name(),
+        runs: config.runs,
+        max_runs: config.max_runs,
+        early: !config.fixed_runs,
+        seed: config.seed,
+        mode: Source::from(config.mode).name(),
         method,
         profiles: names.iter().map(|n| n.to_string()).collect(),
-        motions: motions.iter().map(MotionInfo::of).collect(),
-        tuning,
+        motions: config.motions.iter().map(MotionInfo::of).collect(),
+        tuning: config.tuning,
         scope,
         simulated: count(|j| j.simulated.load(std::sync::atomic::Ordering::Relaxed)),
         simulated_runs: count(|j| j.simulated_runs.load(std::sync::atomic::Ordering::Relaxed)),
@@ -558,6 +547,46 @@ pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
         tables: table_names,
         cost,
     };
+    Ok(Checked { reports, info })
+}
+
+/// The third remedy said when it starts, with what it is expected to take
+/// at the rate so far (interface.md "Progress").
+/// `(profiles, runs, fixed_runs)` as the check's.
+fn announce_third_remedy(
+    progress: &progress::Progress,
+    filters: &[FilterVariant],
+    (profiles, runs, fixed_runs): (usize, usize, bool),
+    needing: u64,
+) {
+    let more = progress::expected(
+        0,
+        needing * progress::expected_filter_points(profiles),
+        &filters[1..],
+        runs,
+        fixed_runs,
+    );
+    let time = progress
+        .seconds_per_run()
+        .map(|s| {
+            format!(
+                ", about {} at the rate so far",
+                progress::duration_text(s * more.weighted_runs)
+            )
+        })
+        .unwrap_or_default();
+    progress.say(&format!(
+        "imucheck: the third remedy (--filter {}) for {needing} sensor{} its own tuning fails: about {} Monte Carlo points more{time}",
+        filters.iter().map(|v| v.name()).collect::<Vec<_>>().join(","),
+        if needing == 1 { "" } else { "s" },
+        more.points
+    ));
+}
+
+/// Run `check`: its exit status ([`exit_status`]).
+pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
+    let config = CheckConfig::from_args(args)?;
+    let Checked { reports, info } = judge_all(config)?;
     crate::out!("{}", render(args.format, &reports, &info)?);
     if let Some(cost) = &info.cost {
         eprintln!("{}", cost.table_text());

@@ -145,3 +145,14 @@ pub fn filter_variant(text: &str) -> Result<crate::sim::kf_terms::FilterVariant>
         )
     })
 }
+/// The subcommands, for "did you mean".
+pub const COMMANDS: [&str; 8] = [
+    "profile",
+    "trace",
+    "simulate",
+    "check",
+    "boundary",
+    "cache",
+    "completions",
+    "help",
+];

@@ -9,11 +9,11 @@ use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 
 use crate::cli::options::{RunOptions, level, quantity};
-use crate::cli::report::point::{JsonPoint, table};
 use crate::error::{Error, Result};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::point::{AccelHigherOrder, ErrorSds, GyroHigherOrder};
 use crate::motion::source::ProfileSource;
+use crate::report::point::{JsonPoint, table};
 use crate::units::Dimension;
 
 /// Output format of `simulate`.
@@ -242,14 +242,14 @@ impl SimulateArgs {
                 &self.gyro_g,
             ),
         ] {
-            if let Some(why) = crate::advisor::datasheet::beyond_physical(field, x) {
+            if let Some(why) = crate::datasheet::beyond_physical(field, x) {
                 let text = text.as_deref().unwrap_or("");
                 return Err(Error::flag(flag, format!("found `{text}`, which {why}")));
             }
         }
         let sds = typed.array(array);
         if let Some(p) = &self.plot {
-            crate::cli::plot::check_plot_path("--plot", p)?;
+            crate::report::svg::check_plot_path("--plot", p)?;
         }
         let source = crate::motion::source::source_of(&self.profile);
         Ok((
@@ -314,7 +314,7 @@ pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
         }
     }
     if let Some(path) = &args.plot {
-        std::fs::write(path, crate::cli::plot::point_svg(&result)).map_err(|e| Error::io(path, &e))?;
+        std::fs::write(path, crate::report::trace_plot::point_svg(&result)).map_err(|e| Error::io(path, &e))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(if result.pass { 0 } else { 1 })

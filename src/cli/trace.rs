@@ -9,10 +9,12 @@ use nalgebra::Vector3;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
 
+use crate::cli::output::Status;
 use crate::cli::scenario::{Mode, Scenario};
 use crate::error::{Error, Result};
 use crate::fmt::fmt_g;
 use crate::mc::run::{InitErrors, KfEpoch, LcConfig, Observer, RunOutcome, run_ins, run_lc};
+use crate::motion::source::load_profile;
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::frames::{ctm_to_euler, ecef_to_ned, errors_ned};
 use crate::sim::nav::NavState;
@@ -124,4 +126,40 @@ pub fn write_trace(scenario: &Scenario, truth: &Truth, dir: &Path) -> Result<Tra
         epochs: rec.errors.lines().count(),
         final_delta_r_eb_n: rec.last_delta_r_eb_n,
     })
+}
+/// `imucheck trace`: one deterministic run written as oracle-format CSV
+/// files; exit 0, or 1 where the run diverged.
+pub fn cmd_trace(scenario_path: &Path, out: &Path) -> Result<Status> {
+    let scenario = Scenario::read(scenario_path)?;
+    let profile = load_profile(&scenario.profile).map_err(|mut e| {
+        if e.file == Path::new("<profile>") {
+            e.file = scenario_path.to_path_buf();
+            e.field = Some("profile".into());
+        }
+        e
+    })?;
+    let truth = Truth::from_profile(&profile);
+    let summary = crate::cli::trace::write_trace(&scenario, &truth, out)?;
+    let d = summary.final_delta_r_eb_n;
+    match summary.outcome {
+        RunOutcome::Completed => {
+            crate::outln!(
+                "trace: {} epochs written to {}; final position error N {:.6} E {:.6} D {:.6} m",
+                summary.epochs,
+                out.display(),
+                d.x,
+                d.y,
+                d.z
+            );
+            Ok(0)
+        }
+        RunOutcome::Diverged { t, reason } => {
+            crate::outln!(
+                "trace: run diverged at t = {t} s ({reason}); {} epochs written to {}",
+                summary.epochs,
+                out.display()
+            );
+            Ok(1)
+        }
+    }
 }

@@ -195,7 +195,7 @@ fn an_undecided_verdict_heads_the_report_and_exits_5() {
         file
     };
     let still = |runs: usize, bg: f64| {
-        let sheet = imucheck::advisor::datasheet::Datasheet::read(&sheet_at(bg)).unwrap();
+        let sheet = imucheck::datasheet::Datasheet::read(&sheet_at(bg)).unwrap();
         let r = run_point(
             &p,
             &PointSpec {
@@ -308,8 +308,7 @@ fn a_limit_edge_interval_holds_the_edge_over_seeds() {
     use imucheck::advisor::MonteCarloJudge;
     use imucheck::advisor::remedy::{RESOLUTION, edge_interval, edge_on_verdicts};
     use imucheck::advisor::search::{Parameter, limit_factor, margin_ceiling};
-    let sheet = imucheck::advisor::datasheet::Datasheet::read(&crate::advisor::root().join("datasheets/tactical.yaml"))
-        .unwrap();
+    let sheet = imucheck::datasheet::Datasheet::read(&crate::advisor::root().join("datasheets/tactical.yaml")).unwrap();
     let profiles = vec!["car".to_string()];
     let edges: Vec<_> = (1..=6u64)
         .map(|seed| {

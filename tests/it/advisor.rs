@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use imucheck::advisor::datasheet::Datasheet;
 use imucheck::advisor::{Judge, MonteCarloJudge, Parameter, RESOLUTION, Scope, limit_factor};
+use imucheck::datasheet::Datasheet;
 use imucheck::mc::montecarlo::PreparedProfile;
 use imucheck::mc::point::{BiasPsdTuning, Level};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};

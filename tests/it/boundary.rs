@@ -1331,7 +1331,7 @@ fn a_table_answer_is_sure_exactly_where_its_interval_clears_2() {
             if path.extension().is_none_or(|x| x != "yaml") {
                 continue;
             }
-            let sheet = imucheck::advisor::datasheet::Datasheet::read(&path).unwrap();
+            let sheet = imucheck::datasheet::Datasheet::read(&path).unwrap();
             for n in [1, 2, 4, 9, 16, 64, 256] {
                 let a = lookup(&table, &sheet.sds.array(n));
                 let Some((lo, hi)) = a.interval() else {

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use imucheck::advisor::datasheet::{Datasheet, Grade};
+use imucheck::datasheet::{Datasheet, Grade};
 use imucheck::sim::earth::{DEG_TO_RAD, G_0};
 
 fn sheet(accel: &str, gyro: &str) -> String {

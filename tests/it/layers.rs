@@ -1,7 +1,8 @@
 //! The layers of `src/` (docs/architecture.md), kept by a test rather than
 //! by convention: a module imports only modules of a lower layer or of its
-//! own folder, and the files of one folder import each other without a
-//! circle.
+//! own folder, no file reaches itself again through the imports of others
+//! (a circle within a folder or across folders), and each file's unit-test
+//! module comes last.
 //!
 //! Why a test and not a Cargo workspace whose crates are the layers: the
 //! project is one crate by the user's choice (library and binary). (A
@@ -21,14 +22,16 @@ use std::path::{Path, PathBuf};
 /// The layers, lowest first; a module may import from its own layer's
 /// module and from any lower layer, never from a higher one or from
 /// another module of its own layer.
-const LAYERS: [&[&str]; 9] = [
+const LAYERS: [&[&str]; 11] = [
     &["error", "fmt"],
     &["sim"],
     &["units", "yaml"],
     &["motion"],
     &["mc"],
+    &["datasheet"],
     &["boundary"],
     &["advisor"],
+    &["report"],
     &["cli"],
     // Test hooks over every parser (doc-hidden): the top.
     &["fuzzing"],
@@ -70,7 +73,12 @@ fn module_path(rel: &Path) -> Vec<String> {
 /// (`#[cfg(test)]` then `mod`) on dropped: it sits at the end of a file,
 /// after the code.
 fn production_text(src: &str) -> String {
-    let src = &src[..test_module_start(src)];
+    blanked(&src[..test_module_start(src)])
+}
+
+/// The text with comments, string and char literals blanked (newlines
+/// kept).
+fn blanked(src: &str) -> String {
     let b = src.as_bytes();
     let mut out = String::with_capacity(src.len());
     let mut i = 0;
@@ -166,16 +174,21 @@ fn production_text(src: &str) -> String {
 
 /// Where a file's unit-test module begins (its length if it has none).
 pub fn test_module_start(src: &str) -> usize {
+    test_module_at(src).unwrap_or(src.len())
+}
+
+/// Where a file's unit-test module (`#[cfg(test)]` then `mod`) begins.
+fn test_module_at(src: &str) -> Option<usize> {
     let mut from = 0;
     while let Some(i) = src[from..].find("#[cfg(test)]") {
         let at = from + i;
         let rest = src[at + "#[cfg(test)]".len()..].trim_start();
         if rest.starts_with("mod ") {
-            return at;
+            return Some(at);
         }
         from = at + 1;
     }
-    src.len()
+    None
 }
 
 fn ident_byte(b: &[u8], i: usize) -> bool {
@@ -211,6 +224,47 @@ fn skip_ws(c: &[char], j: &mut usize) {
     while *j < c.len() && c[*j].is_whitespace() {
         *j += 1;
     }
+}
+
+/// In a folder's `mod.rs` (or `lib.rs`), the paths that start with a
+/// child module it declares (`json::Json` beside `mod json;`), as
+/// `self::` paths: a folder's own use of its children, which the
+/// `crate::`/`super::` scan does not see.
+fn child_paths(text: &str) -> Vec<(usize, Vec<String>)> {
+    let children: Vec<String> = text
+        .lines()
+        .filter_map(|l| {
+            let l = l.trim();
+            let l = l.strip_prefix("pub ").unwrap_or(l);
+            l.strip_prefix("mod ")?.strip_suffix(';').map(str::to_owned)
+        })
+        .collect();
+    let chars: Vec<char> = text.chars().collect();
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let at_word = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_' || chars[i - 1] == ':');
+        let hit = at_word
+            && children.iter().any(|c| {
+                let n = c.chars().count();
+                chars[i..].iter().take(n).copied().eq(c.chars())
+                    && chars.get(i + n) == Some(&':')
+                    && chars.get(i + n + 1) == Some(&':')
+            });
+        if hit {
+            let line = chars[..i].iter().filter(|&&c| c == '\n').count() + 1;
+            let mut j = i;
+            let mut trees = Vec::new();
+            tree(&chars, &mut j, vec!["self".to_owned()], &mut trees);
+            for t in trees {
+                found.push((line, t));
+            }
+            i = j.max(i + 1);
+        } else {
+            i += 1;
+        }
+    }
+    found
 }
 
 /// Reads `a::b::{c, d::e}` at `j` into full paths below `prefix`.
@@ -272,6 +326,11 @@ fn absolute(from: &[String], path: &[String]) -> Vec<String> {
     let mut abs: Vec<String> = Vec::new();
     let mut rest = path;
     if rest.first().map(String::as_str) == Some("crate") {
+        rest = &rest[1..];
+    } else if rest.first().map(String::as_str) == Some("self") {
+        // `self::` (also a folder's relative path to a child it
+        // declares, [`child_paths`]).
+        abs = from.to_vec();
         rest = &rest[1..];
     } else {
         abs = from.to_vec();
@@ -360,8 +419,14 @@ fn sources() -> Vec<Source> {
             let rel = f.strip_prefix(&src).unwrap().to_path_buf();
             let module = module_path(&rel);
             let text = production_text(&fs::read_to_string(f).unwrap());
+            let own_children = if rel.file_name().is_some_and(|n| n == "mod.rs" || n == "lib.rs") {
+                child_paths(&text)
+            } else {
+                Vec::new()
+            };
             let imports = paths(&text)
                 .into_iter()
+                .chain(own_children)
                 .filter_map(|(line, p)| {
                     let shown = p.join("::");
                     let target = if p.len() == 2 && p[0] == "crate" && macros.contains_key(&p[1]) {
@@ -427,12 +492,12 @@ fn no_module_imports_from_a_higher_or_equal_layer() {
 
 #[test]
 fn the_layer_rule_catches_a_deliberate_upward_import() {
-    let text = production_text("use crate::sim::earth::G_0;\nfn f() { crate::cli::report::g(1.0); }\n");
+    let text = production_text("use crate::sim::earth::G_0;\nfn f() { crate::cli::check::g(1.0); }\n");
     let imports = paths(&text);
     assert_eq!(imports.len(), 2);
     let modules: BTreeSet<Vec<String>> = [
         vec!["sim".to_owned(), "earth".to_owned()],
-        vec!["cli".to_owned(), "report".to_owned()],
+        vec!["cli".to_owned(), "check".to_owned()],
     ]
     .into();
     let from = vec!["motion".to_owned(), "builtin".to_owned()];
@@ -447,25 +512,22 @@ fn the_layer_rule_catches_a_deliberate_upward_import() {
     let bad = upward_imports(&[s]);
     assert_eq!(bad.len(), 1, "{bad:?}");
     assert!(
-        bad[0].starts_with("src/motion/builtin.rs:2: `crate::cli::report::g`"),
+        bad[0].starts_with("src/motion/builtin.rs:2: `crate::cli::check::g`"),
         "{}",
         bad[0]
     );
 }
 
-#[test]
-fn the_files_of_a_folder_import_each_other_without_a_circle() {
-    let sources = sources();
-    // Edges between files of one folder, the folder's mod.rs left out (it
-    // declares and re-exports its children).
-    let mut edges: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
+/// The circles in the import graph of `sources`, each as `file:line
+/// import` steps. Edges run between files, a folder's `mod.rs`
+/// among them (a path through it to what it re-exports names the file
+/// behind; its `mod` declarations are no imports).
+fn circles(sources: &[Source]) -> Vec<String> {
+    let mut edges: BTreeMap<Module, BTreeSet<Module>> = BTreeMap::new();
     let mut lines: BTreeMap<(Module, Module), (PathBuf, usize, String)> = BTreeMap::new();
-    for s in &sources {
+    for s in sources {
         for (line, shown, to) in &s.imports {
-            let same_folder = s.module.len() >= 2
-                && to.len() == s.module.len()
-                && to[..to.len() - 1] == s.module[..s.module.len() - 1];
-            if same_folder && *to != s.module {
+            if *to != s.module && !to.is_empty() {
                 edges.entry(s.module.clone()).or_default().insert(to.clone());
                 lines
                     .entry((s.module.clone(), to.clone()))
@@ -475,11 +537,11 @@ fn the_files_of_a_folder_import_each_other_without_a_circle() {
     }
     // Depth-first search for a back edge.
     fn visit(
-        n: &Vec<String>,
-        edges: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
-        state: &mut BTreeMap<Vec<String>, u8>,
-        stack: &mut Vec<Vec<String>>,
-    ) -> Option<Vec<Vec<String>>> {
+        n: &Module,
+        edges: &BTreeMap<Module, BTreeSet<Module>>,
+        state: &mut BTreeMap<Module, u8>,
+        stack: &mut Vec<Module>,
+    ) -> Option<Vec<Module>> {
         state.insert(n.clone(), 1);
         stack.push(n.clone());
         for m in edges.get(n).into_iter().flatten() {
@@ -502,19 +564,124 @@ fn the_files_of_a_folder_import_each_other_without_a_circle() {
         state.insert(n.clone(), 2);
         None
     }
-    let mut state = BTreeMap::new();
-    for n in edges.keys() {
-        if !state.contains_key(n)
-            && let Some(circle) = visit(n, &edges, &mut state, &mut Vec::new())
-        {
-            let steps: Vec<String> = circle
-                .windows(2)
-                .map(|w| {
-                    let (file, line, shown) = &lines[&(w[0].clone(), w[1].clone())];
-                    format!("src/{}:{line} `{shown}`", file.display())
-                })
-                .collect();
-            panic!("a circle of imports: {}", steps.join(" -> "));
+    // Each circle found is reported and broken at its first import, until
+    // none is left (so that every circle shows, not only the first).
+    let mut found = Vec::new();
+    'search: loop {
+        let mut state = BTreeMap::new();
+        let keys: Vec<Module> = edges.keys().cloned().collect();
+        for n in &keys {
+            if !state.contains_key(n)
+                && let Some(circle) = visit(n, &edges, &mut state, &mut Vec::new())
+            {
+                let steps: Vec<String> = circle
+                    .windows(2)
+                    .map(|w| {
+                        let (file, line, shown) = &lines[&(w[0].clone(), w[1].clone())];
+                        format!("src/{}:{line} `{shown}`", file.display())
+                    })
+                    .collect();
+                found.push(steps.join(" -> "));
+                if let Some(e) = edges.get_mut(&circle[0]) {
+                    e.remove(&circle[1]);
+                }
+                continue 'search;
+            }
+        }
+        return found;
+    }
+}
+
+#[test]
+fn no_file_imports_itself_through_others_within_or_across_folders() {
+    let c = circles(&sources());
+    assert!(c.is_empty(), "circles of imports:\n{}", c.join("\n"));
+}
+
+#[test]
+fn the_circle_check_catches_one_across_folders() {
+    // cli/check.rs -> report/check/view.rs -> cli/check.rs: two folders.
+    let m = |p: &[&str]| p.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let src = |rel: &str, module: Vec<String>, to: Vec<String>| Source {
+        rel: PathBuf::from(rel),
+        module,
+        imports: vec![(3, "crate::x".to_owned(), to)],
+    };
+    let planted = [
+        src("cli/check.rs", m(&["cli", "check"]), m(&["report", "check", "view"])),
+        src(
+            "report/check/view.rs",
+            m(&["report", "check", "view"]),
+            m(&["cli", "check"]),
+        ),
+    ];
+    assert_eq!(
+        circles(&planted),
+        ["src/cli/check.rs:3 `crate::x` -> src/report/check/view.rs:3 `crate::x`"]
+    );
+    assert!(circles(&planted[..1]).is_empty());
+}
+
+/// Files whose unit-test module is followed by more code: the module's
+/// line, and the first line of code after it.
+fn code_after_test_module(rel: &str, text: &str) -> Option<String> {
+    let at = test_module_at(text)?;
+    // The module's end: its braces balanced (strings and comments blanked
+    // first, so braces inside them do not count).
+    let blank = blanked(&text[at..]);
+    let open = blank.find('{')?;
+    let mut depth = 0;
+    let mut end = None;
+    for (i, c) in blank[open..].char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    end = Some(open + i + 1);
+                    break;
+                }
+            }
+            _ => {}
         }
     }
+    let end = end?;
+    let rest = &blank[end..];
+    let code = rest.lines().position(|l| !l.trim().is_empty())?;
+    // Lines counted in the blanked text, which keeps every newline.
+    let module_line = text[..at].matches('\n').count() + 1;
+    let end_line = module_line + blank[..end].matches('\n').count();
+    Some(format!(
+        "src/{rel}:{}: code after the unit-test module (line {module_line})",
+        end_line + code
+    ))
+}
+
+#[test]
+fn each_unit_test_module_comes_last_in_its_file() {
+    let src = src_dir();
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    files.sort();
+    let bad: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let rel = f.strip_prefix(&src).unwrap().display().to_string();
+            code_after_test_module(&rel, &fs::read_to_string(f).unwrap())
+        })
+        .collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn code_after_a_test_module_is_found() {
+    let text = "fn a() {}\n#[cfg(test)]\nmod tests {\n    fn b() { let s = \"}\"; }\n}\n\nfn c() {}\n";
+    assert_eq!(
+        code_after_test_module("x.rs", text).as_deref(),
+        Some("src/x.rs:7: code after the unit-test module (line 2)")
+    );
+    assert_eq!(
+        code_after_test_module("x.rs", &text[..text.find("\n\nfn c").unwrap() + 1]),
+        None
+    );
 }

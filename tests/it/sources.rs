@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use imucheck::advisor::datasheet::{Datasheet, Grade};
+use imucheck::datasheet::{Datasheet, Grade};
 
 /// Words that name a source.
 const SOURCES: [&str; 13] = [
@@ -144,7 +144,7 @@ fn every_numeric_constant_in_src_cites_its_source() {
 
 #[test]
 fn the_grade_thresholds_separate_the_shipped_datasheets_as_they_declare() {
-    // The thresholds (advisor/datasheet/grade.rs) infer a grade where a
+    // The thresholds (datasheet/grade.rs) infer a grade where a
     // file names none. Against the shipped datasheets that name one: every
     // consumer part lies at or above the consumer threshold and every
     // tactical one below it, inferred tactical or industrial, never

@@ -4,8 +4,9 @@
 //! log(figure), with the levels fixed; the best guess between levels;
 //! whether an answer is sure.
 
+use super::Table;
+use super::answer::{Confidence, MARGINAL_BAND, Outside, Reason, TableAnswer, outside};
 use super::place::{AXIS_SLACK, FLOAT_SLACK, bracket, level_position, place};
-use super::{Confidence, MARGINAL_BAND, Outside, Reason, Table, TableAnswer, outside};
 use crate::boundary::rules::{Rule, Spread, Spreads};
 use crate::boundary::table::Row;
 use crate::mc::point::{ACCEL_QUANT, ErrorSds, GYRO_QUANT};

@@ -7,20 +7,9 @@ use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use super::{GnssConfig, MAX_SATS, SatelliteStates};
+use super::{GnssConfig, MAX_SATS, RangeRateLos, SatelliteStates};
 use crate::sim::earth::{C_LIGHT, OMEGA_IE, omega_ie_e};
 use crate::sim::frames::{c_e_n, skew};
-
-/// Which line of sight the generator uses in the range-rate model (8.44).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RangeRateLos {
-    /// Groves' generator: the unrotated LOS of the masking step. The least
-    /// squares uses the rotated one, a built-in ~1.6 mm/s mismatch that the
-    /// oracle reproduces.
-    Unrotated,
-    /// The exact model: the Sagnac-rotated LOS, consistent with the solver.
-    Rotated,
-}
 
 /// One satellite's measurement with the satellite state it came from.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -3,8 +3,8 @@
 //! reports print it (two significant digits, down, for a limit), and the
 //! marks of figures that were assumed.
 
-use crate::advisor::datasheet::Datasheet;
 use crate::advisor::{Parameter, PlanStep, SensorReport};
+use crate::datasheet::Datasheet;
 use crate::fmt::g;
 use crate::fmt::{clean, sig2_down};
 

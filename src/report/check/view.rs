@@ -12,6 +12,12 @@ use super::written::*;
 use crate::advisor::{Judgement, Method, SensorReport};
 use crate::fmt::g;
 
+/// One report format: lays out a view built once for every format.
+pub trait Renderer {
+    /// The report's text, as written to standard output.
+    fn render(&self, view: &CheckView) -> crate::error::Result<String>;
+}
+
 /// A whole report.
 pub struct CheckView<'a> {
     pub reports: &'a [SensorReport],
@@ -208,7 +214,7 @@ impl SensorView {
                 .results
                 .iter()
                 .map(|(p, j)| {
-                    crate::cli::report::point::simulate_command(
+                    crate::report::point::simulate_command(
                         &info.motion_arg(p),
                         &r.sds(),
                         j.runs,

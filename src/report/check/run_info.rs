@@ -1,60 +1,10 @@
-//! The reports of `imucheck check`: terminal table, Markdown for a design
-//! review, JSON and YAML (interface.md), all rendered from the advisor's
-//! [`SensorReport`] values.
-//!
-//! As hyperfine exports: a view model ([`view::CheckView`]) is built once
-//! from the reports (values in the units the datasheet wrote, rounded as
-//! printed, every cell and sentence with its flags), and one [`Renderer`]
-//! per format lays it out: [`terminal`], [`markdown`], [`json`] (JSON and
-//! YAML, the only place with serde structs). A new format is a new
-//! renderer over the same view.
-//!
-//! What a reader needs to not misread a verdict is in every format: how it
-//! was made (tool version, runs, seed, mode, profiles, filter tuning), what
-//! the score means, its spread, whether it is marginal, what was assumed
-//! and how the verdict changes at typical values of what was assumed.
-//! Limits and targets are printed to two significant digits (the searches
-//! resolve 10 %) and rounded down (towards passing); values per sensor, in
-//! the unit the datasheet used.
+//! What a report says of how its verdicts were made: the run's options,
+//! the motions, the tables, the work done.
 
-pub mod cost;
-mod filters;
-pub mod json;
-mod lines;
-pub mod markdown;
-mod notes;
-pub mod terminal;
-pub mod view;
-mod written;
-
-use crate::advisor::{Scope, SensorReport};
-use crate::cli::report::psd_rule_text;
-use crate::error::Result;
+use super::cost::Cost;
+use crate::advisor::Scope;
 use crate::mc::point::BiasPsdTuning;
-pub use cost::Cost;
-pub use view::CheckView;
-
-/// One report format: lays out a view built once for every format.
-pub trait Renderer {
-    /// The report's text, as written to standard output.
-    fn render(&self, view: &CheckView) -> Result<String>;
-}
-
-/// The renderer of a `--format`.
-pub fn renderer(format: crate::cli::check::ReportFormat) -> &'static dyn Renderer {
-    use crate::cli::check::ReportFormat as F;
-    match format {
-        F::Table => &terminal::Terminal,
-        F::Markdown => &markdown::Markdown,
-        F::Json => &json::Json,
-        F::Yaml => &json::Yaml,
-    }
-}
-
-/// The report of `reports` in `format`.
-pub fn render(format: crate::cli::check::ReportFormat, reports: &[SensorReport], info: &RunInfo) -> Result<String> {
-    renderer(format).render(&CheckView::new(reports, info))
-}
+use crate::report::psd_rule_text;
 
 /// How the verdicts of a report were made.
 #[derive(Clone, Debug)]
@@ -226,26 +176,4 @@ impl MotionInfo {
             self.k_w
         )
     }
-}
-
-/// `text` wrapped at `width` columns, continuation lines indented by
-/// `indent` (Markdown reads them as one paragraph or list item).
-pub(super) fn wrap(text: &str, width: usize, indent: &str) -> String {
-    let body = text.trim_start_matches(' ');
-    let mut out = String::new();
-    let mut line = text[..text.len() - body.len()].to_string();
-    for word in body.split(' ') {
-        if !line.trim().is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-            out.push_str(&line);
-            out.push('\n');
-            line = format!("{indent}{word}");
-        } else {
-            if !line.trim().is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-    }
-    out.push_str(&line);
-    out
 }

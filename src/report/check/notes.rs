@@ -8,11 +8,11 @@ use super::RunInfo;
 use super::lines::*;
 use super::written::*;
 use crate::advisor::{Judgement, Parameter, Scope, SensorReport};
-use crate::cli::report::{psd_rule_text, psd_values_text};
 use crate::fmt::g;
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
-use crate::sim::earth::{DEG_TO_RAD, G_0};
+use crate::report::{psd_rule_text, psd_values_text};
+use crate::units::display::{DEG_PER_H, MG};
 
 pub(super) fn assumptions_lines(r: &SensorReport, tuning: &BiasPsdTuning) -> Vec<String> {
     let mut v = vec![format!(
@@ -131,8 +131,8 @@ pub(super) fn retuning_text(
     info: &RunInfo,
     filter: crate::sim::kf_terms::FilterVariant,
 ) -> Vec<String> {
-    let mg = |v: &nalgebra::Vector3<f64>| axes(&(v * (1e3 / G_0)), "mg");
-    let dph = |v: &nalgebra::Vector3<f64>| axes(&(v * (3600.0 / DEG_TO_RAD)), "deg/h");
+    let mg = |v: &nalgebra::Vector3<f64>| axes(&(v / MG), "mg");
+    let dph = |v: &nalgebra::Vector3<f64>| axes(&(v / DEG_PER_H), "deg/h");
     let sds = *sds;
     let (p0_a, p0_g) = t.tuning.bias_sigmas(&sds);
     // The PSDs its 15 states get (a richer filter's on the errors it does
@@ -165,27 +165,20 @@ pub(super) fn retuning_text(
         let worst = |v: &[f64; 3]| v.iter().cloned().fold(0.0, f64::max);
         lines.push(format!(
             "cost on {p}: at the end of the run the filter's bias sigma is accel {:.3} mg, gyro {:.3} deg/h (RMSE {:.3} mg, {:.3} deg/h), against {:.3} mg, {:.3} deg/h (RMSE {:.3} mg, {:.3} deg/h) tuned for its own SDs (worst axis)",
-            worst(&with.accel_sigma) * 1e3 / G_0,
-            worst(&with.gyro_sigma) * 3600.0 / DEG_TO_RAD,
-            worst(&with.accel_rmse) * 1e3 / G_0,
-            worst(&with.gyro_rmse) * 3600.0 / DEG_TO_RAD,
-            worst(&without.accel_sigma) * 1e3 / G_0,
-            worst(&without.gyro_sigma) * 3600.0 / DEG_TO_RAD,
-            worst(&without.accel_rmse) * 1e3 / G_0,
-            worst(&without.gyro_rmse) * 3600.0 / DEG_TO_RAD,
+            worst(&with.accel_sigma) / MG,
+            worst(&with.gyro_sigma) / DEG_PER_H,
+            worst(&with.accel_rmse) / MG,
+            worst(&with.gyro_rmse) / DEG_PER_H,
+            worst(&without.accel_sigma) / MG,
+            worst(&without.gyro_sigma) / DEG_PER_H,
+            worst(&without.accel_rmse) / MG,
+            worst(&without.gyro_rmse) / DEG_PER_H,
         ));
     }
     if let Some((p, j)) = t.results.first() {
         lines.push(format!(
             "re-run: {}",
-            crate::cli::report::point::simulate_command(
-                &info.motion_arg(p),
-                &sds,
-                j.runs,
-                info.seed,
-                &t.tuning,
-                filter
-            )
+            crate::report::point::simulate_command(&info.motion_arg(p), &sds, j.runs, info.seed, &t.tuning, filter)
         ));
     }
     lines

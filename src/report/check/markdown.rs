@@ -3,8 +3,9 @@
 //! plans, confirmation, assumptions and the commands that re-run each
 //! result; prose wrapped at 100 columns.
 
+use super::Renderer;
+use super::lines::wrap;
 use super::view::{CheckView, TableView};
-use super::{Renderer, wrap};
 use crate::error::Result;
 
 pub struct Markdown;

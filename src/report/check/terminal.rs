@@ -1,10 +1,11 @@
 //! The terminal report: the results table, then per sensor its headline,
 //! advice, plan and notes, prose wrapped at the tables' width.
 
+use super::Renderer;
+use super::lines::wrap;
 use super::view::{CheckView, TableView};
-use super::{Renderer, wrap};
-use crate::cli::report::{PIPE_WIDTH, text_table};
 use crate::error::Result;
+use crate::report::{PIPE_WIDTH, text_table};
 
 pub struct Terminal;
 

@@ -13,11 +13,11 @@ use super::view::CheckView;
 use super::written::*;
 use super::{Renderer, RunInfo};
 use crate::advisor::{Advice, Cap, Judgement, Method, PlanStep, Scope, SensorReport};
-use crate::cli::report::{JsonFilter, finite, reported_score, verdict};
 use crate::error::{Error, Result};
 use crate::fmt::{clean, sig2, sig2_down, sig3};
 use crate::mc::point::BiasPsdTuning;
 use crate::mc::score::state_words;
+use crate::report::{JsonFilter, finite, reported_score, verdict};
 use crate::sim::kf_terms::FilterVariant;
 
 #[derive(Serialize)]
@@ -88,14 +88,7 @@ impl JsonResult {
             worst_state: j.worst_state,
             worst_state_words: state_words(j.worst_state),
             diverged_runs: (j.method != Method::Table).then_some(j.diverged_runs),
-            rerun: crate::cli::report::point::simulate_command(
-                &info.motion_arg(p),
-                sds,
-                j.runs,
-                info.seed,
-                tuning,
-                filter,
-            ),
+            rerun: crate::report::point::simulate_command(&info.motion_arg(p), sds, j.runs, info.seed, tuning, filter),
             note: j.note.clone(),
         }
     }
@@ -386,7 +379,7 @@ impl JsonRetuning {
                 .results
                 .first()
                 .map(|(p, j)| {
-                    crate::cli::report::point::simulate_command(
+                    crate::report::point::simulate_command(
                         &info.motion_arg(p),
                         sds,
                         j.runs,
@@ -494,7 +487,7 @@ fn json_advice(a: &Advice, r: &SensorReport) -> JsonAdvice {
 
 /// Where a "pass only if" figure's edge lies (its low or `high` end, SI),
 /// for a figure the verdict asks about.
-fn edge_at(r: &SensorReport, m: &crate::advisor::datasheet::Missing, high: bool) -> Option<f64> {
+fn edge_at(r: &SensorReport, m: &crate::datasheet::Missing, high: bool) -> Option<f64> {
     let t = r.typical.as_ref()?;
     t.pass_only_if.as_ref()?.iter().find(|(x, _)| x.field() == m.field())?;
     let (lo, hi) = t.pass_only_if_edge?;

@@ -5,12 +5,12 @@
 
 use super::RunInfo;
 use super::written::*;
-use crate::advisor::datasheet::MAX_ARRAY;
 use crate::advisor::{Advice, Cap, Judgement, PLAN_SCORE, PlanStep, Scope, SensorReport};
-use crate::cli::report::{score_text, verdict};
+use crate::datasheet::MAX_ARRAY;
 use crate::fmt::{g, g3};
 use crate::fmt::{sig2, sig2_down, sig3};
 use crate::mc::score::state_words;
+use crate::report::{score_text, verdict};
 
 /// The score with its 95 % interval, or "diverged ...".
 pub(super) fn score_cell(j: &Judgement) -> String {
@@ -195,7 +195,7 @@ pub(super) fn pass_only_if_lines(r: &SensorReport) -> Vec<String> {
     // the rest in %), rounded by `round`.
     let figure = |field: &str, v: f64, round: fn(f64) -> f64| {
         if field.ends_with("g_sensitivity") {
-            let dps_g = v / crate::sim::earth::DEG_TO_RAD * crate::sim::earth::G_0;
+            let dps_g = v / crate::units::display::DEG_PER_S_PER_G;
             if dps_g < 0.01 {
                 (round(dps_g * 3600.0), "deg/h/g")
             } else {
@@ -474,4 +474,25 @@ pub(super) fn array_line(r: &SensorReport, info: &RunInfo) -> Option<String> {
             t.map_or(String::new(), |t| format!("; {t}"))
         )),
     }
+}
+/// `text` wrapped at `width` columns, continuation lines indented by
+/// `indent` (Markdown reads them as one paragraph or list item).
+pub(super) fn wrap(text: &str, width: usize, indent: &str) -> String {
+    let body = text.trim_start_matches(' ');
+    let mut out = String::new();
+    let mut line = text[..text.len() - body.len()].to_string();
+    for word in body.split(' ') {
+        if !line.trim().is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(&line);
+            out.push('\n');
+            line = format!("{indent}{word}");
+        } else {
+            if !line.trim().is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    out.push_str(&line);
+    out
 }

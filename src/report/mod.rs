@@ -1,9 +1,21 @@
 //! Rendering of results for people and for tools: tables, Markdown, JSON
-//! and YAML. The simulation and the advisor hand over values; only this
-//! layer formats text.
+//! and YAML, and the SVG figures. The simulation and the advisor hand over
+//! values; only this layer formats text.
 
+pub mod boundary_plot;
 pub mod check;
 pub mod point;
+pub mod svg;
+pub mod trace_plot;
+
+/// The form of a check's report (`--format`; interface.md "Reports").
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum ReportFormat {
+    Table,
+    Markdown,
+    Json,
+    Yaml,
+}
 
 use serde::Serialize;
 

@@ -148,7 +148,7 @@ impl Cost {
 
     /// The breakdown as a table for people (`--verbose`).
     pub fn table_text(&self) -> String {
-        let mut t = crate::cli::report::text_table();
+        let mut t = crate::report::text_table();
         t.set_header(vec!["filter", "phase", "purpose", "points", "runs", "seconds"]);
         for (f, r) in &self.rows {
             t.add_row(vec![
