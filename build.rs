@@ -21,6 +21,10 @@ const PROFILES: [&str; 2] = ["Profile_1.csv", "Profile_2.csv"];
 
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(groves_profiles)");
+    println!("cargo::rustc-check-cfg=cfg(several_simd_copies)");
+    if several_simd_copies() {
+        println!("cargo::rustc-cfg=several_simd_copies");
+    }
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=IMUCHECK_PROFILES");
     println!("cargo::rerun-if-env-changed=IMUCHECK_ORACLE");
@@ -40,6 +44,24 @@ fn main() {
             println!("cargo::rerun-if-changed={}", dir.join(f).display());
         }
         println!("cargo::rustc-cfg=groves_profiles");
+    }
+}
+
+/// Whether the machine building (and, built for itself, running the
+/// tests) has a copy of the kernels beside the portable one (AVX2 with
+/// FMA on x86_64, as `sim::lanes::Simd::available` picks): the tests that
+/// compare copies are ignored, with that reason and counted, where it has
+/// only the portable one.
+fn several_simd_copies() -> bool {
+    let native = std::env::var("HOST").ok() == std::env::var("TARGET").ok();
+    #[cfg(target_arch = "x86_64")]
+    {
+        native && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = native;
+        false
     }
 }
 

@@ -110,7 +110,7 @@ fn mc_run_car(bencher: divan::Bencher) {
     });
 }
 
-/// One Monte Carlo run of the car point with a richer filter (issue 24:
+/// One Monte Carlo run of the car point with a richer filter (
 /// its lockstep driver with one lane, `mc::variant`), beside `mc_run_car`
 /// (the basic filter's single run) in the same `cargo bench`: the per-run
 /// cost of 21, 33 and 42 states.
@@ -187,7 +187,7 @@ fn mc_runs_car_lanes<const L: usize>(bencher: divan::Bencher) {
 }
 
 /// L Monte Carlo runs of the car point with a richer filter in lockstep on
-/// one thread (issue 24, `mc::variant::run_lc_variant_lanes`): the per-run
+/// one thread (`mc::variant::run_lc_variant_lanes`): the per-run
 /// cost is this time / L, against `mc_run_car_variant` (one lane) and
 /// `mc_runs_car_lanes` (the basic filter) in the same `cargo bench`.
 #[divan::bench(consts = [4, 8, 16], args = ["sf", "sfc", "full"])]

@@ -1,4 +1,4 @@
-//! Issue 22 §3, the measurement behind early stopping
+//! The measurement behind early stopping
 //! (`mc::sequential`, method.md §2 "Runs that adapt"): how often a verdict
 //! decided at an early look differs from the verdict at the full 100 runs,
 //! and how many runs it spares, for several look schedules and margins.

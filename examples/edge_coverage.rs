@@ -1,4 +1,4 @@
-//! Issue 22 §4, the measurement behind a limit's edge interval
+//! The measurement behind a limit's edge interval
 //! (`advisor::remedy::edge_interval`, method.md §5 "Edges"): how often the
 //! 95 % interval of one seed's pass/fail edge contains the edge over 20
 //! seeds (the geometric mean of their 20 estimates). Limits along one

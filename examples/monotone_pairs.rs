@@ -1,4 +1,4 @@
-//! Issue 18 "Must show": monotone headline verdicts. Random pairs S <= S'
+//! Monotone headline verdicts. Random pairs S <= S'
 //! (S' drawn over and below the study's range; S the same sensor with its
 //! biases and noises cut by random factors, or an array of 4-64 of it),
 //! both profiles, fresh Monte Carlo (100 runs, seed 1). The headline is the

@@ -1,4 +1,4 @@
-//! Issue 18 follow-up: along gyro noise, the rebuilt car table holds
+//! Along gyro noise, the rebuilt car table holds
 //! thousands of adjacent pairs where the quieter sensor fails and the
 //! noisier one passes under the filter's own tuning. Does the headline
 //! (own tuning, or a confirmed retuning: method.md §5) rescue the quieter

@@ -1,4 +1,4 @@
-//! Issue 18 "Must show": every remedy offered for the shipped datasheets
+//! Every remedy offered for the shipped datasheets
 //! (alone and as arrays of 4 and 64), searched at seed 1 and confirmed by
 //! the advisor at the next [`CONFIRM_SEEDS`] (fresh Monte Carlo),
 //! re-simulated at the two seeds after those, which no search saw, on

@@ -1,4 +1,4 @@
-//! Issue 22 §4, the measurement behind a score's interval: how often the
+//! The measurement behind a score's interval: how often the
 //! 95 % interval of one seed's score contains the mean score over 20
 //! independent seeds. Up to 8 points per profile with seed-1 scores from
 //! 1.5 to 3, at most two of a kind (the shipped datasheets alone and as

@@ -1,4 +1,4 @@
-//! Issue 22 §3: what runs that adapt would buy a boundary-table build. A
+//! What runs that adapt would buy a boundary-table build. A
 //! sample of each table's grid (every `STRIDE`-th point, both profiles,
 //! the tables' own tuning, 100 runs, seed 1) run twice, alternately:
 //! as the table is built (100 fixed runs, `boundary::compute_point`) and

@@ -5,7 +5,7 @@
 //! Monte Carlo (100 runs, seed 1, the default tuning). Prints the
 //! agreement among the table's confident answers, the share it marks
 //! marginal, and every disagreement. Then, as `check` decides a verdict
-//! (issue 22, method.md §2 "Runs that adapt"): each marginal point run
+//! (method.md §2 "Runs that adapt"): each marginal point run
 //! again with early stops and growth up to 800 runs, with how many the
 //! 100 runs already decide, how many more runs decide, how many stay
 //! undecided, and the time each way.

@@ -1,5 +1,5 @@
-//! Measures how far the table's own reading errs (issue 18 §4;
-//! `src/boundary/rules.rs`): random points inside the grid, off its
+//! Measures how far the table's own reading errs
+//! (`src/boundary/rules.rs`): random points inside the grid, off its
 //! points, each read from a table and re-simulated (100 runs, seed 1, the
 //! table's tuning), two kinds per profile:
 //! - `interpolation`: the higher-order figures exactly at a level, the

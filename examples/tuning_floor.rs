@@ -1,5 +1,5 @@
 //! Measures the floor of the designer rule's bias-state sigma (method.md
-//! §1 "Tuning", issue 18): for each candidate floor (a multiple of the
+//! §1 "Tuning"): for each candidate floor (a multiple of the
 //! study's least figures, 1 mg and 10 deg/h) and for the study's rule, at
 //! random noises and higher-order levels of both profiles, a 5 x 5 block of
 //! biases (accelerometer 0.1-21.5 mg, gyro 0.1-848 deg/h, below and inside

@@ -1,4 +1,4 @@
-//! Issue 24 §4: the study's prediction that estimating the higher-order
+//! The study's prediction that estimating the higher-order
 //! errors does not raise the tolerable gyro bias at tactical higher-order
 //! errors, but lets the richer filters pass with medium and high ones. For
 //! each profile, higher-order level and filter variant: the gyro biases of

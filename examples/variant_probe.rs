@@ -1,4 +1,4 @@
-//! Issue 24 (in progress): the richer filters against the basic one where
+//! The richer filters against the basic one where
 //! only scale factors err (cross-coupling and g-dependence zero), medium to
 //! very high, at 1 mg and gyro biases of 10, 100, 1000 deg/h, 40 runs, both
 //! profiles; each variant's score on the 15 basic states and its time.

@@ -31,6 +31,7 @@ pub mod report;
 pub mod sim;
 
 pub mod error;
+pub mod files;
 pub mod fmt;
 #[doc(hidden)]
 pub mod fuzzing;

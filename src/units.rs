@@ -23,19 +23,21 @@ use crate::sim::earth::{DEG_TO_RAD, G_0};
 /// One display unit in SI: a value in SI divided by it is in the unit the
 /// reports and figures print, a value in that unit times it is in SI.
 /// The display conversions go through these, so that this file stays the
-/// one place where units are converted.
+/// one place where units are converted. Each is the unit's definition
+/// (the SI prefixes, 1 h = 3600 s, 1 deg/rth = 1/60 deg/s/rtHz, with
+/// Groves' g and degree, `sim::earth`).
 pub mod display {
     use crate::sim::earth::{DEG_TO_RAD, G_0};
 
-    /// One mg in m/s^2 (accelerometer bias).
+    /// One mg in m/s^2 (accelerometer bias); by definition.
     pub const MG: f64 = 1e-3 * G_0;
-    /// One ug in m/s^2 (accelerometer noise, ug/rtHz in m/s^2/rtHz).
+    /// One ug in m/s^2 (accelerometer noise, ug/rtHz in m/s^2/rtHz); by definition.
     pub const UG: f64 = 1e-6 * G_0;
     /// One degree in rad.
     pub const DEG: f64 = DEG_TO_RAD;
-    /// One deg/h in rad/s (gyro bias).
+    /// One deg/h in rad/s (gyro bias); by definition.
     pub const DEG_PER_H: f64 = DEG_TO_RAD / 3600.0;
-    /// One deg/rth in rad/s/rtHz (angle random walk).
+    /// One deg/rth in rad/s/rtHz (angle random walk); by definition.
     pub const DEG_PER_RT_H: f64 = DEG_TO_RAD / 60.0;
     /// One deg/s/g in rad/s/(m/s^2) (gyro g-sensitivity).
     pub const DEG_PER_S_PER_G: f64 = DEG_TO_RAD / G_0;

@@ -692,11 +692,4 @@ pub fn append_line(file: &mut std::fs::File, line: &str, path: &Path) -> Result<
         .map_err(|e| Error::io(path, &e))
 }
 
-/// Write `text` to a new file beside `out` and rename it over `out`.
-pub fn replace_file(out: &Path, text: &str) -> Result<()> {
-    let mut tmp = out.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = std::path::PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, &e))?;
-    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, &e))
-}
+pub use crate::files::replace_file;

@@ -341,7 +341,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<i32> {
         a.profile
     );
     let svg = slice_svg(&table, x, y, &fixed, &markers, &title);
-    std::fs::write(a.out, svg).map_err(|e| Error::io(a.out, &e))?;
+    crate::files::replace_file(a.out, &svg)?;
     eprintln!("{}: written", a.out.display());
     Ok(0)
 }

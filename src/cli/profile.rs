@@ -28,7 +28,7 @@ pub fn cmd_profile(which: &str, script: bool, out: Option<&Path>, stats: bool) -
     }
     let profile = &motion.profile;
     if let Some(path) = out {
-        std::fs::write(path, profile.to_csv()).map_err(|e| Error::io(path, &e))?;
+        crate::files::replace_file(path, &profile.to_csv())?;
         eprintln!("wrote {} ({} epochs)", path.display(), profile.rows.len());
     }
     if stats || out.is_none() {

@@ -314,7 +314,7 @@ pub fn cmd_simulate(args: &SimulateArgs) -> Result<i32> {
         }
     }
     if let Some(path) = &args.plot {
-        std::fs::write(path, crate::report::trace_plot::point_svg(&result)).map_err(|e| Error::io(path, &e))?;
+        crate::files::replace_file(path, &crate::report::trace_plot::point_svg(&result))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(if result.pass { 0 } else { 1 })

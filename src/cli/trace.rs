@@ -112,7 +112,7 @@ pub fn write_trace(scenario: &Scenario, truth: &Truth, dir: &Path) -> Result<Tra
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, &e))?;
     let write = |name: &str, header: &str, body: &str| -> Result<()> {
         let p = dir.join(name);
-        std::fs::write(&p, format!("{header}\n{body}")).map_err(|e| Error::io(&p, &e))
+        crate::files::replace_file(&p, &format!("{header}\n{body}"))
     };
     write("errors.csv", ERRORS_HEADER, &rec.errors)?;
     write("profile.csv", PROFILE_HEADER, &rec.profile)?;

@@ -218,20 +218,6 @@ impl GnssGeometry {
     pub fn epoch_indices(&self) -> impl Iterator<Item = usize> + '_ {
         self.epochs.iter().map(|e| e.k)
     }
-
-    /// Fault injection, for tests of the engine's numerical safety: every
-    /// fix of GNSS epoch `epoch` (0 = the initial fix) carries `value`
-    /// (NaN, infinity) in its clock offset and in its position through
-    /// the solution's first column. Not used by imucheck itself.
-    #[doc(hidden)]
-    pub fn inject_fault(&mut self, epoch: usize, value: f64) {
-        if let Some(e) = self.epochs.get_mut(epoch) {
-            e.clock[0] = value;
-            if let Some(g) = e.g.first_mut() {
-                *g = Vector4::repeat(value);
-            }
-        }
-    }
 }
 
 /// Fixes from a [`GnssGeometry`] plus this run's tracking noise.
@@ -287,5 +273,58 @@ impl GnssSource for LinearizedGnss<'_> {
 
     fn fix<R: Rng + ?Sized>(&mut self, truth: &Truth, k: usize, _prev: &GnssFix, rng: &mut R) -> FixResult {
         self.solve(truth, k, rng)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! A non-finite GNSS fix makes every run diverged and the point fail:
+    //! never a panic, never a pass (method.md §2, diverged runs).
+    use super::*;
+    use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
+    use crate::mc::point::{BiasPsdTuning, ErrorSds, Level};
+    use crate::sim::earth::{DEG_TO_RAD, G_0};
+
+    /// Every fix of GNSS epoch `epoch` (0 = the initial fix) carries
+    /// `value` in its clock offset and in its position through the
+    /// solution's first column.
+    fn inject_fault(g: &mut GnssGeometry, epoch: usize, value: f64) {
+        let e = &mut g.epochs[epoch];
+        e.clock[0] = value;
+        e.g[0] = Vector4::repeat(value);
+    }
+
+    #[test]
+    fn non_finite_gnss_fixes_fail_the_point() {
+        let tactical = ErrorSds::from_levels(
+            1e-3 * G_0,
+            10.0 * DEG_TO_RAD / 3600.0,
+            100e-6 * G_0,
+            0.01 * DEG_TO_RAD / 60.0,
+            Level::Tactical,
+            Level::Tactical,
+        );
+        for bad in [f64::NAN, f64::INFINITY] {
+            for epoch in [0, 1, 200] {
+                let mut prep = PreparedProfile::new("car", &crate::motion::builtin::car().render()).unwrap();
+                inject_fault(&mut prep.geometry, epoch, bad);
+                let r = run_point(
+                    &prep,
+                    &PointSpec {
+                        sds: tactical,
+                        tuning: BiasPsdTuning::default(),
+                        runs: 16,
+                        seed: 1,
+                        filter: crate::sim::kf_terms::FilterVariant::Basic,
+                    },
+                );
+                assert!(
+                    !r.pass && r.diverged_runs == 16,
+                    "GNSS epoch {epoch} {bad}: pass {} diverged {}",
+                    r.pass,
+                    r.diverged_runs
+                );
+            }
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! Runs that adapt (issue 22, method.md §2 "Runs that adapt"): a tally
+//! Runs that adapt (method.md §2 "Runs that adapt"): a tally
 //! scores the same however its runs arrive; a point stopped early agrees
 //! with its full count; a verdict that straddles 2 grows until its
 //! interval clears 2 or the budget ends, and UNDECIDED reaches the report
@@ -298,7 +298,7 @@ fn an_undecided_verdict_heads_the_report_and_exits_5() {
 
 #[test]
 fn a_limit_edge_interval_holds_the_edge_over_seeds() {
-    // Issue 22 §4, kept cheap: the tactical datasheet's gyro-bias margin
+    // Kept cheap: the tactical datasheet's gyro-bias margin
     // on the car at 6 seeds (100 runs each, the search `check` runs); the
     // geometric mean of their edge estimates lies in at least 4 of their
     // 6 intervals. Measured (examples/edge_coverage, docs/edge-coverage.txt)

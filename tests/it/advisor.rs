@@ -54,7 +54,7 @@ fn every_shipped_datasheet_loads_with_its_source() {
         "the MPU-9150 datasheet gives no accelerometer cross-axis figure"
     );
     // tactical.yaml is the study's tactical level (method.md §3), the
-    // reference point of the published boundary (issue 7).
+    // reference point of the published boundary.
     let tac = Datasheet::read(&root().join("datasheets/tactical.yaml")).unwrap();
     let (la, lg) = (Level::Tactical.accel(), Level::Tactical.gyro());
     let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
@@ -142,7 +142,7 @@ pub fn check(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn the_terminal_report_fits_100_columns_when_piped() {
-    // Issue 11 §6: the advice column made the report ~260 columns wide.
+    // The advice column made the report ~260 columns wide.
     // Piped (not a terminal) without $COLUMNS the tables wrap to 100;
     // with it, to its width.
     for (columns, width) in [(None, 100), (Some("80"), 80)] {
@@ -218,7 +218,7 @@ fn report_formats_and_exit_status() {
             );
         }
     }
-    // Issue 9 §2: every format records how its verdicts were made, so a
+    // Every format records how its verdicts were made, so a
     // 30-run exploration cannot pass for a 100-run verdict.
     let run = &v["run"];
     assert_eq!(
@@ -259,7 +259,7 @@ fn report_formats_and_exit_status() {
         md.contains("| sensor | array | profile | verdict | score (95 %) | runs | diverged runs | limiting state |")
             && md.contains("## InvenSense MPU-9150")
     );
-    // Issue 20 §1: what a reviewer signs. Prose is wrapped at 100 columns.
+    // What a reviewer signs. Prose is wrapped at 100 columns.
     assert!(
         md.lines()
             .all(|l| l.starts_with(['|', '#']) || l.starts_with("imucheck simulate") || l.chars().count() <= 100),
@@ -286,7 +286,7 @@ fn report_formats_and_exit_status() {
     ] {
         assert!(md_flat.contains(needle), "no `{needle}` in {md}");
     }
-    // Issue 18 §5: "depends on this assumption" only where the verdicts at
+    // "Depends on this assumption" only where the verdicts at
     // the favourable and the typical figures differ.
     let depends = v["sensors"][1]["depends_on_assumptions"].as_bool().unwrap();
     let differ = v["sensors"][1]["verdict"] != v["sensors"][1]["verdict_if_typical"];
@@ -362,7 +362,7 @@ fn completions_are_printed() {
     let out = check(&["completions", "bash"]);
     assert_eq!(out.status.code(), Some(0));
     let script = String::from_utf8_lossy(&out.stdout);
-    // Issue 9 §4: `imucheck FILE.yaml --pro<TAB>` completes: the default
+    // `imucheck FILE.yaml --pro<TAB>` completes: the default
     // command's options are the top level's own (its first `opts=` line).
     let top = script.lines().find(|l| l.trim_start().starts_with("opts=\"-")).unwrap();
     for opt in ["--profile", "--array", "--no-advice", "--format", "--runs"] {
@@ -396,7 +396,7 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     assert!(j.judge("car", &s).pass, "the plan's targets together pass");
     // A real pre-calibration is asked for, not a rounding of the datasheet.
     assert!(plan.iter().any(|st| st.factor > 2.0));
-    // Issues 9 and 18: with margin (a plan at the pass/fail edge failed on
+    // With margin (a plan at the pass/fail edge failed on
     // another seed about half the time): at most PLAN_SCORE on its seed,
     // after pruning too, and passing on two other seeds.
     use imucheck::advisor::{PLAN_SCORE, plan_point, worst_score};
@@ -411,7 +411,7 @@ fn a_combined_plan_passes_when_no_single_parameter_does() {
     }
     let on_seed = worst_score(&j, &profiles, &s);
     assert!(on_seed <= PLAN_SCORE, "plan scores {on_seed}");
-    // Issue 18 §2: confirmed as the report confirms it (every reduction
+    // Confirmed as the report confirms it (every reduction
     // deepened 10 % at a time until the plan passes at seeds 2-5 with
     // margin), it then passes at seeds 6 and 7, which nothing searched on.
     let deepened = |f: f64| -> Vec<_> {
@@ -492,7 +492,7 @@ impl Judge for GyroBiasJudge {
 
 #[test]
 fn array_needed_is_the_smallest_passing_size_whatever_was_asked() {
-    // Issue 9: a sensor failing alone and passing as a pair reported 2, 4
+    // A sensor failing alone and passing as a pair reported 2, 4
     // and 64 for `--array 1,2,4,64` (each asked size that passed reported
     // itself). The answer is 2 for every size asked, and for none asked.
     use imucheck::advisor::{array_needed, evaluate_sizes};
@@ -533,7 +533,7 @@ fn array_needed_is_the_smallest_passing_size_whatever_was_asked() {
     // Not monotone: 3 passes although 4 to 99 fail and 100 up pass. The
     // search's bracket (1, 4, 16, 64, 256) finds the edge at 100: every
     // larger size passes; a size known to pass below a failing one is no
-    // answer (issue 18 §2), and what is known does not change it.
+    // answer, and what is known does not change it.
     let odd = GyroBiasJudge {
         limit: g1 / 100f64.sqrt() * 1.000_001,
         islands: vec![g1 / 3f64.sqrt()],
@@ -578,7 +578,7 @@ impl Judge for NoiseOrBiasesJudge {
 
 #[test]
 fn a_noise_limit_does_not_suppress_the_calibration_plan() {
-    // Issue 9: the combined plan was left out whenever any parameter had a
+    // The combined plan was left out whenever any parameter had a
     // limit, a noise one included; only calibratable parameters count.
     use imucheck::advisor::evaluate_sizes;
     let path = root().join("datasheets/mpu9150.yaml");
@@ -616,7 +616,7 @@ impl Judge for NonMonotoneJudge {
 
 #[test]
 fn limits_and_plans_hold_on_every_profile() {
-    // Issue 9: limits were searched on the failing profiles alone, on the
+    // Limits were searched on the failing profiles alone, on the
     // assumption that shrinking an error never hurts a passing one. Here the
     // car alone gives a gyro-bias limit of half the sheet's, at which the
     // quadcopter fails: no gyro-bias limit holds on both, and none may be
@@ -666,7 +666,7 @@ impl Judge for HigherOrderJudge {
 
 #[test]
 fn a_datasheet_missing_figures_reports_both_outcomes() {
-    // Issue 9 §2: the ICM-42688-P passed with five figures assumed at the
+    // The ICM-42688-P passed with five figures assumed at the
     // tactical level and failed once typical consumer figures were given.
     // Both outcomes are reported, and where the verdict turns.
     use imucheck::advisor::evaluate_sizes;
@@ -788,7 +788,7 @@ fn the_report_states_both_outcomes_of_an_incomplete_datasheet() {
 
 #[test]
 fn g_sensitivity_is_advised_on_its_own_line() {
-    // Issue 9 §2: a tactical IMU with 0.1 deg/s/g failed while the report
+    // A tactical IMU with 0.1 deg/s/g failed while the report
     // blamed the gyro scale factor. Its own line now carries the limit.
     let text = std::fs::read_to_string(root().join("datasheets/tactical.yaml"))
         .unwrap()
@@ -807,7 +807,7 @@ fn g_sensitivity_is_advised_on_its_own_line() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = &v["sensors"][0];
     // Its own tuning does not pass it (it fails, or stays undecided at
-    // 8 x 30 runs: issue 22; a retuning may rescue it: the headline); the
+    // 8 x 30 runs; a retuning may rescue it: the headline); the
     // pre-calibration advice is for the own tuning.
     assert!(
         ["fail", "undecided"].contains(&s["verdict_own_tuning"].as_str().unwrap()),
@@ -851,7 +851,7 @@ fn a_verdict_within_two_spreads_of_the_line_is_marginal() {
 
 #[test]
 fn every_advisor_point_can_be_rerun_by_hand() {
-    // Issue 9 §4: `simulate` takes per-axis values and quantization levels
+    // `simulate` takes per-axis values and quantization levels
     // now, and each result of `check` carries the command that re-runs it;
     // the same bits go in, so the same score comes out, to the last bit.
     let out = check(&[
@@ -974,7 +974,7 @@ fn a_remedy_steered_by_best_guesses_holds_by_the_verdicts() {
 
 #[test]
 fn margins_stop_at_the_physical_limits() {
-    // Issue 11 §6: a passing sensor was told its accelerometer bias
+    // A passing sensor was told its accelerometer bias
     // "could be 1000x worse" (over 1 g). With every point passing, each
     // margin stops at its physical limit (1 g of bias, 100 deg/s, ...)
     // or the search's 1000x, whichever comes first, and says which.
@@ -1010,7 +1010,7 @@ fn margins_stop_at_the_physical_limits() {
 
 #[test]
 fn auto_finds_the_typical_value_array_the_fresh_monte_carlo_finds() {
-    // Issue 18: at typical values of the figures it leaves out, auto said
+    // At typical values of the figures it leaves out, auto said
     // "no array up to 1024 passes" for the ICM-20948 where fresh found 12
     // (the table's best guess failed every size). Both modes now agree
     // within the search's 10 %.
@@ -1025,7 +1025,7 @@ fn auto_finds_the_typical_value_array_the_fresh_monte_carlo_finds() {
 
 #[test]
 fn auto_and_fresh_give_the_same_pass_only_if_edges() {
-    // Issue 18 §3: the "PASS only if" edges of a datasheet that leaves
+    // The "PASS only if" edges of a datasheet that leaves
     // figures out were bisected on the table's best guesses in auto and
     // lay up to 3x from fresh's (ICM-42688-P: accelerometer cross-axis
     // 0.22 % against 0.40 %). Both are now bisected on the verdicts.
@@ -1042,7 +1042,7 @@ fn auto_and_fresh_give_the_same_pass_only_if_edges() {
     for (a, f) in auto.iter().zip(&fresh) {
         assert!((a / f - 1.0).abs() <= 0.1, "auto {auto:?}, fresh {fresh:?}");
     }
-    // Issue 22 §1: each carries where its pass/fail edge lies; the value
+    // Each carries where its pass/fail edge lies; the value
     // that holds (confirmed at seeds 2-5, stepped back where it did not)
     // lies at or below the edge's upper end, on the safe side.
     for m in car_json("datasheets/icm42688p.yaml", "fresh")["sensors"][0]["missing"]

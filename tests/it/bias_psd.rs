@@ -1,4 +1,4 @@
-//! Issues 7 and 18: the filter's bias random-walk PSDs follow the bias
+//! The filter's bias random-walk PSDs follow the bias
 //! SDs (docs: method.md §1 "Tuning"): the designer's rule S_b = sigma^2 /
 //! T_b with sigma the bias state's P0 SD, the study's rule S_b = SD_b^2 /
 //! T_b (`--tuning study`), unless fixed per sensor.

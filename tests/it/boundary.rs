@@ -1,4 +1,4 @@
-//! The boundary table's files (issue 10): built point by point, resumed
+//! The boundary table's files: built point by point, resumed
 //! after a kill, sharded and merged, all giving the same bytes; headers
 //! that differ are refused.
 
@@ -169,7 +169,7 @@ fn shards_merged_equal_a_single_build() {
     assert!(e.message.contains("lack 16 points"), "{e}");
     let e = merge(&spec, &[refs[0], refs[1], refs[2], refs[0]], &m4).unwrap_err();
     assert!(e.message.contains("in another shard too"), "{e}");
-    // Issue 18 §4: a merge never overwrites a table, and leaves it as it was.
+    // A merge never overwrites a table, and leaves it as it was.
     let e = merge(&spec, &refs, &out).unwrap_err();
     assert!(e.message.contains("exists already"), "{e}");
     assert_eq!(std::fs::read(&out).unwrap(), want);
@@ -208,7 +208,7 @@ fn a_table_made_otherwise_is_refused() {
     std::fs::write(&p, text).unwrap();
     let e = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap_err();
     assert!(e.line.is_some() && e.message.contains("gyro_bias_deg_h"), "{e}");
-    // Issue 18 §4: outcomes no Monte Carlo can give are refused with their
+    // Outcomes no Monte Carlo can give are refused with their
     // line: a score <= 0, more diverged runs than runs, a fraction above 1.
     let (p, _) = whole(&spec, "bad-outcomes.tsv");
     let good = std::fs::read_to_string(&p).unwrap();
@@ -621,7 +621,7 @@ mod lookup {
         // 0.5 x 1.15 x 1.15 < 2: a confident pass.
         let below = at(0.0003, 0.0001);
         assert!(below.pass && below.confidence == Confidence::Confident, "{below:?}");
-        // Issue 18 §4: the score need not grow with the level. Scores
+        // The score need not grow with the level. Scores
         // 4.5 / 3^level: tactical 4.5 fails, low 1.5 passes. Between them
         // a pass above is no pass: marginal (it was a confident pass).
         let p = tmp("levels-down.tsv");
@@ -888,7 +888,7 @@ fn a_build_killed_with_sigkill_and_resumed_equals_the_single_build() {
 
 #[test]
 fn a_build_killed_at_10_random_moments_and_resumed_each_time_equals_the_single_build() {
-    // Issue 11 §3: one build, killed with SIGKILL at 10 random moments
+    // One build, killed with SIGKILL at 10 random moments
     // (seeded: uniform over the single build's own duration), resumed
     // after each kill, then run to the end: the same bytes.
     use rand::{Rng, SeedableRng};
@@ -995,7 +995,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
     assert!(svg.contains(r#"stroke="black" stroke-width="2"/>"#), "the refined edge");
     assert!(svg.contains("Tactical-grade reference IMU") && svg.contains("array of 64"));
     // Each marker's ring is the verdict at all of the sensor's own figures
-    // (issue 20 §5): the same as `check --mode table` on that profile.
+    //: the same as `check --mode table` on that profile.
     for (file, name) in [
         (
             "datasheets/tactical.yaml",
@@ -1093,7 +1093,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
 }
 
 /// The measured spreads of the table's reading rules
-/// (`src/boundary/rules.rs`, issue 18 §4).
+/// (`src/boundary/rules.rs`).
 mod rules {
     use std::path::Path;
 
@@ -1315,7 +1315,7 @@ mod rules {
 
 #[test]
 fn a_table_answer_is_sure_exactly_where_its_interval_clears_2() {
-    // Invariant (issue 22 §1): a table answer's 95 % interval is the
+    // Invariant: a table answer's 95 % interval is the
     // score times the reading's measured spread and the 100-run band; a
     // confident answer's interval lies on one side of 2 and holds the
     // score, and an answer marginal only for being near 2 holds 2.

@@ -161,7 +161,7 @@ fn malformed_scenarios_are_refused_with_file_and_line_or_field() {
     let sc = write("noprofile.yaml", "profile: /nonexistent/p.csv\nmode: ins\nimu: {}\n");
     let out = imucheck(&["trace", sc.to_str().unwrap(), "--out", tmp("bad_out").to_str().unwrap()]);
     assert_refused(&out, Path::new("/nonexistent/p.csv"), &[]);
-    // Issue 9 §4: a relative profile path that is in neither place names
+    // A relative profile path that is in neither place names
     // the scenario, its field and both paths tried.
     let sc = write("relprofile.yaml", "profile: no_such_prof.csv\nmode: ins\nimu: {}\n");
     let beside = sc.parent().unwrap().join("no_such_prof.csv");
@@ -192,7 +192,7 @@ fn oversized_yaml_is_refused_quickly() {
 
 #[test]
 fn resource_bombs_are_refused_at_once_with_a_message() {
-    // Issue 11 §5: each is refused (exit 2, a message naming the input and
+    // Each is refused (exit 2, a message naming the input and
     // the limit) long before it could cost anything. The bound asserted is
     // a generous 5 s against hangs; measured, each takes milliseconds.
     let check = |args: &[&str], needles: &[&str]| {
@@ -258,9 +258,12 @@ fn resource_bombs_are_refused_at_once_with_a_message() {
 
 #[test]
 fn ctrl_c_stops_long_work_without_a_partial_file() {
-    // Issue 11 §5: legitimate large work (here 20,000 runs with a plot)
-    // stopped in the middle leaves no partial file: the SVG is written
-    // only once the point is done. Sent as SIGTERM, whose default action
+    // Legitimate large work (here 20,000 runs with a plot) stopped in the
+    // middle of its simulation leaves no file: the SVG is written only
+    // once the point is done. (A stop in the middle of the write itself
+    // leaves the target whole or absent: the text goes to a file beside
+    // it, renamed over it, `files::replace_file` and its unit tests.)
+    // Sent as SIGTERM, whose default action
     // is Ctrl-C's (SIGINT's): a test run started in the background (as CI
     // may start it) inherits SIGINT ignored, so SIGINT would not stop it.
     let svg = tmp("interrupted.svg");
@@ -282,6 +285,10 @@ fn ctrl_c_stops_long_work_without_a_partial_file() {
     let status = child.wait().unwrap();
     assert!(!status.success(), "stopped before the end: {status:?}");
     assert!(!svg.exists(), "no partial plot after the interruption");
+    assert!(
+        !imucheck::files::partial_path(&svg).exists(),
+        "nor a partial file beside it"
+    );
 }
 
 #[test]
@@ -385,7 +392,7 @@ fn simulate_json_is_identical_at_any_thread_count() {
 
 #[test]
 fn check_output_is_identical_at_1_2_and_8_threads() {
-    // Issue 11 §3, `check`: fresh Monte Carlo (with advice searches) and
+    // `check`: fresh Monte Carlo (with advice searches) and
     // the table (with its fallback) give the same bytes at any thread
     // count, in JSON and on the terminal.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -571,7 +578,7 @@ fn clap_definition_is_consistent() {
 
 #[test]
 fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
-    // Issue 9: a point whose runs partly blew up reported the survivors'
+    // A point whose runs partly blew up reported the survivors'
     // score next to `pass: false`, so "pass iff score <= 2" did not hold.
     // Now `score` is null whenever a run diverged and the survivors' score
     // is `surviving_score`; the text says "diverged".
@@ -625,7 +632,7 @@ fn a_point_with_diverged_runs_reports_no_score_so_pass_iff_score_at_most_2() {
 
 #[test]
 fn a_closed_pipe_ends_the_output_quietly() {
-    // Issue 18 §5: `imucheck ... | head` exited 101 with a panic. The
+    // `imucheck ... | head` exited 101 with a panic. The
     // reader closes the pipe before the report is written (the Monte Carlo
     // takes longer than the spawn); the command ends with its verdict's
     // status (0: the tactical IMU passes), nothing on stderr.
@@ -648,18 +655,18 @@ fn a_closed_pipe_ends_the_output_quietly() {
     drop(child.stdout.take()); // the pipe's only reader: closed
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.code().is_some_and(|c| c < 2), "{:?}: {err}", out.status);
-    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{:?}: {err}", out.status);
+    assert!(err.is_empty(), "nothing on stderr: {err}");
 }
 
 #[test]
 fn a_table_pass_the_table_is_unsure_of_exits_3_and_a_sure_one_0() {
-    // interface.md "Exit status". Issue 18's reproducer on the quadcopter
+    // interface.md "Exit status". A reproducer on the quadcopter
     // table: between levels, near 2 within the measured spreads, so the
     // table's PASS is marginal; the HG1700 is a confident pass.
     let sheet = write(
         "reproducer.yaml",
-        "name: reproducer\nsource: issue 18\naccelerometer:\n  bias: 0.1 mg\n  noise: 400 ug/rtHz\n  scale_factor: 0.061 %\n  cross_axis: 0.0251 %\ngyroscope:\n  bias: 2575 deg/h\n  noise: 0.01 deg/rth\n  scale_factor: 0.03 %\n  cross_axis: 0.02 %\n  g_sensitivity: 1 deg/h/g\n",
+        "name: reproducer\nsource: a found case\naccelerometer:\n  bias: 0.1 mg\n  noise: 400 ug/rtHz\n  scale_factor: 0.061 %\n  cross_axis: 0.0251 %\ngyroscope:\n  bias: 2575 deg/h\n  noise: 0.01 deg/rth\n  scale_factor: 0.03 %\n  cross_axis: 0.02 %\n  g_sensitivity: 1 deg/h/g\n",
     );
     let s = sheet.to_str().unwrap();
     let out = imucheck(&[

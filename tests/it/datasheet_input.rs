@@ -1,4 +1,4 @@
-//! Datasheets typed as printed (issue 9 §3): the spellings datasheets use
+//! Datasheets typed as printed: the spellings datasheets use
 //! are read as meant, and every refusal names the field as written, its
 //! line, what was found and how to fix it, all problems of a file at once.
 
@@ -239,7 +239,7 @@ fn a_mistyped_command_is_named_as_one() {
 }
 
 #[test]
-fn the_guide_lists_the_units_help_verbatim() {
+fn golden_the_guide_lists_the_units_help_verbatim() {
     let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide.md")).unwrap();
     assert!(
         readme.contains(imucheck::units::UNITS_HELP),
@@ -259,7 +259,7 @@ fn the_guide_lists_the_units_help_verbatim() {
     }
 }
 
-/// Issue 20 §3: the spellings and keys of printed datasheets, round two.
+/// The spellings and keys of printed datasheets, round two.
 mod round_two {
     use super::*;
 
@@ -547,7 +547,7 @@ mod round_two {
 
 #[test]
 fn a_bias_beyond_the_full_scale_range_is_refused() {
-    // Issue 19 §7: "a bias above its full-scale range, if given".
+    // "A bias above its full-scale range, if given".
     let m = refusal(&sheet(
         "  range: ±0.5 g\n  bias: 0.7 g\n  noise: 100 ug/rtHz\n",
         "  range: ±250 dps\n  zero_rate_offset: 300 dps\n  noise: 0.01 deg/rth\n",

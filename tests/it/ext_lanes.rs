@@ -1,4 +1,4 @@
-//! The richer filters in lockstep (issue 24, `sim::ext_lanes`,
+//! The richer filters in lockstep (`sim::ext_lanes`,
 //! `mc::variant::run_lc_variant_lanes`): each lane of the IMU step and of
 //! the filter epoch is the reference computation of one run (nalgebra, the
 //! equations as written: `HigherOrderEstimates::correct`,
@@ -402,6 +402,10 @@ fn each_run_of_a_richer_filter_is_the_same_in_any_group_dead_lanes_included() {
 }
 
 #[test]
+#[cfg_attr(
+    not(several_simd_copies),
+    ignore = "this CPU has only the portable copy of the kernels: no other to compare it with"
+)]
 fn every_simd_copy_gives_a_richer_filter_the_same_bits() {
     // A 12-run sfc point (groups of 8 and 4) through each copy the CPU has
     // (IMUCHECK_SIMD caps the pick): the JSON reports agree byte for byte,
@@ -441,9 +445,16 @@ fn every_simd_copy_gives_a_richer_filter_the_same_bits() {
         json.as_object_mut().unwrap().remove("elapsed_s");
         json
     };
+    // Every copy beside the portable one against it (AVX2 and, where the
+    // CPU has it, AVX-512: the default pick).
     let portable = run("portable");
     assert_eq!(portable["filter_variant"], "sfc");
-    for simd in ["avx2", ""] {
+    let copies = imucheck::sim::lanes::Simd::available();
+    let mut others = vec!["avx2"];
+    if copies.len() > 2 {
+        others.push("");
+    }
+    for simd in others {
         assert_eq!(run(simd), portable, "IMUCHECK_SIMD={simd:?}");
     }
 }

@@ -1,4 +1,4 @@
-//! The richer filters in `check` and `boundary build` (issue 24 §1, §3,
+//! The richer filters in `check` and `boundary build` (§3,
 //! §5): the third remedy in the report, a table built with a variant and
 //! used only with it.
 

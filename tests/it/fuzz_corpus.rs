@@ -1,4 +1,4 @@
-//! The fuzzers' corpus replayed (issue 11 §2): every input the coverage-
+//! The fuzzers' corpus replayed: every input the coverage-
 //! guided fuzzers in `fuzz/` kept, and every crash they found once (fixed
 //! since, kept as a regression), fed to the same parser entry points on
 //! stable Rust. A parser may refuse an input; it must not panic, and no

@@ -1,4 +1,4 @@
-//! Issue 19: the inputs and tables that got through. Each refusal names
+//! The inputs and tables that got through. Each refusal names
 //! the file, the line (and column or field) and what is allowed, with
 //! exit status 2, never a panic, an abort or a silent drop.
 

@@ -219,9 +219,10 @@ fn a_blown_up_run_is_a_result_not_a_panic() {
 }
 
 mod faults {
-    //! Issue 11 §4: NaN and infinity injected into the IMU samples, the
-    //! GNSS fixes and the covariance each make every run diverged and the
-    //! point fail: never a panic, never a pass. A filter that becomes
+    //! NaN and infinity injected into the IMU samples and the covariance
+    //! each make every run diverged and the point fail: never a panic,
+    //! never a pass (the GNSS fixes' case is a unit test of
+    //! `mc::gnss_source`, which alone can reach them). A filter that becomes
     //! inconsistent without blowing up fails on the criterion.
     use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
     use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
@@ -276,23 +277,6 @@ mod faults {
                 assert!(
                     !r.pass && r.diverged_runs == 16,
                     "{what} {bad} at epoch {k}: pass {} diverged {}",
-                    r.pass,
-                    r.diverged_runs
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn non_finite_gnss_fixes_fail_the_point() {
-        for bad in [f64::NAN, f64::INFINITY] {
-            for epoch in [0, 1, 200] {
-                let mut prep = car();
-                prep.geometry.inject_fault(epoch, bad);
-                let r = point(&prep, tactical(), BiasPsdTuning::default());
-                assert!(
-                    !r.pass && r.diverged_runs == 16,
-                    "GNSS epoch {epoch} {bad}: pass {} diverged {}",
                     r.pass,
                     r.diverged_runs
                 );

@@ -1,5 +1,5 @@
-//! The system-matrix blocks the higher-order error states add (issue 24,
-//! docs/method.md §1 "Richer filters"), against a finite-difference
+//! The system-matrix blocks the higher-order error states add
+//! (docs/method.md §1 "Richer filters"), against a finite-difference
 //! linearisation of the navigation equations: perturb one element of M_a,
 //! M_g or G_g, fly one filter interval (0.5 s, 50 IMU steps) of the
 //! quadcopter along its true specific force and angular rate, and compare
@@ -559,9 +559,12 @@ mod driver {
     #[test]
     fn with_medium_scale_factors_only_sf_passes_where_basic_fails() {
         // The car, 1 mg, 10 deg/h, medium scale factors (no cross-coupling,
-        // no g-dependence), 40 runs: the basic filter fails (2.87, the
-        // designer's tuning shares the scale factors into its noise), the
-        // 21-state filter passes (1.19): examples/variant_probe.
+        // no g-dependence), 100 runs: the basic filter fails (the designer's
+        // tuning shares the scale factors into its noise), the 21-state
+        // filter passes (examples/variant_probe). Each beyond Z of its
+        // score's standard errors (in ln) from the line at 2: a verdict
+        // another 100 runs would keep, wrongly asserted with probability
+        // 0.05 % each under a normal ln score.
         let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
         let mut sds = sds(Level::Medium, 10.0);
         sds.accel_ho.cross_axis = 0.0;
@@ -570,7 +573,7 @@ mod driver {
         let spec = PointSpec {
             sds,
             tuning: BiasPsdTuning::default(),
-            runs: 40,
+            runs: 100,
             seed: 1,
             filter: imucheck::sim::kf_terms::FilterVariant::Basic,
         };
@@ -582,8 +585,17 @@ mod driver {
                 ..spec
             },
         );
-        assert!(!basic.pass && basic.score > 2.5, "basic {}", basic.score);
-        assert!(sf.pass && sf.score < 1.5, "sf {}", sf.score);
+        const Z: f64 = 3.29;
+        let margin = |r: &imucheck::mc::montecarlo::PointResult| {
+            (r.score / 2.0).ln().abs() / (r.score_se.expect("completed runs") / r.score)
+        };
+        assert!(
+            !basic.pass && margin(&basic) > Z,
+            "basic {} ({:.1} se)",
+            basic.score,
+            margin(&basic)
+        );
+        assert!(sf.pass && margin(&sf) > Z, "sf {} ({:.1} se)", sf.score, margin(&sf));
         // Its six scale-factor states are reported beside, named, and
         // consistent here (scored like the basic states, not in the verdict).
         let names: Vec<&str> = sf.extra.iter().map(|(n, _)| n.as_str()).collect();
@@ -711,7 +723,7 @@ mod driver {
         // 21-state filter's bias states pass one by one (its ba_z sigma is
         // swollen by the scale factor it cannot separate) while the
         // combination it really knows is overconfident: the verdict is the
-        // combination's (docs/method.md §1; issue 24 §2, as the
+        // combination's (docs/method.md §1; as the
         // independent implementation found).
         let prep = PreparedProfile::new("car", &imucheck::motion::builtin::car().render()).unwrap();
         let spec = PointSpec {

@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: [&[&str]; 11] = [
     &["error", "fmt"],
     &["sim"],
-    &["units", "yaml"],
+    &["units", "yaml", "files"],
     &["motion"],
     &["mc"],
     &["datasheet"],

@@ -1,7 +1,8 @@
 //! The Monte Carlo engine against `oracle/mc-reference.md`: scores of an
 //! independent implementation on Profile_2. Its random numbers differ from
-//! ours, so it states the spread to expect: about 10 % on a score, more
-//! above 5; the verdicts must agree.
+//! ours, so it states the spread to expect (about 10 % on a score, more
+//! above 5; measured here 4-14 %); the verdicts must agree, and each score
+//! lie within a bound set by the scores' own standard errors (below).
 
 use imucheck::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use imucheck::mc::point::{BiasPsdTuning, ErrorSds, Level};
@@ -64,19 +65,31 @@ fn profile_2_points_match_the_independent_implementation() {
             r.score, r.worst.name
         );
         assert_eq!(r.diverged_runs, 0, "{what}");
-        // The stated spread: ~10 % on a score, more above 5. Seeds 1 and 2
-        // gave deviations up to 14 %; allow 20 % (25 % above 5).
-        let tol = if score > 5.0 { 0.25 } else { 0.20 };
+        // The spread expected between two implementations whose random
+        // numbers differ: each score's own standard error (the grouped
+        // jackknife's, relative, in ln), the reference's taken as ours
+        // (the same runs and criterion), so the difference of the two ln
+        // scores has SD sqrt(2) se. Beyond Z of those fails: two-sided
+        // 0.1 % a point under a normal difference, at most 1 % for the
+        // ten points.
+        const Z: f64 = 3.29;
+        let se = r.score_se.expect("a score of completed runs has a standard error") / r.score;
+        let tol = Z * std::f64::consts::SQRT_2 * se;
+        println!(
+            "  ln deviation {:.3}, tolerance {tol:.3} (se {se:.3})",
+            (r.score / score).ln()
+        );
         assert!(
-            (r.score / score - 1.0).abs() <= tol,
-            "{what}: score {:.3} vs reference {score}",
-            r.score
+            (r.score / score).ln().abs() <= tol,
+            "{what}: score {:.3} vs reference {score}: {:.1} standard errors",
+            r.score,
+            (r.score / score).ln().abs() / (std::f64::consts::SQRT_2 * se)
         );
         // Where the reference fails, the state it names fails here too.
         let theirs = r.states.iter().find(|s| s.name == worst).unwrap();
         if !pass {
             assert!(
-                theirs.score > 2.0 && (theirs.score / score - 1.0).abs() <= tol,
+                theirs.score > 2.0 && (theirs.score / score).ln().abs() <= tol,
                 "{what}: {worst} scores {:.3}",
                 theirs.score
             );

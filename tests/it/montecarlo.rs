@@ -51,7 +51,7 @@ fn a_20_deg_per_s_gyro_bias_fails_on_both_profiles() {
 
 #[test]
 fn lane_widths_1_4_8_and_16_give_each_run_exactly_its_numbers() {
-    // Issue 8: the grouping of runs into lockstep lanes changes no run's
+    // The grouping of runs into lockstep lanes changes no run's
     // numbers, bit for bit (every width runs the widest SIMD copy the CPU
     // has; the next test compares the copies).
     let prep = prepared("car");
@@ -84,8 +84,12 @@ fn lane_widths_1_4_8_and_16_give_each_run_exactly_its_numbers() {
 }
 
 #[test]
+#[cfg_attr(
+    not(several_simd_copies),
+    ignore = "this CPU has only the portable copy of the kernels: no other to compare it with"
+)]
 fn every_simd_copy_gives_the_same_bits() {
-    // Issue 8: the portable, AVX2 and AVX-512 copies of the kernels (picked
+    // The portable, AVX2 and AVX-512 copies of the kernels (picked
     // at run time; IMUCHECK_SIMD caps the pick) give bit-identical results.
     // A 68-run point on one thread (four lockstep groups of 16 and one of
     // 4) through each copy the CPU has: the JSON reports agree byte for
@@ -131,20 +135,25 @@ fn every_simd_copy_gives_the_same_bits() {
             .expect("a timing field");
         json.to_string()
     };
+    // Each copy narrower than the widest against the widest (the default
+    // pick): never a copy against itself.
     let copies = imucheck::sim::lanes::Simd::available();
     let widest = run("");
     assert!(widest.contains("\"states\""), "{widest}");
-    for (simd, name) in [
+    let narrower: Vec<(imucheck::sim::lanes::Simd, &str)> = [
         (imucheck::sim::lanes::Simd::Portable, "portable"),
         (imucheck::sim::lanes::Simd::Avx2, "avx2"),
-    ] {
-        if copies.contains(&simd) {
-            assert_eq!(
-                run(name),
-                widest,
-                "IMUCHECK_SIMD={name} against the widest copy, {copies:?}"
-            );
-        }
+    ]
+    .into_iter()
+    .filter(|(simd, _)| copies.contains(simd) && copies.last() != Some(simd))
+    .collect();
+    assert!(!narrower.is_empty(), "several copies, {copies:?}");
+    for (_, name) in narrower {
+        assert_eq!(
+            run(name),
+            widest,
+            "IMUCHECK_SIMD={name} against the widest copy, {copies:?}"
+        );
     }
 }
 
@@ -173,7 +182,7 @@ fn lane_groups_cover_every_run_once_in_order() {
     assert_eq!(lane_groups(16, 2), vec![(0, 8), (8, 8)]);
     assert_eq!(lane_groups(32, 2), vec![(0, 16), (16, 16)]);
     assert_eq!(lane_groups(36, 2), vec![(0, 16), (16, 16), (32, 4)]);
-    // A richer filter's groups are at most eight wide (issue 24): 100 runs
+    // A richer filter's groups are at most eight wide: 100 runs
     // on two threads twelve of 8 and one of 4; 16 runs two of 8.
     use imucheck::mc::montecarlo::lane_groups_for;
     use imucheck::sim::kf_terms::FilterVariant;
@@ -275,7 +284,7 @@ fn an_array_divides_every_sd_by_sqrt_n() {
 
 #[test]
 fn the_score_spread_matches_the_scatter_over_seeds() {
-    // Issue 9 §2: the score's standard error (grouped jackknife over runs)
+    // The score's standard error (grouped jackknife over runs)
     // must describe how much another seed moves it. 12 seeds of 100 runs
     // at points near the pass line; the SD of the 12 scores against the
     // mean jackknife SE. With 11 degrees of freedom the sample SD lies

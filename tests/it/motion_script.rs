@@ -1,4 +1,4 @@
-//! Motion scripts (issue 23): the built-ins render as their definitions in
+//! Motion scripts: the built-ins render as their definitions in
 //! code did before they were scripts, bit for bit; closed forms of the
 //! renderer; k_f and k_w of motions with known answers; gnss-ins-sim
 //! motion definitions; every refusal of a bad motion names its file, line
@@ -13,7 +13,7 @@ use imucheck::motion::truth::Truth;
 use imucheck::sim::earth::DEG_TO_RAD;
 
 // The car and quadcopter exactly as `src/motion/builtin.rs` defined them in
-// code before issue 23 (commit 1bab138), kept here as the reference the
+// code before motion scripts (commit 1bab138), kept here as the reference the
 // shipped scripts must render identically to.
 
 fn car_as_coded() -> MotionSpec {
@@ -114,7 +114,7 @@ fn quadcopter_as_coded() -> MotionSpec {
 }
 
 #[test]
-fn the_shipped_scripts_render_the_built_ins_bit_for_bit() {
+fn golden_the_shipped_scripts_render_the_built_ins_bit_for_bit() {
     for (name, coded) in [("car", car_as_coded()), ("quadcopter", quadcopter_as_coded())] {
         let scripted = imucheck::motion::builtin::builtin(name).unwrap();
         assert_eq!(scripted, coded, "{name}: the script's segments differ from the code's");

@@ -38,8 +38,12 @@ fn profile_2_statistics_match_method_md() {
 fn car_matches_the_published_statistics() {
     let car = imucheck::motion::builtin::car().render();
     let s = stats(&car);
-    within(s.k_f, 0.1058, 0.10, "car k_f");
-    within(s.k_w, 0.008228, 0.10, "car k_w");
+    // The motion is deterministic: each tolerance is the measured
+    // departure from the published figure (0.1038, -1.9 %; 0.008220,
+    // -0.1 %) rounded up, so a change that takes the car further from the
+    // study's fails.
+    within(s.k_f, 0.1058, 0.025, "car k_f");
+    within(s.k_w, 0.008228, 0.005, "car k_w");
     assert_eq!(car.rows.len(), 17_501);
     assert!((s.speed_max - 30.0).abs() < 1e-6 && s.speed_min.abs() < 1e-9);
 }
@@ -69,10 +73,10 @@ fn car_follows_profile_2() {
 fn quadcopter_matches_the_published_statistics() {
     let q = imucheck::motion::builtin::quadcopter().render();
     let s = stats(&q);
-    // Issue 7: both within 10 % of the published figures (0.2319 and
-    // 0.04298 measured, +0.7 % and +2.2 %).
-    within(s.k_f, 0.2302, 0.10, "quadcopter k_f");
-    within(s.k_w, 0.042038, 0.10, "quadcopter k_w");
+    // As for the car: the measured departures (0.2319, +0.7 %; 0.04298,
+    // +2.2 %) rounded up.
+    within(s.k_f, 0.2302, 0.01, "quadcopter k_f");
+    within(s.k_w, 0.042038, 0.03, "quadcopter k_w");
     assert_eq!(q.rows.len(), 12_001);
     let horiz = q.rows.iter().map(|r| r.v_eb_n.xy().norm()).fold(0.0, f64::max);
     assert!((horiz - 10.0).abs() < 1e-6, "top horizontal speed {horiz}");

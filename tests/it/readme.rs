@@ -85,7 +85,7 @@ fn every_command_the_readme_shows_is_accepted_on_files_that_exist() {
 }
 
 #[test]
-fn the_readme_sample_is_what_the_first_check_prints() {
+fn golden_the_readme_sample_is_what_the_first_check_prints() {
     let sample = blocks(&readme(), "text")
         .into_iter()
         .find(|b| b.first().is_some_and(|l| l.starts_with("imucheck ")))

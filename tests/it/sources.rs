@@ -1,4 +1,4 @@
-//! Every number in `src/` has a source (issue 21 §6): a numeric constant
+//! Every number in `src/` has a source: a numeric constant
 //! cites where it comes from (a section of docs/method.md or
 //! interface.md, Groves, a record under `boundary/` or `docs/`, the tests,
 //! or says it is an engineering choice), and the constants a record backs
@@ -9,7 +9,7 @@ use std::path::Path;
 use imucheck::datasheet::{Datasheet, Grade};
 
 /// Words that name a source.
-const SOURCES: [&str; 13] = [
+const SOURCES: [&str; 14] = [
     "method.md",
     "interface.md",
     "Groves",
@@ -23,6 +23,8 @@ const SOURCES: [&str; 13] = [
     "measured",
     "Marsaglia",
     "IEEE 754",
+    // A unit's size (1 mg = 1e-3 g): the unit is its own source.
+    "by definition",
 ];
 
 /// A comment says what and why in the present: it cites docs, never an
@@ -30,7 +32,19 @@ const SOURCES: [&str; 13] = [
 /// of the code (git log and CHANGELOG.md hold the history).
 #[test]
 fn no_source_file_names_an_issue() {
-    let files = src_files();
+    // The library, its tests, benches and examples.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut paths = Vec::new();
+    for dir in ["src", "tests", "benches", "examples"] {
+        rust_files(&root.join(dir), &mut paths);
+    }
+    let files: Vec<(String, String)> = paths
+        .iter()
+        .map(|f| {
+            let name = f.strip_prefix(root).unwrap().display().to_string();
+            (name, std::fs::read_to_string(f).unwrap())
+        })
+        .collect();
     let mut bad = Vec::new();
     for (name, text) in &files {
         for (i, line) in text.lines().enumerate() {

@@ -1,4 +1,4 @@
-//! Issue 18 §1: a filter tuning that never punishes a better sensor
+//! A filter tuning that never punishes a better sensor
 //! (docs/method.md §1 "Tuning", §5 "Retuning"). Closed forms (an error-free
 //! IMU passes), the study's published effect under its own rule (the
 //! low-bias corner, its figures 10-13), and the retuning remedy's
@@ -274,7 +274,7 @@ fn at_typical_values_a_retuning_counts_only_if_it_covers_the_figures_as_given_to
 
 #[test]
 fn a_navigation_grade_datasheet_passes_alone_and_as_an_array() {
-    // Issue 18: with the study's rule, navigation-grade figures (0.01
+    // With the study's rule, navigation-grade figures (0.01
     // deg/h, 25 ug) failed at 2.75 (car) and 4.15 (quadcopter). The shipped
     // HG9900 (25 ug, 0.0035 deg/h) passes with its own tuning, alone and as
     // an array of 64, on both profiles.
