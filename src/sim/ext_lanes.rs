@@ -24,9 +24,10 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::earth::{gravity_ecef, omega_ie_e};
 use super::frames::skew;
-use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL, inverse_spd6_lanes};
+use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL};
 use super::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, offsets};
 use super::kf_terms::{FilterVariant, HigherOrderBlocks};
+use super::kf_update::{self, MeasurementNoise, UpdateScratch};
 use super::lanes::{ImuLanes, NavLanes, fma, nav_equations_lanes, rows_not_lanes, simd_copies};
 
 /// A 3 x 9 block per lane: `[row][column][lane]`.
@@ -174,20 +175,10 @@ impl<const N: usize, const L: usize> KfExtLanes<N, L> {
         SMatrix::from_fn(|i, j| self.p[j][i][l])
     }
 
-    /// Whether each lane's P is finite everywhere (as
-    /// [`super::kf::KfLanes::finite_lanes`]).
+    /// Whether each lane's P is finite everywhere.
     #[inline(always)]
     fn finite_lanes(&self) -> [bool; L] {
-        let mut acc = [0.0f64; L];
-        for col in self.p.iter() {
-            for v in col {
-                rows_not_lanes();
-                for l in 0..L {
-                    acc[l] += v[l] * 0.0;
-                }
-            }
-        }
-        acc.map(|a| a == 0.0)
+        kf_update::finite_lanes(&self.p)
     }
 }
 
@@ -348,56 +339,6 @@ impl<const L: usize> Transition<'_, L> {
     }
 }
 
-/// Whether each lane's symmetric N x N `p` is positive definite on the
-/// states it carries (as [`super::kf_ext::lc_kf_epoch_ext`]: a state with
-/// no uncertainty, a zero row, counts with unit variance): its Cholesky
-/// factorization succeeds with every pivot > 0 (false for NaN). A failing
-/// lane carries on with pivot 1.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
-fn positive_definite_lanes<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    lo: &mut [[[f64; L]; N]; N],
-) -> [bool; L] {
-    let mut ok = [true; L];
-    for j in 0..N {
-        let mut d = p[j][j];
-        for l in 0..L {
-            if d[l] == 0.0 && (0..N).all(|i| p[i][j][l] == 0.0) {
-                d[l] = 1.0;
-            }
-        }
-        for k in 0..j {
-            rows_not_lanes();
-            for l in 0..L {
-                d[l] = fma(-lo[j][k][l], lo[j][k][l], d[l]);
-            }
-        }
-        let mut inv = [0.0; L];
-        for l in 0..L {
-            let good = d[l] > 0.0;
-            ok[l] &= good;
-            let ljj = if good { d[l].sqrt() } else { 1.0 };
-            lo[j][j][l] = ljj;
-            inv[l] = 1.0 / ljj;
-        }
-        for i in (j + 1)..N {
-            rows_not_lanes();
-            let mut v = p[j][i];
-            for k in 0..j {
-                rows_not_lanes();
-                for l in 0..L {
-                    v[l] = fma(-lo[i][k][l], lo[j][k][l], v[l]);
-                }
-            }
-            for l in 0..L {
-                lo[i][j][l] = v[l] * inv[l];
-            }
-        }
-    }
-    ok
-}
-
 /// One filter epoch of `L` runs of the richer filter in `kf` over the same
 /// `tau_s`: [`super::kf_ext::lc_kf_epoch_ext`] lane by lane (transition
 /// (14.50) with the interval's `blocks`, system noise (14.82) and the
@@ -535,105 +476,19 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
         }
     }
 
-    // 5-6. H = [0 0 -I3 0 ...; 0 -I3 0 0 ...] (14.115): P- H' = -W with W
-    // P-'s position and velocity columns, H P- H' + R = W(sel, :) + R.
-    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
-    for (c, &j) in sel.iter().enumerate() {
-        w[c] = p[j];
-    }
-    let mut s = [[0.0; L]; 36];
-    for c in 0..6 {
-        for (r, &i) in sel.iter().enumerate() {
-            s[r + 6 * c] = w[c][i];
-        }
-    }
-    for i in 0..3 {
-        for (l, cfg) in config.iter().enumerate() {
-            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
-            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
-        }
-    }
-    // 7. Gain, Groves (3.21): K = -W inv(S), through S's Cholesky factor.
-    let mut finite = [true; L];
-    for x in s.iter() {
-        rows_not_lanes();
-        for l in 0..L {
-            finite[l] &= x[l].is_finite();
-        }
-    }
-    let mut spd = finite;
-    let s_inv = inverse_spd6_lanes(&s, &mut spd);
-    for (c, kc) in gain.iter_mut().enumerate() {
-        *kc = [[0.0; L]; N];
-        for (r, wr) in w.iter().enumerate() {
-            let coef = s_inv[r + 6 * c];
-            for (k, wi) in kc.iter_mut().zip(wr) {
-                rows_not_lanes();
-                for l in 0..L {
-                    k[l] = fma(-wi[l], coef[l], k[l]);
-                }
-            }
-        }
-    }
-    // 8. Innovation, Groves (14.102), zero lever arm.
-    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
-        std::array::from_fn(|l| {
-            if c < 3 {
-                input.r_ea_e[c][l] - nav.r[c][l]
-            } else {
-                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
-            }
-        })
-    });
-    // 9-10. Update, Groves (3.24), (3.25): x = K dz; P+ = P- + K W', its
-    // lower triangle (P+ is symmetric), mirrored.
-    let mut x = [[0.0; L]; N];
-    for (kc, dzc) in gain.iter().zip(&dz) {
-        for (xi, ki) in x.iter_mut().zip(kc) {
-            rows_not_lanes();
-            for l in 0..L {
-                xi[l] = fma(ki[l], dzc[l], xi[l]);
-            }
-        }
-    }
-    for (j, col) in p.iter_mut().enumerate() {
-        for (kc, wc) in gain.iter().zip(w.iter()) {
-            let wj = wc[j];
-            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
-                rows_not_lanes();
-                for l in 0..L {
-                    pi[l] = fma(ki[l], wj[l], pi[l]);
-                }
-            }
-        }
-    }
-    for j in 0..N {
-        for i in (j + 1)..N {
-            rows_not_lanes();
-            p[i][j] = p[j][i];
-        }
-    }
+    // 5-10. Measurement, gain, innovation and update (kf_update).
+    let noise = MeasurementNoise {
+        pos_var: config.map(|c| c.pos_meas_sd * c.pos_meas_sd),
+        vel_var: config.map(|c| c.vel_meas_sd * c.vel_meas_sd),
+    };
+    let update = kf_update::measurement_update(p, UpdateScratch { w, gain }, nav, input, &noise);
 
     // Closed-loop correction, Groves (14.7)-(14.9), and of the estimates.
-    let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
+    let ok = update.ok();
     let est = &mut kf.est;
-    for l in 0..L {
-        if !ok[l] {
-            continue;
-        }
-        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
-        // I - [dpsi x]
-        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                nav.c[3 * i + j][l] =
-                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
-            }
-            nav.v[i][l] -= x[VEL + i][l];
-            nav.r[i][l] -= x[POS + i][l];
-            est.b_a[i][l] += x[BA + i][l];
-            est.b_g[i][l] += x[BG + i][l];
-        }
+    kf_update::correct(nav, &c_b_e, (&mut est.b_a, &mut est.b_g), &update.x, &ok);
+    let x = &update.x;
+    for l in (0..L).filter(|&l| ok[l]) {
         for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
             est.m_a[3 * i + j][l] += x[ma + k][l];
             est.m_g[3 * i + j][l] += x[mg + k][l];
@@ -647,25 +502,11 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
     let p_finite = kf.finite_lanes();
     let p = &*kf.p;
     let p_pd = if input.check_positive_definite {
-        positive_definite_lanes(p, &mut kf.scratch.chol)
+        kf_update::positive_definite_lanes(p, &mut kf.scratch.chol)
     } else {
-        // Between the full checks, the necessary condition: no negative
-        // variance, and a zero one only on a state with no uncertainty.
-        std::array::from_fn(|l| {
-            (0..N).all(|i| p[i][i][l] > 0.0 || (p[i][i][l] == 0.0 && (0..N).all(|j| p[i][j][l] == 0.0)))
-        })
+        kf_update::diagonal_admissible(p)
     };
-    std::array::from_fn(|l| {
-        if !finite[l] || !p_finite[l] {
-            Err(KfError::NonFinite)
-        } else if !spd[l] {
-            Err(KfError::SingularInnovation)
-        } else if !p_pd[l] {
-            Err(KfError::NotPositiveDefinite)
-        } else {
-            Ok(())
-        }
-    })
+    kf_update::outcomes(&update.finite, &update.spd, &p_finite, &p_pd)
 }
 
 simd_copies! {

@@ -7,9 +7,12 @@
 //! position error (ECEF), accelerometer bias, gyro bias (body). Errors are
 //! INS minus truth.
 //!
-//! Over 500 lines on purpose: one step of Groves' code (`LC_KF_Epoch`),
-//! its equations in his order, so that the file reads against the book
-//! and groves-model.md §8.
+//! This file holds the 15-state filter's configuration, P0 and the
+//! lockstep kernel's transition and propagation; the measurement update,
+//! correction and checks it shares with the richer filters are in
+//! [`super::kf_update`], and [`super::kf_ext::lc_kf_epoch_ext`] (nalgebra,
+//! the equations as written, for any of the filters) is the reference the
+//! kernel is tested against.
 #![allow(non_snake_case)]
 
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -17,22 +20,16 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use crate::sim::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
 use crate::sim::frames::skew;
 use crate::sim::gnss::GnssFix;
+use crate::sim::kf_update::{self, MeasurementNoise, UpdateScratch};
 use crate::sim::lanes::{Aligned, NavLanes, fma, rows_not_lanes};
 use crate::sim::nav::NavState;
 
-/// State offsets (Groves' order).
-pub const ATT: usize = 0;
-pub const VEL: usize = 3;
-pub const POS: usize = 6;
-pub const BA: usize = 9;
-pub const BG: usize = 12;
+pub use crate::sim::kf_update::{ATT, BA, BG, KfError, KfInput, POS, VEL};
 /// Number of states.
 pub const N_STATES: usize = 15;
 
 pub type Mat15 = SMatrix<f64, 15, 15>;
 pub type Vec15 = SVector<f64, 15>;
-#[cfg(test)]
-type Mat6 = SMatrix<f64, 6, 6>;
 
 /// Filter tuning, SI. Names follow Groves' `LC_KF_config`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,12 +80,12 @@ pub fn initialize_p_matrix(config: &KfConfig) -> Mat15 {
 }
 
 /// The filter state of `L` runs in lockstep, structure of arrays (as
-/// [`crate::sim::lanes`]): P column-major (`p[i + 15 j][l]`), and the
-/// accumulated bias estimates.
+/// [`crate::sim::lanes`]): P column-major (`p[j][i][l]` is lane l's
+/// P(i, j)), and the accumulated bias estimates.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct KfLanes<const L: usize> {
-    pub p: [[f64; L]; N_STATES * N_STATES],
+    pub p: [[[f64; L]; N_STATES]; N_STATES],
     pub b_a: [[f64; L]; 3],
     pub b_g: [[f64; L]; 3],
 }
@@ -97,7 +94,7 @@ impl<const L: usize> KfLanes<L> {
     /// P0 of each lane's configuration, zero bias estimates.
     pub fn new(configs: &[KfConfig; L]) -> Self {
         let mut k = KfLanes {
-            p: [[0.0; L]; N_STATES * N_STATES],
+            p: [[[0.0; L]; N_STATES]; N_STATES],
             b_a: [[0.0; L]; 3],
             b_g: [[0.0; L]; 3],
         };
@@ -109,32 +106,24 @@ impl<const L: usize> KfLanes<L> {
 
     /// Lane `l`'s P.
     pub fn p(&self, l: usize) -> Mat15 {
-        Mat15::from_fn(|i, j| self.p[i + N_STATES * j][l])
+        Mat15::from_fn(|i, j| self.p[j][i][l])
     }
 
     pub fn set_p(&mut self, l: usize, p: &Mat15) {
-        for (v, x) in self.p.iter_mut().zip(p.as_slice()) {
+        for (v, x) in self.p.as_flattened_mut().iter_mut().zip(p.as_slice()) {
             v[l] = *x;
         }
     }
 
     /// Lane `l`'s variances, P's diagonal.
     pub fn p_diag(&self, l: usize) -> [f64; N_STATES] {
-        std::array::from_fn(|i| self.p[i * (N_STATES + 1)][l])
+        std::array::from_fn(|i| self.p[i][i][l])
     }
 
-    /// Whether each lane's P is finite everywhere (all lanes in one pass,
-    /// without branches: x * 0 is 0 for a finite x and NaN otherwise).
+    /// Whether each lane's P is finite everywhere.
     #[inline(always)]
     pub fn finite_lanes(&self) -> [bool; L] {
-        let mut acc = [0.0f64; L];
-        for v in &self.p {
-            rows_not_lanes();
-            for l in 0..L {
-                acc[l] += v[l] * 0.0;
-            }
-        }
-        acc.map(|a| a == 0.0)
+        kf_update::finite_lanes(&self.p)
     }
 
     /// Lane `l`'s bias estimates.
@@ -151,25 +140,6 @@ impl<const L: usize> KfLanes<L> {
             self.b_g[i][l] = b.b_g[i];
         }
     }
-}
-
-/// What one filter epoch takes besides the state, per lane: the GNSS fix,
-/// the single current (bias-corrected) specific force and the latitude of
-/// the previous IMU epoch's solution (as the reference).
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
-pub struct KfInput<const L: usize> {
-    pub r_ea_e: [[f64; L]; 3],
-    pub v_ea_e: [[f64; L]; 3],
-    pub meas_f_ib_b: [[f64; L]; 3],
-    /// Geocentric radius at the surface (Groves (2.137)) at the latitude
-    /// of the previous IMU epoch's solution (the reference's est_L_b), m.
-    pub est_r_es_old: [f64; L],
-    /// Whether to check that the updated P is still positive definite (a
-    /// 15 x 15 Cholesky per lane, a third of the epoch's cost: the driver
-    /// asks every [`CHECK_PD_EVERY`] epochs and at the last); otherwise only
-    /// its diagonal is checked positive.
-    pub check_positive_definite: bool,
 }
 
 /// How often (in filter epochs) the Monte Carlo driver checks that P is
@@ -219,130 +189,6 @@ fn apply_transition<const L: usize>(
             p[at(POS + i)][l] = fma(tau_s, vel[i], p[at(POS + i)][l]);
         }
     }
-}
-
-/// Copy the lower triangle of the column-major 15 x 15 `p` onto its upper.
-#[inline(always)]
-fn mirror_lower<const L: usize>(p: &mut [[f64; L]]) {
-    for j in 0..N_STATES {
-        for i in (j + 1)..N_STATES {
-            rows_not_lanes();
-            p[j + N_STATES * i] = p[i + N_STATES * j];
-        }
-    }
-}
-
-/// The inverse of each lane's symmetric positive-definite 6 x 6 `s`
-/// (column-major) through its Cholesky factor; `ok[l]` false where lane
-/// l's is not positive definite.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
-pub(crate) fn inverse_spd6_lanes<const L: usize>(s: &[[f64; L]; 36], ok: &mut [bool; L]) -> [[f64; L]; 36] {
-    let mut lo = [[[0.0f64; L]; 6]; 6];
-    for j in 0..6 {
-        let mut d = s[j + 6 * j];
-        for k in 0..j {
-            for l in 0..L {
-                d[l] = fma(-lo[j][k][l], lo[j][k][l], d[l]);
-            }
-        }
-        let mut ljj = [0.0; L];
-        for l in 0..L {
-            // A lane that is not positive definite carries on with 1 (its
-            // result is discarded), so it cannot disturb the others.
-            let good = d[l] > 0.0;
-            ok[l] &= good;
-            ljj[l] = if good { d[l].sqrt() } else { 1.0 };
-        }
-        lo[j][j] = ljj;
-        for i in (j + 1)..6 {
-            let mut v = s[i + 6 * j];
-            for k in 0..j {
-                for l in 0..L {
-                    v[l] = fma(-lo[i][k][l], lo[j][k][l], v[l]);
-                }
-            }
-            for l in 0..L {
-                lo[i][j][l] = v[l] / ljj[l];
-            }
-        }
-    }
-    // inv(L) by forward substitution, then inv(S) = inv(L)' inv(L).
-    let mut li = [[[0.0f64; L]; 6]; 6];
-    for j in 0..6 {
-        for l in 0..L {
-            li[j][j][l] = 1.0 / lo[j][j][l];
-        }
-        for i in (j + 1)..6 {
-            let mut v = [0.0; L];
-            for k in j..i {
-                for l in 0..L {
-                    v[l] = fma(-lo[i][k][l], li[k][j][l], v[l]);
-                }
-            }
-            for l in 0..L {
-                li[i][j][l] = v[l] / lo[i][i][l];
-            }
-        }
-    }
-    let mut out = [[0.0; L]; 36];
-    for i in 0..6 {
-        for j in 0..=i {
-            let mut v = [0.0; L];
-            for k in i..6 {
-                for l in 0..L {
-                    v[l] = fma(li[k][i][l], li[k][j][l], v[l]);
-                }
-            }
-            out[i + 6 * j] = v;
-            out[j + 6 * i] = v;
-        }
-    }
-    out
-}
-
-/// Whether each lane's symmetric 15 x 15 `p` (column-major) is positive
-/// definite: its Cholesky factorization succeeds with every pivot > 0
-/// (false for NaN too). All lanes at once; a failing lane carries on with
-/// pivot 1, so it cannot disturb the others.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
-fn positive_definite_lanes<const L: usize>(p: &[[f64; L]; N_STATES * N_STATES]) -> [bool; L] {
-    // Row i of the factor, packed: lo[i (i + 1) / 2 + j] for j <= i.
-    let tri = |i: usize, j: usize| i * (i + 1) / 2 + j;
-    let mut lo = Aligned([[0.0f64; L]; N_STATES * (N_STATES + 1) / 2]);
-    let mut ok = [true; L];
-    for j in 0..N_STATES {
-        let mut d = p[j + N_STATES * j];
-        for k in 0..j {
-            rows_not_lanes();
-            for l in 0..L {
-                d[l] = fma(-lo[tri(j, k)][l], lo[tri(j, k)][l], d[l]);
-            }
-        }
-        let mut inv = [0.0; L];
-        for l in 0..L {
-            let good = d[l] > 0.0;
-            ok[l] &= good;
-            let ljj = if good { d[l].sqrt() } else { 1.0 };
-            lo[tri(j, j)][l] = ljj;
-            inv[l] = 1.0 / ljj;
-        }
-        for i in (j + 1)..N_STATES {
-            rows_not_lanes();
-            let mut v = p[i + N_STATES * j];
-            for k in 0..j {
-                rows_not_lanes();
-                for l in 0..L {
-                    v[l] = fma(-lo[tri(i, k)][l], lo[tri(j, k)][l], v[l]);
-                }
-            }
-            for l in 0..L {
-                lo[tri(i, j)][l] = v[l] * inv[l];
-            }
-        }
-    }
-    ok
 }
 
 /// One filter epoch of `L` runs in lockstep over the same `tau_s`:
@@ -410,7 +256,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // 3-4. Propagate: state is zero (closed loop, (3.14)); Groves (3.46)
     // P- = Phi (P+ + Q/2) Phi' + Q/2: A = Phi M (M = P+ + Q/2) column by
     // column, in place.
-    let p = &mut kf.p;
+    let p = kf.p.as_flattened_mut();
     for i in 0..N_STATES {
         rows_not_lanes();
         for l in 0..L {
@@ -429,138 +275,43 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         rows_not_lanes();
         apply_transition(p, row, N_STATES, &aa, &vv, &c_tau, &va, &vp, tau_s);
     }
-    mirror_lower(p);
+    kf_update::mirror_lower(&mut kf.p);
+    let p = &mut kf.p;
     for i in 0..N_STATES {
         rows_not_lanes();
         for l in 0..L {
-            p[i * (N_STATES + 1)][l] += q_half[i][l];
+            p[i][i][l] += q_half[i][l];
         }
     }
 
-    // 5-6. H = [0 0 -I3 0 0; 0 -I3 0 0 0] (14.115): P- H' = -W with
-    // W = [P-(:, pos) P-(:, vel)], H P- = -V with V = [P-(pos, :); P-(vel, :)],
-    // H P- H' + R = W(sel, :) + R.
-    let sel = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
-    // P- is symmetric (mirrored above), so V = W'.
-    let w: Aligned<[[[f64; L]; N_STATES]; 6]> = Aligned(std::array::from_fn(|c| {
-        std::array::from_fn(|i| p[i + N_STATES * sel[c]])
-    }));
-    let v = &*w;
-    let mut s = Aligned([[0.0; L]; 36]);
-    for (c, wc) in w.iter().enumerate() {
-        for (r, &i) in sel.iter().enumerate() {
-            s[r + 6 * c] = wc[i];
-        }
-    }
-    for i in 0..3 {
-        for (l, cfg) in config.iter().enumerate() {
-            s[i * 7][l] += cfg.pos_meas_sd * cfg.pos_meas_sd;
-            s[(3 + i) * 7][l] += cfg.vel_meas_sd * cfg.vel_meas_sd;
-        }
-    }
-    // 7. Gain. Groves (3.21): K = P- H' inv(H P- H' + R) = -W inv(S)
-    // S is symmetric positive definite: invert through its Cholesky factor
-    // (a failure means the filter has lost positive definiteness).
-    let mut finite = [true; L];
-    for x in s.iter() {
-        rows_not_lanes();
-        for l in 0..L {
-            finite[l] &= x[l].is_finite();
-        }
-    }
-    let mut spd = finite;
-    let s_inv = inverse_spd6_lanes(&s, &mut spd);
-    // K(:, c) = -sum_r W(:, r) S^-1(r, c).
+    // 5-10. Measurement, gain, innovation and update (kf_update).
+    let mut w = Aligned([[[0.0; L]; N_STATES]; 6]);
     let mut gain = Aligned([[[0.0; L]; N_STATES]; 6]);
-    for (c, kc) in gain.iter_mut().enumerate() {
-        for (r, wr) in w.iter().enumerate() {
-            let coef = s_inv[r + 6 * c];
-            for (k, wi) in kc.iter_mut().zip(wr) {
-                rows_not_lanes();
-                for l in 0..L {
-                    k[l] = fma(-wi[l], coef[l], k[l]);
-                }
-            }
-        }
-    }
-    // 8. Innovation. Groves (14.102), zero lever arm.
-    let dz: [[f64; L]; 6] = std::array::from_fn(|c| {
-        std::array::from_fn(|l| {
-            if c < 3 {
-                input.r_ea_e[c][l] - nav.r[c][l]
-            } else {
-                input.v_ea_e[c - 3][l] - nav.v[c - 3][l]
-            }
-        })
-    });
-    // 9-10. Update. Groves (3.24), (3.25): x = K dz; P+ = (I - K H) P- = P- + K V
-    let mut x = Aligned([[0.0; L]; N_STATES]);
-    for (kc, dzc) in gain.iter().zip(&dz) {
-        for (xi, ki) in x.iter_mut().zip(kc) {
-            rows_not_lanes();
-            for l in 0..L {
-                xi[l] = fma(ki[l], dzc[l], xi[l]);
-            }
-        }
-    }
-    // DEVIATION from Groves (3.25): P+ is symmetric, so only its lower
-    // triangle is computed and mirrored (half the work; the reference's
-    // product differs from its own transpose by roundoff only).
-    for (j, col) in p.chunks_exact_mut(N_STATES).enumerate() {
-        for (kc, vc) in gain.iter().zip(v) {
-            let vj = vc[j];
-            for (pi, ki) in col[j..].iter_mut().zip(&kc[j..]) {
-                rows_not_lanes();
-                for l in 0..L {
-                    pi[l] = fma(ki[l], vj[l], pi[l]);
-                }
-            }
-        }
-    }
-    mirror_lower(p);
+    let noise = MeasurementNoise {
+        pos_var: config.map(|c| c.pos_meas_sd * c.pos_meas_sd),
+        vel_var: config.map(|c| c.vel_meas_sd * c.vel_meas_sd),
+    };
+    let scratch = UpdateScratch {
+        w: &mut w,
+        gain: &mut gain,
+    };
+    let update = kf_update::measurement_update(p, scratch, nav, input, &noise);
 
-    // Closed-loop correction. Groves (14.7)-(14.9); lanes whose update
+    // Closed-loop correction, Groves (14.7)-(14.9); lanes whose update
     // failed keep their navigation state and bias estimates (their P is
     // left as computed: the run has failed).
-    let ok: [bool; L] = std::array::from_fn(|l| finite[l] && spd[l]);
-    for l in 0..L {
-        if !ok[l] {
-            continue;
-        }
-        let (d0, d1, d2) = (x[ATT][l], x[ATT + 1][l], x[ATT + 2][l]);
-        // I - [dpsi x]
-        let m = [1.0, d2, -d1, -d2, 1.0, d0, d1, -d0, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                nav.c[3 * i + j][l] =
-                    m[3 * i] * c_b_e[j][l] + m[3 * i + 1] * c_b_e[3 + j][l] + m[3 * i + 2] * c_b_e[6 + j][l];
-            }
-            nav.v[i][l] -= x[VEL + i][l];
-            nav.r[i][l] -= x[POS + i][l];
-            kf.b_a[i][l] += x[BA + i][l];
-            kf.b_g[i][l] += x[BG + i][l];
-        }
-    }
+    kf_update::correct(nav, &c_b_e, (&mut kf.b_a, &mut kf.b_g), &update.x, &update.ok());
     // P+ must stay a covariance: finite, and positive definite (which
     // includes a positive diagonal; it is exactly symmetric, mirrored above).
     let p_finite = kf.finite_lanes();
-    // Between the full checks, the necessary condition: a positive diagonal.
+    // Between the full checks, the necessary condition on the diagonal.
     let p_pd = if input.check_positive_definite {
-        positive_definite_lanes(&kf.p)
+        let mut lo = Aligned([[[0.0; L]; N_STATES]; N_STATES]);
+        kf_update::positive_definite_lanes(&kf.p, &mut lo)
     } else {
-        std::array::from_fn(|l| (0..N_STATES).all(|i| kf.p[i * (N_STATES + 1)][l] > 0.0))
+        kf_update::diagonal_admissible(&kf.p)
     };
-    std::array::from_fn(|l| {
-        if !finite[l] || !p_finite[l] {
-            Err(KfError::NonFinite)
-        } else if !spd[l] {
-            Err(KfError::SingularInnovation)
-        } else if !p_pd[l] {
-            Err(KfError::NotPositiveDefinite)
-        } else {
-            Ok(())
-        }
-    })
+    kf_update::outcomes(&update.finite, &update.spd, &p_finite, &p_pd)
 }
 
 crate::sim::lanes::simd_copies! {
@@ -572,17 +323,6 @@ crate::sim::lanes::simd_copies! {
         input: &KfInput<L>,
         config: &[KfConfig; L],
     ) -> [Result<(), KfError>; L] => lc_kf_epoch_lanes
-}
-
-/// Why an epoch could not be processed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KfError {
-    /// The innovation covariance H P H' + R is not positive definite.
-    SingularInnovation,
-    /// The propagated covariance, or the updated one, is not finite.
-    NonFinite,
-    /// The updated covariance is not positive definite.
-    NotPositiveDefinite,
 }
 
 /// One filter epoch of one run: [`lc_kf_epoch_lanes`] with one lane. The
@@ -630,43 +370,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn spd6_inverse_is_an_inverse_and_refuses_indefinite() {
-        let a = Mat6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
-        let s = a * a.transpose() + Mat6::identity() * 0.5;
-        let mut bad = s;
-        bad[(3, 3)] = -1.0;
-        // Lane 0 good, lane 1 indefinite: each lane on its own.
-        let lanes: [[f64; 2]; 36] = std::array::from_fn(|k| [s.as_slice()[k], bad.as_slice()[k]]);
-        let mut ok = [true; 2];
-        let inv = inverse_spd6_lanes(&lanes, &mut ok);
-        assert_eq!(ok, [true, false]);
-        let inv0 = Mat6::from_fn(|i, j| inv[i + 6 * j][0]);
-        assert!((s * inv0 - Mat6::identity()).amax() < 1e-12);
-    }
-
-    #[test]
-    fn positive_definiteness_agrees_with_nalgebras_cholesky_lane_by_lane() {
-        // A well-conditioned SPD matrix; one made indefinite by subtracting
-        // v v' just past the point where it stops being PD (v' inv(M) v = 1);
-        // the first with a NaN pair; the identity.
-        let a = Mat15::from_fn(|i, j| (((i * 7 + j * 3) % 11) as f64 - 5.0) / 5.0);
-        let good = a * a.transpose() + Mat15::identity() * 0.1;
-        let v = SVector::<f64, 15>::from_fn(|i, _| 1.0 + i as f64 * 0.1);
-        let lambda = (v.transpose() * good.try_inverse().unwrap() * v)[0];
-        let indefinite = good - v * v.transpose() * (1.01 / lambda);
-        let mut nan = good;
-        nan[(4, 2)] = f64::NAN;
-        nan[(2, 4)] = f64::NAN;
-        let cases = [good, indefinite, nan, Mat15::identity()];
-        let lanes: [[f64; 4]; N_STATES * N_STATES] = std::array::from_fn(|k| cases.map(|m| m.as_slice()[k]));
-        let got = positive_definite_lanes(&lanes);
-        let want = cases.map(|m| m.cholesky().is_some() && m.iter().all(|x| x.is_finite()));
-        assert_eq!(want, [true, false, false, true], "the cases are what they claim");
-        assert_eq!(got, want);
-    }
-
-    #[test]
-    fn each_lane_of_the_filter_epoch_is_the_single_run_epoch_for_every_simd_copy() {
+    fn each_lane_of_the_filter_epoch_is_the_one_lane_epoch_bit_for_bit_in_every_simd_copy() {
+        // A lane's arithmetic does not depend on the group it runs in (the
+        // kernel against the reference epoch: tests/it/kf_terms.rs).
         use crate::sim::lanes::Simd;
         let config = KfConfig {
             init_att_unc: 0.02,

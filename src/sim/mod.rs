@@ -14,6 +14,7 @@ pub mod imu;
 pub mod kf;
 pub mod kf_ext;
 pub mod kf_terms;
+pub mod kf_update;
 pub mod kinematics;
 pub mod lanes;
 pub mod nav;

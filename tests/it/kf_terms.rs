@@ -267,8 +267,11 @@ pub(crate) mod epoch {
     };
 
     #[test]
-    fn with_no_extra_uncertainty_every_variant_is_the_basic_epoch() {
-        // The 15-state reference, ten epochs.
+    fn the_basic_kernel_is_the_reference_epoch_and_so_is_every_variant_without_extra_uncertainty() {
+        // The 15-state lockstep kernel (`lc_kf_epoch`, one lane), ten
+        // epochs, against the reference epoch (`lc_kf_epoch_ext`, the
+        // equations as written) with the basic filter's 15 states, and with
+        // each richer filter's whose extra states carry no uncertainty.
         let (mut nav, fix, f) = start();
         let (mut bias, mut p) = (ImuBias::default(), initialize_p_matrix(&config()));
         for _ in 0..10 {
