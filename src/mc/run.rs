@@ -276,11 +276,9 @@ pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
 }
 
 /// The loosely-coupled driver for `L` independent runs in lockstep
-/// ([`crate::sim::lanes`]): covariance propagated only at GNSS epochs, `>=`
-/// epoch test, the KF fed this epoch's corrected f_ib_b and the previous
-/// epoch's latitude (groves-model.md §8.6). Lane l's IMU noise comes from
-/// its stream in `noise`, its GNSS errors from `rngs[l]`, exactly as a
-/// single run's would.
+/// ([`crate::sim::lanes`]) with the basic filter: [`drive_lanes`] with
+/// [`BasicLanes`]. Lane l's IMU noise comes from its stream in `noise`,
+/// its GNSS errors from `rngs[l]`, exactly as a single run's would.
 #[allow(clippy::too_many_arguments)]
 pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     truth: &Truth,
@@ -294,16 +292,143 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     obs: &mut [O; L],
 ) -> [RunOutcome; L] {
     let e0 = &truth.epochs[0];
-    let mut filter = KfLanes::new(kf);
+    let mut filter = BasicLanes {
+        kf: KfLanes::new(kf),
+        config: kf,
+    };
+    let start = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| &init[l]));
+    for l in (0..L).filter(|&l| start.alive[l]) {
+        obs[l].initial(&start.states[l], e0, None);
+    }
+    let obs = std::cell::RefCell::new(obs);
+    drive_lanes(
+        truth,
+        epoch_interval,
+        imu,
+        start,
+        &mut filter,
+        Group { gnss, noise, rngs },
+        &mut |k, l, state: &NavState, f: &BasicLanes<'_, L>, fix: &GnssFix, te: &TruthEpoch| {
+            report_kf_epoch(&mut obs.borrow_mut()[l], k, state, &f.kf, l, fix, te)
+        },
+        O::WANTS_IMU_EPOCHS,
+        &mut |k, l, state: &NavState, te: &TruthEpoch| obs.borrow_mut()[l].imu_epoch(k, state, te),
+    )
+}
+
+/// What a lockstep driver needs of a filter ([`drive_lanes`]): the basic
+/// one ([`BasicLanes`]) or a richer one (`mc::variant`).
+pub(crate) trait LaneFilter<const L: usize> {
+    /// One IMU epoch of every lane: the IMU outputs, corrected with the
+    /// filter's current estimates, and the navigation equations with them.
+    fn imu_step(&mut self, simd: Simd, step: ImuStep<'_, L>, nav: &mut NavLanes<L>);
+    /// One filter epoch over `tau_s` with `input`.
+    fn kf_epoch(
+        &mut self,
+        simd: Simd,
+        tau_s: f64,
+        nav: &mut NavLanes<L>,
+        input: &KfInput<L>,
+    ) -> [Result<(), KfError>; L];
+}
+
+/// One IMU epoch's inputs and outputs for [`LaneFilter::imu_step`]: the
+/// IMU model, the interval, the true specific force and angular rate, the
+/// epoch's noise draws, and where the corrected outputs go.
+pub(crate) struct ImuStep<'a, const L: usize> {
+    pub imu: &'a mut ImuLanes<L>,
+    pub tau_i: f64,
+    pub true_f_ib_b: &'a Vector3<f64>,
+    pub true_omega_ib_b: &'a Vector3<f64>,
+    pub z: &'a [[f64; L]; 6],
+    pub f_ib_b: &'a mut [[f64; L]; 3],
+    pub omega_ib_b: &'a mut [[f64; L]; 3],
+}
+
+/// The basic (15-state) filter of a lockstep group and its tuning.
+pub(crate) struct BasicLanes<'a, const L: usize> {
+    pub kf: KfLanes<L>,
+    pub config: &'a [KfConfig; L],
+}
+
+impl<const L: usize> LaneFilter<L> for BasicLanes<'_, L> {
+    #[inline]
+    fn imu_step(&mut self, simd: Simd, s: ImuStep<'_, L>, nav: &mut NavLanes<L>) {
+        imu_nav_epoch_dispatch(
+            simd,
+            s.imu,
+            s.tau_i,
+            s.true_f_ib_b,
+            s.true_omega_ib_b,
+            s.z,
+            &self.kf.b_a,
+            &self.kf.b_g,
+            nav,
+            s.f_ib_b,
+            s.omega_ib_b,
+        );
+    }
+
+    #[inline]
+    fn kf_epoch(
+        &mut self,
+        simd: Simd,
+        tau_s: f64,
+        nav: &mut NavLanes<L>,
+        input: &KfInput<L>,
+    ) -> [Result<(), KfError>; L] {
+        lc_kf_epoch_lanes_dispatch(simd, tau_s, nav, &mut self.kf, input, self.config)
+    }
+}
+
+/// The sources of a lockstep group's randomness: each lane's GNSS fixes
+/// and GNSS error stream, and the group's IMU noise streams.
+pub(crate) struct Group<'a, R, G, const L: usize> {
+    pub gnss: &'a mut [G; L],
+    pub noise: &'a mut NormalLanes<L>,
+    pub rngs: &'a mut [R; L],
+}
+
+/// The one time loop of every loosely-coupled run in lockstep, with the
+/// book's timing (groves-model.md §8.6): covariance propagated only at
+/// GNSS epochs, `>=` epoch test, the filter fed the interval's last
+/// corrected f_ib_b and the previous epoch's position (for est_L_b). From
+/// `start` (t = 0, [`start_lanes`]), each live lane is reported to
+/// `on_kf_epoch` at t = 0 and after every filter epoch it survives, and,
+/// where `wants_imu_epochs` (else at the last epoch only), to
+/// `on_imu_epoch` after every IMU epoch. A lane whose filter epoch fails,
+/// or whose solution blows up (checked at filter epochs and at the end),
+/// is diverged: a result.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn drive_lanes<F, R, G, K, I, const L: usize>(
+    truth: &Truth,
+    epoch_interval: f64,
+    imu: &[ImuErrors; L],
+    start: LaneStart<L>,
+    filter: &mut F,
+    group: Group<'_, R, G, L>,
+    on_kf_epoch: &mut K,
+    wants_imu_epochs: bool,
+    on_imu_epoch: &mut I,
+) -> [RunOutcome; L]
+where
+    F: LaneFilter<L>,
+    R: Rng,
+    G: GnssSource,
+    K: FnMut(usize, usize, &NavState, &F, &GnssFix, &TruthEpoch),
+    I: FnMut(usize, usize, &NavState, &TruthEpoch),
+{
+    let Group { gnss, noise, rngs } = group;
+    let e0 = &truth.epochs[0];
     let LaneStart {
         mut fix,
         states,
         mut alive,
         mut outcome,
-    } = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| &init[l]));
+    } = start;
     for l in (0..L).filter(|&l| alive[l]) {
-        obs[l].initial(&states[l], e0, None);
-        report_kf_epoch(&mut obs[l], 0, &states[l], &filter, l, &fix[l], e0);
+        on_kf_epoch(0, l, &states[l], filter, &fix[l], e0);
     }
     let mut nav = NavLanes::from_states(&states);
     let mut imu_lanes = ImuLanes::new(imu);
@@ -323,19 +448,16 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
         } else {
             None
         };
-        imu_nav_epoch_dispatch(
-            simd,
-            &mut imu_lanes,
-            truth.tau_i[k],
-            &truth.f_ib_b[k],
-            &truth.omega_ib_b[k],
+        let step = ImuStep {
+            imu: &mut imu_lanes,
+            tau_i: truth.tau_i[k],
+            true_f_ib_b: &truth.f_ib_b[k],
+            true_omega_ib_b: &truth.omega_ib_b[k],
             z,
-            &filter.b_a,
-            &filter.b_g,
-            &mut nav,
-            &mut f_ib_b,
-            &mut omega_ib_b,
-        );
+            f_ib_b: &mut f_ib_b,
+            omega_ib_b: &mut omega_ib_b,
+        };
+        filter.imu_step(simd, step, &mut nav);
         if let Some(prev_r) = prev_r {
             let te = &truth.epochs[k];
             let tau_s = t_k - time_last_gnss;
@@ -347,23 +469,27 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
                 outcome: &mut outcome,
             };
             let input = filter_input(truth, k, kf_epochs, gnss, rngs, lanes, &f_ib_b, &prev_r);
-            let results = lc_kf_epoch_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, kf);
+            let results = filter.kf_epoch(simd, tau_s, &mut nav, &input);
             for l in 0..L {
                 if !alive[l] {
                     continue;
                 }
                 let state = nav.get(l);
-                let checked = results[l]
-                    .map_err(|e| kf_error_reason(e).to_string())
-                    .and_then(|()| nav_blown_up(&state).map_or(Ok(()), |r| Err(r.to_string())));
-                match checked {
-                    Ok(()) => report_kf_epoch(&mut obs[l], k, &state, &filter, l, &fix[l], te),
-                    Err(reason) => {
-                        outcome[l] = RunOutcome::Diverged { t: te.t, reason };
+                match results[l].err().map(kf_error_reason).or_else(|| nav_blown_up(&state)) {
+                    None => on_kf_epoch(k, l, &state, filter, &fix[l], te),
+                    Some(reason) => {
+                        outcome[l] = RunOutcome::Diverged {
+                            t: te.t,
+                            reason: reason.into(),
+                        };
                         alive[l] = false;
                     }
                 }
             }
+        }
+        let last = k + 1 == truth.len();
+        if !(wants_imu_epochs || last) {
+            continue;
         }
         for l in 0..L {
             if !alive[l] {
@@ -371,20 +497,16 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
             }
             // Blow-ups are caught at filter epochs and here at the end: a
             // non-finite solution stays non-finite until then.
-            if O::WANTS_IMU_EPOCHS || k + 1 == truth.len() {
-                let state = nav.get(l);
-                if k + 1 == truth.len()
-                    && let Some(reason) = nav_blown_up(&state)
-                {
-                    outcome[l] = RunOutcome::Diverged {
-                        t: t_k,
-                        reason: reason.into(),
-                    };
-                    alive[l] = false;
-                    continue;
-                }
-                obs[l].imu_epoch(k, &state, &truth.epochs[k]);
+            let state = nav.get(l);
+            if last && let Some(reason) = nav_blown_up(&state) {
+                outcome[l] = RunOutcome::Diverged {
+                    t: t_k,
+                    reason: reason.into(),
+                };
+                alive[l] = false;
+                continue;
             }
+            on_imu_epoch(k, l, &state, &truth.epochs[k]);
         }
     }
     outcome

@@ -17,18 +17,17 @@ use rand::Rng;
 use crate::mc::gnss_source::GnssSource;
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
-use crate::mc::run::{
-    InitErrors, LaneStart, LaneState, RunOutcome, filter_input, kf_error_reason, nav_blown_up, start_lanes,
-};
+use crate::mc::run::{Group, ImuStep, InitErrors, LaneFilter, RunOutcome, drive_lanes, start_lanes};
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::ext_lanes::{
     HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,
 };
+use crate::sim::gnss::GnssFix;
 use crate::sim::imu::ImuErrors;
-use crate::sim::kf::{ImuBias, KfConfig};
+use crate::sim::kf::{ImuBias, KfConfig, KfError, KfInput};
 use crate::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates};
 use crate::sim::kf_terms::FilterVariant;
-use crate::sim::lanes::{Aligned, ImuLanes, NavLanes, Simd};
+use crate::sim::lanes::{NavLanes, Simd};
 use crate::sim::nav::NavState;
 
 /// What one filter epoch (or t = 0) of lane `lane` of a variant run
@@ -107,105 +106,89 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
 ) -> [RunOutcome; L] {
     let variant = cfg[0].variant;
     assert!(cfg.iter().all(|c| c.variant == variant), "one filter per group");
-    let e0 = &truth.epochs[0];
-    let epoch_interval = cfg[0].epoch_interval;
     let kf: [KfConfig; L] = std::array::from_fn(|l| *cfg[l].kf);
     let ho: [HigherOrderConfig; L] = std::array::from_fn(|l| *cfg[l].ho);
-    let LaneStart {
-        mut fix,
-        states,
-        mut alive,
-        mut outcome,
-    } = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| cfg[l].init));
-    let mut filter = KfExtLanes::<N, L>::new(variant, &kf, &ho);
-    let mut epoch = |k: usize, lane: usize, nav: NavState, filter: &KfExtLanes<N, L>, truth: &TruthEpoch| {
-        let e = VariantEpoch {
-            k,
-            lane,
-            nav,
-            bias: filter.est.bias(lane),
-            est: filter.est.higher_order(lane),
-            truth,
-            filter,
-        };
-        on_epoch(&e)
+    let start = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| cfg[l].init));
+    let mut filter = VariantLanes {
+        kf: KfExtLanes::<N, L>::new(variant, &kf, &ho),
+        blocks: HigherOrderBlocksLanes::default(),
+        config: &kf,
+        ho: &ho,
     };
-    for l in (0..L).filter(|&l| alive[l]) {
-        epoch(0, l, states[l], &filter, e0);
-    }
-    let mut nav = NavLanes::from_states(&states);
     let imu: [ImuErrors; L] = std::array::from_fn(|l| *cfg[l].imu);
-    let mut imu_lanes = ImuLanes::new(&imu);
-    let simd = Simd::detect();
-    let mut blocks = HigherOrderBlocksLanes::<L>::default();
-    let mut time_last_gnss = e0.t;
-    let mut kf_epochs = 0usize;
-    let mut f_ib_b = Aligned([[0.0; L]; 3]);
-    let mut omega_ib_b = Aligned([[0.0; L]; 3]);
-    for k in 1..truth.len() {
-        let t_k = truth.t[k];
-        let z = noise.epoch(simd);
-        let prev_r = if t_k - time_last_gnss >= epoch_interval {
-            Some(nav.r)
-        } else {
-            None
-        };
+    drive_lanes(
+        truth,
+        cfg[0].epoch_interval,
+        &imu,
+        start,
+        &mut filter,
+        Group { gnss, noise, rngs },
+        &mut |k, lane, nav: &NavState, f: &VariantLanes<'_, N, L>, _: &GnssFix, truth: &TruthEpoch| {
+            on_epoch(&VariantEpoch {
+                k,
+                lane,
+                nav: *nav,
+                bias: f.kf.est.bias(lane),
+                est: f.kf.est.higher_order(lane),
+                truth,
+                filter: &f.kf,
+            })
+        },
+        false,
+        &mut |_, _, _: &NavState, _: &TruthEpoch| {},
+    )
+}
+
+/// A richer filter of a lockstep group: its state, the higher-order
+/// blocks summed over the current filter interval, and its tuning.
+struct VariantLanes<'a, const N: usize, const L: usize> {
+    kf: KfExtLanes<N, L>,
+    blocks: HigherOrderBlocksLanes<L>,
+    config: &'a [KfConfig; L],
+    ho: &'a [HigherOrderConfig; L],
+}
+
+impl<const N: usize, const L: usize> LaneFilter<L> for VariantLanes<'_, N, L> {
+    #[inline]
+    fn imu_step(&mut self, simd: Simd, s: ImuStep<'_, L>, nav: &mut NavLanes<L>) {
         imu_nav_epoch_ext_dispatch(
             simd,
-            &mut imu_lanes,
-            truth.tau_i[k],
-            &truth.f_ib_b[k],
-            &truth.omega_ib_b[k],
-            z,
-            &filter.est,
-            &mut nav,
-            &mut f_ib_b,
-            &mut omega_ib_b,
-            &mut blocks,
-            variant,
+            s.imu,
+            s.tau_i,
+            s.true_f_ib_b,
+            s.true_omega_ib_b,
+            s.z,
+            &self.kf.est,
+            nav,
+            s.f_ib_b,
+            s.omega_ib_b,
+            &mut self.blocks,
+            self.kf.variant(),
         );
-        if let Some(prev_r) = prev_r {
-            let te = &truth.epochs[k];
-            let tau_s = t_k - time_last_gnss;
-            time_last_gnss = t_k;
-            kf_epochs += 1;
-            let lanes = LaneState {
-                fix: &mut fix,
-                alive: &mut alive,
-                outcome: &mut outcome,
-            };
-            let input = filter_input(truth, k, kf_epochs, gnss, rngs, lanes, &f_ib_b, &prev_r);
-            let results = lc_kf_epoch_ext_lanes_dispatch(simd, tau_s, &mut nav, &mut filter, &input, &blocks, &kf, &ho);
-            blocks = HigherOrderBlocksLanes::default();
-            for l in 0..L {
-                if !alive[l] {
-                    continue;
-                }
-                let state = nav.get(l);
-                match results[l].err().map(kf_error_reason).or_else(|| nav_blown_up(&state)) {
-                    None => epoch(k, l, state, &filter, te),
-                    Some(reason) => {
-                        outcome[l] = RunOutcome::Diverged {
-                            t: te.t,
-                            reason: reason.into(),
-                        };
-                        alive[l] = false;
-                    }
-                }
-            }
-        }
     }
-    for l in 0..L {
-        if alive[l]
-            && let Some(reason) = nav_blown_up(&nav.get(l))
-        {
-            outcome[l] = RunOutcome::Diverged {
-                t: truth.t[truth.len() - 1],
-                reason: reason.into(),
-            };
-        }
+
+    /// The epoch with the interval's blocks, which then start again.
+    #[inline]
+    fn kf_epoch(
+        &mut self,
+        simd: Simd,
+        tau_s: f64,
+        nav: &mut NavLanes<L>,
+        input: &KfInput<L>,
+    ) -> [Result<(), KfError>; L] {
+        let results = lc_kf_epoch_ext_lanes_dispatch(
+            simd,
+            tau_s,
+            nav,
+            &mut self.kf,
+            input,
+            &self.blocks,
+            self.config,
+            self.ho,
+        );
+        self.blocks = HigherOrderBlocksLanes::default();
+        results
     }
-    outcome
 }
 
 /// The SDs as the 15-state part of `variant`'s filter sees them: the
