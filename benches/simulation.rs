@@ -166,10 +166,16 @@ fn kf_epoch(bencher: divan::Bencher) {
     run_lc(&truth, &cfg, &mut Xoshiro256PlusPlus::seed_from_u64(1), &mut grab);
     let (nav, bias, p, fix) = grab.0.unwrap();
     let f = Vector3::new(0.1, -0.2, -9.8);
+    let input = imucheck::sim::kf::EpochInput {
+        gnss: &fix,
+        tau_s: 0.5,
+        meas_f_ib_b: &f,
+        est_l_b_old: 0.88,
+    };
     bencher.bench_local(|| {
-        let (mut n, mut b, mut pp) = (nav, bias, p);
-        imucheck::sim::kf::lc_kf_epoch(&fix, 0.5, &mut n, &mut b, &mut pp, &f, 0.88, &cfg.kf).unwrap();
-        pp
+        let mut s = imucheck::sim::kf::KfState { nav, bias, p };
+        imucheck::sim::kf::lc_kf_epoch(&mut s, &input, &cfg.kf).unwrap();
+        s.p
     });
 }
 

@@ -22,7 +22,7 @@ use rand_distr::{Distribution, StandardNormal};
 use crate::motion::truth::Truth;
 use crate::sim::earth::omega_ie_e;
 use crate::sim::frames::{c_e_n, skew};
-use crate::sim::gnss::measurements::{generate_gnss_measurements, initialize_gnss_biases, sagnac_matrix};
+use crate::sim::gnss::measurements::{UserTruth, generate_gnss_measurements, initialize_gnss_biases, sagnac_matrix};
 use crate::sim::gnss::{
     GnssConfig, GnssFix, GnssMeasurement, MAX_SATS, gnss_ls_position_velocity, satellite_positions_and_velocities,
 };
@@ -73,19 +73,13 @@ impl SimulatedGnss {
         if k == 0 {
             self.biases = initialize_gnss_biases(&sats, &te.nav.r_eb_e, te.ned.lat, te.ned.lon, &self.config, rng);
         }
-        let (r, v, lat, lon) = (&te.nav.r_eb_e, &te.nav.v_eb_e, te.ned.lat, te.ned.lon);
-        generate_gnss_measurements(
-            te.t,
-            &sats,
-            r,
-            lat,
-            lon,
-            v,
-            &self.biases,
-            &self.config,
-            rng,
-            &mut self.meas,
-        )
+        let user = UserTruth {
+            r_ea_e: te.nav.r_eb_e,
+            v_ea_e: te.nav.v_eb_e,
+            lat: te.ned.lat,
+            lon: te.ned.lon,
+        };
+        generate_gnss_measurements(te.t, &sats, &user, &self.biases, &self.config, rng, &mut self.meas)
     }
 }
 

@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
 use crate::mc::noise::{NormalLanes, splitmix64_mix};
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds, ErrorVariates, tune};
-use crate::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
+use crate::mc::run::{Group, KfEpoch, LaneRuns, Observer, RunOutcome, run_lc_lanes};
 use crate::mc::score::StateScore;
 use crate::mc::tally::Tally;
 pub use crate::mc::tally::{RunRecord, SAMPLE_RUNS};
@@ -462,17 +462,18 @@ pub fn simulate_runs<const L: usize>(prep: &PreparedProfile, spec: &PointSpec, r
     });
     let mut gnss: [LinearizedGnss; L] = std::array::from_fn(|_| LinearizedGnss::new(&prep.geometry));
     let mut noise = NormalLanes::new(runs.map(|r| noise_key(spec.seed, r as u64)));
-    let outcomes = run_lc_lanes(
-        &prep.truth,
-        &imu,
-        &init,
-        &[kf_one; L],
-        prep.gnss.epoch_interval,
-        &mut gnss,
-        &mut noise,
-        &mut rngs,
-        &mut obs,
-    );
+    let lanes = LaneRuns {
+        imu: &imu,
+        init: &init,
+        kf: &[kf_one; L],
+        epoch_interval: prep.gnss.epoch_interval,
+    };
+    let group = Group {
+        gnss: &mut gnss,
+        noise: &mut noise,
+        rngs: &mut rngs,
+    };
+    let outcomes = run_lc_lanes(&prep.truth, &lanes, group, &mut obs);
     let mut out: [RunRecord; L] = std::array::from_fn(|_| RunRecord::default());
     for (l, (o, outcome)) in obs.into_iter().zip(outcomes).enumerate() {
         out[l] = finish_record(o.rec, outcome);

@@ -235,83 +235,83 @@ pub struct LcConfig {
 /// `Loosely_coupled_INS_GNSS`.
 pub fn run_lc<R: Rng>(truth: &Truth, cfg: &LcConfig, rng: &mut R, obs: &mut impl Observer) -> RunOutcome {
     let mut gnss = SimulatedGnss::new(cfg.gnss);
-    run_lc_with(
-        truth,
-        &cfg.imu,
-        &cfg.init,
-        &cfg.kf,
-        cfg.gnss.epoch_interval,
-        &mut gnss,
-        rng,
-        obs,
-    )
+    let run = LaneRuns {
+        imu: &[cfg.imu],
+        init: &[cfg.init],
+        kf: &[cfg.kf],
+        epoch_interval: cfg.gnss.epoch_interval,
+    };
+    run_lc_with(truth, &run, &mut gnss, rng, obs)
 }
 
-/// The loosely-coupled driver with any source of GNSS fixes: one run.
-#[allow(clippy::too_many_arguments)]
+/// The loosely-coupled driver with any source of GNSS fixes: one run
+/// (`run` of one lane).
 pub fn run_lc_with<R: Rng, G: GnssSource, O: Observer>(
     truth: &Truth,
-    imu: &ImuErrors,
-    init: &InitErrors,
-    kf: &KfConfig,
-    epoch_interval: f64,
+    run: &LaneRuns<'_, 1>,
     gnss: &mut G,
     rng: &mut R,
     obs: &mut O,
 ) -> RunOutcome {
     // The IMU noise stream is keyed by the run's first draw.
     let mut noise = NormalLanes::new([rng.next_u64()]);
-    let [outcome] = run_lc_lanes(
-        truth,
-        &[*imu],
-        &[*init],
-        &[*kf],
-        epoch_interval,
-        &mut [gnss],
-        &mut noise,
-        &mut [rng],
-        &mut [obs],
-    );
+    let group = Group {
+        gnss: std::array::from_mut(gnss),
+        noise: &mut noise,
+        rngs: &mut [rng],
+    };
+    let [outcome] = run_lc_lanes(truth, run, group, &mut [obs]);
     outcome
+}
+
+/// What the `L` runs of a lockstep group are: each lane's IMU errors,
+/// initialization errors and filter tuning, and the filter's epoch
+/// interval (the same for all).
+#[derive(Clone, Copy, Debug)]
+pub struct LaneRuns<'a, const L: usize> {
+    pub imu: &'a [ImuErrors; L],
+    pub init: &'a [InitErrors; L],
+    pub kf: &'a [KfConfig; L],
+    pub epoch_interval: f64,
 }
 
 /// The loosely-coupled driver for `L` independent runs in lockstep
 /// ([`crate::sim::lanes`]) with the basic filter: [`drive_lanes`] with
-/// [`BasicLanes`]. Lane l's IMU noise comes from its stream in `noise`,
-/// its GNSS errors from `rngs[l]`, exactly as a single run's would.
-#[allow(clippy::too_many_arguments)]
+/// [`BasicLanes`]. Lane l's IMU noise comes from its stream in
+/// `group.noise`, its GNSS errors from `group.rngs[l]`, exactly as a single
+/// run's would.
 pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     truth: &Truth,
-    imu: &[ImuErrors; L],
-    init: &[InitErrors; L],
-    kf: &[KfConfig; L],
-    epoch_interval: f64,
-    gnss: &mut [G; L],
-    noise: &mut NormalLanes<L>,
-    rngs: &mut [R; L],
+    runs: &LaneRuns<'_, L>,
+    group: Group<'_, R, G, L>,
     obs: &mut [O; L],
 ) -> [RunOutcome; L] {
     let e0 = &truth.epochs[0];
     let mut filter = BasicLanes {
-        kf: KfLanes::new(kf),
-        config: kf,
+        kf: KfLanes::new(runs.kf),
+        config: runs.kf,
     };
-    let start = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| &init[l]));
+    let Group { gnss, noise, rngs } = group;
+    let start = start_lanes(truth, gnss, rngs, &std::array::from_fn(|l| &runs.init[l]));
     for l in (0..L).filter(|&l| start.alive[l]) {
         obs[l].initial(&start.states[l], e0, None);
     }
     let obs = std::cell::RefCell::new(obs);
-    drive_lanes(
+    let group = Group { gnss, noise, rngs };
+    let drive = Drive {
         truth,
-        epoch_interval,
-        imu,
+        epoch_interval: runs.epoch_interval,
+        imu: runs.imu,
+        wants_imu_epochs: O::WANTS_IMU_EPOCHS,
+    };
+    drive_lanes(
+        &drive,
         start,
         &mut filter,
-        Group { gnss, noise, rngs },
+        group,
         &mut |k, l, state: &NavState, f: &BasicLanes<'_, L>, fix: &GnssFix, te: &TruthEpoch| {
             report_kf_epoch(&mut obs.borrow_mut()[l], k, state, &f.kf, l, fix, te)
         },
-        O::WANTS_IMU_EPOCHS,
         &mut |k, l, state: &NavState, te: &TruthEpoch| obs.borrow_mut()[l].imu_epoch(k, state, te),
     )
 }
@@ -383,10 +383,20 @@ impl<const L: usize> LaneFilter<L> for BasicLanes<'_, L> {
 
 /// The sources of a lockstep group's randomness: each lane's GNSS fixes
 /// and GNSS error stream, and the group's IMU noise streams.
-pub(crate) struct Group<'a, R, G, const L: usize> {
+pub struct Group<'a, R, G, const L: usize> {
     pub gnss: &'a mut [G; L],
     pub noise: &'a mut NormalLanes<L>,
     pub rngs: &'a mut [R; L],
+}
+
+/// What [`drive_lanes`] flies: the truth, the filter's epoch interval,
+/// each lane's IMU errors, and whether the caller wants every IMU epoch
+/// reported (else only the last).
+pub(crate) struct Drive<'a, const L: usize> {
+    pub truth: &'a Truth,
+    pub epoch_interval: f64,
+    pub imu: &'a [ImuErrors; L],
+    pub wants_imu_epochs: bool,
 }
 
 /// The one time loop of every loosely-coupled run in lockstep, with the
@@ -394,22 +404,18 @@ pub(crate) struct Group<'a, R, G, const L: usize> {
 /// GNSS epochs, `>=` epoch test, the filter fed the interval's last
 /// corrected f_ib_b and the previous epoch's position (for est_L_b). From
 /// `start` (t = 0, [`start_lanes`]), each live lane is reported to
-/// `on_kf_epoch` at t = 0 and after every filter epoch it survives, and,
-/// where `wants_imu_epochs` (else at the last epoch only), to
-/// `on_imu_epoch` after every IMU epoch. A lane whose filter epoch fails,
-/// or whose solution blows up (checked at filter epochs and at the end),
-/// is diverged: a result.
-#[allow(clippy::too_many_arguments)]
+/// `on_kf_epoch` at t = 0 and after every filter epoch it survives, and
+/// to `on_imu_epoch` after every IMU epoch where `drive.wants_imu_epochs`
+/// (else after the last only). A lane whose filter epoch fails, or whose
+/// solution blows up (checked at filter epochs and at the end), is
+/// diverged: a result.
 #[inline]
 pub(crate) fn drive_lanes<F, R, G, K, I, const L: usize>(
-    truth: &Truth,
-    epoch_interval: f64,
-    imu: &[ImuErrors; L],
+    drive: &Drive<'_, L>,
     start: LaneStart<L>,
     filter: &mut F,
     group: Group<'_, R, G, L>,
     on_kf_epoch: &mut K,
-    wants_imu_epochs: bool,
     on_imu_epoch: &mut I,
 ) -> [RunOutcome; L]
 where
@@ -419,6 +425,12 @@ where
     K: FnMut(usize, usize, &NavState, &F, &GnssFix, &TruthEpoch),
     I: FnMut(usize, usize, &NavState, &TruthEpoch),
 {
+    let Drive {
+        truth,
+        epoch_interval,
+        imu,
+        wants_imu_epochs,
+    } = *drive;
     let Group { gnss, noise, rngs } = group;
     let e0 = &truth.epochs[0];
     let LaneStart {
@@ -468,7 +480,13 @@ where
                 alive: &mut alive,
                 outcome: &mut outcome,
             };
-            let input = filter_input(truth, k, kf_epochs, gnss, rngs, lanes, &f_ib_b, &prev_r);
+            let interval = Interval {
+                k,
+                kf_epochs,
+                f_ib_b: &f_ib_b,
+                prev_r: &prev_r,
+            };
+            let input = filter_input(truth, &interval, gnss, rngs, lanes);
             let results = filter.kf_epoch(simd, tau_s, &mut nav, &input);
             for l in 0..L {
                 if !alive[l] {
@@ -568,6 +586,16 @@ pub(crate) struct LaneState<'a, const L: usize> {
     pub outcome: &'a mut [RunOutcome; L],
 }
 
+/// A filter interval as it ends: at truth epoch `k`, filter epoch
+/// `kf_epochs` (from 1), with the interval's last corrected specific force
+/// and the previous IMU epoch's position.
+pub(crate) struct Interval<'a, const L: usize> {
+    pub k: usize,
+    pub kf_epochs: usize,
+    pub f_ib_b: &'a [[f64; L]; 3],
+    pub prev_r: &'a [[f64; L]; 3],
+}
+
 /// The input of filter epoch `kf_epochs` (from 1) at truth epoch `k` for
 /// `L` runs in lockstep (groves-model.md §8.6): each live lane's next GNSS
 /// fix (a failed fix ends its run, a result), the interval's last
@@ -576,17 +604,19 @@ pub(crate) struct LaneState<'a, const L: usize> {
 /// latitude of the previous epoch's solution), and whether P's positive
 /// definiteness is checked in full ([`CHECK_PD_EVERY`], and at the last
 /// epoch). Shared by the basic and the richer filters' drivers.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn filter_input<R: Rng, G: GnssSource, const L: usize>(
     truth: &Truth,
-    k: usize,
-    kf_epochs: usize,
+    interval: &Interval<'_, L>,
     gnss: &mut [G; L],
     rngs: &mut [R; L],
     lanes: LaneState<'_, L>,
-    f_ib_b: &[[f64; L]; 3],
-    prev_r: &[[f64; L]; 3],
 ) -> KfInput<L> {
+    let Interval {
+        k,
+        kf_epochs,
+        f_ib_b,
+        prev_r,
+    } = *interval;
     let mut input = KfInput {
         r_ea_e: [[0.0; L]; 3],
         v_ea_e: [[0.0; L]; 3],

@@ -17,7 +17,7 @@ use rand::Rng;
 use crate::mc::gnss_source::GnssSource;
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
-use crate::mc::run::{Group, ImuStep, InitErrors, LaneFilter, RunOutcome, drive_lanes, start_lanes};
+use crate::mc::run::{Drive, Group, ImuStep, InitErrors, LaneFilter, RunOutcome, drive_lanes, start_lanes};
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::ext_lanes::{
     HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,
@@ -116,10 +116,14 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
         ho: &ho,
     };
     let imu: [ImuErrors; L] = std::array::from_fn(|l| *cfg[l].imu);
-    drive_lanes(
+    let drive = Drive {
         truth,
-        cfg[0].epoch_interval,
-        &imu,
+        epoch_interval: cfg[0].epoch_interval,
+        imu: &imu,
+        wants_imu_epochs: false,
+    };
+    drive_lanes(
+        &drive,
         start,
         &mut filter,
         Group { gnss, noise, rngs },
@@ -134,7 +138,6 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
                 filter: &f.kf,
             })
         },
-        false,
         &mut |_, _, _: &NavState, _: &TruthEpoch| {},
     )
 }

@@ -151,23 +151,34 @@ pub const CHECK_PD_EVERY: usize = 16;
 /// 3 x 3 blocks, row-major, one per lane.
 type Block<const L: usize> = [[f64; L]; 9];
 
+/// D's non-zero blocks of Groves (14.50), Phi = I + D: attitude-attitude
+/// `aa` and velocity-velocity `vv` (the same for every lane), C_b_e tau_s
+/// (attitude-gyro bias and velocity-accelerometer bias), velocity-attitude
+/// `va` and velocity-position `vp` per lane; position-velocity is tau_s I.
+struct Transition<const L: usize> {
+    aa: [f64; 9],
+    vv: [f64; 9],
+    c_tau: Block<L>,
+    va: Block<L>,
+    vp: Block<L>,
+    tau_s: f64,
+}
+
 /// One 15-vector of `p` (entries `p[base + stride * o]`, o = 0..15: a
 /// column for stride 1, a row for stride 15) <- Phi times it, in place:
 /// Phi = I + D with D's non-zero blocks of Groves (14.50). Only the
 /// attitude, velocity and position entries change.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn apply_transition<const L: usize>(
-    p: &mut [[f64; L]],
-    base: usize,
-    stride: usize,
-    aa: &[f64; 9],
-    vv: &[f64; 9],
-    c_tau: &Block<L>,
-    va: &Block<L>,
-    vp: &Block<L>,
-    tau_s: f64,
-) {
+fn apply_transition<const L: usize>(p: &mut [[f64; L]], base: usize, stride: usize, t: &Transition<L>) {
+    let Transition {
+        aa,
+        vv,
+        c_tau,
+        va,
+        vp,
+        tau_s,
+    } = t;
+    let tau_s = *tau_s;
     let at = |o: usize| base + stride * o;
     for l in 0..L {
         let v3 = |o: usize| [p[at(o)][l], p[at(o + 1)][l], p[at(o + 2)][l]];
@@ -242,6 +253,15 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
         }
     }
 
+    let t = Transition {
+        aa,
+        vv,
+        c_tau,
+        va,
+        vp,
+        tau_s,
+    };
+
     // 2. System noise. Groves (14.82)
     let mut q_half = Aligned([[0.0; L]; N_STATES]);
     for (l, c) in config.iter().enumerate() {
@@ -265,7 +285,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     }
     for col in 0..N_STATES {
         rows_not_lanes();
-        apply_transition(p, N_STATES * col, 1, &aa, &vv, &c_tau, &va, &vp, tau_s);
+        apply_transition(p, N_STATES * col, 1, &t);
     }
     // Then P- = A Phi': row i of it is Phi times row i of A (as a column),
     // so each row is transformed in place and no copy of A is needed.
@@ -273,7 +293,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // is mirrored onto the upper (which equals it up to roundoff).
     for row in 0..N_STATES {
         rows_not_lanes();
-        apply_transition(p, row, N_STATES, &aa, &vv, &c_tau, &va, &vp, tau_s);
+        apply_transition(p, row, N_STATES, &t);
     }
     kf_update::mirror_lower(&mut kf.p);
     let p = &mut kf.p;
@@ -325,20 +345,38 @@ crate::sim::lanes::simd_copies! {
     ) -> [Result<(), KfError>; L] => lc_kf_epoch_lanes
 }
 
-/// One filter epoch of one run: [`lc_kf_epoch_lanes`] with one lane. The
-/// argument list mirrors Groves' `LC_KF_Epoch` one for one; on an error
-/// nothing is changed.
-#[allow(clippy::too_many_arguments)]
-pub fn lc_kf_epoch(
-    gnss: &GnssFix,
-    tau_s: f64,
-    nav: &mut NavState,
-    bias: &mut ImuBias,
-    p: &mut Mat15,
-    meas_f_ib_b: &Vector3<f64>,
-    est_l_b_old: f64,
-    config: &KfConfig,
-) -> Result<(), KfError> {
+/// One run's filter state as the one-run epoch takes it (Groves'
+/// `LC_KF_Epoch` arguments est_C_b_e, est_v_eb_e, est_r_eb_e, est_IMU_bias
+/// and P_matrix): the navigation solution, the bias estimates and P.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KfState {
+    pub nav: NavState,
+    pub bias: ImuBias,
+    pub p: Mat15,
+}
+
+/// What one epoch of one run takes besides its state (Groves'
+/// `GNSS_r_eb_e`, `GNSS_v_eb_e`, `tor_s`, `meas_f_ib_b`, `est_L_b_old`):
+/// the GNSS fix, the interval, the interval's last corrected specific
+/// force and the previous IMU epoch's latitude.
+#[derive(Clone, Copy, Debug)]
+pub struct EpochInput<'a> {
+    pub gnss: &'a GnssFix,
+    pub tau_s: f64,
+    pub meas_f_ib_b: &'a Vector3<f64>,
+    pub est_l_b_old: f64,
+}
+
+/// One filter epoch of one run: [`lc_kf_epoch_lanes`] with one lane. On an
+/// error nothing is changed.
+pub fn lc_kf_epoch(state: &mut KfState, input: &EpochInput<'_>, config: &KfConfig) -> Result<(), KfError> {
+    let EpochInput {
+        gnss,
+        tau_s,
+        meas_f_ib_b,
+        est_l_b_old,
+    } = *input;
+    let KfState { nav, bias, p } = state;
     let mut lanes = NavLanes::from_states(&[*nav]);
     let mut kf = KfLanes::new(&[*config]);
     kf.set_p(0, p);
@@ -402,11 +440,22 @@ mod tests {
         // Single runs, ten epochs each.
         let singles: Vec<(NavState, ImuBias, Mat15)> = (0..4)
             .map(|l| {
-                let (mut n, mut b, mut p) = (state(l), ImuBias::default(), initialize_p_matrix(&config));
+                let mut s = KfState {
+                    nav: state(l),
+                    bias: ImuBias::default(),
+                    p: initialize_p_matrix(&config),
+                };
+                let (gnss, force) = (fix(l), f(l));
+                let input = EpochInput {
+                    gnss: &gnss,
+                    tau_s: 0.5,
+                    meas_f_ib_b: &force,
+                    est_l_b_old: 0.88,
+                };
                 for _ in 0..10 {
-                    lc_kf_epoch(&fix(l), 0.5, &mut n, &mut b, &mut p, &f(l), 0.88, &config).unwrap();
+                    lc_kf_epoch(&mut s, &input, &config).unwrap();
                 }
-                (n, b, p)
+                (s.nav, s.bias, s.p)
             })
             .collect();
         for simd in Simd::available() {

@@ -18,8 +18,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
 use super::frames::skew;
-use super::gnss::GnssFix;
-use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, POS, VEL};
+use super::kf::{ATT, BA, BG, EpochInput, ImuBias, KfConfig, KfError, POS, VEL};
 use super::kf_terms::{FilterVariant, HigherOrderBlocks};
 use super::nav::NavState;
 
@@ -110,26 +109,40 @@ pub fn initialize_p_ext<const N: usize>(
     p
 }
 
-/// One filter epoch of one run with `variant`'s states. `blocks` are the
-/// higher-order blocks summed over the interval's IMU steps
-/// ([`HigherOrderBlocks`]); `meas_f_ib_b` the interval's last corrected
-/// specific force, `est_l_b_old` the previous IMU epoch's latitude (as
-/// [`super::kf::lc_kf_epoch`]). On an error nothing is changed.
-#[allow(clippy::too_many_arguments)]
+/// One run's state for the reference epoch: the navigation solution, the
+/// bias and higher-order estimates, and P over `variant`'s N states.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExtState<const N: usize> {
+    pub nav: NavState,
+    pub bias: ImuBias,
+    pub est: HigherOrderEstimates,
+    pub p: SMatrix<f64, N, N>,
+}
+
+/// The reference filter epoch of every filter: one run with `variant`'s
+/// states (the basic filter's 15 included), in nalgebra, the equations as
+/// Groves writes them; the lockstep kernels (`kf::lc_kf_epoch_lanes`,
+/// `ext_lanes::lc_kf_epoch_ext_lanes`) are tested against it. `blocks`
+/// are the higher-order blocks summed over the interval's IMU steps
+/// ([`HigherOrderBlocks`], zero for the basic filter), `input` the fix,
+/// the interval, its last corrected specific force and the previous IMU
+/// epoch's latitude (as [`super::kf::lc_kf_epoch`]). On an error nothing
+/// is changed.
 pub fn lc_kf_epoch_ext<const N: usize>(
     variant: FilterVariant,
-    gnss: &GnssFix,
-    tau_s: f64,
-    nav: &mut NavState,
-    bias: &mut ImuBias,
-    est: &mut HigherOrderEstimates,
-    p: &mut SMatrix<f64, N, N>,
-    meas_f_ib_b: &Vector3<f64>,
-    est_l_b_old: f64,
+    state: &mut ExtState<N>,
+    input: &EpochInput<'_>,
     blocks: &HigherOrderBlocks,
     config: &KfConfig,
     ho: &HigherOrderConfig,
 ) -> Result<(), KfError> {
+    let EpochInput {
+        gnss,
+        tau_s,
+        meas_f_ib_b,
+        est_l_b_old,
+    } = *input;
+    let ExtState { nav, bias, est, p } = state;
     assert_eq!(N, variant.n_states(), "the matrix size is the variant's");
     let c_b_e = nav.c_b_e;
     let omega = skew(&omega_ie_e());

@@ -15,8 +15,8 @@ use imucheck::sim::ext_lanes::{
 };
 use imucheck::sim::gnss::GnssFix;
 use imucheck::sim::imu::ImuErrors;
-use imucheck::sim::kf::{ImuBias, KfInput};
-use imucheck::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
+use imucheck::sim::kf::{EpochInput, ImuBias, KfInput};
+use imucheck::sim::kf_ext::{ExtState, HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
 use imucheck::sim::kf_terms::{FilterVariant, HigherOrderBlocks};
 use imucheck::sim::lanes::{ImuLanes, NavLanes, Simd};
 use imucheck::sim::nav::{NavState, nav_equations_ecef};
@@ -71,27 +71,23 @@ type Single = (NavState, ImuBias, HigherOrderEstimates, SMatrix<f64, FULL, FULL>
 
 /// Ten epochs of lane l's run through the reference epoch.
 fn reference(l: usize) -> Single {
-    let (mut nav, mut bias, mut est) = (state(l), ImuBias::default(), HigherOrderEstimates::default());
-    let mut p = initialize_p_ext::<FULL>(FilterVariant::Full, &config(), &HO);
-    let lat = 0.88;
+    let mut s = ExtState {
+        nav: state(l),
+        bias: ImuBias::default(),
+        est: HigherOrderEstimates::default(),
+        p: initialize_p_ext::<FULL>(FilterVariant::Full, &config(), &HO),
+    };
+    let (gnss, f) = (fix(l), force(l));
+    let input = EpochInput {
+        gnss: &gnss,
+        tau_s: 0.5,
+        meas_f_ib_b: &f,
+        est_l_b_old: 0.88,
+    };
     for _ in 0..10 {
-        lc_kf_epoch_ext(
-            FilterVariant::Full,
-            &fix(l),
-            0.5,
-            &mut nav,
-            &mut bias,
-            &mut est,
-            &mut p,
-            &force(l),
-            lat,
-            &blocks(l),
-            &config(),
-            &HO,
-        )
-        .unwrap();
+        lc_kf_epoch_ext(FilterVariant::Full, &mut s, &input, &blocks(l), &config(), &HO).unwrap();
     }
-    (nav, bias, est, p)
+    (s.nav, s.bias, s.est, s.p)
 }
 
 /// Ten epochs of runs `lanes` in one lockstep group through `simd`'s copy,

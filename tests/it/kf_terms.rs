@@ -187,8 +187,8 @@ fn the_variants_count_their_states() {
 
 pub(crate) mod epoch {
     use imucheck::sim::gnss::GnssFix;
-    use imucheck::sim::kf::{ImuBias, KfConfig, initialize_p_matrix, lc_kf_epoch};
-    use imucheck::sim::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
+    use imucheck::sim::kf::{EpochInput, ImuBias, KfConfig, KfState, initialize_p_matrix, lc_kf_epoch};
+    use imucheck::sim::kf_ext::{ExtState, HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, lc_kf_epoch_ext};
     use imucheck::sim::kf_terms::{FilterVariant, HigherOrderBlocks};
     use imucheck::sim::nav::NavState;
     use nalgebra::{SMatrix, Vector3};
@@ -230,31 +230,27 @@ pub(crate) mod epoch {
         variant: FilterVariant,
         ho: &HigherOrderConfig,
     ) -> (NavState, ImuBias, HigherOrderEstimates, SMatrix<f64, N, N>) {
-        let (mut nav, fix, f) = start();
-        let (mut bias, mut est) = (ImuBias::default(), HigherOrderEstimates::default());
-        let mut p = initialize_p_ext::<N>(variant, &config(), ho);
+        let (nav, fix, f) = start();
+        let mut s = ExtState {
+            nav,
+            bias: ImuBias::default(),
+            est: HigherOrderEstimates::default(),
+            p: initialize_p_ext::<N>(variant, &config(), ho),
+        };
         let mut blocks = HigherOrderBlocks::default();
         for _ in 0..50 {
             blocks.add(0.01, &nav.c_b_e, &f, &Vector3::new(0.01, 0.02, 0.2));
         }
+        let input = EpochInput {
+            gnss: &fix,
+            tau_s: 0.5,
+            meas_f_ib_b: &f,
+            est_l_b_old: 0.88,
+        };
         for _ in 0..10 {
-            lc_kf_epoch_ext(
-                variant,
-                &fix,
-                0.5,
-                &mut nav,
-                &mut bias,
-                &mut est,
-                &mut p,
-                &f,
-                0.88,
-                &blocks,
-                &config(),
-                ho,
-            )
-            .unwrap();
+            lc_kf_epoch_ext(variant, &mut s, &input, &blocks, &config(), ho).unwrap();
         }
-        (nav, bias, est, p)
+        (s.nav, s.bias, s.est, s.p)
     }
 
     const NONE: HigherOrderConfig = HigherOrderConfig {
@@ -272,11 +268,22 @@ pub(crate) mod epoch {
         // epochs, against the reference epoch (`lc_kf_epoch_ext`, the
         // equations as written) with the basic filter's 15 states, and with
         // each richer filter's whose extra states carry no uncertainty.
-        let (mut nav, fix, f) = start();
-        let (mut bias, mut p) = (ImuBias::default(), initialize_p_matrix(&config()));
+        let (nav, fix, f) = start();
+        let mut s = KfState {
+            nav,
+            bias: ImuBias::default(),
+            p: initialize_p_matrix(&config()),
+        };
+        let input = EpochInput {
+            gnss: &fix,
+            tau_s: 0.5,
+            meas_f_ib_b: &f,
+            est_l_b_old: 0.88,
+        };
         for _ in 0..10 {
-            lc_kf_epoch(&fix, 0.5, &mut nav, &mut bias, &mut p, &f, 0.88, &config()).unwrap();
+            lc_kf_epoch(&mut s, &input, &config()).unwrap();
         }
+        let KfState { nav, bias, p } = s;
         let close = |a: f64, b: f64, what: &str| {
             assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-12), "{what}: {a} vs {b}");
         };
@@ -341,7 +348,7 @@ mod driver {
     use imucheck::mc::montecarlo::{PreparedProfile, noise_key, run_rng};
     use imucheck::mc::noise::NormalLanes;
     use imucheck::mc::point::{BiasPsdTuning, ErrorSds, ErrorVariates, Level, tune};
-    use imucheck::mc::run::{KfEpoch, Observer, RunOutcome, run_lc_lanes};
+    use imucheck::mc::run::{Group, KfEpoch, LaneRuns, Observer, RunOutcome, run_lc_lanes};
     use imucheck::mc::variant::{VariantRun, run_lc_variant};
     use imucheck::sim::earth::{DEG_TO_RAD, G_0};
     use imucheck::sim::kf_ext::HigherOrderConfig;
@@ -391,17 +398,18 @@ mod driver {
         };
         let (mut rng, imu, init) = draw();
         let mut basic = Last::default();
-        let [outcome] = run_lc_lanes(
-            &prep.truth,
-            &[imu],
-            &[init],
-            &[kf],
-            prep.gnss.epoch_interval,
-            &mut [LinearizedGnss::new(&prep.geometry)],
-            &mut NormalLanes::new([noise_key(seed, run)]),
-            &mut [&mut rng],
-            &mut [&mut basic],
-        );
+        let lanes = LaneRuns {
+            imu: &[imu],
+            init: &[init],
+            kf: &[kf],
+            epoch_interval: prep.gnss.epoch_interval,
+        };
+        let group = Group {
+            gnss: &mut [LinearizedGnss::new(&prep.geometry)],
+            noise: &mut NormalLanes::new([noise_key(seed, run)]),
+            rngs: &mut [&mut rng],
+        };
+        let [outcome] = run_lc_lanes(&prep.truth, &lanes, group, &mut [&mut basic]);
         assert_eq!(outcome, RunOutcome::Completed);
         let (mut rng, imu, init) = draw();
         let none = HigherOrderConfig {

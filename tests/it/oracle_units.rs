@@ -6,11 +6,11 @@ use imucheck::sim::earth::DEG_TO_RAD;
 use imucheck::sim::frames::{ecef_to_llh, euler_to_ctm, ned_to_ecef};
 use imucheck::sim::gnss::measurements::{elevations, iono_trop_sd};
 use imucheck::sim::gnss::{
-    GnssConfig, GnssMeasurement, MAX_SATS, generate_gnss_measurements, gnss_ls_position_velocity,
+    GnssConfig, GnssMeasurement, MAX_SATS, UserTruth, generate_gnss_measurements, gnss_ls_position_velocity,
     satellite_positions_and_velocities,
 };
 use imucheck::sim::imu::{ImuErrors, QuantResiduals, imu_model};
-use imucheck::sim::kf::{ImuBias, KfConfig, Mat15, lc_kf_epoch};
+use imucheck::sim::kf::{EpochInput, ImuBias, KfConfig, KfState, Mat15, lc_kf_epoch};
 use imucheck::sim::nav::NavState;
 use nalgebra::{Matrix3, Vector3};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -196,18 +196,13 @@ fn measurements_at(t: f64, cfg: &GnssConfig) -> ([GnssMeasurement; MAX_SATS], us
     let sats = satellite_positions_and_velocities(t, cfg);
     let mut out = [GnssMeasurement::default(); MAX_SATS];
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
-    let n = generate_gnss_measurements(
-        t,
-        &sats,
-        &te.r_eb_e,
-        te.lat,
-        te.lon,
-        &te.v_eb_e,
-        &[0.0; MAX_SATS],
-        cfg,
-        &mut rng,
-        &mut out,
-    );
+    let user = UserTruth {
+        r_ea_e: te.r_eb_e,
+        v_ea_e: te.v_eb_e,
+        lat: te.lat,
+        lon: te.lon,
+    };
+    let n = generate_gnss_measurements(t, &sats, &user, &[0.0; MAX_SATS], cfg, &mut rng, &mut out);
     (out, n)
 }
 
@@ -279,28 +274,27 @@ fn first_three_filter_epochs_match_oracle() {
                 v_ea_e: v3(&c["GNSS_v_eb_e"]),
                 clock: [0.0; 2],
             };
-            let mut nav = NavState {
+            let nav = NavState {
                 r_eb_e: v3(&c["est_r_eb_e_old"]),
                 v_eb_e: v3(&c["est_v_eb_e_old"]),
                 c_b_e: m3(&c["est_C_b_e_old"]),
             };
             let b = &c["est_IMU_bias_old"];
-            let mut bias = ImuBias {
+            let bias = ImuBias {
                 b_a: v3(&b[0..3]),
                 b_g: v3(&b[3..6]),
             };
-            let mut p = Mat15::from_row_slice(&c["P_matrix_old"]);
-            lc_kf_epoch(
-                &fix,
-                c["tor_s"][0],
-                &mut nav,
-                &mut bias,
-                &mut p,
-                &v3(&c["meas_f_ib_b"]),
-                c["est_L_b_old"][0],
-                &demo3_kf(),
-            )
-            .unwrap();
+            let p = Mat15::from_row_slice(&c["P_matrix_old"]);
+            let f = v3(&c["meas_f_ib_b"]);
+            let input = EpochInput {
+                gnss: &fix,
+                tau_s: c["tor_s"][0],
+                meas_f_ib_b: &f,
+                est_l_b_old: c["est_L_b_old"][0],
+            };
+            let mut s = KfState { nav, bias, p };
+            lc_kf_epoch(&mut s, &input, &demo3_kf()).unwrap();
+            let KfState { nav, bias, p } = s;
             let what = |s: &str| format!("{case} call {} {s}", i + 1);
             let c_new = m3(&c["est_C_b_e_new"]);
             let r_new = v3(&c["est_r_eb_e_new"]);

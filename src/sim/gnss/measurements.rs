@@ -79,22 +79,29 @@ pub fn initialize_gnss_biases<R: Rng + ?Sized>(
     bias
 }
 
-/// Measurements of every satellite above the mask, in satellite order.
-/// Writes into `out` and returns how many. Truth inputs: the user's ECEF
-/// position, velocity and geodetic latitude/longitude at time `t`.
-#[allow(clippy::too_many_arguments)]
+/// The user's true position and velocity (ECEF) and geodetic latitude and
+/// longitude at one time (Groves' `Generate_GNSS_measurements` takes them
+/// as `r_ea_e`, `L_a`, `lambda_a`, `v_ea_e`).
+#[derive(Clone, Copy, Debug)]
+pub struct UserTruth {
+    pub r_ea_e: Vector3<f64>,
+    pub v_ea_e: Vector3<f64>,
+    pub lat: f64,
+    pub lon: f64,
+}
+
+/// Measurements of every satellite above the mask, in satellite order, at
+/// time `t` for the `user`. Writes into `out` and returns how many.
 pub fn generate_gnss_measurements<R: Rng + ?Sized>(
     t: f64,
     sats: &SatelliteStates,
-    r_ea_e: &Vector3<f64>,
-    lat: f64,
-    lon: f64,
-    v_ea_e: &Vector3<f64>,
+    user: &UserTruth,
     biases: &[f64; MAX_SATS],
     config: &GnssConfig,
     rng: &mut R,
     out: &mut [GnssMeasurement; MAX_SATS],
 ) -> usize {
+    let (r_ea_e, v_ea_e, lat, lon) = (&user.r_ea_e, &user.v_ea_e, user.lat, user.lon);
     let c = c_e_n(lat, lon);
     let omega_ie = skew(&omega_ie_e());
     let mut n = 0;

@@ -10,4 +10,4 @@ pub mod measurements;
 pub use config::{GnssConfig, MAX_SATS, RangeRateLos};
 pub use constellation::{SatelliteStates, satellite_positions_and_velocities};
 pub use least_squares::{GnssFix, LsError, gnss_ls_position_velocity};
-pub use measurements::{GnssMeasurement, generate_gnss_measurements, initialize_gnss_biases};
+pub use measurements::{GnssMeasurement, UserTruth, generate_gnss_measurements, initialize_gnss_biases};
