@@ -158,14 +158,108 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
     };
     let top = r.entries(tree, 1, "", &TOP).unwrap_or_default();
     let get = |k: &str| top.iter().find(|(n, _)| *n == k).map(|(_, v)| *v);
-    // The line of a top-level key (its section's missing keys are named there).
-    let key_line = |k: &str| match &tree.node {
-        Node::Map(m) => m
-            .iter()
-            .find(|(key, _)| key.node.text() == k)
-            .map_or(0, |(key, _)| key.line),
-        _ => 0,
+    let header = read_header(&mut r, &get);
+    let figures = read_sections(&mut r, tree, &get);
+    let fig = |f: &str| figures.iter().find(|(n, _)| *n == f).and_then(|(_, v)| *v);
+    // Figures, each checked (missing required ones were reported
+    // above), errors naming the key as written; the unit as written is
+    // recorded under the method's field.
+    let vec_of = |r: &mut Reader, f: &'static str, dim: Dimension, signed: bool| {
+        fig(f).map(|(key, v)| {
+            let x = r.figure(key, v, dim, signed);
+            for w in r.written.iter_mut().filter(|w| w.field == key) {
+                w.field = f;
+            }
+            x
+        })
     };
+    let accel_bias = vec_of(&mut r, "accelerometer.bias", Dimension::Acceleration, true);
+    let accel_noise = vec_of(&mut r, "accelerometer.noise", Dimension::AccelNoise, false);
+    let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
+    let gyro_noise = vec_of(&mut r, "gyroscope.noise", Dimension::RateNoise, false);
+    for (f, bias) in [("accelerometer.bias", &accel_bias), ("gyroscope.bias", &gyro_bias)] {
+        if let (Some(Some(b)), Some(given)) = (bias, fig(f)) {
+            bias_within_range(&mut r, f, b, given);
+        }
+    }
+    let opt = |r: &mut Reader, f: &'static str, dim: Dimension| -> Option<Option<f64>> {
+        match fig(f) {
+            None => Some(None),
+            Some((_, v)) => match dim {
+                Dimension::Ratio | Dimension::RatioOrAngle => r.ratio(f, v, dim).map(Some),
+                _ => r.figure(f, v, dim, true).map(|x| Some(x.max())),
+            },
+        }
+    };
+    // The figures a datasheet may leave out, in `LeftOut`'s order.
+    let higher_order = LeftOut::ALL.map(|figure| opt(&mut r, figure.field(), figure.dimension()));
+    let mut errors = std::mem::take(&mut r.errors);
+    errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
+    if let Some(e) = Error::all(errors) {
+        return Err(e);
+    }
+    // No error: every value is there.
+    let Header {
+        name: Some(name),
+        source: Some(source),
+        sigma: Some(sigma),
+        array: Some(array),
+        grade: Some(grade),
+        calibrated: Some(calibrated),
+    } = header
+    else {
+        return Err(Error::new(path, "internal: a field was neither read nor refused"));
+    };
+    let (
+        Some(Some(accel_bias)),
+        Some(Some(accel_noise)),
+        Some(Some(gyro_bias)),
+        Some(Some(gyro_noise)),
+        Some(higher_order),
+    ) = (
+        accel_bias,
+        accel_noise,
+        gyro_bias,
+        gyro_noise,
+        higher_order.into_iter().collect::<Option<Vec<_>>>(),
+    )
+    else {
+        return Err(Error::new(path, "internal: a figure was neither read nor refused"));
+    };
+    Ok(Figures {
+        name,
+        source,
+        sigma,
+        array,
+        grade,
+        calibrated,
+        accel_bias,
+        accel_noise,
+        gyro_bias,
+        gyro_noise,
+        higher_order: higher_order.try_into().expect("one per LeftOut"),
+        notes: r.notes,
+        written: r.written,
+    })
+}
+
+/// The top-level fields as read (None where refused, the refusal in the
+/// reader's errors): who made the sensor and what `sigma`, `bound_sigma`,
+/// `array`, `calibrated` and `grade` say (the last two `Some(None)` where
+/// not given).
+struct Header {
+    name: Option<String>,
+    source: Option<String>,
+    sigma: Option<f64>,
+    array: Option<u32>,
+    calibrated: Option<Option<bool>>,
+    grade: Option<Option<Grade>>,
+}
+
+/// Read the top-level fields (`get` finds one by key), set the reader's
+/// sigma, bound_sigma and calibration from them, and refuse a
+/// `calibrated:` that contradicts `grade:`.
+fn read_header<'t>(r: &mut Reader, get: &dyn Fn(&str) -> Option<&'t Spanned>) -> Header {
     let name = get("name").and_then(|v| r.text("name", v));
     let source = get("source").and_then(|v| r.text("source", v));
     let sigma = get("sigma").map_or(Some(1.0), |v| r.sigma("sigma", v));
@@ -221,31 +315,54 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
             ),
         );
     }
-    // Sections in file order, so their errors come out in file order;
-    // `range` first, as `%FS` figures need it.
-    let mut figures: Vec<(&'static str, Option<(&'static str, &Spanned)>)> = Vec::new();
-    let mut bias_kinds: Vec<(&'static str, BiasKind)> = Vec::new();
+    Header {
+        name,
+        source,
+        sigma,
+        array,
+        calibrated,
+        grade,
+    }
+}
+
+/// A figure as found: the method's field and, where given, the key as
+/// written with its value.
+type Found<'t> = (&'static str, Option<(&'static str, &'t Spanned)>);
+
+/// The accelerometer and gyroscope sections, in file order (so their
+/// errors come out in file order): each one's `range` first (as `%FS`
+/// figures need it), its turn-on bias chosen among the bias keys given
+/// ([`choose_bias`]; the others are still checked), and every other
+/// figure it may carry.
+fn read_sections<'t>(r: &mut Reader, tree: &'t Spanned, get: &dyn Fn(&str) -> Option<&'t Spanned>) -> Vec<Found<'t>> {
+    // The line of a top-level key (its section's missing keys are named there).
+    let key_line = |k: &str| match &tree.node {
+        Node::Map(m) => m
+            .iter()
+            .find(|(key, _)| key.node.text() == k)
+            .map_or(0, |(key, _)| key.line),
+        _ => 0,
+    };
+    let mut figures: Vec<Found<'t>> = Vec::new();
     for (section, keys) in [("accelerometer", &ACCEL[..]), ("gyroscope", &GYRO[..])] {
         let Some(node) = get(section) else { continue };
         let entries = r.entries(node, key_line(section), section, keys).unwrap_or_default();
+        let dim = if section == "accelerometer" {
+            Dimension::Acceleration
+        } else {
+            Dimension::AngularRate
+        };
         if let Some((_, v)) = entries.iter().find(|(n, _)| *n == "range") {
-            let (f, dim) = if section == "accelerometer" {
-                ("accelerometer.range", Dimension::Acceleration)
-            } else {
-                ("gyroscope.range", Dimension::AngularRate)
-            };
-            let x = r.range(f, v, dim);
+            let x = r.range(field_name(section, "range"), v, dim);
             if section == "accelerometer" {
                 r.accel_range = x;
             } else {
                 r.gyro_range = x;
             }
         }
-        let chosen = choose_bias(&mut r, section, &entries, key_line(section));
-        if let Some((key, kind, v)) = chosen {
-            let f = field_name(section, "bias");
-            figures.push((f, Some((field_name(section, key), v))));
-            bias_kinds.push((f, kind));
+        let chosen = choose_bias(r, section, &entries, key_line(section));
+        if let Some((key, _, v)) = chosen {
+            figures.push((field_name(section, "bias"), Some((field_name(section, key), v))));
         }
         for (k, _) in keys {
             if bias_kind(k).is_some() || *k == "range" {
@@ -258,105 +375,30 @@ pub(super) fn read_figures(tree: &Spanned, path: &Path) -> Result<Figures> {
         // The bias figures not used are still checked.
         for (k, v) in &entries {
             if bias_kind(k).is_some() && chosen.is_none_or(|(key, _, _)| key != *k) {
-                let dim = if section == "accelerometer" {
-                    Dimension::Acceleration
-                } else {
-                    Dimension::AngularRate
-                };
                 r.figure(field_name(section, k), v, dim, true);
             }
         }
     }
-    let fig = |f: &str| figures.iter().find(|(n, _)| *n == f).and_then(|(_, v)| *v);
-    // Figures, each checked (missing required ones were reported
-    // above), errors naming the key as written; the unit as written is
-    // recorded under the method's field.
-    let vec_of = |r: &mut Reader, f: &'static str, dim: Dimension, signed: bool| {
-        fig(f).map(|(key, v)| {
-            let x = r.figure(key, v, dim, signed);
-            for w in r.written.iter_mut().filter(|w| w.field == key) {
-                w.field = f;
-            }
-            x
-        })
+    figures
+}
+
+/// A bias beyond the full-scale range, where the datasheet gives it, is no
+/// sensor of that kind (interface.md "The datasheet file"): refused at the
+/// key as written.
+fn bias_within_range(r: &mut Reader, field: &str, bias: &Vector3<f64>, (key, v): (&'static str, &Spanned)) {
+    let accel = field.starts_with("acc");
+    let range = if accel { r.accel_range } else { r.gyro_range };
+    let Some(fs) = range.filter(|&fs| bias.max() > fs) else {
+        return;
     };
-    let accel_bias = vec_of(&mut r, "accelerometer.bias", Dimension::Acceleration, true);
-    let accel_noise = vec_of(&mut r, "accelerometer.noise", Dimension::AccelNoise, false);
-    let gyro_bias = vec_of(&mut r, "gyroscope.bias", Dimension::AngularRate, true);
-    let gyro_noise = vec_of(&mut r, "gyroscope.noise", Dimension::RateNoise, false);
-    // A bias beyond the full-scale range, where the datasheet gives
-    // it, is no sensor of that kind (interface.md "The datasheet file").
-    for (f, bias, range) in [
-        ("accelerometer.bias", &accel_bias, r.accel_range),
-        ("gyroscope.bias", &gyro_bias, r.gyro_range),
-    ] {
-        if let (Some(Some(b)), Some(fs), Some((key, v))) = (bias, range, fig(f))
-            && b.max() > fs
-        {
-            let unit = if f.starts_with("acc") { "g" } else { "deg/s" };
-            let to = if f.starts_with("acc") { G_0 } else { DEG_TO_RAD };
-            r.error(
-                key,
-                v.line,
-                format!(
-                    "found {}, above the full-scale range given ({} {unit}): the output saturates before the bias is reached; check the unit or the range",
-                    v.node.text(),
-                    crate::fmt::fmt_g((fs / to * 1e9).round() / 1e9)
-                ),
-            );
-        }
-    }
-    let opt = |r: &mut Reader, f: &'static str, dim: Dimension| -> Option<Option<f64>> {
-        match fig(f) {
-            None => Some(None),
-            Some((_, v)) => match dim {
-                Dimension::Ratio | Dimension::RatioOrAngle => r.ratio(f, v, dim).map(Some),
-                _ => r.figure(f, v, dim, true).map(|x| Some(x.max())),
-            },
-        }
-    };
-    // The figures a datasheet may leave out, in `LeftOut`'s order.
-    let higher_order = LeftOut::ALL.map(|figure| opt(&mut r, figure.field(), figure.dimension()));
-    let mut errors = std::mem::take(&mut r.errors);
-    errors.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
-    if let Some(e) = Error::all(errors) {
-        return Err(e);
-    }
-    // No error: every value is there.
-    let (Some(name), Some(source), Some(sigma), Some(array), Some(grade), Some(calibrated)) =
-        (name, source, sigma, array, grade, calibrated)
-    else {
-        return Err(Error::new(path, "internal: a field was neither read nor refused"));
-    };
-    let (
-        Some(Some(accel_bias)),
-        Some(Some(accel_noise)),
-        Some(Some(gyro_bias)),
-        Some(Some(gyro_noise)),
-        Some(higher_order),
-    ) = (
-        accel_bias,
-        accel_noise,
-        gyro_bias,
-        gyro_noise,
-        higher_order.into_iter().collect::<Option<Vec<_>>>(),
-    )
-    else {
-        return Err(Error::new(path, "internal: a figure was neither read nor refused"));
-    };
-    Ok(Figures {
-        name,
-        source,
-        sigma,
-        array,
-        grade,
-        calibrated,
-        accel_bias,
-        accel_noise,
-        gyro_bias,
-        gyro_noise,
-        higher_order: higher_order.try_into().expect("one per LeftOut"),
-        notes: r.notes,
-        written: r.written,
-    })
+    let (unit, to) = if accel { ("g", G_0) } else { ("deg/s", DEG_TO_RAD) };
+    r.error(
+        key,
+        v.line,
+        format!(
+            "found {}, above the full-scale range given ({} {unit}): the output saturates before the bias is reached; check the unit or the range",
+            v.node.text(),
+            crate::fmt::fmt_g((fs / to * 1e9).round() / 1e9)
+        ),
+    );
 }

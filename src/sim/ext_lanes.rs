@@ -22,8 +22,6 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use super::earth::{gravity_ecef, omega_ie_e};
-use super::frames::skew;
 use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL};
 use super::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, offsets};
 use super::kf_terms::{FilterVariant, HigherOrderBlocks};
@@ -273,15 +271,8 @@ simd_copies! {
 /// per lane (the constant Earth-rate blocks shared) and the interval's
 /// higher-order blocks.
 struct Transition<'a, const L: usize> {
-    /// -Omega_ie tau_s (attitude row) and -2 Omega_ie tau_s (velocity row).
-    aa: [f64; 9],
-    vv: [f64; 9],
-    /// C_b_e tau_s (attitude-gyro bias and velocity-accelerometer bias).
-    c_tau: [[f64; L]; 9],
-    /// -tau_s [C_b_e f x] and the gravity gradient (velocity row).
-    va: [[f64; L]; 9],
-    vp: [[f64; L]; 9],
-    tau_s: f64,
+    /// The basic filter's blocks (attitude, velocity and position rows).
+    base: super::kf::Transition<L>,
     blocks: &'a HigherOrderBlocksLanes<L>,
     variant: FilterVariant,
 }
@@ -300,17 +291,14 @@ impl<const L: usize> Transition<'_, L> {
                 let dot = |acc: f64, m: [f64; 3], v: [f64; 3]| fma(m[0], v[0], fma(m[1], v[1], fma(m[2], v[2], acc)));
                 let lane = |b: &[[f64; L]; 9]| [b[r][l], b[r + 1][l], b[r + 2][l]];
                 let row = |m: &[f64; 9]| [m[r], m[r + 1], m[r + 2]];
-                out[ATT + i][l] = dot(dot(0.0, lane(&self.c_tau), bg), row(&self.aa), att);
+                let t = &self.base;
+                out[ATT + i][l] = dot(dot(0.0, lane(&t.c_tau), bg), row(&t.aa), att);
                 out[VEL + i][l] = dot(
-                    dot(
-                        dot(dot(0.0, lane(&self.c_tau), ba), lane(&self.vp), pos),
-                        row(&self.vv),
-                        vel,
-                    ),
-                    lane(&self.va),
+                    dot(dot(dot(0.0, lane(&t.c_tau), ba), lane(&t.vp), pos), row(&t.vv), vel),
+                    lane(&t.va),
                     att,
                 );
-                out[POS + i][l] = self.tau_s * vel[i];
+                out[POS + i][l] = t.tau_s * vel[i];
             }
         }
         let (ma, mg, gg) = offsets(self.variant);
@@ -339,64 +327,15 @@ impl<const L: usize> Transition<'_, L> {
     }
 }
 
-/// One filter epoch of `L` runs of the richer filter in `kf` over the same
-/// `tau_s`: [`super::kf_ext::lc_kf_epoch_ext`] lane by lane (transition
-/// (14.50) with the interval's `blocks`, system noise (14.82) and the
-/// extra states' random walks, propagation (3.46), measurement (14.115),
-/// gain and update (3.21), (3.24), (3.25), closed-loop correction
-/// (14.7)-(14.9) and of the estimates). A lane whose innovation covariance
-/// is not finite or not positive definite gets its error and keeps its
-/// navigation state and estimates; so does one whose updated P is not
-/// finite or (where `input` asks, else its diagonal) not positive definite,
-/// after its correction, as [`super::kf::lc_kf_epoch_lanes`].
+/// Half the system noise Q of every lane (Groves (14.82) for the 15
+/// states, the extra states' random walks), its diagonal: Q is diagonal.
 #[inline(always)]
-#[allow(clippy::needless_range_loop)] // index ranges over rows and lanes read clearest as indices
-pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
+fn system_noise_half<const N: usize, const L: usize>(
+    variant: FilterVariant,
     tau_s: f64,
-    nav: &mut NavLanes<L>,
-    kf: &mut KfExtLanes<N, L>,
-    input: &KfInput<L>,
-    blocks: &HigherOrderBlocksLanes<L>,
     config: &[KfConfig; L],
     ho: &[HigherOrderConfig; L],
-) -> [Result<(), KfError>; L] {
-    let variant = kf.variant;
-    let c_b_e = nav.c;
-    // 1. Transition, first order. Groves (14.50).
-    let omega = skew(&omega_ie_e());
-    let mut t = Transition {
-        aa: std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s),
-        vv: std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s),
-        c_tau: std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s)),
-        va: [[0.0; L]; 9],
-        vp: [[0.0; L]; 9],
-        tau_s,
-        blocks,
-        variant,
-    };
-    for l in 0..L {
-        let f = &input.meas_f_ib_b;
-        // -tau_s [C_b_e f x]
-        let cf: [f64; 3] = std::array::from_fn(|i| {
-            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
-        });
-        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
-        for k in 0..9 {
-            t.va[k][l] = -tau_s * sk[k];
-        }
-        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
-        let g = gravity_ecef(&r);
-        let norm = r.norm();
-        for i in 0..3 {
-            let a = -tau_s * 2.0 * g[i] / input.est_r_es_old[l];
-            for j in 0..3 {
-                t.vp[3 * i + j][l] = a * r[j] / norm;
-            }
-        }
-    }
-
-    // 2. System noise, Groves (14.82), and the extra states' random walks.
+) -> [[f64; L]; N] {
     let (ma, mg, gg) = offsets(variant);
     let m = variant.m_elements().len();
     let mut q_half = [[0.0; L]; N];
@@ -418,10 +357,20 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
         }
     }
 
-    // 3-4. Propagate, Groves (3.46): P- = Phi M Phi' + Q/2 with
-    // M = P+ + Q/2 and Phi M Phi' = M + D M + (D M)' + D M D'.
-    let p = &mut *kf.p;
-    let Scratch { dm, w, gain, .. } = &mut kf.scratch;
+    q_half
+}
+
+/// Propagate each lane's P in place, Groves (3.46): P- = Phi M Phi' + Q/2
+/// with M = P+ + Q/2 and Phi = I + D, so Phi M Phi' = M + D M + (D M)' +
+/// D M D', D M being 9 x N (`dm`, the working space).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // row and lane index ranges read clearest as indices
+fn propagate<const N: usize, const L: usize>(
+    p: &mut [[[f64; L]; N]; N],
+    dm: &mut [[[f64; L]; N]; 9],
+    t: &Transition<'_, L>,
+    q_half: &[[f64; L]; N],
+) {
     for i in 0..N {
         rows_not_lanes();
         for l in 0..L {
@@ -475,6 +424,47 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
             p[i][i][l] += q_half[i][l];
         }
     }
+}
+
+/// One filter epoch of `L` runs of the richer filter in `kf` over the same
+/// `tau_s`: [`super::kf_ext::lc_kf_epoch_ext`] lane by lane (transition
+/// (14.50) with the interval's `blocks`, system noise (14.82) and the
+/// extra states' random walks, propagation (3.46), measurement (14.115),
+/// gain and update (3.21), (3.24), (3.25), closed-loop correction
+/// (14.7)-(14.9) and of the estimates). A lane whose innovation covariance
+/// is not finite or not positive definite gets its error and keeps its
+/// navigation state and estimates; so does one whose updated P is not
+/// finite or (where `input` asks, else its diagonal) not positive definite,
+/// after its correction, as [`super::kf::lc_kf_epoch_lanes`].
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // index ranges over rows and lanes read clearest as indices
+pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
+    tau_s: f64,
+    nav: &mut NavLanes<L>,
+    kf: &mut KfExtLanes<N, L>,
+    input: &KfInput<L>,
+    blocks: &HigherOrderBlocksLanes<L>,
+    config: &[KfConfig; L],
+    ho: &[HigherOrderConfig; L],
+) -> [Result<(), KfError>; L] {
+    let variant = kf.variant;
+    let c_b_e = nav.c;
+    // 1. Transition, first order. Groves (14.50), with the higher-order
+    // columns of the interval's blocks.
+    let t = Transition {
+        base: super::kf::Transition::new(tau_s, nav, input),
+        blocks,
+        variant,
+    };
+
+    // 2. System noise, Groves (14.82), and the extra states' random walks.
+    let (ma, mg, gg) = offsets(variant);
+    let q_half = system_noise_half::<N, L>(variant, tau_s, config, ho);
+
+    // 3-4. Propagate, Groves (3.46).
+    let Scratch { dm, w, gain, .. } = &mut kf.scratch;
+    let p = &mut *kf.p;
+    propagate(p, dm, &t, &q_half);
 
     // 5-10. Measurement, gain, innovation and update (kf_update).
     let noise = MeasurementNoise {

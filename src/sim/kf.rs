@@ -149,19 +149,67 @@ impl<const L: usize> KfLanes<L> {
 pub const CHECK_PD_EVERY: usize = 16;
 
 /// 3 x 3 blocks, row-major, one per lane.
-type Block<const L: usize> = [[f64; L]; 9];
+pub(crate) type Block<const L: usize> = [[f64; L]; 9];
 
 /// D's non-zero blocks of Groves (14.50), Phi = I + D: attitude-attitude
 /// `aa` and velocity-velocity `vv` (the same for every lane), C_b_e tau_s
 /// (attitude-gyro bias and velocity-accelerometer bias), velocity-attitude
 /// `va` and velocity-position `vp` per lane; position-velocity is tau_s I.
-struct Transition<const L: usize> {
-    aa: [f64; 9],
-    vv: [f64; 9],
-    c_tau: Block<L>,
-    va: Block<L>,
-    vp: Block<L>,
-    tau_s: f64,
+pub(crate) struct Transition<const L: usize> {
+    pub aa: [f64; 9],
+    pub vv: [f64; 9],
+    pub c_tau: Block<L>,
+    pub va: Block<L>,
+    pub vp: Block<L>,
+    pub tau_s: f64,
+}
+
+impl<const L: usize> Transition<L> {
+    /// Step 1 of the epoch, Groves (14.50), for every filter: the blocks
+    /// at each lane's attitude and position over `tau_s`, with the
+    /// interval's last specific force and the previous epoch's geocentric
+    /// radius (`input`).
+    #[inline(always)]
+    pub fn new(tau_s: f64, nav: &NavLanes<L>, input: &KfInput<L>) -> Self {
+        let c_b_e = &nav.c;
+        let omega = skew(&omega_ie_e());
+        let aa: [f64; 9] = std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s);
+        let vv: [f64; 9] = std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s);
+        // C_b_e tau_s: both the attitude-gyro-bias and velocity-accel-bias blocks.
+        let c_tau: Block<L> = std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s));
+        let mut va: Block<L> = [[0.0; L]; 9];
+        let mut vp: Block<L> = [[0.0; L]; 9];
+        for l in 0..L {
+            let f = &input.meas_f_ib_b;
+            // -tau_s [C_b_e f x]
+            let cf: [f64; 3] = std::array::from_fn(|i| {
+                c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
+            });
+            let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
+            for k in 0..9 {
+                va[k][l] = -tau_s * sk[k];
+            }
+            // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+            let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
+            let g = gravity_ecef(&r);
+            let res = input.est_r_es_old[l];
+            let norm = r.norm();
+            for i in 0..3 {
+                let a = -tau_s * 2.0 * g[i] / res;
+                for j in 0..3 {
+                    vp[3 * i + j][l] = a * r[j] / norm;
+                }
+            }
+        }
+        Transition {
+            aa,
+            vv,
+            c_tau,
+            va,
+            vp,
+            tau_s,
+        }
+    }
 }
 
 /// One 15-vector of `p` (entries `p[base + stride * o]`, o = 0..15: a
@@ -223,44 +271,7 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
 
     // 1. Transition matrix, first order. Groves (14.50). Phi = I + D with
     // D non-zero only in these blocks; P is propagated block by block.
-    let omega = skew(&omega_ie_e());
-    let aa: [f64; 9] = std::array::from_fn(|k| -omega[(k / 3, k % 3)] * tau_s);
-    let vv: [f64; 9] = std::array::from_fn(|k| -2.0 * omega[(k / 3, k % 3)] * tau_s);
-    // C_b_e tau_s: both the attitude-gyro-bias and velocity-accel-bias blocks.
-    let c_tau: Block<L> = std::array::from_fn(|k| std::array::from_fn(|l| c_b_e[k][l] * tau_s));
-    let mut va: Block<L> = [[0.0; L]; 9];
-    let mut vp: Block<L> = [[0.0; L]; 9];
-    for l in 0..L {
-        let f = &input.meas_f_ib_b;
-        // -tau_s [C_b_e f x]
-        let cf: [f64; 3] = std::array::from_fn(|i| {
-            c_b_e[3 * i][l] * f[0][l] + c_b_e[3 * i + 1][l] * f[1][l] + c_b_e[3 * i + 2][l] * f[2][l]
-        });
-        let sk = [0.0, -cf[2], cf[1], cf[2], 0.0, -cf[0], -cf[1], cf[0], 0.0];
-        for k in 0..9 {
-            va[k][l] = -tau_s * sk[k];
-        }
-        // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-        let r = Vector3::new(nav.r[0][l], nav.r[1][l], nav.r[2][l]);
-        let g = gravity_ecef(&r);
-        let res = input.est_r_es_old[l];
-        let norm = r.norm();
-        for i in 0..3 {
-            let a = -tau_s * 2.0 * g[i] / res;
-            for j in 0..3 {
-                vp[3 * i + j][l] = a * r[j] / norm;
-            }
-        }
-    }
-
-    let t = Transition {
-        aa,
-        vv,
-        c_tau,
-        va,
-        vp,
-        tau_s,
-    };
+    let t = Transition::new(tau_s, nav, input);
 
     // 2. System noise. Groves (14.82)
     let mut q_half = Aligned([[0.0; L]; N_STATES]);

@@ -136,93 +136,17 @@ pub fn lc_kf_epoch_ext<const N: usize>(
     config: &KfConfig,
     ho: &HigherOrderConfig,
 ) -> Result<(), KfError> {
-    let EpochInput {
-        gnss,
-        tau_s,
-        meas_f_ib_b,
-        est_l_b_old,
-    } = *input;
+    let EpochInput { gnss, tau_s, .. } = *input;
     let ExtState { nav, bias, est, p } = state;
     assert_eq!(N, variant.n_states(), "the matrix size is the variant's");
     let c_b_e = nav.c_b_e;
-    let omega = skew(&omega_ie_e());
-    // 1. Transition, first order. Groves (14.50): Phi = I + D, D non-zero
-    // in the attitude, velocity and position rows only (the biases and the
-    // higher-order states are random walks), so D is kept as those 9 rows.
-    let mut d = SMatrix::<f64, 9, N>::zeros();
-    let set = |d: &mut SMatrix<f64, 9, N>, r: usize, c: usize, b: &Matrix3<f64>| {
-        for i in 0..3 {
-            for j in 0..3 {
-                d[(r + i, c + j)] += b[(i, j)];
-            }
-        }
-    };
-    set(&mut d, ATT, ATT, &(-omega * tau_s));
-    set(&mut d, ATT, BG, &(c_b_e * tau_s));
-    set(&mut d, VEL, ATT, &(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
-    set(&mut d, VEL, VEL, &(-2.0 * omega * tau_s));
-    let r = nav.r_eb_e;
-    let g = gravity_ecef(&r);
-    // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
-    let vp = (-tau_s * 2.0 / geocentric_radius(est_l_b_old)) * g * r.transpose() / r.norm();
-    set(&mut d, VEL, POS, &vp);
-    set(&mut d, VEL, BA, &(c_b_e * tau_s));
-    set(&mut d, POS, VEL, &(Matrix3::identity() * tau_s));
-    // The higher-order columns (kf_terms).
-    let (ma, mg, gg) = offsets(variant);
-    for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
-        for row in 0..3 {
-            d[(VEL + row, ma + k)] += blocks.vel_m_a[(row, 3 * i + j)];
-            d[(ATT + row, mg + k)] += blocks.att_m_g[(row, 3 * i + j)];
-        }
-    }
-    if let Some(gg) = gg {
-        for k in 0..9 {
-            for row in 0..3 {
-                d[(ATT + row, gg + k)] += blocks.att_g_g[(row, k)];
-            }
-        }
-    }
+    // 1. Transition, first order. Groves (14.50).
+    let d = transition(variant, nav, input, blocks);
     // 2. System noise, Groves (14.82), and the extra states' random walks.
-    let mut q = SVector::<f64, N>::zeros();
-    for i in 0..3 {
-        q[ATT + i] = config.gyro_noise_psd * tau_s;
-        q[VEL + i] = config.accel_noise_psd * tau_s;
-        q[BA + i] = config.accel_bias_psd[i] * tau_s;
-        q[BG + i] = config.gyro_bias_psd[i] * tau_s;
-    }
-    for k in 0..variant.m_elements().len() {
-        q[ma + k] = ho.m_a_psd * tau_s;
-        q[mg + k] = ho.m_g_psd * tau_s;
-    }
-    if let Some(gg) = gg {
-        for k in 0..9 {
-            q[gg + k] = ho.g_g_psd * tau_s;
-        }
-    }
-    // 3-4. Propagate, Groves (3.46): P- = Phi (P+ + Q/2) Phi' + Q/2. With
-    // Phi = I + D and M = P+ + Q/2: Phi M Phi' = M + D M + (D M)' + D M D',
-    // where D M is 9 x N: 9 N^2 operations instead of 2 N^3.
-    let mut m = *p;
-    for i in 0..N {
-        m[(i, i)] += 0.5 * q[i];
-    }
-    let dm = d * m;
-    let dmd = dm * d.transpose();
-    let mut p_minus = m;
-    for i in 0..N {
-        p_minus[(i, i)] += 0.5 * q[i];
-    }
-    for r in 0..9 {
-        for c in 0..N {
-            p_minus[(r, c)] += dm[(r, c)];
-            p_minus[(c, r)] += dm[(r, c)];
-        }
-        for c in 0..9 {
-            p_minus[(r, c)] += dmd[(r, c)];
-        }
-    }
-    p_minus = 0.5 * (p_minus + p_minus.transpose());
+    let q = system_noise::<N>(variant, tau_s, config, ho);
+    // 3-4. Propagate, Groves (3.46).
+    let p_minus = propagate(p, &d, &q);
+    let (ma, mg, gg) = offsets(variant);
     // 5. H = [0 0 -I3 0 0 ...; 0 -I3 0 0 0 ...] (14.115), R: P- H' is
     // minus P-'s position and velocity columns, H P- H' their rows of it.
     const MEASURED: [usize; 6] = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
@@ -284,4 +208,119 @@ pub fn lc_kf_epoch_ext<const N: usize>(
     }
     *p = p_plus;
     Ok(())
+}
+
+/// D of Phi = I + D, Groves (14.50), over `input`'s interval, its 9
+/// attitude, velocity and position rows (the biases and the higher-order
+/// states are random walks, their rows zero), the higher-order columns
+/// from the interval's `blocks`.
+fn transition<const N: usize>(
+    variant: FilterVariant,
+    nav: &NavState,
+    input: &EpochInput<'_>,
+    blocks: &HigherOrderBlocks,
+) -> SMatrix<f64, 9, N> {
+    let EpochInput {
+        tau_s,
+        meas_f_ib_b,
+        est_l_b_old,
+        ..
+    } = *input;
+    let omega = skew(&omega_ie_e());
+    let c_b_e = nav.c_b_e;
+    let mut d = SMatrix::<f64, 9, N>::zeros();
+    let set = |d: &mut SMatrix<f64, 9, N>, r: usize, c: usize, b: &Matrix3<f64>| {
+        for i in 0..3 {
+            for j in 0..3 {
+                d[(r + i, c + j)] += b[(i, j)];
+            }
+        }
+    };
+    set(&mut d, ATT, ATT, &(-omega * tau_s));
+    set(&mut d, ATT, BG, &(c_b_e * tau_s));
+    set(&mut d, VEL, ATT, &(-tau_s * skew(&(c_b_e * meas_f_ib_b))));
+    set(&mut d, VEL, VEL, &(-2.0 * omega * tau_s));
+    let r = nav.r_eb_e;
+    let g = gravity_ecef(&r);
+    // Groves (14.50) with (2.137): -tau_s 2 g / r_eS * r' / |r|
+    let vp = (-tau_s * 2.0 / geocentric_radius(est_l_b_old)) * g * r.transpose() / r.norm();
+    set(&mut d, VEL, POS, &vp);
+    set(&mut d, VEL, BA, &(c_b_e * tau_s));
+    set(&mut d, POS, VEL, &(Matrix3::identity() * tau_s));
+    // The higher-order columns (kf_terms).
+    let (ma, mg, gg) = offsets(variant);
+    for (k, &(i, j)) in variant.m_elements().iter().enumerate() {
+        for row in 0..3 {
+            d[(VEL + row, ma + k)] += blocks.vel_m_a[(row, 3 * i + j)];
+            d[(ATT + row, mg + k)] += blocks.att_m_g[(row, 3 * i + j)];
+        }
+    }
+    if let Some(gg) = gg {
+        for k in 0..9 {
+            for row in 0..3 {
+                d[(ATT + row, gg + k)] += blocks.att_g_g[(row, k)];
+            }
+        }
+    }
+    d
+}
+
+/// The diagonal of Q over `tau_s`: Groves (14.82) for the 15 states, the
+/// extra states' random walks.
+fn system_noise<const N: usize>(
+    variant: FilterVariant,
+    tau_s: f64,
+    config: &KfConfig,
+    ho: &HigherOrderConfig,
+) -> SVector<f64, N> {
+    let (ma, mg, gg) = offsets(variant);
+    let mut q = SVector::<f64, N>::zeros();
+    for i in 0..3 {
+        q[ATT + i] = config.gyro_noise_psd * tau_s;
+        q[VEL + i] = config.accel_noise_psd * tau_s;
+        q[BA + i] = config.accel_bias_psd[i] * tau_s;
+        q[BG + i] = config.gyro_bias_psd[i] * tau_s;
+    }
+    for k in 0..variant.m_elements().len() {
+        q[ma + k] = ho.m_a_psd * tau_s;
+        q[mg + k] = ho.m_g_psd * tau_s;
+    }
+    if let Some(gg) = gg {
+        for k in 0..9 {
+            q[gg + k] = ho.g_g_psd * tau_s;
+        }
+    }
+    q
+}
+
+/// P- from P+, Groves (3.46): P- = Phi (P+ + Q/2) Phi' + Q/2. With
+/// Phi = I + D and M = P+ + Q/2: Phi M Phi' = M + D M + (D M)' + D M D',
+/// where D M is 9 x N: 9 N^2 operations instead of 2 N^3.
+fn propagate<const N: usize>(
+    p: &SMatrix<f64, N, N>,
+    d: &SMatrix<f64, 9, N>,
+    q: &SVector<f64, N>,
+) -> SMatrix<f64, N, N> {
+    let d = *d;
+    let mut m = *p;
+    for i in 0..N {
+        m[(i, i)] += 0.5 * q[i];
+    }
+    let dm = d * m;
+    let dmd = dm * d.transpose();
+    let mut p_minus = m;
+    for i in 0..N {
+        p_minus[(i, i)] += 0.5 * q[i];
+    }
+    for r in 0..9 {
+        for c in 0..N {
+            p_minus[(r, c)] += dm[(r, c)];
+            p_minus[(c, r)] += dm[(r, c)];
+        }
+        for c in 0..9 {
+            p_minus[(r, c)] += dmd[(r, c)];
+        }
+    }
+    p_minus = 0.5 * (p_minus + p_minus.transpose());
+    p_minus
 }
