@@ -4,11 +4,13 @@
 //! criterion.
 
 pub mod gnss_source;
+pub mod lockstep;
 pub mod montecarlo;
 pub mod noise;
 pub mod parameter;
 pub mod point;
 pub mod run;
+pub mod run_state;
 pub mod score;
 pub mod sequential;
 pub mod tally;

@@ -14,9 +14,10 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::mc::gnss_source::{GnssGeometry, LinearizedGnss};
+use crate::mc::lockstep::Group;
 use crate::mc::noise::{NormalLanes, splitmix64_mix};
 use crate::mc::point::{BiasPsdTuning, BiasPsds, ErrorSds, ErrorVariates, tune};
-use crate::mc::run::{Group, KfEpoch, LaneRuns, Observer, RunOutcome, run_lc_lanes};
+use crate::mc::run::{KfEpoch, LaneRuns, Observer, RunOutcome, run_lc_lanes};
 use crate::mc::score::StateScore;
 use crate::mc::tally::Tally;
 pub use crate::mc::tally::{RunRecord, SAMPLE_RUNS};

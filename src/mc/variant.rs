@@ -15,9 +15,10 @@ use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 
 use crate::mc::gnss_source::GnssSource;
+use crate::mc::lockstep::{Drive, Group, ImuStep, LaneFilter, drive_lanes, start_lanes};
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
-use crate::mc::run::{Drive, Group, ImuStep, InitErrors, LaneFilter, RunOutcome, drive_lanes, start_lanes};
+use crate::mc::run_state::{InitErrors, RunOutcome};
 use crate::motion::truth::{Truth, TruthEpoch};
 use crate::sim::ext_lanes::{
     HigherOrderBlocksLanes, KfExtLanes, imu_nav_epoch_ext_dispatch, lc_kf_epoch_ext_lanes_dispatch,

@@ -25,7 +25,8 @@ use crate::sim::lanes::{Aligned, NavLanes, fma, rows_not_lanes};
 use crate::sim::nav::NavState;
 
 pub use crate::sim::kf_update::{ATT, BA, BG, KfError, KfInput, POS, VEL};
-/// Number of states.
+
+/// Number of states: Groves' 15 (groves-model.md §8).
 pub const N_STATES: usize = 15;
 
 pub type Mat15 = SMatrix<f64, 15, 15>;

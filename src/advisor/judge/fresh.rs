@@ -1,274 +1,16 @@
-//! Verdicts on one point: the [`Judge`] trait, its fresh Monte Carlo
-//! implementation ([`MonteCarloJudge`]) and the boundary tables'
-//! ([`TableJudge`], with a Monte Carlo where a table is unsure), so the
-//! searches in [`super::search`] work on either.
+//! The [`Judge`] trait and the fresh Monte Carlo behind every judge
+//! ([`MonteCarloJudge`]): memoised points, runs that adapt, the result
+//! cache.
 
+use super::cache_text::{cache_text, from_cache_text};
+use super::judgement::{BiasKnowledge, Judgement, Method};
+use super::key::{PointKey, point_key};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
 use crate::mc::sequential::{Decision, Schedule, can_run_on, run_scheduled_from};
 use crate::mc::tally::Tally;
 use crate::sim::kf_terms::FilterVariant;
-
-/// One verdict.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Judgement {
-    /// Passes (false where [`Judgement::undecided`]: not a pass to build on).
-    pub pass: bool,
-    pub score: f64,
-    /// The score's 95 % interval: from a Monte Carlo, score ± t(0.975, 9)
-    /// standard errors ([`crate::mc::score::score_interval`]); from a
-    /// table, the score times the measured spread of the reading and the
-    /// band of a 100-run score ([`crate::boundary::lookup::TableAnswer::interval`]).
-    /// None where unknown (a run diverged, no score).
-    pub interval: Option<(f64, f64)>,
-    /// The runs behind it: those a Monte Carlo used (fewer than asked
-    /// where it stopped early, more where it grew), the table's per grid
-    /// point for a table answer.
-    pub runs: usize,
-    /// Grown by more runs until its interval cleared 2 or the budget
-    /// (`--max-runs`) was spent: a settled verdict is decided, or
-    /// [`Judgement::undecided`].
-    pub settled: bool,
-    /// Its interval still holds 2 at the most runs allowed.
-    pub undecided: bool,
-    pub worst_state: &'static str,
-    pub diverged_runs: usize,
-    /// The score's standard error over runs, where known (None when a run
-    /// diverged).
-    pub spread: Option<f64>,
-    /// Where it came from.
-    pub method: Method,
-    /// A table answer the table itself calls marginal (the corners
-    /// disagree, near 2, outside the grid, ...).
-    pub table_marginal: bool,
-    /// Why the answer came from where it did, where worth saying (e.g. a
-    /// fresh Monte Carlo because the table was unsure).
-    pub note: Option<String>,
-}
-
-/// Where a verdict came from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Method {
-    /// A fresh Monte Carlo.
-    #[default]
-    MonteCarlo,
-    /// A boundary table's answer.
-    Table,
-}
-
-impl Method {
-    /// As the JSON report names it (interface.md).
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::MonteCarlo => "monte-carlo",
-            Method::Table => "table",
-        }
-    }
-}
-
-impl Judgement {
-    /// Whether another seed could turn it: a table answer the table is
-    /// unsure of, an undecided verdict, or one not grown whose score lies
-    /// within two standard errors of 2 ([`crate::mc::score::is_marginal`]).
-    pub fn marginal(&self) -> bool {
-        self.table_marginal
-            || self.undecided
-            || (!self.settled && crate::mc::score::is_marginal(self.score, self.spread, self.diverged_runs))
-    }
-
-    /// The verdict in one word: "pass", "fail" or "undecided".
-    pub fn decision(&self) -> Decision {
-        if self.undecided {
-            Decision::Undecided
-        } else if self.pass {
-            Decision::Pass
-        } else {
-            Decision::Fail
-        }
-    }
-}
-
-/// Verdicts from the boundary tables, one per profile; where a table is
-/// unsure (or has no answer) the `fallback` judges instead, if there is
-/// one (`--mode auto`), else the table's own answer is given as marginal
-/// (`--mode table`).
-pub struct TableJudge<'a> {
-    pub tables: Vec<crate::boundary::lookup::Table>,
-    pub fallback: Option<&'a dyn Judge>,
-    /// The table's answers given so far (interface.md JSON `run.cost`).
-    pub answers: TableAnswers,
-}
-
-/// How often a table answered: sure answers given as verdicts, best
-/// guesses given to a search step, and answers it was unsure of (a Monte
-/// Carlo judged instead, or, in `--mode table`, given marked marginal).
-#[derive(Debug, Default)]
-pub struct TableAnswers {
-    pub sure: std::sync::atomic::AtomicU64,
-    pub guesses: std::sync::atomic::AtomicU64,
-    pub unsure: std::sync::atomic::AtomicU64,
-}
-
-impl TableAnswers {
-    fn count(n: &std::sync::atomic::AtomicU64) {
-        n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    }
-
-    /// (sure, guesses, unsure) so far.
-    pub fn counts(&self) -> (u64, u64, u64) {
-        let get = |n: &std::sync::atomic::AtomicU64| n.load(std::sync::atomic::Ordering::Relaxed);
-        (get(&self.sure), get(&self.guesses), get(&self.unsure))
-    }
-}
-
-impl<'a> TableJudge<'a> {
-    /// A judge on `tables`, a Monte Carlo `fallback` where they are unsure
-    /// (`--mode auto`) or none (`--mode table`).
-    pub fn new(tables: Vec<crate::boundary::lookup::Table>, fallback: Option<&'a dyn Judge>) -> Self {
-        TableJudge {
-            tables,
-            fallback,
-            answers: TableAnswers::default(),
-        }
-    }
-}
-
-impl Judge for TableJudge<'_> {
-    fn profiles(&self) -> Vec<String> {
-        match self.fallback {
-            Some(f) => f.profiles(),
-            None => self.tables.iter().map(|t| t.spec.profile.clone()).collect(),
-        }
-    }
-
-    fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        self.answer(profile, sds, false)
-    }
-
-    /// As [`Judge::judge`], the fallback growing its runs where needed.
-    fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        self.answer(profile, sds, true)
-    }
-
-    /// A search step: the table's best guess (its interpolated score,
-    /// sure or not), so that a search costs milliseconds; the fallback
-    /// only where the table has no score.
-    fn search(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        self.best_guess(profile, sds)
-    }
-
-    /// The table's edge: a margin is sought only as far as the table
-    /// answers. A sensor past the edge already is searched by the fallback
-    /// (a fresh Monte Carlo) where there is one; without one its margin is
-    /// "at least as it is".
-    fn fresh(&self) -> Option<&MonteCarloJudge> {
-        self.fallback.and_then(|f| f.fresh())
-    }
-
-    fn filter(&self) -> FilterVariant {
-        self.tables.first().map_or(FilterVariant::Basic, |t| t.spec.filter)
-    }
-
-    fn search_ceiling(&self, profile: &str, sds: &ErrorSds, param: Parameter) -> Option<f64> {
-        let table = self.tables.iter().find(|t| t.spec.profile == profile)?;
-        let k = crate::boundary::lookup::headroom(table, sds, param)?;
-        match (k >= 1.0, self.fallback) {
-            (true, _) => Some(k),
-            (false, Some(_)) => None,
-            (false, None) => Some(1.0),
-        }
-    }
-}
-
-impl TableJudge<'_> {
-    /// The table's answer where it is sure, else the fallback's (deciding,
-    /// with `decide`: [`Judge::decide`]) or the table's marked marginal.
-    fn answer(&self, profile: &str, sds: &ErrorSds, decide: bool) -> Judgement {
-        use crate::boundary::lookup::{Confidence, lookup};
-        let fallback = |f: &dyn Judge| {
-            if decide {
-                f.decide(profile, sds)
-            } else {
-                f.judge(profile, sds)
-            }
-        };
-        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
-            return match self.fallback {
-                Some(f) => Judgement {
-                    note: Some(format!("fresh Monte Carlo: no table for {profile}")),
-                    ..fallback(f)
-                },
-                None => unreachable_table(profile),
-            };
-        };
-        let a = lookup(table, sds);
-        let from_table = |note: Option<String>| Judgement {
-            table_marginal: note.is_some(),
-            note,
-            ..table_judgement(table, &a)
-        };
-        match &a.confidence {
-            Confidence::Confident => TableAnswers::count(&self.answers.sure),
-            Confidence::Marginal(_) => TableAnswers::count(&self.answers.unsure),
-        }
-        match (&a.confidence, self.fallback) {
-            (Confidence::Confident, _) => from_table(None),
-            (Confidence::Marginal(why), Some(f)) => Judgement {
-                note: Some(format!("fresh Monte Carlo: the table is unsure here ({why})")),
-                ..fallback(f)
-            },
-            (Confidence::Marginal(why), None) => from_table(Some(format!("the table is unsure here: {why}"))),
-        }
-    }
-
-    /// The table's best guess at `sds` (its interpolated answer, sure or
-    /// not); the fallback (or the marginal answer) only where the table has
-    /// no score (outside the grid, not computed).
-    fn best_guess(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        let Some(table) = self.tables.iter().find(|t| t.spec.profile == profile) else {
-            return self.judge(profile, sds);
-        };
-        let a = crate::boundary::lookup::lookup(table, sds);
-        if a.score.is_finite() {
-            TableAnswers::count(&self.answers.guesses);
-            Judgement {
-                table_marginal: a.confidence != crate::boundary::lookup::Confidence::Confident,
-                ..table_judgement(table, &a)
-            }
-        } else {
-            self.judge(profile, sds)
-        }
-    }
-}
-
-/// A table's answer as a verdict (sure: not marginal; the caller says
-/// otherwise).
-fn table_judgement(table: &crate::boundary::lookup::Table, a: &crate::boundary::lookup::TableAnswer) -> Judgement {
-    Judgement {
-        pass: a.pass,
-        score: a.score,
-        interval: a.interval(),
-        runs: table.spec.runs,
-        worst_state: a.worst_state,
-        method: Method::Table,
-        ..Judgement::default()
-    }
-}
-
-/// A table judge without a fallback is only built with a table for every
-/// profile (the command line checks); a missing one is a bug.
-fn unreachable_table(profile: &str) -> Judgement {
-    Judgement {
-        pass: false,
-        score: f64::NAN,
-        worst_state: "-",
-        method: Method::Table,
-        table_marginal: true,
-        note: Some(format!("no table for {profile}")),
-        ..Judgement::default()
-    }
-}
 
 /// Something that can judge a point on a named profile.
 pub trait Judge: Sync {
@@ -311,51 +53,10 @@ pub trait Judge: Sync {
 
 /// Book what `judge` simulates next to `phase` ([`super::cost`]; nothing
 /// where it has no Monte Carlo behind it).
-pub fn enter(judge: &dyn Judge, phase: super::cost::Phase) {
+pub fn enter(judge: &dyn Judge, phase: crate::advisor::cost::Phase) {
     if let Some(mc) = judge.fresh() {
         mc.cost.enter(phase);
     }
-}
-
-/// The memo key of [`MonteCarloJudge`]: the point's bits and everything
-/// else a verdict depends on (runs, seed, tuning), so a judge copied with
-/// another seed cannot answer from the first one's memory.
-pub type PointKey = (String, [u64; 33]);
-
-fn point_key(
-    profile: &str,
-    s: &ErrorSds,
-    tuning: &BiasPsdTuning,
-    schedule: &Schedule,
-    seed: u64,
-    filter: FilterVariant,
-) -> PointKey {
-    let f = s.figures();
-    let tail = [
-        tuning.time,
-        tuning.accel.unwrap_or(-1.0),
-        tuning.gyro.unwrap_or(-1.0),
-        f64::from(tuning.rule as u8),
-        tuning.tune_accel_bias.map_or(-1.0, |v| v.x),
-        tuning.tune_accel_bias.map_or(-1.0, |v| v.y),
-        tuning.tune_accel_bias.map_or(-1.0, |v| v.z),
-        tuning.tune_gyro_bias.map_or(-1.0, |v| v.x),
-        tuning.tune_gyro_bias.map_or(-1.0, |v| v.y),
-        tuning.tune_gyro_bias.map_or(-1.0, |v| v.z),
-        tuning.sigma_floor[0],
-        tuning.sigma_floor[1],
-        f64::from(u8::from(tuning.extra_walk)),
-        schedule.runs as f64,
-        f64::from(u8::from(schedule.early)),
-        schedule.max_runs as f64,
-        f64::from_bits(seed),
-        filter.n_states() as f64,
-    ];
-    let mut v = [0u64; 33];
-    for (k, x) in f.iter().chain(&tail).enumerate() {
-        v[k] = x.to_bits();
-    }
-    (profile.to_string(), v)
 }
 
 /// Verdicts from a fresh Monte Carlo of `runs` runs (fewer where the
@@ -394,12 +95,12 @@ pub struct MonteCarloJudge {
     /// Their runs (stopped early, grown or full).
     pub simulated_runs: std::sync::atomic::AtomicU64,
     /// Where the points went, by phase and purpose ([`super::cost`]).
-    pub cost: super::cost::CostBook,
+    pub cost: crate::advisor::cost::CostBook,
     /// Points computed before, by this or another process
     /// ([`super::cache`]); None: every point simulated.
-    pub cache: Option<std::sync::Arc<super::cache::DiskCache>>,
+    pub cache: Option<std::sync::Arc<crate::advisor::cache::DiskCache>>,
     /// The profile that last failed a test on every profile
-    /// ([`super::remedy::on_every_profile`]): tried first in the next.
+    /// ([`crate::advisor::remedy::on_every_profile`]): tried first in the next.
     pub binding: std::sync::Mutex<Option<String>>,
     /// The runs of the last few points stopped early, kept so that the
     /// same point asked at its full count (a confirmation at the report's
@@ -560,7 +261,7 @@ impl Judge for MonteCarloJudge {
         if let Some(j) = known.filter(|j| {
             j.runs < self.runs || j.diverged_runs > 0 || j.interval.and_then(crate::mc::score::interval_side).is_some()
         }) {
-            self.cost.book(super::cost::Purpose::Reused, 0, 0.0);
+            self.cost.book(crate::advisor::cost::Purpose::Reused, 0, 0.0);
             return Judgement { settled: true, ..j };
         }
         let schedule = Schedule {
@@ -573,18 +274,6 @@ impl Judge for MonteCarloJudge {
     fn fresh(&self) -> Option<&MonteCarloJudge> {
         Some(self)
     }
-}
-
-/// How well the biases are known when a run ends (the last filter epoch):
-/// their RMSE over the runs that completed and the filter's mean sigma,
-/// per body axis, accelerometer (m/s^2) and gyro (rad/s). What a retuning
-/// costs (method.md §5 "Retuning"): a filter told of larger biases ends less sure of them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BiasKnowledge {
-    pub accel_rmse: [f64; 3],
-    pub accel_sigma: [f64; 3],
-    pub gyro_rmse: [f64; 3],
-    pub gyro_sigma: [f64; 3],
 }
 
 impl MonteCarloJudge {
@@ -673,7 +362,7 @@ impl MonteCarloJudge {
                 })
                 .cloned()
         }) {
-            self.cost.book(super::cost::Purpose::Reused, 0, 0.0);
+            self.cost.book(crate::advisor::cost::Purpose::Reused, 0, 0.0);
             return j;
         }
         let slot = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
@@ -683,7 +372,7 @@ impl MonteCarloJudge {
         let cache_key = |key: &PointKey| {
             cache.map(|(_, motion)| {
                 let bits: String = key.1.iter().map(|b| format!(" {b:016x}")).collect();
-                format!("{} {motion:016x} {}{bits}", super::cache::ENGINE, key.0)
+                format!("{} {motion:016x} {}{bits}", crate::advisor::cache::ENGINE, key.0)
             })
         };
         // A verdict grown is stored with the same point's answer before
@@ -710,7 +399,7 @@ impl MonteCarloJudge {
         if let Some((found, also)) = found {
             self.count_point(found.0.runs, 0);
             self.cost.book(
-                super::cost::Purpose::Cached,
+                crate::advisor::cost::Purpose::Cached,
                 found.0.runs,
                 started.elapsed().as_secs_f64(),
             );
@@ -756,13 +445,13 @@ impl MonteCarloJudge {
         }
         let r = &done.result;
         let purpose = if seed != self.seed {
-            super::cost::Purpose::Confirmation
+            crate::advisor::cost::Purpose::Confirmation
         } else if *tuning != self.tuning {
-            super::cost::Purpose::Retuning
+            crate::advisor::cost::Purpose::Retuning
         } else if schedule.max_runs > schedule.runs {
-            super::cost::Purpose::Verdict
+            crate::advisor::cost::Purpose::Verdict
         } else {
-            super::cost::Purpose::Step
+            crate::advisor::cost::Purpose::Step
         };
         self.cost
             .book(purpose, r.runs - run_before, started.elapsed().as_secs_f64());
@@ -828,93 +517,6 @@ impl MonteCarloJudge {
     }
 }
 
-/// A float as its bits, exactly.
-fn bits(x: f64) -> String {
-    format!("{:016x}", x.to_bits())
-}
-
-fn unbits(s: &str) -> Option<f64> {
-    u64::from_str_radix(s, 16).ok().map(f64::from_bits)
-}
-
-fn opt_bits(x: Option<f64>) -> String {
-    x.map_or_else(|| "-".into(), bits)
-}
-
-fn unopt_bits(s: &str) -> Option<Option<f64>> {
-    if s == "-" { Some(None) } else { unbits(s).map(Some) }
-}
-
-/// A verdict as the result cache stores it ([`super::cache`]): one line
-/// of words, every float as its bits (read back exactly).
-fn cache_text(j: &Judgement, k: &BiasKnowledge) -> Option<String> {
-    // Only a Monte Carlo's own verdict is cached: a table answer or a
-    // note comes from elsewhere.
-    if j.method != Method::MonteCarlo || j.table_marginal || j.note.is_some() {
-        return None;
-    }
-    let mut w = vec![
-        u8::from(j.pass).to_string(),
-        bits(j.score),
-        opt_bits(j.interval.map(|i| i.0)),
-        opt_bits(j.interval.map(|i| i.1)),
-        j.runs.to_string(),
-        u8::from(j.settled).to_string(),
-        u8::from(j.undecided).to_string(),
-        j.worst_state.to_string(),
-        j.diverged_runs.to_string(),
-        opt_bits(j.spread),
-    ];
-    for v in [k.accel_rmse, k.accel_sigma, k.gyro_rmse, k.gyro_sigma] {
-        w.extend(v.iter().map(|&x| bits(x)));
-    }
-    Some(w.join(" "))
-}
-
-/// A worst state's name as the static name the scores use.
-fn state_name(s: &str) -> Option<&'static str> {
-    crate::mc::score::STATE_NAMES.iter().copied().find(|n| *n == s)
-}
-
-fn from_cache_text(line: &str) -> Option<(Judgement, BiasKnowledge)> {
-    let w: Vec<&str> = line.split(' ').collect();
-    if w.len() != 10 + 12 {
-        return None;
-    }
-    let flag = |s: &str| match s {
-        "0" => Some(false),
-        "1" => Some(true),
-        _ => None,
-    };
-    let interval = match (unopt_bits(w[2])?, unopt_bits(w[3])?) {
-        (Some(a), Some(b)) => Some((a, b)),
-        (None, None) => None,
-        _ => return None,
-    };
-    let f3 = |at: usize| -> Option<[f64; 3]> { Some([unbits(w[at])?, unbits(w[at + 1])?, unbits(w[at + 2])?]) };
-    let j = Judgement {
-        pass: flag(w[0])?,
-        score: unbits(w[1])?,
-        interval,
-        runs: w[4].parse().ok()?,
-        settled: flag(w[5])?,
-        undecided: flag(w[6])?,
-        worst_state: state_name(w[7])?,
-        diverged_runs: w[8].parse().ok()?,
-        spread: unopt_bits(w[9])?,
-        method: Method::MonteCarlo,
-        table_marginal: false,
-        note: None,
-    };
-    let k = BiasKnowledge {
-        accel_rmse: f3(10)?,
-        accel_sigma: f3(13)?,
-        gyro_rmse: f3(16)?,
-        gyro_sigma: f3(19)?,
-    };
-    Some((j, k))
-}
-
 /// A Monte Carlo result as a verdict (`settled`: grown as needed), with
 /// the biases' final knowledge.
 fn judgement_of(
@@ -950,78 +552,4 @@ fn judgement_of(
         },
         knowledge,
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{BiasKnowledge, Judgement, Method, cache_text, from_cache_text};
-
-    #[test]
-    fn a_verdict_reads_back_from_its_cache_text_bit_for_bit() {
-        let j = Judgement {
-            pass: true,
-            score: 1.234_567_890_123_456_7,
-            interval: Some((0.9, 1.6)),
-            runs: 32,
-            settled: true,
-            undecided: false,
-            worst_state: "bg_z",
-            diverged_runs: 0,
-            spread: Some(0.1),
-            method: Method::MonteCarlo,
-            table_marginal: false,
-            note: None,
-        };
-        let k = BiasKnowledge {
-            accel_rmse: [1e-3, 2e-3, f64::NAN],
-            accel_sigma: [1.0; 3],
-            gyro_rmse: [1e-5; 3],
-            gyro_sigma: [f64::INFINITY; 3],
-        };
-        let bits = |x: &BiasKnowledge| {
-            [x.accel_rmse, x.accel_sigma, x.gyro_rmse, x.gyro_sigma]
-                .concat()
-                .iter()
-                .map(|v| v.to_bits())
-                .collect::<Vec<_>>()
-        };
-        let (j2, k2) = from_cache_text(&cache_text(&j, &k).unwrap()).unwrap();
-        assert_eq!(j2, j);
-        assert_eq!(bits(&k2), bits(&k));
-        // A diverged point (no interval, no spread) too.
-        let d = Judgement {
-            pass: false,
-            interval: None,
-            spread: None,
-            diverged_runs: 3,
-            ..j.clone()
-        };
-        assert_eq!(from_cache_text(&cache_text(&d, &k).unwrap()).unwrap().0, d);
-        // A table answer or a noted one is never stored; a word short, an
-        // unknown state or a bad flag is not read.
-        assert!(
-            cache_text(
-                &Judgement {
-                    method: Method::Table,
-                    ..j.clone()
-                },
-                &k
-            )
-            .is_none()
-        );
-        assert!(
-            cache_text(
-                &Judgement {
-                    note: Some("x".into()),
-                    ..j.clone()
-                },
-                &k
-            )
-            .is_none()
-        );
-        let text = cache_text(&j, &k).unwrap();
-        assert!(from_cache_text(text.rsplit_once(' ').unwrap().0).is_none());
-        assert!(from_cache_text(&text.replace("bg_z", "bg_q")).is_none());
-        assert!(from_cache_text(&format!("2{}", &text[1..])).is_none());
-    }
 }
