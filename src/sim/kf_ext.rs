@@ -89,13 +89,8 @@ pub fn initialize_p_ext<const N: usize>(
 ) -> SMatrix<f64, N, N> {
     assert_eq!(N, variant.n_states(), "the matrix size is the variant's");
     let mut p = SMatrix::<f64, N, N>::zeros();
-    for i in 0..3 {
-        p[(ATT + i, ATT + i)] = config.init_att_unc.powi(2);
-        p[(VEL + i, VEL + i)] = config.init_vel_unc.powi(2);
-        p[(POS + i, POS + i)] = config.init_pos_unc.powi(2);
-        p[(BA + i, BA + i)] = config.init_b_a_unc[i].powi(2);
-        p[(BG + i, BG + i)] = config.init_b_g_unc[i].powi(2);
-    }
+    p.fixed_view_mut::<15, 15>(0, 0)
+        .copy_from(&super::kf::initialize_p_matrix(config));
     let (ma, mg, gg) = offsets(variant);
     for k in 0..variant.m_elements().len() {
         p[(ma + k, ma + k)] = ho.init_m_a_unc.powi(2);
