@@ -9,6 +9,7 @@
 //! score smooth along such a line (tests/it/montecarlo.rs).
 
 pub mod cache;
+pub mod confirm;
 pub mod cost;
 pub mod evaluate;
 pub mod filters;
@@ -18,6 +19,7 @@ pub mod policy;
 pub mod remedy;
 pub mod retune;
 pub mod search;
+pub mod sensor_report;
 
 pub use evaluate::{FilterRemedy, Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
 pub use filters::filter_remedies;

@@ -4,6 +4,8 @@
 pub mod boundary;
 pub mod cache;
 pub mod check;
+pub mod check_args;
+pub mod check_config;
 pub mod options;
 pub mod output;
 pub mod profile;

@@ -4,6 +4,7 @@
 //! criterion.
 
 pub mod gnss_source;
+pub mod lane_groups;
 pub mod lockstep;
 pub mod montecarlo;
 pub mod noise;
