@@ -181,6 +181,40 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
             .file_stem()
             .map_or_else(|| "motion".to_string(), |s| s.to_string_lossy().into_owned()),
     };
+    let vehicle = read_vehicle(tree, &get, path)?;
+    let rate_hz = read_rate(&get, path)?;
+    let default_ramp = match get("ramp") {
+        Some(v) => nonnegative(quantity(v, path, "ramp", Dimension::Duration)?, v, path, "ramp")?,
+        None => DEFAULT_RAMP,
+    };
+    let Start {
+        lat,
+        lon,
+        h,
+        speed,
+        heading,
+        climb,
+    } = read_start(tree, &get, path)?;
+    let segments = read_segments(tree, &get, path, Now { speed, climb }, default_ramp)?;
+    Ok(MotionSpec {
+        name,
+        lat,
+        lon,
+        h,
+        speed,
+        heading,
+        climb,
+        vehicle,
+        rate_hz,
+        segments,
+    })
+}
+
+/// A top-level key's value, as a script's top level holds it.
+type Get<'a, 't> = &'a dyn Fn(&str) -> Option<&'t Spanned>;
+
+/// `vehicle:` (and a multirotor's `drag:`).
+fn read_vehicle(tree: &Spanned, get: Get<'_, '_>, path: &Path) -> Result<Vehicle> {
     let vehicle_line = get("vehicle").map_or(tree.line, |v| v.line);
     let vehicle_name = match get("vehicle") {
         Some(v) => text(v, path, "vehicle")?,
@@ -223,7 +257,12 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
             .at_line(v.line)
             .in_field("drag"));
     }
-    let rate_hz = match get("rate") {
+    Ok(vehicle)
+}
+
+/// `rate:`, in its range, or the default.
+fn read_rate(get: Get<'_, '_>, path: &Path) -> Result<f64> {
+    Ok(match get("rate") {
         Some(v) => {
             let r = quantity(v, path, "rate", Dimension::Frequency)?;
             if !(RATE_RANGE_HZ.0..=RATE_RANGE_HZ.1).contains(&r) {
@@ -242,11 +281,22 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
             r
         }
         None => DEFAULT_RATE_HZ,
-    };
-    let default_ramp = match get("ramp") {
-        Some(v) => nonnegative(quantity(v, path, "ramp", Dimension::Duration)?, v, path, "ramp")?,
-        None => DEFAULT_RAMP,
-    };
+    })
+}
+
+/// The state a script starts from (`start:`).
+struct Start {
+    lat: f64,
+    lon: f64,
+    h: f64,
+    speed: f64,
+    heading: f64,
+    climb: f64,
+}
+
+/// `start:`: latitude, longitude and height required, speed, heading and
+/// climb 0 by default, each in its range.
+fn read_start(tree: &Spanned, get: Get<'_, '_>, path: &Path) -> Result<Start> {
     let start = get("start").ok_or_else(|| {
         Error::new(
             path,
@@ -309,6 +359,25 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
             .in_field(format!("start.{k}")));
         }
     }
+    Ok(Start {
+        lat,
+        lon,
+        h,
+        speed,
+        heading,
+        climb,
+    })
+}
+
+/// `segments:`, each read from the state the ones before leave (`now`),
+/// none leaving the speed negative.
+fn read_segments(
+    tree: &Spanned,
+    get: Get<'_, '_>,
+    path: &Path,
+    mut now: Now,
+    default_ramp: f64,
+) -> Result<Vec<Segment>> {
     let Some(list) = get("segments") else {
         return Err(
             Error::new(path, "no `segments:`; give the motion as a list of segments")
@@ -332,7 +401,6 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
             .at_line(list.line)
             .in_field("segments"));
     }
-    let mut now = Now { speed, climb };
     let mut segments = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let seg = segment(item, path, i + 1, now, default_ramp)?;
@@ -353,18 +421,7 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
         now.speed = now.speed.max(0.0);
         segments.push(seg);
     }
-    Ok(MotionSpec {
-        name,
-        lat,
-        lon,
-        h,
-        speed,
-        heading,
-        climb,
-        vehicle,
-        rate_hz,
-        segments,
-    })
+    Ok(segments)
 }
 
 fn nonnegative(x: f64, node: &Spanned, path: &Path, field: &str) -> Result<f64> {
