@@ -12,6 +12,16 @@ use crate::error::Error;
 use crate::units::{BOUND_HELP, Dimension, Quantity, parse_figure};
 use crate::yaml::{Node, Spanned};
 
+/// How one figure's values are judged: its dimension, whether per-axis
+/// values may be signed offsets, whether it is a noise density (an RMS
+/// figure: no sigma), and the section's full-scale range for `%FS`.
+struct FigureRule {
+    dim: Dimension,
+    signed: bool,
+    noise: bool,
+    full_scale: Option<f64>,
+}
+
 /// The checker: every problem is collected, none stops the reading.
 pub(super) struct Reader<'a> {
     pub(super) path: &'a Path,
@@ -133,115 +143,13 @@ impl Reader<'_> {
             self.gyro_range
         };
         let noise = matches!(dim, Dimension::AccelNoise | Dimension::RateNoise);
-        let one = |r: &mut Self, s: &Spanned, per_axis: bool| -> Option<Quantity> {
-            match &s.node {
-                Node::Str(written) => {
-                    // A sigma written beside the figure is its own,
-                    // overriding the file's `sigma:` (interface.md).
-                    let (t, beside) = split_sigma(written);
-                    let beside = match beside {
-                        Some(Err(m)) => {
-                            r.error(field, s.line, format!("found `{written}`: {m}"));
-                            return None;
-                        }
-                        Some(Ok(k)) if noise && k != 1.0 => {
-                            r.error(
-                                field,
-                                s.line,
-                                format!("found `{written}`: a noise density is an RMS figure (1 sigma); a sigma of {} beside it has no meaning: give the density as printed", crate::fmt::fmt_g(k)),
-                            );
-                            return None;
-                        }
-                        Some(Ok(k)) => Some(k),
-                        None => None,
-                    };
-                    let t = t.as_str();
-                    match parse_figure(t, dim, full_scale) {
-                        Ok(q) if q.si < 0.0 && !(signed && per_axis) => {
-                            let why = if noise {
-                                "a noise density is an RMS figure, give its size"
-                            } else {
-                                "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
-                            };
-                            r.error(field, s.line, format!("found `{t}`, which is negative; {why}"));
-                            None
-                        }
-                        Ok(q) if q.bound => match beside.or(r.bound_sigma) {
-                            None => {
-                                r.error(field, s.line, format!("found `{t}`, which {BOUND_HELP}"));
-                                None
-                            }
-                            Some(k) => {
-                                let mut q = q;
-                                if noise {
-                                    r.notes.push(format!(
-                                    "{field}: `{t}` is a bound; used as it stands (a noise density is not divided by a sigma, and the bound is the worse figure)"
-                                ));
-                                } else {
-                                    r.notes.push(format!(
-                                        "{field}: `{written}` is a bound, read as {} SDs ({})",
-                                        crate::fmt::fmt_g(k),
-                                        if beside.is_some() {
-                                            "the sigma beside it"
-                                        } else {
-                                            "`bound_sigma`"
-                                        }
-                                    ));
-                                    // The caller divides by `sigma`: scale so
-                                    // that leaves the bound / bound_sigma.
-                                    q.si *= r.sigma / k;
-                                }
-                                Some(q)
-                            }
-                        },
-                        Ok(mut q) => {
-                            if let Some(k) = beside.filter(|_| !noise) {
-                                if k != r.sigma {
-                                    r.notes.push(format!(
-                                    "{field}: `{written}` read at the sigma beside it, {} SDs, not the file's `sigma: {}`",
-                                    crate::fmt::fmt_g(k),
-                                    crate::fmt::fmt_g(r.sigma)
-                                ));
-                                }
-                                // The caller divides by `sigma`: scale so
-                                // that leaves the figure / k.
-                                q.si *= r.sigma / k;
-                            }
-                            Some(q)
-                        }
-                        Err(m) => {
-                            r.error(field, s.line, m);
-                            None
-                        }
-                    }
-                }
-                Node::Number(x) => {
-                    r.error(
-                        field,
-                        s.line,
-                        format!(
-                            "found the bare number {}; {dim} needs a unit ({}), e.g. `{}`",
-                            crate::fmt::fmt_g(*x),
-                            dim.allowed(),
-                            example(field)
-                        ),
-                    );
-                    None
-                }
-                other => {
-                    r.error(
-                        field,
-                        s.line,
-                        format!(
-                            "found {}; give a value with a unit, e.g. `{}`",
-                            other.kind(),
-                            example(field)
-                        ),
-                    );
-                    None
-                }
-            }
+        let rule = FigureRule {
+            dim,
+            signed,
+            noise,
+            full_scale,
         };
+        let one = |r: &mut Self, s: &Spanned, per_axis: bool| r.one_value(field, s, &rule, per_axis);
         let qs: Vec<Quantity> = match &v.node {
             Node::Seq(items) if items.len() == 3 => {
                 let got: Vec<Option<Quantity>> = items.iter().map(|s| one(self, s, true)).collect();
@@ -294,6 +202,131 @@ impl Reader<'_> {
         } else {
             Vector3::repeat(m[0])
         })
+    }
+
+    /// One value of a figure as written: a quantity with its unit (the
+    /// sigma beside it, a bound, a negative value judged by `rule`), or
+    /// refused.
+    fn one_value(&mut self, field: &'static str, s: &Spanned, rule: &FigureRule, per_axis: bool) -> Option<Quantity> {
+        match &s.node {
+            Node::Str(written) => self.written_value(field, s.line, written, rule, per_axis),
+            Node::Number(x) => {
+                self.error(
+                    field,
+                    s.line,
+                    format!(
+                        "found the bare number {}; {} needs a unit ({}), e.g. `{}`",
+                        crate::fmt::fmt_g(*x),
+                        rule.dim,
+                        rule.dim.allowed(),
+                        example(field)
+                    ),
+                );
+                None
+            }
+            other => {
+                self.error(
+                    field,
+                    s.line,
+                    format!(
+                        "found {}; give a value with a unit, e.g. `{}`",
+                        other.kind(),
+                        example(field)
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// A value written as text: its sigma beside it (a noise density's is
+    /// 1), the quantity, and where it is a bound, the SDs it is read as.
+    fn written_value(
+        &mut self,
+        field: &'static str,
+        line: usize,
+        written: &str,
+        rule: &FigureRule,
+        per_axis: bool,
+    ) -> Option<Quantity> {
+        // A sigma written beside the figure is its own,
+        // overriding the file's `sigma:` (interface.md).
+        let (t, beside) = split_sigma(written);
+        let beside = match beside {
+            Some(Err(m)) => {
+                self.error(field, line, format!("found `{written}`: {m}"));
+                return None;
+            }
+            Some(Ok(k)) if rule.noise && k != 1.0 => {
+                self.error(
+                    field,
+                    line,
+                    format!("found `{written}`: a noise density is an RMS figure (1 sigma); a sigma of {} beside it has no meaning: give the density as printed", crate::fmt::fmt_g(k)),
+                );
+                return None;
+            }
+            Some(Ok(k)) => Some(k),
+            None => None,
+        };
+        let t = t.as_str();
+        match parse_figure(t, rule.dim, rule.full_scale) {
+            Ok(q) if q.si < 0.0 && !(rule.signed && per_axis) => {
+                let why = if rule.noise {
+                    "a noise density is an RMS figure, give its size"
+                } else {
+                    "an SD figure is a size: give it without the sign (signed values are read only per axis, as the x, y, z offsets of one part)"
+                };
+                self.error(field, line, format!("found `{t}`, which is negative; {why}"));
+                None
+            }
+            Ok(q) if q.bound => match beside.or(self.bound_sigma) {
+                None => {
+                    self.error(field, line, format!("found `{t}`, which {BOUND_HELP}"));
+                    None
+                }
+                Some(k) => {
+                    let mut q = q;
+                    if rule.noise {
+                        self.notes.push(format!(
+                        "{field}: `{t}` is a bound; used as it stands (a noise density is not divided by a sigma, and the bound is the worse figure)"
+                    ));
+                    } else {
+                        self.notes.push(format!(
+                            "{field}: `{written}` is a bound, read as {} SDs ({})",
+                            crate::fmt::fmt_g(k),
+                            if beside.is_some() {
+                                "the sigma beside it"
+                            } else {
+                                "`bound_sigma`"
+                            }
+                        ));
+                        // The caller divides by `sigma`: scale so
+                        // that leaves the bound / bound_sigma.
+                        q.si *= self.sigma / k;
+                    }
+                    Some(q)
+                }
+            },
+            Ok(mut q) => {
+                if let Some(k) = beside.filter(|_| !rule.noise) {
+                    if k != self.sigma {
+                        self.notes.push(format!(
+                            "{field}: `{written}` read at the sigma beside it, {} SDs, not the file's `sigma: {}`",
+                            crate::fmt::fmt_g(k),
+                            crate::fmt::fmt_g(self.sigma)
+                        ));
+                    }
+                    // The caller divides by `sigma`: scale so
+                    // that leaves the figure / k.
+                    q.si *= self.sigma / k;
+                }
+                Some(q)
+            }
+            Err(m) => {
+                self.error(field, line, m);
+                None
+            }
+        }
     }
 
     /// A section's full-scale range: above 0.
