@@ -25,7 +25,7 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 use super::kf::{ATT, BA, BG, ImuBias, KfConfig, KfError, KfInput, POS, VEL};
 use super::kf_ext::{HigherOrderConfig, HigherOrderEstimates, initialize_p_ext, offsets};
 use super::kf_terms::{FilterVariant, HigherOrderBlocks};
-use super::kf_update::{self, MeasurementNoise, UpdateScratch};
+use super::kf_update::{self, Carried, MeasurementNoise, UpdateScratch};
 use super::lanes::{ImuLanes, NavLanes, fma, nav_equations_lanes, rows_not_lanes, simd_copies};
 
 /// A 3 x 9 block per lane: `[row][column][lane]`.
@@ -492,9 +492,9 @@ pub fn lc_kf_epoch_ext_lanes<const N: usize, const L: usize>(
     let p_finite = kf.finite_lanes();
     let p = &*kf.p;
     let p_pd = if input.check_positive_definite {
-        kf_update::positive_definite_lanes(p, &mut kf.scratch.chol)
+        kf_update::positive_definite_lanes(p, &mut kf.scratch.chol, Carried::Uncertain)
     } else {
-        kf_update::diagonal_admissible(p)
+        kf_update::diagonal_admissible(p, Carried::Uncertain)
     };
     kf_update::outcomes(&update.finite, &update.spd, &p_finite, &p_pd)
 }

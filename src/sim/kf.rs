@@ -20,7 +20,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use crate::sim::earth::{geocentric_radius, gravity_ecef, omega_ie_e};
 use crate::sim::frames::skew;
 use crate::sim::gnss::GnssFix;
-use crate::sim::kf_update::{self, MeasurementNoise, UpdateScratch};
+use crate::sim::kf_update::{self, Carried, MeasurementNoise, UpdateScratch};
 use crate::sim::lanes::{Aligned, NavLanes, fma, rows_not_lanes};
 use crate::sim::nav::NavState;
 
@@ -339,9 +339,9 @@ pub fn lc_kf_epoch_lanes<const L: usize>(
     // Between the full checks, the necessary condition on the diagonal.
     let p_pd = if input.check_positive_definite {
         let mut lo = Aligned([[[0.0; L]; N_STATES]; N_STATES]);
-        kf_update::positive_definite_lanes(&kf.p, &mut lo)
+        kf_update::positive_definite_lanes(&kf.p, &mut lo, Carried::Every)
     } else {
-        kf_update::diagonal_admissible(&kf.p)
+        kf_update::diagonal_admissible(&kf.p, Carried::Every)
     };
     kf_update::outcomes(&update.finite, &update.spd, &p_finite, &p_pd)
 }

@@ -236,24 +236,38 @@ pub fn finite_lanes<const N: usize, const L: usize>(p: &[[[f64; L]; N]; N]) -> [
     acc.map(|a| a == 0.0)
 }
 
+/// Which states a positive-definiteness check counts: all of them (the
+/// basic filter: each of its 15 states carries uncertainty by design, so
+/// a zero variance there is a lost covariance, method.md §2), or only
+/// those it carries (a richer filter: an extra state tuned out has a zero
+/// row and column, counted with unit variance, as the reference
+/// `kf_ext::lc_kf_epoch_ext` counts it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Carried {
+    Every,
+    Uncertain,
+}
+
 /// Whether each lane's symmetric N x N `p` is positive definite on the
-/// states it carries (as the reference, `kf_ext::lc_kf_epoch_ext`: a state
-/// with no uncertainty, a zero row, counts with unit variance): its
-/// Cholesky factorization succeeds with every pivot > 0 (false for NaN
-/// too). All lanes at once; a failing lane carries on with pivot 1, so it
-/// cannot disturb the others. `lo` is the factor's working space.
+/// states `carried` names: its Cholesky factorization succeeds with every
+/// pivot > 0 (false for NaN too). All lanes at once; a failing lane
+/// carries on with pivot 1, so it cannot disturb the others. `lo` is the
+/// factor's working space.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // triangular index ranges read clearest as indices
 pub fn positive_definite_lanes<const N: usize, const L: usize>(
     p: &[[[f64; L]; N]; N],
     lo: &mut [[[f64; L]; N]; N],
+    carried: Carried,
 ) -> [bool; L] {
     let mut ok = [true; L];
     for j in 0..N {
         let mut d = p[j][j];
-        for l in 0..L {
-            if d[l] == 0.0 && (0..N).all(|i| p[i][j][l] == 0.0) {
-                d[l] = 1.0;
+        if carried == Carried::Uncertain {
+            for l in 0..L {
+                if d[l] == 0.0 && (0..N).all(|i| p[i][j][l] == 0.0) {
+                    d[l] = 1.0;
+                }
             }
         }
         for k in 0..j {
@@ -287,13 +301,13 @@ pub fn positive_definite_lanes<const N: usize, const L: usize>(
     ok
 }
 
-/// The necessary condition checked between the full checks: no negative
-/// variance, and a zero one only on a state with no uncertainty.
+/// The necessary condition checked between the full checks: every
+/// variance positive, or (where `carried` allows) zero only on a state
+/// with no uncertainty.
 #[inline(always)]
-pub fn diagonal_admissible<const N: usize, const L: usize>(p: &[[[f64; L]; N]; N]) -> [bool; L] {
-    std::array::from_fn(|l| {
-        (0..N).all(|i| p[i][i][l] > 0.0 || (p[i][i][l] == 0.0 && (0..N).all(|j| p[i][j][l] == 0.0)))
-    })
+pub fn diagonal_admissible<const N: usize, const L: usize>(p: &[[[f64; L]; N]; N], carried: Carried) -> [bool; L] {
+    let untuned = |i: usize, l: usize| carried == Carried::Uncertain && (0..N).all(|j| p[i][j][l] == 0.0);
+    std::array::from_fn(|l| (0..N).all(|i| p[i][i][l] > 0.0 || (p[i][i][l] == 0.0 && untuned(i, l))))
 }
 
 /// Each lane's outcome: the first failure of its innovation covariance
@@ -427,9 +441,25 @@ mod tests {
         nan[(2, 4)] = f64::NAN;
         let cases = [good, indefinite, nan, Mat15::identity()];
         let lanes: [[[f64; 4]; 15]; 15] = std::array::from_fn(|j| std::array::from_fn(|i| cases.map(|m| m[(i, j)])));
-        let got = positive_definite_lanes(&lanes, &mut [[[0.0; 4]; 15]; 15]);
+        let got = positive_definite_lanes(&lanes, &mut [[[0.0; 4]; 15]; 15], Carried::Every);
         let want = cases.map(|m| m.cholesky().is_some() && m.iter().all(|x| x.is_finite()));
         assert_eq!(want, [true, false, false, true], "the cases are what they claim");
         assert_eq!(got, want);
+    }
+
+    #[test]
+    fn a_state_without_uncertainty_counts_only_where_the_filter_carries_it() {
+        // The identity with state 3 zeroed (row and column): not positive
+        // definite on every state (the basic filter: a lost covariance),
+        // positive definite on the states it carries (a richer filter's
+        // extra state tuned out).
+        let mut m = Mat15::identity();
+        m[(3, 3)] = 0.0;
+        let lanes: [[[f64; 1]; 15]; 15] = std::array::from_fn(|j| std::array::from_fn(|i| [m[(i, j)]]));
+        let mut lo = [[[0.0; 1]; 15]; 15];
+        assert_eq!(positive_definite_lanes(&lanes, &mut lo, Carried::Every), [false]);
+        assert_eq!(positive_definite_lanes(&lanes, &mut lo, Carried::Uncertain), [true]);
+        assert_eq!(diagonal_admissible(&lanes, Carried::Every), [false]);
+        assert_eq!(diagonal_admissible(&lanes, Carried::Uncertain), [true]);
     }
 }
