@@ -63,7 +63,7 @@ pub enum Command {
         #[command(subcommand)]
         action: crate::cli::boundary::BoundaryCommand,
     },
-    /// Judge datasheets (the default command): verdicts, advice, reports; exit 0 all pass, 1 any fails, 3 a pass rests on an unsure table answer.
+    /// Judge datasheets (the default command): verdicts, advice, reports.
     Check(Box<crate::cli::check::CheckArgs>),
     /// Print shell completions.
     Completions {
@@ -71,7 +71,7 @@ pub enum Command {
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
-    /// One Monte Carlo point, every parameter explicit; exit 0 pass, 1 fail.
+    /// One Monte Carlo point, every parameter explicit.
     Simulate(Box<crate::cli::simulate::SimulateArgs>),
     /// The result cache of Monte Carlo points already computed: its size, or clear it.
     Cache {
@@ -86,6 +86,65 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// The exit statuses `check` (and a bare `imucheck FILE.yaml`) ends with,
+/// in docs/interface.md "Exit status"'s order and words.
+pub const CHECK_EXITS: &str = "Exit status:
+  0  every sensor passes every profile asked for
+  1  some sensor fails some profile
+  2  bad input or usage: the message names the file, line and field
+  3  --mode table: no sensor fails for sure, but some verdict rests on a table answer the table is unsure of
+  4  no sensor fails for sure, but one that passes fails at its grade's typical values of the figures its datasheet leaves out (\"PASS only if\")
+  5  no sensor fails for sure, but some verdict is UNDECIDED at --max-runs";
+
+/// `simulate`'s exit statuses (docs/interface.md "Exit status").
+pub const SIMULATE_EXITS: &str = "Exit status:
+  0  the point passes
+  1  the point fails
+  2  bad input or usage: the message names the file, line and field";
+
+/// `trace`'s exit statuses (docs/interface.md "Exit status").
+pub const TRACE_EXITS: &str = "Exit status:
+  0  the run completed and its files are written
+  1  the run diverged (its files are written up to there)
+  2  bad input or usage: the message names the file, line and field";
+
+/// The other commands' exit statuses (docs/interface.md "Exit status").
+pub const OTHER_EXITS: &str = "Exit status:
+  0  done
+  2  bad input or usage: the message names the file, line and field";
+
+/// The command line as the binary parses it: [`Cli`] with every command's
+/// exit statuses after its help (and the top level's, which is `check`'s).
+pub fn command() -> clap::Command {
+    use clap::CommandFactory;
+    fn with(c: clap::Command, exits: &'static str) -> clap::Command {
+        let text = match c.get_after_help() {
+            Some(h) => format!("{h}\n\n{exits}"),
+            None => exits.to_owned(),
+        };
+        c.after_help(text)
+    }
+    let mut cmd = with(Cli::command(), CHECK_EXITS);
+    for name in [
+        "profile",
+        "boundary",
+        "check",
+        "completions",
+        "simulate",
+        "cache",
+        "trace",
+    ] {
+        let exits = match name {
+            "check" => CHECK_EXITS,
+            "simulate" => SIMULATE_EXITS,
+            "trace" => TRACE_EXITS,
+            _ => OTHER_EXITS,
+        };
+        cmd = cmd.mut_subcommand(name, |c| with(c, exits));
+    }
+    cmd
 }
 
 /// Run the parsed command line.
@@ -106,8 +165,7 @@ pub fn run(cli: Cli) -> Result<output::Status> {
         Command::Boundary { action } => crate::cli::boundary::cmd_boundary(&action),
         Command::Cache { action } => cache::cmd_cache(action),
         Command::Completions { shell } => {
-            use clap::CommandFactory;
-            clap_complete::generate(shell, &mut Cli::command(), "imucheck", &mut std::io::stdout());
+            clap_complete::generate(shell, &mut self::command(), "imucheck", &mut std::io::stdout());
             Ok(0)
         }
     }

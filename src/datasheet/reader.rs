@@ -185,7 +185,9 @@ impl Reader<'_> {
                 "{field}: `{} {}` read as that share of the full-scale range (`range:`), {} {}",
                 crate::fmt::fmt_g(q.value),
                 q.unit,
-                crate::fmt::fmt_g(q.si),
+                // Four significant digits: the share is the datasheet's, to
+                // its few digits.
+                crate::fmt::g(q.si),
                 dim.display_unit()
             ));
         }

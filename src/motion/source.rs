@@ -94,16 +94,34 @@ pub fn load_motion(arg: &str) -> Result<Motion> {
     }
     let path = Path::new(arg);
     if !path.exists() {
+        // A name close to a built-in one is a mistyped name, not a file.
+        let close = (path.extension().is_none())
+            .then(|| builtin_near(arg))
+            .flatten()
+            .map(|b| format!("did you mean `{b}`? "))
+            .unwrap_or_default();
         return Err(Error::new(
             path,
             format!(
-                "no such motion file, nor a built-in motion (built in: {}); give a Groves CSV profile, a motion script (.yaml) or a gnss-ins-sim motion definition (.csv)",
+                "no such motion file, nor a built-in motion; {close}built in: {}; or give a Groves CSV profile, a motion script (.yaml) or a gnss-ins-sim motion definition (.csv)",
                 builtin_names_text()
             ),
         )
         .in_field("--profile"));
     }
     read_motion(path)
+}
+
+/// The built-in motion a mistyped `name` most likely means: within two
+/// edits (Damerau-Levenshtein), case aside.
+fn builtin_near(name: &str) -> Option<&'static str> {
+    let lower = name.to_lowercase();
+    builtin::BUILTIN_NAMES
+        .iter()
+        .map(|&b| (strsim::damerau_levenshtein(&lower, b), b))
+        .filter(|&(d, _)| d <= 2)
+        .min()
+        .map(|(_, b)| b)
 }
 
 /// Read a motion file to judge on: read, rendered and checked, and long enough for a
@@ -125,6 +143,14 @@ fn read_file(path: &Path) -> Result<Motion> {
     let stem = path
         .file_stem()
         .map_or_else(|| "motion".to_string(), |s| s.to_string_lossy().into_owned());
+    // A file named as a built-in motion (`profile car --out car.csv`) is
+    // named by its whole file name, so that reports and tables tell it
+    // from the built-in.
+    let stem = if builtin::builtin_script(&stem).is_some() {
+        path.file_name().map_or(stem, |f| f.to_string_lossy().into_owned())
+    } else {
+        stem
+    };
     let mut warnings = Vec::new();
     let (name, kind, profile) = if ext == "yaml" || ext == "yml" {
         let spec = super::script::read_script(path)?;
@@ -162,7 +188,7 @@ fn read_file(path: &Path) -> Result<Motion> {
         return Err(Error::new(
             path,
             format!(
-                "the motion is named `{name}`, which is a built-in motion's name; name it otherwise (a script's `name:`, else the file's name) so reports and tables cannot confuse the two"
+                "the motion is named `{name}`, which is a built-in motion's name; give the script another `name:` so reports and tables cannot confuse the two"
             ),
         ));
     }

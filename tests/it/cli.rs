@@ -746,3 +746,116 @@ fn long_work_is_announced_before_it_starts() {
     let _ = child.wait();
     assert!(line.contains("Monte Carlo point of 100000 runs ahead: about"), "{line}");
 }
+
+#[test]
+fn every_commands_help_lists_the_exit_statuses_interface_md_gives_it() {
+    // docs/interface.md "Exit status": the table, in order.
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/interface.md")).unwrap();
+    let table = &doc[doc.find("## Exit status").unwrap()..];
+    let start = table.find("| status |").unwrap();
+    let table = &table[start..start + table[start..].find("\n\n").unwrap()];
+    let statuses: Vec<u8> = table
+        .lines()
+        .filter_map(|l| l.strip_prefix("| ")?.split(' ').next()?.parse().ok())
+        .collect();
+    assert_eq!(statuses, [0, 1, 2, 3, 4, 5], "the table's statuses, in order");
+    let listed = |args: &[&str]| -> Vec<u8> {
+        let out = imucheck(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let block = &text[text
+            .find("Exit status:")
+            .unwrap_or_else(|| panic!("{args:?}: no exit statuses\n{text}"))..];
+        // Each status starts its line (`  N  meaning`); a long meaning
+        // wraps onto indented lines; a blank line ends the list.
+        block
+            .lines()
+            .skip(1)
+            .take_while(|l| !l.trim().is_empty())
+            .filter_map(|l| {
+                let (n, tail) = l.strip_prefix("  ")?.split_once("  ")?;
+                (!tail.starts_with(' ')).then(|| n.parse().ok()).flatten()
+            })
+            .collect()
+    };
+    assert_eq!(listed(&["--help"]), statuses);
+    assert_eq!(listed(&["check", "--help"]), statuses);
+    assert_eq!(listed(&["simulate", "--help"]), [0, 1, 2]);
+    assert_eq!(listed(&["trace", "--help"]), [0, 1, 2]);
+    for c in ["profile", "boundary", "cache", "completions"] {
+        assert_eq!(listed(&[c, "--help"]), [0, 2], "{c}");
+    }
+}
+
+#[test]
+fn a_mistyped_motion_name_is_told_the_built_in_it_is_close_to() {
+    for (typed, meant) in [
+        ("carr", "car"),
+        ("quadcoptr", "quadcopter"),
+        ("Robot", "robot"),
+        ("fixedwing", "fixed-wing"),
+    ] {
+        let out = imucheck(&["datasheets/hg1700.yaml", "--profile", typed, "--no-advice"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{typed}: {err}");
+        assert!(err.contains(&format!("did you mean `{meant}`?")), "{typed}: {err}");
+    }
+    // Far from every name: no guess.
+    let out = imucheck(&["profile", "helicopter"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!err.contains("did you mean"), "{err}");
+}
+
+#[test]
+fn a_built_in_motion_exported_and_read_back_is_judged_named_by_its_file() {
+    // `profile car --out car.csv`, then `--profile car.csv`: the same
+    // motion, told from the built-in by its file name (no table answers
+    // for it: a fresh Monte Carlo).
+    let dir = std::env::temp_dir().join(format!("imucheck-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("car.csv");
+    let out = imucheck(&["profile", "car", "--out", csv.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = imucheck(&[
+        "datasheets/hg1700.yaml",
+        "--profile",
+        csv.to_str().unwrap(),
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = v.to_string();
+    assert!(text.contains("\"car.csv\""), "named by its file: {text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_percent_of_full_scale_figure_is_noted_to_its_few_digits() {
+    // 0.1 %FS of 2000 deg/s is 2 deg/s = 0.034906585... rad/s: said to
+    // four significant digits, not sixteen.
+    let sheet = write(
+        "fs.yaml",
+        "name: fs\nsource: a test\naccelerometer:\n  bias: 1 mg\n  noise: 100 ug/rtHz\ngyroscope:\n  range: 2000 deg/s\n  bias: 0.1 %FS\n  noise: 0.01 deg/rth\n",
+    );
+    let out = imucheck(&[
+        sheet.to_str().unwrap(),
+        "--mode",
+        "table",
+        "--no-advice",
+        "--format",
+        "json",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    // (The rerun commands keep every digit: they must reproduce the run.)
+    assert!(
+        text.contains("read as that share of the full-scale range (`range:`), 0.03491 rad/s\""),
+        "{text}"
+    );
+}
