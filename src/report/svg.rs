@@ -35,16 +35,15 @@ pub struct Svg {
 }
 
 impl Svg {
-    /// A `w` x `h` document in sans-serif 13, its background white
-    /// (`background_width` the rect's width and height: the size, or
-    /// `100%`).
+    /// A `w` x `h` document in sans-serif 13, `background` (the element
+    /// that paints it, as the figure writes it) first.
     pub fn new(w: f64, h: f64, background: &str) -> Svg {
         let mut s = String::new();
         let _ = writeln!(
             s,
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
         );
-        let _ = writeln!(s, r#"{background}"#);
+        let _ = writeln!(s, "{background}");
         Svg { s }
     }
 
