@@ -12,9 +12,10 @@
 # three batches of ten runs, one thread); the whole process time of
 # `imucheck simulate --profile car --runs 100` on one thread, divided by
 # 100; the same on two threads; `imucheck datasheets/mpu9150.yaml` (both
-# profiles, advice, plan). Medians at the end, with the targets of
-# issue 8: per-run cost <= 1/5 of bench-naive's (goal 1/10), the 100-run
-# point on two threads <= 60 ms, the MPU-9150 check <= 4 s.
+# profiles, advice, plan). Medians at the end, with the engine's speed
+# targets (benches/README.md): per-run cost <= 1/5 of bench-naive's (goal
+# 1/10), the 100-run point on two threads <= 60 ms, the MPU-9150 check
+# <= 4 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPS=${REPS:-5}

@@ -19,7 +19,11 @@ pub fn partial_path(out: &Path) -> PathBuf {
 pub fn replace_file(out: &Path, text: &str) -> Result<()> {
     let tmp = partial_path(out);
     std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, &e))?;
-    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, &e))
+    std::fs::rename(&tmp, out).map_err(|e| {
+        // Nothing half done is left behind.
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(out, &e)
+    })
 }
 
 #[cfg(test)]
@@ -50,15 +54,16 @@ mod tests {
     }
 
     #[test]
-    fn a_write_that_cannot_finish_leaves_no_target() {
+    fn a_write_that_cannot_finish_leaves_nothing_behind() {
         // The rename fails (the target is a folder): no file by the
-        // target's name holds part of the text.
+        // target's name holds part of the text, and none beside it.
         let d = dir("blocked");
         let out = d.join("plot.svg");
         std::fs::create_dir(&out).unwrap();
         let err = replace_file(&out, "<svg/>").unwrap_err();
         assert_eq!(err.file, out);
         assert!(out.is_dir());
+        assert!(!partial_path(&out).exists(), "nor a partial file beside it");
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

@@ -127,16 +127,9 @@ pub fn command() -> clap::Command {
         c.after_help(text)
     }
     let mut cmd = with(Cli::command(), CHECK_EXITS);
-    for name in [
-        "profile",
-        "boundary",
-        "check",
-        "completions",
-        "simulate",
-        "cache",
-        "trace",
-    ] {
-        let exits = match name {
+    let names: Vec<String> = cmd.get_subcommands().map(|c| c.get_name().to_owned()).collect();
+    for name in names {
+        let exits = match name.as_str() {
             "check" => CHECK_EXITS,
             "simulate" => SIMULATE_EXITS,
             "trace" => TRACE_EXITS,

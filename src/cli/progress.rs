@@ -72,9 +72,9 @@ pub fn expected_filter_points(profiles: usize) -> u64 {
 
 /// What a run of `filter` costs beside one of the basic filter's.
 /// Measured (`--filter all` on the MPU-9150, benches/results/2026-12-22-cost.txt:
-/// seconds per run of each filter's phases against the basic filter's):
-/// 1.8 (sf, 21 states), 2.8 (sfc, 33), 4.0 (full, 42) before the
-/// confirmations stopped early, 1.83, 2.58 and 3.60 after.
+/// seconds per run of each filter's searches against the basic filter's):
+/// 1.8 (sf, 21 states), 2.8 (sfc, 33), 4.0 (full, 42); over all of its
+/// phases, confirmations included, 1.83, 2.58 and 3.60.
 pub fn run_weight(filter: FilterVariant) -> f64 {
     match filter {
         FilterVariant::Basic => 1.0,
@@ -178,10 +178,8 @@ impl Progress {
         // verdict grown more (method.md §2 "Runs that adapt"), one read
         // from the cache none, so that the rate is the simulation's.
         let total = self.runs_done.fetch_add(point_runs as u64, Ordering::Relaxed) + point_runs as u64;
-        let weighted_milli = self
-            .weighted_milli
-            .fetch_add((point_runs as f64 * weight * 1000.0) as u64, Ordering::Relaxed)
-            + (point_runs as f64 * weight * 1000.0) as u64;
+        let milli = (point_runs as f64 * weight * 1000.0) as u64;
+        let weighted_milli = self.weighted_milli.fetch_add(milli, Ordering::Relaxed) + milli;
         if let Ok(mut first) = self.first.lock()
             && first.is_none()
         {

@@ -92,13 +92,23 @@ pub struct Group<'a, R, G, const L: usize> {
 }
 
 /// What [`drive_lanes`] flies: the truth, the filter's epoch interval,
-/// each lane's IMU errors, and whether the caller wants every IMU epoch
-/// reported (else only the last).
+/// each lane's IMU errors.
 pub(crate) struct Drive<'a, const L: usize> {
     pub truth: &'a Truth,
     pub epoch_interval: f64,
     pub imu: &'a [ImuErrors; L],
-    pub wants_imu_epochs: bool,
+}
+
+/// Who hears of a lockstep group's lanes as they run ([`drive_lanes`]),
+/// `F` the group's filter.
+pub(crate) trait LaneReports<F> {
+    /// Whether every IMU epoch is to be reported (else only the last).
+    const WANTS_IMU_EPOCHS: bool;
+    /// Lane `l` at truth epoch `k`: t = 0 (`k == 0`) and after every
+    /// filter epoch it survives.
+    fn kf_epoch(&mut self, k: usize, l: usize, nav: &NavState, filter: &F, fix: &GnssFix, truth: &TruthEpoch);
+    /// Lane `l` after IMU epoch `k`.
+    fn imu_epoch(&mut self, k: usize, l: usize, nav: &NavState, truth: &TruthEpoch);
 }
 
 /// The one time loop of every loosely-coupled run in lockstep, with the
@@ -106,32 +116,28 @@ pub(crate) struct Drive<'a, const L: usize> {
 /// GNSS epochs, `>=` epoch test, the filter fed the interval's last
 /// corrected f_ib_b and the previous epoch's position (for est_L_b). From
 /// `start` (t = 0, [`start_lanes`]), each live lane is reported to
-/// `on_kf_epoch` at t = 0 and after every filter epoch it survives, and
-/// to `on_imu_epoch` after every IMU epoch where `drive.wants_imu_epochs`
-/// (else after the last only). A lane whose filter epoch fails, or whose
+/// `reports` at t = 0 and after every filter epoch it survives, and after
+/// every IMU epoch where it wants them (else after the last only). A lane whose filter epoch fails, or whose
 /// solution blows up (checked at filter epochs and at the end), is
 /// diverged: a result.
 #[inline]
-pub(crate) fn drive_lanes<F, R, G, K, I, const L: usize>(
+pub(crate) fn drive_lanes<F, R, G, P, const L: usize>(
     drive: &Drive<'_, L>,
     start: LaneStart<L>,
     filter: &mut F,
     group: Group<'_, R, G, L>,
-    on_kf_epoch: &mut K,
-    on_imu_epoch: &mut I,
+    reports: &mut P,
 ) -> [RunOutcome; L]
 where
     F: LaneFilter<L>,
     R: Rng,
     G: GnssSource,
-    K: FnMut(usize, usize, &NavState, &F, &GnssFix, &TruthEpoch),
-    I: FnMut(usize, usize, &NavState, &TruthEpoch),
+    P: LaneReports<F>,
 {
     let Drive {
         truth,
         epoch_interval,
         imu,
-        wants_imu_epochs,
     } = *drive;
     let Group { gnss, noise, rngs } = group;
     let e0 = &truth.epochs[0];
@@ -142,7 +148,7 @@ where
         mut outcome,
     } = start;
     for l in (0..L).filter(|&l| alive[l]) {
-        on_kf_epoch(0, l, &states[l], filter, &fix[l], e0);
+        reports.kf_epoch(0, l, &states[l], filter, &fix[l], e0);
     }
     let mut nav = NavLanes::from_states(&states);
     let mut imu_lanes = ImuLanes::new(imu);
@@ -196,7 +202,7 @@ where
                 }
                 let state = nav.get(l);
                 match results[l].err().map(kf_error_reason).or_else(|| nav_blown_up(&state)) {
-                    None => on_kf_epoch(k, l, &state, filter, &fix[l], te),
+                    None => reports.kf_epoch(k, l, &state, filter, &fix[l], te),
                     Some(reason) => {
                         outcome[l] = RunOutcome::Diverged {
                             t: te.t,
@@ -208,7 +214,7 @@ where
             }
         }
         let last = k + 1 == truth.len();
-        if !(wants_imu_epochs || last) {
+        if !(P::WANTS_IMU_EPOCHS || last) {
             continue;
         }
         for l in 0..L {
@@ -226,7 +232,7 @@ where
                 alive[l] = false;
                 continue;
             }
-            on_imu_epoch(k, l, &state, &truth.epochs[k]);
+            reports.imu_epoch(k, l, &state, &truth.epochs[k]);
         }
     }
     outcome

@@ -13,7 +13,7 @@ use rand::Rng;
 
 use crate::mc::gnss_source::{GnssSource, SimulatedGnss};
 pub use crate::mc::lockstep::Group;
-use crate::mc::lockstep::{BasicLanes, Drive, drive_lanes, start_lanes};
+use crate::mc::lockstep::{BasicLanes, Drive, LaneReports, drive_lanes, start_lanes};
 use crate::mc::noise::NormalLanes;
 use crate::mc::run_state::nav_blown_up;
 pub use crate::mc::run_state::{InitErrors, RunOutcome};
@@ -232,24 +232,26 @@ pub fn run_lc_lanes<R: Rng, G: GnssSource, O: Observer, const L: usize>(
     for l in (0..L).filter(|&l| start.alive[l]) {
         obs[l].initial(&start.states[l], e0, None);
     }
-    let obs = std::cell::RefCell::new(obs);
     let group = Group { gnss, noise, rngs };
     let drive = Drive {
         truth,
         epoch_interval: runs.epoch_interval,
         imu: runs.imu,
-        wants_imu_epochs: O::WANTS_IMU_EPOCHS,
     };
-    drive_lanes(
-        &drive,
-        start,
-        &mut filter,
-        group,
-        &mut |k, l, state: &NavState, f: &BasicLanes<'_, L>, fix: &GnssFix, te: &TruthEpoch| {
-            report_kf_epoch(&mut obs.borrow_mut()[l], k, state, &f.kf, l, fix, te)
-        },
-        &mut |k, l, state: &NavState, te: &TruthEpoch| obs.borrow_mut()[l].imu_epoch(k, state, te),
-    )
+    drive_lanes(&drive, start, &mut filter, group, obs)
+}
+
+/// Each lane's observer hears of its lane: the basic filter's runs.
+impl<O: Observer, const L: usize> LaneReports<BasicLanes<'_, L>> for [O; L] {
+    const WANTS_IMU_EPOCHS: bool = O::WANTS_IMU_EPOCHS;
+
+    fn kf_epoch(&mut self, k: usize, l: usize, nav: &NavState, f: &BasicLanes<'_, L>, fix: &GnssFix, te: &TruthEpoch) {
+        report_kf_epoch(&mut self[l], k, nav, &f.kf, l, fix, te);
+    }
+
+    fn imu_epoch(&mut self, k: usize, l: usize, nav: &NavState, te: &TruthEpoch) {
+        self[l].imu_epoch(k, nav, te);
+    }
 }
 
 /// Hand lane `l`'s filter state to its observer.

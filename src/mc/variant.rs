@@ -15,7 +15,7 @@ use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 
 use crate::mc::gnss_source::GnssSource;
-use crate::mc::lockstep::{Drive, Group, ImuStep, LaneFilter, drive_lanes, start_lanes};
+use crate::mc::lockstep::{Drive, Group, ImuStep, LaneFilter, LaneReports, drive_lanes, start_lanes};
 use crate::mc::noise::NormalLanes;
 use crate::mc::point::{BiasPsdTuning, ErrorSds, tune};
 use crate::mc::run_state::{InitErrors, RunOutcome};
@@ -121,26 +121,44 @@ pub fn run_lc_variant_lanes<const N: usize, const L: usize, R: Rng, G: GnssSourc
         truth,
         epoch_interval: cfg[0].epoch_interval,
         imu: &imu,
-        wants_imu_epochs: false,
     };
     drive_lanes(
         &drive,
         start,
         &mut filter,
         Group { gnss, noise, rngs },
-        &mut |k, lane, nav: &NavState, f: &VariantLanes<'_, N, L>, _: &GnssFix, truth: &TruthEpoch| {
-            on_epoch(&VariantEpoch {
-                k,
-                lane,
-                nav: *nav,
-                bias: f.kf.est.bias(lane),
-                est: f.kf.est.higher_order(lane),
-                truth,
-                filter: &f.kf,
-            })
-        },
-        &mut |_, _, _: &NavState, _: &TruthEpoch| {},
+        &mut Epochs(on_epoch),
     )
+}
+
+/// A variant run's filter epochs, each handed to the caller as a
+/// [`VariantEpoch`] (no IMU epochs).
+struct Epochs<'a, const N: usize, const L: usize>(&'a mut dyn for<'f> FnMut(&VariantEpoch<'f, N, L>));
+
+impl<const N: usize, const L: usize> LaneReports<VariantLanes<'_, N, L>> for Epochs<'_, N, L> {
+    const WANTS_IMU_EPOCHS: bool = false;
+
+    fn kf_epoch(
+        &mut self,
+        k: usize,
+        lane: usize,
+        nav: &NavState,
+        f: &VariantLanes<'_, N, L>,
+        _: &GnssFix,
+        truth: &TruthEpoch,
+    ) {
+        (self.0)(&VariantEpoch {
+            k,
+            lane,
+            nav: *nav,
+            bias: f.kf.est.bias(lane),
+            est: f.kf.est.higher_order(lane),
+            truth,
+            filter: &f.kf,
+        });
+    }
+
+    fn imu_epoch(&mut self, _: usize, _: usize, _: &NavState, _: &TruthEpoch) {}
 }
 
 /// A richer filter of a lockstep group: its state, the higher-order

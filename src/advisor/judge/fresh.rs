@@ -5,6 +5,7 @@
 use super::cache_text::{cache_text, from_cache_text};
 use super::judgement::{BiasKnowledge, Judgement, Method};
 use super::key::{PointKey, point_key};
+use crate::advisor::cost::{CostBook, Phase, Purpose};
 use crate::mc::montecarlo::{PointSpec, PreparedProfile, run_point};
 use crate::mc::parameter::Parameter;
 use crate::mc::point::{BiasPsdTuning, ErrorSds};
@@ -53,7 +54,7 @@ pub trait Judge: Sync {
 
 /// Book what `judge` simulates next to `phase` ([`super::cost`]; nothing
 /// where it has no Monte Carlo behind it).
-pub fn enter(judge: &dyn Judge, phase: crate::advisor::cost::Phase) {
+pub fn enter(judge: &dyn Judge, phase: Phase) {
     if let Some(mc) = judge.fresh() {
         mc.cost.enter(phase);
     }
@@ -95,7 +96,7 @@ pub struct MonteCarloJudge {
     /// Their runs (stopped early, grown or full).
     pub simulated_runs: std::sync::atomic::AtomicU64,
     /// Where the points went, by phase and purpose ([`super::cost`]).
-    pub cost: crate::advisor::cost::CostBook,
+    pub cost: CostBook,
     /// Points computed before, by this or another process
     /// ([`super::cache`]); None: every point simulated.
     pub cache: Option<std::sync::Arc<crate::advisor::cache::DiskCache>>,
@@ -261,7 +262,7 @@ impl Judge for MonteCarloJudge {
         if let Some(j) = known.filter(|j| {
             j.runs < self.runs || j.diverged_runs > 0 || j.interval.and_then(crate::mc::score::interval_side).is_some()
         }) {
-            self.cost.book(crate::advisor::cost::Purpose::Reused, 0, 0.0);
+            self.cost.book(Purpose::Reused, 0, 0.0);
             return Judgement { settled: true, ..j };
         }
         let schedule = Schedule {
@@ -362,7 +363,7 @@ impl MonteCarloJudge {
                 })
                 .cloned()
         }) {
-            self.cost.book(crate::advisor::cost::Purpose::Reused, 0, 0.0);
+            self.cost.book(Purpose::Reused, 0, 0.0);
             return j;
         }
         let slot = self.prepared.iter().find(|p| p.name == profile).expect("known profile");
@@ -398,11 +399,8 @@ impl MonteCarloJudge {
         });
         if let Some((found, also)) = found {
             self.count_point(found.0.runs, 0);
-            self.cost.book(
-                crate::advisor::cost::Purpose::Cached,
-                found.0.runs,
-                started.elapsed().as_secs_f64(),
-            );
+            self.cost
+                .book(Purpose::Cached, found.0.runs, started.elapsed().as_secs_f64());
             if let Ok(mut m) = self.memo.lock() {
                 if let Some(a) = also {
                     m.insert(also_key, a);
@@ -445,13 +443,13 @@ impl MonteCarloJudge {
         }
         let r = &done.result;
         let purpose = if seed != self.seed {
-            crate::advisor::cost::Purpose::Confirmation
+            Purpose::Confirmation
         } else if *tuning != self.tuning {
-            crate::advisor::cost::Purpose::Retuning
+            Purpose::Retuning
         } else if schedule.max_runs > schedule.runs {
-            crate::advisor::cost::Purpose::Verdict
+            Purpose::Verdict
         } else {
-            crate::advisor::cost::Purpose::Step
+            Purpose::Step
         };
         self.cost
             .book(purpose, r.runs - run_before, started.elapsed().as_secs_f64());
