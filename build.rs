@@ -1,10 +1,13 @@
-//! Build script: sets one cfg, `groves_profiles`, when Groves' truth
-//! profiles (`Profile_1.csv`, `Profile_2.csv`, from his code release, not
-//! shipped) are found, so that the tests that need them are marked
-//! `#[ignore]` with the reason when they are not: `cargo test` then counts
-//! them as ignored instead of passing them silently (tests/oracle/README.md).
+//! Build script: sets the cfgs that mark tests `#[ignore]` with the reason
+//! where what they need is missing, so that `cargo test` counts them as
+//! ignored instead of passing them silently: `groves_profiles` when
+//! Groves' truth profiles (`Profile_1.csv`, `Profile_2.csv`, from his code
+//! release, not shipped) are found (tests/oracle/README.md),
+//! `several_simd_copies` where the kernels have a copy beside the portable
+//! one, `chromium` where a headless browser is installed ([`chromium`]).
+//! It also sets `IMUCHECK_ENGINE`, the code's revision ([`engine_revision`]).
 //!
-//! Looked for, in order: `$IMUCHECK_PROFILES`, `$IMUCHECK_ORACLE/profiles`,
+//! The profiles are looked for, in order: `$IMUCHECK_PROFILES`, `$IMUCHECK_ORACLE/profiles`,
 //! `../shared/oracle/profiles` beside the checkout (the same places as
 //! `tests/it/oracle.rs`). Cargo reruns this script when either variable
 //! changes or a profile it found changes or goes; a folder that appears
@@ -22,6 +25,12 @@ const PROFILES: [&str; 2] = ["Profile_1.csv", "Profile_2.csv"];
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(groves_profiles)");
     println!("cargo::rustc-check-cfg=cfg(several_simd_copies)");
+    println!("cargo::rustc-check-cfg=cfg(chromium)");
+    println!("cargo::rerun-if-env-changed=IMUCHECK_CHROMIUM");
+    if let Some(c) = chromium() {
+        println!("cargo::rerun-if-changed={}", c.display());
+        println!("cargo::rustc-cfg=chromium");
+    }
     if several_simd_copies() {
         println!("cargo::rustc-cfg=several_simd_copies");
     }
@@ -45,6 +54,19 @@ fn main() {
         }
         println!("cargo::rustc-cfg=groves_profiles");
     }
+}
+
+/// The headless browser the review page's tests render in:
+/// `$IMUCHECK_CHROMIUM`, else Debian's `/usr/bin/chromium` (the package
+/// `.ci/run` installs). Where there is none, those tests are ignored with
+/// that reason and counted (tests/it/browser.rs); a browser installed
+/// later is noticed by `touch build.rs` (watching /usr/bin would make
+/// Cargo scan it on every build).
+fn chromium() -> Option<PathBuf> {
+    std::env::var_os("IMUCHECK_CHROMIUM")
+        .map(PathBuf::from)
+        .or_else(|| Some(PathBuf::from("/usr/bin/chromium")))
+        .filter(|p| p.is_file())
 }
 
 /// Whether the machine building (and, built for itself, running the

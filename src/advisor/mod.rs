@@ -23,7 +23,7 @@ pub mod sensor_report;
 
 pub use evaluate::{FilterRemedy, Scope, SensorReport, TypicalOutcome, TypicalRetuning, evaluate, evaluate_sizes};
 pub use filters::filter_remedies;
-pub use judge::{BiasKnowledge, Judge, Judgement, Method, MonteCarloJudge, TableJudge};
+pub use judge::{BiasKnowledge, Judge, Judgement, Ledger, Method, MonteCarloJudge, TableJudge};
 pub use plan::{CALIBRATABLE, PLAN_SCORE, PlanStep, combined_plan, plan_point};
 pub use remedy::{Confirmation, confirm};
 pub use retune::{Retuning, find_retuning};

@@ -4,13 +4,14 @@
 //! are in `check_args`, their validation in `check_config`.
 
 use crate::advisor::policy::{Chosen, Source};
-use crate::advisor::{MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
+use crate::advisor::{Ledger, MonteCarloJudge, Scope, SensorReport, evaluate_sizes};
 pub use crate::cli::check_args::{CheckArgs, JudgeMode};
 use crate::cli::check_config::refused;
 pub use crate::cli::check_config::{CheckConfig, GROWTH, MAX_MOTIONS, MAX_SIZES};
 use crate::cli::progress;
 use crate::error::Result;
 use crate::report::check::{Cost, MotionInfo, RunInfo, render};
+use crate::report::review::{ReviewFigures, Sources};
 use crate::sim::kf_terms::FilterVariant;
 
 /// Runs timed before the work starts where a point has more runs than
@@ -28,6 +29,8 @@ const PROBE_FIRST_ABOVE: usize = 1000;
 pub struct Checked {
     pub reports: Vec<SensorReport>,
     pub info: RunInfo,
+    /// The review page's figures (`--format html` only).
+    pub figures: Option<ReviewFigures>,
 }
 
 /// Judge every datasheet of `config` at every size, the third remedy for
@@ -75,7 +78,15 @@ pub fn judge_all(config: CheckConfig) -> Result<Checked> {
     } else {
         "; fewer --runs, or --mode auto with the defaults, answer sooner"
     };
+    // The review page shows what the searches saw: every answer recorded,
+    // the table's and the Monte Carlo's.
+    let record = crate::advisor::judge::Record::default();
+    if config.review {
+        judge.record = Some(record.clone());
+    }
     let chosen = config.policy.judge(&judge);
+    let ledger = Ledger::new(chosen.as_judge(), record);
+    let verdicts: &dyn crate::advisor::Judge = if config.review { &ledger } else { chosen.as_judge() };
     // A point of very many runs may outlast the wait before the
     // announcement: a few runs of the first sensor timed first.
     let probe = match (names.first(), config.sheets.first()) {
@@ -92,7 +103,7 @@ pub fn judge_all(config: CheckConfig) -> Result<Checked> {
         let _finish = progress::FinishOnDrop(&progress);
         let stage = |stage: &str| bar.set_message(stage.to_string());
         for (sheet, sizes) in config.sheets.iter().zip(&sizes) {
-            reports.extend(evaluate_sizes(chosen.as_judge(), sheet, sizes, scope, &stage));
+            reports.extend(evaluate_sizes(verdicts, sheet, sizes, scope, &stage));
         }
         // The third remedy: for a sensor the smallest filter fails, each
         // richer one asked for (method.md §1 "Richer filters"). Every
@@ -135,6 +146,10 @@ pub fn judge_all(config: CheckConfig) -> Result<Checked> {
             (e.points, secs)
         },
     });
+    let figures = config.review.then(|| {
+        bar.set_message("the review page's figures".to_string());
+        review_figures(&reports, &chosen, &ledger, &judge, &names)
+    });
     let info = RunInfo {
         runs: config.runs,
         max_runs: config.max_runs,
@@ -152,7 +167,41 @@ pub fn judge_all(config: CheckConfig) -> Result<Checked> {
         tables: table_names,
         cost,
     };
-    Ok(Checked { reports, info })
+    Ok(Checked { reports, info, figures })
+}
+
+/// The review page's figures: the maps from the tables that answered (the
+/// embedded ones for a fresh Monte Carlo), the ladders from the answers
+/// recorded, each verdict's run simulated again as its re-run command
+/// would.
+fn review_figures(
+    reports: &[SensorReport],
+    chosen: &Chosen,
+    ledger: &Ledger,
+    judge: &MonteCarloJudge,
+    names: &[&str],
+) -> ReviewFigures {
+    let embedded: Vec<crate::boundary::lookup::Table> = match chosen {
+        Chosen::Tables(_) => Vec::new(),
+        Chosen::Fresh(_) => names
+            .iter()
+            .filter_map(|n| crate::boundary::embedded::table(n).ok().flatten())
+            .collect(),
+    };
+    let tables = match chosen {
+        Chosen::Tables(t) => t.tables.iter().collect(),
+        Chosen::Fresh(_) => embedded.iter().collect(),
+    };
+    let entries = ledger.entries();
+    let point = |profile: &str, sds: &crate::mc::point::ErrorSds, runs: usize| judge.point(profile, sds, runs);
+    ReviewFigures::build(
+        reports,
+        &Sources {
+            tables,
+            entries: &entries,
+            point: &point,
+        },
+    )
 }
 
 /// The third remedy said when it starts, with what it is expected to take
@@ -191,8 +240,8 @@ fn announce_third_remedy(
 /// Run `check`: its exit status ([`exit_status`]).
 pub fn cmd_check(args: &CheckArgs) -> Result<i32> {
     let config = CheckConfig::from_args(args)?;
-    let Checked { reports, info } = judge_all(config)?;
-    crate::out!("{}", render(args.format, &reports, &info)?);
+    let Checked { reports, info, figures } = judge_all(config)?;
+    crate::out!("{}", render(args.format, &reports, &info, figures.as_ref())?);
     if let Some(cost) = &info.cost {
         eprintln!("{}", cost.table_text());
     }

@@ -219,6 +219,9 @@ pub struct CheckConfig {
     pub fixed_runs: bool,
     pub no_cache: bool,
     pub verbose: bool,
+    /// The HTML review page is asked for: the searches' answers are
+    /// recorded and the page's figures drawn.
+    pub review: bool,
 }
 
 impl CheckConfig {
@@ -272,6 +275,7 @@ impl CheckConfig {
             fixed_runs: args.fixed_runs,
             no_cache: args.no_cache,
             verbose: args.verbose,
+            review: args.format == crate::report::ReportFormat::Html,
         })
     }
 

@@ -165,9 +165,13 @@ pub fn slice_svg(table: &Table, x: usize, y: usize, fixed: &[f64; 6], markers: &
         esc(title)
     ));
     s.line(format_args!(
-        r##"<text x="{}" y="44" font-size="12" fill="#444">slice: {} (sensors placed by their plotted figures; ring: the verdict at all their own figures)</text>"##,
+        r##"<text x="{}" y="42" font-size="12" fill="#444">slice: {}</text>"##,
         area.left,
         esc(&plot.others_text())
+    ));
+    s.line(format_args!(
+        r##"<text x="{}" y="58" font-size="12" fill="#444">(sensors placed by their plotted figures; ring: the verdict at all their own figures)</text>"##,
+        area.left
     ));
     plot.region(&mut s);
     plot.refined_edge(&mut s);

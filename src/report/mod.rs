@@ -1,10 +1,12 @@
-//! Rendering of results for people and for tools: tables, Markdown, JSON
-//! and YAML, and the SVG figures. The simulation and the advisor hand over
+//! Rendering of results for people and for tools: tables, Markdown, JSON,
+//! YAML and the HTML review page, and the SVG figures. The simulation and the advisor hand over
 //! values; only this layer formats text.
 
 pub mod boundary_plot;
 pub mod check;
+pub mod ladder_plot;
 pub mod point;
+pub mod review;
 pub mod svg;
 pub mod trace_plot;
 
@@ -15,6 +17,8 @@ pub enum ReportFormat {
     Markdown,
     Json,
     Yaml,
+    /// One self-contained page with figures, for a design review.
+    Html,
 }
 
 use serde::Serialize;

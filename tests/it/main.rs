@@ -7,6 +7,7 @@ mod advice;
 mod advisor;
 mod bias_psd;
 mod boundary;
+mod browser;
 mod cache;
 mod cli;
 mod cost;
@@ -29,6 +30,7 @@ mod oracle_units;
 mod profiles;
 mod readme;
 mod rerun;
+mod review;
 mod sources;
 mod tuning;
 

@@ -107,6 +107,10 @@ pub struct MonteCarloJudge {
     /// same point asked at its full count (a confirmation at the report's
     /// seed after the search stopped there early) runs only the rest.
     pub partial: std::sync::Mutex<std::collections::VecDeque<(PointKey, Tally)>>,
+    /// Where its verdicts at its own seed and tuning are recorded, as they
+    /// are given (a [`super::Ledger`]'s record: the searches that ask this
+    /// judge directly, a plan's, are seen too); None: not recorded.
+    pub record: Option<super::record::Record>,
 }
 
 /// How many points stopped early keep their runs ([`MonteCarloJudge`]):
@@ -218,6 +222,7 @@ impl MonteCarloJudge {
             cache: None,
             binding: Default::default(),
             partial: Default::default(),
+            record: None,
         }
     }
 }
@@ -228,13 +233,28 @@ impl Judge for MonteCarloJudge {
     }
 
     fn judge(&self, profile: &str, sds: &ErrorSds) -> Judgement {
-        self.judge_with(profile, sds, &self.tuning, self.seed).0
+        let j = self.judge_with(profile, sds, &self.tuning, self.seed).0;
+        super::record::keep(self.record.as_ref(), profile, sds, super::Asked::Verdict, &j);
+        j
     }
 
     /// The search step's verdict where it is sure (stopped early, or its
     /// interval clear of 2 at `runs`): the same answer as growing, which
     /// starts from the same runs; else grown ([`run_scheduled`]).
     fn decide(&self, profile: &str, sds: &ErrorSds) -> Judgement {
+        let j = self.decided(profile, sds);
+        super::record::keep(self.record.as_ref(), profile, sds, super::Asked::Decided, &j);
+        j
+    }
+
+    fn fresh(&self) -> Option<&MonteCarloJudge> {
+        Some(self)
+    }
+}
+
+impl MonteCarloJudge {
+    /// [`Judge::decide`]'s answer.
+    fn decided(&self, profile: &str, sds: &ErrorSds) -> Judgement {
         if self.max_runs <= self.runs {
             // `--fixed-runs` (no early stop, no growth): the study's
             // criterion alone, score <= 2.
@@ -271,10 +291,6 @@ impl Judge for MonteCarloJudge {
         };
         self.scheduled(profile, sds, &self.tuning, self.seed, &schedule).0
     }
-
-    fn fresh(&self) -> Option<&MonteCarloJudge> {
-        Some(self)
-    }
 }
 
 impl MonteCarloJudge {
@@ -283,6 +299,17 @@ impl MonteCarloJudge {
     /// judge's later work): the rate an estimate of long work scales. Not
     /// memoized, not counted as a point. None for an unknown profile.
     pub fn seconds_per_run(&self, profile: &str, sds: &ErrorSds, runs: usize) -> Option<f64> {
+        self.prepared.iter().find(|p| p.name == profile)?.get();
+        let t = std::time::Instant::now();
+        self.point(profile, sds, runs)?;
+        Some(t.elapsed().as_secs_f64() / runs.max(1) as f64)
+    }
+
+    /// The point at `sds` on `profile` of `runs` runs, at the judge's seed,
+    /// tuning and filter, with its time series: what `imucheck simulate`
+    /// computes for a verdict's re-run command. Not memoized, not counted.
+    /// None for an unknown profile.
+    pub fn point(&self, profile: &str, sds: &ErrorSds, runs: usize) -> Option<crate::mc::montecarlo::PointResult> {
         let prep = self.prepared.iter().find(|p| p.name == profile)?.get();
         let spec = PointSpec {
             sds: *sds,
@@ -291,9 +318,7 @@ impl MonteCarloJudge {
             seed: self.seed,
             filter: self.filter,
         };
-        let t = std::time::Instant::now();
-        run_point(prep, &spec);
-        Some(t.elapsed().as_secs_f64() / runs.max(1) as f64)
+        Some(run_point(prep, &spec))
     }
 
     /// The verdict at `sds` with the filter tuned by `tuning` and the runs

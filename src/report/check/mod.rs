@@ -1,6 +1,6 @@
 //! The reports of `imucheck check`: terminal table, Markdown for a design
-//! review, JSON and YAML (interface.md), all rendered from the advisor's
-//! [`SensorReport`] values.
+//! review, JSON and YAML (interface.md), and the HTML review page, all
+//! rendered from the advisor's [`SensorReport`] values.
 //!
 //! As hyperfine exports: a view model ([`view::CheckView`]) is built once
 //! from the reports (values in the units the datasheet wrote, rounded as
@@ -19,6 +19,7 @@
 
 pub mod cost;
 mod filters;
+pub mod html;
 pub mod json;
 mod lines;
 pub mod markdown;
@@ -42,10 +43,21 @@ pub fn renderer(format: crate::report::ReportFormat) -> &'static dyn Renderer {
         F::Markdown => &markdown::Markdown,
         F::Json => &json::Json,
         F::Yaml => &json::Yaml,
+        F::Html => &html::Html,
     }
 }
 
-/// The report of `reports` in `format`.
-pub fn render(format: crate::report::ReportFormat, reports: &[SensorReport], info: &RunInfo) -> Result<String> {
-    renderer(format).render(&CheckView::new(reports, info))
+/// The report of `reports` in `format`; the HTML page with `figures`
+/// where given.
+pub fn render(
+    format: crate::report::ReportFormat,
+    reports: &[SensorReport],
+    info: &RunInfo,
+    figures: Option<&crate::report::review::ReviewFigures>,
+) -> Result<String> {
+    let view = CheckView::new(reports, info);
+    match (format, figures) {
+        (crate::report::ReportFormat::Html, Some(f)) => Ok(html::page(&view, Some(f))),
+        _ => renderer(format).render(&view),
+    }
 }
