@@ -6,6 +6,7 @@ pub mod cache;
 pub mod check;
 pub mod check_args;
 pub mod check_config;
+pub mod man;
 pub mod options;
 pub mod output;
 pub mod profile;
@@ -77,6 +78,11 @@ pub enum Command {
     Cache {
         #[arg(value_enum)]
         action: cache::CacheAction,
+    },
+    /// Print the manual page (roff) of imucheck, or of one of its commands: `imucheck man > imucheck.1; man ./imucheck.1`.
+    Man {
+        /// The command whose page to print (check, simulate, ...); none: imucheck's own.
+        command: Option<String>,
     },
     /// One deterministic run with fixed IMU errors, written as oracle-format CSV files.
     Trace {
@@ -157,6 +163,10 @@ pub fn run(cli: Cli) -> Result<output::Status> {
         Command::Check(args) => crate::cli::check::cmd_check(&args),
         Command::Boundary { action } => crate::cli::boundary::cmd_boundary(&action),
         Command::Cache { action } => cache::cmd_cache(action),
+        Command::Man { command } => {
+            crate::out!("{}", man::page(command.as_deref())?);
+            Ok(0)
+        }
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut self::command(), "imucheck", &mut std::io::stdout());
             Ok(0)

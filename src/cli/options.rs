@@ -145,8 +145,9 @@ pub fn filter_variant(text: &str) -> Result<crate::sim::kf_terms::FilterVariant>
         )
     })
 }
-/// The subcommands, for "did you mean".
-pub const COMMANDS: [&str; 8] = [
+/// The subcommands, for "did you mean" (clap's own list, and `help`: a
+/// test holds the two together, tests/it/cli.rs).
+pub const COMMANDS: [&str; 9] = [
     "profile",
     "trace",
     "simulate",
@@ -154,5 +155,6 @@ pub const COMMANDS: [&str; 8] = [
     "boundary",
     "cache",
     "completions",
+    "man",
     "help",
 ];

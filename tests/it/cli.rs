@@ -782,9 +782,90 @@ fn every_commands_help_lists_the_exit_statuses_interface_md_gives_it() {
     assert_eq!(listed(&["check", "--help"]), statuses);
     assert_eq!(listed(&["simulate", "--help"]), [0, 1, 2]);
     assert_eq!(listed(&["trace", "--help"]), [0, 1, 2]);
-    for c in ["profile", "boundary", "cache", "completions"] {
+    for c in ["profile", "boundary", "cache", "completions", "man"] {
         assert_eq!(listed(&[c, "--help"]), [0, 2], "{c}");
     }
+}
+
+#[test]
+fn the_did_you_mean_list_of_commands_is_clap_s_own() {
+    let mut clap: Vec<String> = imucheck::cli::command()
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .chain(["help".to_string()])
+        .collect();
+    let mut ours: Vec<String> = imucheck::cli::options::COMMANDS.iter().map(|c| c.to_string()).collect();
+    clap.sort();
+    ours.sort();
+    assert_eq!(ours, clap);
+}
+
+#[test]
+fn the_man_page_is_the_clap_definitions_with_every_exit_status_and_renders_in_man() {
+    let out = imucheck(&["man"]);
+    assert_eq!(out.status.code(), Some(0));
+    let page = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        page.starts_with(".ie") && page.contains(".TH IMUCHECK 1"),
+        "{}",
+        &page[..200]
+    );
+    // One preamble, then the sections in man(7)'s order.
+    assert_eq!(page.matches(".ds Aq").count(), 2, "one preamble");
+    let at = |s: &str| page.find(s).unwrap_or_else(|| panic!("no {s}"));
+    let order = [
+        ".SH NAME",
+        ".SH SYNOPSIS",
+        ".SH DESCRIPTION",
+        ".SH OPTIONS",
+        ".SH SUBCOMMANDS",
+        ".SH UNITS",
+        ".SH \"EXIT STATUS\"",
+        ".SH VERSION",
+        ".SH \"SEE ALSO\"",
+    ];
+    assert!(order.windows(2).all(|w| at(w[0]) < at(w[1])), "sections in order");
+    // Every option of `check` is there, each exit status of --help.
+    for arg in imucheck::cli::command().get_arguments() {
+        if let Some(long) = arg.get_long() {
+            assert!(
+                page.contains(&format!("\\fB\\-\\-{}\\fR", long.replace('-', "\\-"))),
+                "--{long}"
+            );
+        }
+    }
+    let exits = page.split(".SH \"EXIT STATUS\"").nth(1).unwrap_or_default();
+    let codes: Vec<&str> = exits
+        .lines()
+        .filter_map(|l| l.strip_prefix("\\fB")?.strip_suffix("\\fR"))
+        .collect();
+    assert_eq!(codes, ["0", "1", "2", "3", "4", "5"]);
+    // A command's own page; an unknown one is refused, naming those there are.
+    let sim = String::from_utf8_lossy(&imucheck(&["man", "simulate"]).stdout).to_string();
+    assert!(
+        sim.contains(".TH IMUCHECK\\-SIMULATE 1") || sim.contains(".TH IMUCHECK-SIMULATE 1"),
+        "{}",
+        &sim[..300]
+    );
+    assert!(sim.contains("\\fBimucheck simulate\\fR"), "its synopsis");
+    let bad = imucheck(&["man", "simulat"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("allowed: profile"));
+    // man(1) reads it, where installed: the page as a reader sees it.
+    let file = std::env::temp_dir().join(format!("imucheck-{}.1", std::process::id()));
+    std::fs::write(&file, &page).expect("page written");
+    if let Ok(shown) = std::process::Command::new("man")
+        .arg("-l")
+        .arg(&file)
+        .env("MANWIDTH", "80")
+        .output()
+    {
+        let text = String::from_utf8_lossy(&shown.stdout);
+        if shown.status.success() {
+            assert!(text.contains("EXIT STATUS") && text.contains("--format"), "{text}");
+        }
+    }
+    let _ = std::fs::remove_file(&file);
 }
 
 #[test]
