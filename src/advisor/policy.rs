@@ -246,17 +246,61 @@ pub fn tables_match_motions(tables: &[Table], motions: &[Motion], paths: &[std::
         };
         let own = crate::boundary::fingerprint(&m.profile);
         if m.kind == MotionKind::BuiltIn || own != fp {
+            let motion = m.file.as_ref().map_or(m.name.clone(), |f| f.display().to_string());
             return Err(Error::new(
                 path,
                 format!(
-                    "the table was built on another motion named `{}` (fingerprint {fp:016x}; this motion's is {own:016x}): the motion file changed since; rebuild the table with `imucheck boundary build --profile {} --out {}`",
+                    "the table was built on another motion named `{}` (fingerprint {fp:016x}; this motion's is {own:016x}): the motion file changed since; rebuild it for this motion ({} points, on the table's own grid; resumable with --resume) with\n    {}\nthen give --table {}",
                     t.spec.profile,
-                    m.file.as_ref().map_or(m.name.clone(), |f| f.display().to_string()),
-                    path.display()
+                    t.spec.grid.len(),
+                    rebuild_command(&t.spec, &motion, path),
+                    shell_word(&rebuilt_path(path).display().to_string())
                 ),
             )
             .in_field("--table"));
         }
     }
     Ok(())
+}
+
+/// Where the rebuild of the table at `path` goes: beside it, `NAME.rebuilt.tsv`
+/// (the old table is kept; a build refuses an existing file).
+fn rebuilt_path(path: &std::path::Path) -> std::path::PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or("table".into(), |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}.rebuilt.tsv"))
+}
+
+/// The command that builds the table of `spec` again on `motion` (a
+/// file), runnable as printed: the old table's own grid (a table file is
+/// a grid file too: `--grid` reads its `# grid` lines) where it is not
+/// the shipped one, its filter where not the basic one, a new file.
+pub fn rebuild_command(spec: &crate::boundary::TableSpec, motion: &str, path: &std::path::Path) -> String {
+    let mut c = format!("imucheck boundary build --profile {}", shell_word(motion));
+    if spec.grid != crate::boundary::grid::Grid::shipped() {
+        c.push_str(&format!(" --grid {}", shell_word(&path.display().to_string())));
+    }
+    if spec.filter != FilterVariant::Basic {
+        c.push_str(&format!(" --filter {}", spec.filter.name()));
+    }
+    c.push_str(&format!(
+        " --out {}",
+        shell_word(&rebuilt_path(path).display().to_string())
+    ));
+    c
+}
+
+/// `word` as one word of a POSIX shell command line: as it is where it
+/// holds only characters no shell treats specially, else single-quoted.
+pub fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._/-+=:,@%".contains(c));
+    if plain {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
 }

@@ -55,12 +55,35 @@ fn header_text(spec: &TableSpec, shard: Option<(usize, usize)>) -> String {
     lines.join("\n") + "\n"
 }
 
+/// What one call of [`build`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Built {
+    /// Grid points computed by this call.
+    pub points: usize,
+    /// Refinement rungs computed by this call.
+    pub rungs: usize,
+    /// Whether the refinement ran: a whole table's build does, a shard's
+    /// never (its points lack their neighbours: the refinement runs on
+    /// the merged table).
+    pub refined: bool,
+    /// The half-written last line a killed build left, dropped on
+    /// resuming (its point or rung computed again): its line number.
+    pub dropped_line: Option<usize>,
+}
+
+impl Built {
+    /// Points and rungs computed.
+    pub fn computed(&self) -> usize {
+        self.points + self.rungs
+    }
+}
+
 /// Build (or with `resume`, continue) the table of `spec` into `out`,
 /// only the points of `shard` if given; a whole table (no shard) then
 /// goes on to the refinement along gyro bias ([`super::refine`]).
 /// `compute(index, gyro_bias_deg_h)` gives a point's row;
-/// `progress(stage, done, total)` is told after each. Returns the number
-/// of points computed by this call (grid and refinement).
+/// `progress(stage, done, total)` is told after each. Returns what it
+/// computed and whether it dropped a half-written line ([`Built`]).
 ///
 /// Points are computed in index order, each appended as it is done. A
 /// resumed file may hold its rows in any order (a table carried over to
@@ -74,8 +97,9 @@ pub fn build(
     shard: Option<(usize, usize)>,
     compute: &dyn Fn(usize, f64) -> Row,
     progress: &dyn Fn(Stage, usize, usize),
-) -> Result<usize> {
+) -> Result<Built> {
     let todo: Vec<usize> = shard_indices(spec.grid.len(), shard).collect();
+    let mut dropped_line = None;
     let mut have = vec![false; spec.grid.len()];
     let mut sorted = true;
     let mut last_index = None;
@@ -121,6 +145,7 @@ pub fn build(
             ));
         }
         // Drop a partial last line left by a kill.
+        dropped_line = t.cut_line;
         let f = std::fs::OpenOptions::new()
             .write(true)
             .open(out)
@@ -157,13 +182,18 @@ pub fn build(
     if !sorted || appended_below {
         rewrite_in_order(spec, out, shard)?;
     }
-    let refined = match shard {
+    let (rungs, cut) = match shard {
         // A shard lacks its neighbours: the refinement runs on the merged
         // table (`build --resume` after `merge`).
-        Some(_) => 0,
+        Some(_) => (0, None),
         None => super::refine::refine(spec, out, compute, progress)?,
     };
-    Ok(missing.len() + refined)
+    Ok(Built {
+        points: missing.len(),
+        rungs,
+        refined: shard.is_none(),
+        dropped_line: dropped_line.or(cut),
+    })
 }
 
 /// Rewrite `out` with its point rows in index order, its refinement

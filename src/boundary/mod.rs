@@ -11,7 +11,7 @@ pub mod rules;
 pub mod summary;
 pub mod table;
 
-pub use build::{build, compute_point, merge};
+pub use build::{Built, build, compute_point, merge};
 pub use grid::Grid;
 pub use table::{Row, TableSpec};
 

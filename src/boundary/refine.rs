@@ -53,13 +53,14 @@ pub fn bisect(steps: u32, lower_pass: bool, verdict: &mut dyn FnMut(u32) -> Resu
 }
 
 /// Refine the whole table in `out` (every point computed), continuing its
-/// refinement section if it has one. Returns the rungs computed.
+/// refinement section if it has one. Returns the rungs computed and the
+/// half-written last line a kill left, dropped (its line number).
 pub(super) fn refine(
     spec: &TableSpec,
     out: &Path,
     compute: &dyn Fn(usize, f64) -> Row,
     progress: &dyn Fn(Stage, usize, usize),
-) -> Result<usize> {
+) -> Result<(usize, Option<usize>)> {
     let t = read_table_to_resume(out, spec)?;
     if t.rows.len() != spec.grid.len() {
         return Err(Error::new(
@@ -156,5 +157,5 @@ pub(super) fn refine(
     if new != text {
         super::table::replace_file(out, &new)?;
     }
-    Ok(computed)
+    Ok((computed, t.cut_line))
 }

@@ -129,7 +129,7 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
                 bar.set_style(style);
             }
             bar.set_message("points");
-            let computed = build(
+            let built = build(
                 &spec,
                 out,
                 *resume,
@@ -145,7 +145,25 @@ pub fn cmd_boundary(cmd: &BoundaryCommand) -> Result<i32> {
                 },
             )?;
             bar.finish_and_clear();
-            eprintln!("{}: {computed} points computed (grid and refinement)", out.display());
+            if let Some(n) = built.dropped_line {
+                eprintln!(
+                    "{}: line {n} was half-written (a build killed mid-line): dropped, and computed again",
+                    out.display()
+                );
+            }
+            match shard {
+                Some((k, n)) => eprintln!(
+                    "{}: {} points computed (shard {k}/{n}; the refinement runs on the merged table: `boundary merge`, then `boundary build --resume` on it)",
+                    out.display(),
+                    built.points
+                ),
+                None => eprintln!(
+                    "{}: {} grid points and {} refinement rungs computed",
+                    out.display(),
+                    built.points,
+                    built.rungs
+                ),
+            }
             Ok(0)
         }
         BoundaryCommand::Show { profile, table } => {

@@ -64,8 +64,11 @@ fn tmp(name: &str) -> PathBuf {
 
 fn whole(spec: &TableSpec, name: &str) -> (PathBuf, Vec<u8>) {
     let p = tmp(name);
-    let n = build(spec, &p, false, None, &compute(spec), &|_, _, _| {}).unwrap();
-    assert!(n > spec.grid.len(), "48 points and the refinement rungs: {n}");
+    let built = build(spec, &p, false, None, &compute(spec), &|_, _, _| {}).unwrap();
+    assert!(
+        built.points == spec.grid.len() && built.rungs > 0 && built.refined,
+        "48 points and the refinement rungs: {built:?}"
+    );
     let bytes = std::fs::read(&p).unwrap();
     (p, bytes)
 }
@@ -87,9 +90,14 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
     let header_len = text.find("\n0\t").unwrap() + 1; // where the first row starts
     for k in 0..10 {
         let cut = header_len + (want.len() - header_len) * k / 10 + 7 * k;
-        std::fs::write(&p, &want[..cut.min(want.len())]).unwrap();
-        build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+        let cut = cut.min(want.len());
+        std::fs::write(&p, &want[..cut]).unwrap();
+        let built = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), want, "cut at byte {cut}");
+        // A cut in the middle of a line is said, with the line's number.
+        let mid_line = want[cut - 1] != b'\n';
+        let line = want[..cut].iter().filter(|&&b| b == b'\n').count() + 1;
+        assert_eq!(built.dropped_line, mid_line.then_some(line), "cut at byte {cut}");
     }
     // A file with gaps (rows in order, some missing, as a table carried
     // over to a larger grid has): the missing points are appended and the
@@ -111,7 +119,9 @@ fn a_resumed_build_equals_an_uninterrupted_one() {
     // (Unsealed: a sealed file so edited is refused, below.)
     let seal_at = text.find("# checksum: ").unwrap();
     std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..seal_at]).unwrap();
-    let n = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    let n = build(&spec, &p, true, None, &compute(&spec), &|_, _, _| {})
+        .unwrap()
+        .computed();
     assert_eq!((n, std::fs::read(&p).unwrap()), (0, want.clone()), "put in order");
     // Sealed and so edited: refused, naming the checksum's line.
     std::fs::write(&p, lines.join("\n") + "\n" + &text[points_end..]).unwrap();
@@ -148,7 +158,9 @@ fn shards_merged_equal_a_single_build() {
         imucheck::boundary::table::checksum_line(points_only)
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), sealed, "the points, sealed");
-    let rungs = build(&spec, &out, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    let built = build(&spec, &out, true, None, &compute(&spec), &|_, _, _| {}).unwrap();
+    assert_eq!((built.points, built.refined), (0, true));
+    let rungs = built.rungs;
     let want_rungs = String::from_utf8(want.clone())
         .unwrap()
         .split(imucheck::boundary::table::REFINE_NOTE)
@@ -1047,7 +1059,7 @@ fn the_plot_draws_region_edge_and_one_marker_per_sensor_and_size() {
             .split("slice: ")
             .nth(1)
             .unwrap()
-            .split(" (")
+            .split("</text>")
             .next()
             .unwrap()
             .to_string();

@@ -31,6 +31,7 @@ mod profiles;
 mod readme;
 mod rerun;
 mod review;
+mod slurm;
 mod sources;
 mod tuning;
 

@@ -574,13 +574,44 @@ fn a_table_built_on_a_users_motion_answers_for_it_and_no_other() {
             out,
         ]);
         assert_eq!(code, Some(0), "{err}");
+        assert!(
+            err.contains(&format!(
+                "points computed (shard {shard}; the refinement runs on the merged table"
+            )),
+            "{err}"
+        );
     }
+    // A shard's file cut in the middle of its last line (a kill), resumed:
+    // the line is said to be dropped, and computed again.
+    let whole = std::fs::read(&shards[0]).unwrap();
+    std::fs::write(&shards[0], &whole[..whole.len() - 3]).unwrap();
+    let lines = whole.iter().filter(|&&b| b == b'\n').count();
+    let (code, _, err) = run(&[
+        "boundary",
+        "build",
+        "--profile",
+        s,
+        "--grid",
+        g,
+        "--shard",
+        "1/2",
+        "--out",
+        &shards[0],
+        "--resume",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains(&format!("line {lines} was half-written")), "{err}");
+    assert_eq!(std::fs::read(&shards[0]).unwrap(), whole, "the same bytes again");
     let mut merge = vec!["boundary", "merge", "--profile", s, "--grid", g, "--out", t];
     merge.extend(shards.iter().map(String::as_str));
     let (code, _, err) = run(&merge);
     assert_eq!(code, Some(0), "{err}");
     let (code, _, err) = run(&["boundary", "build", "--profile", s, "--grid", g, "--out", t, "--resume"]);
     assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("0 grid points and ") && err.contains(" refinement rungs computed"),
+        "{err}"
+    );
     let text = std::fs::read_to_string(&table).unwrap();
     assert!(
         text.contains("# profile: delivery-robot\n# motion: fnv1a-64 "),
@@ -617,6 +648,46 @@ fn a_table_built_on_a_users_motion_answers_for_it_and_no_other() {
         err.contains("built on another motion named `delivery-robot`") && err.contains(t),
         "{err}"
     );
+    // The rebuild command it prints runs as printed: on the table's own
+    // grid (its 6 points, not the shipped 118,800), into a new file, and
+    // the new table then answers for the changed script.
+    let command = err
+        .lines()
+        .find_map(|l| l.strip_prefix("    imucheck boundary build"))
+        .map(|rest| format!("imucheck boundary build{rest}"))
+        .unwrap_or_else(|| panic!("no rebuild command: {err}"));
+    assert!(
+        command.contains("--grid") && command.contains(".rebuilt.tsv"),
+        "{command}"
+    );
+    assert!(err.contains("(6 points, on the table's own grid;"), "{err}");
+    let rebuilt = dir.join("delivery-robot.rebuilt.tsv");
+    let _ = std::fs::remove_file(&rebuilt);
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_imucheck"))
+        .parent()
+        .unwrap()
+        .display()
+        .to_string();
+    let o = std::process::Command::new("bash")
+        .args(["-c", &command])
+        .current_dir(crate::advisor::root())
+        .env("PATH", format!("{bin}:{}", std::env::var("PATH").unwrap_or_default()))
+        .env("IMUCHECK_CACHE", "off")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{command}: {}", String::from_utf8_lossy(&o.stderr));
+    let r = rebuilt.to_str().unwrap();
+    let (code, _, err) = run(&[
+        "datasheets/tactical.yaml",
+        "--profile",
+        s,
+        "--table",
+        r,
+        "--mode",
+        "table",
+        "--no-advice",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
     // A table of a user motion with no --profile naming it.
     let (code, _, err) = run(&["datasheets/tactical.yaml", "--table", t, "--no-advice"]);
     assert_eq!(code, Some(2), "{err}");
