@@ -33,13 +33,15 @@ impl Error {
             also: Vec::new(),
         }
     }
-    /// All of `errors` as one (the first, then the others); None if empty.
-    pub fn all(mut errors: Vec<Error>) -> Option<Error> {
-        if errors.is_empty() {
-            return None;
-        }
-        let mut first = errors.remove(0);
-        first.also.extend(errors);
+    /// All of `errors` as one (the first, then the others, each followed
+    /// by those it carries: one flat list); None if empty.
+    pub fn all(errors: Vec<Error>) -> Option<Error> {
+        let mut flat = errors.into_iter().flat_map(|mut e| {
+            let also = std::mem::take(&mut e.also);
+            std::iter::once(e).chain(also)
+        });
+        let mut first = flat.next()?;
+        first.also.extend(flat);
         Some(first)
     }
     /// This error and every one in `also`, in order.

@@ -5,7 +5,7 @@ use super::cost::Phase;
 use super::judge::{Judge, Judgement, enter};
 use super::plan::{CALIBRATABLE, PLAN_SCORE, PlanOutcome, PlanStep, monte_carlo_or, plan_point, plan_remedy};
 use super::search::{
-    ArraySearch, Parameter, Verdicts, advise, checked_array_needed_with_edge, passes_all, worst_score,
+    ArraySearch, Parameter, Verdicts, advise_array, checked_array_needed_with_edge, passes_all, worst_score,
 };
 pub use super::sensor_report::{FilterRemedy, Scope, SensorReport, TypicalOutcome, TypicalRetuning};
 use crate::datasheet::Datasheet;
@@ -229,7 +229,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             .map(|(p, _)| p.clone())
             .collect()
     };
-    let mut advice = advise(judge, &binding, &sds, pass);
+    let mut advice = advise_array(judge, &binding, &sds, pass, n);
     // The limits of a failing sensor were searched on its failing profiles
     // only. The score need not fall as an error shrinks, so each limit is
     // checked on every profile, and where one fails there, all are searched
@@ -241,7 +241,7 @@ pub fn evaluate(judge: &dyn Judge, sheet: &Datasheet, n: u32, scope: Scope) -> S
             .iter()
             .any(|a| a.factor.is_some_and(|f| !holds_everywhere(1.0 / f, a.parameter)))
     {
-        advice = advise(judge, &profiles, &sds, pass);
+        advice = advise_array(judge, &profiles, &sds, pass, n);
     }
     // When no single calibratable parameter rescues a failing sensor: a
     // combined plan (a noise limit is no remedy by calibration, so it does

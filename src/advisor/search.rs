@@ -200,21 +200,33 @@ impl Cap {
 /// profile (the table's edge) or the parameter would pass its physical
 /// limit, and which of them binds.
 pub fn margin_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+    margin_ceiling_of(judge, profiles, sds, param, 1)
+}
+
+/// [`margin_ceiling`] of an array of `array` sensors (`sds` averaged):
+/// the physical limit is each sensor's.
+pub fn margin_ceiling_of(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    array: u32,
+) -> (f64, Cap) {
     profiles
         .iter()
         .filter_map(|p| judge.search_ceiling(p, sds, param).map(|c| (c, Cap::TableEdge)))
-        .fold(
-            physical_ceiling(sds, param),
-            |(k, cap), (c, why)| {
-                if c < k { (c, why) } else { (k, cap) }
-            },
-        )
+        .fold(physical_ceiling(sds, param, array), |(k, cap), (c, why)| {
+            if c < k { (c, why) } else { (k, cap) }
+        })
 }
 
 /// [`MAX_MARGIN`], or less where the parameter would pass its physical
-/// limit first.
-fn physical_ceiling(sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
-    let now = param.value(sds);
+/// limit first: a sensor's, so for an array of `array` averaged (`sds`,
+/// each figure a sensor's / sqrt(array)) the limit of each sensor in it
+/// (a margin of 8 g of bias per sensor in an array of 64 is none a sensor
+/// can have, though its average would be 1 g).
+fn physical_ceiling(sds: &ErrorSds, param: Parameter, array: u32) -> (f64, Cap) {
+    let now = param.value(sds) * f64::from(array.max(1)).sqrt();
     match (now > 0.0).then(|| (param.physical_max() / now).max(1.0)) {
         Some(c) if c < MAX_MARGIN => (c, Cap::PhysicalLimit),
         _ => (MAX_MARGIN, Cap::SearchLimit),
@@ -233,10 +245,23 @@ pub fn limit_factor(
     param: Parameter,
     passes_now: bool,
 ) -> Option<f64> {
+    limit_factor_of(judge, profiles, sds, param, passes_now, 1)
+}
+
+/// [`limit_factor`] of an array of `array` sensors (`sds` averaged): a
+/// margin stops at each sensor's physical limit ([`margin_ceiling_of`]).
+pub fn limit_factor_of(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    passes_now: bool,
+    array: u32,
+) -> Option<f64> {
     let ok = |k: f64| passes_all(judge, profiles, &param.scaled(sds, k));
     let (mut lo, mut hi) = if passes_now {
         // Grow until it fails, or reaches the ceiling passing.
-        let (ceiling, _) = margin_ceiling(judge, profiles, sds, param);
+        let (ceiling, _) = margin_ceiling_of(judge, profiles, sds, param, array);
         let mut k: f64 = 1.0;
         loop {
             let next = (k * 10.0).min(ceiling);
@@ -395,6 +420,18 @@ pub fn binding_component(
 /// that suffice alone first, cheapest remedy first), margins for a passing
 /// one.
 pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now: bool) -> Vec<Advice> {
+    advise_array(judge, profiles, sds, passes_now, 1)
+}
+
+/// [`advise`] for an array of `array` sensors (`sds` averaged): margins
+/// stop at each sensor's physical limit.
+pub fn advise_array(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    passes_now: bool,
+    array: u32,
+) -> Vec<Advice> {
     let mut out: Vec<Advice> = Parameter::ALL
         .iter()
         .map(|&p| {
@@ -402,11 +439,11 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
             let (_, to_display) = p.unit();
             let current = p.value(sds) * to_display;
             let found = if passes_now {
-                limit_factor(judge, profiles, sds, p, true)
+                limit_factor_of(judge, profiles, sds, p, true, array)
             } else {
                 checked_limit_factor(judge, profiles, sds, p)
             };
-            let (ceiling, cap) = verdict_ceiling(judge, profiles, sds, p);
+            let (ceiling, cap) = verdict_ceiling(judge, profiles, sds, p, array);
             // The verdicts' edge on the ladder: a limit up to the sensor as
             // it is, a margin up to its ceiling.
             let top = if passes_now { ceiling } else { 1.0 };
@@ -492,10 +529,16 @@ pub fn advise(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, passes_now
 
 /// The ceiling of a margin searched on the verdicts: [`margin_ceiling`]
 /// without the table's edge where a Monte Carlo answers past it.
-pub fn verdict_ceiling(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, param: Parameter) -> (f64, Cap) {
+pub fn verdict_ceiling(
+    judge: &dyn Judge,
+    profiles: &[String],
+    sds: &ErrorSds,
+    param: Parameter,
+    array: u32,
+) -> (f64, Cap) {
     match judge.fresh() {
-        None => margin_ceiling(judge, profiles, sds, param),
-        Some(_) => physical_ceiling(sds, param),
+        None => margin_ceiling_of(judge, profiles, sds, param, array),
+        Some(_) => physical_ceiling(sds, param, array),
     }
 }
 

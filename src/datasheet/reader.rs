@@ -169,13 +169,16 @@ impl Reader<'_> {
             }
             _ => vec![one(self, v, false)?],
         };
+        // The unit the figure was written in: the first ratio's, else the
+        // first angle's (shown back as an angle).
         if !self.written.iter().any(|w| w.field == field)
-            && let Some(q) = qs.iter().find(|q| !q.angle)
+            && let Some(q) = qs.iter().find(|q| !q.angle).or(qs.first())
         {
             self.written.push(Written {
                 field,
                 unit: q.unit.clone(),
                 to_si: q.to_si,
+                angle: q.angle,
             });
         }
         if let Some(q) = qs.iter().find(|q| q.of_full_scale)

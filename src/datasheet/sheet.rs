@@ -14,6 +14,21 @@ pub struct Written {
     pub field: &'static str,
     pub unit: String,
     pub to_si: f64,
+    /// Written as an alignment angle (a cross-axis figure in degrees),
+    /// which is read as its sine (units.rs `RatioOrAngle`).
+    pub angle: bool,
+}
+
+impl Written {
+    /// An SI value in the unit written: a ratio back to the angle whose
+    /// sine it is, where the figure was written as an angle.
+    pub fn from_si(&self, si: f64) -> f64 {
+        if self.angle {
+            si.clamp(-1.0, 1.0).asin() / self.to_si
+        } else {
+            si / self.to_si
+        }
+    }
 }
 
 /// The figures a datasheet may leave out: the higher-order errors

@@ -172,20 +172,46 @@ const TOP_KEYS: [&str; 9] = [
 const START_KEYS: [&str; 6] = ["latitude", "longitude", "height", "speed", "heading", "climb"];
 const COMMANDS: [&str; 8] = ["wait", "hold", "accelerate", "stop", "drive", "turn", "climb", "for"];
 
+/// The script's parts are read each on its own, so that every problem in
+/// it is reported at once ([`Error::all`]), as a datasheet's are: a part
+/// refused counts as absent for the parts after it.
 fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
     let top = entries(tree, path, "a motion script", &TOP_KEYS)?;
     let get = |k: &str| top.iter().find(|(n, _, _)| *n == k).map(|(_, v, _)| *v);
+    let mut errors = Vec::new();
     let name = match get("name") {
-        Some(v) => text(v, path, "name")?,
-        None => path
-            .file_stem()
-            .map_or_else(|| "motion".to_string(), |s| s.to_string_lossy().into_owned()),
+        Some(v) => kept(&mut errors, text(v, path, "name")),
+        None => Some(
+            path.file_stem()
+                .map_or_else(|| "motion".to_string(), |s| s.to_string_lossy().into_owned()),
+        ),
     };
-    let vehicle = read_vehicle(tree, &get, path)?;
-    let rate_hz = read_rate(&get, path)?;
+    let vehicle = kept(&mut errors, read_vehicle(tree, &get, path));
+    let rate_hz = kept(&mut errors, read_rate(&get, path));
     let default_ramp = match get("ramp") {
-        Some(v) => nonnegative(quantity(v, path, "ramp", Dimension::Duration)?, v, path, "ramp")?,
-        None => DEFAULT_RAMP,
+        Some(v) => kept(
+            &mut errors,
+            quantity(v, path, "ramp", Dimension::Duration).and_then(|x| nonnegative(x, v, path, "ramp")),
+        ),
+        None => Some(DEFAULT_RAMP),
+    };
+    let start = kept(&mut errors, read_start(tree, &get, path));
+    let now = start.as_ref().map_or(Now { speed: 0.0, climb: 0.0 }, |s| Now {
+        speed: s.speed,
+        climb: s.climb,
+    });
+    let segments = kept(
+        &mut errors,
+        read_segments(tree, &get, path, now, default_ramp.unwrap_or(DEFAULT_RAMP)),
+    );
+    if let Some(e) = Error::all(errors) {
+        return Err(e);
+    }
+    // (A part is missing only where its error was kept, returned above.)
+    let (Some(name), Some(vehicle), Some(rate_hz), Some(start), Some(segments)) =
+        (name, vehicle, rate_hz, start, segments)
+    else {
+        return Err(Error::new(path, "a part of the motion script could not be read"));
     };
     let Start {
         lat,
@@ -194,8 +220,7 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
         speed,
         heading,
         climb,
-    } = read_start(tree, &get, path)?;
-    let segments = read_segments(tree, &get, path, Now { speed, climb }, default_ramp)?;
+    } = start;
     Ok(MotionSpec {
         name,
         lat,
@@ -208,6 +233,11 @@ fn from_tree(tree: &Spanned, path: &Path) -> Result<MotionSpec> {
         rate_hz,
         segments,
     })
+}
+
+/// `r`'s value, or None with its error added to `errors`.
+fn kept<T>(errors: &mut Vec<Error>, r: Result<T>) -> Option<T> {
+    r.map_err(|e| errors.push(e)).ok()
 }
 
 /// A top-level key's value, as a script's top level holds it.
@@ -401,27 +431,41 @@ fn read_segments(
             .at_line(list.line)
             .in_field("segments"));
     }
+    // Every segment read, each error kept (a segment refused leaves the
+    // speed and climb as they were for the next).
     let mut segments = Vec::with_capacity(items.len());
+    let mut errors = Vec::new();
     for (i, item) in items.iter().enumerate() {
-        let seg = segment(item, path, i + 1, now, default_ramp)?;
+        let seg = match segment(item, path, i + 1, now, default_ramp) {
+            Ok(seg) => seg,
+            Err(e) => {
+                errors.push(e);
+                continue;
+            }
+        };
         now.speed += seg.d_speed;
         now.climb += seg.d_climb;
         if now.speed < -1e-9 {
-            return Err(Error::new(
-                path,
-                format!(
-                    "segment {} leaves the speed at {} m/s; a speed is not negative (turn the heading to go back)",
-                    i + 1,
-                    fmt_g(now.speed)
-                ),
-            )
-            .at_line(item.line)
-            .in_field(format!("segments[{}]", i + 1)));
+            errors.push(
+                Error::new(
+                    path,
+                    format!(
+                        "segment {} leaves the speed at {} m/s; a speed is not negative (turn the heading to go back)",
+                        i + 1,
+                        fmt_g(now.speed)
+                    ),
+                )
+                .at_line(item.line)
+                .in_field(format!("segments[{}]", i + 1)),
+            );
         }
         now.speed = now.speed.max(0.0);
         segments.push(seg);
     }
-    Ok(segments)
+    match Error::all(errors) {
+        Some(e) => Err(e),
+        None => Ok(segments),
+    }
 }
 
 fn nonnegative(x: f64, node: &Spanned, path: &Path, field: &str) -> Result<f64> {

@@ -670,3 +670,29 @@ fn datasheet_names_get_ours_and_figures_not_modelled_say_so() {
         );
     }
 }
+
+#[test]
+fn a_cross_axis_written_as_an_angle_is_read_by_its_sine_and_shown_back_in_its_unit() {
+    let text = sheet(
+        "  bias: 20 mg\n  noise: 70 ug/rtHz\n  cross_axis: ±0.25 degrees\n",
+        "  bias: 0.5 deg/s\n  noise: 2.8 mdps/rtHz\n",
+    );
+    let d = parse(&text).unwrap();
+    let si = (0.25 * DEG_TO_RAD).sin();
+    assert!(rel(d.sds.accel_ho.cross_axis, si), "{}", d.sds.accel_ho.cross_axis);
+    let w = d.written("accelerometer.cross_axis").expect("written");
+    assert!(w.angle && w.unit == "degrees");
+    assert!((w.from_si(si) - 0.25).abs() < 1e-12, "{}", w.from_si(si));
+    // The report shows it as written: 0.25 degrees, not 0.4363 %.
+    let file = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cross-deg.yaml");
+    std::fs::write(&file, &text).unwrap();
+    let out = crate::imucheck()
+        .args([file.to_str().unwrap(), "--no-advice", "--format", "markdown"])
+        .output()
+        .unwrap();
+    let md = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        md.contains("| accelerometer.cross_axis | 0.25 degrees | given |"),
+        "{md}"
+    );
+}

@@ -449,6 +449,38 @@ fn a_gnss_ins_sim_motion_definition_renders_as_its_commands_say() {
 }
 
 #[test]
+fn every_problem_of_a_motion_script_is_reported_at_once_in_the_order_of_its_lines() {
+    // Four problems: a rate, a ramp, segment 2, segment 4 (segment 3 is
+    // sound and reads on from segment 1's speed).
+    let e = refused(&motion_file(
+        "many.yaml",
+        &format!(
+            "vehicle: ground\nrate: fast\nramp: -2 s\n{START}segments:\n  - wait: 10 s\n  - wiat: 5 s\n  - wait: 5 s\n  - wait: -1 s\n"
+        ),
+    ));
+    let all: Vec<(Option<usize>, Option<&str>)> = std::iter::once(&e)
+        .chain(&e.also)
+        .map(|x| (x.line, x.field.as_deref()))
+        .collect();
+    assert_eq!(
+        all,
+        vec![
+            (Some(2), Some("rate")),
+            (Some(3), Some("ramp")),
+            (Some(7), Some("wiat")),
+            (Some(9), Some("segments[4].wait")),
+        ],
+        "{e}"
+    );
+    // As printed: one line each.
+    let text = e.to_string();
+    assert!(
+        text.contains("did you mean `wait`") && text.contains("negative"),
+        "{text}"
+    );
+}
+
+#[test]
 fn bad_gnss_ins_sim_definitions_are_refused_with_the_line() {
     let text = std::fs::read_to_string(drive_csv()).unwrap();
     let with = |line: usize, row: &str| {

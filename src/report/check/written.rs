@@ -13,7 +13,7 @@ use crate::fmt::{clean, sig2_down};
 /// deg/h, gyro noise below 0.001 deg/s/rtHz in deg/rth).
 pub(super) fn as_written(param: Parameter, v: f64, sheet: &Datasheet) -> (f64, String) {
     if let Some(w) = sheet.written(param.datasheet_field()) {
-        return (v / param.unit().1 / w.to_si, w.unit.clone());
+        return (w.from_si(v / param.unit().1), w.unit.clone());
     }
     for_people(param, v)
 }
@@ -210,7 +210,7 @@ pub(super) fn figure_rows(r: &SensorReport) -> Vec<[String; 3]> {
 /// wrote it in, else in a unit for people.
 pub(super) fn value_as_written(field: &str, si: f64, sheet: &Datasheet) -> String {
     if let Some(w) = sheet.written(field) {
-        return format!("{} {}", g(clean(si / w.to_si)), w.unit);
+        return format!("{} {}", g(clean(w.from_si(si))), w.unit);
     }
     let p = field_parameter(field);
     let (x, u) = for_people(p, si * p.unit().1);
