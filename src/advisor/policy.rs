@@ -304,3 +304,41 @@ pub fn shell_word(word: &str) -> String {
         format!("'{}'", word.replace('\'', "'\\''"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{rebuild_command, shell_word};
+
+    #[test]
+    fn a_word_is_quoted_only_where_a_shell_would_split_or_expand_it() {
+        assert_eq!(shell_word("tables/my-robot.tsv"), "tables/my-robot.tsv");
+        assert_eq!(shell_word("my robot.tsv"), "'my robot.tsv'");
+        assert_eq!(shell_word("it's.tsv"), "'it'\\''s.tsv'");
+        assert_eq!(shell_word("$HOME/t.tsv"), "'$HOME/t.tsv'");
+        assert_eq!(shell_word(""), "''");
+    }
+
+    #[test]
+    fn the_rebuild_command_names_the_grid_only_where_it_is_not_the_shipped_one() {
+        let mut spec = crate::boundary::TableSpec {
+            profile: "robot".into(),
+            motion: Some(1),
+            filter: crate::sim::kf_terms::FilterVariant::Basic,
+            runs: 100,
+            seed: 1,
+            tuning: crate::mc::point::BiasPsdTuning::default(),
+            grid: crate::boundary::grid::Grid::shipped(),
+        };
+        let path = std::path::Path::new("t/robot.tsv");
+        assert_eq!(
+            rebuild_command(&spec, "robot.yaml", path),
+            "imucheck boundary build --profile robot.yaml --out t/robot.rebuilt.tsv"
+        );
+        spec.grid.axes[5].values.truncate(3);
+        spec.filter = crate::sim::kf_terms::FilterVariant::Sf;
+        assert_eq!(
+            rebuild_command(&spec, "my robot.yaml", path),
+            "imucheck boundary build --profile 'my robot.yaml' --grid t/robot.tsv --filter sf --out t/robot.rebuilt.tsv"
+        );
+    }
+}

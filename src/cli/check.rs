@@ -181,11 +181,17 @@ fn review_figures(
     judge: &MonteCarloJudge,
     names: &[&str],
 ) -> ReviewFigures {
+    // A fresh Monte Carlo's verdicts are mapped on an embedded table only
+    // where it was built as they were made (runs, seed, tuning, filter).
     let embedded: Vec<crate::boundary::lookup::Table> = match chosen {
         Chosen::Tables(_) => Vec::new(),
         Chosen::Fresh(_) => names
             .iter()
             .filter_map(|n| crate::boundary::embedded::table(n).ok().flatten())
+            .filter(|t| {
+                (t.spec.runs, t.spec.seed, t.spec.tuning, t.spec.filter)
+                    == (judge.runs, judge.seed, judge.tuning, judge.filter)
+            })
             .collect(),
     };
     let tables = match chosen {

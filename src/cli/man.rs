@@ -18,9 +18,9 @@ fn roff_text(line: &str) -> String {
     }
 }
 
-/// The page of `command` (None: imucheck itself).
-pub fn page(command: Option<&str>) -> Result<String> {
-    let root = crate::cli::command();
+/// The page of `command` (None: imucheck itself) of the command line
+/// `root` (`cli::command()`, the one the binary parses with).
+pub fn page(root: &clap::Command, command: Option<&str>) -> Result<String> {
     let names: Vec<String> = root.get_subcommands().map(|c| c.get_name().to_owned()).collect();
     let cmd = match command {
         None => root.clone(),

@@ -164,7 +164,7 @@ pub fn run(cli: Cli) -> Result<output::Status> {
         Command::Boundary { action } => crate::cli::boundary::cmd_boundary(&action),
         Command::Cache { action } => cache::cmd_cache(action),
         Command::Man { command } => {
-            crate::out!("{}", man::page(command.as_deref())?);
+            crate::out!("{}", man::page(&self::command(), command.as_deref())?);
             Ok(0)
         }
         Command::Completions { shell } => {

@@ -93,7 +93,7 @@ fn sensor_figures(r: &SensorReport, all: &[SensorReport], src: &Sources) -> Sens
     for (profile, j) in &r.results {
         let Some(table) = src.tables.iter().find(|t| &t.spec.profile == profile) else {
             f.notes.push(format!(
-                "{profile}: no boundary table, so no pass/fail map (the verdict is a fresh Monte Carlo's)"
+                "{profile}: no pass/fail map: no boundary table was built for this motion with these verdicts' runs, seed, tuning and filter"
             ));
             continue;
         };

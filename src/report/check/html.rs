@@ -357,7 +357,14 @@ fn sensor(o: &mut String, v: &CheckView, i: usize, s: &SensorView, rows: &[&Resu
     if let Some(l) = &s.array_note {
         paragraph(o, l, "");
     }
-    remedies(o, i, s, r, f);
+    // The remedies, under their heading where there are any (none with
+    // --no-advice).
+    let mut rem = String::new();
+    remedies(&mut rem, i, s, r, f);
+    if !rem.is_empty() {
+        o.push_str("<h3>Remedies</h3>\n");
+        o.push_str(&rem);
+    }
     if let Some(f) = f.filter(|f| !f.traces.is_empty()) {
         o.push_str("<h3>The limiting state over time</h3>\n");
         paragraph(o, TRACE_KEY, "key");
@@ -379,7 +386,6 @@ fn sensor(o: &mut String, v: &CheckView, i: usize, s: &SensorView, rows: &[&Resu
 /// margins (with their ladders), the plan (with its), the array, the
 /// richer filters, the plan at typical values, how they were confirmed.
 fn remedies(o: &mut String, i: usize, s: &SensorView, r: &crate::advisor::SensorReport, f: Option<&SensorFigures>) {
-    o.push_str("<h3>Remedies</h3>\n");
     if !s.retuning.is_empty() {
         list(o, s.retuning.iter().cloned(), "retuning");
     }
