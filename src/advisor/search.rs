@@ -563,3 +563,26 @@ pub fn all_at_most(judge: &dyn Judge, profiles: &[String], sds: &ErrorSds, limit
         j.pass && j.score <= limit
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Cap, Parameter, physical_ceiling};
+    use crate::mc::point::{ErrorSds, Level};
+    use crate::sim::earth::G_0;
+
+    #[test]
+    fn an_arrays_margin_stops_at_each_sensors_physical_limit_not_its_averages() {
+        // 20 mg of accelerometer bias per sensor, 64 averaged: 2.5 mg.
+        let one = ErrorSds::from_levels(20e-3 * G_0, 1e-4, 1e-4, 1e-5, Level::Tactical, Level::Tactical);
+        let avg = one.array(64);
+        // Each sensor may reach 1 g: 50x its 20 mg (not 400x the average's
+        // 2.5 mg, which would be 8 g a sensor).
+        let (k, cap) = physical_ceiling(&avg, Parameter::AccelBias, 64);
+        assert!((k - 50.0).abs() < 1e-9 && cap == Cap::PhysicalLimit, "{k} {cap:?}");
+        let (k, _) = physical_ceiling(&one, Parameter::AccelBias, 1);
+        assert!((k - 50.0).abs() < 1e-9, "{k}");
+        // Far below the limit the search's own 1000x binds.
+        let (k, cap) = physical_ceiling(&avg, Parameter::GyroBias, 64);
+        assert!(k == super::MAX_MARGIN && cap == Cap::SearchLimit, "{k} {cap:?}");
+    }
+}

@@ -94,7 +94,7 @@ nav ul { padding-left: 1.2rem; }
   body { font-size: 9.5pt; background: #fff; color: #000; }
   main { max-width: none; padding: 0; }
   section.sensor { break-before: page; page-break-before: always; }
-  h2, h3 { break-after: avoid; page-break-after: avoid; }
+  h2, h3, p.key { break-after: avoid; page-break-after: avoid; }
   tr, li, pre { break-inside: avoid; page-break-inside: avoid; }
   .fig { overflow: visible; border: none; }
   .fig svg { min-width: 0; max-height: 200mm; }
