@@ -134,9 +134,9 @@ fn sensor_figures(r: &SensorReport, all: &[SensorReport], src: &Sources) -> Sens
                 offered: a.limit.map(per),
                 offered_as,
                 what: if r.pass() {
-                    "its margin search (the figure grown, the others as they are)"
+                    "its margin's search (the figure grown, the others as they are)"
                 } else {
-                    "its limit search (the figure reduced, the others as they are)"
+                    "its limit's search (the figure reduced, the others as they are)"
                 },
             },
             &profiles,
@@ -181,7 +181,7 @@ fn ladder_figure(
     );
     let passing = rungs.iter().filter(|x| x.judgement.pass).count();
     Figure {
-        title: format!("{who}: {words}, score at each rung {} measured", at.what),
+        title: format!("{who}: {words}, as {} saw it", at.what),
         alt: format!(
             "Score on each profile ({}) against {words} per sensor in {unit}, log-log, at the {} rungs {} measured, {passing} passing; the pass line at 2; now {} {unit}; {offered}.",
             profiles.join(", "),
@@ -234,7 +234,7 @@ fn plan_figures(r: &SensorReport, who: &str, plan: &[PlanStep], profiles: &[Stri
                     current: per(s.current),
                     offered: Some(per(s.target)),
                     offered_as: "target",
-                    what: "the plan's search (this figure moved, the plan's other targets held)",
+                    what: "the plan's search (this figure moved, the other targets held)",
                 },
                 profiles,
                 &rungs,

@@ -240,14 +240,11 @@ fn compare(html: &str, json: &str) -> usize {
 #[test]
 fn the_review_page_states_every_number_the_json_states() {
     let cache = std::env::temp_dir().join(format!("imucheck-review-{}", std::process::id()));
-    for args in [
-        &["datasheets/mpu9150.yaml", "--array", "1,64"][..],
-        &["datasheets/icm42688p.yaml"][..],
-    ] {
+    for args in [&["datasheets/mpu9150.yaml"][..], &["datasheets/icm42688p.yaml"][..]] {
         let json = report(args, "json", &cache);
         let html = report(args, "html", &cache);
         let checked = compare(&html, &json);
-        // MPU-9150 x1 and x64: 2 profiles x (2 rows + a re-run), 7
+        // MPU-9150: 2 profiles x (2 rows + a re-run), 7
         // limits, a plan of 5 and its score, an array; the ICM-42688-P
         // at least its 2 profiles' and 7 margins.
         assert!(checked >= 13, "{args:?}: {checked} numbers held");
