@@ -50,7 +50,8 @@ submit)
     array=$(sbatch --parsable --array="1-$shards" "$0" shard "$profile" "$out" "$shards" "$@")
     array=${array%%;*} # "JOBID;CLUSTER" on a federation
     merge=$(sbatch --parsable --dependency="afterok:$array" --time="${MERGE_TIME:-04:00:00}" \
-        --job-name=imucheck-table-merge "$0" merge "$profile" "$out" "$shards" "$@")
+        --job-name=imucheck-table-merge --output=imucheck-table-merge-%j.out \
+        "$0" merge "$profile" "$out" "$shards" "$@")
     echo "shards: job array $array ($shards tasks); merge and refinement: job ${merge%%;*}, after it"
     ;;
 shard)

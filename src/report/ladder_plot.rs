@@ -21,7 +21,8 @@ pub struct Ladder<'a> {
     pub through: f64,
     /// The sensor's value, per sensor.
     pub current: f64,
-    /// The limit or target offered, per sensor (None: none offered).
+    /// The limit or target offered, per sensor (None: none offered);
+    /// labelled as the reports print it, two digits rounded down.
     pub offered: Option<f64>,
     /// "limit", "margin" or "target".
     pub offered_as: &'a str,
@@ -168,7 +169,7 @@ pub fn ladder_svg(l: &Ladder) -> String {
         l.current,
         "#555",
         "2 3",
-        &format!("now {}", crate::fmt::fmt_g(crate::fmt::sig2(l.current))),
+        &format!("now {}", crate::fmt::fmt_g(crate::fmt::sig3(l.current))),
         14.0,
     );
     if let Some(v) = l.offered {
@@ -177,7 +178,7 @@ pub fn ladder_svg(l: &Ladder) -> String {
             v,
             "#1a7f37",
             "none",
-            &format!("{} {}", l.offered_as, crate::fmt::fmt_g(crate::fmt::sig2(v))),
+            &format!("{} {}", l.offered_as, crate::fmt::fmt_g(crate::fmt::sig2_down(v))),
             30.0,
         );
     }

@@ -10,7 +10,7 @@ use super::ladder_plot::{Ladder, ladder_svg};
 use crate::advisor::judge::{Entry, Rung, ladder};
 use crate::advisor::{PlanStep, SensorReport, plan_point};
 use crate::boundary::lookup::Table;
-use crate::fmt::{fmt_g, g3, sig2, sig3};
+use crate::fmt::{fmt_g, sig2_down, sig3};
 use crate::mc::montecarlo::PointResult;
 use crate::mc::parameter::Parameter;
 use crate::mc::point::ErrorSds;
@@ -100,16 +100,16 @@ fn sensor_figures(r: &SensorReport, all: &[SensorReport], src: &Sources) -> Sens
         let title = format!("{profile}: the boundary table's pass/fail map through {who}'s own figures");
         f.slices.push(Figure {
             alt: format!(
-                "Pass/fail regions of the {profile} table over accelerometer bias (x, mg) and gyro bias (y, deg/h), the other figures at {who}'s own; {who} is marked at {} mg and {} deg/h; the report's verdict there is {} (score {}).",
+                "Pass/fail regions of the {profile} table over accelerometer bias (x, mg) and gyro bias (y, deg/h), the other figures at {who}'s own; {who} is marked at {} mg and {} deg/h (its average's); the report's verdict there is {} (score {}).",
                 fmt_g(sig3(own[4])),
                 fmt_g(sig3(own[5])),
                 j.decision().name(),
-                g3(j.score)
+                crate::report::score_text(j.score, j.diverged_runs)
             ),
             caption: format!(
                 "The report's verdict here: {} (score {}, {}).",
                 j.decision().name(),
-                g3(j.score),
+                crate::report::score_text(j.score, j.diverged_runs),
                 j.method.name()
             ),
             svg: slice_svg(table, 4, 5, &own, &markers, &title),
@@ -177,7 +177,7 @@ fn ladder_figure(
     let words = param.words();
     let offered = at.offered.map_or_else(
         || format!("no {} offered", at.offered_as),
-        |v| format!("{} {} {unit}", at.offered_as, fmt_g(sig2(v))),
+        |v| format!("{} {} {unit}", at.offered_as, fmt_g(sig2_down(v))),
     );
     let passing = rungs.iter().filter(|x| x.judgement.pass).count();
     Figure {

@@ -53,18 +53,23 @@ pub fn point_svg(result: &PointResult) -> String {
     let scale = Scale::of(&c, area);
     let mut s = Svg::new(w, h, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let verdict = if result.pass { "pass" } else { "FAIL" };
+    // The title in two lines (a diverged score's words are long), the
+    // run's particulars in a third.
     s.line(format_args!(
-        r#"<text x="{left}" y="24" font-size="16" font-weight="bold">{} — worst state {}: score {} ({verdict}), {:.1} % of epochs above 2σ</text>"#,
+        r#"<text x="{left}" y="22" font-size="16" font-weight="bold">{} — worst state {}: score {} ({verdict})</text>"#,
         esc(&result.profile),
         result.worst.name,
         esc(&crate::report::score_text(result.score, result.diverged_runs)),
-        100.0 * result.worst.exceed_fraction
     ));
     s.line(format_args!(
-        r##"<text x="{left}" y="44" fill="#555">{} runs, seed {}, {} diverged; filter bias PSDs {}</text>"##,
+        r##"<text x="{left}" y="38" fill="#555">{:.1} % of epochs above 2σ; {} runs, seed {}, {} diverged</text>"##,
+        100.0 * result.worst.exceed_fraction,
         result.runs,
         result.seed,
         result.diverged_runs,
+    ));
+    s.line(format_args!(
+        r##"<text x="{left}" y="53" fill="#555" font-size="12">filter bias PSDs {}</text>"##,
         esc(&psd_values_text(&result.psds))
     ));
     grid(&mut s, &scale, h);
