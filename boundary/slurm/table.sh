@@ -24,7 +24,8 @@
 # process and is not sharded: on the shipped grid about a quarter of the
 # points' work (27,583 rungs against 118,800 points for the car, 34,662
 # for the quadcopter), on a coarse grid of one's own more than the points
-# (1,164 rungs against 729 points). Its --time is set apart: MERGE_TIME
+# (a user's build on a 729-point grid refined 1,164 rungs, 63 % of its
+# wall time). Its --time is set apart: MERGE_TIME
 # (default 04:00:00). IMUCHECK names the binary (default: imucheck on
 # the PATH).
 #SBATCH --job-name=imucheck-table

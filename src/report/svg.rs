@@ -4,9 +4,13 @@
 
 use std::fmt::Write as _;
 
-/// Text escaped for SVG character data and attribute values.
+/// Text escaped for SVG or HTML character data and (double-quoted)
+/// attribute values.
 pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The plot area of a figure, in SVG user units: its top-left corner and
@@ -99,6 +103,7 @@ mod tests {
     #[test]
     fn markup_in_text_is_escaped() {
         assert_eq!(esc("a < b & c > d"), "a &lt; b &amp; c &gt; d");
+        assert_eq!(esc(r#"the "best" one"#), "the &quot;best&quot; one");
     }
 
     #[test]

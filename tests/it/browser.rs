@@ -35,18 +35,7 @@ fn pack() -> PathBuf {
 
 /// The review page of `args`.
 fn page(args: &[&str]) -> String {
-    let out = crate::imucheck()
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .args(["--format", "html"])
-        .output()
-        .expect("imucheck runs");
-    assert!(
-        matches!(out.status.code(), Some(0..=5)),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
+    crate::check_report(args, "html", &[])
 }
 
 /// Headless Chromium on `url` with `extra` flags, as the machine's notes

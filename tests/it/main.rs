@@ -43,3 +43,22 @@ pub fn imucheck() -> std::process::Command {
     c.env("IMUCHECK_CACHE", "off");
     c
 }
+
+/// The report of `imucheck ARGS --format FORMAT`, run in the checkout
+/// with `env` set; it must end with one of `check`'s statuses (0-5).
+pub fn check_report(args: &[&str], format: &str, env: &[(&str, &std::ffi::OsStr)]) -> String {
+    let mut c = imucheck();
+    c.current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .args(["--format", format]);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    let out = c.output().expect("imucheck runs");
+    assert!(
+        matches!(out.status.code(), Some(0..=5)),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}

@@ -11,20 +11,14 @@ use serde_json::Value;
 /// The report of `args` in `format`, with a result cache of its own
 /// (shared by the two formats, which must not change a report).
 fn report(args: &[&str], format: &str, cache: &std::path::Path) -> String {
-    let out = crate::imucheck()
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("IMUCHECK_CACHE", "on")
-        .env("IMUCHECK_CACHE_DIR", cache)
-        .args(args)
-        .args(["--format", format])
-        .output()
-        .expect("imucheck runs");
-    assert!(
-        matches!(out.status.code(), Some(0..=5)),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
+    crate::check_report(
+        args,
+        format,
+        &[
+            ("IMUCHECK_CACHE", "on".as_ref()),
+            ("IMUCHECK_CACHE_DIR", cache.as_os_str()),
+        ],
+    )
 }
 
 /// HTML character references back to text (those the page writes).

@@ -19,9 +19,10 @@
 //! (`data-` attributes) so that a test can hold each against the JSON.
 
 use super::Renderer;
-use super::view::{CheckView, ResultRow, SensorView, TableView};
+use super::view::{CheckView, RESULT_COLUMNS, ResultRow, SensorView, TYPICAL_COLUMN, TableView};
 use crate::error::Result;
 use crate::report::review::{Figure, LADDER_KEY, MAP_KEY, PLAN_KEY, ReviewFigures, SensorFigures, TRACE_KEY};
+use crate::report::svg::esc as h;
 
 pub struct Html;
 
@@ -29,14 +30,6 @@ impl Renderer for Html {
     fn render(&self, view: &CheckView) -> Result<String> {
         Ok(page(view, None))
     }
-}
-
-/// Text escaped for HTML character data and attribute values.
-fn h(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// The style sheet: light and dark, narrow screens, print.
@@ -183,21 +176,9 @@ fn headlines(o: &mut String, v: &CheckView) {
 
 /// A results table of `rows`.
 fn results_table(o: &mut String, v: &CheckView, rows: &[impl std::borrow::Borrow<ResultRow>]) {
-    let mut head = vec![
-        "sensor",
-        "array",
-        "profile",
-        "verdict",
-        "score (95 %)",
-        "runs",
-        "diverged runs",
-        "limiting state",
-    ];
-    if v.any_typical {
-        head.push("at typical values of the figures left out");
-    }
+    let head = RESULT_COLUMNS.iter().chain(v.any_typical.then_some(&TYPICAL_COLUMN));
     o.push_str("<table class=\"stack results\">\n<thead><tr>");
-    for c in &head {
+    for c in head {
         o.push_str(&format!("<th>{}</th>", h(c)));
     }
     o.push_str("</tr></thead>\n<tbody>\n");
@@ -209,17 +190,9 @@ fn results_table(o: &mut String, v: &CheckView, rows: &[impl std::borrow::Borrow
             h(&r.array),
             h(&r.profile)
         ));
-        let cells = [
-            ("sensor", &r.sensor, ""),
-            ("array", &r.array, ""),
-            ("profile", &r.profile, ""),
-            ("verdict", &r.verdict, "verdict"),
-            ("score (95 %)", &r.score, "score"),
-            ("runs", &r.runs, "runs"),
-            ("diverged runs", &r.diverged, "diverged"),
-            ("limiting state", &r.state, "state"),
-        ];
-        for (label, text, class) in cells {
+        // The cells a test reads by class: verdict, score, runs.
+        const CLASSES: [&str; 8] = ["", "", "", "verdict", "score", "runs", "diverged", "state"];
+        for ((label, text), class) in RESULT_COLUMNS.iter().zip(r.cells()).zip(CLASSES) {
             let class = if class == "verdict" {
                 format!("verdict {}", verdict_class(text))
             } else {

@@ -5,7 +5,7 @@
 
 use super::Renderer;
 use super::lines::wrap;
-use super::view::{CheckView, TableView};
+use super::view::{CheckView, RESULT_COLUMNS, TYPICAL_COLUMN, TableView};
 use crate::error::Result;
 
 pub struct Markdown;
@@ -45,17 +45,17 @@ impl Renderer for Markdown {
             out.push_str(&wrap(&format!("- {l}"), WIDTH, "  "));
             out.push('\n');
         }
-        out.push_str("\n| sensor | array | profile | verdict | score (95 %) | runs | diverged runs | limiting state |");
-        out.push_str(if v.any_typical {
-            " at typical values of the figures left out |\n|---|---|---|---|---|---|---|---|---|\n"
-        } else {
-            "\n|---|---|---|---|---|---|---|---|\n"
-        });
+        let columns: Vec<&str> = RESULT_COLUMNS
+            .into_iter()
+            .chain(v.any_typical.then_some(TYPICAL_COLUMN))
+            .collect();
+        out.push_str(&format!(
+            "\n| {} |\n|{}\n",
+            columns.join(" | "),
+            "---|".repeat(columns.len())
+        ));
         for r in &v.results {
-            out.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} |",
-                r.sensor, r.array, r.profile, r.verdict, r.score, r.runs, r.diverged, r.state
-            ));
+            out.push_str(&format!("| {} |", r.cells().join(" | ")));
             if let Some(t) = &r.typical {
                 out.push_str(&format!(" {t} |"));
             }

@@ -35,6 +35,20 @@ pub struct CheckView<'a> {
     pub caveats: &'static str,
 }
 
+/// The results table's columns, then the one of the verdict at typical
+/// values (where [`CheckView::any_typical`]).
+pub const RESULT_COLUMNS: [&str; 8] = [
+    "sensor",
+    "array",
+    "profile",
+    "verdict",
+    "score (95 %)",
+    "runs",
+    "diverged runs",
+    "limiting state",
+];
+pub const TYPICAL_COLUMN: &str = "at typical values of the figures left out";
+
 /// One row of the results table.
 pub struct ResultRow {
     pub sensor: String,
@@ -97,6 +111,22 @@ pub struct SensorView {
     pub assumptions: Vec<String>,
     /// The `simulate` command of each result.
     pub reruns: Vec<String>,
+}
+
+impl ResultRow {
+    /// Its cells in [`RESULT_COLUMNS`]' order (the typical one apart).
+    pub fn cells(&self) -> [&str; 8] {
+        [
+            &self.sensor,
+            &self.array,
+            &self.profile,
+            &self.verdict,
+            &self.score,
+            &self.runs,
+            &self.diverged,
+            &self.state,
+        ]
+    }
 }
 
 impl<'a> CheckView<'a> {
